@@ -1,0 +1,31 @@
+cmake_minimum_required(VERSION 3.25)
+project(graspwatch VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(GW_BUILD_TESTS "Build the doctest suites" ON)
+
+include(cmake/graspwatch.cmake)
+# Non-negotiable 2: the core and protocol/ stay pure. Fails the configure step when they do not.
+gw_check_purity()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(tinyxml2 QUIET)
+if(NOT TARGET tinyxml2::tinyxml2)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
+  add_library(tinyxml2::tinyxml2 ALIAS PkgConfig::TINYXML2)
+endif()
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+if(GW_BUILD_TESTS)
+  find_package(doctest REQUIRED)
+  enable_testing()
+endif()
+
+add_subdirectory(src)
+add_subdirectory(tests)

@@ -1,0 +1,83 @@
+# One helper per kind of target. Every target gets warnings-as-errors; core targets also get
+# -fno-exceptions -fno-rtti.
+
+set(GW_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Werror)
+set(GW_CORE_FLAGS -fno-exceptions -fno-rtti)
+
+# gw_add_library(NAME [CORE] SOURCES ... [DEPS ...] [PUBLIC_DEPS ...])
+function(gw_add_library name)
+  cmake_parse_arguments(A "CORE" "" "SOURCES;DEPS;PUBLIC_DEPS" ${ARGN})
+  add_library(${name} STATIC ${A_SOURCES})
+  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_compile_options(${name} PRIVATE ${GW_WARNINGS})
+  if(A_CORE)
+    target_compile_options(${name} PRIVATE ${GW_CORE_FLAGS})
+  endif()
+  target_link_libraries(${name} PUBLIC ${A_PUBLIC_DEPS} PRIVATE ${A_DEPS})
+endfunction()
+
+# gw_add_test(NAME SOURCES ... DEPS ...): a doctest binary run by ctest, with the counting
+# allocator linked in so every suite can assert "0 allocations".
+function(gw_add_test name)
+  if(NOT GW_BUILD_TESTS)
+    return()
+  endif()
+  cmake_parse_arguments(A "" "TIMEOUT" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${A_SOURCES} ${PROJECT_SOURCE_DIR}/tests/doctest_main.cpp)
+  target_compile_options(${name} PRIVATE ${GW_WARNINGS} -Wno-conversion)
+  target_compile_definitions(${name} PRIVATE GW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(${name} PRIVATE ${A_DEPS} gw_alloc_counter doctest::doctest)
+  add_test(NAME ${name} COMMAND ${name})
+  if(A_TIMEOUT)
+    set_tests_properties(${name} PROPERTIES TIMEOUT ${A_TIMEOUT})
+  else()
+    set_tests_properties(${name} PROPERTIES TIMEOUT 300)
+  endif()
+endfunction()
+
+# Configure-time purity check (non-negotiable 2 and 1): the core (src/ but src/cli/) and
+# protocol/ include no OS/vendor headers, and use no new/malloc/std::vector/throw. Tests
+# (*_test.cpp) and the allocation counter (the allocator's witness) are exempt. Comments and
+# string literals are stripped before matching.
+function(gw_check_purity)
+  file(GLOB_RECURSE files
+       ${PROJECT_SOURCE_DIR}/src/*.h ${PROJECT_SOURCE_DIR}/src/*.cpp
+       ${PROJECT_SOURCE_DIR}/protocol/*.h ${PROJECT_SOURCE_DIR}/protocol/*.cpp
+       ${PROJECT_SOURCE_DIR}/protocol/*.c)
+  set(problems "")
+  foreach(f ${files})
+    file(RELATIVE_PATH rel ${PROJECT_SOURCE_DIR} ${f})
+    if(rel MATCHES "^src/cli/" OR rel MATCHES "_test\\.cpp$" OR rel MATCHES "alloc_counter\\.cpp$")
+      continue()
+    endif()
+    file(STRINGS ${f} lines)
+    set(n 0)
+    foreach(line IN LISTS lines)
+      math(EXPR n "${n}+1")
+      if(line MATCHES "^[ \t]*#[ \t]*include[ \t]*[<\"](linux/|sys/|net/|netinet/|arpa/|unistd|fcntl|OpenNI|Driver/Oni|libusb|pthread|thread|fstream|iostream|filesystem)")
+        string(APPEND problems "  ${rel}:${n}: OS/vendor/I-O header: ${line}\n")
+        continue()
+      endif()
+      string(REGEX REPLACE "//.*$" "" code "${line}")
+      string(REGEX REPLACE "\"([^\"\\\\]|\\\\.)*\"" "\"\"" code "${code}")
+      string(REGEX REPLACE "'([^'\\\\]|\\\\.)*'" "''" code "${code}")
+      if(code MATCHES "(^|[^A-Za-z0-9_])(new|throw|malloc|calloc|realloc)([^A-Za-z0-9_]|$)" OR
+         code MATCHES "std::vector|std::string[^_v]|std::map|std::unordered_map|std::list|std::deque|std::function|make_unique|make_shared")
+        string(APPEND problems "  ${rel}:${n}: allocation/exception in core: ${line}\n")
+      endif()
+    endforeach()
+  endforeach()
+  if(problems)
+    message(FATAL_ERROR "graspwatch purity check failed (see DESIGN in README):\n${problems}")
+  endif()
+endfunction()
+
+# gw_add_module(NAME SOURCES ... TESTS ... [DEPS ...]): a core library (CORE flags) plus its
+# doctest suite `${NAME}_test` built from the side-by-side *_test.cpp files.
+function(gw_add_module name)
+  cmake_parse_arguments(A "" "" "SOURCES;TESTS;DEPS;TEST_DEPS" ${ARGN})
+  gw_add_library(gw_${name} CORE SOURCES ${A_SOURCES} PUBLIC_DEPS ${A_DEPS})
+  if(A_TESTS)
+    gw_add_test(${name}_test SOURCES ${A_TESTS} DEPS gw_${name} ${A_TEST_DEPS})
+  endif()
+endfunction()

@@ -1,0 +1,1 @@
+# app: filled by its module

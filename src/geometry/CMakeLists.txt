@@ -1,0 +1,1 @@
+# geometry: filled by its module

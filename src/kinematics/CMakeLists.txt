@@ -1,0 +1,1 @@
+# kinematics: filled by its module

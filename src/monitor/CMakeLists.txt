@@ -1,0 +1,1 @@
+# monitor: filled by its module

@@ -1,0 +1,1 @@
+# perception: filled by its module
