@@ -29,3 +29,5 @@ endif()
 
 add_subdirectory(src)
 add_subdirectory(tests)
+add_subdirectory(drivers)
+add_subdirectory(src/cli)

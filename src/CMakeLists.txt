@@ -7,4 +7,4 @@ add_subdirectory(kinematics)
 add_subdirectory(perception)
 add_subdirectory(monitor)
 add_subdirectory(app)
-add_subdirectory(cli)
+

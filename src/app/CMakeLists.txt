@@ -1,1 +1,2 @@
-# app: filled by its module
+gw_add_module(app SOURCES pipeline.cpp pipeline_config.cpp TESTS pipeline_test.cpp
+              DEPS gw_perception gw_monitor gw_hull gw_geometry gw_kinematics)

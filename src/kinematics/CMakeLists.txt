@@ -1,1 +1,4 @@
-# kinematics: filled by its module
+# kinematics: URDF hand models, forward kinematics, camera rig transforms.
+gw_add_module(kinematics
+  SOURCES hand_model.cpp urdf_parser.cpp forward_kinematics.cpp rig.cpp
+  DEPS gw_core tinyxml2::tinyxml2)

@@ -1,1 +1,6 @@
-# monitor: filled by its module
+set(GW_MONITOR_SOURCES signature.cpp delta_modulator.cpp deformation_detector.cpp deformation_fsm.cpp grasp_evaluation.cpp)
+set(GW_MONITOR_TESTS)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/hulls.cmake)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/hulls.cmake)   # appends to the two lists (lead's)
+endif()
+gw_add_module(monitor SOURCES ${GW_MONITOR_SOURCES} TESTS ${GW_MONITOR_TESTS} DEPS gw_core)

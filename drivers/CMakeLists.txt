@@ -1,0 +1,7 @@
+# The OS edges. Built with exceptions (libraries like yaml-cpp throw); they translate every
+# error into gw::Status before it reaches the core.
+add_library(gw_config_yaml STATIC config/yaml_config.cpp)
+target_include_directories(gw_config_yaml PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(gw_config_yaml PRIVATE ${GW_WARNINGS})
+target_link_libraries(gw_config_yaml PUBLIC gw_app PRIVATE yaml-cpp)
+gw_add_test(config_test SOURCES config/yaml_config_test.cpp DEPS gw_config_yaml)

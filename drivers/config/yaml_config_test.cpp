@@ -1,0 +1,59 @@
+#include "config/yaml_config.h"
+
+#include <doctest/doctest.h>
+
+#include <string>
+
+namespace gw {
+namespace {
+
+DeploymentConfig Base() { return DefaultDeploymentConfig("/share"); }
+
+TEST_CASE("defaults dump and parse back to the same configuration") {
+  const DeploymentConfig base = Base();
+  const std::string text = DumpConfig(base);
+  Result<DeploymentConfig> back = ParseConfig(text, "", DeploymentConfig{});
+  REQUIRE_MESSAGE(back.ok(), back.status().message());
+  CHECK(DumpConfig(*back) == text);
+  CHECK(back->urdf_path == "/share/hands/allegro_hand_v4_right.urdf");
+}
+
+TEST_CASE("values override, relative paths resolve against the config folder") {
+  Result<DeploymentConfig> c = ParseConfig(
+      "camera: {fx: 500, depth_scale: 5000}\ncurvature:\n  radius: 0.02\n"
+      "hand:\n  urdf: my.urdf\n  fingertips: [a, b]\n  palm: p\n",
+      "/etc/gw", Base());
+  REQUIRE_MESSAGE(c.ok(), c.status().message());
+  CHECK(c->pipeline.intrinsics.fx == 500.0f);
+  CHECK(c->pipeline.depth_scale == 5000.0f);
+  CHECK(c->pipeline.curvature.radius == doctest::Approx(0.02f));
+  CHECK(c->urdf_path == "/etc/gw/my.urdf");
+  CHECK(c->fingertip_links.size() == 2);
+  CHECK(c->pipeline.intrinsics.fy == 525.0f);  // untouched default
+}
+
+TEST_CASE("bad files give errors that name the key and the line") {
+  auto err = [](const char* text) {
+    Result<DeploymentConfig> r = ParseConfig(text, "", Base());
+    CHECK_FALSE(r.ok());
+    return std::string(r.status().message());
+  };
+  CHECK(err("camera:\n  fx: [1, 2]\n").find("line 2: camera.fx") != std::string::npos);
+  CHECK(err("camera:\n  fz: 3\n").find("camera.fz: unknown key") != std::string::npos);
+  CHECK(err("cameras: {}\n").find("unknown section") != std::string::npos);
+  CHECK(err("camera: {width: 70000}\n").find("out of range") != std::string::npos);
+  CHECK(err("camera: {fx: nan}\n").find("finite") != std::string::npos);
+  CHECK(err("curvature: {radius: 5}\n").find("curvature.radius") != std::string::npos);
+  CHECK(err("hand: {camera_T_base: [1,2,3]}\n").find("16 numbers") != std::string::npos);
+  CHECK(err("hand: {camera_T_base: [2,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1]}\n").find("rigid") != std::string::npos);
+  CHECK(err("camera: {fx: 1\n").find("line") != std::string::npos);  // YAML syntax error
+  CHECK(err("- 1\n- 2\n").find("map") != std::string::npos);
+  CHECK(err("signature: {polynomial: maybe}\n").find("true or false") != std::string::npos);
+}
+
+TEST_CASE("missing file is kUnavailable") {
+  CHECK(LoadConfigFile("/nonexistent/gw.yaml", Base()).status().code() == StatusCode::kUnavailable);
+}
+
+}  // namespace
+}  // namespace gw

@@ -1,0 +1,195 @@
+#include "app/pipeline.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "perception/hand_link_filter.h"
+
+namespace gw {
+
+const char* StageName(Stage s) {
+  switch (s) {
+    case Stage::kKinematics: return "kinematics";
+    case Stage::kCrop: return "crop";
+    case Stage::kHandFilter: return "hand_filter";
+    case Stage::kVoxel: return "voxel";
+    case Stage::kTable: return "table";
+    case Stage::kSegment: return "segment";
+    case Stage::kHulls: return "hulls";
+    case Stage::kCurvature: return "curvature";
+    case Stage::kMonitor: return "monitor";
+    case Stage::kCount: break;
+  }
+  return "?";
+}
+
+Status Pipeline::Init(const PipelineConfig& cfg, const HandModel& model, Arena& arena) {
+  GW_RETURN_IF_ERROR(ValidatePipelineConfig(cfg));
+  if (model.num_tips() == 0) return FailedPrecondition("pipeline: hand model has no fingertip links (SetKeyLinks)");
+  cfg_ = cfg;
+  model_ = &model;
+  const CapacityConfig& c = cfg.capacity;
+  auto crop = arena.Allocate<Point>(c.max_crop_points);
+  GW_RETURN_IF_ERROR(crop.status());
+  auto vox = arena.Allocate<Point>(c.max_voxels);
+  GW_RETURN_IF_ERROR(vox.status());
+  auto obj = arena.Allocate<Point>(c.max_object_points);
+  GW_RETURN_IF_ERROR(obj.status());
+  auto curv = arena.Allocate<float>(c.max_object_points);
+  GW_RETURN_IF_ERROR(curv.status());
+  crop_.bind(*crop);
+  voxels_.bind(*vox);
+  object_.bind(*obj);
+  curvature_ = *curv;
+  GW_RETURN_IF_ERROR(voxel_grid_.Init(arena, c.max_crop_points));
+  GW_RETURN_IF_ERROR(segmenter_.Init(arena, c.max_voxels));
+  GW_RETURN_IF_ERROR(curvature_index_.Init(arena, c.max_object_points));
+  GW_RETURN_IF_ERROR(hand_hull_.Init(arena));
+  GW_RETURN_IF_ERROR(object_hull_.Init(arena, c.max_object_points));
+  GW_RETURN_IF_ERROR(intersection_.Init(arena, c.max_object_points));
+  return Reset();
+}
+
+Status Pipeline::Reset() {
+  GW_RETURN_IF_ERROR(detector_.Reset());
+  fsm_.Reset();
+  GW_RETURN_IF_ERROR(evaluation_.Reset());
+  return Status::Ok();
+}
+
+std::span<const float> Pipeline::curvature() const { return curvature_.first(curvature_n_); }
+
+Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
+  if (model_ == nullptr) return FailedPrecondition("pipeline: Init was not called");
+  const Intrinsics& k = cfg_.intrinsics;
+  const std::size_t pixels = static_cast<std::size_t>(k.width) * k.height;
+  if (in.depth.size() != pixels) return InvalidArgument("pipeline: depth has %zu pixels, config says %ux%u", in.depth.size(), k.width, k.height);
+  if (!in.rgb.empty() && in.rgb.size() != 3 * pixels) return InvalidArgument("pipeline: rgb has %zu bytes, want %zu", in.rgb.size(), 3 * pixels);
+  if (in.joints.size() != model_->num_actuated()) return InvalidArgument("pipeline: %zu joint values, hand has %zu actuated joints", in.joints.size(), model_->num_actuated());
+
+  out.events.clear();
+  out.counts = FrameCounts{};
+  out.detector = DetectorOutput{};
+  out.stage_status = Status::Ok();
+  out.table_found = false;
+  out.curvature_mean = 0.0f;
+  std::fill(std::begin(out.stage_ns), std::end(out.stage_ns), 0);
+  curvature_n_ = 0;
+  crop_.clear();
+  voxels_.clear();
+  object_.clear();
+
+  FrameMeasurements& m = out.measurements;
+  m = FrameMeasurements{};
+  m.frame = in.frame;
+
+  const std::uint64_t t_start = Now();
+  std::uint64_t t = t_start;
+  auto lap = [&](Stage s) {
+    const std::uint64_t n = Now();
+    out.stage_ns[static_cast<std::size_t>(s)] = n - t;
+    t = n;
+  };
+  auto note = [&](const Status& s) {
+    if (!s.ok() && out.stage_status.ok()) out.stage_status = s;
+  };
+
+  // Hand: forward kinematics into the camera frame (Eq. 1–3), hand hull H(t), workspace.
+  GW_RETURN_IF_ERROR(ForwardKinematics(*model_, in.joints, cfg_.camera_T_base, pose_));
+  GW_RETURN_IF_ERROR(hand_hull_.Update(pose_));
+  m.hand_volume = hand_hull_.volume();
+  m.hand_centroid = hand_hull_.centroid();
+  Result<Workspace> ws = ComputeWorkspace(pose_, cfg_.workspace);
+  lap(Stage::kKinematics);
+
+  bool have_object = false;
+  if (!ws.ok()) {
+    note(ws.status());
+  } else {
+    out.workspace = *ws;
+    CropStats cs;
+    Status s = ExtractHandCrop(in.depth, in.rgb, k, cfg_.depth_scale, *ws, cfg_.crop, crop_, &cs);
+    note(s);
+    out.counts.crop = static_cast<std::uint32_t>(crop_.size());
+    out.counts.dropped += cs.dropped;
+    lap(Stage::kCrop);
+    if (s.ok() || s.code() == StatusCode::kResourceExhausted) {
+      out.counts.hand_removed = static_cast<std::uint32_t>(RemoveHandPoints(pose_, cfg_.hand_margin, crop_));
+      lap(Stage::kHandFilter);
+      s = voxel_grid_.Filter(crop_.span(), ws->leaf, voxels_);
+      note(s);
+      out.counts.dropped += static_cast<std::uint32_t>(voxel_grid_.dropped());
+      out.counts.voxels = static_cast<std::uint32_t>(voxels_.size());
+      lap(Stage::kVoxel);
+      Result<TableResult> table = RemoveTable(cfg_.table, voxels_);
+      note(table.status());
+      if (table.ok()) {
+        out.table_found = table->found;
+        out.counts.table_removed = static_cast<std::uint32_t>(table->removed);
+      }
+      lap(Stage::kTable);
+      SegmenterConfig sc = cfg_.segmenter;
+      sc.tolerance = std::max(sc.tolerance, cfg_.segment_leaf_factor * ws->leaf);
+      segmenter_.set_config(sc);
+      s = segmenter_.Segment(voxels_.span(), ws->centre, object_);
+      note(s);
+      have_object = (s.ok() || s.code() == StatusCode::kResourceExhausted) && !object_.empty();
+      out.counts.object = static_cast<std::uint32_t>(object_.size());
+      lap(Stage::kSegment);
+    }
+  }
+
+  // O(t), I(t) (Eq. 12–14).
+  if (have_object) {
+    Status s = object_hull_.Update(object_.span());
+    note(s);
+    if (s.ok()) {
+      s = intersection_.Update(hand_hull_, object_hull_);
+      note(s);
+    }
+    m.object_found = true;
+    m.object_volume = object_hull_.volume();
+    m.intersection_volume = s.ok() ? intersection_.volume() : 0.0;
+    m.object_centroid = object_hull_.centroid();
+  }
+  lap(Stage::kHulls);
+
+  // Curvature (Eq. 9–11) on P^O.
+  if (have_object) {
+    const float r = cfg_.curvature.radius;
+    Status s = curvature_index_.Build(object_.span(), r);
+    std::size_t n_valid = 0;
+    if (s.ok()) {
+      curvature_n_ = object_.size();
+      s = ComputeCurvature(curvature_index_, r, cfg_.curvature.min_neighbors,
+                           curvature_.first(curvature_n_), &n_valid);
+    }
+    note(s);
+    out.counts.curvature_valid = static_cast<std::uint32_t>(n_valid);
+  }
+  lap(Stage::kCurvature);
+
+  // Signature -> Δ-modulation -> XOR -> pulse -> FSM -> events (Sec. 4.2–4.3).
+  bool pulse = false;
+  if (have_object && curvature_n_ > 0) {
+    Status s = signature_.Compute(curvature(), cfg_.signature);
+    note(s);
+    if (s.ok()) {
+      out.curvature_mean = signature_.mean();
+      Result<DetectorOutput> d = detector_.Update(signature_);
+      note(d.status());
+      if (d.ok()) {
+        out.detector = *d;
+        pulse = d->pulse;
+      }
+    }
+  }
+  m.fsm = fsm_.Update(pulse);
+  m.deformation_level = out.detector.level;
+  evaluation_.Update(m, out.events);
+  lap(Stage::kMonitor);
+  out.total_ns = t - t_start;
+  return Status::Ok();
+}
+
+}  // namespace gw

@@ -1,0 +1,109 @@
+#pragma once
+/// \file
+/// Pipeline: one RGB-D frame + one joint sample in, the paper's measurements and the grasp
+/// events out (Fig. 3's whole chain), with every buffer sized at construction.
+///
+///   depth ─▶ HandCrop ─▶ hand links out ─▶ VoxelGrid ─▶ table out ─▶ ObjectSegmenter ─▶ P^O
+///   joints ─▶ ForwardKinematics ─▶ Workspace, HandHull            │
+///   P^O ─▶ ObjectHull, Intersection ─┐     P^O ─▶ curvature ─▶ Signature ─▶ DeformationDetector
+///                                    └──────▶ GraspEvaluation ◀── DeformationFsm ◀┘
+///
+/// Memory: `Init` carves everything from the Arena (sizing pass first; see core/arena.h); Process
+/// allocates nothing. Complexity per frame: O(crop pixels + P^O × curvature neighbours).
+/// Errors from Process: kInvalidArgument for frames that do not match the config (sizes, joint
+/// count); stage failures that are facts about the scene (no object, hand out of view) are not
+/// errors: they come back in FrameOutput::stage_status with the frame still measured.
+
+#include <cstdint>
+#include <span>
+
+#include "app/pipeline_config.h"
+#include "core/arena.h"
+#include "core/fixed_vector.h"
+#include "geometry/radius_search.h"
+#include "geometry/voxel_grid.h"
+#include "kinematics/forward_kinematics.h"
+#include "kinematics/hand_model.h"
+#include "monitor/object_hull.h"
+
+namespace gw {
+
+/// Monotonic nanoseconds, injected by the caller (the core reads no clock).
+using NowFn = std::uint64_t (*)();
+
+enum class Stage : std::uint8_t {
+  kKinematics, kCrop, kHandFilter, kVoxel, kTable, kSegment, kHulls, kCurvature, kMonitor, kCount
+};
+inline constexpr std::size_t kStageCount = static_cast<std::size_t>(Stage::kCount);
+/// "kinematics", "crop", ...
+const char* StageName(Stage s);
+
+struct FrameInput {
+  std::uint32_t frame = 0;
+  std::span<const std::uint16_t> depth;  ///< width × height
+  std::span<const std::uint8_t> rgb;     ///< empty or width × height × 3
+  std::span<const float> joints;         ///< model's actuated order, rad
+};
+
+struct FrameCounts {
+  std::uint32_t crop = 0, hand_removed = 0, voxels = 0, table_removed = 0, object = 0,
+                curvature_valid = 0, dropped = 0;
+};
+
+struct FrameOutput {
+  FrameMeasurements measurements;
+  FixedVector<GraspEvent, 4> events;
+  DetectorOutput detector;
+  FrameCounts counts;
+  Workspace workspace;
+  bool table_found = false;
+  float curvature_mean = 0.0f;
+  Status stage_status;  ///< first non-fatal stage problem of this frame (OK if none)
+  std::uint64_t stage_ns[kStageCount] = {};
+  std::uint64_t total_ns = 0;
+};
+
+class Pipeline {
+ public:
+  /// `model` must outlive the pipeline. Validates the config. Sizing and real passes alike.
+  [[nodiscard]] Status Init(const PipelineConfig& cfg, const HandModel& model, Arena& arena);
+  void set_clock(NowFn now) { now_ = now; }
+  /// Camera <- base for the following frames (Eq. 15 with an arm pose).
+  void set_camera_T_base(const Eigen::Isometry3f& t) { cfg_.camera_T_base = t; }
+
+  /// Processes one frame. See the file comment for errors.
+  [[nodiscard]] Status Process(const FrameInput& in, FrameOutput& out);
+  /// Forgets the reference signature and grasp state (a new grasp).
+  [[nodiscard]] Status Reset();
+
+  [[nodiscard]] const PipelineConfig& config() const { return cfg_; }
+  [[nodiscard]] const HandPose& hand_pose() const { return pose_; }
+  [[nodiscard]] std::span<const Point> object_points() const { return object_.span(); }
+  [[nodiscard]] std::span<const float> curvature() const;
+  [[nodiscard]] const Signature& signature() const { return signature_; }
+
+ private:
+  std::uint64_t Now() const { return now_ != nullptr ? now_() : 0; }
+
+  PipelineConfig cfg_;
+  const HandModel* model_ = nullptr;
+  NowFn now_ = nullptr;
+  HandPose pose_;
+  SpanVector<Point> crop_;
+  SpanVector<Point> voxels_;
+  SpanVector<Point> object_;
+  std::span<float> curvature_;
+  std::size_t curvature_n_ = 0;
+  VoxelGrid voxel_grid_;
+  EuclideanSegmenter segmenter_;
+  RadiusSearch curvature_index_;
+  HandHull hand_hull_;
+  ObjectHull object_hull_;
+  Intersection intersection_;
+  Signature signature_;
+  DeformationDetector detector_;
+  DeformationFsm fsm_;
+  GraspEvaluation evaluation_;
+};
+
+}  // namespace gw

@@ -1,0 +1,58 @@
+#pragma once
+/// \file
+/// PipelineConfig: every parameter and capacity of the per-frame pipeline, with the paper's
+/// defaults. Pure data; the YAML file that fills it is read at the edge (drivers/config/).
+/// `ValidatePipelineConfig` gives the first out-of-range field by name.
+
+#include <Eigen/Geometry>
+#include <cstddef>
+
+#include "core/status.h"
+#include "geometry/point.h"
+#include "monitor/deformation_detector.h"
+#include "monitor/deformation_fsm.h"
+#include "monitor/delta_modulator.h"
+#include "monitor/grasp_evaluation.h"
+#include "monitor/signature.h"
+#include "perception/euclidean_segmenter.h"
+#include "perception/hand_crop.h"
+#include "perception/table_removal.h"
+#include "perception/workspace.h"
+
+namespace gw {
+
+struct CapacityConfig {
+  std::size_t max_crop_points = 120000;  ///< points inside the workspace sphere
+  std::size_t max_voxels = 60000;        ///< after the voxel grid (scene, before table removal)
+  std::size_t max_object_points = 30000; ///< P^O
+};
+
+struct CurvatureConfig {
+  float radius = 0.015f;     ///< m: neighbourhood radius r of Eq. 9
+  int min_neighbors = 8;     ///< fewer -> the point gets no curvature
+};
+
+struct PipelineConfig {
+  Intrinsics intrinsics;
+  float depth_scale = 1000.0f;  ///< raw depth units per metre (OpenNI: mm)
+  /// Camera <- hand base (Eq. 3). With an arm, the run loop composes Eq. 15 into it.
+  Eigen::Isometry3f camera_T_base = Eigen::Isometry3f::Identity();
+  WorkspaceConfig workspace;
+  CropConfig crop;
+  float hand_margin = 0.012f;  ///< m: points this close to a hand link are the hand's
+  TableConfig table;
+  SegmenterConfig segmenter;
+  float segment_leaf_factor = 2.5f;  ///< linking distance >= this × voxel leaf
+  CurvatureConfig curvature;
+  SignatureConfig signature;
+  DeltaConfig delta;
+  DetectorConfig detector;
+  FsmConfig fsm;
+  GraspEvaluationConfig evaluation;
+  CapacityConfig capacity;
+};
+
+/// First invalid field, named, e.g. "curvature.radius must be in (0, 0.1] m".
+[[nodiscard]] Status ValidatePipelineConfig(const PipelineConfig& cfg);
+
+}  // namespace gw

@@ -1,0 +1,13 @@
+#pragma once
+/// \file
+/// Each subcommand registers itself on the CLI11 app and, when chosen, stores its exit code.
+
+#include <CLI/CLI.hpp>
+
+namespace gw::cli {
+
+void AddConfigCommand(CLI::App& app, int& exit_code);
+void AddBenchCommand(CLI::App& app, int& exit_code);
+void AddDemoCommand(CLI::App& app, int& exit_code);
+
+}  // namespace gw::cli

@@ -1,0 +1,20 @@
+// graspwatch: the one executable. Subcommands live in *_command.cpp next to this file.
+#include <cstdio>
+
+#include "cli/commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"graspwatch: visual grasp supervision at the edge (Mateo, Gil, Torres 2016)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", GW_VERSION);
+  int exit_code = 0;
+  gw::cli::AddDemoCommand(app, exit_code);
+  gw::cli::AddBenchCommand(app, exit_code);
+  gw::cli::AddConfigCommand(app, exit_code);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  return exit_code;
+}

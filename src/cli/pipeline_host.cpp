@@ -1,0 +1,57 @@
+#include "cli/pipeline_host.h"
+
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string_view>
+#include <vector>
+
+namespace gw::cli {
+
+std::string ShareDir() {
+  if (const char* s = std::getenv("GRASPWATCH_SHARE"); s != nullptr && *s != '\0') return s;
+  return GW_DEFAULT_SHARE_DIR;
+}
+
+Result<std::string> ReadFile(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return Unavailable("cannot read %s", path.c_str());
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+Result<DeploymentConfig> LoadDeployment(const std::string& config_path) {
+  DeploymentConfig base = DefaultDeploymentConfig(ShareDir());
+  if (config_path.empty()) return base;
+  return LoadConfigFile(config_path, base);
+}
+
+Result<std::unique_ptr<PipelineHost>> PipelineHost::Create(const DeploymentConfig& cfg) {
+  auto host = std::make_unique<PipelineHost>();
+  host->cfg_ = cfg;
+  Result<std::string> urdf = ReadFile(cfg.urdf_path);
+  if (!urdf.ok()) return urdf.status();
+  Status s = HandModel::Parse(*urdf, host->model_);
+  if (!s.ok()) return Status(s.code(), "%s: %s", cfg.urdf_path.c_str(), s.message());
+  std::vector<std::string_view> tips(cfg.fingertip_links.begin(), cfg.fingertip_links.end());
+  GW_RETURN_IF_ERROR(host->model_.SetKeyLinks(tips, cfg.palm_link));
+
+  Arena sizing;
+  GW_RETURN_IF_ERROR(host->pipeline_.Init(cfg.pipeline, host->model_, sizing));
+  host->arena_bytes_ = sizing.used() + Arena::kSlack;
+  host->memory_ = std::make_unique<std::byte[]>(host->arena_bytes_);
+  Arena arena(std::span<std::byte>(host->memory_.get(), host->arena_bytes_));
+  GW_RETURN_IF_ERROR(host->pipeline_.Init(cfg.pipeline, host->model_, arena));
+  host->pipeline_.set_clock(&NowNs);
+  return host;
+}
+
+std::uint64_t NowNs() {
+  return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                        std::chrono::steady_clock::now().time_since_epoch())
+                                        .count());
+}
+
+}  // namespace gw::cli

@@ -1,0 +1,152 @@
+#include "geometry/plane_ransac.h"
+
+#include <cmath>
+
+#include "geometry/sym_eigen3.h"
+
+namespace gw {
+
+namespace {
+
+bool Usable(const Point& p) { return p.valid != 0 && p.p.allFinite(); }
+
+class XorShift32 {
+ public:
+  explicit XorShift32(std::uint32_t seed) {
+    // splitmix64 finaliser: spreads any seed (including 0) to a non-zero state.
+    std::uint64_t z = static_cast<std::uint64_t>(seed) + 0x9E3779B97F4A7C15ull;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    state_ = static_cast<std::uint32_t>(z) | 1u;
+  }
+  std::uint32_t Next() {
+    state_ ^= state_ << 13;
+    state_ ^= state_ >> 17;
+    state_ ^= state_ << 5;
+    return state_;
+  }
+  /// Uniform-ish in [0, n) (multiply-shift; bias < n / 2^32).
+  std::size_t Below(std::size_t n) {
+    return static_cast<std::size_t>((static_cast<std::uint64_t>(Next()) * n) >> 32);
+  }
+
+ private:
+  std::uint32_t state_;
+};
+
+// Signed distances are evaluated in double from float inputs so a refit plane far from the
+// origin does not lose the mm-level threshold to cancellation.
+struct PlaneD {
+  Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
+  double d = 0.0;
+};
+
+std::size_t CountInliers(std::span<const Point> pts, const PlaneD& pl, double threshold) {
+  std::size_t count = 0;
+  for (const Point& p : pts) {
+    if (!Usable(p)) continue;
+    count += std::abs(pl.n.dot(p.p.cast<double>()) + pl.d) <= threshold ? 1u : 0u;
+  }
+  return count;
+}
+
+}  // namespace
+
+Result<Plane> FitPlaneRansac(std::span<const Point> pts, const RansacConfig& cfg,
+                             std::size_t* inliers) {
+  if (cfg.iterations < 1) {
+    return InvalidArgument("FitPlaneRansac: iterations must be >= 1, got %d", cfg.iterations);
+  }
+  if (!std::isfinite(cfg.threshold) || cfg.threshold <= 0.0f) {
+    return InvalidArgument("FitPlaneRansac: threshold must be finite and > 0, got %g",
+                           static_cast<double>(cfg.threshold));
+  }
+  if (inliers != nullptr) *inliers = 0;
+  std::size_t n_usable = 0;
+  for (const Point& p : pts) n_usable += Usable(p) ? 1u : 0u;
+  if (n_usable < 3) return Unavailable("FitPlaneRansac: %zu usable points (< 3)", n_usable);
+
+  const double threshold = cfg.threshold;
+  // Rejection sampling of usable indices: expected pts.size()/n_usable draws; the cap makes the
+  // failure probability per draw (1 - n_usable/n)^cap negligible.
+  const std::size_t max_draws = 64 * (pts.size() / n_usable + 1);
+  XorShift32 rng(cfg.seed);
+  auto draw = [&](std::size_t* out) {
+    for (std::size_t k = 0; k < max_draws; ++k) {
+      const std::size_t i = rng.Below(pts.size());
+      if (Usable(pts[i])) {
+        *out = i;
+        return true;
+      }
+    }
+    return false;
+  };
+
+  PlaneD best{};
+  std::size_t best_count = 0;
+  bool found = false;
+  for (int it = 0; it < cfg.iterations; ++it) {
+    std::size_t a, b, c;
+    if (!draw(&a) || !draw(&b) || !draw(&c)) continue;
+    if (a == b || a == c || b == c) continue;
+    const Eigen::Vector3d pa = pts[a].p.cast<double>();
+    const Eigen::Vector3d ab = pts[b].p.cast<double>() - pa;
+    const Eigen::Vector3d ac = pts[c].p.cast<double>() - pa;
+    Eigen::Vector3d nrm = ab.cross(ac);
+    const double len = nrm.norm();
+    // Collinear (or coincident) sample: |ab x ac| tiny against |ab| |ac|.
+    if (!(len > 1e-9 * ab.norm() * ac.norm())) continue;
+    nrm /= len;
+    const PlaneD h{nrm, -nrm.dot(pa)};
+    const std::size_t count = CountInliers(pts, h, threshold);
+    if (!found || count > best_count) {
+      best = h;
+      best_count = count;
+      found = true;
+    }
+  }
+  if (!found || best_count < 3) {
+    return Unavailable("FitPlaneRansac: no non-degenerate plane in %d iterations", cfg.iterations);
+  }
+
+  // Least-squares refit: the plane through the inlier mean whose normal is the eigenvector of
+  // the smallest eigenvalue of the inlier covariance (two passes, double).
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  std::size_t m = 0;
+  for (const Point& p : pts) {
+    if (!Usable(p)) continue;
+    const Eigen::Vector3d x = p.p.cast<double>();
+    if (std::abs(best.n.dot(x) + best.d) > threshold) continue;
+    mean += x;
+    ++m;
+  }
+  mean /= static_cast<double>(m);
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const Point& p : pts) {
+    if (!Usable(p)) continue;
+    const Eigen::Vector3d x = p.p.cast<double>();
+    if (std::abs(best.n.dot(x) + best.d) > threshold) continue;
+    const Eigen::Vector3d dx = x - mean;
+    cov.noalias() += dx * dx.transpose();
+  }
+  const SymEigen3 eig = SymmetricEigen3(cov);
+  Eigen::Vector3d nrm = eig.vectors.col(0).normalized();
+  double d = -nrm.dot(mean);
+  if (d < 0.0) {
+    nrm = -nrm;
+    d = -d;
+  }
+  const PlaneD refit{nrm, d};
+  const std::size_t count = CountInliers(pts, refit, threshold);
+  if (inliers != nullptr) *inliers = count;
+  if (count < cfg.min_inliers || count < 3) {
+    return Unavailable("FitPlaneRansac: %zu inliers, need %zu", count, cfg.min_inliers);
+  }
+  Plane out;
+  out.normal = nrm.cast<float>();
+  out.d = static_cast<float>(d);
+  return out;
+}
+
+}  // namespace gw

@@ -1,0 +1,35 @@
+#pragma once
+/// \file
+/// Dominant-plane fit (e.g. the table under the object) by seeded RANSAC plus least squares.
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "core/status.h"
+#include "geometry/point.h"
+
+namespace gw {
+
+struct Plane { Eigen::Vector3f normal = Eigen::Vector3f::UnitZ(); float d = 0; };  // normal·p + d = 0, |normal|=1
+
+struct RansacConfig { int iterations = 100; float threshold = 0.01f; std::uint32_t seed = 1; std::size_t min_inliers = 50; };
+
+/// Deterministic (seeded xorshift) RANSAC on valid points, then least-squares refit on the inliers
+/// (smallest eigenvector of the inlier covariance, double). kUnavailable if fewer than min_inliers
+/// inliers or < 3 points; kInvalidArgument for bad config. *inliers (may be null) = inlier count of the refit plane.
+///
+/// Usable points: valid != 0 and finite. Inlier: |normal·p + d| <= threshold. Each iteration
+/// samples 3 distinct usable points (rejection sampling over indices, capped, so a mostly-invalid
+/// organized cloud costs O(n / n_usable) per draw); collinear samples are skipped. The best
+/// hypothesis (most inliers, first on ties) is refitted once; the returned normal is oriented
+/// toward the camera origin (d >= 0). The seed is mixed (splitmix) so seed 0 is fine.
+/// Errors: kInvalidArgument for iterations < 1 or threshold not finite and > 0; kUnavailable as
+/// above or when every sample was degenerate (e.g. all points collinear). *inliers is written
+/// (0 if no plane) whenever the config is valid.
+/// Complexity O(iterations * n + n); no memory.
+[[nodiscard]] Result<Plane> FitPlaneRansac(std::span<const Point> pts, const RansacConfig& cfg,
+                                           std::size_t* inliers);
+
+}  // namespace gw

@@ -1,0 +1,169 @@
+#include "geometry/voxel_grid.h"
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+namespace gw {
+
+namespace {
+
+bool Usable(const Point& p) { return p.valid != 0 && p.p.allFinite(); }
+
+std::uint8_t MeanChannel(std::uint64_t sum, std::uint64_t n) {
+  return static_cast<std::uint8_t>((sum + n / 2) / n);
+}
+
+}  // namespace
+
+Status VoxelGrid::Init(Arena& arena, std::size_t max_points) {
+  if (max_points >= std::numeric_limits<std::uint32_t>::max()) {
+    return InvalidArgument("VoxelGrid: max_points %zu does not fit 32-bit indices", max_points);
+  }
+  auto e = arena.Allocate<Entry>(max_points);
+  if (!e.ok()) return e.status();
+  auto s = arena.Allocate<Entry>(max_points);
+  if (!s.ok()) return s.status();
+  entries_ = *e;
+  scratch_ = *s;
+  max_points_ = max_points;
+  initialized_ = true;
+  return Status::Ok();
+}
+
+std::span<VoxelGrid::Entry> VoxelGrid::RadixSort(std::size_t n) {
+  // One pass over the data builds all eight byte histograms (8 KiB on the stack).
+  std::array<std::array<std::uint32_t, 256>, 8> hist{};
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint64_t k = entries_[i].key;
+    for (int b = 0; b < 8; ++b) ++hist[b][(k >> (8 * b)) & 0xFFu];
+  }
+  Entry* src = entries_.data();
+  Entry* dst = scratch_.data();
+  for (int b = 0; b < 8; ++b) {
+    auto& h = hist[b];
+    // A byte equal for all keys leaves the order unchanged: skip the pass.
+    bool trivial = false;
+    for (std::uint32_t c : h) trivial = trivial || c == n;
+    if (trivial) continue;
+    std::uint32_t sum = 0;
+    for (std::uint32_t& c : h) {
+      const std::uint32_t count = c;
+      c = sum;
+      sum += count;
+    }
+    const int shift = 8 * b;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Entry& e = src[i];
+      dst[h[(e.key >> shift) & 0xFFu]++] = e;
+    }
+    Entry* t = src;
+    src = dst;
+    dst = t;
+  }
+  return {src, n};
+}
+
+Status VoxelGrid::Filter(std::span<const Point> in, float leaf, Vector<Point>& out) {
+  out.clear();
+  dropped_ = 0;
+  if (!initialized_) return FailedPrecondition("VoxelGrid: Filter before Init");
+  if (!std::isfinite(leaf) || leaf <= 0.0f) {
+    return InvalidArgument("VoxelGrid: leaf must be finite and > 0, got %g",
+                           static_cast<double>(leaf));
+  }
+
+  // Bounding box of the first max_points usable points; `used_end` is where they stop in `in`.
+  std::size_t n = 0;
+  std::size_t excess = 0;
+  std::size_t used_end = 0;
+  Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::infinity());
+  Eigen::Vector3f hi = -lo;
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    if (!Usable(in[i])) continue;
+    if (n == max_points_) {
+      ++excess;
+      continue;
+    }
+    lo = lo.cwiseMin(in[i].p);
+    hi = hi.cwiseMax(in[i].p);
+    ++n;
+    used_end = i + 1;
+  }
+  if (n == 0) {
+    dropped_ = excess;
+    if (excess != 0) {
+      return ResourceExhausted("VoxelGrid: capacity 0, %zu points dropped", excess);
+    }
+    return Status::Ok();
+  }
+
+  const double dleaf = static_cast<double>(leaf);
+  for (int a = 0; a < 3; ++a) {
+    const double cells =
+        std::floor((static_cast<double>(hi(a)) - static_cast<double>(lo(a))) / dleaf);
+    if (cells >= static_cast<double>(kMaxCellsPerAxis)) {
+      return InvalidArgument(
+          "VoxelGrid: extent/leaf > 2^21 on axis %d (extent %g m, leaf %g m): leaf too small", a,
+          static_cast<double>(hi(a) - lo(a)), dleaf);
+    }
+  }
+
+  const double lx = lo.x(), ly = lo.y(), lz = lo.z();
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < used_end; ++i) {
+    const Point& p = in[i];
+    if (!Usable(p)) continue;
+    const auto ix = static_cast<std::uint64_t>(std::floor((double{p.p.x()} - lx) / dleaf));
+    const auto iy = static_cast<std::uint64_t>(std::floor((double{p.p.y()} - ly) / dleaf));
+    const auto iz = static_cast<std::uint64_t>(std::floor((double{p.p.z()} - lz) / dleaf));
+    entries_[m].key = (ix << (2 * kBitsPerAxis)) | (iy << kBitsPerAxis) | iz;
+    entries_[m].index = static_cast<std::uint32_t>(i);
+    ++m;
+  }
+
+  const std::span<Entry> sorted = RadixSort(m);
+  std::size_t lost = 0;  // points in voxels that did not fit `out`
+  std::size_t i = 0;
+  while (i < m) {
+    const std::uint64_t key = sorted[i].key;
+    double sx = 0, sy = 0, sz = 0;
+    std::uint64_t sr = 0, sg = 0, sb = 0;
+    std::size_t j = i;
+    for (; j < m && sorted[j].key == key; ++j) {
+      const Point& p = in[sorted[j].index];
+      sx += p.p.x();
+      sy += p.p.y();
+      sz += p.p.z();
+      sr += p.r;
+      sg += p.g;
+      sb += p.b;
+    }
+    const std::size_t count = j - i;
+    Point* o = out.emplace_back();
+    if (o == nullptr) {
+      lost += count;
+    } else {
+      const auto dn = static_cast<double>(count);
+      o->p = Eigen::Vector3f(static_cast<float>(sx / dn), static_cast<float>(sy / dn),
+                             static_cast<float>(sz / dn));
+      o->r = MeanChannel(sr, count);
+      o->g = MeanChannel(sg, count);
+      o->b = MeanChannel(sb, count);
+      o->valid = 1;
+    }
+    i = j;
+  }
+
+  dropped_ = excess + lost;
+  if (excess != 0 || lost != 0) {
+    return ResourceExhausted(
+        "VoxelGrid: %zu points dropped (%zu over max_points %zu, %zu in %zu voxels over out "
+        "capacity %zu)",
+        dropped_, excess, max_points_, lost, out.dropped(), out.capacity());
+  }
+  return Status::Ok();
+}
+
+}  // namespace gw

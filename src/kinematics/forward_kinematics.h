@@ -1,0 +1,52 @@
+#pragma once
+/// \file
+/// Forward kinematics of a HandModel: joint values -> fingertip, palm and bone positions in the
+/// camera frame, for cropping the hand out of the point cloud (the hand's own points are not
+/// object points).
+///
+/// Frames: `camera_T_base` maps the model's root link (the hand base: forearm for the Shadow
+/// Hand, palm for the Allegro Hand) into the camera frame; see "kinematics/rig.h" (paper Eq. 3 /
+/// Eq. 15). Every output is camera_T_link = camera_T_base * prod(origin_j * motion_j(q_j)) along
+/// the chain, with motion = rotation about `axis` (revolute/continuous), translation along
+/// `axis` (prismatic) or identity (fixed).
+/// Complexity O(links). Memory: the output only; no allocation, no Eigen heap.
+
+#include <cstddef>
+#include <span>
+
+#include <Eigen/Geometry>
+
+#include "core/fixed_vector.h"
+#include "core/status.h"
+#include "kinematics/hand_model.h"
+
+namespace gw {
+
+/// A bone: from a link's origin to a child link's origin (camera frame, metres).
+struct LinkSegment {
+  Eigen::Vector3f a = Eigen::Vector3f::Zero();
+  Eigen::Vector3f b = Eigen::Vector3f::Zero();
+};
+
+struct HandPose {
+  FixedVector<Eigen::Vector3f, kMaxTips> fingertips;  ///< Origins of the tip links, in SetKeyLinks order.
+  Eigen::Vector3f palm = Eigen::Vector3f::Zero();     ///< Origin of the palm link.
+  /// Every parent->child origin segment longer than kMinSegmentLength, in joint order.
+  FixedVector<LinkSegment, kMaxJoints> segments;
+  FixedVector<Eigen::Isometry3f, kMaxLinks> link_poses;  ///< camera_T_link, index = link index.
+};
+
+/// Segments shorter than this (coincident joint origins such as Shadow J4/J3) are omitted.
+inline constexpr float kMinSegmentLength = 1e-6f;
+
+/// q: one value (rad, or metres for prismatic) per actuated joint, in the model's actuated order.
+/// Values outside [lower, upper] are clamped; *clamped (may be null) receives how many were.
+/// Mimic joints follow mimic_multiplier * clamped master + mimic_offset (not clamped themselves).
+/// Errors: kInvalidArgument if q.size() != num_actuated(), a q value is non-finite or
+/// camera_T_base is non-finite; kFailedPrecondition for an empty model. On error `out` and
+/// *clamped are untouched. O(links). No allocation.
+[[nodiscard]] Status ForwardKinematics(const HandModel& model, std::span<const float> q,
+                                       const Eigen::Isometry3f& camera_T_base, HandPose& out,
+                                       int* clamped = nullptr);
+
+}  // namespace gw

@@ -1,0 +1,206 @@
+#include "monitor/deformation_detector.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gw {
+
+Status ValidateDetectorConfig(const DetectorConfig& config, const DeltaConfig& dm) {
+  GW_RETURN_IF_ERROR(ValidateDeltaConfig(dm));
+  if (config.smoothing < 1 || config.smoothing > kMaxSmoothing || config.smoothing % 2 == 0) {
+    return InvalidArgument("detector.smoothing must be odd in [1, %d], got %d", kMaxSmoothing,
+                           config.smoothing);
+  }
+  if (config.reference_frames < config.smoothing + 1 ||
+      config.reference_frames > kMaxReferenceFrames) {
+    return InvalidArgument("detector.reference_frames must be in [smoothing+1, %d], got %d",
+                           kMaxReferenceFrames, config.reference_frames);
+  }
+  if (!std::isfinite(config.sigma_k) || config.sigma_k < 0.0f) {
+    return InvalidArgument("detector.sigma_k must be finite and >= 0, got %g",
+                           static_cast<double>(config.sigma_k));
+  }
+  if (!std::isfinite(config.min_threshold) || config.min_threshold < 0.0f ||
+      config.min_threshold >= 1.0f) {
+    return InvalidArgument("detector.min_threshold must be in [0, 1), got %g",
+                           static_cast<double>(config.min_threshold));
+  }
+  return Status::Ok();
+}
+
+Status DeformationDetector::Configure(const DetectorConfig& config, const DeltaConfig& dm) {
+  GW_RETURN_IF_ERROR(ValidateDetectorConfig(config, dm));
+  config_ = config;
+  dm_ = dm;
+  return Reset();
+}
+
+Status DeformationDetector::Reset() {
+  bins_ = 0;
+  frames_ = 0;
+  calibrated_ = false;
+  have_smoothed_ = false;
+  threshold_ = 0.0f;
+  noise_mean_ = 0.0f;
+  noise_std_ = 0.0f;
+  window_head_ = 0;
+  window_count_ = 0;
+  reference_bits_.Clear();
+  bits_.Clear();
+  return Status::Ok();
+}
+
+namespace {
+
+Status CheckSignal(std::span<const float> s) {
+  if (s.empty()) return Unavailable("detector: empty signature");
+  if (s.size() > kMaxBins) {
+    return InvalidArgument("detector: signature of %zu bins, max %zu", s.size(), kMaxBins);
+  }
+  for (float v : s) {
+    if (!std::isfinite(v)) return InvalidArgument("detector: non-finite signature value");
+  }
+  return Status::Ok();
+}
+
+Status CheckBits(std::size_t bins, const DeltaConfig& dm) {
+  const std::size_t m = DeltaModulator::SampleCount(bins, dm.alpha);
+  if (m > BitString::kCapacity) {
+    return ResourceExhausted("detector: %zu bins at alpha %d need %zu DM bits, capacity %zu "
+                             "(dropped %zu)",
+                             bins, dm.alpha, m, BitString::kCapacity, m - BitString::kCapacity);
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Status DeformationDetector::SetReference(std::span<const float> reference, float threshold) {
+  GW_RETURN_IF_ERROR(CheckSignal(reference));
+  if (!std::isfinite(threshold) || threshold < 0.0f || threshold > 1.0f) {
+    return InvalidArgument("detector: threshold must be in [0, 1], got %g",
+                           static_cast<double>(threshold));
+  }
+  GW_RETURN_IF_ERROR(CheckBits(reference.size(), dm_));
+  GW_RETURN_IF_ERROR(Reset());
+  bins_ = reference.size();
+  std::copy(reference.begin(), reference.end(), reference_.begin());
+  GW_RETURN_IF_ERROR(
+      modulator_.Modulate(std::span<const float>(reference_.data(), bins_), dm_, reference_bits_));
+  threshold_ = threshold;
+  calibrated_ = true;
+  return Status::Ok();
+}
+
+void DeformationDetector::PushWindow(std::span<const float> s) {
+  std::copy(s.begin(), s.end(), window_[static_cast<std::size_t>(window_head_)].begin());
+  window_head_ = (window_head_ + 1) % config_.smoothing;
+  if (window_count_ < config_.smoothing) ++window_count_;
+}
+
+void DeformationDetector::MedianOf(const Row* const* rows, int count, Row& out) const {
+  float v[kMaxSmoothing];
+  const int mid = count / 2;
+  for (std::size_t b = 0; b < bins_; ++b) {
+    for (int i = 0; i < count; ++i) v[i] = (*rows[i])[b];
+    // Insertion sort: count <= 15.
+    for (int i = 1; i < count; ++i) {
+      const float x = v[i];
+      int j = i - 1;
+      while (j >= 0 && v[j] > x) {
+        v[j + 1] = v[j];
+        --j;
+      }
+      v[j + 1] = x;
+    }
+    out[b] = (count % 2 == 1) ? v[mid] : 0.5f * (v[mid - 1] + v[mid]);
+  }
+}
+
+Status DeformationDetector::Calibrate() {
+  const int r = config_.reference_frames;
+  const int w = config_.smoothing;
+  const std::span<const float> ref(reference_.data(), bins_);
+  // Reference: mean of the R calibration frames (accumulated in double).
+  for (std::size_t b = 0; b < bins_; ++b) {
+    double s = 0.0;
+    for (int i = 0; i < r; ++i) s += static_cast<double>(calibration_[static_cast<std::size_t>(i)][b]);
+    reference_[b] = static_cast<float>(s / r);
+  }
+  GW_RETURN_IF_ERROR(modulator_.Modulate(ref, dm_, reference_bits_));
+
+  // Leave-window-out distances (see the header, step 4).
+  const Row* rows[kMaxSmoothing];
+  double sum = 0.0, sum2 = 0.0;
+  int n = 0;
+  BitString loo_bits;
+  for (int j = w - 1; j < r; ++j) {
+    for (int i = 0; i < w; ++i) rows[i] = &calibration_[static_cast<std::size_t>(j - w + 1 + i)];
+    MedianOf(rows, w, smoothed_);
+    for (std::size_t b = 0; b < bins_; ++b) {
+      double s = static_cast<double>(reference_[b]) * r;
+      for (int i = 0; i < w; ++i) s -= static_cast<double>((*rows[i])[b]);
+      scratch_[b] = static_cast<float>(s / (r - w));
+    }
+    GW_RETURN_IF_ERROR(modulator_.Modulate(std::span<const float>(smoothed_.data(), bins_), dm_, bits_));
+    GW_RETURN_IF_ERROR(
+        modulator_.Modulate(std::span<const float>(scratch_.data(), bins_), dm_, loo_bits));
+    const Result<std::size_t> h = bits_.Hamming(loo_bits);
+    if (!h.ok()) return h.status();
+    const double d = static_cast<double>(*h) / static_cast<double>(bits_.size());
+    sum += d;
+    sum2 += d * d;
+    ++n;
+  }
+  const double mean = sum / n;
+  const double var = n > 1 ? std::max(0.0, (sum2 - sum * mean) / (n - 1)) : 0.0;
+  const double sd = std::sqrt(var);
+  noise_mean_ = static_cast<float>(mean);
+  noise_std_ = static_cast<float>(sd);
+  threshold_ = std::max(config_.min_threshold,
+                        static_cast<float>(mean + static_cast<double>(config_.sigma_k) * sd));
+  calibrated_ = true;
+  return Status::Ok();
+}
+
+Result<DetectorOutput> DeformationDetector::Update(const Signature& signature) {
+  return Update(signature.values());
+}
+
+Result<DetectorOutput> DeformationDetector::Update(std::span<const float> signature) {
+  GW_RETURN_IF_ERROR(CheckSignal(signature));
+  if (bins_ != 0 && signature.size() != bins_) {
+    return InvalidArgument("detector: signature has %zu bins, reference %zu", signature.size(),
+                           bins_);
+  }
+  GW_RETURN_IF_ERROR(CheckBits(signature.size(), dm_));
+  bins_ = signature.size();
+  PushWindow(signature);
+
+  DetectorOutput out;
+  if (!calibrated_) {
+    std::copy(signature.begin(), signature.end(),
+              calibration_[static_cast<std::size_t>(frames_)].begin());
+    ++frames_;
+    if (frames_ == config_.reference_frames) GW_RETURN_IF_ERROR(Calibrate());
+    out.threshold = threshold_;
+    return out;  // calibration frame: no detection (also the frame that completes calibration)
+  }
+
+  const Row* rows[kMaxSmoothing];
+  for (int i = 0; i < window_count_; ++i) rows[i] = &window_[static_cast<std::size_t>(i)];
+  MedianOf(rows, window_count_, smoothed_);
+  have_smoothed_ = true;
+  GW_RETURN_IF_ERROR(modulator_.Modulate(std::span<const float>(smoothed_.data(), bins_), dm_, bits_));
+  const Result<std::size_t> h = bits_.Hamming(reference_bits_);
+  if (!h.ok()) return h.status();
+  out.calibrated = true;
+  out.differing_bits = static_cast<int>(*h);
+  out.total_bits = static_cast<int>(bits_.size());
+  out.level = static_cast<float>(static_cast<double>(*h) / static_cast<double>(bits_.size()));
+  out.threshold = threshold_;
+  out.pulse = out.level > threshold_;
+  return out;
+}
+
+}  // namespace gw

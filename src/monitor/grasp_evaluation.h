@@ -1,0 +1,104 @@
+#pragma once
+/// \file
+/// GraspEvaluation: turns the per-frame measurements (the paper's Sec. 4: volumes H, O, I of
+/// Eq. 12–14, the deformation level and the FSM state of Fig. 10) into typed grasp events.
+///
+/// Rules (each event kind fires at most once per grasp, i.e. until Reset; ratio = I/O clamped to
+/// [0, 1], "measured" = object_found with finite I, O and O > 0):
+///  - kDeformed: on the frame where `fsm` becomes kDeformed (previous frame's state was not),
+///    carrying that frame's deformation_level and intersection level. No contact needed.
+///  - Contact: a measured frame with ratio > contact_on puts the grasp in contact. In contact,
+///    lost_frames consecutive measured frames with ratio < contact_off (hysteresis) fire
+///    kContactLost on the last of them and leave contact. With lost_frames = 1 the event comes
+///    on the first frame where I drops to 0. A later ratio > contact_on re-enters contact (no
+///    second kContactLost).
+///  - kObjectFell: after a contact loss and while not back in contact: on a frame where the
+///    object centroid is farther than fall_distance from the hand centroid, or when the object
+///    has been missing (object_found false) for fall_missing_frames consecutive frames.
+///  - kTrackingLost: object_found false for tracking_lost_frames consecutive frames while in
+///    contact (the grasp state is then unknown; contact is kept until a measured frame).
+/// Found-but-unmeasured frames (degenerate hull, O = 0) neither count towards nor reset the
+/// contact-loss run; they do reset the missing-object runs.
+/// Events of one frame come in kind order (kDeformed, kContactLost, kObjectFell, kTrackingLost).
+/// Memory: a few bytes. Complexity O(1) per frame. Allocation-free.
+
+#include <Eigen/Core>
+#include <cstdint>
+
+#include "core/fixed_vector.h"
+#include "core/status.h"
+#include "monitor/deformation_fsm.h"
+
+namespace gw {
+
+enum class EventKind : std::uint8_t { kDeformed = 1, kContactLost = 2, kObjectFell = 3, kTrackingLost = 4 };
+
+/// "deformed", "contact-lost", "object-fell", "tracking-lost". Never null.
+const char* EventKindName(EventKind kind);
+
+struct GraspEvent {
+  EventKind kind = EventKind::kDeformed;
+  std::uint32_t frame = 0;
+  float deformation_level = 0.0f;   ///< d(t), 0..1, of the event's frame
+  float intersection_level = 0.0f;  ///< I/O, 0..1 (last measured value if not measured)
+};
+
+struct FrameMeasurements {
+  std::uint32_t frame = 0;
+  bool object_found = false;
+  double hand_volume = 0.0;          ///< H (m³)
+  double object_volume = 0.0;        ///< O (m³)
+  double intersection_volume = 0.0;  ///< I (m³)
+  Eigen::Vector3f object_centroid = Eigen::Vector3f::Zero();  ///< camera frame, m
+  Eigen::Vector3f hand_centroid = Eigen::Vector3f::Zero();    ///< camera frame, m
+  float deformation_level = 0.0f;
+  FsmState fsm = FsmState::kUndeformed;
+};
+
+struct GraspEvaluationConfig {
+  float contact_on = 0.02f;    ///< I/O above this: in contact
+  float contact_off = 0.005f;  ///< I/O below this (after contact): losing contact; < contact_on
+  int lost_frames = 1;         ///< consecutive frames below contact_off -> kContactLost, >= 1
+  float fall_distance = 0.05f; ///< m: object–hand centroid distance after contact loss -> fell
+  int fall_missing_frames = 1; ///< frames without object after contact loss -> fell, >= 1
+  int tracking_lost_frames = 3;  ///< frames without object while in contact -> tracking lost
+};
+
+/// kInvalidArgument naming the bad field (0 <= contact_off < contact_on <= 1, counts >= 1,
+/// fall_distance finite > 0).
+[[nodiscard]] Status ValidateGraspEvaluationConfig(const GraspEvaluationConfig& config);
+
+class GraspEvaluation {
+ public:
+  GraspEvaluation() = default;
+  /// Validates and stores the config, then Resets. On error the previous config is kept.
+  [[nodiscard]] Status Configure(const GraspEvaluationConfig& config);
+  /// A new grasp: all events re-armed, no contact. Always OK.
+  [[nodiscard]] Status Reset();
+  /// Processes one frame; `events` is cleared and receives this frame's events (at most 4).
+  void Update(const FrameMeasurements& m, FixedVector<GraspEvent, 4>& events);
+
+  [[nodiscard]] bool in_contact() const { return in_contact_; }
+  /// True once contact was lost after having been established (until Reset).
+  [[nodiscard]] bool contact_lost() const { return contact_lost_; }
+  [[nodiscard]] bool fired(EventKind kind) const {
+    return (fired_ & (1u << static_cast<unsigned>(kind))) != 0;
+  }
+  /// Last measured I/O (0 before any).
+  [[nodiscard]] float intersection_level() const { return ratio_; }
+  [[nodiscard]] const GraspEvaluationConfig& config() const { return config_; }
+
+ private:
+  void Fire(EventKind kind, const FrameMeasurements& m, FixedVector<GraspEvent, 4>& events);
+
+  GraspEvaluationConfig config_;
+  FsmState prev_fsm_ = FsmState::kUndeformed;
+  bool in_contact_ = false;
+  bool contact_lost_ = false;
+  unsigned fired_ = 0;
+  int below_ = 0;
+  int missing_ = 0;
+  float ratio_ = 0.0f;
+};
+
+}  // namespace gw

@@ -1,0 +1,128 @@
+#include "perception/hand_crop.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gw {
+
+Status ValidateCropConfig(const CropConfig& c) {
+  if (c.border_px < 0 || c.border_px > 100) return InvalidArgument("crop: border_px %d not in [0,100]", c.border_px);
+  if (!(c.veil_abs > 0.0f) || !(c.veil_rel >= 0.0f)) return InvalidArgument("crop: veil thresholds must be > 0");
+  if (!(c.min_z >= 0.0f) || !(c.max_z > c.min_z)) return InvalidArgument("crop: need 0 <= min_z < max_z");
+  return Status::Ok();
+}
+
+Status ExtractHandCrop(std::span<const std::uint16_t> depth, std::span<const std::uint8_t> rgb,
+                       const Intrinsics& k, float depth_scale, const Workspace& ws,
+                       const CropConfig& cfg, Vector<Point>& out, CropStats* stats) {
+  const int w = k.width, h = k.height;
+  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  if (depth.size() != n) return InvalidArgument("crop: depth has %zu pixels, intrinsics say %dx%d", depth.size(), w, h);
+  if (!rgb.empty() && rgb.size() != 3 * n) return InvalidArgument("crop: rgb has %zu bytes, want %zu", rgb.size(), 3 * n);
+  if (!(depth_scale > 0.0f)) return InvalidArgument("crop: depth_scale must be > 0");
+  if (!(k.fx > 0.0f) || !(k.fy > 0.0f)) return InvalidArgument("crop: focal lengths must be > 0");
+  if (!(ws.radius > 0.0f) || !ws.centre.allFinite()) return InvalidArgument("crop: empty workspace");
+  GW_RETURN_IF_ERROR(ValidateCropConfig(cfg));
+
+  CropStats s;
+  out.clear();
+  // Bounding rectangle of the sphere's projection. For a sphere in front of the camera the
+  // projection of its axis-aligned bounding box corners (nearest face) contains it.
+  const Eigen::Vector3f& c = ws.centre;
+  const float r = ws.radius;
+  const float z_near = c.z() - r;
+  int u0 = 0, u1 = w - 1, v0 = 0, v1 = h - 1;
+  if (c.z() + r <= 0.0f) return Unavailable("crop: workspace is behind the camera");
+  if (z_near > 1e-3f) {
+    const float xs[2] = {c.x() - r, c.x() + r};
+    const float ys[2] = {c.y() - r, c.y() + r};
+    float umin = INFINITY, umax = -INFINITY, vmin = INFINITY, vmax = -INFINITY;
+    for (float x : xs) {
+      for (float zz : {z_near, c.z() + r}) {
+        const float u = k.fx * x / zz + k.cx;
+        umin = std::min(umin, u);
+        umax = std::max(umax, u);
+      }
+    }
+    for (float y : ys) {
+      for (float zz : {z_near, c.z() + r}) {
+        const float v = k.fy * y / zz + k.cy;
+        vmin = std::min(vmin, v);
+        vmax = std::max(vmax, v);
+      }
+    }
+    u0 = std::max(0, static_cast<int>(std::floor(umin)));
+    u1 = std::min(w - 1, static_cast<int>(std::ceil(umax)));
+    v0 = std::max(0, static_cast<int>(std::floor(vmin)));
+    v1 = std::min(h - 1, static_cast<int>(std::ceil(vmax)));
+  }
+  const int b = cfg.border_px;
+  const int iu0 = std::max(u0, b), iu1 = std::min(u1, w - 1 - b);
+  const int iv0 = std::max(v0, b), iv1 = std::min(v1, h - 1 - b);
+  if (iu0 > iu1 || iv0 > iv1) return Unavailable("crop: workspace sphere is outside the image");
+  // Border pixels inside the rectangle are counted as edge drops.
+  s.visited = static_cast<std::uint32_t>((u1 - u0 + 1) * (v1 - v0 + 1));
+  s.edge = s.visited - static_cast<std::uint32_t>((iu1 - iu0 + 1) * (iv1 - iv0 + 1));
+
+  const float inv_scale = 1.0f / depth_scale;
+  const float raw_min = cfg.min_z * depth_scale, raw_max = cfg.max_z * depth_scale;
+  const float r2 = r * r;
+  const float ifx = 1.0f / k.fx, ify = 1.0f / k.fy;
+  for (int v = iv0; v <= iv1; ++v) {
+    const std::uint16_t* row = depth.data() + static_cast<std::size_t>(v) * w;
+    for (int u = iu0; u <= iu1; ++u) {
+      const float raw = row[u];
+      if (raw <= 0.0f || raw < raw_min || raw > raw_max) {
+        ++s.no_reading;
+        continue;
+      }
+      const float z = raw * inv_scale;
+      const Eigen::Vector3f p((static_cast<float>(u) - k.cx) * z * ifx,
+                              (static_cast<float>(v) - k.cy) * z * ify, z);
+      if ((p - c).squaredNorm() > r2) {
+        ++s.outside;
+        continue;
+      }
+      // Shadow rim and veil test over the 8-neighbourhood (all inside the image: border >= 1
+      // is not required because the loops stay one pixel inside when border_px == 0).
+      const float jump_raw = std::max(cfg.veil_abs, cfg.veil_rel * z) * depth_scale;
+      bool edge = false;
+      for (int dv = -1; dv <= 1 && !edge; ++dv) {
+        const int vv = v + dv;
+        if (vv < 0 || vv >= h) continue;
+        const std::uint16_t* nrow = depth.data() + static_cast<std::size_t>(vv) * w;
+        for (int du = -1; du <= 1; ++du) {
+          const int uu = u + du;
+          if (uu < 0 || uu >= w || (du == 0 && dv == 0)) continue;
+          const float nraw = nrow[uu];
+          if (nraw <= 0.0f || std::fabs(nraw - raw) > jump_raw) {
+            edge = true;
+            break;
+          }
+        }
+      }
+      if (edge) {
+        ++s.edge;
+        continue;
+      }
+      Point pt;
+      pt.p = p;
+      if (!rgb.empty()) {
+        const std::size_t i = 3 * (static_cast<std::size_t>(v) * w + static_cast<std::size_t>(u));
+        pt.r = rgb[i];
+        pt.g = rgb[i + 1];
+        pt.b = rgb[i + 2];
+      }
+      pt.valid = 1;
+      ++s.kept;
+      if (!out.push_back(pt)) ++s.dropped;
+    }
+  }
+  if (stats != nullptr) *stats = s;
+  if (s.dropped > 0) {
+    return ResourceExhausted("crop: %u points did not fit (capacity %zu)", s.dropped, out.capacity());
+  }
+  return Status::Ok();
+}
+
+}  // namespace gw
