@@ -176,7 +176,7 @@ Status ParseHand(const YAML::Node& hand, std::string_view base_dir, DeploymentCo
 DeploymentConfig DefaultDeploymentConfig(std::string_view share_dir) {
   DeploymentConfig c;
   c.urdf_path = Resolve(share_dir, "hands/allegro_hand_v4_right.urdf");
-  c.fingertip_links = {"index_tip", "middle_tip", "ring_tip", "thumb_tip"};
+  c.fingertip_links = {"link_15.0_tip", "link_3.0_tip", "link_7.0_tip", "link_11.0_tip"};
   c.palm_link = "palm";
   return c;
 }

@@ -104,7 +104,7 @@ TEST_CASE("pipeline finds the sphere between the fingers and measures it") {
   INFO("stage status: " << out.stage_status.message());
   CHECK(out.measurements.object_found);
   CHECK(out.table_found);
-  CHECK(out.workspace.min_tip_palm == doctest::Approx(std::hypot(0.065f, 0.07f)).epsilon(1e-3));
+  CHECK(out.workspace.min_tip_palm == doctest::Approx(std::hypot(0.065f, 0.07f)).scale(0).epsilon(1e-3));
   // Every object point lies on the sphere (depth quantised to 1 mm, voxel centroids ~1 mm).
   REQUIRE(out.counts.object > 100);
   const Eigen::Vector3f c = SphereCentre();
@@ -118,7 +118,11 @@ TEST_CASE("pipeline finds the sphere between the fingers and measures it") {
   CHECK(out.measurements.intersection_volume > 0.0);
   CHECK(out.measurements.intersection_volume <= out.measurements.object_volume + 1e-12);
   // Noise-free sphere, r = 1.5 cm: curvature ≈ r²/(24R²) = 0.0059 on the interior of the cap.
-  CHECK(out.curvature_mean == doctest::Approx(0.015 * 0.015 / (24 * kR * kR)).epsilon(0.5));
+  // (Relative check by hand: doctest's Approx adds an absolute 1.0 scale.) Edge points of the cap
+  // have one-sided neighbourhoods and read higher, so allow a factor of 2 on the mean.
+  const double expect = 0.015 * 0.015 / (24 * kR * kR);
+  CHECK(out.curvature_mean > 0.5 * expect);
+  CHECK(out.curvature_mean < 2.0 * expect);
 }
 
 TEST_CASE("pipeline: 1000 steady-state frames allocate nothing") {

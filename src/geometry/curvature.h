@@ -12,15 +12,16 @@
 
 namespace gw {
 
-/// Curvature of a neighbourhood given as points; covariance accumulated in double around the mean;
-/// eigenvalues by a closed-form/Jacobi symmetric 3x3 solver in double. Returns NaN for < 3 points.
+/// Curvature of a neighbourhood given as points; covariance accumulated in double around the
+/// mean; eigenvalues by a Jacobi symmetric 3x3 solver in double. Returns NaN for < 3 points.
 /// Also NaN when all points coincide (l0 + l1 + l2 == 0) or a coordinate is non-finite.
 /// Complexity O(pts.size()) (two passes); no memory.
 [[nodiscard]] float PcaCurvature(std::span<const Eigen::Vector3f> pts);
 
 /// For each point of index.points(): curvature over neighbours within r (including itself).
-/// Points with fewer than min_neighbors neighbours get NaN in out. out.size() must equal index.size().
-/// Returns the number of finite values through *n_valid (may be null). O(sum of neighbourhood sizes).
+/// Points with fewer than min_neighbors neighbours get NaN in out. out.size() must equal
+/// index.size(). Returns the number of finite values through *n_valid (may be null).
+/// O(sum of neighbourhood sizes).
 ///
 /// Points the index did not index (valid == 0 / non-finite) get NaN. The covariance is
 /// accumulated in one pass in double on offsets from the query point (sum and sum of outer

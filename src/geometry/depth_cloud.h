@@ -12,7 +12,8 @@ namespace gw {
 
 /// Organized cloud: out[v*width+u]; pixels with depth 0 (or out of [min_z,max_z]) get valid=0.
 /// depth: width*height uint16 row-major; depth_scale: raw units per metre (TUM 5000, OpenNI 1000).
-/// rgb: empty, or width*height*3 bytes RGB (else kInvalidArgument). out.size() must equal width*height.
+/// rgb: empty, or width*height*3 bytes RGB (else kInvalidArgument). out.size() must equal
+/// width*height.
 ///
 /// Pinhole model: z = raw / depth_scale, x = (u - cx) z / fx, y = (v - cy) z / fy (camera frame,
 /// x right, y down, z forward). A valid pixel has raw != 0 and min_z <= z <= max_z. Invalid pixels

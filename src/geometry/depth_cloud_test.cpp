@@ -53,7 +53,7 @@ TEST_CASE("DepthToCloud back-projects every pixel with the pinhole model") {
         ++valid;
         const double x = (u - double{k.cx}) * z / k.fx;
         const double y = (v - double{k.cy}) * z / k.fy;
-        CHECK(p.p.z() == doctest::Approx(z).epsilon(1e-6));
+        CHECK(std::abs(p.p.z() - z) <= 1e-6 * z);
         CHECK(std::abs(p.p.x() - x) <= 1e-6 * std::abs(z) + 1e-9);
         CHECK(std::abs(p.p.y() - y) <= 1e-6 * std::abs(z) + 1e-9);
       } else {
@@ -80,9 +80,9 @@ TEST_CASE("DepthToCloud hand-computed pixel and empty rgb") {
   out[0].r = 9;
   REQUIRE(gw::DepthToCloud(depth, {}, k, 1000.0f, out).ok());
   CHECK(out[5].valid == 1);
-  CHECK(out[5].p.x() == doctest::Approx(0.004));
-  CHECK(out[5].p.y() == doctest::Approx(0.008));
-  CHECK(out[5].p.z() == doctest::Approx(2.0));
+  CHECK(std::abs(out[5].p.x() - 0.004) < 1e-8);
+  CHECK(std::abs(out[5].p.y() - 0.008) < 1e-8);
+  CHECK(std::abs(out[5].p.z() - 2.0) < 1e-7);
   CHECK(out[0].valid == 0);
   CHECK(out[0].r == 0);  // no rgb -> black
   // Default max_z = 10 m: 10.001 m is cut, 10 m kept.

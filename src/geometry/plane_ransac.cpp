@@ -1,5 +1,6 @@
 #include "geometry/plane_ransac.h"
 
+#include <Eigen/Geometry>
 #include <cmath>
 
 #include "geometry/sym_eigen3.h"
@@ -49,6 +50,42 @@ std::size_t CountInliers(std::span<const Point> pts, const PlaneD& pl, double th
     count += std::abs(pl.n.dot(p.p.cast<double>()) + pl.d) <= threshold ? 1u : 0u;
   }
   return count;
+}
+
+constexpr int kMaxRefits = 3;
+
+// The least-squares plane of the points within `threshold` of `band`: through their mean, normal
+// = eigenvector of the smallest eigenvalue of their covariance (two passes, double). Oriented
+// toward the camera origin (d >= 0). Precondition: at least one such point.
+PlaneD Refit(std::span<const Point> pts, const PlaneD& band, double threshold) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  std::size_t m = 0;
+  for (const Point& p : pts) {
+    if (!Usable(p)) continue;
+    const Eigen::Vector3d x = p.p.cast<double>();
+    if (std::abs(band.n.dot(x) + band.d) > threshold) continue;
+    mean += x;
+    ++m;
+  }
+  if (m == 0) return band;
+  mean /= static_cast<double>(m);
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const Point& p : pts) {
+    if (!Usable(p)) continue;
+    const Eigen::Vector3d x = p.p.cast<double>();
+    if (std::abs(band.n.dot(x) + band.d) > threshold) continue;
+    const Eigen::Vector3d dx = x - mean;
+    cov.noalias() += dx * dx.transpose();
+  }
+  const SymEigen3 eig = SymmetricEigen3(cov);
+  PlaneD out;
+  out.n = eig.vectors.col(0).normalized();
+  out.d = -out.n.dot(mean);
+  if (out.d < 0.0) {
+    out.n = -out.n;
+    out.d = -out.d;
+  }
+  return out;
 }
 
 }  // namespace
@@ -110,42 +147,27 @@ Result<Plane> FitPlaneRansac(std::span<const Point> pts, const RansacConfig& cfg
     return Unavailable("FitPlaneRansac: no non-degenerate plane in %d iterations", cfg.iterations);
   }
 
-  // Least-squares refit: the plane through the inlier mean whose normal is the eigenvector of
-  // the smallest eigenvalue of the inlier covariance (two passes, double).
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  std::size_t m = 0;
-  for (const Point& p : pts) {
-    if (!Usable(p)) continue;
-    const Eigen::Vector3d x = p.p.cast<double>();
-    if (std::abs(best.n.dot(x) + best.d) > threshold) continue;
-    mean += x;
-    ++m;
+  // Least-squares refit on the inliers of the best hypothesis, repeated on the inliers of the
+  // refit while that does not lose inliers (the band then centres on the data rather than on a
+  // 3-point guess, removing its tilt bias); at most kMaxRefits rounds.
+  PlaneD plane = Refit(pts, best, threshold);
+  std::size_t count = CountInliers(pts, plane, threshold);
+  for (int k = 1; k < kMaxRefits; ++k) {
+    const PlaneD next = Refit(pts, plane, threshold);
+    const std::size_t next_count = CountInliers(pts, next, threshold);
+    if (next_count < count) break;
+    const bool converged = next_count == count;
+    plane = next;
+    count = next_count;
+    if (converged) break;
   }
-  mean /= static_cast<double>(m);
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (const Point& p : pts) {
-    if (!Usable(p)) continue;
-    const Eigen::Vector3d x = p.p.cast<double>();
-    if (std::abs(best.n.dot(x) + best.d) > threshold) continue;
-    const Eigen::Vector3d dx = x - mean;
-    cov.noalias() += dx * dx.transpose();
-  }
-  const SymEigen3 eig = SymmetricEigen3(cov);
-  Eigen::Vector3d nrm = eig.vectors.col(0).normalized();
-  double d = -nrm.dot(mean);
-  if (d < 0.0) {
-    nrm = -nrm;
-    d = -d;
-  }
-  const PlaneD refit{nrm, d};
-  const std::size_t count = CountInliers(pts, refit, threshold);
   if (inliers != nullptr) *inliers = count;
   if (count < cfg.min_inliers || count < 3) {
     return Unavailable("FitPlaneRansac: %zu inliers, need %zu", count, cfg.min_inliers);
   }
   Plane out;
-  out.normal = nrm.cast<float>();
-  out.d = static_cast<float>(d);
+  out.normal = plane.n.cast<float>();
+  out.d = static_cast<float>(plane.d);
   return out;
 }
 

@@ -2,6 +2,7 @@
 
 #include <doctest/doctest.h>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <cmath>
 #include <random>
@@ -13,6 +14,7 @@ namespace {
 
 struct Scene {
   std::vector<gw::Point> pts;
+  std::vector<bool> on_plane;  // generated on the plane (not an outlier)
   Eigen::Vector3f normal;  // oriented toward the origin
   float d;
 };
@@ -38,7 +40,9 @@ Scene NoisyPlane(std::uint32_t seed, std::size_t n, float sigma, float outlier_f
   }
   for (std::size_t i = 0; i < n; ++i) {
     gw::Point p;
-    if (f01(rng) < outlier_fraction) {
+    const bool outlier = f01(rng) < outlier_fraction;
+    s.on_plane.push_back(!outlier);
+    if (outlier) {
       p.p = centre + Eigen::Vector3f(box(rng), box(rng), box(rng));
     } else {
       p.p = centre + u(rng) * e1 + u(rng) * e2 + noise(rng) * nrm;
@@ -80,6 +84,29 @@ TEST_CASE("FitPlaneRansac recovers a noisy plane with 30% outliers") {
     }
     CHECK(std::abs(double(count) - double(inliers)) <= 2.0);  // float vs double evaluation
     CHECK(double(inliers) > 0.95 * double(n_in_truth));
+    // Against the least-squares plane of the generated (truth-labelled) plane points, fitted with
+    // Eigen's solver: the refit lands within 0.05 deg / 0.2 mm of it (observed), whereas the best
+    // raw 3-point hypothesis is typically 0.2-1 deg off. The offset is measured at the centroid,
+    // where it does not mix with the tilt.
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    std::size_t m = 0;
+    for (std::size_t i = 0; i < s.pts.size(); ++i) {
+      if (s.pts[i].valid && s.on_plane[i]) {
+        mean += s.pts[i].p.cast<double>();
+        ++m;
+      }
+    }
+    mean /= double(m);
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (std::size_t i = 0; i < s.pts.size(); ++i) {
+      if (!s.pts[i].valid || !s.on_plane[i]) continue;
+      const Eigen::Vector3d x = s.pts[i].p.cast<double>() - mean;
+      cov += x * x.transpose();
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+    const Eigen::Vector3f ls = es.eigenvectors().col(0).cast<float>();
+    CHECK(std::min(AngleDeg(ls, r->normal), AngleDeg(-ls, r->normal)) < 0.15);
+    CHECK(std::abs(r->normal.cast<double>().dot(mean) + r->d) < 0.0005);
   }
 }
 

@@ -10,6 +10,12 @@ namespace {
 
 constexpr std::int32_t kNone = -1;
 
+// Signed distance of x from the plane (n, d). Scalar on purpose: for 3-vectors it beats the
+// SSE2 packet code Eigen emits at -O2 in the hot loops.
+inline double Dist(const Eigen::Vector3d& n, double d, const Eigen::Vector3d& x) {
+  return n.x() * x.x() + n.y() * x.y() + n.z() * x.z() + d;
+}
+
 template <typename T>
 Status Take(Arena& arena, std::size_t n, std::span<T>& out) {
   auto r = arena.Allocate<T>(n);
@@ -57,6 +63,7 @@ void Quickhull::Clear() {
   facet_high_ = 0;
   num_free_ = 0;
   num_work_ = 0;
+  work_head_ = 0;
   num_visible_ = 0;
   num_horizon_ = 0;
   skipped_ = 0;
@@ -74,7 +81,7 @@ bool Quickhull::Contains(const Eigen::Vector3d& x, double eps) const {
   if (num_facets_ == 0) return false;
   for (std::size_t i = 0; i < num_facets_; ++i) {
     const HullFacet& f = out_facets_[i];
-    if (f.normal.dot(x) + f.offset > eps) return false;
+    if (Dist(f.normal, f.offset, x) > eps) return false;
   }
   return true;
 }
@@ -86,7 +93,7 @@ bool Quickhull::MakePlane(std::uint32_t a, std::uint32_t b, std::uint32_t c, Pla
   Eigen::Vector3d n = (pb - pa).cross(pc - pa);
   const double len = n.norm();
   if (!(len > 0.0) || !std::isfinite(len)) return false;
-  n /= len;
+  n *= 1.0 / len;
   out.n = n;
   out.d = -n.dot((pa + pb + pc) / 3.0);
   return true;
@@ -116,10 +123,10 @@ void Quickhull::AddOutside(std::int32_t f, std::uint32_t i, double dist) {
   Facet& F = facet_[f];
   next_[i] = F.head;
   F.head = static_cast<std::int32_t>(i);
-  if (F.far == kNone || dist > F.far_dist) {
-    F.far = static_cast<std::int32_t>(i);
-    F.far_dist = dist;
-  }
+  // far_dist starts at 0 and every added dist exceeds eps > 0: no kNone test needed.
+  const bool further = dist > F.far_dist;
+  F.far = further ? static_cast<std::int32_t>(i) : F.far;
+  F.far_dist = further ? dist : F.far_dist;
 }
 
 void Quickhull::RemoveOutside(std::int32_t f, std::uint32_t i) {
@@ -140,7 +147,7 @@ void Quickhull::RemoveOutside(std::int32_t f, std::uint32_t i) {
     F.far = kNone;
     F.far_dist = 0.0;
     for (std::int32_t k = F.head; k != kNone; k = next_[k]) {
-      const double d = F.n.dot(p_[k]) + F.d;
+      const double d = Dist(F.n, F.d, p_[k]);
       if (F.far == kNone || d > F.far_dist) {
         F.far = k;
         F.far_dist = d;
@@ -153,7 +160,9 @@ void Quickhull::Push(std::int32_t f) {
   Facet& F = facet_[f];
   if (F.queued) return;
   F.queued = 1;
-  work_[num_work_++] = f;  // each slot is queued at most once: num_work_ <= facet_.size()
+  // FIFO ring; each slot is queued at most once, so num_work_ <= facet_.size().
+  work_[(work_head_ + num_work_) % work_.size()] = f;
+  ++num_work_;
 }
 
 Status Quickhull::Compute(std::span<const Eigen::Vector3f> pts) {
@@ -174,36 +183,38 @@ Status Quickhull::Compute(std::span<const Eigen::Vector3f> pts) {
   if (n == 0) return Degenerate("no points");
   if (n < 4) return Degenerate("fewer than 4 points");
 
-  Eigen::Vector3d lo = pts[0].cast<double>();
-  Eigen::Vector3d hi = lo;
-  for (std::size_t i = 1; i < n; ++i) {
-    const Eigen::Vector3d q = pts[i].cast<double>();
-    lo = lo.cwiseMin(q);
-    hi = hi.cwiseMax(q);
-  }
-  center_ = 0.5 * (lo + hi);
-  Eigen::Vector3d amax = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < n; ++i) {
-    p_[i] = pts[i].cast<double>() - center_;
-    amax = amax.cwiseMax(p_[i].cwiseAbs());
-    mark_[i] = 0;
-  }
-  mark_stamp_ = 0;
-  stamp_ = 0;
-  eps_ = 3.0 * DBL_EPSILON * amax.sum();
-  const double diag = (hi - lo).norm();
-  if (!(diag > 0.0)) return Degenerate("all points coincide");
-  const double tol = std::max(kDegenerateRel * diag, 10.0 * eps_);
-
+  // Work relative to the first point: coordinates become as small as the extent, which keeps
+  // rounding proportional to the object rather than to its distance from the camera.
+  center_ = pts[0].cast<double>();
   // Initial simplex (Barber et al. section 4): extreme points on the axes, the most distant pair,
   // then the point furthest from their line, then the point furthest from that plane.
   std::uint32_t ext[6] = {0, 0, 0, 0, 0, 0};
-  for (std::uint32_t i = 1; i < n; ++i) {
+  double ext_val[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d q = pts[i].cast<double>() - center_;
+    p_[i] = q;
+    mark_[i] = 0;
     for (int a = 0; a < 3; ++a) {
-      if (p_[i][a] < p_[ext[2 * a]][a]) ext[2 * a] = i;
-      if (p_[i][a] > p_[ext[2 * a + 1]][a]) ext[2 * a + 1] = i;
+      if (q[a] < ext_val[2 * a]) {
+        ext_val[2 * a] = q[a];
+        ext[2 * a] = i;
+      }
+      if (q[a] > ext_val[2 * a + 1]) {
+        ext_val[2 * a + 1] = q[a];
+        ext[2 * a + 1] = i;
+      }
     }
   }
+  const Eigen::Vector3d lo(ext_val[0], ext_val[2], ext_val[4]);
+  const Eigen::Vector3d hi(ext_val[1], ext_val[3], ext_val[5]);
+  mark_stamp_ = 0;
+  stamp_ = 0;
+  eps_ = 3.0 * DBL_EPSILON * lo.cwiseAbs().cwiseMax(hi.cwiseAbs()).sum();
+  const double diag = (hi - lo).norm();
+  if (!(diag > 0.0)) return Degenerate("all points coincide");
+  const double absmax = std::max((lo + center_).cwiseAbs().maxCoeff(), (hi + center_).cwiseAbs().maxCoeff());
+  const double tol = std::max({kDegenerateRel * diag, kFloatResolution * absmax, 10.0 * eps_});
+
   std::uint32_t i0 = ext[0], i1 = ext[1];
   double best = -1.0;
   for (int a = 0; a < 6; ++a) {
@@ -221,13 +232,13 @@ Status Quickhull::Compute(std::span<const Eigen::Vector3f> pts) {
   std::uint32_t i2 = i0;
   best = -1.0;
   for (std::uint32_t i = 0; i < n; ++i) {
-    const double d = (p_[i] - p_[i0]).cross(u).norm();
-    if (d > best) {
-      best = d;
+    const double d2 = (p_[i] - p_[i0]).cross(u).squaredNorm();
+    if (d2 > best) {
+      best = d2;
       i2 = i;
     }
   }
-  if (!(best > tol)) return Degenerate("points are collinear");
+  if (!(std::sqrt(best) > tol)) return Degenerate("points are collinear");
   const Eigen::Vector3d w = (p_[i1] - p_[i0]).cross(p_[i2] - p_[i0]).normalized();
   std::uint32_t i3 = i0;
   best = -1.0;
@@ -243,7 +254,9 @@ Status Quickhull::Compute(std::span<const Eigen::Vector3f> pts) {
 
   Status s = BuildSimplex(i0, i1, i2, i3);
   while (s.ok() && num_work_ > 0) {
-    const std::int32_t f = work_[--num_work_];
+    const std::int32_t f = work_[work_head_];
+    work_head_ = (work_head_ + 1) % work_.size();
+    --num_work_;
     facet_[f].queued = 0;
     if (!facet_[f].alive || facet_[f].head == kNone) continue;
     s = AddPoint(f);
@@ -281,21 +294,25 @@ Status Quickhull::BuildSimplex(std::uint32_t a, std::uint32_t b, std::uint32_t c
         if (g == k) continue;
         const Facet& G = facet_[ids[g]];
         for (int j = 0; j < 3; ++j) {
-          if (G.v[j] == vb && G.v[(j + 1) % 3] == va) F.nb[e] = ids[g];
+          if (G.v[j] == vb && G.v[(j + 1) % 3] == va) {
+            F.nb[e] = ids[g];
+            F.nbe[e] = static_cast<std::uint8_t>(j);
+          }
         }
       }
     }
   }
   for (std::uint32_t i = 0; i < n_; ++i) {
     if (i == a || i == b || i == c || i == d) continue;
-    for (int k = 0; k < 4; ++k) {
-      const Facet& F = facet_[ids[k]];
-      const double dist = F.n.dot(p_[i]) + F.d;
-      if (dist > eps_) {
-        AddOutside(ids[k], i, dist);
-        break;
-      }
+    // The facet the point is furthest above (branch-free argmax: the winner is unpredictable).
+    int best_k = 0;
+    double best_d = Dist(facet_[ids[0]].n, facet_[ids[0]].d, p_[i]);
+    for (int k = 1; k < 4; ++k) {
+      const double dist = Dist(facet_[ids[k]].n, facet_[ids[k]].d, p_[i]);
+      best_k = dist > best_d ? k : best_k;
+      best_d = dist > best_d ? dist : best_d;
     }
+    if (best_d > eps_) AddOutside(ids[best_k], i, best_d);
   }
   for (int k = 0; k < 4; ++k) {
     if (facet_[ids[k]].head != kNone) Push(ids[k]);
@@ -325,15 +342,11 @@ bool Quickhull::ComputeHorizon(std::int32_t f0, const Eigen::Vector3d& p) {
     const Facet& F = facet_[fr.f];
     const std::uint32_t va = F.v[e], vb = F.v[(e + 1) % 3];
     const std::int32_t g = F.nb[e];
+    const std::uint8_t j = F.nbe[e];
     Facet& G = facet_[g];
-    int j = -1;
-    for (int t = 0; t < 3; ++t) {
-      if (G.v[t] == vb && G.v[(t + 1) % 3] == va) j = t;
-    }
-    if (j < 0) return false;  // inconsistent neighbourhood: treat like a non-disc horizon
     if (G.stamp != stamp_) {
       G.stamp = stamp_;
-      G.visible = (G.n.dot(p) + G.d > eps_) ? 1 : 0;
+      G.visible = (Dist(G.n, G.d, p) > eps_) ? 1 : 0;
       if (G.visible) {
         visible_[num_visible_++] = g;
         dfs_[nd++] = DfsFrame{g, static_cast<std::uint8_t>((j + 1) % 3), 0, 2};
@@ -382,7 +395,8 @@ Status Quickhull::AddPoint(std::int32_t f0) {
   for (std::size_t k = 0; k < num_visible_; ++k) {
     const std::int32_t vf = visible_[k];
     for (std::int32_t i = facet_[vf].head; i != kNone; i = next_[i]) {
-      if (static_cast<std::uint32_t>(i) != pi) pending_[np++] = static_cast<std::uint32_t>(i);
+      pending_[np] = static_cast<std::uint32_t>(i);
+      np += static_cast<std::uint32_t>(i) != pi ? 1 : 0;
     }
     facet_[vf].alive = 0;
     facet_[vf].head = kNone;
@@ -405,20 +419,26 @@ Status Quickhull::AddPoint(std::int32_t f0) {
     F.nb[0] = h.nb;
     F.nb[1] = visible_[(k + 1) % m];
     F.nb[2] = visible_[(k + m - 1) % m];
+    F.nbe[0] = h.nb_edge;
+    F.nbe[1] = 2;
+    F.nbe[2] = 1;
     facet_[h.nb].nb[h.nb_edge] = id;
+    facet_[h.nb].nbe[h.nb_edge] = 0;
   }
 
   for (std::size_t t = 0; t < np; ++t) {
     const std::uint32_t q = pending_[t];
     const Eigen::Vector3d& x = p_[q];
-    for (std::size_t k = 0; k < m; ++k) {
-      const Facet& F = facet_[visible_[k]];
-      const double dist = F.n.dot(x) + F.d;
-      if (dist > eps_) {
-        AddOutside(visible_[k], q, dist);
-        break;
-      }
+    // Assign to the new facet the point is furthest above (branch-free argmax over the
+    // contiguous copies of the new planes), or drop it if it is above none.
+    std::size_t best_k = 0;
+    double best_d = Dist(new_plane_[0].n, new_plane_[0].d, x);
+    for (std::size_t k = 1; k < m; ++k) {
+      const double dist = Dist(new_plane_[k].n, new_plane_[k].d, x);
+      best_k = dist > best_d ? k : best_k;
+      best_d = dist > best_d ? dist : best_d;
     }
+    if (best_d > eps_) AddOutside(visible_[best_k], q, best_d);
   }
   for (std::size_t k = 0; k < m; ++k) {
     if (facet_[visible_[k]].head != kNone) Push(visible_[k]);

@@ -7,11 +7,14 @@
 /// triangles are NOT merged: a unit cube yields 12 triangles, and a face with extra points on it
 /// may be split into more triangles with the same plane.
 ///
-/// Numerics: the input is converted to double and shifted to its bounding-box centre. A point
-/// counts as "outside" a facet when its distance exceeds eps = 3 * DBL_EPSILON *
+/// Numerics: the input is converted to double and shifted by its first point. A point counts as
+/// "outside" a facet when its distance exceeds eps = 3 * DBL_EPSILON *
 /// (max|x| + max|y| + max|z|) of the shifted coordinates (qhull's rounding bound), so points on
 /// or within eps of the hull surface never become vertices. Degeneracy (duplicates, collinear,
-/// coplanar) is judged against kDegenerateRel * (bounding-box diagonal). If inserting a point
+/// coplanar) is judged against tol = max(kDegenerateRel * bounding-box diagonal,
+/// kFloatResolution * max |input coordinate|): the largest distance of a point from the line
+/// (plane) of the initial simplex must exceed tol, so sets that are flat only up to the float
+/// rounding of their coordinates count as coplanar. If inserting a point
 /// would make the visible region something other than a disc (possible only within rounding of
 /// a degenerate configuration) the point is skipped and counted in skipped_points(); it then
 /// lies within rounding distance of the hull.
@@ -41,7 +44,9 @@ struct HullFacet {
 class Quickhull {
  public:
   /// Relative tolerance (to the bounding-box diagonal) below which the input is degenerate.
-  static constexpr double kDegenerateRel = 1e-10;
+  static constexpr double kDegenerateRel = 1e-9;
+  /// Float input resolution (4 * FLT_EPSILON) relative to the largest absolute coordinate.
+  static constexpr double kFloatResolution = 4.0 * 1.1920928955078125e-07;
   /// Largest supported capacity (facet ids are 32-bit signed).
   static constexpr std::size_t kMaxCapacity = std::size_t{1} << 28;
 
@@ -92,6 +97,7 @@ class Quickhull {
     double far_dist;
     std::uint32_t v[3];
     std::int32_t nb[3];
+    std::uint8_t nbe[3];  // index of the shared edge inside nb[i]
     std::int32_t head;  // first point of the outside set, -1 if empty
     std::int32_t far;   // furthest outside point, -1 if empty
     std::uint32_t stamp;
@@ -100,7 +106,7 @@ class Quickhull {
   struct HorizonEdge {
     std::uint32_t a, b;  // a -> b as seen in the visible facet
     std::int32_t nb;     // the non-visible facet across the edge
-    std::int32_t nb_edge;
+    std::uint8_t nb_edge;
   };
   struct DfsFrame {
     std::int32_t f;
@@ -147,6 +153,7 @@ class Quickhull {
   std::size_t facet_high_ = 0;  // slots [0, facet_high_) have been used
   std::size_t num_free_ = 0;
   std::size_t num_work_ = 0;
+  std::size_t work_head_ = 0;
   std::size_t num_visible_ = 0;
   std::size_t num_horizon_ = 0;
   std::uint32_t stamp_ = 0;

@@ -30,7 +30,8 @@ class RadiusSearch {
  public:
   /// Carves the table for up to `max_points` points per Build.
   /// Errors: kInvalidArgument if max_points >= 2^31; arena errors.
-  [[nodiscard]] Status Init(Arena& arena, std::size_t max_points);  // table size derived (power of two >= 2*max_points)
+  /// Table size derived (power of two >= 2*max_points).
+  [[nodiscard]] Status Init(Arena& arena, std::size_t max_points);
 
   /// Indexes `points` (kept by reference: the span must outlive queries) with cell edge `cell` (>0).
   /// Errors: kFailedPrecondition before Init; kInvalidArgument if cell is not finite and > 0 or a
@@ -39,7 +40,8 @@ class RadiusSearch {
   /// Complexity O(points.size() + T).
   [[nodiscard]] Status Build(std::span<const Point> points, float cell);
 
-  /// Calls f(std::uint32_t index, float squared_distance) for every indexed point with |p-q| <= r.
+  /// Calls f(std::uint32_t index, float squared_distance) for every indexed point with
+  /// |p-q| <= r.
   /// r may be larger than cell (visits ceil(r/cell) rings). O(points in the visited cells).
   /// The visited cell range is clipped to the cells occupied at Build, so a huge r costs at most
   /// the occupied box. r < 0, NaN r or a non-finite q report nothing. Order: by cell (z, y, x
@@ -84,7 +86,8 @@ class RadiusSearch {
 inline std::uint32_t RadiusSearch::Bucket(std::int32_t cx, std::int32_t cy,
                                           std::int32_t cz) const {
   // Multiply-xor-shift mix of the three coordinates (odd 64-bit constants), top bits folded.
-  std::uint64_t h = static_cast<std::uint64_t>(static_cast<std::uint32_t>(cx)) * 0x9E3779B97F4A7C15ull;
+  std::uint64_t h =
+      static_cast<std::uint64_t>(static_cast<std::uint32_t>(cx)) * 0x9E3779B97F4A7C15ull;
   h ^= static_cast<std::uint64_t>(static_cast<std::uint32_t>(cy)) * 0xC2B2AE3D27D4EB4Full;
   h ^= static_cast<std::uint64_t>(static_cast<std::uint32_t>(cz)) * 0x165667B19E3779F9ull;
   h ^= h >> 29;

@@ -12,8 +12,10 @@
 namespace gw {
 
 struct SymEigen3 {
-  Eigen::Vector3d values = Eigen::Vector3d::Zero();        ///< ascending: values(0) <= values(1) <= values(2)
-  Eigen::Matrix3d vectors = Eigen::Matrix3d::Identity();   ///< column i: unit eigenvector of values(i)
+  /// Ascending: values(0) <= values(1) <= values(2).
+  Eigen::Vector3d values = Eigen::Vector3d::Zero();
+  /// Column i: unit eigenvector of values(i).
+  Eigen::Matrix3d vectors = Eigen::Matrix3d::Identity();
 };
 
 /// Eigenvalues (ascending) and orthonormal eigenvectors of the symmetric matrix `a` (only its

@@ -74,6 +74,10 @@ Status VoxelGrid::Filter(std::span<const Point> in, float leaf, Vector<Point>& o
                            static_cast<double>(leaf));
   }
 
+  if (in.size() >= std::numeric_limits<std::uint32_t>::max()) {
+    return InvalidArgument("VoxelGrid: %zu input points do not fit 32-bit indices", in.size());
+  }
+
   // Bounding box of the first max_points usable points; `used_end` is where they stop in `in`.
   std::size_t n = 0;
   std::size_t excess = 0;

@@ -29,15 +29,16 @@ class VoxelGrid {
 
   /// Carves the working arrays for up to `max_points` valid input points per Filter call.
   /// Errors: kInvalidArgument if max_points >= 2^32; arena errors (kResourceExhausted).
-  [[nodiscard]] Status Init(Arena& arena, std::size_t max_points);  // max input points per Filter call
+  [[nodiscard]] Status Init(Arena& arena, std::size_t max_points);
 
-  /// Averages the valid points of `in` per cubic voxel of edge `leaf` (metres): centroid and mean colour.
-  /// 64-bit keys (21 bits per axis, relative to the min corner of the input's bounding box) so a
-  /// 0.5 mm leaf over 5 m works (PCL's 32-bit index overflows there). Output order is deterministic:
-  /// ascending key. Errors: leaf <= 0 or non-finite -> kInvalidArgument; extent/leaf > 2^21 per axis
-  /// -> kInvalidArgument (message says so); more than max_points valid inputs -> processes the first
-  /// max_points, returns kResourceExhausted, dropped() tells how many were not used; out full ->
-  /// kResourceExhausted and dropped count. Output points have valid=1.
+  /// Averages the valid points of `in` per cubic voxel of edge `leaf` (metres): centroid and mean
+  /// colour. 64-bit keys (21 bits per axis, relative to the min corner of the input's bounding
+  /// box) so a 0.5 mm leaf over 5 m works (PCL's 32-bit index overflows there). Output order is
+  /// deterministic: ascending key. Errors: leaf <= 0 or non-finite -> kInvalidArgument;
+  /// extent/leaf > 2^21 per axis -> kInvalidArgument (message says so); more than max_points
+  /// valid inputs -> processes the first max_points, returns kResourceExhausted, dropped() tells
+  /// how many were not used; out full -> kResourceExhausted and dropped count. Output points have
+  /// valid=1. in.size() >= 2^32 -> kInvalidArgument.
   ///
   /// `out` is cleared first. When `out` fills up, the remaining voxels are counted in
   /// out.dropped() and their points added to dropped(). Before Init: kFailedPrecondition.

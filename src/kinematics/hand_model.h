@@ -8,7 +8,7 @@
 /// Conventions (URDF): a joint's `origin` is parent_link_T_joint (xyz in metres, rpy in radians,
 /// R = Rz(yaw) * Ry(pitch) * Rx(roll)); the child link frame is the joint frame moved by the
 /// joint value along/around `axis` (unit vector in the joint frame).
-/// Memory: sizeof(HandModel) is about 16 KB, all inline. Queries are O(1) or O(links) (Find*).
+/// Memory: sizeof(HandModel) is about 14 KB, all inline. Queries are O(1) or O(links) (Find*).
 
 #include <array>
 #include <cstddef>

@@ -156,7 +156,8 @@ Status ParseJoint(const XMLElement* e, const HandModel& m, DocJoint& out) {
   if (j.type != JointType::kFixed && a.norm() < 1e-9) {
     return InvalidArgument("joint '%s' (line %d): zero <axis xyz>", name, line);
   }
-  j.axis = j.type == JointType::kFixed ? Eigen::Vector3f::UnitX() : a.normalized().cast<float>();
+  j.axis = Eigen::Vector3f::UnitX();
+  if (j.type != JointType::kFixed) j.axis = a.normalized().cast<float>();
 
   const XMLElement* limit = e->FirstChildElement("limit");
   double lower = 0.0;

@@ -8,7 +8,8 @@
 /// URDF defaults apply: origin xyz/rpy 0, axis (1,0,0), limit lower/upper 0, mimic multiplier 1,
 /// offset 0. Continuous joints get limits -inf/+inf.
 /// Errors: see HandModel::Parse (every message names the element/attribute and its line).
-/// Memory: about 20 KB of stack for the document-order scratch; nothing kept after return.
+/// Memory: about 25 KB of stack (document-order scratch + the model being built); nothing is
+/// kept after return.
 /// Complexity: O(J^2 + L*J), J joints and L links (both <= 64).
 
 #include <string_view>

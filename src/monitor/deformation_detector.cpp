@@ -25,6 +25,13 @@ Status ValidateDetectorConfig(const DetectorConfig& config, const DeltaConfig& d
     return InvalidArgument("detector.min_threshold must be in [0, 1), got %g",
                            static_cast<double>(config.min_threshold));
   }
+  if (config.phases < 1 || config.phases > kMaxPhases) {
+    return InvalidArgument("detector.phases must be in [1, %d], got %d", kMaxPhases,
+                           config.phases);
+  }
+  if (config.phases > 1 && dm.start != StaircaseStart::kEvenGrid) {
+    return InvalidArgument("detector.phases > 1 needs delta.start = kEvenGrid");
+  }
   return Status::Ok();
 }
 
@@ -45,9 +52,39 @@ Status DeformationDetector::Reset() {
   noise_std_ = 0.0f;
   window_head_ = 0;
   window_count_ = 0;
-  reference_bits_.Clear();
-  bits_.Clear();
+  for (BitString& b : reference_bits_) b.Clear();
+  for (BitString& b : bits_) b.Clear();
   return Status::Ok();
+}
+
+DeltaConfig DeformationDetector::Phase(int k) const {
+  DeltaConfig c = dm_;
+  if (k > 0) {
+    float off = dm_.grid_offset + static_cast<float>(k) / static_cast<float>(config_.phases);
+    if (off >= 1.0f) off -= 1.0f;
+    c.grid_offset = off < 1.0f ? off : 0.0f;
+  }
+  return c;
+}
+
+Status DeformationDetector::ModulateAll(std::span<const float> s,
+                                        std::array<BitString, kMaxPhases>& out) {
+  for (int k = 0; k < config_.phases; ++k) {
+    GW_RETURN_IF_ERROR(modulator_.Modulate(s, Phase(k), out[static_cast<std::size_t>(k)]));
+  }
+  return Status::Ok();
+}
+
+Result<std::size_t> DeformationDetector::Differing(
+    const std::array<BitString, kMaxPhases>& a, const std::array<BitString, kMaxPhases>& b) const {
+  std::size_t d = 0;
+  for (int k = 0; k < config_.phases; ++k) {
+    const Result<std::size_t> h =
+        a[static_cast<std::size_t>(k)].Hamming(b[static_cast<std::size_t>(k)]);
+    if (!h.ok()) return h.status();
+    d += *h;
+  }
+  return d;
 }
 
 namespace {
@@ -86,7 +123,7 @@ Status DeformationDetector::SetReference(std::span<const float> reference, float
   bins_ = reference.size();
   std::copy(reference.begin(), reference.end(), reference_.begin());
   GW_RETURN_IF_ERROR(
-      modulator_.Modulate(std::span<const float>(reference_.data(), bins_), dm_, reference_bits_));
+      ModulateAll(std::span<const float>(reference_.data(), bins_), reference_bits_));
   threshold_ = threshold;
   calibrated_ = true;
   return Status::Ok();
@@ -127,27 +164,44 @@ Status DeformationDetector::Calibrate() {
     for (int i = 0; i < r; ++i) s += static_cast<double>(calibration_[static_cast<std::size_t>(i)][b]);
     reference_[b] = static_cast<float>(s / r);
   }
-  GW_RETURN_IF_ERROR(modulator_.Modulate(ref, dm_, reference_bits_));
+  GW_RETURN_IF_ERROR(ModulateAll(ref, reference_bits_));
+  const double total_bits =
+      static_cast<double>(reference_bits_[0].size()) * static_cast<double>(config_.phases);
 
-  // Leave-window-out distances (see the header, step 4).
+  // Leave-window-out distances (see the header, step 4): the R−w+1 consecutive windows first,
+  // then windows of w distinct frames drawn by a fixed LCG, kCalibrationWindows in all.
   const Row* rows[kMaxSmoothing];
+  int order[kMaxReferenceFrames];
+  std::uint32_t lcg = 0x9E3779B9u;
   double sum = 0.0, sum2 = 0.0;
   int n = 0;
-  BitString loo_bits;
-  for (int j = w - 1; j < r; ++j) {
-    for (int i = 0; i < w; ++i) rows[i] = &calibration_[static_cast<std::size_t>(j - w + 1 + i)];
+  const int consecutive = r - w + 1;
+  const int windows = w == 1 ? r : kCalibrationWindows;
+  for (int t = 0; t < windows; ++t) {
+    if (t < consecutive) {
+      for (int i = 0; i < w; ++i) order[i] = t + i;
+    } else {
+      for (int i = 0; i < r; ++i) order[i] = i;
+      for (int i = 0; i < w; ++i) {  // partial Fisher–Yates
+        lcg = lcg * 1664525u + 1013904223u;
+        const int k = i + static_cast<int>((lcg >> 8) % static_cast<std::uint32_t>(r - i));
+        const int tmp = order[i];
+        order[i] = order[k];
+        order[k] = tmp;
+      }
+    }
+    for (int i = 0; i < w; ++i) rows[i] = &calibration_[static_cast<std::size_t>(order[i])];
     MedianOf(rows, w, smoothed_);
     for (std::size_t b = 0; b < bins_; ++b) {
       double s = static_cast<double>(reference_[b]) * r;
       for (int i = 0; i < w; ++i) s -= static_cast<double>((*rows[i])[b]);
       scratch_[b] = static_cast<float>(s / (r - w));
     }
-    GW_RETURN_IF_ERROR(modulator_.Modulate(std::span<const float>(smoothed_.data(), bins_), dm_, bits_));
-    GW_RETURN_IF_ERROR(
-        modulator_.Modulate(std::span<const float>(scratch_.data(), bins_), dm_, loo_bits));
-    const Result<std::size_t> h = bits_.Hamming(loo_bits);
+    GW_RETURN_IF_ERROR(ModulateAll(std::span<const float>(smoothed_.data(), bins_), bits_));
+    GW_RETURN_IF_ERROR(ModulateAll(std::span<const float>(scratch_.data(), bins_), loo_bits_));
+    const Result<std::size_t> h = Differing(bits_, loo_bits_);
     if (!h.ok()) return h.status();
-    const double d = static_cast<double>(*h) / static_cast<double>(bits_.size());
+    const double d = static_cast<double>(*h) / total_bits;
     sum += d;
     sum2 += d * d;
     ++n;
@@ -191,13 +245,14 @@ Result<DetectorOutput> DeformationDetector::Update(std::span<const float> signat
   for (int i = 0; i < window_count_; ++i) rows[i] = &window_[static_cast<std::size_t>(i)];
   MedianOf(rows, window_count_, smoothed_);
   have_smoothed_ = true;
-  GW_RETURN_IF_ERROR(modulator_.Modulate(std::span<const float>(smoothed_.data(), bins_), dm_, bits_));
-  const Result<std::size_t> h = bits_.Hamming(reference_bits_);
+  GW_RETURN_IF_ERROR(ModulateAll(std::span<const float>(smoothed_.data(), bins_), bits_));
+  const Result<std::size_t> h = Differing(bits_, reference_bits_);
   if (!h.ok()) return h.status();
+  const std::size_t total = bits_[0].size() * static_cast<std::size_t>(config_.phases);
   out.calibrated = true;
   out.differing_bits = static_cast<int>(*h);
-  out.total_bits = static_cast<int>(bits_.size());
-  out.level = static_cast<float>(static_cast<double>(*h) / static_cast<double>(bits_.size()));
+  out.total_bits = static_cast<int>(total);
+  out.level = static_cast<float>(static_cast<double>(*h) / static_cast<double>(total));
   out.threshold = threshold_;
   out.pulse = out.level > threshold_;
   return out;

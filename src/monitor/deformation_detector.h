@@ -6,36 +6,47 @@
 ///
 /// Why the plain scheme fails: Kinect noise alone gives c ≈ 0.02 on a flat surface at r = 1.5 cm,
 /// more than a 5 cm sphere's true curvature, and the per-frame histogram fluctuates by a few
-/// 0.001–0.01 per bin. A DM bit string amplifies such fluctuations (one flipped decision shifts
-/// the staircase, and with a staircase started at x_0 the 1010… phase of every flat region flips
-/// with the noise of x_0), so "any differing bit" fires on every frame. The detector therefore:
+/// 0.001–0.01 per bin. A DM bit string amplifies such fluctuations: with the staircase started at
+/// x_0 the level grid moves with the noise of x_0 and the 1010… phase of whole flat regions flips
+/// (calibrated noise levels of 0.2–0.3 of the bits in simulation, no usable threshold), so "any
+/// differing bit" fires on every frame. The detector therefore:
 ///  1. Reference: the MEAN of the first `reference_frames` signatures (the object is motionless
 ///     before the hand moves, the paper's t0); noise variance / R.
 ///  2. Temporal smoothing: each frame's signature is replaced by the per-bin MEDIAN of the last
 ///     `smoothing` signatures (odd window w). A median rejects single-frame outliers (a bad
 ///     segmentation) that an EMA would smear over many frames, preserves monotone (CDF)
-///     signatures, and has an exact, documented delay: a step change first seen in frame k
-///     appears in the smoothed signature at frame k + (w−1)/2.
-///  3. Comparable bit strings: both strings are modulated with the DeltaConfig given (the
-///     default `StaircaseStart::kEvenGrid` puts every staircase on one level grid with a fixed
-///     parity, so disagreements stay local and d(t) grows smoothly with |signature − reference|;
-///     see delta_modulator.h).
+///     signatures, and has an exact delay: a step change first seen in frame k appears in the
+///     smoothed signature (and can pulse) from frame k + (w−1)/2.
+///  3. Comparable bit strings: both strings are modulated with `StaircaseStart::kEvenGrid`
+///     (delta_modulator.h): every staircase lives on one level grid with a fixed parity, so
+///     disagreements stay local and heal. A remaining discreteness: where a flat stretch of the
+///     signature lies right at a grid level, noise flips the whole stretch's bits at once. So the
+///     strings are made for `phases` = K grids shifted by δ/K (grid_offset + k/K) and the level is
+///     pooled over all K·M bits, which turns those bursts into a smooth ~|Δsignature|/δ measure.
 ///  4. Level and calibrated threshold: d(t) = differing bits / bits (0..1), the "deformation
 ///     level". During calibration every frame's raw signature is stored; when the R-th arrives,
-///     for each calibration frame j >= w−1 the smoothed signature (median of frames j−w+1..j) is
-///     compared with the reference built WITHOUT those w frames (leave-window-out mean of the
-///     R−w others). This reproduces the statistics of detection time (smoothed frame vs. an
-///     independent mean), whereas comparing with a reference that contains the frame itself
-///     underestimates the noise, and a running reference of the first few frames overestimates
-///     it. threshold = max(min_threshold, μ + sigma_k·σ) of those R−w+1 distances (σ with n−1).
+///     windows of w calibration frames (the R−w+1 consecutive ones, then distinct frames drawn by
+///     a fixed LCG, kCalibrationWindows in all; the R single frames when w = 1) give a median
+///     that is compared with the reference built WITHOUT those w frames (leave-window-out mean of
+///     the R−w others). This reproduces the statistics of detection time (a smoothed frame vs. an
+///     independent mean); a reference containing the frame underestimates the noise, a running
+///     reference of the first few frames overestimates it, and the consecutive windows alone are
+///     too few and too correlated for a stable σ. threshold = max(min_threshold, μ + sigma_k·σ)
+///     over those windows (σ with n−1).
 ///  5. pulse = d(t) > threshold.
+/// Defaults come from a simulation (1000 points of c ~ Gamma(mean 0.02, sd 0.008) per frame, 15 %
+/// of them gaining 0.005–0.015 from frame 80, default Signature/Delta configs, FSM hold 3, 200
+/// sequences): R = 20, K = 4 gave frame specificity 0.995, sensitivity 1.000 and 1 % of sequences
+/// with a false "deformed"; R = 10 gave 5 % false sequences (σ from 10 frames is too uncertain).
+/// With 300 points or 5–8 % of deformed points sensitivity fell to ~0.9 at specificity 0.99.
 /// Frames 0..R−1 after Reset are calibration frames: their output has calibrated = false and no
 /// pulse; frame R is the first detection frame (its smoothing window already holds frames
 /// R−w+1..R, so detection starts with no warm-up). After SetReference the window starts empty:
 /// until it holds w frames the median is over the frames seen (mean of the two middle values
 /// for an even count).
-/// Memory: inline, about 26 KB (kMaxReferenceFrames + kMaxSmoothing signatures). Complexity per
-/// frame O(bins·w + bits); the calibrating frame O(R·(bins·w + bits)). No heap.
+/// Memory: inline, about 30 KB (kMaxReferenceFrames + kMaxSmoothing signatures, 3·kMaxPhases bit
+/// strings). Complexity per frame O(bins·w + K·bits); the calibrating frame
+/// O(kCalibrationWindows·(bins·w + K·bits)). No heap.
 
 #include <array>
 #include <cstddef>
@@ -50,12 +61,16 @@ namespace gw {
 
 inline constexpr int kMaxReferenceFrames = 32;
 inline constexpr int kMaxSmoothing = 15;
+/// Calibration windows evaluated when smoothing > 1 (see step 4).
+inline constexpr int kCalibrationWindows = 64;
+inline constexpr int kMaxPhases = 8;
 
 struct DetectorConfig {
-  int reference_frames = 10;   ///< R: frames averaged into the reference at t0, w+1..32
+  int reference_frames = 20;   ///< R: frames averaged into the reference at t0, w+1..32
   float sigma_k = 4.0f;        ///< threshold = μ + sigma_k·σ of the calibration distances (>= 0)
   float min_threshold = 0.05f; ///< lower bound of the threshold, fraction of bits in [0, 1)
   int smoothing = 3;           ///< w: odd temporal median window in frames, 1..15 (1 = off)
+  int phases = 4;              ///< K: DM level grids pooled, 1..kMaxPhases (1 = the paper's one)
 };
 
 /// kInvalidArgument naming the bad field (also checks the DeltaConfig).
@@ -101,7 +116,10 @@ class DeformationDetector {
   [[nodiscard]] std::span<const float> reference() const {
     return calibrated_ ? std::span<const float>(reference_.data(), bins_) : std::span<const float>();
   }
-  [[nodiscard]] const BitString& reference_bits() const { return reference_bits_; }
+  /// DM bits of the reference for phase k (k < phases; empty until calibrated).
+  [[nodiscard]] const BitString& reference_bits(int k = 0) const {
+    return reference_bits_[static_cast<std::size_t>(k)];
+  }
   /// The last smoothed signature fed to the DM (empty before the first detection frame).
   [[nodiscard]] std::span<const float> smoothed() const {
     return {smoothed_.data(), have_smoothed_ ? bins_ : 0};
@@ -115,6 +133,12 @@ class DeformationDetector {
   // Per-bin median over `count` rows of `rows` (pointers), into out.
   void MedianOf(const Row* const* rows, int count, Row& out) const;
   [[nodiscard]] Status Calibrate();
+  [[nodiscard]] DeltaConfig Phase(int k) const;
+  // Modulates `s` with every phase into bits_[k]; with `compare`, counts the bits differing
+  // from compare[k].
+  [[nodiscard]] Status ModulateAll(std::span<const float> s, std::array<BitString, kMaxPhases>& out);
+  [[nodiscard]] Result<std::size_t> Differing(const std::array<BitString, kMaxPhases>& a,
+                                              const std::array<BitString, kMaxPhases>& b) const;
 
   DetectorConfig config_;
   DeltaConfig dm_;
@@ -134,8 +158,9 @@ class DeformationDetector {
   Row reference_{};
   Row smoothed_{};
   Row scratch_{};
-  BitString reference_bits_;
-  BitString bits_;
+  std::array<BitString, kMaxPhases> reference_bits_{};
+  std::array<BitString, kMaxPhases> bits_{};
+  std::array<BitString, kMaxPhases> loo_bits_{};
 };
 
 }  // namespace gw

@@ -13,6 +13,11 @@ Status ValidateDeltaConfig(const DeltaConfig& config) {
   if (config.alpha < 1 || config.alpha > kMaxDeltaAlpha) {
     return InvalidArgument("delta.alpha must be in [1, %d], got %d", kMaxDeltaAlpha, config.alpha);
   }
+  if (!std::isfinite(config.grid_offset) || config.grid_offset < 0.0f ||
+      config.grid_offset >= 1.0f) {
+    return InvalidArgument("delta.grid_offset must be in [0, 1), got %g",
+                           static_cast<double>(config.grid_offset));
+  }
   if (config.start != StaircaseStart::kFirstSample && config.start != StaircaseStart::kEvenGrid) {
     return InvalidArgument("delta.start is not a StaircaseStart value");
   }
@@ -78,7 +83,7 @@ double DeltaModulator::StartValue(float x0, const DeltaConfig& config) {
   const double x = static_cast<double>(x0);
   if (config.start == StaircaseStart::kFirstSample) return x;
   const double d = static_cast<double>(config.delta);
-  const double offset = 0.5 * d;
+  const double offset = static_cast<double>(config.grid_offset) * d;
   return offset + 2.0 * d * std::round((x - offset) / (2.0 * d));
 }
 

@@ -12,14 +12,15 @@
 ///
 /// Staircase start:
 ///  - kFirstSample (the paper): s_0 = x_0.
-///  - kEvenGrid: s_0 = the point of the grid {δ/2 + 2jδ : j ∈ ℤ} nearest to x_0. Then every
-///    staircase, for any signal, lives on the same levels δ/2 + Lδ with L ≡ k (mod 2) at sample
-///    k. Two close signals then make the same decisions except where they straddle a level, and
+///  - kEvenGrid: s_0 = the point of the grid {(φ + 2j)·δ : j ∈ ℤ} nearest to x_0, φ =
+///    grid_offset (default 1/2). Then every staircase, for any signal, lives on the same levels
+///    (φ + L)·δ with L ≡ k (mod 2) at sample k. Two close signals then make the same decisions except where they straddle a level, and
 ///    a local disagreement heals within a few samples. With kFirstSample the level grid moves
 ///    with x_0, so the 1010… phase of flat regions flips with noise in x_0 and XOR distances
 ///    between noisy copies of one signal become large and erratic (see deformation_detector.h).
-///    The δ/2 offset keeps exact values 0 and 1 (empty bins, CDF tail when 1/δ is an integer)
-///    half a step away from a level.
+///    φ = 1/2 keeps exact values 0 and 1 (empty bins, CDF tail when 1/δ is an integer) half a
+///    step away from a level; other φ shift the level grid (deformation_detector.h averages
+///    several).
 /// The staircase is computed as s_0 + L·δ in double from the integer level L (no drift).
 /// Memory: BitString is 1024 bits inline. Complexity O(M).
 
@@ -37,9 +38,14 @@ enum class StaircaseStart : std::uint8_t { kFirstSample, kEvenGrid };
 inline constexpr int kMaxDeltaAlpha = 64;
 
 struct DeltaConfig {
-  float delta = 0.01f;  ///< step δ (> 0), in signature units
-  int alpha = 1;        ///< samples per bin interval, 1..kMaxDeltaAlpha (sampling interval 1/α)
+  /// Step δ (> 0), in signature units. For a density signature δ should scale like 1/bins
+  /// (0.01 suits 32 bins summing to 1).
+  float delta = 0.01f;
+  /// Samples per bin interval, 1..kMaxDeltaAlpha (sampling interval 1/α). 8 (249 bits for 32
+  /// bins) avoids slope overload on the signature's peak and averages the XOR over more decisions.
+  int alpha = 8;
   StaircaseStart start = StaircaseStart::kEvenGrid;  ///< see the file comment
+  float grid_offset = 0.5f;  ///< φ in [0, 1): kEvenGrid levels at (φ + L)·δ
 };
 
 /// kInvalidArgument naming the bad field.

@@ -27,8 +27,11 @@ struct SignatureConfig {
   int bins = 32;          ///< 1..kMaxBins
   float c_min = 0.0f;     ///< lower edge of bin 0
   float c_max = 0.1f;     ///< upper edge of the last bin (> c_min)
-  bool polynomial = false;  ///< replace the histogram by its polynomial fit (the paper's option)
-  int poly_degree = 6;    ///< 0..kMaxPolyDegree, and < bins
+  /// Replace the histogram by its polynomial fit (the paper's option). On by default: it removes
+  /// most per-bin sampling noise (with 1000 noisy points the detector's d' roughly doubles, see
+  /// deformation_detector.h).
+  bool polynomial = true;
+  int poly_degree = 4;    ///< 0..kMaxPolyDegree, and < bins (4 beat 6 and 8 in simulation)
   bool cumulative = false;  ///< CDF instead of the density (less per-bin noise)
 };
 

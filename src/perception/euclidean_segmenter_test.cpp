@@ -37,7 +37,7 @@ TEST_CASE("the component at the seed, not its neighbours") {
   Arena arena(mem);
   REQUIRE(seg.Init(arena, scene.size()).ok());
   SegmenterConfig cfg;
-  cfg.tolerance = 0.008f;
+  cfg.tolerance = 0.012f;  // well above the blobs' point spacing (~4 mm), far below the 4 cm gaps
   seg.set_config(cfg);
   FixedVector<Point, 3000> obj;
   REQUIRE(seg.Segment(scene, Eigen::Vector3f(0.005f, 0, 1), obj).ok());

@@ -9,6 +9,7 @@
 #include <cstddef>
 
 #include "core/fixed_vector.h"
+#include "geometry/point.h"
 #include "kinematics/forward_kinematics.h"
 
 namespace gw {

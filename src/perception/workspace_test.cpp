@@ -13,9 +13,9 @@ TEST_CASE("workspace: centroid of tips+palm, radius 2x and leaf 2% of the min ti
   pose.fingertips.push_back(Eigen::Vector3f(0, 0, 1.12f));   // 0.12
   Result<Workspace> w = ComputeWorkspace(pose, WorkspaceConfig{});
   REQUIRE(w.ok());
-  CHECK(w->min_tip_palm == doctest::Approx(0.08f));
-  CHECK(w->radius == doctest::Approx(0.16f));
-  CHECK(w->leaf == doctest::Approx(0.0016f));
+  CHECK(w->min_tip_palm == doctest::Approx(0.08f).scale(0).epsilon(1e-5));
+  CHECK(w->radius == doctest::Approx(0.16f).scale(0).epsilon(1e-5));
+  CHECK(w->leaf == doctest::Approx(0.0016f).scale(0).epsilon(1e-5));
   CHECK(w->centre.x() == doctest::Approx(0.10f / 4));
   CHECK(w->centre.y() == doctest::Approx(0.08f / 4));
   CHECK(w->centre.z() == doctest::Approx((3 * 1.0f + 1.12f) / 4));
@@ -37,7 +37,7 @@ TEST_CASE("workspace: the leaf has a floor") {
   pose.fingertips.push_back(Eigen::Vector3f(0.001f, 0, 1));
   Result<Workspace> w = ComputeWorkspace(pose, WorkspaceConfig{});
   REQUIRE(w.ok());
-  CHECK(w->leaf == doctest::Approx(0.0005f));
+  CHECK(w->leaf == doctest::Approx(0.0005f).scale(0).epsilon(1e-5));
 }
 
 }  // namespace

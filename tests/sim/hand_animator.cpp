@@ -1,0 +1,246 @@
+#include "sim/hand_animator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace gw::sim {
+
+#ifndef GW_SIM_SOURCE_DIR
+#define GW_SIM_SOURCE_DIR "."
+#endif
+
+const char* HandKindName(HandKind kind) {
+  return kind == HandKind::kShadow ? "shadow" : "allegro";
+}
+
+Result<HandKind> ParseHandKind(std::string_view name) {
+  if (name == "allegro") return HandKind::kAllegro;
+  if (name == "shadow") return HandKind::kShadow;
+  return InvalidArgument("unknown hand '%.*s' (allegro, shadow)", static_cast<int>(name.size()),
+                         name.data());
+}
+
+HandSetup DefaultHandSetup(HandKind kind) {
+  HandSetup s;
+  const std::string dir = std::string(GW_SIM_SOURCE_DIR) + "/board/hands/";
+  auto capsule = [](Eigen::Vector3f a, Eigen::Vector3f b, float r) {
+    Capsule c;
+    c.a = a;
+    c.b = b;
+    c.r = r;
+    return c;
+  };
+  if (kind == HandKind::kAllegro) {
+    s.urdf_path = dir + "allegro_hand_v4_right.urdf";
+    s.tip_links = {"link_15.0_tip", "link_3.0_tip", "link_7.0_tip", "link_11.0_tip"};
+    s.palm_link = "palm";
+    s.thumb = 0;
+    // Fingers (joint_0..11: index 0-3, middle 4-7, ring 8-11) curl towards the palm side
+    // (+x of the palm frame); the thumb (12-15) is rotated into opposition (12 at its upper
+    // limit) and flexes up (+z) under them: a pinch whose closing axis is the palm's z.
+    for (int f = 0; f < 3; ++f) {
+      const std::string b = "joint_";
+      s.open.push_back({b + std::to_string(4 * f + 1) + ".0", 0.1f});
+      s.open.push_back({b + std::to_string(4 * f + 2) + ".0", 0.1f});
+      s.open.push_back({b + std::to_string(4 * f + 3) + ".0", 0.1f});
+      s.closed.push_back({b + std::to_string(4 * f + 1) + ".0", 1.0f});
+      s.closed.push_back({b + std::to_string(4 * f + 2) + ".0", 1.2f});
+      s.closed.push_back({b + std::to_string(4 * f + 3) + ".0", 1.0f});
+    }
+    // Thumb: 14 flexes while 15 extends, so the tip travels nearly straight (~5 cm) along the
+    // palm's z towards the finger pads instead of curling towards the palm.
+    s.open.push_back({"joint_12.0", 1.396f});
+    s.open.push_back({"joint_13.0", 0.3f});
+    s.open.push_back({"joint_14.0", -0.189f});
+    s.open.push_back({"joint_15.0", 1.6f});
+    s.closed.push_back({"joint_12.0", 1.396f});
+    s.closed.push_back({"joint_13.0", 0.3f});
+    s.closed.push_back({"joint_14.0", 0.9f});
+    s.closed.push_back({"joint_15.0", 0.4f});
+    s.link_radius = 0.0095f;
+    s.tip_radius = 0.012f;  // board/hands: tip link origin = centre of the 12 mm fingertip sphere
+    // Palm body (about 4 x 11 x 9.5 cm behind the finger bases) and a wrist stub.
+    for (float y : {-0.04f, 0.0f, 0.04f}) {
+      s.palm_capsules.push_back(
+          capsule(Eigen::Vector3f(-0.012f, y, -0.085f), Eigen::Vector3f(-0.012f, y, -0.008f), 0.017f));
+    }
+    s.palm_capsules.push_back(
+        capsule(Eigen::Vector3f(-0.012f, 0.0f, -0.1f), Eigen::Vector3f(-0.012f, 0.0f, -0.17f), 0.028f));
+  } else {
+    s.urdf_path = dir + "shadow_hand_e_right.urdf";
+    s.tip_links = {"th_tip", "ff_tip", "mf_tip", "rf_tip", "lf_tip"};
+    s.palm_link = "palm";
+    s.thumb = 0;
+    // Fingers curl towards -y of the palm; the thumb is held across the palm (THJ4 near its
+    // limit) and flexes slightly while FF/MF/RF/LF close down onto it.
+    for (const char* f : {"FF", "MF", "RF", "LF"}) {
+      const std::string b = std::string("rh_") + f;
+      s.open.push_back({b + "J3", 0.1f});
+      s.open.push_back({b + "J2", 0.1f});
+      s.open.push_back({b + "J1", 0.1f});
+      s.closed.push_back({b + "J3", 1.1f});
+      s.closed.push_back({b + "J2", 1.1f});
+      s.closed.push_back({b + "J1", 0.9f});
+    }
+    s.open.push_back({"rh_THJ5", 0.5f});
+    s.open.push_back({"rh_THJ4", 1.2f});
+    s.closed.push_back({"rh_THJ5", 0.5f});
+    s.closed.push_back({"rh_THJ4", 1.2f});
+    s.closed.push_back({"rh_THJ2", 0.6f});
+    s.closed.push_back({"rh_THJ1", 0.6f});
+    s.link_radius = 0.009f;
+    s.tip_radius = 0.01f;
+    for (float x : {-0.024f, 0.0f, 0.024f}) {
+      s.palm_capsules.push_back(
+          capsule(Eigen::Vector3f(x, 0.0f, 0.015f), Eigen::Vector3f(x, 0.0f, 0.085f), 0.015f));
+    }
+    s.palm_capsules.push_back(
+        capsule(Eigen::Vector3f(0.0f, 0.0f, -0.03f), Eigen::Vector3f(0.0f, 0.0f, -0.2f), 0.035f));
+  }
+  return s;
+}
+
+Result<std::string> ReadTextFile(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return Unavailable("cannot open '%s'", path.c_str());
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+float ClosureAt(const ClosingProfile& p, float frame) {
+  if (!(p.closing_frames > 0.0f)) return frame >= p.onset_frame ? 1.0f : 0.0f;
+  const float tau = (frame - p.onset_frame) / p.closing_frames;
+  if (tau <= 0.0f) return 0.0f;
+  if (tau >= 1.0f) return 1.0f;
+  const float a = std::clamp(p.ease_fraction, 0.0f, 0.99f);
+  // Constant acceleration up to tau = a, then constant speed; normalised so s(1) = 1.
+  const float norm = 1.0f - 0.5f * a;
+  if (tau < a) return 0.5f * tau * tau / a / norm;
+  return (tau - 0.5f * a) / norm;
+}
+
+Status HandAnimator::Init(const HandSetup& setup) {
+  Result<std::string> xml = ReadTextFile(setup.urdf_path);
+  if (!xml.ok()) return xml.status();
+  return Init(setup, *xml);
+}
+
+Status HandAnimator::Init(const HandSetup& setup, std::string_view urdf_xml) {
+  if (setup.tip_links.empty() || setup.thumb >= setup.tip_links.size()) {
+    return InvalidArgument("hand setup: %zu tips, thumb %zu", setup.tip_links.size(), setup.thumb);
+  }
+  GW_RETURN_IF_ERROR(HandModel::Parse(urdf_xml, model_));
+  std::vector<std::string_view> tips(setup.tip_links.begin(), setup.tip_links.end());
+  GW_RETURN_IF_ERROR(model_.SetKeyLinks(tips, setup.palm_link));
+  setup_ = setup;
+  const std::size_t n = model_.num_actuated();
+  q_open_.assign(n, 0.0f);
+  q_closed_.assign(n, 0.0f);
+  auto fill = [&](const std::vector<JointValue>& values, std::vector<float>& q) -> Status {
+    for (const JointValue& jv : values) {
+      const int i = model_.FindActuated(jv.name);
+      if (i < 0) return InvalidArgument("hand setup: unknown joint '%s'", jv.name.c_str());
+      q[static_cast<std::size_t>(i)] = jv.value;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const Joint& j = model_.joints()[static_cast<std::size_t>(model_.actuated_joint(i))];
+      q[i] = std::clamp(q[i], j.lower, j.upper);
+    }
+    return Status::Ok();
+  };
+  GW_RETURN_IF_ERROR(fill(setup.open, q_open_));
+  GW_RETURN_IF_ERROR(fill(setup.closed, q_closed_));
+
+  // Which fingertip does each joint move (alone)? Perturb it at both ends of the motion.
+  joint_tip_.assign(n, -1);
+  HandPose base, moved;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::vector<bool> moves(model_.num_tips(), false);
+    for (const std::vector<float>* ref : {&q_open_, &q_closed_}) {
+      std::vector<float> q = *ref;
+      GW_RETURN_IF_ERROR(ForwardKinematics(model_, q, Eigen::Isometry3f::Identity(), base));
+      const Joint& j = model_.joints()[static_cast<std::size_t>(model_.actuated_joint(i))];
+      q[i] = q[i] + 0.05f <= j.upper ? q[i] + 0.05f : q[i] - 0.05f;
+      GW_RETURN_IF_ERROR(ForwardKinematics(model_, q, Eigen::Isometry3f::Identity(), moved));
+      for (std::size_t t = 0; t < model_.num_tips(); ++t) {
+        if ((moved.fingertips[t] - base.fingertips[t]).norm() > 1e-5f) moves[t] = true;
+      }
+    }
+    int count = 0, which = -1;
+    for (std::size_t t = 0; t < moves.size(); ++t) {
+      if (moves[t]) {
+        ++count;
+        which = static_cast<int>(t);
+      }
+    }
+    joint_tip_[i] = count == 1 ? which : -1;
+  }
+  return Status::Ok();
+}
+
+Status HandAnimator::Joints(std::span<const float> s_tip, float s_shared, std::span<float> q) const {
+  if (q.size() != num_joints() || s_tip.size() != num_tips()) {
+    return InvalidArgument("Joints: q %zu (want %zu), s_tip %zu (want %zu)", q.size(), num_joints(),
+                           s_tip.size(), num_tips());
+  }
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    const float s = joint_tip_[i] >= 0 ? s_tip[static_cast<std::size_t>(joint_tip_[i])] : s_shared;
+    q[i] = q_open_[i] + s * (q_closed_[i] - q_open_[i]);
+  }
+  return Status::Ok();
+}
+
+Status HandAnimator::Joints(float s, std::span<float> q) const {
+  std::vector<float> s_tip(num_tips(), s);
+  return Joints(s_tip, s, q);
+}
+
+Status HandAnimator::Pose(std::span<const float> q, const Eigen::Isometry3f& camera_T_base,
+                          HandPose& out) const {
+  return ForwardKinematics(model_, q, camera_T_base, out);
+}
+
+void HandAnimator::Capsules(const HandPose& pose, std::vector<Capsule>& out) const {
+  out.clear();
+  for (const LinkSegment& s : pose.segments) {
+    Capsule c;
+    c.a = s.a;
+    c.b = s.b;
+    c.r = setup_.link_radius;
+    c.colour = setup_.colour;
+    out.push_back(c);
+  }
+  for (const Eigen::Vector3f& t : pose.fingertips) {
+    Capsule c;
+    c.a = c.b = t;
+    c.r = setup_.tip_radius;
+    c.colour = setup_.colour;
+    out.push_back(c);
+  }
+  const int palm = model_.palm_link();
+  if (palm >= 0 && static_cast<std::size_t>(palm) < pose.link_poses.size()) {
+    const Eigen::Isometry3f& t = pose.link_poses[static_cast<std::size_t>(palm)];
+    for (const Capsule& p : setup_.palm_capsules) {
+      Capsule c = p;
+      c.a = t * p.a;
+      c.b = t * p.b;
+      c.colour = setup_.colour;
+      out.push_back(c);
+    }
+  }
+}
+
+Status HandAnimator::Frame(const ClosingProfile& profile, float frame,
+                           const Eigen::Isometry3f& camera_T_base, std::vector<float>& q,
+                           HandPose& pose, std::vector<Capsule>& capsules) const {
+  q.assign(num_joints(), 0.0f);
+  GW_RETURN_IF_ERROR(Joints(ClosureAt(profile, frame), q));
+  GW_RETURN_IF_ERROR(Pose(q, camera_T_base, pose));
+  Capsules(pose, capsules);
+  return Status::Ok();
+}
+
+}  // namespace gw::sim
