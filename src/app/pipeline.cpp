@@ -47,6 +47,9 @@ Status Pipeline::Init(const PipelineConfig& cfg, const HandModel& model, Arena& 
   GW_RETURN_IF_ERROR(hand_hull_.Init(arena));
   GW_RETURN_IF_ERROR(object_hull_.Init(arena, c.max_object_points));
   GW_RETURN_IF_ERROR(intersection_.Init(arena, c.max_object_points));
+  GW_RETURN_IF_ERROR(detector_.Configure(cfg.detector, cfg.delta));
+  GW_RETURN_IF_ERROR(fsm_.Configure(cfg.fsm));
+  GW_RETURN_IF_ERROR(evaluation_.Configure(cfg.evaluation));
   return Reset();
 }
 

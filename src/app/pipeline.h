@@ -20,6 +20,7 @@
 #include "app/pipeline_config.h"
 #include "core/arena.h"
 #include "core/fixed_vector.h"
+#include "geometry/curvature.h"
 #include "geometry/radius_search.h"
 #include "geometry/voxel_grid.h"
 #include "kinematics/forward_kinematics.h"

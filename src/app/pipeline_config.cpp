@@ -32,6 +32,10 @@ Status ValidatePipelineConfig(const PipelineConfig& c) {
   if (!(c.curvature.radius > 0.0f) || c.curvature.radius > 0.1f) return InvalidArgument("curvature.radius must be in (0, 0.1] m");
   if (c.curvature.min_neighbors < 3 || c.curvature.min_neighbors > 10000) return InvalidArgument("curvature.min_neighbors must be in [3, 10000]");
   GW_RETURN_IF_ERROR(Prefixed("signature", ValidateSignatureConfig(c.signature)));
+  GW_RETURN_IF_ERROR(Prefixed("delta", ValidateDeltaConfig(c.delta)));
+  GW_RETURN_IF_ERROR(Prefixed("detector", ValidateDetectorConfig(c.detector, c.delta)));
+  GW_RETURN_IF_ERROR(Prefixed("fsm", ValidateFsmConfig(c.fsm)));
+  GW_RETURN_IF_ERROR(Prefixed("evaluation", ValidateGraspEvaluationConfig(c.evaluation)));
   const CapacityConfig& cap = c.capacity;
   if (cap.max_crop_points < 16 || cap.max_crop_points > 4096u * 4096u) return InvalidArgument("capacity.max_crop_points must be in [16, image size]");
   if (cap.max_voxels < 16 || cap.max_voxels > cap.max_crop_points) return InvalidArgument("capacity.max_voxels must be in [16, max_crop_points]");

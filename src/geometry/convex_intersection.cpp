@@ -20,7 +20,9 @@ inline double Dist(const Eigen::Vector3d& n, double d, const Eigen::Vector3d& x)
   return n.x() * x.x() + n.y() * x.y() + n.z() * x.z() + d;
 }
 
-std::size_t FacetCapacity(std::size_t max_points) { return std::max<std::size_t>(4, 2 * max_points); }
+std::size_t FacetCapacity(std::size_t max_points) {
+  return std::max<std::size_t>(4, 2 * max_points);
+}
 
 }  // namespace
 
@@ -45,12 +47,14 @@ Result<double> ConvexIntersection::Volume(const Quickhull& a, const Quickhull& b
   const std::size_t nb = b.facets().size();
   if (na == 0 || nb == 0) return 0.0;
   if (na > planes_a_.size()) {
-    return ResourceExhausted("convex intersection: hull A has %zu facets, capacity %zu (%zu dropped)",
-                             na, planes_a_.size(), na - planes_a_.size());
+    return ResourceExhausted(
+        "convex intersection: hull A has %zu facets, capacity %zu (%zu dropped)", na,
+        planes_a_.size(), na - planes_a_.size());
   }
   if (nb > planes_b_.size()) {
-    return ResourceExhausted("convex intersection: hull B has %zu facets, capacity %zu (%zu dropped)",
-                             nb, planes_b_.size(), nb - planes_b_.size());
+    return ResourceExhausted(
+        "convex intersection: hull B has %zu facets, capacity %zu (%zu dropped)", nb,
+        planes_b_.size(), nb - planes_b_.size());
   }
 
   const auto box_of = [](const Quickhull& h) {
@@ -75,23 +79,35 @@ Result<double> ConvexIntersection::Volume(const Quickhull& a, const Quickhull& b
   origin_ = 0.5 * (lo + hi);
   box_a = Box{box_a.lo - origin_, box_a.hi - origin_};
   box_b = Box{box_b.lo - origin_, box_b.hi - origin_};
-  for (std::size_t i = 0; i < na; ++i) {
-    const HullFacet& f = a.facets()[i];
-    planes_a_[i] = Plane{f.normal, f.offset + f.normal.dot(origin_)};
-  }
-  for (std::size_t i = 0; i < nb; ++i) {
-    const HullFacet& f = b.facets()[i];
-    planes_b_[i] = Plane{f.normal, f.offset + f.normal.dot(origin_)};
-  }
+  // Keep only the planes of one hull that cut the other hull's bounding box: a plane with the
+  // whole box inside cannot clip anything, a plane with the whole box outside separates them.
+  std::size_t ka = 0, kb = 0;
+  bool separated = false;
+  const auto load = [&](const Quickhull& h, const Box& other, std::span<Plane> out) {
+    const Eigen::Vector3d c = 0.5 * (other.lo + other.hi);
+    const Eigen::Vector3d half = 0.5 * (other.hi - other.lo);
+    std::size_t k = 0;
+    for (const HullFacet& f : h.facets()) {
+      const Plane pl{f.normal, f.offset + f.normal.dot(origin_)};
+      const double dc = Dist(pl.n, pl.d, c);
+      const double spread = std::abs(pl.n.x()) * half.x() + std::abs(pl.n.y()) * half.y() +
+                            std::abs(pl.n.z()) * half.z();
+      if (dc - spread > eps_) separated = true;
+      if (dc + spread >= -eps_) out[k++] = pl;
+    }
+    return k;
+  };
+  ka = load(a, box_b, planes_a_);
+  kb = load(b, box_a, planes_b_);
+  if (separated) return 0.0;
   double vol6 = 0.0;
-  GW_RETURN_IF_ERROR(Accumulate(a, planes_b_.first(nb), box_b, false, vol6));
-  GW_RETURN_IF_ERROR(Accumulate(b, planes_a_.first(na), box_a, true, vol6));
+  GW_RETURN_IF_ERROR(Accumulate(a, planes_b_.first(kb), box_b, false, vol6));
+  GW_RETURN_IF_ERROR(Accumulate(b, planes_a_.first(ka), box_a, true, vol6));
   return std::clamp(vol6 / 6.0, 0.0, std::min(a.volume(), b.volume()));
 }
 
 Status ConvexIntersection::Accumulate(const Quickhull& src, std::span<const Plane> clip,
-                                      const Box& clip_box, bool drop_same_coplanar,
-                                      double& vol6) {
+                                      const Box& clip_box, bool drop_same_coplanar, double& vol6) {
   const auto pts = src.points();
   const std::size_t cap = poly0_.size();
   for (const HullFacet& f : src.facets()) {
@@ -106,26 +122,7 @@ Status ConvexIntersection::Accumulate(const Quickhull& src, std::span<const Plan
     }
     std::size_t k = 3;
     bool keep = true;
-    // Bounding sphere of the current polygon: most planes leave it entirely on one side, which
-    // one distance decides (the full per-vertex test would give the same answer).
-    Eigen::Vector3d center;
-    double radius = 0.0;
-    const auto update_sphere = [&]() {
-      center = Eigen::Vector3d::Zero();
-      for (std::size_t i = 0; i < k; ++i) center += cur[i];
-      center /= static_cast<double>(k);
-      double r2 = 0.0;
-      for (std::size_t i = 0; i < k; ++i) r2 = std::max(r2, (cur[i] - center).squaredNorm());
-      radius = std::sqrt(r2) * (1.0 + 1e-9) + eps_;  // margin covers the rounding of the sphere
-    };
-    update_sphere();
     for (const Plane& pl : clip) {
-      const double dc = Dist(pl.n, pl.d, center);
-      if (dc + radius < 0.0) continue;  // every vertex strictly inside
-      if (dc - radius > 0.0) {          // every vertex strictly outside
-        keep = false;
-        break;
-      }
       int pos = 0, neg = 0;
       for (std::size_t i = 0; i < k; ++i) {
         double d = Dist(pl.n, pl.d, cur[i]);
@@ -153,11 +150,13 @@ Status ConvexIntersection::Accumulate(const Quickhull& src, std::span<const Plan
         const std::size_t j = (i + 1 == k) ? 0 : i + 1;
         const double di = dist_[i], dj = dist_[j];
         if (di <= 0.0) {
-          if (m == cap) return ResourceExhausted("convex intersection: clip polygon exceeds %zu vertices", cap);
+          if (m == cap)
+            return ResourceExhausted("convex intersection: clip polygon exceeds %zu vertices", cap);
           nxt[m++] = cur[i];
         }
         if ((di < 0.0 && dj > 0.0) || (di > 0.0 && dj < 0.0)) {
-          if (m == cap) return ResourceExhausted("convex intersection: clip polygon exceeds %zu vertices", cap);
+          if (m == cap)
+            return ResourceExhausted("convex intersection: clip polygon exceeds %zu vertices", cap);
           nxt[m++] = cur[i] + (cur[j] - cur[i]) * (di / (di - dj));
         }
       }
@@ -167,7 +166,6 @@ Status ConvexIntersection::Accumulate(const Quickhull& src, std::span<const Plan
         keep = false;
         break;
       }
-      update_sphere();
     }
     if (!keep) continue;
     // Divergence theorem: 6 * volume of the cone from the origin over the fan of this piece.

@@ -11,8 +11,10 @@
 /// no sampling, no approximation. Vertices within eps = 16 * DBL_EPSILON * max|coordinate| of a
 /// plane count as on it. The result is clamped to [0, min(vol A, vol B)].
 ///
-/// Complexity: O(F_A * F_B) plane evaluations (F = facet count <= 2n), with a bounding-box
-/// rejection per triangle; clipped polygons have at most 3 + F vertices.
+/// Complexity: O(F_A * F_B * k) (F = facet count <= 2n, k = clipped polygon size <= 3 + F,
+/// typically < 10). Planes of one hull that do not cut the other's bounding box are skipped, a
+/// plane with that box entirely outside returns 0 at once, and triangles outside the other's box
+/// are rejected.
 /// Memory: 32 bytes per facet of each hull for the shifted planes, plus polygon buffers of
 /// (6 + 2 * max(max_points_a, max_points_b)) * 56 bytes: about 64 * max_a + 64 * max_b +
 /// 112 * max(max_a, max_b) bytes. Nothing per call.

@@ -62,7 +62,9 @@ Pts Box(const Eigen::Vector3f& lo, const Eigen::Vector3f& side) {
   }
   return pts;
 }
-Pts Cube(const Eigen::Vector3f& lo, float side = 1.0f) { return Box(lo, Eigen::Vector3f::Constant(side)); }
+Pts Cube(const Eigen::Vector3f& lo, float side = 1.0f) {
+  return Box(lo, Eigen::Vector3f::Constant(side));
+}
 
 Pts RandomBall(std::mt19937& rng, std::size_t n, const Eigen::Vector3f& c, float r) {
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);
@@ -158,7 +160,7 @@ TEST_CASE("axis-aligned cubes: overlaps, shared faces, touching, disjoint, neste
     }
     // Separated only along a diagonal plane, bounding boxes overlapping.
     const Hull tet_a(Pts{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}});
-    const Hull tet_b(Pts{{1, 1, 1}, {0.6f, 0.6f, 0.6f} , {1, 1, 0.2f}, {0.2f, 1, 1}, {1, 0.2f, 1}});
+    const Hull tet_b(Pts{{1, 1, 1}, {0.6f, 0.6f, 0.6f}, {1, 1, 0.2f}, {0.2f, 1, 1}, {1, 0.2f, 1}});
     CHECK(inter(tet_a.qh, tet_b.qh) == 0.0);
   }
   SUBCASE("nested: the inner volume") {
@@ -181,13 +183,15 @@ TEST_CASE("axis-aligned cubes: overlaps, shared faces, touching, disjoint, neste
     CHECK(inter(blob.qh, blob.qh) == doctest::Approx(blob.qh.volume()).epsilon(1e-12));
   }
   SUBCASE("tetrahedron inside the cube, then poking out") {
-    const Hull tet(Pts{{0.1f, 0.1f, 0.1f}, {0.9f, 0.1f, 0.1f}, {0.1f, 0.9f, 0.1f}, {0.1f, 0.1f, 0.9f}});
+    const Hull tet(
+        Pts{{0.1f, 0.1f, 0.1f}, {0.9f, 0.1f, 0.1f}, {0.1f, 0.9f, 0.1f}, {0.1f, 0.1f, 0.9f}});
     const double v = 0.8 * 0.8 * 0.8 / 6.0;
     CHECK(inter(unit.qh, tet.qh) == doctest::Approx(v).epsilon(1e-6));
     CHECK(inter(tet.qh, unit.qh) == doctest::Approx(tet.qh.volume()).epsilon(1e-12));
     // Corner tetrahedron x,y,z >= 0.5, x+y+z <= 2.5 cut by the cube's faces x,y,z <= 1:
     // the simplex of edge 1 at (0.5,0.5,0.5) minus three corner simplices of edge 0.5.
-    const Hull poke(Pts{{0.5f, 0.5f, 0.5f}, {1.5f, 0.5f, 0.5f}, {0.5f, 1.5f, 0.5f}, {0.5f, 0.5f, 1.5f}});
+    const Hull poke(
+        Pts{{0.5f, 0.5f, 0.5f}, {1.5f, 0.5f, 0.5f}, {0.5f, 1.5f, 0.5f}, {0.5f, 0.5f, 1.5f}});
     const double want = 1.0 / 6.0 - 3.0 * (0.125 / 6.0);
     CHECK(inter(unit.qh, poke.qh) == doctest::Approx(want).epsilon(1e-12));
     CHECK(inter(poke.qh, unit.qh) == doctest::Approx(want).epsilon(1e-12));
@@ -235,7 +239,8 @@ TEST_CASE("random convex sets agree with the vertex-enumeration reference and Mo
       const int samples = 200000;
       int hits = 0;
       for (int s = 0; s < samples; ++s) {
-        const Eigen::Vector3d x = lo + (hi - lo).cwiseProduct(Eigen::Vector3d(u01(rng), u01(rng), u01(rng)));
+        const Eigen::Vector3d x =
+            lo + (hi - lo).cwiseProduct(Eigen::Vector3d(u01(rng), u01(rng), u01(rng)));
         hits += (a.qh.Contains(x, 0.0) && b.qh.Contains(x, 0.0)) ? 1 : 0;
       }
       const double box = (hi - lo).prod();

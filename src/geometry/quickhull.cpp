@@ -102,9 +102,12 @@ bool Quickhull::MakePlane(std::uint32_t a, std::uint32_t b, std::uint32_t c, Pla
 std::int32_t Quickhull::AllocFacet() {
   std::int32_t id;
   if (num_free_ > 0) {
+    // A slot freed during this Compute: its queued flag is kept, because a stale work-queue
+    // entry for the slot now stands for the new facet.
     id = free_[--num_free_];
   } else if (facet_high_ < facet_.size()) {
     id = static_cast<std::int32_t>(facet_high_++);
+    facet_[id].queued = 0;  // first use in this Compute
   } else {
     return kNone;
   }
@@ -115,7 +118,6 @@ std::int32_t Quickhull::AllocFacet() {
   f.stamp = 0;
   f.alive = 1;
   f.visible = 0;
-  // f.queued is kept: a stale work-stack entry for this slot now stands for the new facet.
   return id;
 }
 
@@ -212,7 +214,8 @@ Status Quickhull::Compute(std::span<const Eigen::Vector3f> pts) {
   eps_ = 3.0 * DBL_EPSILON * lo.cwiseAbs().cwiseMax(hi.cwiseAbs()).sum();
   const double diag = (hi - lo).norm();
   if (!(diag > 0.0)) return Degenerate("all points coincide");
-  const double absmax = std::max((lo + center_).cwiseAbs().maxCoeff(), (hi + center_).cwiseAbs().maxCoeff());
+  const double absmax =
+      std::max((lo + center_).cwiseAbs().maxCoeff(), (hi + center_).cwiseAbs().maxCoeff());
   const double tol = std::max({kDegenerateRel * diag, kFloatResolution * absmax, 10.0 * eps_});
 
   std::uint32_t i0 = ext[0], i1 = ext[1];
@@ -269,18 +272,16 @@ Status Quickhull::Compute(std::span<const Eigen::Vector3f> pts) {
   return Status::Ok();
 }
 
-Status Quickhull::BuildSimplex(std::uint32_t a, std::uint32_t b, std::uint32_t c,
-                               std::uint32_t d) {
+Status Quickhull::BuildSimplex(std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t d) {
   const std::uint32_t tri[4][3] = {{a, b, c}, {a, d, b}, {b, d, c}, {c, d, a}};
   std::int32_t ids[4];
   for (int k = 0; k < 4; ++k) {
-    ids[k] = AllocFacet();
-    Facet& F = facet_[ids[k]];
-    F.queued = 0;
+    ids[k] = AllocFacet();  // slots 0..3: facet_.size() >= 4
     Plane pl;
     if (ids[k] == kNone || !MakePlane(tri[k][0], tri[k][1], tri[k][2], pl)) {
       return Internal("quickhull: initial simplex is degenerate");
     }
+    Facet& F = facet_[ids[k]];
     F.n = pl.n;
     F.d = pl.d;
     for (int e = 0; e < 3; ++e) F.v[e] = tri[k][e];
@@ -387,8 +388,8 @@ Status Quickhull::AddPoint(std::int32_t f0) {
   }
   const std::size_t available = num_free_ + num_visible_ + (facet_.size() - facet_high_);
   if (available < m) {
-    return ResourceExhausted("quickhull: facet capacity %zu exhausted (%zu dropped)",
-                             facet_.size(), m - available);
+    return ResourceExhausted("quickhull: facet capacity %zu exhausted (%zu dropped)", facet_.size(),
+                             m - available);
   }
 
   std::size_t np = 0;

@@ -14,14 +14,18 @@
 /// coplanar) is judged against tol = max(kDegenerateRel * bounding-box diagonal,
 /// kFloatResolution * max |input coordinate|): the largest distance of a point from the line
 /// (plane) of the initial simplex must exceed tol, so sets that are flat only up to the float
-/// rounding of their coordinates count as coplanar. If inserting a point
-/// would make the visible region something other than a disc (possible only within rounding of
-/// a degenerate configuration) the point is skipped and counted in skipped_points(); it then
-/// lies within rounding distance of the hull.
+/// rounding of their coordinates count as coplanar. If inserting a point would make the visible
+/// region something other than a disc (possible only within rounding of a degenerate
+/// configuration) the point is skipped and counted in skipped_points(); it then lies within
+/// rounding distance of the hull.
 ///
 /// Complexity: O(n log n) expected (random or typical scanned input), O(n^2) worst case
-/// (e.g. all points on a sphere in adversarial order). Memory: see BytesPerPoint(); about
-/// 370 bytes per max_points of the arena, nothing per call.
+/// (e.g. all points on a sphere in adversarial order). Memory: BytesPerPoint() = 400 bytes of
+/// the arena per max_points (facet capacity 2 * max_points), nothing per call.
+///
+/// Outside sets (Barber et al.): a point is assigned to the facet it is furthest above among the
+/// initial four, later among the facets that replace its facet; facets are processed first-in
+/// first-out, each time adding the furthest point of the facet's outside set.
 
 #include <Eigen/Core>
 #include <cstddef>
@@ -76,7 +80,9 @@ class Quickhull {
   /// The input of the last Compute (the caller's memory; it must outlive its use here).
   std::span<const Eigen::Vector3f> points() const { return points_; }
   /// Indices of hull vertices, each once, ascending.
-  std::span<const std::uint32_t> vertex_indices() const { return {vertices_.data(), num_vertices_}; }
+  std::span<const std::uint32_t> vertex_indices() const {
+    return {vertices_.data(), num_vertices_};
+  }
   /// True if x is inside or on the hull within eps (all facets: normal.dot(x) + offset <= eps).
   /// False if there is no hull. O(facets).
   bool Contains(const Eigen::Vector3d& x, double eps = 1e-12) const;
@@ -98,8 +104,8 @@ class Quickhull {
     std::uint32_t v[3];
     std::int32_t nb[3];
     std::uint8_t nbe[3];  // index of the shared edge inside nb[i]
-    std::int32_t head;  // first point of the outside set, -1 if empty
-    std::int32_t far;   // furthest outside point, -1 if empty
+    std::int32_t head;    // first point of the outside set, -1 if empty
+    std::int32_t far;     // furthest outside point, -1 if empty
     std::uint32_t stamp;
     std::uint8_t alive, visible, queued;
   };
@@ -120,8 +126,8 @@ class Quickhull {
   void Clear();
   Status Degenerate(const char* what);
   Status BuildSimplex(std::uint32_t i0, std::uint32_t i1, std::uint32_t i2, std::uint32_t i3);
-  // Inserts the furthest point of facet f. Returns false (and changes nothing but the point's
-  // membership) if the point had to be skipped.
+  // Inserts the furthest point of facet f, or skips it (counted in skipped_) if its visible
+  // region is not a disc. Errors: facet capacity.
   Status AddPoint(std::int32_t f);
   bool ComputeHorizon(std::int32_t f0, const Eigen::Vector3d& p);
   bool MakePlane(std::uint32_t a, std::uint32_t b, std::uint32_t c, Plane& out) const;

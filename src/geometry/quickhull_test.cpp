@@ -43,7 +43,8 @@ Pts RandomBall(std::mt19937& rng, std::size_t n, const Eigen::Vector3f& c, float
   return pts;
 }
 
-Pts RandomBox(std::mt19937& rng, std::size_t n, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
+Pts RandomBox(std::mt19937& rng, std::size_t n, const Eigen::Vector3f& lo,
+              const Eigen::Vector3f& hi) {
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
   Pts pts;
   for (std::size_t i = 0; i < n; ++i) {
@@ -103,7 +104,8 @@ void CheckInvariants(const Quickhull& qh, const Pts& pts) {
   const std::size_t edges = directed.size() / 2;
   // Euler characteristic of a sphere.
   CHECK(static_cast<long>(verts.size()) - static_cast<long>(edges) +
-            static_cast<long>(facets.size()) == 2);
+            static_cast<long>(facets.size()) ==
+        2);
   CHECK(std::vector<std::uint32_t>(verts.begin(), verts.end()) ==
         std::vector<std::uint32_t>(facet_verts.begin(), facet_verts.end()));
   CHECK(qh.volume() == doctest::Approx(vol6 / 6.0).epsilon(1e-12));
@@ -115,7 +117,8 @@ void CheckInvariants(const Quickhull& qh, const Pts& pts) {
 }
 
 // Independent O(n^4) hull for points in general position: a triple is a facet iff all other
-// points lie strictly on one side of its plane (margin 1e-12 m; closer calls are reported). Returns sorted index triples and the volume.
+// points lie strictly on one side of its plane (margin 1e-12 m; closer calls are reported). Returns
+// sorted index triples and the volume.
 struct Brute {
   std::set<std::array<std::uint32_t, 3>> facets;
   double volume = 0.0;
@@ -178,7 +181,8 @@ void CheckDegenerate(Hull& h, const Pts& pts, const char* word) {
 Pts CubeCorners(const Eigen::Vector3f& lo, float side) {
   Pts pts;
   for (int i = 0; i < 8; ++i) {
-    pts.push_back(lo + side * Eigen::Vector3f(static_cast<float>(i & 1), static_cast<float>((i >> 1) & 1),
+    pts.push_back(lo + side * Eigen::Vector3f(static_cast<float>(i & 1),
+                                              static_cast<float>((i >> 1) & 1),
                                               static_cast<float>((i >> 2) & 1)));
   }
   return pts;
@@ -187,7 +191,8 @@ Pts CubeCorners(const Eigen::Vector3f& lo, float side) {
 TEST_CASE("unit cube corners plus interior points: volume 1, area 6, 12 triangles") {
   std::mt19937 rng(1);
   Pts pts = CubeCorners(Eigen::Vector3f::Zero(), 1.0f);
-  const Pts inner = RandomBox(rng, 200, Eigen::Vector3f::Constant(0.01f), Eigen::Vector3f::Constant(0.99f));
+  const Pts inner =
+      RandomBox(rng, 200, Eigen::Vector3f::Constant(0.01f), Eigen::Vector3f::Constant(0.99f));
   // Interleave so the corners are not simply the first points.
   Pts mixed;
   for (std::size_t i = 0; i < inner.size(); ++i) {
@@ -219,7 +224,8 @@ TEST_CASE("random point sets match an O(n^4) brute-force hull") {
   for (std::size_t n = 10; n <= 60; n += 5) {
     for (int kind = 0; kind < 3; ++kind) {
       Pts pts;
-      if (kind == 0) pts = RandomBox(rng, n, Eigen::Vector3f::Constant(-1.0f), Eigen::Vector3f::Constant(1.0f));
+      if (kind == 0)
+        pts = RandomBox(rng, n, Eigen::Vector3f::Constant(-1.0f), Eigen::Vector3f::Constant(1.0f));
       if (kind == 1) pts = RandomBall(rng, n, Eigen::Vector3f::Zero(), 1.0f);
       // A small object far from the camera origin, as the pipeline produces.
       if (kind == 2) pts = RandomBall(rng, n, Eigen::Vector3f(0.12f, -0.05f, 0.85f), 0.04f);
@@ -271,7 +277,8 @@ TEST_CASE("random clouds of many points satisfy the invariants") {
     REQUIRE(h.qh.Compute(ball).ok());
     CheckInvariants(h.qh, ball);
     CHECK(h.qh.volume() < 4.0 / 3.0 * M_PI * 0.05 * 0.05 * 0.05);
-    const Pts box = RandomBox(rng, n, Eigen::Vector3f(-0.1f, -0.2f, 0.5f), Eigen::Vector3f(0.1f, 0.0f, 0.6f));
+    const Pts box =
+        RandomBox(rng, n, Eigen::Vector3f(-0.1f, -0.2f, 0.5f), Eigen::Vector3f(0.1f, 0.0f, 0.6f));
     REQUIRE(h.qh.Compute(box).ok());
     CheckInvariants(h.qh, box);
     CHECK(h.qh.volume() < 0.2 * 0.2 * 0.1 * (1.0 + 1e-6));
@@ -337,7 +344,8 @@ TEST_CASE("degenerate input gives volume 0 and a FailedPrecondition naming the d
                   "fewer than 4");
   CheckDegenerate(h, Pts(10, Eigen::Vector3f(0.1f, 0.2f, 0.9f)), "coincide");
   Pts line;
-  for (int i = 0; i < 10; ++i) line.push_back(Eigen::Vector3f(0.1f, 0.2f, 0.9f) + 0.01f * i * Eigen::Vector3f(1, 2, -1));
+  for (int i = 0; i < 10; ++i)
+    line.push_back(Eigen::Vector3f(0.1f, 0.2f, 0.9f) + 0.01f * i * Eigen::Vector3f(1, 2, -1));
   CheckDegenerate(h, line, "collinear");
   Pts square = {{0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}, {0.5f, 0.5f, 1}, {0.25f, 0.5f, 1}};
   CheckDegenerate(h, square, "coplanar");
@@ -345,7 +353,8 @@ TEST_CASE("degenerate input gives volume 0 and a FailedPrecondition naming the d
   const Eigen::Vector3d e1 = Eigen::Vector3d(1, 2, 3).normalized();
   const Eigen::Vector3d e2 = e1.cross(Eigen::Vector3d(0, 0, 1)).normalized();
   for (int i = 0; i < 20; ++i) {
-    const Eigen::Vector3d q = Eigen::Vector3d(0.1, 0.2, 0.8) + 0.1 * std::cos(i) * e1 + 0.1 * std::sin(3 * i) * e2;
+    const Eigen::Vector3d q =
+        Eigen::Vector3d(0.1, 0.2, 0.8) + 0.1 * std::cos(i) * e1 + 0.1 * std::sin(3 * i) * e2;
     tilted.push_back(q.cast<float>());
   }
   CheckDegenerate(h, tilted, "coplanar");
@@ -404,6 +413,24 @@ TEST_CASE("non-finite input, capacity and initialisation errors") {
   CHECK(q.Init(tiny, 8).code() == StatusCode::kResourceExhausted);
   Arena sizing2;
   CHECK(q.Init(sizing2, Quickhull::kMaxCapacity + 1).code() == StatusCode::kInvalidArgument);
+}
+
+TEST_CASE("a reused Quickhull gives exactly the result of a fresh one") {
+  std::mt19937 rng(21);
+  const Pts big = RandomBall(rng, 3000, Eigen::Vector3f(0.0f, 0.1f, 0.7f), 0.1f);
+  const Pts small = RandomBox(rng, 50, Eigen::Vector3f(-0.01f, -0.01f, 0.5f),
+                              Eigen::Vector3f(0.01f, 0.02f, 0.52f));
+  Hull reused(3000);
+  REQUIRE(reused.qh.Compute(big).ok());
+  CHECK(reused.qh.Compute(Pts(3, Eigen::Vector3f::Zero())).code() ==
+        StatusCode::kFailedPrecondition);
+  REQUIRE(reused.qh.Compute(small).ok());
+  Hull fresh(50);
+  REQUIRE(fresh.qh.Compute(small).ok());
+  CHECK(SortedFacets(reused.qh) == SortedFacets(fresh.qh));
+  CHECK(reused.qh.volume() == fresh.qh.volume());
+  CHECK(reused.qh.area() == fresh.qh.area());
+  CheckInvariants(reused.qh, small);
 }
 
 TEST_CASE("steady-state Compute makes no allocation") {

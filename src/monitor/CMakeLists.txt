@@ -3,4 +3,4 @@ set(GW_MONITOR_TESTS signature_test.cpp delta_modulator_test.cpp deformation_det
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/hulls.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/hulls.cmake)   # appends to the two lists (lead's)
 endif()
-gw_add_module(monitor SOURCES ${GW_MONITOR_SOURCES} TESTS ${GW_MONITOR_TESTS} DEPS gw_core)
+gw_add_module(monitor SOURCES ${GW_MONITOR_SOURCES} TESTS ${GW_MONITOR_TESTS} DEPS gw_core ${GW_MONITOR_DEPS})

@@ -58,12 +58,14 @@ Status DeformationDetector::Reset() {
 }
 
 DeltaConfig DeformationDetector::Phase(int k) const {
+  // φ_k = φ + (k + 1/2)/K − 1/2 (mod 1): K grids δ/K apart, centred on φ (K = 1: φ itself), so
+  // with φ = 1/2 no grid has a level within δ/(2K) of the exact values 0 and 1.
   DeltaConfig c = dm_;
-  if (k > 0) {
-    float off = dm_.grid_offset + static_cast<float>(k) / static_cast<float>(config_.phases);
-    if (off >= 1.0f) off -= 1.0f;
-    c.grid_offset = off < 1.0f ? off : 0.0f;
-  }
+  float off = dm_.grid_offset +
+              (static_cast<float>(k) + 0.5f) / static_cast<float>(config_.phases) - 0.5f;
+  if (off < 0.0f) off += 1.0f;
+  if (off >= 1.0f) off -= 1.0f;
+  c.grid_offset = (off >= 0.0f && off < 1.0f) ? off : 0.0f;
   return c;
 }
 
@@ -161,7 +163,9 @@ Status DeformationDetector::Calibrate() {
   // Reference: mean of the R calibration frames (accumulated in double).
   for (std::size_t b = 0; b < bins_; ++b) {
     double s = 0.0;
-    for (int i = 0; i < r; ++i) s += static_cast<double>(calibration_[static_cast<std::size_t>(i)][b]);
+    for (int i = 0; i < r; ++i) {
+      s += static_cast<double>(calibration_[static_cast<std::size_t>(i)][b]);
+    }
     reference_[b] = static_cast<float>(s / r);
   }
   GW_RETURN_IF_ERROR(ModulateAll(ref, reference_bits_));

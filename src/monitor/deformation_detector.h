@@ -21,7 +21,8 @@
 ///     (delta_modulator.h): every staircase lives on one level grid with a fixed parity, so
 ///     disagreements stay local and heal. A remaining discreteness: where a flat stretch of the
 ///     signature lies right at a grid level, noise flips the whole stretch's bits at once. So the
-///     strings are made for `phases` = K grids shifted by δ/K (grid_offset + k/K) and the level is
+///     strings are made for `phases` = K grids δ/K apart, offsets grid_offset + (k+½)/K − ½
+///     (mod 1, centred on grid_offset so 0 and 1 stay ≥ δ/2K from a level), and the level is
 ///     pooled over all K·M bits, which turns those bursts into a smooth ~|Δsignature|/δ measure.
 ///  4. Level and calibrated threshold: d(t) = differing bits / bits (0..1), the "deformation
 ///     level". During calibration every frame's raw signature is stored; when the R-th arrives,
@@ -73,7 +74,8 @@ struct DetectorConfig {
   int phases = 4;              ///< K: DM level grids pooled, 1..kMaxPhases (1 = the paper's one)
 };
 
-/// kInvalidArgument naming the bad field (also checks the DeltaConfig).
+/// kInvalidArgument naming the bad field (also checks the DeltaConfig; phases > 1 needs
+/// StaircaseStart::kEvenGrid).
 [[nodiscard]] Status ValidateDetectorConfig(const DetectorConfig& config, const DeltaConfig& dm);
 
 struct DetectorOutput {
@@ -114,11 +116,13 @@ class DeformationDetector {
   [[nodiscard]] float noise_std() const { return noise_std_; }
   /// The reference signature (empty until calibrated) and its DM bits.
   [[nodiscard]] std::span<const float> reference() const {
-    return calibrated_ ? std::span<const float>(reference_.data(), bins_) : std::span<const float>();
+    return calibrated_ ? std::span<const float>(reference_.data(), bins_)
+                       : std::span<const float>();
   }
-  /// DM bits of the reference for phase k (k < phases; empty until calibrated).
+  /// DM bits of the reference for phase k (empty until calibrated; k outside [0, kMaxPhases)
+  /// reads phase 0).
   [[nodiscard]] const BitString& reference_bits(int k = 0) const {
-    return reference_bits_[static_cast<std::size_t>(k)];
+    return reference_bits_[static_cast<std::size_t>(k >= 0 && k < kMaxPhases ? k : 0)];
   }
   /// The last smoothed signature fed to the DM (empty before the first detection frame).
   [[nodiscard]] std::span<const float> smoothed() const {
@@ -134,9 +138,9 @@ class DeformationDetector {
   void MedianOf(const Row* const* rows, int count, Row& out) const;
   [[nodiscard]] Status Calibrate();
   [[nodiscard]] DeltaConfig Phase(int k) const;
-  // Modulates `s` with every phase into bits_[k]; with `compare`, counts the bits differing
-  // from compare[k].
-  [[nodiscard]] Status ModulateAll(std::span<const float> s, std::array<BitString, kMaxPhases>& out);
+  // Modulates `s` with every phase k into out[k]; Differing sums the Hamming distances.
+  [[nodiscard]] Status ModulateAll(std::span<const float> s,
+                                   std::array<BitString, kMaxPhases>& out);
   [[nodiscard]] Result<std::size_t> Differing(const std::array<BitString, kMaxPhases>& a,
                                               const std::array<BitString, kMaxPhases>& b) const;
 

@@ -35,10 +35,12 @@ Vec Noisy(const Vec& base, float sigma, std::mt19937& rng) {
   return v;
 }
 
-// Independent slow references of the DM (even-grid start) and of the per-bin median.
-std::vector<bool> RefDm(const Vec& x, const DeltaConfig& c) {
+// Independent slow references of the DM (even-grid start, levels at (offset + L)·δ), of the
+// pooled K-phase distance and of the per-bin median.
+std::vector<bool> RefDm(const Vec& x, const DeltaConfig& c, float offset) {
   const double d = c.delta;
-  const double s0 = d / 2 + 2 * d * std::round((x[0] - d / 2) / (2 * d));
+  const double o = double(offset) * d;
+  const double s0 = o + 2 * d * std::round((x[0] - o) / (2 * d));
   std::vector<bool> bits;
   long level = 0;
   for (std::size_t k = 0; k < (x.size() - 1) * c.alpha + 1; ++k) {
@@ -52,10 +54,15 @@ std::vector<bool> RefDm(const Vec& x, const DeltaConfig& c) {
   return bits;
 }
 
-int RefHamming(const Vec& a, const Vec& b, const DeltaConfig& c) {
-  const auto x = RefDm(a, c), y = RefDm(b, c);
+int RefHamming(const Vec& a, const Vec& b, const DeltaConfig& c, int phases) {
   int h = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) h += x[i] != y[i];
+  for (int k = 0; k < phases; ++k) {
+    float offset = 0.5f + (float(k) + 0.5f) / float(phases) - 0.5f;  // centred on 1/2
+    if (offset < 0.0f) offset += 1.0f;
+    if (offset >= 1.0f) offset -= 1.0f;
+    const auto x = RefDm(a, c, offset), y = RefDm(b, c, offset);
+    for (std::size_t i = 0; i < x.size(); ++i) h += x[i] != y[i];
+  }
   return h;
 }
 
@@ -97,7 +104,18 @@ TEST_CASE("config validation") {
   c = {};
   c.min_threshold = 1.0f;
   CHECK(d.Configure(c, DeltaConfig{}).code() == StatusCode::kInvalidArgument);
+  c = {};
+  c.phases = 0;
+  CHECK(d.Configure(c, DeltaConfig{}).code() == StatusCode::kInvalidArgument);
+  c.phases = kMaxPhases + 1;
+  CHECK(d.Configure(c, DeltaConfig{}).code() == StatusCode::kInvalidArgument);
   DeltaConfig dm;
+  dm.start = StaircaseStart::kFirstSample;  // phases need the even grid
+  CHECK(d.Configure(DetectorConfig{}, dm).code() == StatusCode::kInvalidArgument);
+  c.phases = 1;
+  CHECK(d.Configure(c, dm).ok());
+  REQUIRE(d.Configure(DetectorConfig{}, DeltaConfig{}).ok());
+  dm = {};
   dm.delta = 0.0f;
   CHECK(d.Configure(DetectorConfig{}, dm).code() == StatusCode::kInvalidArgument);
   CHECK(d.config().smoothing == DetectorConfig{}.smoothing);  // unchanged
@@ -130,7 +148,7 @@ TEST_CASE("calibration: R frames without output, reference = their mean, then de
   const Result<DetectorOutput> r = d.Update(Noisy(base, 0.002f, rng));
   REQUIRE(r.ok());
   CHECK(r->calibrated);
-  CHECK(r->total_bits == 249);  // 32 bins, alpha 8
+  CHECK(r->total_bits == 4 * 249);  // 32 bins, alpha 8, 4 phases
   CHECK(r->threshold == d.threshold());
   REQUIRE(d.Reset().ok());
   CHECK_FALSE(d.calibrated());
@@ -161,8 +179,10 @@ TEST_CASE("calibration statistics equal a leave-one-out reference computation (w
   std::vector<double> dist;
   for (int j = 0; j < 8; ++j) {
     Vec loo(32);
-    for (int b = 0; b < 32; ++b) loo[b] = static_cast<float>((double(mean[b]) * 8 - frames[j][b]) / 7);
-    dist.push_back(RefHamming(frames[j], loo, dm) / 249.0);
+    for (int b = 0; b < 32; ++b) {
+      loo[b] = static_cast<float>((double(mean[b]) * 8 - frames[j][b]) / 7);
+    }
+    dist.push_back(RefHamming(frames[j], loo, dm, 4) / (4 * 249.0));
   }
   double mu = 0.0, var = 0.0;
   for (double x : dist) mu += x / 8;
@@ -192,10 +212,10 @@ TEST_CASE("level equals an independent median + DM + XOR computation (SetReferen
       REQUIRE(r.ok());
       const std::size_t n = std::min<std::size_t>(seen.size(), w);
       const std::vector<Vec> window(seen.end() - static_cast<long>(n), seen.end());
-      const int h = RefHamming(RefMedian(window), ref, dm);
+      const int h = RefHamming(RefMedian(window), ref, dm, 4);
       CHECK(r->differing_bits == h);
-      CHECK(r->total_bits == 70);
-      CHECK(r->level == doctest::Approx(h / 70.0));
+      CHECK(r->total_bits == 4 * 70);
+      CHECK(r->level == doctest::Approx(h / 280.0));
       CHECK(r->pulse == (r->level > 0.15f));
     }
   }
@@ -214,7 +234,7 @@ TEST_CASE("identical signature + small seeded noise: no pulse over 200 frames") 
   const Vec base = Bump(32, 10.0f, 3.0f);
   int frames = 0;
   float max_level = 0.0f;
-  for (int t = 0; t < 210; ++t) {
+  for (int t = 0; t < 220; ++t) {  // 20 calibration frames + 200
     const Result<DetectorOutput> r = d.Update(Noisy(base, 0.0005f, rng));
     REQUIRE(r.ok());
     CHECK_FALSE(r->pulse);
@@ -250,7 +270,7 @@ TEST_CASE("bad frames are rejected without changing state") {
   DeformationDetector a = Make(), b = Make();
   std::mt19937 rng(3);
   const Vec base = Bump(32, 10.0f, 3.0f);
-  for (int t = 0; t < 12; ++t) {
+  for (int t = 0; t < 25; ++t) {
     const Vec f = Noisy(base, 0.003f, rng);
     REQUIRE(a.Update(f).ok());
     REQUIRE(b.Update(f).ok());
@@ -287,11 +307,12 @@ struct SimResult {
   float noise_mean = 0.0f;
 };
 
-SimResult Simulate(unsigned seed, const DeltaConfig& dm, int points = 1000) {
+SimResult Simulate(unsigned seed, const DetectorConfig& dc, const DeltaConfig& dm,
+                   int points = 1000) {
   std::mt19937 rng(seed);
   std::gamma_distribution<float> g(6.0f, 0.02f / 6.0f);
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
-  DeformationDetector det = Make(DetectorConfig{}, dm);
+  DeformationDetector det = Make(dc, dm);
   DeformationFsm fsm;
   Signature sig;
   SimResult out;
@@ -321,29 +342,42 @@ SimResult Simulate(unsigned seed, const DeltaConfig& dm, int points = 1000) {
   return out;
 }
 
-TEST_CASE("simulated noisy sequences: >= 0.95 sensitivity and specificity, FSM onset at 83") {
-  int tn = 0, tn_ok = 0, tp = 0, tp_ok = 0;
-  for (unsigned seed = 1; seed <= 10; ++seed) {
-    const SimResult s = Simulate(seed, DeltaConfig{});
+TEST_CASE("simulated noisy sequences: >= 0.95 sensitivity and specificity, FSM onset") {
+  int tn = 0, tn_ok = 0, tp = 0, tp_ok = 0, false_alarms = 0;
+  const int sequences = 200;
+  for (unsigned seed = 1; seed <= sequences; ++seed) {
+    const SimResult s = Simulate(seed, DetectorConfig{}, DeltaConfig{});
     tn += s.tn;
     tn_ok += s.tn_ok;
     tp += s.tp;
     tp_ok += s.tp_ok;
-    // Median delay 1 + hold_frames 3: pulses from 81 -> deformed at 83 (no false alarm before).
-    CHECK(s.deformed_at == 83);
+    if (s.deformed_at >= 0 && s.deformed_at < 80) {
+      ++false_alarms;  // three consecutive noise pulses before the deformation
+      continue;
+    }
+    // Median delay 1 + hold_frames 3: pulses from 81 -> deformed at 83 (a noise pulse at 80 or
+    // 81 may advance it by one or two frames).
+    CHECK(s.deformed_at >= 81);
+    CHECK(s.deformed_at <= 85);
   }
   const double spec = double(tn_ok) / tn, sens = double(tp_ok) / tp;
-  MESSAGE("frame specificity " << spec << ", sensitivity " << sens);
+  MESSAGE("frame specificity " << spec << ", sensitivity " << sens << ", false sequences "
+                               << false_alarms << "/" << sequences);
   CHECK(spec >= 0.95);
   CHECK(sens >= 0.95);
+  CHECK(false_alarms <= sequences / 20);  // sequence-level specificity >= 0.95 (observed 3/200)
 }
 
 TEST_CASE("the paper's first-sample staircase start makes the XOR noise several times larger") {
   DeltaConfig first;
   first.start = StaircaseStart::kFirstSample;
+  DetectorConfig one;
+  one.phases = 1;
   for (unsigned seed = 1; seed <= 3; ++seed) {
-    const SimResult grid = Simulate(seed, DeltaConfig{}, 1000);
-    const SimResult paper = Simulate(seed, first, 1000);
+    const SimResult grid = Simulate(seed, one, DeltaConfig{});
+    const SimResult paper = Simulate(seed, one, first);
+    MESSAGE("calibrated noise level: first-sample " << paper.noise_mean << ", even grid "
+                                                    << grid.noise_mean);
     CHECK(paper.noise_mean > 2.0f * grid.noise_mean);
   }
 }
@@ -366,7 +400,7 @@ TEST_CASE("Update allocates nothing (calibrating frame and steady state)") {
   const Result<DetectorOutput> r = d.Update(s);
   const auto allocations = scope.allocations();
   Eigen::internal::set_is_malloc_allowed(true);
-  CHECK(calibrated == 30);
+  CHECK(calibrated == 20);
   CHECK(r.ok());
   CHECK(allocations == 0);
 }

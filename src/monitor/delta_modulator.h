@@ -14,8 +14,9 @@
 ///  - kFirstSample (the paper): s_0 = x_0.
 ///  - kEvenGrid: s_0 = the point of the grid {(φ + 2j)·δ : j ∈ ℤ} nearest to x_0, φ =
 ///    grid_offset (default 1/2). Then every staircase, for any signal, lives on the same levels
-///    (φ + L)·δ with L ≡ k (mod 2) at sample k. Two close signals then make the same decisions except where they straddle a level, and
-///    a local disagreement heals within a few samples. With kFirstSample the level grid moves
+///    (φ + L)·δ with L ≡ k (mod 2) at sample k. Two close signals then make the same
+///    decisions except where they straddle a level, and a local disagreement heals within a few
+///    samples. With kFirstSample the level grid moves
 ///    with x_0, so the 1010… phase of flat regions flips with noise in x_0 and XOR distances
 ///    between noisy copies of one signal become large and erratic (see deformation_detector.h).
 ///    φ = 1/2 keeps exact values 0 and 1 (empty bins, CDF tail when 1/δ is an integer) half a

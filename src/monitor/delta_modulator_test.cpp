@@ -98,6 +98,15 @@ TEST_CASE("even-grid start is on the grid, within delta of x0, and independent o
     CHECK(std::fabs(j - std::round(j)) < 1e-6);
   }
   CHECK(DeltaModulator::StartValue(0.3f, Cfg(0.01f, 1)) == static_cast<double>(0.3f));
+  DeltaConfig shifted = Cfg(0.25f, 1, StaircaseStart::kEvenGrid);
+  shifted.grid_offset = 0.25f;  // grid (1/4 + 2j)/4 = 1/16 + j/2
+  CHECK(DeltaModulator::StartValue(0.35f, shifted) == 0.5625);
+  CHECK(DeltaModulator::StartValue(0.3f, shifted) == 0.0625);
+  CHECK(DeltaModulator::StartValue(-0.3f, shifted) == -0.4375);
+  shifted.grid_offset = 1.0f;
+  BitString bits;
+  CHECK(DeltaModulator().Modulate(std::vector<float>(3, 0.0f), shifted, bits).code() ==
+        StatusCode::kInvalidArgument);
   // Two copies of one signal whose first values differ by 0.01 (noise): with the first-sample
   // start the flat tail's 1010 phase flips (every tail bit differs); on the even grid the bits
   // are identical.

@@ -31,7 +31,12 @@
 
 namespace gw {
 
-enum class EventKind : std::uint8_t { kDeformed = 1, kContactLost = 2, kObjectFell = 3, kTrackingLost = 4 };
+enum class EventKind : std::uint8_t {
+  kDeformed = 1,
+  kContactLost = 2,
+  kObjectFell = 3,
+  kTrackingLost = 4,
+};
 
 /// "deformed", "contact-lost", "object-fell", "tracking-lost". Never null.
 const char* EventKindName(EventKind kind);

@@ -102,7 +102,9 @@ TEST_CASE("polynomial fit reproduces an exactly quadratic histogram") {
   cfg.poly_degree = 2;
   Signature p;
   REQUIRE(p.Compute(c, cfg).ok());
-  for (int b = 0; b < bins; ++b) CHECK(p.values()[b] == doctest::Approx(h.values()[b]).epsilon(1e-5));
+  for (int b = 0; b < bins; ++b) {
+    CHECK(p.values()[b] == doctest::Approx(h.values()[b]).epsilon(1e-5));
+  }
   cfg.cumulative = true;  // fit then CDF
   Signature pc;
   REQUIRE(pc.Compute(c, cfg).ok());

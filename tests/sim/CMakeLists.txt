@@ -17,6 +17,8 @@ add_library(gw_sim STATIC ${GW_SIM_SOURCES})
 target_include_directories(gw_sim PUBLIC ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(gw_sim PRIVATE ${GW_WARNINGS})
 target_compile_definitions(gw_sim PRIVATE GW_SIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Same Eigen configuration as src/ (whose headers gw_sim includes): lets tests forbid Eigen heap.
+target_compile_definitions(gw_sim PUBLIC EIGEN_RUNTIME_NO_MALLOC)
 target_link_libraries(gw_sim PUBLIC gw_core gw_kinematics)
 
 gw_add_test(sim_test SOURCES ${GW_SIM_TESTS} DEPS gw_sim)

@@ -188,7 +188,7 @@ Status HandAnimator::Joints(std::span<const float> s_tip, float s_shared, std::s
   }
   for (std::size_t i = 0; i < q.size(); ++i) {
     const float s = joint_tip_[i] >= 0 ? s_tip[static_cast<std::size_t>(joint_tip_[i])] : s_shared;
-    q[i] = q_open_[i] + s * (q_closed_[i] - q_open_[i]);
+    q[i] = (1.0f - s) * q_open_[i] + s * q_closed_[i];  // exact at both ends
   }
   return Status::Ok();
 }

@@ -11,9 +11,14 @@ namespace {
 
 class Rng {
  public:
+  // One 32-bit seed from (seed, frame) through a splitmix64 step (std::seed_seq would
+  // allocate); mt19937's own initialisation spreads it over the state.
   Rng(std::uint32_t seed, std::uint32_t frame) {
-    std::seed_seq seq{seed, frame, 0x6B696E65u};
-    gen_.seed(seq);
+    std::uint64_t x = (static_cast<std::uint64_t>(seed) << 32 | frame) + 0x9E3779B97F4A7C15ull;
+    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+    x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+    x ^= x >> 31;
+    gen_.seed(static_cast<std::uint32_t>(x ^ (x >> 32)));
   }
   // Uniform in [0, 1).
   float Uniform() { return static_cast<float>(gen_() >> 8) * (1.0f / 16777216.0f); }

@@ -9,10 +9,6 @@ namespace {
 
 constexpr float kDegToRad = std::numbers::pi_v<float> / 180.0f;
 
-struct ScreenRect {
-  int u0 = 0, u1 = -1, v0 = 0, v1 = -1;  // inclusive; empty when u1 < u0
-};
-
 // Conservative pixel rectangle of a camera-frame sphere (corners of its bounding box).
 ScreenRect Project(const Sphere& s, const Intrinsics& k) {
   ScreenRect r;
@@ -120,7 +116,8 @@ Status Scene::RenderFrame(std::uint32_t frame, std::span<const Capsule> hand,
   out.Resize(w, h);
 
   const ScreenRect obj_rect = Project(object_.Bound(), k);
-  std::vector<ScreenRect> hand_rects(hand.size());
+  hand_rects_.resize(hand.size());
+  std::vector<ScreenRect>& hand_rects = hand_rects_;
   for (std::size_t i = 0; i < hand.size(); ++i) hand_rects[i] = Project(Bound(hand[i]), k);
 
   for (int v = 0; v < h; ++v) {

@@ -11,7 +11,8 @@
 /// Background: a 1.2 x 0.9 m table slab (grey-brown), a floor 0.75 m below and a back wall.
 /// Hand capsules and fingertip probes are given in the CAMERA frame (what ForwardKinematics
 /// returns with camera_T_base). Shading: Lambert with the light at the camera.
-/// Memory: FrameBuffers are std::vectors sized by Render; per-row scratch lists.
+/// Memory: FrameBuffers are std::vectors sized by Render; scratch lists grow on first use, so
+/// a steady-state Render into an already sized FrameBuffers allocates nothing.
 /// Complexity O(pixels x (background + primitives overlapping the pixel's row range)).
 
 #include <cstdint>
@@ -55,6 +56,11 @@ struct SceneConfig {
   KinectNoiseConfig noise_config;     ///< `noise` and `depth_scale` above override enabled/depth_scale
 };
 
+/// Pixel rectangle (inclusive bounds; empty when u1 < u0).
+struct ScreenRect {
+  int u0 = 0, u1 = -1, v0 = 0, v1 = -1;
+};
+
 class Scene {
  public:
   /// Errors: kInvalidArgument for a non-positive size, fps, distance or depth scale.
@@ -89,6 +95,7 @@ class Scene {
   DeformableObject object_;    // pose = camera_T_object
   KinectNoise noise_;
   std::vector<int> row_active_;
+  std::vector<ScreenRect> hand_rects_;
 };
 
 }  // namespace gw::sim
