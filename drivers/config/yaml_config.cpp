@@ -41,6 +41,7 @@ std::vector<Field> Fields(PipelineConfig& c) {
       {"table.threshold", Kind::kFloat, &c.table.ransac.threshold, "m, RANSAC inlier distance"},
       {"table.seed", Kind::kU32, &c.table.ransac.seed, "RANSAC seed (deterministic)"},
       {"table.min_inliers", Kind::kSize, &c.table.ransac.min_inliers, "fewest inliers for a plane"},
+      {"table.max_score_points", Kind::kSize, &c.table.ransac.max_score_points, "RANSAC scores hypotheses on this many points (0 = all)"},
       {"table.min_fraction", Kind::kFloat, &c.table.min_fraction, "fraction of the crop a table must hold"},
       {"table.keep_above", Kind::kFloat, &c.table.keep_above, "m, extra band above the table removed"},
       {"segmenter.tolerance", Kind::kFloat, &c.segmenter.tolerance, "m, linking distance (floor)"},

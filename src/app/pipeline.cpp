@@ -160,7 +160,8 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
   // Curvature (Eq. 9–11) on P^O.
   if (have_object) {
     const float r = cfg_.curvature.radius;
-    Status s = curvature_index_.Build(object_.span(), r);
+    // Cells of r/2: a query visits 5³ small cells (15.6 r³) instead of 3³ large ones (27 r³).
+    Status s = curvature_index_.Build(object_.span(), 0.5f * r);
     std::size_t n_valid = 0;
     if (s.ok()) {
       curvature_n_ = object_.size();

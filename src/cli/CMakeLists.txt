@@ -1,5 +1,5 @@
 # The composition root: the graspwatch executable (exceptions allowed here: CLI11 uses them).
-add_executable(graspwatch main.cpp pipeline_host.cpp config_command.cpp bench_command.cpp
+add_executable(graspwatch main.cpp pipeline_host.cpp sim_source.cpp config_command.cpp bench_command.cpp
                demo_command.cpp)
 target_compile_options(graspwatch PRIVATE ${GW_WARNINGS})
 target_compile_definitions(graspwatch PRIVATE GW_VERSION="${PROJECT_VERSION}"

@@ -1,6 +1,7 @@
 #include "geometry/plane_ransac.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
 #include "geometry/sym_eigen3.h"
@@ -43,9 +44,11 @@ struct PlaneD {
   double d = 0.0;
 };
 
-std::size_t CountInliers(std::span<const Point> pts, const PlaneD& pl, double threshold) {
+std::size_t CountInliers(std::span<const Point> pts, const PlaneD& pl, double threshold,
+                         std::size_t stride = 1) {
   std::size_t count = 0;
-  for (const Point& p : pts) {
+  for (std::size_t i = 0; i < pts.size(); i += stride) {
+    const Point& p = pts[i];
     if (!Usable(p)) continue;
     count += std::abs(pl.n.dot(p.p.cast<double>()) + pl.d) <= threshold ? 1u : 0u;
   }
@@ -120,6 +123,10 @@ Result<Plane> FitPlaneRansac(std::span<const Point> pts, const RansacConfig& cfg
     return false;
   };
 
+  const std::size_t stride =
+      cfg.max_score_points == 0
+          ? 1
+          : std::max<std::size_t>(1, (pts.size() + cfg.max_score_points - 1) / cfg.max_score_points);
   PlaneD best{};
   std::size_t best_count = 0;
   bool found = false;
@@ -136,14 +143,14 @@ Result<Plane> FitPlaneRansac(std::span<const Point> pts, const RansacConfig& cfg
     if (!(len > 1e-9 * ab.norm() * ac.norm())) continue;
     nrm /= len;
     const PlaneD h{nrm, -nrm.dot(pa)};
-    const std::size_t count = CountInliers(pts, h, threshold);
+    const std::size_t count = CountInliers(pts, h, threshold, stride);
     if (!found || count > best_count) {
       best = h;
       best_count = count;
       found = true;
     }
   }
-  if (!found || best_count < 3) {
+  if (!found || (best_count < 3 && stride == 1)) {
     return Unavailable("FitPlaneRansac: no non-degenerate plane in %d iterations", cfg.iterations);
   }
 

@@ -23,6 +23,10 @@ struct RansacConfig {
   float threshold = 0.01f;  ///< inlier band half-width (m)
   std::uint32_t seed = 1;
   std::size_t min_inliers = 50;
+  /// Hypotheses are scored on an evenly strided subset of at most this many points (0 = all);
+  /// the least-squares refit and the reported inlier count use every point. Scoring is RANSAC's
+  /// O(n) inner loop; 2048 points rank candidate planes by inlier fraction to about 1 %.
+  std::size_t max_score_points = 2048;
 };
 
 /// Deterministic (seeded xorshift) RANSAC on valid points, then least-squares refit on the

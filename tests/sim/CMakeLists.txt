@@ -1,17 +1,9 @@
 # gw_sim: deterministic RGB-D scene simulator for the tests (not frame-path code: it may use
 # std::vector / std::string, but reports errors through gw::Status like the core).
-set(GW_SIM_SOURCES camera.cpp primitives.cpp objects.cpp kinect_noise.cpp scene.cpp)
-set(GW_SIM_TESTS primitives_test.cpp kinect_noise_test.cpp scene_test.cpp objects_test.cpp)
-foreach(f hand_animator.cpp sequence.cpp)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${f})
-    list(APPEND GW_SIM_SOURCES ${f})
-  endif()
-endforeach()
-foreach(f hand_animator_test.cpp sequence_test.cpp)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${f})
-    list(APPEND GW_SIM_TESTS ${f})
-  endif()
-endforeach()
+set(GW_SIM_SOURCES camera.cpp primitives.cpp objects.cpp kinect_noise.cpp scene.cpp
+    hand_animator.cpp sequence.cpp)
+set(GW_SIM_TESTS primitives_test.cpp objects_test.cpp kinect_noise_test.cpp scene_test.cpp
+    hand_animator_test.cpp sequence_test.cpp)
 
 add_library(gw_sim STATIC ${GW_SIM_SOURCES})
 target_include_directories(gw_sim PUBLIC ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/src)

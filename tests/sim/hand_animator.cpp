@@ -38,8 +38,9 @@ HandSetup DefaultHandSetup(HandKind kind) {
     s.palm_link = "palm";
     s.thumb = 0;
     // Fingers (joint_0..11: index 0-3, middle 4-7, ring 8-11) curl towards the palm side
-    // (+x of the palm frame); the thumb (12-15) is rotated into opposition (12 at its upper
-    // limit) and flexes up (+z) under them: a pinch whose closing axis is the palm's z.
+    // (+x of the palm frame) and come down to ~9 cm in front of the palm; the thumb (12-15) is
+    // rotated into opposition (12 at its upper limit) and rises along +z under them: a pinch
+    // whose closing axis is the palm's z.
     for (int f = 0; f < 3; ++f) {
       const std::string b = "joint_";
       s.open.push_back({b + std::to_string(4 * f + 1) + ".0", 0.1f});
