@@ -21,7 +21,17 @@
     back by +0.9599 so the little finger is straight at zero; THJ5 (0,0,-1), THJ4/THJ3 (0,1,0),
     THJ2/THJ1 (1,0,0).
 
-  Simplified: no meshes, collision, inertia or transmissions; no rh_ prefix on link names; the
+  Collision (the hand's body, used to remove the hand's own points from the depth cloud and
+  rendered by the test scene simulator, tests/sim/hand_animator.cpp): NOT the original's meshes
+  but the simulator's simple body model, sized to approximate the real hand: per link a cylinder
+  of radius 9 mm along its bone (link origin -> child link origin, zero-length bones omitted;
+  forearm and wrist included, the palm carries the bones to the finger bases), a 10 mm sphere at
+  each *_tip link, and on the palm three r 15 mm cylinders (palm body) plus an r 35 mm wrist /
+  forearm stub below it. graspwatch models a <cylinder> as a capsule of the same radius and
+  length (round caps add the radius at both ends), so each cylinder is the capsule the
+  simulator draws.
+
+  Simplified: no meshes, visual, inertia or transmissions; no rh_ prefix on link names; the
   root link is "forearm"; fingertips are links of their own (ff_tip, mf_tip, rf_tip, lf_tip,
   th_tip) on fixed joints. J1 and J2 of FF/MF/RF/LF are INDEPENDENT revolute joints (no <mimic>):
   the hand's controllers couple them (J0 = J1 + J2) but its joint sensors report J1 and J2
@@ -29,9 +39,56 @@
   summary: written as 0 (graspwatch ignores them). Angles in radians (deg * pi / 180).
 -->
 <robot name="shadow_hand_e_right">
-  <link name="forearm"/>
-  <link name="wrist"/>
-  <link name="palm"/>
+  <link name="forearm">
+    <collision><!-- bone to wrist -->
+      <origin xyz="0 -0.005 0.106505" rpy="0 0.04691170944 -1.570796327"/>
+      <geometry><cylinder radius="0.009" length="0.2132446016"/></geometry>
+    </collision>
+  </link>
+  <link name="wrist">
+    <collision><!-- bone to palm -->
+      <origin xyz="0 0 0.017" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.009" length="0.034"/></geometry>
+    </collision>
+  </link>
+  <link name="palm">
+    <collision><!-- palm body, little/ring side -->
+      <origin xyz="-0.024 0 0.05" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.015" length="0.07"/></geometry>
+    </collision>
+    <collision><!-- palm body, middle -->
+      <origin xyz="0 0 0.05" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.015" length="0.07"/></geometry>
+    </collision>
+    <collision><!-- palm body, first finger side -->
+      <origin xyz="0.024 0 0.05" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.015" length="0.07"/></geometry>
+    </collision>
+    <collision><!-- wrist stub -->
+      <origin xyz="0 0 -0.115" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.035" length="0.17"/></geometry>
+    </collision>
+    <collision><!-- bone to ffknuckle -->
+      <origin xyz="0.0165 0 0.0475" rpy="0 0.3343285074 0"/>
+      <geometry><cylinder radius="0.009" length="0.1005683847"/></geometry>
+    </collision>
+    <collision><!-- bone to mfknuckle -->
+      <origin xyz="0.0055 0 0.0495" rpy="0 0.1106572212 0"/>
+      <geometry><cylinder radius="0.009" length="0.09960923652"/></geometry>
+    </collision>
+    <collision><!-- bone to rfknuckle -->
+      <origin xyz="-0.0055 0 0.0475" rpy="0 0.115276126 3.141592654"/>
+      <geometry><cylinder radius="0.009" length="0.09563472173"/></geometry>
+    </collision>
+    <collision><!-- bone to lfmetacarpal -->
+      <origin xyz="-0.0165 0 0.010355" rpy="0 1.010346925 3.141592654"/>
+      <geometry><cylinder radius="0.009" length="0.03896028876"/></geometry>
+    </collision>
+    <collision><!-- bone to thbase -->
+      <origin xyz="0.017 -0.00429 0.0145" rpy="0 0.8797987487 -0.247191967"/>
+      <geometry><cylinder radius="0.009" length="0.0455040262"/></geometry>
+    </collision>
+  </link>
   <joint name="rh_WRJ2" type="revolute">
     <parent link="forearm"/>
     <child link="wrist"/>
@@ -49,10 +106,29 @@
 
   <!-- first finger -->
   <link name="ffknuckle"/>
-  <link name="ffproximal"/>
-  <link name="ffmiddle"/>
-  <link name="ffdistal"/>
-  <link name="ff_tip"/>
+  <link name="ffproximal">
+    <collision><!-- bone to ffmiddle -->
+      <origin xyz="0 0 0.0225" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.009" length="0.045"/></geometry>
+    </collision>
+  </link>
+  <link name="ffmiddle">
+    <collision><!-- bone to ffdistal -->
+      <origin xyz="0 0 0.0125" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.009" length="0.025"/></geometry>
+    </collision>
+  </link>
+  <link name="ffdistal">
+    <collision><!-- bone to ff_tip -->
+      <origin xyz="0 0 0.013" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.009" length="0.026"/></geometry>
+    </collision>
+  </link>
+  <link name="ff_tip">
+    <collision><!-- fingertip sphere -->
+      <geometry><sphere radius="0.01"/></geometry>
+    </collision>
+  </link>
   <joint name="rh_FFJ4" type="revolute">
     <parent link="palm"/>
     <child link="ffknuckle"/>
@@ -89,10 +165,29 @@
 
   <!-- middle finger -->
   <link name="mfknuckle"/>
-  <link name="mfproximal"/>
-  <link name="mfmiddle"/>
-  <link name="mfdistal"/>
-  <link name="mf_tip"/>
+  <link name="mfproximal">
+    <collision><!-- bone to mfmiddle -->
+      <origin xyz="0 0 0.0225" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.009" length="0.045"/></geometry>
+    </collision>
+  </link>
+  <link name="mfmiddle">
+    <collision><!-- bone to mfdistal -->
+      <origin xyz="0 0 0.0125" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.009" length="0.025"/></geometry>
+    </collision>
+  </link>
+  <link name="mfdistal">
+    <collision><!-- bone to mf_tip -->
+      <origin xyz="0 0 0.013" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.009" length="0.026"/></geometry>
+    </collision>
+  </link>
+  <link name="mf_tip">
+    <collision><!-- fingertip sphere -->
+      <geometry><sphere radius="0.01"/></geometry>
+    </collision>
+  </link>
   <joint name="rh_MFJ4" type="revolute">
     <parent link="palm"/>
     <child link="mfknuckle"/>
@@ -129,10 +224,29 @@
 
   <!-- ring finger -->
   <link name="rfknuckle"/>
-  <link name="rfproximal"/>
-  <link name="rfmiddle"/>
-  <link name="rfdistal"/>
-  <link name="rf_tip"/>
+  <link name="rfproximal">
+    <collision><!-- bone to rfmiddle -->
+      <origin xyz="0 0 0.0225" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.009" length="0.045"/></geometry>
+    </collision>
+  </link>
+  <link name="rfmiddle">
+    <collision><!-- bone to rfdistal -->
+      <origin xyz="0 0 0.0125" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.009" length="0.025"/></geometry>
+    </collision>
+  </link>
+  <link name="rfdistal">
+    <collision><!-- bone to rf_tip -->
+      <origin xyz="0 0 0.013" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.009" length="0.026"/></geometry>
+    </collision>
+  </link>
+  <link name="rf_tip">
+    <collision><!-- fingertip sphere -->
+      <geometry><sphere radius="0.01"/></geometry>
+    </collision>
+  </link>
   <joint name="rh_RFJ4" type="revolute">
     <parent link="palm"/>
     <child link="rfknuckle"/>
@@ -168,7 +282,12 @@
   </joint>
 
   <!-- little finger: metacarpal (LFJ5) then a standard finger -->
-  <link name="lfmetacarpal"/>
+  <link name="lfmetacarpal">
+    <collision><!-- bone to lfknuckle -->
+      <origin xyz="0.026986375 0 0.018897315" rpy="0 0.9598999637 0"/>
+      <geometry><cylinder radius="0.009" length="0.06588999772"/></geometry>
+    </collision>
+  </link>
   <joint name="rh_LFJ5" type="revolute">
     <parent link="palm"/>
     <child link="lfmetacarpal"/>
@@ -177,10 +296,29 @@
     <limit lower="0.000000" upper="0.785398" effort="0" velocity="0"/>
   </joint>
   <link name="lfknuckle"/>
-  <link name="lfproximal"/>
-  <link name="lfmiddle"/>
-  <link name="lfdistal"/>
-  <link name="lf_tip"/>
+  <link name="lfproximal">
+    <collision><!-- bone to lfmiddle -->
+      <origin xyz="0 0 0.0225" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.009" length="0.045"/></geometry>
+    </collision>
+  </link>
+  <link name="lfmiddle">
+    <collision><!-- bone to lfdistal -->
+      <origin xyz="0 0 0.0125" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.009" length="0.025"/></geometry>
+    </collision>
+  </link>
+  <link name="lfdistal">
+    <collision><!-- bone to lf_tip -->
+      <origin xyz="0 0 0.013" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.009" length="0.026"/></geometry>
+    </collision>
+  </link>
+  <link name="lf_tip">
+    <collision><!-- fingertip sphere -->
+      <geometry><sphere radius="0.01"/></geometry>
+    </collision>
+  </link>
   <joint name="rh_LFJ4" type="revolute">
     <parent link="lfmetacarpal"/>
     <child link="lfknuckle"/>
@@ -217,11 +355,30 @@
 
   <!-- thumb -->
   <link name="thbase"/>
-  <link name="thproximal"/>
+  <link name="thproximal">
+    <collision><!-- bone to thhub -->
+      <origin xyz="0 0 0.019" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.009" length="0.038"/></geometry>
+    </collision>
+  </link>
   <link name="thhub"/>
-  <link name="thmiddle"/>
-  <link name="thdistal"/>
-  <link name="th_tip"/>
+  <link name="thmiddle">
+    <collision><!-- bone to thdistal -->
+      <origin xyz="0 0 0.016" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.009" length="0.032"/></geometry>
+    </collision>
+  </link>
+  <link name="thdistal">
+    <collision><!-- bone to th_tip -->
+      <origin xyz="0 0 0.01375" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.009" length="0.0275"/></geometry>
+    </collision>
+  </link>
+  <link name="th_tip">
+    <collision><!-- fingertip sphere -->
+      <geometry><sphere radius="0.01"/></geometry>
+    </collision>
+  </link>
   <joint name="rh_THJ5" type="revolute">
     <parent link="palm"/>
     <child link="thbase"/>

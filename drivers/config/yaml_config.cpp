@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -36,7 +37,8 @@ std::vector<Field> Fields(PipelineConfig& c) {
       {"crop.veil_rel", Kind::kFloat, &c.crop.veil_rel, "x z, relative veil threshold"},
       {"crop.min_z", Kind::kFloat, &c.crop.min_z, "m, nearest valid reading"},
       {"crop.max_z", Kind::kFloat, &c.crop.max_z, "m, farthest valid reading"},
-      {"hand_filter.margin", Kind::kFloat, &c.hand_margin, "m, points this close to a hand link are removed"},
+      {"hand_filter.margin", Kind::kFloat, &c.hand_filter.margin, "m beyond the hand's collision surface: the hand's points"},
+      {"hand_filter.bone_radius", Kind::kFloat, &c.hand_filter.bone_radius, "m, bone capsules for a URDF without collision geometry"},
       {"table.iterations", Kind::kInt, &c.table.ransac.iterations, "RANSAC iterations"},
       {"table.threshold", Kind::kFloat, &c.table.ransac.threshold, "m, RANSAC inlier distance"},
       {"table.seed", Kind::kU32, &c.table.ransac.seed, "RANSAC seed (deterministic)"},
@@ -47,6 +49,8 @@ std::vector<Field> Fields(PipelineConfig& c) {
       {"segmenter.tolerance", Kind::kFloat, &c.segmenter.tolerance, "m, linking distance (floor)"},
       {"segmenter.leaf_factor", Kind::kFloat, &c.segment_leaf_factor, "linking distance >= this x voxel leaf"},
       {"segmenter.min_points", Kind::kSize, &c.segmenter.min_points, "fewest points of an object"},
+      {"segmenter.min_cluster", Kind::kSize, &c.segmenter.min_cluster, "smallest cluster merged into the object"},
+      {"segmenter.touch_distance", Kind::kFloat, &c.segmenter.touch_distance, "m, a cluster this close to a hand link touches it"},
       {"segmenter.max_seed_distance", Kind::kFloat, &c.segmenter.max_seed_distance, "m, seed point to hand centroid"},
       {"curvature.radius", Kind::kFloat, &c.curvature.radius, "m, PCA neighbourhood radius r"},
       {"curvature.min_neighbors", Kind::kInt, &c.curvature.min_neighbors, "fewest neighbours for a curvature"},
@@ -76,6 +80,13 @@ std::vector<Field> Fields(PipelineConfig& c) {
       {"capacity.max_voxels", Kind::kSize, &c.capacity.max_voxels, "voxels of the scene"},
       {"capacity.max_object_points", Kind::kSize, &c.capacity.max_object_points, "points of the object"},
   };
+}
+
+// The shortest text that reads back as the same float (0.02, not 0.0199999996).
+std::string ShortestFloat(float v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
+  return std::string(buf, r.ptr);
 }
 
 std::string Where(const YAML::Node& n) {
@@ -247,7 +258,7 @@ std::string DumpConfig(const DeploymentConfig& cfg) {
   for (std::size_t i = 0; i < copy.fingertip_links.size(); ++i) o << (i ? ", " : "") << copy.fingertip_links[i];
   o << "]\n  palm: " << copy.palm_link << "\n  camera_T_base: [";
   const Eigen::Matrix4f m = copy.pipeline.camera_T_base.matrix();
-  for (int i = 0; i < 16; ++i) o << (i ? ", " : "") << m(i / 4, i % 4);
+  for (int i = 0; i < 16; ++i) o << (i ? ", " : "") << ShortestFloat(m(i / 4, i % 4));
   o << "]  # row-major 4x4, camera <- hand base (Eq. 3)\n";
   std::string section;
   o.precision(9);
@@ -260,7 +271,7 @@ std::string DumpConfig(const DeploymentConfig& cfg) {
     }
     o << "  " << p.substr(p.find('.') + 1) << ": ";
     switch (f.kind) {
-      case Kind::kFloat: o << *static_cast<float*>(f.ptr); break;
+      case Kind::kFloat: o << ShortestFloat(*static_cast<float*>(f.ptr)); break;
       case Kind::kBool: o << (*static_cast<bool*>(f.ptr) ? "true" : "false"); break;
       case Kind::kInt: o << *static_cast<int*>(f.ptr); break;
       case Kind::kU16: o << *static_cast<std::uint16_t*>(f.ptr); break;

@@ -55,5 +55,13 @@ TEST_CASE("missing file is kUnavailable") {
   CHECK(LoadConfigFile("/nonexistent/gw.yaml", Base()).status().code() == StatusCode::kUnavailable);
 }
 
+TEST_CASE("the shipped board/graspwatch.yaml is valid and states the built-in defaults") {
+  const std::string share = std::string(GW_SOURCE_DIR) + "/board";
+  const DeploymentConfig defaults = DefaultDeploymentConfig(share);
+  Result<DeploymentConfig> shipped = LoadConfigFile(share + "/graspwatch.yaml", DeploymentConfig{});
+  REQUIRE_MESSAGE(shipped.ok(), shipped.status().message());
+  CHECK(DumpConfig(*shipped) == DumpConfig(defaults));
+}
+
 }  // namespace
 }  // namespace gw

@@ -117,8 +117,6 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
     out.counts.dropped += cs.dropped;
     lap(Stage::kCrop);
     if (s.ok() || s.code() == StatusCode::kResourceExhausted) {
-      out.counts.hand_removed = static_cast<std::uint32_t>(RemoveHandPoints(pose_, cfg_.hand_margin, crop_));
-      lap(Stage::kHandFilter);
       s = voxel_grid_.Filter(crop_.span(), ws->leaf, voxels_);
       note(s);
       out.counts.dropped += static_cast<std::uint32_t>(voxel_grid_.dropped());
@@ -131,10 +129,18 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
         out.counts.table_removed = static_cast<std::uint32_t>(table->removed);
       }
       lap(Stage::kTable);
+      // Hand points are marked after voxelisation and table removal: the same test on a tenth of
+      // the points. They stay in the scene as bridges for the segmenter.
+      out.counts.hand_marked = static_cast<std::uint32_t>(MarkHandPoints(pose_, cfg_.hand_filter, voxels_));
+      lap(Stage::kHandFilter);
       SegmenterConfig sc = cfg_.segmenter;
       sc.tolerance = std::max(sc.tolerance, cfg_.segment_leaf_factor * ws->leaf);
       segmenter_.set_config(sc);
-      s = segmenter_.Segment(voxels_.span(), ws->centre, object_);
+      SegmentationHints hints;
+      hints.seed = ws->centre;
+      hints.hand_segments = pose_.segments.span();
+      hints.fingertips = pose_.fingertips.span();
+      s = segmenter_.Segment(voxels_.span(), hints, object_);
       note(s);
       have_object = (s.ok() || s.code() == StatusCode::kResourceExhausted) && !object_.empty();
       out.counts.object = static_cast<std::uint32_t>(object_.size());

@@ -3,7 +3,7 @@
 /// Pipeline: one RGB-D frame + one joint sample in, the paper's measurements and the grasp
 /// events out (Fig. 3's whole chain), with every buffer sized at construction.
 ///
-///   depth ─▶ HandCrop ─▶ hand links out ─▶ VoxelGrid ─▶ table out ─▶ ObjectSegmenter ─▶ P^O
+///   depth ─▶ HandCrop ─▶ VoxelGrid ─▶ table out ─▶ hand points marked ─▶ ObjectSegmenter ─▶ P^O
 ///   joints ─▶ ForwardKinematics ─▶ Workspace, HandHull            │
 ///   P^O ─▶ ObjectHull, Intersection ─┐     P^O ─▶ curvature ─▶ Signature ─▶ DeformationDetector
 ///                                    └──────▶ GraspEvaluation ◀── DeformationFsm ◀┘
@@ -33,7 +33,7 @@ namespace gw {
 using NowFn = std::uint64_t (*)();
 
 enum class Stage : std::uint8_t {
-  kKinematics, kCrop, kHandFilter, kVoxel, kTable, kSegment, kHulls, kCurvature, kMonitor, kCount
+  kKinematics, kCrop, kVoxel, kTable, kHandFilter, kSegment, kHulls, kCurvature, kMonitor, kCount
 };
 inline constexpr std::size_t kStageCount = static_cast<std::size_t>(Stage::kCount);
 /// "kinematics", "crop", ...
@@ -47,7 +47,7 @@ struct FrameInput {
 };
 
 struct FrameCounts {
-  std::uint32_t crop = 0, hand_removed = 0, voxels = 0, table_removed = 0, object = 0,
+  std::uint32_t crop = 0, hand_marked = 0, voxels = 0, table_removed = 0, object = 0,
                 curvature_valid = 0, dropped = 0;
 };
 

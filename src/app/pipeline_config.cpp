@@ -25,7 +25,8 @@ Status ValidatePipelineConfig(const PipelineConfig& c) {
   if (!(w.leaf_fraction > 0.0f) || w.leaf_fraction > 1.0f) return InvalidArgument("workspace.leaf_fraction must be in (0, 1]");
   if (!(w.min_leaf > 0.0f)) return InvalidArgument("workspace.min_leaf must be > 0");
   GW_RETURN_IF_ERROR(ValidateCropConfig(c.crop));
-  if (!(c.hand_margin >= 0.0f) || c.hand_margin > 0.1f) return InvalidArgument("hand_margin must be in [0, 0.1] m");
+  if (!(c.hand_filter.margin >= 0.0f) || c.hand_filter.margin > 0.1f) return InvalidArgument("hand_filter.margin must be in [0, 0.1] m");
+  if (!(c.hand_filter.bone_radius >= 0.0f) || c.hand_filter.bone_radius > 0.1f) return InvalidArgument("hand_filter.bone_radius must be in [0, 0.1] m");
   GW_RETURN_IF_ERROR(ValidateTableConfig(c.table));
   GW_RETURN_IF_ERROR(ValidateSegmenterConfig(c.segmenter));
   if (!(c.segment_leaf_factor >= 1.0f) || c.segment_leaf_factor > 20.0f) return InvalidArgument("segment_leaf_factor must be in [1, 20]");

@@ -16,6 +16,7 @@
 #include "monitor/signature.h"
 #include "perception/euclidean_segmenter.h"
 #include "perception/hand_crop.h"
+#include "perception/hand_link_filter.h"
 #include "perception/table_removal.h"
 #include "perception/workspace.h"
 
@@ -39,7 +40,7 @@ struct PipelineConfig {
   Eigen::Isometry3f camera_T_base = Eigen::Isometry3f::Identity();
   WorkspaceConfig workspace;
   CropConfig crop;
-  float hand_margin = 0.012f;  ///< m: points this close to a hand link are the hand's
+  HandFilterConfig hand_filter;  ///< which points are the hand's own
   TableConfig table;
   SegmenterConfig segmenter;
   float segment_leaf_factor = 2.5f;  ///< linking distance >= this × voxel leaf

@@ -84,7 +84,8 @@ struct Fixture {
     REQUIRE(HandModel::Parse(HandUrdf(), model).ok());
     const std::string_view tips[] = {"tip0", "tip1", "tip2"};
     REQUIRE(model.SetKeyLinks(tips, "palm").ok());
-    cfg.hand_margin = 0.006f;
+    cfg.hand_filter.margin = 0.002f;  // the probe hand has no body: bones of bone_radius
+    cfg.hand_filter.bone_radius = 0.004f;
     Arena sizing;
     REQUIRE(pipeline.Init(cfg, model, sizing).ok());
     sized = sizing.used();

@@ -13,6 +13,7 @@ struct DemoOptions {
   std::string config;
   SimOptions sim;
   bool quiet = false;
+  bool verbose = false;
 };
 
 int Run(const DemoOptions& o) {
@@ -60,6 +61,14 @@ int Run(const DemoOptions& o) {
       std::printf("frame %3d  t=%5.2fs  fsm %s -> %s  (level %.3f, threshold %.3f)\n", i, i / 30.0,
                   FsmStateName(last), FsmStateName(m.fsm), out.detector.level, out.detector.threshold);
     }
+    if (o.verbose) {
+      std::printf("  %3d crop %5u hand %5u vox %5u table -%5u obj %5u curv %5u H %.2e O %.2e I %.2e "
+                  "cmean %.4f level %.3f thr %.3f %s%s\n",
+                  i, out.counts.crop, out.counts.hand_marked, out.counts.voxels, out.counts.table_removed,
+                  out.counts.object, out.counts.curvature_valid, m.hand_volume, m.object_volume,
+                  m.intersection_volume, out.curvature_mean, out.detector.level, out.detector.threshold,
+                  gen.truth(i).deformed ? "D" : "-", out.stage_status.ok() ? "" : out.stage_status.message());
+    }
     last = m.fsm;
     for (const GraspEvent& e : out.events) {
       std::printf("frame %3d  t=%5.2fs  EVENT %-13s deformation %.3f  intersection I/O %.3f\n", i, i / 30.0,
@@ -93,6 +102,7 @@ void AddDemoCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--frames", o->sim.frames, "frames")->capture_default_str();
   cmd->add_option("--seed", o->sim.seed, "simulation seed")->capture_default_str();
   cmd->add_flag("--quiet", o->quiet, "events and the summary only");
+  cmd->add_flag("--verbose,-v", o->verbose, "one line of measurements per frame");
   cmd->callback([o, &exit_code] { exit_code = Run(*o); });
 }
 

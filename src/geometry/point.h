@@ -7,6 +7,10 @@
 
 namespace gw {
 
+/// `Point::valid` values. Geometry treats every non-zero value as a usable point; perception
+/// marks the hand's own points kPointHand so segmentation can bridge through them.
+inline constexpr std::uint8_t kPointInvalid = 0, kPointValid = 1, kPointHand = 2;
+
 /// One 3-D point in the camera frame (metres, x right, y down, z forward) with its colour.
 /// 16 bytes, trivially copyable. `valid == 0` marks an organized-cloud pixel with no reading.
 struct Point {

@@ -72,6 +72,33 @@ Status ForwardKinematics(const HandModel& model, std::span<const float> q,
         out.link_poses[static_cast<std::size_t>(model.tip_link(i))].translation());
   }
   out.palm = out.link_poses[static_cast<std::size_t>(model.palm_link())].translation();
+
+  out.shapes.clear();
+  for (const LinkShape& shape : model.shapes()) {  // at most kMaxShapes: never full
+    PosedShape* p = out.shapes.emplace_back();
+    p->type = shape.type;
+    p->camera_T_shape = out.link_poses[static_cast<std::size_t>(shape.link)] * shape.origin;
+    const Eigen::Vector3f centre = p->camera_T_shape.translation();
+    p->a = centre;
+    p->b = centre;
+    p->radius = 0.0f;
+    p->half_extents = Eigen::Vector3f::Zero();
+    switch (shape.type) {
+      case ShapeType::kCapsule: {
+        const Eigen::Vector3f half_axis = p->camera_T_shape.linear().col(2) * shape.size.y();
+        p->a = centre - half_axis;
+        p->b = centre + half_axis;
+        p->radius = shape.size.x();
+        break;
+      }
+      case ShapeType::kSphere:
+        p->radius = shape.size.x();
+        break;
+      case ShapeType::kBox:
+        p->half_extents = shape.size;
+        break;
+    }
+  }
   if (clamped != nullptr) *clamped = n_clamped;
   return Status::Ok();
 }

@@ -1,15 +1,16 @@
 #pragma once
 /// \file
-/// Forward kinematics of a HandModel: joint values -> fingertip, palm and bone positions in the
-/// camera frame, for cropping the hand out of the point cloud (the hand's own points are not
-/// object points).
+/// Forward kinematics of a HandModel: joint values -> fingertip, palm and bone positions and the
+/// posed <collision> solids in the camera frame, for cropping the hand out of the point cloud
+/// (the hand's own points are not object points; see "kinematics/shape_distance.h").
 ///
 /// Frames: `camera_T_base` maps the model's root link (the hand base: forearm for the Shadow
 /// Hand, palm for the Allegro Hand) into the camera frame; see "kinematics/rig.h" (paper Eq. 3 /
 /// Eq. 15). Every output is camera_T_link = camera_T_base * prod(origin_j * motion_j(q_j)) along
 /// the chain, with motion = rotation about `axis` (revolute/continuous), translation along
 /// `axis` (prismatic) or identity (fixed).
-/// Complexity O(links). Memory: the output only; no allocation, no Eigen heap.
+/// Complexity O(links + shapes). Memory: the output only (sizeof(HandPose) is about 13 KB); no
+/// allocation, no Eigen heap.
 
 #include <cstddef>
 #include <span>
@@ -28,12 +29,27 @@ struct LinkSegment {
   Eigen::Vector3f b = Eigen::Vector3f::Zero();
 };
 
+/// A HandModel LinkShape placed in the camera frame (metres).
+struct PosedShape {
+  ShapeType type = ShapeType::kSphere;
+  /// kCapsule: the axis end points (a at the shape's local z = -half_length, b at +half_length).
+  /// kSphere and kBox: a = b = the centre.
+  Eigen::Vector3f a = Eigen::Vector3f::Zero();
+  Eigen::Vector3f b = Eigen::Vector3f::Zero();
+  float radius = 0.0f;  ///< kCapsule, kSphere; 0 for kBox.
+  /// camera_T_link * link_T_shape, for every type (boxes need it).
+  Eigen::Isometry3f camera_T_shape = Eigen::Isometry3f::Identity();
+  Eigen::Vector3f half_extents = Eigen::Vector3f::Zero();  ///< kBox; zero for the others.
+};
+
 struct HandPose {
   FixedVector<Eigen::Vector3f, kMaxTips> fingertips;  ///< Origins of the tip links, in SetKeyLinks order.
   Eigen::Vector3f palm = Eigen::Vector3f::Zero();     ///< Origin of the palm link.
   /// Every parent->child origin segment longer than kMinSegmentLength, in joint order.
   FixedVector<LinkSegment, kMaxJoints> segments;
   FixedVector<Eigen::Isometry3f, kMaxLinks> link_poses;  ///< camera_T_link, index = link index.
+  /// The model's shapes() posed, same order and count.
+  FixedVector<PosedShape, kMaxShapes> shapes;
 };
 
 /// Segments shorter than this (coincident joint origins such as Shadow J4/J3) are omitted.

@@ -13,6 +13,7 @@
 
 #include "core/alloc_counter.h"
 #include "kinematics/hand_model.h"
+#include "kinematics/shape_distance.h"
 
 namespace gw {
 namespace {
@@ -432,12 +433,144 @@ TEST_CASE("ForwardKinematics makes no allocation (Eigen malloc disallowed)") {
       all_ok = ForwardKinematics(shadow, qs, camera_T_base, pose, &clamped).ok() && all_ok;
       all_ok = ForwardKinematics(allegro, qa, camera_T_base, pose, &clamped).ok() && all_ok;
     }
+    // The hand filter's steady-state use of the posed shapes.
+    float nearest = 1e9f;
+    const Eigen::Vector3f p(0.01f, 0.02f, 0.75f);
+    for (const PosedShape& shape : pose.shapes) nearest = std::min(nearest, DistanceToShape(shape, p));
     const std::uint64_t n = scope.allocations();
     Eigen::internal::set_is_malloc_allowed(true);
     CHECK(n == 0);
+    CHECK(nearest < 0.1f);
   }
   CHECK(all_ok);
   CHECK(pose.fingertips.size() == 4);
+  CHECK(pose.shapes.size() == allegro.shapes().size());
+  CHECK(pose.shapes.size() == 28);
+}
+
+// The posed shape i of `pose` is model shape i carried by its link: camera_T_shape =
+// camera_T_link * link_T_shape, capsule ends at -+half_length along its z, sphere/box centred.
+void CheckShapesAttached(const HandModel& m, const HandPose& pose) {
+  REQUIRE(pose.shapes.size() == m.shapes().size());
+  for (std::size_t i = 0; i < m.shapes().size(); ++i) {
+    const LinkShape& ls = m.shapes()[i];
+    const PosedShape& ps = pose.shapes[i];
+    const Eigen::Isometry3f& camera_T_link = pose.link_poses[static_cast<std::size_t>(ls.link)];
+    CHECK(ps.type == ls.type);
+    CHECK(ps.camera_T_shape.matrix().isApprox((camera_T_link * ls.origin).matrix(), 1e-5f));
+    // Back in the link frame the shape has not moved.
+    const Eigen::Isometry3f link_T_camera = camera_T_link.inverse();
+    const Eigen::Vector3f h(0, 0, ls.type == ShapeType::kCapsule ? ls.size.y() : 0.0f);
+    CheckNear(link_T_camera * ps.a, ls.origin * (-h));
+    CheckNear(link_T_camera * ps.b, ls.origin * h);
+    if (ls.type == ShapeType::kBox) {
+      CHECK(ps.half_extents.isApprox(ls.size));
+      CHECK(ps.radius == 0.0f);
+    } else {
+      CHECK(ps.radius == ls.size.x());
+      CHECK(ps.half_extents.isZero());
+    }
+  }
+}
+
+TEST_CASE("posed shapes follow their links at non-zero angles (the bone capsules stay attached)") {
+  std::mt19937 rng(11);
+  Eigen::Isometry3f camera_T_base = Eigen::Isometry3f::Identity();
+  camera_T_base.linear() =
+      Eigen::AngleAxisf(-1.1f, Eigen::Vector3f(1.0f, 0.4f, -0.2f).normalized()).toRotationMatrix();
+  camera_T_base.translation() = Eigen::Vector3f(-0.05f, 0.1f, 0.6f);
+  for (const HandModel& m : {LoadShadow(), LoadAllegro()}) {
+    std::vector<float> q(m.num_actuated());
+    for (int trial = 0; trial < 10; ++trial) {
+      for (std::size_t i = 0; i < q.size(); ++i) {
+        const Joint& j = m.joints()[static_cast<std::size_t>(m.actuated_joint(i))];
+        q[i] = std::uniform_real_distribution<float>(j.lower, j.upper)(rng);
+      }
+      HandPose pose;
+      REQUIRE(ForwardKinematics(m, q, camera_T_base, pose).ok());
+      CheckShapesAttached(m, pose);
+      // The board/hands bones: each FK segment has a capsule from its parent's origin to its
+      // child's origin; each fingertip a sphere at the tip.
+      for (const LinkSegment& seg : pose.segments) {
+        int found = 0;
+        for (const PosedShape& ps : pose.shapes) {
+          if (ps.type == ShapeType::kCapsule && (ps.a - seg.a).norm() < 1e-5f &&
+              (ps.b - seg.b).norm() < 1e-5f) {
+            ++found;
+          }
+        }
+        CHECK(found == 1);
+      }
+      for (const Eigen::Vector3f& tip : pose.fingertips) {
+        int found = 0;
+        for (const PosedShape& ps : pose.shapes) {
+          if (ps.type == ShapeType::kSphere && (ps.a - tip).norm() < 1e-5f) ++found;
+        }
+        CHECK(found == 1);
+      }
+    }
+  }
+
+  // Hand-computed: Allegro index J0 = 0.3, J1 = pi/2 (as in the test above). The link_1.0 bone
+  // runs from joint_1.0 for 0.054 along Rx(-5deg) Rz(0.3) e_x.
+  const HandModel m = LoadAllegro();
+  std::vector<float> q(16, 0.0f);
+  q[12] = 0.5f;
+  q[0] = 0.3f;
+  q[1] = static_cast<float>(kPi / 2);
+  HandPose pose;
+  REQUIRE(ForwardKinematics(m, q, Eigen::Isometry3f::Identity(), pose).ok());
+  const Eigen::Vector3d j1(0, 0.0435 + 0.0164 * std::sin(kDeg5), -0.001542 + 0.0164 * std::cos(kDeg5));
+  const Eigen::Vector3d dir(std::cos(0.3), std::sin(0.3) * std::cos(kDeg5), -std::sin(0.3) * std::sin(kDeg5));
+  const int link1 = m.FindLink("link_1.0");
+  int n = 0;
+  for (std::size_t i = 0; i < m.shapes().size(); ++i) {
+    if (m.shapes()[i].link != link1) continue;
+    ++n;
+    const PosedShape& ps = pose.shapes[i];
+    REQUIRE(ps.type == ShapeType::kCapsule);
+    CheckNear(ps.a, j1.cast<float>());
+    CheckNear(ps.b, (j1 + 0.054 * dir).cast<float>());
+    CHECK(ps.radius == doctest::Approx(0.0095f));
+    // A point 2 cm beside the middle of the bone is 2 cm - r from the capsule.
+    const Eigen::Vector3d side = dir.cross(Eigen::Vector3d::UnitY()).normalized();
+    const Eigen::Vector3f p = (j1 + 0.027 * dir + 0.02 * side).cast<float>();
+    CHECK(DistanceToShape(ps, p) == doctest::Approx(0.02f - 0.0095f).epsilon(1e-4));
+  }
+  CHECK(n == 1);
+}
+
+TEST_CASE("a box on a revolute link is posed with the link") {
+  const HandModel m = ParseText(R"(<robot name="r">
+    <link name="base"/>
+    <link name="paddle">
+      <collision>
+        <origin xyz="0.1 0 0" rpy="0 0 0.5"/>
+        <geometry><box size="0.04 0.02 0.01"/></geometry>
+      </collision>
+    </link>
+    <joint name="j" type="revolute">
+      <parent link="base"/><child link="paddle"/>
+      <origin xyz="0 0 0.2"/><axis xyz="0 0 1"/><limit lower="-3" upper="3"/>
+    </joint>
+  </robot>)");
+  const std::vector<float> q = {0.7f};
+  HandPose pose;
+  REQUIRE(ForwardKinematics(m, q, Eigen::Isometry3f::Identity(), pose).ok());
+  CheckShapesAttached(m, pose);
+  REQUIRE(pose.shapes.size() == 1);
+  const PosedShape& box = pose.shapes[0];
+  CHECK(box.type == ShapeType::kBox);
+  // Rz(0.7) about (0,0,0.2): the centre is at 0.1 (cos .7, sin .7, 0) + (0, 0, 0.2), the box's x
+  // axis at angle 0.7 + 0.5 = 1.2.
+  CheckNear(box.a, V(0.1 * std::cos(0.7), 0.1 * std::sin(0.7), 0.2));
+  CheckNear(box.b, box.a);
+  CheckNear(box.camera_T_shape.linear().col(0), V(std::cos(1.2), std::sin(1.2), 0), 1e-6f);
+  CHECK(box.half_extents.isApprox(Eigen::Vector3f(0.02f, 0.01f, 0.005f)));
+  // 3 cm beyond the box's +y face, measured along the posed box's y axis.
+  const Eigen::Vector3f p = box.a + 0.04f * box.camera_T_shape.linear().col(1);
+  CHECK(DistanceToShape(box, p) == doctest::Approx(0.03f).epsilon(1e-4));
+  CHECK(DistanceToShape(box, box.a) == 0.0f);
 }
 
 }  // namespace

@@ -27,6 +27,15 @@ const char* JointTypeName(JointType type) {
   return "unknown";
 }
 
+const char* ShapeTypeName(ShapeType type) {
+  switch (type) {
+    case ShapeType::kCapsule: return "capsule";
+    case ShapeType::kSphere: return "sphere";
+    case ShapeType::kBox: return "box";
+  }
+  return "unknown";
+}
+
 std::string_view HandModel::actuated_name(std::size_t i) const {
   if (i >= num_actuated_) return {};
   return joints_[static_cast<std::size_t>(actuated_[i])].name.view();

@@ -8,7 +8,9 @@
 /// Conventions (URDF): a joint's `origin` is parent_link_T_joint (xyz in metres, rpy in radians,
 /// R = Rz(yaw) * Ry(pitch) * Rx(roll)); the child link frame is the joint frame moved by the
 /// joint value along/around `axis` (unit vector in the joint frame).
-/// Memory: sizeof(HandModel) is about 14 KB, all inline. Queries are O(1) or O(links) (Find*).
+/// Body geometry: the links' URDF <collision> shapes (cylinders, spheres, boxes), stored per link
+/// in the link frame (shapes()); ForwardKinematics poses them in the camera frame.
+/// Memory: sizeof(HandModel) is about 20 KB, all inline. Queries are O(1) or O(links) (Find*).
 
 #include <array>
 #include <cstddef>
@@ -26,6 +28,7 @@ inline constexpr std::size_t kMaxLinks = 64;
 inline constexpr std::size_t kMaxJoints = 64;
 inline constexpr std::size_t kMaxNameLen = 48;  ///< Including the terminating NUL.
 inline constexpr std::size_t kMaxTips = 6;
+inline constexpr std::size_t kMaxShapes = 64;  ///< <collision> shapes of the whole hand.
 
 /// A fixed, NUL-terminated name (at most kMaxNameLen - 1 characters).
 struct Name {
@@ -65,10 +68,31 @@ struct Link {
   std::int16_t parent_joint = -1;  ///< Index into HandModel::joints(); -1 for the root.
 };
 
+enum class ShapeType : std::uint8_t { kCapsule, kSphere, kBox };
+
+/// Name of a shape type ("capsule", "sphere", "box"). Never null.
+const char* ShapeTypeName(ShapeType type);
+
+/// One <collision> solid of a link, in the link frame.
+/// A URDF <cylinder radius length> is modelled as a CAPSULE of the same radius whose axis
+/// segment has the cylinder's length: conservative (it contains the cylinder; the hemispherical
+/// caps add up to `radius` beyond each flat end). The hands in board/hands/ are written for that.
+struct LinkShape {
+  std::int16_t link = -1;  ///< Index into HandModel::links().
+  ShapeType type = ShapeType::kSphere;
+  /// link_T_shape from <collision><origin xyz rpy>, R = Rz(yaw) Ry(pitch) Rx(roll).
+  Eigen::Isometry3f origin = Eigen::Isometry3f::Identity();
+  /// kCapsule: (radius, half_length, 0), axis = the shape frame's z from -half_length to
+  /// +half_length. kSphere: (radius, 0, 0), centred at the shape origin. kBox: half extents
+  /// along the shape frame's x, y, z (URDF size / 2), centred at the shape origin.
+  Eigen::Vector3f size = Eigen::Vector3f::Zero();
+};
+
 class HandModel {
  public:
-  /// Parses URDF XML (robot/link/joint/origin/axis/limit/mimic; visual, collision, inertial,
-  /// transmission, gazebo... are ignored) into `out`. Joints are stored in topological order
+  /// Parses URDF XML (robot/link/joint/origin/axis/limit/mimic and link/collision/origin/
+  /// geometry with cylinder/sphere/box; visual, inertial, transmission, gazebo... are ignored;
+  /// collision <mesh> is skipped and counted in skipped_meshes()) into `out`. Joints are stored in topological order
   /// (a joint's parent link is the root or the child of an earlier joint); the actuated order
   /// is URDF document order. The palm link defaults to the root and there are no tips until
   /// SetKeyLinks.
@@ -77,8 +101,12 @@ class HandModel {
   /// joint type, unsupported joint type (floating, planar) or unknown type, missing parent/child,
   /// unknown parent/child link, a link with two parents, cycles, no or more than one root,
   /// bad numbers (non-numeric, wrong count, non-finite), zero axis, lower > upper, missing
-  /// <limit> on revolute/prismatic, bad mimic (unknown, fixed or mimic master).
-  /// kResourceExhausted: "more than 64 links" / "more than 64 joints".
+  /// <limit> on revolute/prismatic, bad mimic (unknown, fixed or mimic master); a <collision>
+  /// without <geometry> or with an empty/unknown geometry, missing or malformed size attributes,
+  /// radius <= 0, negative or non-finite length / box size (these name the link and the line of
+  /// the geometry element).
+  /// kResourceExhausted: "more than 64 links" / "more than 64 joints" / "more than 64 collision
+  /// shapes".
   /// On error `out` is left as an empty model. Start-up only: tinyxml2 allocates internally.
   /// Complexity O(J^2 + L*J) with J joints, L links (both <= 64).
   [[nodiscard]] static Status Parse(std::string_view urdf_xml, HandModel& out);
@@ -113,6 +141,10 @@ class HandModel {
   /// Link index of the palm (the root until SetKeyLinks), -1 for an empty model.
   [[nodiscard]] int palm_link() const { return palm_; }
   [[nodiscard]] bool empty() const { return num_links_ == 0; }
+  /// The <collision> solids of all links, in document order (link by link, then element order).
+  [[nodiscard]] std::span<const LinkShape> shapes() const { return {shapes_.data(), num_shapes_}; }
+  /// Number of <collision><geometry><mesh> elements that were ignored (no mesh support).
+  [[nodiscard]] std::size_t skipped_meshes() const { return skipped_meshes_; }
 
  private:
   friend Status ParseUrdf(std::string_view urdf_xml, HandModel& out);
@@ -122,6 +154,9 @@ class HandModel {
   std::array<Link, kMaxLinks> links_{};
   std::array<std::int16_t, kMaxJoints> actuated_{};  // actuated index -> joint index
   std::array<std::int16_t, kMaxTips> tips_{};
+  std::array<LinkShape, kMaxShapes> shapes_{};
+  std::size_t num_shapes_ = 0;
+  std::size_t skipped_meshes_ = 0;
   std::size_t num_joints_ = 0;
   std::size_t num_links_ = 0;
   std::size_t num_actuated_ = 0;

@@ -77,6 +77,94 @@ Eigen::Isometry3f OriginFromXyzRpy(const double xyz[3], const double rpy[3]) {
   return t;
 }
 
+// Reads a required attribute of N numbers of `e`; `w` is the context (the link, the line of `e`).
+Status ReadRequired(const XMLElement* e, const char* attr, std::span<double> out, const Where& w) {
+  const char* text = e->Attribute(attr);
+  if (text == nullptr) {
+    return InvalidArgument("%s '%s' (line %d): <%s> needs %s=", w.kind, w.name, w.line, e->Name(),
+                           attr);
+  }
+  return ParseNumbers(text, out, w, e->Name(), attr);
+}
+
+// One <collision> of link `link`: appends a shape to `shapes` (or counts a skipped mesh).
+Status ParseCollision(const XMLElement* c, std::int16_t link, const char* link_name,
+                      std::span<LinkShape> shapes, std::size_t& num_shapes,
+                      std::size_t& skipped_meshes) {
+  const Where wc{"link", link_name, c->GetLineNum()};
+  const XMLElement* geometry = c->FirstChildElement("geometry");
+  if (geometry == nullptr) {
+    return InvalidArgument("link '%s' (line %d): <collision> without <geometry>", link_name,
+                           wc.line);
+  }
+  const XMLElement* g = geometry->FirstChildElement();
+  if (g == nullptr) {
+    return InvalidArgument("link '%s' (line %d): empty <geometry>", link_name,
+                           geometry->GetLineNum());
+  }
+  if (g->NextSiblingElement() != nullptr) {
+    return InvalidArgument("link '%s' (line %d): <geometry> holds more than one shape", link_name,
+                           g->NextSiblingElement()->GetLineNum());
+  }
+  const Where w{"link", link_name, g->GetLineNum()};
+  const std::string_view kind(g->Name());
+  if (kind == "mesh") {
+    ++skipped_meshes;
+    return Status::Ok();
+  }
+
+  LinkShape shape;
+  shape.link = link;
+  if (kind == "cylinder") {
+    double radius = 0.0;
+    double length = 0.0;
+    GW_RETURN_IF_ERROR(ReadRequired(g, "radius", std::span<double>(&radius, 1), w));
+    GW_RETURN_IF_ERROR(ReadRequired(g, "length", std::span<double>(&length, 1), w));
+    if (!(radius > 0.0) || !(length >= 0.0)) {
+      return InvalidArgument("link '%s' (line %d): <cylinder radius=%g length=%g> needs radius > 0"
+                             " and length >= 0", link_name, w.line, radius, length);
+    }
+    // Modelled as a capsule with the same axis segment (see LinkShape).
+    shape.type = ShapeType::kCapsule;
+    shape.size = Eigen::Vector3d(radius, 0.5 * length, 0.0).cast<float>();
+  } else if (kind == "sphere") {
+    double radius = 0.0;
+    GW_RETURN_IF_ERROR(ReadRequired(g, "radius", std::span<double>(&radius, 1), w));
+    if (!(radius > 0.0)) {
+      return InvalidArgument("link '%s' (line %d): <sphere radius=%g> needs radius > 0", link_name,
+                             w.line, radius);
+    }
+    shape.type = ShapeType::kSphere;
+    shape.size = Eigen::Vector3d(radius, 0.0, 0.0).cast<float>();
+  } else if (kind == "box") {
+    double size[3] = {0, 0, 0};
+    GW_RETURN_IF_ERROR(ReadRequired(g, "size", size, w));
+    if (!(size[0] >= 0.0) || !(size[1] >= 0.0) || !(size[2] >= 0.0)) {
+      return InvalidArgument("link '%s' (line %d): <box size=\"%g %g %g\"> has a negative size",
+                             link_name, w.line, size[0], size[1], size[2]);
+    }
+    shape.type = ShapeType::kBox;
+    shape.size = (0.5 * Eigen::Vector3d(size[0], size[1], size[2])).cast<float>();
+  } else {
+    return InvalidArgument("link '%s' (line %d): unknown geometry <%.24s> (box, cylinder, sphere, "
+                           "mesh)", link_name, w.line, g->Name());
+  }
+
+  double xyz[3] = {0, 0, 0};
+  double rpy[3] = {0, 0, 0};
+  const XMLElement* origin = c->FirstChildElement("origin");
+  GW_RETURN_IF_ERROR(ReadOptional(origin, "xyz", xyz, wc));
+  GW_RETURN_IF_ERROR(ReadOptional(origin, "rpy", rpy, wc));
+  shape.origin = OriginFromXyzRpy(xyz, rpy);
+
+  if (num_shapes == shapes.size()) {
+    return ResourceExhausted("more than %zu collision shapes (link '%s', line %d)", shapes.size(),
+                             link_name, w.line);
+  }
+  shapes[num_shapes++] = shape;
+  return Status::Ok();
+}
+
 // Resolves <tag link="..."/> of a joint to a link index.
 Status ReadLinkRef(const XMLElement* joint, const char* tag, const HandModel& m, const Where& w,
                    int& out) {
@@ -249,7 +337,13 @@ Status ParseUrdf(std::string_view urdf_xml, HandModel& out) {
                              kMaxNameLen - 1, name);
     }
     link.parent_joint = -1;
+    const auto link_index = static_cast<std::int16_t>(m.num_links_);
     ++m.num_links_;
+    for (const XMLElement* c = e->FirstChildElement("collision"); c != nullptr;
+         c = c->NextSiblingElement("collision")) {
+      GW_RETURN_IF_ERROR(ParseCollision(c, link_index, name, m.shapes_, m.num_shapes_,
+                                        m.skipped_meshes_));
+    }
   }
   if (m.num_links_ == 0) return InvalidArgument("<robot> has no <link>");
 

@@ -2,11 +2,14 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "kinematics/hand_model.h"
@@ -344,6 +347,200 @@ TEST_CASE("SetKeyLinks rejects unknown tip or palm names and keeps the previous 
   const std::string_view seven[] = {"palm", "palm", "palm", "palm", "palm", "palm", "palm"};
   CHECK(m.SetKeyLinks(seven, "palm").code() == StatusCode::kResourceExhausted);
   CHECK(m.num_tips() == 1);
+}
+
+// --- <collision> shapes ---------------------------------------------------------------------
+
+// "<collision>[origin]<geometry>geometry</geometry></collision>".
+std::string Collision(const std::string& geometry, const std::string& origin = "") {
+  return "<collision>" + origin + "<geometry>" + geometry + "</geometry></collision>";
+}
+
+// Line (1-based) of the first occurrence of `what` in `text`.
+int LineOf(const std::string& text, const std::string& what) {
+  const std::size_t at = text.find(what);
+  REQUIRE(at != std::string::npos);
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(at), '\n'));
+}
+
+TEST_CASE("collision elements: cylinder -> capsule, sphere, box, several per link, mesh skipped") {
+  const std::string urdf = Robot(
+      "<link name=\"base\">\n"
+      "  <visual><geometry><box size=\"9 9 9\"/></geometry></visual>\n" +
+      Collision("<cylinder radius=\"0.02\" length=\"0.1\"/>",
+                "<origin xyz=\"0.1 0.2 0.3\" rpy=\"0.5 -0.25 1.5\"/>") + "\n" +
+      Collision("<mesh filename=\"package://hand/palm.stl\"/>") + "\n" +
+      Collision("<box size=\"0.02 0.04 0.06\"/>", "<origin xyz=\"0 0 -0.05\"/>") + "\n"
+      "</link>\n"
+      "<link name=\"tip\">" + Collision("<sphere radius=\"0.012\"/>") + "</link>\n"
+      "<link name=\"bare\"/>\n" +
+      Rev("j", "base", "tip") + Rev("k", "base", "bare"));
+  HandModel m;
+  const Status s = HandModel::Parse(urdf, m);
+  REQUIRE_MESSAGE(s.ok(), s.message());
+  REQUIRE(m.shapes().size() == 3);
+  CHECK(m.skipped_meshes() == 1);
+
+  const LinkShape& cyl = m.shapes()[0];
+  CHECK(cyl.link == m.FindLink("base"));
+  CHECK(cyl.type == ShapeType::kCapsule);
+  CHECK(cyl.size.x() == doctest::Approx(0.02f));
+  CHECK(cyl.size.y() == doctest::Approx(0.05f));  // half the cylinder length
+  CHECK(cyl.size.z() == 0.0f);
+  const Eigen::Matrix3f r = (Eigen::AngleAxisf(1.5f, Eigen::Vector3f::UnitZ()) *
+                             Eigen::AngleAxisf(-0.25f, Eigen::Vector3f::UnitY()) *
+                             Eigen::AngleAxisf(0.5f, Eigen::Vector3f::UnitX()))
+                                .toRotationMatrix();
+  CHECK(cyl.origin.linear().isApprox(r, 1e-6f));
+  CHECK(cyl.origin.translation().isApprox(Eigen::Vector3f(0.1f, 0.2f, 0.3f)));
+
+  const LinkShape& box = m.shapes()[1];  // the mesh in between left no slot
+  CHECK(box.link == m.FindLink("base"));
+  CHECK(box.type == ShapeType::kBox);
+  CHECK(box.size.isApprox(Eigen::Vector3f(0.01f, 0.02f, 0.03f)));  // half extents
+  CHECK(box.origin.linear().isIdentity());
+  CHECK(box.origin.translation().isApprox(Eigen::Vector3f(0, 0, -0.05f)));
+
+  const LinkShape& sph = m.shapes()[2];
+  CHECK(sph.link == m.FindLink("tip"));
+  CHECK(sph.type == ShapeType::kSphere);
+  CHECK(sph.size.x() == doctest::Approx(0.012f));
+  CHECK(sph.origin.matrix().isIdentity());
+  CHECK(std::string_view(ShapeTypeName(ShapeType::kCapsule)) == "capsule");
+  CHECK(std::string_view(ShapeTypeName(ShapeType::kBox)) == "box");
+
+  // A failed parse also clears the shapes.
+  CHECK_FALSE(HandModel::Parse("<robot>", m).ok());
+  CHECK(m.shapes().empty());
+  CHECK(m.skipped_meshes() == 0);
+}
+
+TEST_CASE("bad collision elements fail naming the link and the line") {
+  auto check = [](const std::string& collision, std::vector<std::string_view> parts,
+                  const std::string& line_of) {
+    const std::string urdf = Robot("<link name=\"root\"/>\n<link name=\"finger\">\n" + collision +
+                                   "\n</link>\n" + Rev("j", "root", "finger"));
+    const std::string line = "(line " + std::to_string(LineOf(urdf, line_of)) + ")";
+    parts.push_back("link 'finger'");
+    parts.push_back(line);
+    ExpectError(urdf, StatusCode::kInvalidArgument, parts);
+  };
+  check(Collision("<cylinder radius=\"-0.01\" length=\"0.1\"/>"), {"radius > 0"}, "<cylinder");
+  check(Collision("<cylinder radius=\"0\" length=\"0.1\"/>"), {"radius > 0"}, "<cylinder");
+  check(Collision("<cylinder radius=\"0.01\" length=\"-0.1\"/>"), {"length >= 0"}, "<cylinder");
+  check(Collision("<cylinder radius=\"0.01\"/>"), {"<cylinder> needs length="}, "<cylinder");
+  check(Collision("<cylinder radius=\"0.01 0.02\" length=\"0.1\"/>"), {"bad number", "radius"},
+        "<cylinder");
+  check(Collision("<cylinder radius=\"abc\" length=\"0.1\"/>"), {"bad number"}, "<cylinder");
+  check(Collision("<sphere radius=\"-1\"/>"), {"radius > 0"}, "<sphere");
+  check(Collision("<sphere radius=\"inf\"/>"), {"bad number"}, "<sphere");
+  check(Collision("<sphere/>"), {"needs radius="}, "<sphere");
+  check(Collision("<box size=\"0.1 0.1\"/>"), {"size", "needs 3 numbers"}, "<box");
+  check(Collision("<box size=\"0.1 -0.1 0.1\"/>"), {"negative size"}, "<box");
+  check(Collision("<box/>"), {"needs size="}, "<box");
+  check(Collision("<capsule radius=\"0.1\" length=\"0.1\"/>"), {"unknown geometry <capsule>"},
+        "<capsule");
+  check(Collision("\n<sphere radius=\"0.1\"/>\n<box size=\"1 1 1\"/>"), {"more than one shape"},
+        "<box");
+  check(Collision(""), {"empty <geometry>"}, "<geometry");
+  check("<collision>\n<origin xyz=\"0 0 0\"/></collision>", {"without <geometry>"}, "<collision");
+  check(Collision("<sphere radius=\"0.1\"/>", "<origin xyz=\"0 x 0\"/>"), {"bad number", "xyz"},
+        "<collision");
+}
+
+TEST_CASE("more than kMaxShapes collision shapes is kResourceExhausted") {
+  std::string body;
+  for (std::size_t i = 0; i < kMaxShapes; ++i) body += Collision("<sphere radius=\"0.01\"/>");
+  HandModel m;
+  REQUIRE(HandModel::Parse(Robot("<link name=\"a\">" + body + "</link>"), m).ok());
+  CHECK(m.shapes().size() == kMaxShapes);
+  // Meshes do not use a slot.
+  REQUIRE(HandModel::Parse(Robot("<link name=\"a\">" + body +
+                                 Collision("<mesh filename=\"x.stl\"/>") + "</link>"), m).ok());
+  CHECK(m.skipped_meshes() == 1);
+  ExpectError(Robot("<link name=\"a\">" + body + "</link><link name=\"b\">" +
+                    Collision("<sphere radius=\"0.01\"/>") + "</link>" + Rev("j", "a", "b")),
+              StatusCode::kResourceExhausted, {"more than 64 collision shapes", "link 'b'"});
+}
+
+// Capsule end points of a shape in its link frame.
+std::pair<Eigen::Vector3f, Eigen::Vector3f> CapsuleEnds(const LinkShape& s) {
+  const Eigen::Vector3f h = s.origin.linear().col(2) * s.size.y();
+  return {s.origin.translation() - h, s.origin.translation() + h};
+}
+
+// The board/hands body: every bone (parent origin -> child origin, longer than 1 um) is a
+// capsule of radius link_r on the parent link, each tip link has a sphere of tip_r at its
+// origin, and the palm carries `palm` (a, b, r) capsules. Nothing else.
+void CheckHandBody(const HandModel& m, float link_r, float tip_r,
+                   std::span<const std::string_view> tips,
+                   const std::vector<std::tuple<Eigen::Vector3f, Eigen::Vector3f, float>>& palm) {
+  std::vector<bool> used(m.shapes().size(), false);
+  auto find_capsule = [&](int link, const Eigen::Vector3f& a, const Eigen::Vector3f& b, float r) {
+    for (std::size_t i = 0; i < m.shapes().size(); ++i) {
+      const LinkShape& s = m.shapes()[i];
+      if (used[i] || s.link != link || s.type != ShapeType::kCapsule) continue;
+      const auto [sa, sb] = CapsuleEnds(s);
+      if ((sa - a).norm() < 1e-6f && (sb - b).norm() < 1e-6f && std::fabs(s.size.x() - r) < 1e-7f) {
+        used[i] = true;
+        return true;
+      }
+    }
+    return false;
+  };
+  for (const Joint& j : m.joints()) {
+    const Eigen::Vector3f t = j.origin.translation();
+    if (t.norm() <= 1e-6f) continue;
+    CHECK_MESSAGE(find_capsule(j.parent_link, Eigen::Vector3f::Zero(), t, link_r), "bone of ",
+                  j.name.view());
+  }
+  for (const auto& [a, b, r] : palm) {
+    CHECK_MESSAGE(find_capsule(m.FindLink("palm"), a, b, r), "palm capsule ", a.transpose());
+  }
+  for (std::string_view tip : tips) {
+    bool found = false;
+    for (std::size_t i = 0; i < m.shapes().size(); ++i) {
+      const LinkShape& s = m.shapes()[i];
+      if (used[i] || s.link != m.FindLink(tip) || s.type != ShapeType::kSphere) continue;
+      if (s.origin.translation().norm() < 1e-9f && std::fabs(s.size.x() - tip_r) < 1e-7f) {
+        used[i] = found = true;
+        break;
+      }
+    }
+    CHECK_MESSAGE(found, "tip sphere of ", tip);
+  }
+  for (std::size_t i = 0; i < used.size(); ++i) CHECK_MESSAGE(used[i], "unexpected shape ", i);
+}
+
+TEST_CASE("board/hands collision bodies are the simulator's body model") {
+  using Cap = std::tuple<Eigen::Vector3f, Eigen::Vector3f, float>;
+  {
+    HandModel m;
+    REQUIRE(HandModel::Parse(ReadHand("allegro_hand_v4_right.urdf"), m).ok());
+    CHECK(m.shapes().size() == 28);  // 20 bones + 4 tips + 3 palm + 1 wrist
+    CHECK(m.skipped_meshes() == 0);
+    std::vector<Cap> palm;
+    for (float y : {-0.04f, 0.0f, 0.04f}) {
+      palm.emplace_back(Eigen::Vector3f(-0.012f, y, -0.085f), Eigen::Vector3f(-0.012f, y, -0.008f),
+                        0.017f);
+    }
+    palm.emplace_back(Eigen::Vector3f(-0.012f, 0, -0.17f), Eigen::Vector3f(-0.012f, 0, -0.1f), 0.028f);
+    const std::string_view tips[] = {"link_3.0_tip", "link_7.0_tip", "link_11.0_tip",
+                                     "link_15.0_tip"};
+    CheckHandBody(m, 0.0095f, 0.012f, tips, palm);
+  }
+  {
+    HandModel m;
+    REQUIRE(HandModel::Parse(ReadHand("shadow_hand_e_right.urdf"), m).ok());
+    CHECK(m.shapes().size() == 32);  // 23 non-zero bones + 5 tips + 3 palm + 1 wrist
+    std::vector<Cap> palm;
+    for (float x : {-0.024f, 0.0f, 0.024f}) {
+      palm.emplace_back(Eigen::Vector3f(x, 0, 0.015f), Eigen::Vector3f(x, 0, 0.085f), 0.015f);
+    }
+    palm.emplace_back(Eigen::Vector3f(0, 0, -0.2f), Eigen::Vector3f(0, 0, -0.03f), 0.035f);
+    const std::string_view tips[] = {"ff_tip", "mf_tip", "rf_tip", "lf_tip", "th_tip"};
+    CheckHandBody(m, 0.009f, 0.01f, tips, palm);
+  }
 }
 
 }  // namespace

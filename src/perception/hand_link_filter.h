@@ -1,10 +1,13 @@
 #pragma once
 /// \file
-/// Removes the points that belong to the hand itself (paper Sec. 3.2): every point closer than
-/// `margin` to one of the hand's link segments (a capsule per bone, from forward kinematics) or to a
-/// fingertip.
+/// Finds the points that belong to the hand itself (paper Sec. 3.2: points near the hand's links).
+/// The hand's body is the model's collision geometry posed by forward kinematics
+/// (`HandPose::shapes`: capsules, spheres, boxes); a point within `margin` of that solid is the
+/// hand's. A model without collision geometry falls back to capsules of `bone_radius` around the
+/// bones and spheres of the same radius at the fingertips.
 ///
-/// In place, order-preserving. O(points × segments); no allocation.
+/// Points are marked (valid = kPointHand), not removed, so that segmentation still knows where
+/// the fingers are. In place. O(points × shapes), with a bounding-box cull; no allocation.
 
 #include <cstddef>
 
@@ -14,12 +17,17 @@
 
 namespace gw {
 
+struct HandFilterConfig {
+  float margin = 0.008f;       ///< m beyond the hand's surface (sensor noise + veil pixels)
+  float bone_radius = 0.010f;  ///< m; only for models without collision geometry
+};
+
 /// Squared distance from p to the segment [a, b] (a == b allowed).
 [[nodiscard]] float SegmentDistanceSquared(const Eigen::Vector3f& p, const Eigen::Vector3f& a,
                                            const Eigen::Vector3f& b);
 
-/// Compacts `points` to those farther than `margin` (m) from every segment and fingertip of
-/// `pose`. Returns how many were removed.
-std::size_t RemoveHandPoints(const HandPose& pose, float margin, Vector<Point>& points);
+/// Marks kPointHand every point of `points` that belongs to the hand; other points keep their
+/// `valid`. Returns how many were marked.
+std::size_t MarkHandPoints(const HandPose& pose, const HandFilterConfig& cfg, Vector<Point>& points);
 
 }  // namespace gw

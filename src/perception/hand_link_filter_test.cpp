@@ -15,7 +15,7 @@ TEST_CASE("segment distance: interior, end caps, degenerate segment") {
   CHECK(SegmentDistanceSquared({0, 0, 3}, a, a) == doctest::Approx(9.0f));
 }
 
-TEST_CASE("hand points are removed, the rest keep their order") {
+TEST_CASE("hand points are marked, the rest are untouched") {
   HandPose pose;
   pose.palm = Eigen::Vector3f(0, 0, 1);
   pose.fingertips.push_back(Eigen::Vector3f(0.5f, 0.5f, 1));
@@ -40,10 +40,18 @@ TEST_CASE("hand points are removed, the rest keep their order") {
     else if (best > margin - 1e-4f) pts.pop_back();  // too close to the boundary to judge
   }
   const std::size_t before = pts.size();
-  const std::size_t removed = RemoveHandPoints(pose, margin, pts);
-  CHECK(pts.size() == expect.size());
-  CHECK(removed == before - expect.size());
-  for (std::size_t i = 0; i < std::min(pts.size(), expect.size()); ++i) CHECK(pts[i].p == expect[i]);
+  HandFilterConfig cfg;
+  cfg.bone_radius = 0.03f;
+  cfg.margin = 0.02f;  // bone_radius + margin = the 5 cm this test checks
+  const std::size_t marked = MarkHandPoints(pose, cfg, pts);
+  CHECK(marked == before - expect.size());
+  std::vector<Eigen::Vector3f> kept;
+  for (const Point& p : pts) {
+    CHECK((p.valid == kPointValid || p.valid == kPointHand));
+    if (p.valid == kPointValid) kept.push_back(p.p);
+  }
+  REQUIRE(kept.size() == expect.size());
+  for (std::size_t i = 0; i < kept.size(); ++i) CHECK(kept[i] == expect[i]);
 }
 
 }  // namespace

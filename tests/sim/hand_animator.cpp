@@ -25,13 +25,7 @@ Result<HandKind> ParseHandKind(std::string_view name) {
 HandSetup DefaultHandSetup(HandKind kind) {
   HandSetup s;
   const std::string dir = std::string(GW_SIM_SOURCE_DIR) + "/board/hands/";
-  auto capsule = [](Eigen::Vector3f a, Eigen::Vector3f b, float r) {
-    Capsule c;
-    c.a = a;
-    c.b = b;
-    c.r = r;
-    return c;
-  };
+  // The hand's body (link, fingertip and palm solids) comes from the URDF's <collision> elements.
   if (kind == HandKind::kAllegro) {
     s.urdf_path = dir + "allegro_hand_v4_right.urdf";
     s.tip_links = {"link_15.0_tip", "link_3.0_tip", "link_7.0_tip", "link_11.0_tip"};
@@ -60,15 +54,6 @@ HandSetup DefaultHandSetup(HandKind kind) {
     s.closed.push_back({"joint_13.0", 0.3f});
     s.closed.push_back({"joint_14.0", 0.9f});
     s.closed.push_back({"joint_15.0", 0.4f});
-    s.link_radius = 0.0095f;
-    s.tip_radius = 0.012f;  // board/hands: tip link origin = centre of the 12 mm fingertip sphere
-    // Palm body (about 4 x 11 x 9.5 cm behind the finger bases) and a wrist stub.
-    for (float y : {-0.04f, 0.0f, 0.04f}) {
-      s.palm_capsules.push_back(
-          capsule(Eigen::Vector3f(-0.012f, y, -0.085f), Eigen::Vector3f(-0.012f, y, -0.008f), 0.017f));
-    }
-    s.palm_capsules.push_back(
-        capsule(Eigen::Vector3f(-0.012f, 0.0f, -0.1f), Eigen::Vector3f(-0.012f, 0.0f, -0.17f), 0.028f));
   } else {
     s.urdf_path = dir + "shadow_hand_e_right.urdf";
     s.tip_links = {"th_tip", "ff_tip", "mf_tip", "rf_tip", "lf_tip"};
@@ -91,14 +76,6 @@ HandSetup DefaultHandSetup(HandKind kind) {
     s.closed.push_back({"rh_THJ4", 1.2f});
     s.closed.push_back({"rh_THJ2", 0.6f});
     s.closed.push_back({"rh_THJ1", 0.6f});
-    s.link_radius = 0.009f;
-    s.tip_radius = 0.01f;
-    for (float x : {-0.024f, 0.0f, 0.024f}) {
-      s.palm_capsules.push_back(
-          capsule(Eigen::Vector3f(x, 0.0f, 0.015f), Eigen::Vector3f(x, 0.0f, 0.085f), 0.015f));
-    }
-    s.palm_capsules.push_back(
-        capsule(Eigen::Vector3f(0.0f, 0.0f, -0.03f), Eigen::Vector3f(0.0f, 0.0f, -0.2f), 0.035f));
   }
   return s;
 }
@@ -136,6 +113,32 @@ Status HandAnimator::Init(const HandSetup& setup, std::string_view urdf_xml) {
   GW_RETURN_IF_ERROR(HandModel::Parse(urdf_xml, model_));
   std::vector<std::string_view> tips(setup.tip_links.begin(), setup.tip_links.end());
   GW_RETURN_IF_ERROR(model_.SetKeyLinks(tips, setup.palm_link));
+  // Body: rendered from the model's shapes, which the scene can draw as capsules and spheres
+  // only; the tips' spheres are the contact probes.
+  for (const LinkShape& shape : model_.shapes()) {
+    if (shape.type == ShapeType::kBox) {
+      return InvalidArgument("hand '%s': link '%s' has a <collision> box; the simulator renders "
+                             "cylinders and spheres only", model_.name().data(),
+                             model_.links()[static_cast<std::size_t>(shape.link)].name.s);
+    }
+  }
+  float tip_radius = 0.0f;
+  for (std::size_t t = 0; t < model_.num_tips(); ++t) {
+    float r = 0.0f;
+    for (const LinkShape& shape : model_.shapes()) {
+      if (shape.link == model_.tip_link(t) && shape.type == ShapeType::kSphere &&
+          shape.origin.translation().norm() < 1e-6f) {
+        r = shape.size.x();
+      }
+    }
+    if (r <= 0.0f || (t > 0 && std::fabs(r - tip_radius) > 1e-6f)) {
+      return InvalidArgument("hand '%s': tip link '%s' needs a <collision> sphere at its origin "
+                             "(the same radius on every tip)", model_.name().data(),
+                             setup.tip_links[t].c_str());
+    }
+    tip_radius = r;
+  }
+  tip_radius_ = tip_radius;
   setup_ = setup;
   const std::size_t n = model_.num_actuated();
   q_open_.assign(n, 0.0f);
@@ -206,31 +209,14 @@ Status HandAnimator::Pose(std::span<const float> q, const Eigen::Isometry3f& cam
 
 void HandAnimator::Capsules(const HandPose& pose, std::vector<Capsule>& out) const {
   out.clear();
-  for (const LinkSegment& s : pose.segments) {
+  for (const PosedShape& shape : pose.shapes) {
+    if (shape.type == ShapeType::kBox) continue;  // rejected at Init
     Capsule c;
-    c.a = s.a;
-    c.b = s.b;
-    c.r = setup_.link_radius;
+    c.a = shape.a;  // a sphere has a == b
+    c.b = shape.b;
+    c.r = shape.radius;
     c.colour = setup_.colour;
     out.push_back(c);
-  }
-  for (const Eigen::Vector3f& t : pose.fingertips) {
-    Capsule c;
-    c.a = c.b = t;
-    c.r = setup_.tip_radius;
-    c.colour = setup_.colour;
-    out.push_back(c);
-  }
-  const int palm = model_.palm_link();
-  if (palm >= 0 && static_cast<std::size_t>(palm) < pose.link_poses.size()) {
-    const Eigen::Isometry3f& t = pose.link_poses[static_cast<std::size_t>(palm)];
-    for (const Capsule& p : setup_.palm_capsules) {
-      Capsule c = p;
-      c.a = t * p.a;
-      c.b = t * p.b;
-      c.colour = setup_.colour;
-      out.push_back(c);
-    }
   }
 }
 

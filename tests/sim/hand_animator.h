@@ -10,10 +10,14 @@
 /// stiffness limit): Joints(s_tip, ...) takes one closure per fingertip; the joints that move
 /// only one fingertip belong to that finger (found numerically at Init by perturbing each joint
 /// in FK), the others (wrist) follow the shared closure.
-/// Render model: one capsule of radius link_radius per FK segment, a sphere of tip_radius at
-/// each fingertip link origin (the fingertip sphere centre, as in board/hands/), and a few
-/// fixed capsules for the palm / wrist given in the palm link frame. Colour dark grey.
-/// Errors are Status values (file unreadable, URDF/link names wrong, joint names unknown).
+/// Render model: the hand model's own body, HandModel::shapes() from the URDF's <collision>
+/// elements as posed by ForwardKinematics (HandPose::shapes): each capsule (a URDF cylinder) and
+/// each sphere becomes one render Capsule, so the rendered hand and the pipeline's hand model are
+/// the same solids. Boxes are not rendered (the scene has no box primitive for hands): a model
+/// with a box shape is rejected at Init. The fingertip radius (contact probe) is the radius of
+/// the sphere every tip link carries at its origin. Colour dark grey.
+/// Errors are Status values (file unreadable, URDF/link names wrong, joint names unknown, body
+/// shapes unsupported or missing).
 /// Memory: std::vector members sized at Init; HandModel is held by value (~16 KB).
 
 #include <cstddef>
@@ -45,9 +49,6 @@ struct HandSetup {
   std::string palm_link;
   std::size_t thumb = 0;               ///< index into tip_links of the thumb
   std::vector<JointValue> open, closed; ///< joints not listed: 0 (clamped into the limits)
-  float link_radius = 0.0095f;         ///< m, capsule radius of every FK segment
-  float tip_radius = 0.012f;           ///< m, fingertip sphere (also the contact probe)
-  std::vector<Capsule> palm_capsules;  ///< palm link frame
   Rgb colour{60, 60, 65};
 };
 
@@ -71,7 +72,8 @@ class HandAnimator {
  public:
   /// Parses `urdf_xml`, sets the key links, resolves the open/closed joint names and assigns
   /// joints to fingertips. Errors from HandModel::Parse / SetKeyLinks; kInvalidArgument for an
-  /// unknown joint name, no tips, or thumb >= tips.
+  /// unknown joint name, no tips, thumb >= tips, a <collision> box in the model, or a tip link
+  /// without a sphere centred at its origin (or tip spheres of different radii).
   [[nodiscard]] Status Init(const HandSetup& setup, std::string_view urdf_xml);
   /// The same, reading setup.urdf_path.
   [[nodiscard]] Status Init(const HandSetup& setup);
@@ -81,7 +83,8 @@ class HandAnimator {
   [[nodiscard]] std::size_t num_joints() const { return model_.num_actuated(); }
   [[nodiscard]] std::size_t num_tips() const { return model_.num_tips(); }
   [[nodiscard]] std::size_t thumb() const { return setup_.thumb; }
-  [[nodiscard]] float tip_radius() const { return setup_.tip_radius; }
+  /// m, radius of the fingertip spheres of the model (the contact probe).
+  [[nodiscard]] float tip_radius() const { return tip_radius_; }
   [[nodiscard]] std::span<const float> q_open() const { return q_open_; }
   [[nodiscard]] std::span<const float> q_closed() const { return q_closed_; }
   /// Fingertip that actuated joint i moves alone, or -1 (moves several / none).
@@ -95,7 +98,8 @@ class HandAnimator {
   /// ForwardKinematics of q with the hand placed at camera_T_base.
   [[nodiscard]] Status Pose(std::span<const float> q, const Eigen::Isometry3f& camera_T_base,
                             HandPose& out) const;
-  /// Render capsules (links, fingertip spheres, palm) of a pose, in the pose's frame.
+  /// Render capsules of a pose, in the pose's frame: pose.shapes in order (capsules as they
+  /// are, spheres as capsules with a == b).
   void Capsules(const HandPose& pose, std::vector<Capsule>& out) const;
   /// Convenience for one frame of the plain closing motion: q, pose and capsules.
   [[nodiscard]] Status Frame(const ClosingProfile& profile, float frame,
@@ -107,6 +111,7 @@ class HandAnimator {
   HandModel model_;
   std::vector<float> q_open_, q_closed_;
   std::vector<int> joint_tip_;
+  float tip_radius_ = 0.0f;
 };
 
 }  // namespace gw::sim

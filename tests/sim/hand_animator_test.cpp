@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 namespace gw::sim {
@@ -65,30 +66,102 @@ TEST_CASE("Allegro animator: joints from the open to the closed pose, fingers ow
         0.5f * (open.fingertips[0] - open.fingertips[2]).norm());
 }
 
-TEST_CASE("render capsules follow the FK segments, tips and palm") {
+// The body the simulator drew before it was read from the URDFs (hard-coded here as the
+// reference): a capsule of link_r per FK segment, a sphere of tip_r per fingertip and fixed
+// palm capsules (palm link frame).
+struct OldBody {
+  float link_r, tip_r;
+  std::vector<Capsule> palm;
+};
+
+OldBody OldAllegroBody() {
+  OldBody b{0.0095f, 0.012f, {}};
+  for (float y : {-0.04f, 0.0f, 0.04f}) {
+    b.palm.push_back({Eigen::Vector3f(-0.012f, y, -0.085f), Eigen::Vector3f(-0.012f, y, -0.008f), 0.017f, {}});
+  }
+  b.palm.push_back({Eigen::Vector3f(-0.012f, 0, -0.1f), Eigen::Vector3f(-0.012f, 0, -0.17f), 0.028f, {}});
+  return b;
+}
+
+OldBody OldShadowBody() {
+  OldBody b{0.009f, 0.01f, {}};
+  for (float x : {-0.024f, 0.0f, 0.024f}) {
+    b.palm.push_back({Eigen::Vector3f(x, 0, 0.015f), Eigen::Vector3f(x, 0, 0.085f), 0.015f, {}});
+  }
+  b.palm.push_back({Eigen::Vector3f(0, 0, -0.03f), Eigen::Vector3f(0, 0, -0.2f), 0.035f, {}});
+  return b;
+}
+
+// Every new capsule matches exactly one old one (same radius, same axis in either direction)
+// and vice versa.
+void CheckSameBody(const std::vector<Capsule>& got, const std::vector<Capsule>& want) {
+  REQUIRE(got.size() == want.size());
+  std::vector<bool> used(want.size(), false);
+  for (const Capsule& g : got) {
+    bool found = false;
+    for (std::size_t i = 0; i < want.size() && !found; ++i) {
+      const Capsule& w = want[i];
+      const bool same_axis = ((g.a - w.a).norm() < 1e-5f && (g.b - w.b).norm() < 1e-5f) ||
+                             ((g.a - w.b).norm() < 1e-5f && (g.b - w.a).norm() < 1e-5f);
+      if (!used[i] && same_axis && std::fabs(g.r - w.r) < 1e-7f) used[i] = found = true;
+    }
+    CHECK_MESSAGE(found, "unexpected capsule (", g.a.transpose(), ") - (", g.b.transpose(), ") r ", g.r);
+  }
+}
+
+TEST_CASE("render capsules are the model's posed shapes: the body drawn before, now from the URDF") {
+  for (HandKind kind : {HandKind::kAllegro, HandKind::kShadow}) {
+    HandAnimator a;
+    REQUIRE(a.Init(DefaultHandSetup(kind)).ok());
+    const OldBody old = kind == HandKind::kAllegro ? OldAllegroBody() : OldShadowBody();
+    CHECK(a.tip_radius() == doctest::Approx(old.tip_r));
+    std::vector<float> q;
+    HandPose pose;
+    std::vector<Capsule> caps;
+    ClosingProfile p;
+    Eigen::Isometry3f t = Eigen::Isometry3f::Identity();
+    t.linear() = Eigen::AngleAxisf(0.8f, Eigen::Vector3f(0.2f, 1.0f, -0.4f).normalized()).toRotationMatrix();
+    t.translation() = Eigen::Vector3f(0.1f, 0.2f, 0.7f);
+    for (float frame : {0.0f, 100.0f, 250.0f}) {
+      REQUIRE(a.Frame(p, frame, t, q, pose, caps).ok());
+      REQUIRE(q.size() == a.num_joints());
+      // One capsule per posed shape, in order, with its radius and colour.
+      REQUIRE(caps.size() == pose.shapes.size());
+      for (std::size_t i = 0; i < caps.size(); ++i) {
+        CHECK((caps[i].a - pose.shapes[i].a).norm() == 0.0f);
+        CHECK((caps[i].b - pose.shapes[i].b).norm() == 0.0f);
+        CHECK(caps[i].r == pose.shapes[i].radius);
+        CHECK(caps[i].colour.r == a.setup().colour.r);
+      }
+      std::vector<Capsule> want;
+      for (const LinkSegment& s : pose.segments) want.push_back({s.a, s.b, old.link_r, {}});
+      for (const Eigen::Vector3f& tip : pose.fingertips) want.push_back({tip, tip, old.tip_r, {}});
+      const Eigen::Isometry3f& palm = pose.link_poses[static_cast<std::size_t>(a.model().palm_link())];
+      for (const Capsule& c : old.palm) want.push_back({palm * c.a, palm * c.b, c.r, {}});
+      CheckSameBody(caps, want);
+    }
+  }
+}
+
+TEST_CASE("the hand's body must be drawable: no boxes, a sphere on every tip") {
+  const HandSetup setup = DefaultHandSetup(HandKind::kAllegro);
+  Result<std::string> xml = ReadTextFile(setup.urdf_path);
+  REQUIRE(xml.ok());
+  const std::string sphere = "<geometry><sphere radius=\"0.012\"/></geometry>";
+  const std::size_t at = xml->find(sphere);
+  REQUIRE(at != std::string::npos);
   HandAnimator a;
-  REQUIRE(a.Init(DefaultHandSetup(HandKind::kAllegro)).ok());
-  std::vector<float> q;
-  HandPose pose;
-  std::vector<Capsule> caps;
-  ClosingProfile p;
-  const Eigen::Isometry3f t(Eigen::Translation3f(0.1f, 0.2f, 0.7f));
-  REQUIRE(a.Frame(p, 100.0f, t, q, pose, caps).ok());
-  REQUIRE(q.size() == 16);
-  REQUIRE(caps.size() == pose.segments.size() + pose.fingertips.size() + a.setup().palm_capsules.size());
-  for (std::size_t i = 0; i < pose.segments.size(); ++i) {
-    CHECK((caps[i].a - pose.segments[i].a).norm() < 1e-6f);
-    CHECK((caps[i].b - pose.segments[i].b).norm() < 1e-6f);
-    CHECK(caps[i].r == doctest::Approx(0.0095f));
-  }
-  const std::size_t k = pose.segments.size();
-  for (std::size_t i = 0; i < pose.fingertips.size(); ++i) {
-    CHECK((caps[k + i].a - pose.fingertips[i]).norm() < 1e-6f);
-    CHECK(caps[k + i].r == doctest::Approx(0.012f));
-  }
-  // Palm capsules are placed with the palm link (the Allegro root): offset by t.
-  const Capsule& palm0 = caps[k + pose.fingertips.size()];
-  CHECK((palm0.a - t * a.setup().palm_capsules[0].a).norm() < 1e-6f);
+  REQUIRE(a.Init(setup, *xml).ok());
+  std::string boxed = *xml;
+  boxed.replace(at, sphere.size(), "<geometry><box size=\"0.01 0.01 0.01\"/></geometry>");
+  Status s = a.Init(setup, boxed);
+  CHECK(s.code() == StatusCode::kInvalidArgument);
+  CHECK_MESSAGE(std::string(s.message()).find("box") != std::string::npos, s.message());
+  std::string moved = *xml;  // the sphere off the tip origin
+  moved.replace(at, sphere.size(), "<origin xyz=\"0 0 0.01\"/>" + sphere);
+  s = a.Init(setup, moved);
+  CHECK(s.code() == StatusCode::kInvalidArgument);
+  CHECK_MESSAGE(std::string(s.message()).find("sphere at its origin") != std::string::npos, s.message());
 }
 
 TEST_CASE("Shadow hand setup loads; bad setups are errors") {

@@ -1,0 +1,79 @@
+# graspwatch deployment configuration (board default). Every key is optional: an absent key
+# keeps the built-in default shown here. Paths are relative to this file. Check a file with
+# `graspwatch config --file FILE`; unknown keys and out-of-range values are errors.
+# camera_T_base is the static rig (Eq. 3); the simulator and arm-pose input override it.
+hand:
+  urdf: hands/allegro_hand_v4_right.urdf
+  fingertips: [link_15.0_tip, link_3.0_tip, link_7.0_tip, link_11.0_tip]
+  palm: palm
+  camera_T_base: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]  # row-major 4x4, camera <- hand base (Eq. 3)
+camera:
+  width: 640  # image width, px
+  height: 480  # image height, px
+  fx: 525  # focal length x, px
+  fy: 525  # focal length y, px
+  cx: 319.5  # principal point x, px
+  cy: 239.5  # principal point y, px
+  depth_scale: 1000  # raw depth units per metre
+workspace:
+  radius_factor: 2  # crop radius / min fingertip-palm distance
+  leaf_fraction: 0.02  # voxel leaf / min fingertip-palm distance
+  min_leaf: 5e-04  # m, floor on the voxel leaf
+crop:
+  border_px: 8  # px dropped at the image border
+  veil_abs: 0.01  # m, neighbour depth jump marking a veil
+  veil_rel: 0.015  # x z, relative veil threshold
+  min_z: 0.2  # m, nearest valid reading
+  max_z: 5  # m, farthest valid reading
+hand_filter:
+  margin: 0.008  # m beyond the hand's collision surface: the hand's points
+  bone_radius: 0.01  # m, bone capsules for a URDF without collision geometry
+table:
+  iterations: 100  # RANSAC iterations
+  threshold: 0.01  # m, RANSAC inlier distance
+  seed: 1  # RANSAC seed (deterministic)
+  min_inliers: 50  # fewest inliers for a plane
+  max_score_points: 2048  # RANSAC scores hypotheses on this many points (0 = all)
+  min_fraction: 0.15  # fraction of the crop a table must hold
+  keep_above: 0.004  # m, extra band above the table removed
+segmenter:
+  tolerance: 0.006  # m, linking distance (floor)
+  leaf_factor: 2.5  # linking distance >= this x voxel leaf
+  min_points: 30  # fewest points of an object
+  min_cluster: 10  # smallest cluster merged into the object
+  touch_distance: 0.03  # m, a cluster this close to a hand link touches it
+  max_seed_distance: 0.15  # m, seed point to hand centroid
+curvature:
+  radius: 0.015  # m, PCA neighbourhood radius r
+  min_neighbors: 8  # fewest neighbours for a curvature
+signature:
+  bins: 32  # histogram bins
+  c_min: 0  # curvature of the first bin's lower edge
+  c_max: 0.1  # curvature of the last bin's upper edge
+  polynomial: true  # fit a polynomial (paper) instead of raw bins
+  poly_degree: 4  # polynomial degree
+  cumulative: false  # use the cumulative histogram
+delta:
+  delta: 0.01  # delta-modulation step
+  alpha: 8  # delta-modulation sampling interval
+  grid_offset: 0.5  # staircase grid phase in [0,1)
+detector:
+  reference_frames: 20  # frames averaged into the reference at t0
+  sigma_k: 4  # noise threshold = mean + k sigma
+  min_threshold: 0.05  # floor of the bit-difference threshold
+  smoothing: 3  # odd temporal median window, frames
+  phases: 4  # delta-modulation level grids pooled
+fsm:
+  hold_frames: 3  # consecutive pulses from on-hold to deformed
+  release_frames: 0  # frames without pulse to release (0 = latch)
+evaluation:
+  contact_on: 0.02  # I/O above this: in contact
+  contact_off: 0.005  # I/O below this after contact: lost
+  lost_frames: 1  # frames below contact_off to report loss
+  fall_distance: 0.05  # m, object-hand distance for a fall
+  fall_missing_frames: 1  # frames without object after loss -> fell
+  tracking_lost_frames: 3  # frames without object
+capacity:
+  max_crop_points: 120000  # points in the workspace sphere
+  max_voxels: 60000  # voxels of the scene
+  max_object_points: 30000  # points of the object
