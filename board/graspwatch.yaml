@@ -33,6 +33,7 @@ table:
   threshold: 0.01  # m, RANSAC inlier distance
   seed: 1  # RANSAC seed (deterministic)
   min_inliers: 50  # fewest inliers for a plane
+  confidence: 0.999  # adaptive RANSAC stop probability (0 = all iterations)
   max_score_points: 2048  # RANSAC scores hypotheses on this many points (0 = all)
   min_fraction: 0.15  # fraction of the crop a table must hold
   keep_above: 0.004  # m, extra band above the table removed

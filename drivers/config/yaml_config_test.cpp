@@ -2,6 +2,8 @@
 
 #include <doctest/doctest.h>
 
+#include <fstream>
+#include <sstream>
 #include <string>
 
 namespace gw {
@@ -61,6 +63,18 @@ TEST_CASE("the shipped board/graspwatch.yaml is valid and states the built-in de
   Result<DeploymentConfig> shipped = LoadConfigFile(share + "/graspwatch.yaml", DeploymentConfig{});
   REQUIRE_MESSAGE(shipped.ok(), shipped.status().message());
   CHECK(DumpConfig(*shipped) == DumpConfig(defaults));
+  // ... and lists every key with its default (a new key must be added to the shipped file).
+  Result<std::string> text = [&]() -> Result<std::string> {
+    std::ifstream f(share + "/graspwatch.yaml");
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+  }();
+  std::istringstream dump(DumpConfig(defaults));
+  for (std::string line; std::getline(dump, line);) {
+    if (line.rfind("  ", 0) != 0 || line.find("urdf:") != std::string::npos) continue;
+    CHECK_MESSAGE(text->find(line) != std::string::npos, "board/graspwatch.yaml lacks: " << line);
+  }
 }
 
 }  // namespace

@@ -54,6 +54,8 @@ Status Pipeline::Init(const PipelineConfig& cfg, const HandModel& model, Arena& 
 }
 
 Status Pipeline::Reset() {
+  table_valid_ = false;
+  table_age_ = 0;
   GW_RETURN_IF_ERROR(detector_.Reset());
   fsm_.Reset();
   GW_RETURN_IF_ERROR(evaluation_.Reset());
@@ -111,7 +113,12 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
   } else {
     out.workspace = *ws;
     CropStats cs;
-    Status s = ExtractHandCrop(in.depth, in.rgb, k, cfg_.depth_scale, *ws, cfg_.crop, crop_, &cs);
+    // The tracked table (see TableConfig::reuse_frames) is cut in the crop already.
+    const bool reuse = table_valid_ && table_age_ < cfg_.table.reuse_frames;
+    CutPlane cut{table_plane_, cfg_.table.ransac.threshold + cfg_.table.keep_above};
+    Status s = ExtractHandCrop(in.depth, in.rgb, k, cfg_.depth_scale, *ws, cfg_.crop, crop_, &cs,
+                               reuse ? &cut : nullptr);
+    if (reuse) out.counts.table_removed = cs.below_plane;
     note(s);
     out.counts.crop = static_cast<std::uint32_t>(crop_.size());
     out.counts.dropped += cs.dropped;
@@ -122,11 +129,19 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
       out.counts.dropped += static_cast<std::uint32_t>(voxel_grid_.dropped());
       out.counts.voxels = static_cast<std::uint32_t>(voxels_.size());
       lap(Stage::kVoxel);
-      Result<TableResult> table = RemoveTable(cfg_.table, voxels_);
-      note(table.status());
-      if (table.ok()) {
-        out.table_found = table->found;
-        out.counts.table_removed = static_cast<std::uint32_t>(table->removed);
+      if (reuse) {
+        ++table_age_;
+        out.table_found = true;
+      } else {
+        Result<TableResult> table = RemoveTable(cfg_.table, voxels_);
+        note(table.status());
+        table_valid_ = table.ok() && table->found;
+        table_age_ = 0;
+        if (table_valid_) {
+          table_plane_ = table->plane;
+          out.table_found = true;
+          out.counts.table_removed = static_cast<std::uint32_t>(table->removed);
+        }
       }
       lap(Stage::kTable);
       // Hand points are marked after voxelisation and table removal: the same test on a tenth of
@@ -166,8 +181,7 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
   // Curvature (Eq. 9–11) on P^O.
   if (have_object) {
     const float r = cfg_.curvature.radius;
-    // Cells of r/2: a query visits 5³ small cells (15.6 r³) instead of 3³ large ones (27 r³).
-    Status s = curvature_index_.Build(object_.span(), 0.5f * r);
+    Status s = curvature_index_.Build(object_.span(), r);
     std::size_t n_valid = 0;
     if (s.ok()) {
       curvature_n_ = object_.size();

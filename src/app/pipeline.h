@@ -95,6 +95,9 @@ class Pipeline {
   SpanVector<Point> object_;
   std::span<float> curvature_;
   std::size_t curvature_n_ = 0;
+  Plane table_plane_;
+  bool table_valid_ = false;
+  int table_age_ = 0;
   VoxelGrid voxel_grid_;
   EuclideanSegmenter segmenter_;
   RadiusSearch curvature_index_;

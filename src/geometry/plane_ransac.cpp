@@ -60,10 +60,11 @@ constexpr int kMaxRefits = 3;
 // The least-squares plane of the points within `threshold` of `band`: through their mean, normal
 // = eigenvector of the smallest eigenvalue of their covariance (two passes, double). Oriented
 // toward the camera origin (d >= 0). Precondition: at least one such point.
-PlaneD Refit(std::span<const Point> pts, const PlaneD& band, double threshold) {
+PlaneD Refit(std::span<const Point> pts, const PlaneD& band, double threshold, std::size_t stride) {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   std::size_t m = 0;
-  for (const Point& p : pts) {
+  for (std::size_t i = 0; i < pts.size(); i += stride) {
+    const Point& p = pts[i];
     if (!Usable(p)) continue;
     const Eigen::Vector3d x = p.p.cast<double>();
     if (std::abs(band.n.dot(x) + band.d) > threshold) continue;
@@ -73,7 +74,8 @@ PlaneD Refit(std::span<const Point> pts, const PlaneD& band, double threshold) {
   if (m == 0) return band;
   mean /= static_cast<double>(m);
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (const Point& p : pts) {
+  for (std::size_t i = 0; i < pts.size(); i += stride) {
+    const Point& p = pts[i];
     if (!Usable(p)) continue;
     const Eigen::Vector3d x = p.p.cast<double>();
     if (std::abs(band.n.dot(x) + band.d) > threshold) continue;
@@ -127,10 +129,12 @@ Result<Plane> FitPlaneRansac(std::span<const Point> pts, const RansacConfig& cfg
       cfg.max_score_points == 0
           ? 1
           : std::max<std::size_t>(1, (pts.size() + cfg.max_score_points - 1) / cfg.max_score_points);
+  const double scored = static_cast<double>((pts.size() + stride - 1) / stride);
   PlaneD best{};
   std::size_t best_count = 0;
   bool found = false;
-  for (int it = 0; it < cfg.iterations; ++it) {
+  int needed = cfg.iterations;  // shrinks with the best inlier fraction (adaptive RANSAC)
+  for (int it = 0; it < cfg.iterations && it < needed; ++it) {
     std::size_t a, b, c;
     if (!draw(&a) || !draw(&b) || !draw(&c)) continue;
     if (a == b || a == c || b == c) continue;
@@ -148,6 +152,15 @@ Result<Plane> FitPlaneRansac(std::span<const Point> pts, const RansacConfig& cfg
       best = h;
       best_count = count;
       found = true;
+      // Hartley & Zisserman: N = log(1 - p) / log(1 - w^3) samples find an all-inlier triple
+      // with probability p, for inlier fraction w (here: the best one seen so far).
+      const double w = std::min(1.0, static_cast<double>(count) / scored);
+      const double p = static_cast<double>(cfg.confidence);
+      if (p > 0.0 && p < 1.0 && w > 0.0) {
+        const double miss = 1.0 - w * w * w;
+        const double n = miss <= 0.0 ? 1.0 : std::ceil(std::log(1.0 - p) / std::log(miss));
+        if (n < static_cast<double>(needed)) needed = std::max(1, static_cast<int>(n));
+      }
     }
   }
   if (!found || (best_count < 3 && stride == 1)) {
@@ -157,17 +170,20 @@ Result<Plane> FitPlaneRansac(std::span<const Point> pts, const RansacConfig& cfg
   // Least-squares refit on the inliers of the best hypothesis, repeated on the inliers of the
   // refit while that does not lose inliers (the band then centres on the data rather than on a
   // 3-point guess, removing its tilt bias); at most kMaxRefits rounds.
-  PlaneD plane = Refit(pts, best, threshold);
-  std::size_t count = CountInliers(pts, plane, threshold);
+  // The refits use the same strided subset as the scoring (2048 points pin a plane down far
+  // below the inlier band); only the final inlier count visits every point.
+  PlaneD plane = Refit(pts, best, threshold, stride);
+  std::size_t count = CountInliers(pts, plane, threshold, stride);
   for (int k = 1; k < kMaxRefits; ++k) {
-    const PlaneD next = Refit(pts, plane, threshold);
-    const std::size_t next_count = CountInliers(pts, next, threshold);
+    const PlaneD next = Refit(pts, plane, threshold, stride);
+    const std::size_t next_count = CountInliers(pts, next, threshold, stride);
     if (next_count < count) break;
     const bool converged = next_count == count;
     plane = next;
     count = next_count;
     if (converged) break;
   }
+  if (stride > 1) count = CountInliers(pts, plane, threshold);
   if (inliers != nullptr) *inliers = count;
   if (count < cfg.min_inliers || count < 3) {
     return Unavailable("FitPlaneRansac: %zu inliers, need %zu", count, cfg.min_inliers);

@@ -23,10 +23,15 @@ struct RansacConfig {
   float threshold = 0.01f;  ///< inlier band half-width (m)
   std::uint32_t seed = 1;
   std::size_t min_inliers = 50;
-  /// Hypotheses are scored on an evenly strided subset of at most this many points (0 = all);
-  /// the least-squares refit and the reported inlier count use every point. Scoring is RANSAC's
-  /// O(n) inner loop; 2048 points rank candidate planes by inlier fraction to about 1 %.
+  /// Hypotheses are scored, and the least-squares refits computed, on an evenly strided subset
+  /// of at most this many points (0 = all); the reported inlier count uses every point. 2048
+  /// points rank candidate planes by inlier fraction to about 1 % and fix the refit plane far
+  /// more tightly than the inlier band.
   std::size_t max_score_points = 2048;
+  /// Adaptive termination: stop once an all-inlier sample has been drawn with this probability
+  /// given the best inlier fraction so far (`iterations` stays the maximum). 0 = always run
+  /// `iterations`. A table holding 80 % of the crop needs 10 samples at 0.999.
+  float confidence = 0.999f;
 };
 
 /// Deterministic (seeded xorshift) RANSAC on valid points, then least-squares refit on the

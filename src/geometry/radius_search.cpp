@@ -1,5 +1,7 @@
 #include "geometry/radius_search.h"
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace gw {
@@ -51,8 +53,16 @@ Status RadiusSearch::Build(std::span<const Point> points, float cell) {
   inv_cell_ = 1.0 / static_cast<double>(cell);
   cell_ = cell;
 
-  // Pass 1: cell of every point, bucket counts in start_[b + 1], occupied cell box.
-  for (std::uint32_t& s : start_) s = 0;
+  // The bucket table in use is sized for this cloud (>= 2 buckets per point, power of two),
+  // so Build costs O(points), not O(capacity).
+  std::size_t table = 16;
+  while (table < 2 * points.size()) table <<= 1;
+  table = std::min(table, start_.size() - 1);
+  mask_ = static_cast<std::uint32_t>(table - 1);
+  const std::span<std::uint32_t> start = start_.first(table + 1);
+
+  // Pass 1: cell of every point, bucket counts in start[b + 1], occupied cell box.
+  for (std::uint32_t& s : start) s = 0;
   std::int32_t cmin[3] = {std::numeric_limits<std::int32_t>::max(),
                           std::numeric_limits<std::int32_t>::max(),
                           std::numeric_limits<std::int32_t>::max()};
@@ -78,24 +88,25 @@ Status RadiusSearch::Build(std::span<const Point> points, float cell) {
     }
     const std::uint32_t b = Bucket(c[0], c[1], c[2]);
     hash_[i] = b;
-    ++start_[b + 1];
+    ++start[b + 1];
     ++n;
   }
-  for (std::size_t b = 1; b < start_.size(); ++b) start_[b] += start_[b - 1];
+  for (std::size_t b = 1; b < start.size(); ++b) start[b] += start[b - 1];
 
   // Pass 2: scatter, using start_[b] as the write cursor of bucket b (it ends at the begin of
   // bucket b + 1), then shift the offsets back by one bucket.
   for (std::size_t i = 0; i < points.size(); ++i) {
     const std::uint32_t b = hash_[i];
     if (b == kNotIndexed) continue;
-    Slot& s = slots_[start_[b]++];
+    Slot& s = slots_[start[b]++];
     s.cx = static_cast<std::int32_t>(std::floor(static_cast<double>(points[i].p.x()) * inv_cell_));
     s.cy = static_cast<std::int32_t>(std::floor(static_cast<double>(points[i].p.y()) * inv_cell_));
     s.cz = static_cast<std::int32_t>(std::floor(static_cast<double>(points[i].p.z()) * inv_cell_));
     s.index = static_cast<std::uint32_t>(i);
+    s.p = points[i].p;
   }
-  for (std::size_t b = start_.size() - 1; b > 0; --b) start_[b] = start_[b - 1];
-  start_[0] = 0;
+  for (std::size_t b = start.size() - 1; b > 0; --b) start[b] = start[b - 1];
+  start[0] = 0;
 
   for (int a = 0; a < 3; ++a) {
     cmin_[a] = cmin[a];

@@ -56,9 +56,12 @@ class RadiusSearch {
   [[nodiscard]] std::span<const Point> points() const { return points_; }
   [[nodiscard]] float cell() const { return cell_; }
 
+  // The position is copied next to its cell key: a query then streams through contiguous
+  // slots instead of chasing an index into the caller's cloud for every candidate.
   struct Slot {
     std::int32_t cx, cy, cz;
     std::uint32_t index;
+    Eigen::Vector3f p;
   };
 
  private:
@@ -126,7 +129,7 @@ void RadiusSearch::ForEachNeighbor(const Eigen::Vector3f& q, float r, F&& f) con
         for (std::uint32_t s = start_[b]; s < end; ++s) {
           const Slot& slot = slots_[s];
           if (slot.cx != cx || slot.cy != cy || slot.cz != cz) continue;
-          const float d2 = (points_[slot.index].p - q).squaredNorm();
+          const float d2 = (slot.p - q).squaredNorm();
           if (d2 <= r2) f(slot.index, d2);
         }
       }

@@ -14,7 +14,8 @@ Status ValidateCropConfig(const CropConfig& c) {
 
 Status ExtractHandCrop(std::span<const std::uint16_t> depth, std::span<const std::uint8_t> rgb,
                        const Intrinsics& k, float depth_scale, const Workspace& ws,
-                       const CropConfig& cfg, Vector<Point>& out, CropStats* stats) {
+                       const CropConfig& cfg, Vector<Point>& out, CropStats* stats,
+                       const CutPlane* cut) {
   const int w = k.width, h = k.height;
   const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
   if (depth.size() != n) return InvalidArgument("crop: depth has %zu pixels, intrinsics say %dx%d", depth.size(), w, h);
@@ -68,9 +69,35 @@ Status ExtractHandCrop(std::span<const std::uint16_t> depth, std::span<const std
   const float raw_min = cfg.min_z * depth_scale, raw_max = cfg.max_z * depth_scale;
   const float r2 = r * r;
   const float ifx = 1.0f / k.fx, ify = 1.0f / k.fy;
+  // Per row, only the pixels whose viewing ray meets the sphere: with d = (x, y_n, 1) and
+  // K = |c|² − r² > 0 (camera outside the sphere) the ray meets it iff (d·c)² >= |d|² K, a
+  // quadratic A x² + B x + C >= 0 in x = (u − cx)/fx. It skips ~3/4 of the bounding rectangle.
+  const float K = c.squaredNorm() - r2;
   for (int v = iv0; v <= iv1; ++v) {
     const std::uint16_t* row = depth.data() + static_cast<std::size_t>(v) * w;
-    for (int u = iu0; u <= iu1; ++u) {
+    int ua = iu0, ub = iu1;
+    const float yn = (static_cast<float>(v) - k.cy) * ify;
+    const float A = c.x() * c.x() - K;
+    if (K > 0.0f && A < 0.0f) {
+      const float e = yn * c.y() + c.z();
+      const float B = 2.0f * c.x() * e;
+      const float C = e * e - (yn * yn + 1.0f) * K;
+      const float disc = B * B - 4.0f * A * C;
+      if (disc < 0.0f) {
+        s.outside += static_cast<std::uint32_t>(iu1 - iu0 + 1);
+        continue;
+      }
+      const float sq = std::sqrt(disc);
+      const float x0 = (-B + sq) / (2.0f * A), x1 = (-B - sq) / (2.0f * A);  // A < 0: x0 <= x1
+      ua = std::max(iu0, static_cast<int>(std::floor(x0 * k.fx + k.cx)) - 1);
+      ub = std::min(iu1, static_cast<int>(std::ceil(x1 * k.fx + k.cx)) + 1);
+      if (ua > ub) {
+        s.outside += static_cast<std::uint32_t>(iu1 - iu0 + 1);
+        continue;
+      }
+      s.outside += static_cast<std::uint32_t>((ua - iu0) + (iu1 - ub));
+    }
+    for (int u = ua; u <= ub; ++u) {
       const float raw = row[u];
       if (raw <= 0.0f || raw < raw_min || raw > raw_max) {
         ++s.no_reading;
@@ -81,6 +108,10 @@ Status ExtractHandCrop(std::span<const std::uint16_t> depth, std::span<const std
                               (static_cast<float>(v) - k.cy) * z * ify, z);
       if ((p - c).squaredNorm() > r2) {
         ++s.outside;
+        continue;
+      }
+      if (cut != nullptr && cut->plane.normal.dot(p) + cut->plane.d <= cut->offset) {
+        ++s.below_plane;
         continue;
       }
       // Shadow rim and veil test over the 8-neighbourhood (all inside the image: border >= 1

@@ -16,6 +16,7 @@
 
 #include "core/fixed_vector.h"
 #include "core/status.h"
+#include "geometry/plane_ransac.h"
 #include "geometry/point.h"
 #include "perception/workspace.h"
 
@@ -34,18 +35,27 @@ struct CropStats {
   std::uint32_t no_reading = 0;  ///< depth 0 or out of [min_z, max_z]
   std::uint32_t outside = 0;     ///< outside the sphere
   std::uint32_t edge = 0;        ///< dropped as border / shadow rim / veil
+  std::uint32_t below_plane = 0; ///< on or behind the cut plane (the tracked table)
   std::uint32_t kept = 0;
   std::uint32_t dropped = 0;     ///< kept points that did not fit the output (capacity)
+};
+
+/// A plane the crop drops points against: every point with normal·p + d <= offset goes (the
+/// table found in an earlier frame, so its points never reach the voxel grid).
+struct CutPlane {
+  Plane plane;
+  float offset = 0.0f;
 };
 
 /// Errors: kInvalidArgument when the image sizes disagree with the intrinsics, depth_scale <= 0 or
 /// the config is invalid; kResourceExhausted (with stats.dropped) when `out` fills up — `out`
 /// then holds the first points in row-major order. kUnavailable if the sphere is not in view.
+/// `cut` may be null.
 [[nodiscard]] Status ExtractHandCrop(std::span<const std::uint16_t> depth,
                                      std::span<const std::uint8_t> rgb, const Intrinsics& k,
                                      float depth_scale, const Workspace& ws,
                                      const CropConfig& cfg, Vector<Point>& out,
-                                     CropStats* stats = nullptr);
+                                     CropStats* stats = nullptr, const CutPlane* cut = nullptr);
 
 /// Checks a CropConfig (ranges, NaN).
 [[nodiscard]] Status ValidateCropConfig(const CropConfig& cfg);

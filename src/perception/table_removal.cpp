@@ -5,8 +5,10 @@ namespace gw {
 Status ValidateTableConfig(const TableConfig& c) {
   if (c.ransac.iterations < 1 || c.ransac.iterations > 100000) return InvalidArgument("table: ransac iterations %d not in [1,100000]", c.ransac.iterations);
   if (!(c.ransac.threshold > 0.0f) || c.ransac.threshold > 0.1f) return InvalidArgument("table: ransac threshold must be in (0, 0.1] m");
+  if (!(c.ransac.confidence >= 0.0f) || !(c.ransac.confidence < 1.0f)) return InvalidArgument("table: confidence must be in [0, 1)");
   if (!(c.min_fraction >= 0.0f) || c.min_fraction > 1.0f) return InvalidArgument("table: min_fraction must be in [0,1]");
   if (!(c.keep_above >= 0.0f) || c.keep_above > 0.1f) return InvalidArgument("table: keep_above must be in [0, 0.1] m");
+  if (c.reuse_frames < 0 || c.reuse_frames > 1000) return InvalidArgument("table: reuse_frames must be in [0, 1000]");
   return Status::Ok();
 }
 

@@ -20,6 +20,9 @@ struct TableConfig {
   RansacConfig ransac;          ///< iterations, inlier threshold (m), seed, min inliers
   float min_fraction = 0.15f;   ///< the plane must hold this fraction of the crop to count
   float keep_above = 0.004f;    ///< m: extra band above the plane that is removed too
+  /// The table is static: after a fit, the next `reuse_frames` frames cut its points already in
+  /// the crop (CutPlane) and skip RANSAC; then it is fitted again. 0 = fit every frame.
+  int reuse_frames = 10;
 };
 
 struct TableResult {
