@@ -36,6 +36,7 @@ table:
   confidence: 0.999  # adaptive RANSAC stop probability (0 = all iterations)
   max_score_points: 2048  # RANSAC scores hypotheses on this many points (0 = all)
   min_fraction: 0.15  # fraction of the crop a table must hold
+  reuse_frames: 10  # frames the fitted table is reused (cut in the crop); 0 = fit each frame
   keep_above: 0.004  # m, extra band above the table removed
 segmenter:
   tolerance: 0.006  # m, linking distance (floor)
@@ -66,6 +67,7 @@ detector:
   phases: 4  # delta-modulation level grids pooled
 fsm:
   hold_frames: 3  # consecutive pulses from on-hold to deformed
+  requires_contact: true  # deformation pulses count only while the hand touches the object
   release_frames: 0  # frames without pulse to release (0 = latch)
 evaluation:
   contact_on: 0.02  # I/O above this: in contact

@@ -13,7 +13,7 @@ for preset in ${GW_PRESETS:-host asan}; do
   cmake --build --preset "$preset" -j "$jobs"
   log=$(mktemp)
   if ctest --preset "$preset" 2>&1 | tee "$log"; then :; fi
-  p=$(grep -oE '[0-9]+ tests failed out of [0-9]+' "$log" | awk '{print $5-$1}' || true)
+  p=$(grep -oE '[0-9]+ tests failed out of [0-9]+' "$log" | awk '{print $6-$1}' || true)
   f=$(grep -oE '[0-9]+ tests failed out of [0-9]+' "$log" | awk '{print $1}' || true)
   total_pass=$((total_pass + ${p:-0})); total_fail=$((total_fail + ${f:-1}))
   rm -f "$log"

@@ -71,6 +71,7 @@ std::vector<Field> Fields(PipelineConfig& c) {
       {"detector.smoothing", Kind::kInt, &c.detector.smoothing, "odd temporal median window, frames"},
       {"detector.phases", Kind::kInt, &c.detector.phases, "delta-modulation level grids pooled"},
       {"fsm.hold_frames", Kind::kInt, &c.fsm.hold_frames, "consecutive pulses from on-hold to deformed"},
+      {"fsm.requires_contact", Kind::kBool, &c.deformation_requires_contact, "deformation pulses count only while the hand touches the object"},
       {"fsm.release_frames", Kind::kInt, &c.fsm.release_frames, "frames without pulse to release (0 = latch)"},
       {"evaluation.contact_on", Kind::kFloat, &c.evaluation.contact_on, "I/O above this: in contact"},
       {"evaluation.contact_off", Kind::kFloat, &c.evaluation.contact_off, "I/O below this after contact: lost"},

@@ -29,18 +29,14 @@ Status Pipeline::Init(const PipelineConfig& cfg, const HandModel& model, Arena& 
   cfg_ = cfg;
   model_ = &model;
   const CapacityConfig& c = cfg.capacity;
-  auto crop = arena.Allocate<Point>(c.max_crop_points);
-  GW_RETURN_IF_ERROR(crop.status());
-  auto vox = arena.Allocate<Point>(c.max_voxels);
-  GW_RETURN_IF_ERROR(vox.status());
-  auto obj = arena.Allocate<Point>(c.max_object_points);
-  GW_RETURN_IF_ERROR(obj.status());
-  auto curv = arena.Allocate<float>(c.max_object_points);
-  GW_RETURN_IF_ERROR(curv.status());
-  crop_.bind(*crop);
-  voxels_.bind(*vox);
-  object_.bind(*obj);
-  curvature_ = *curv;
+  std::span<Point> crop, voxels, object;
+  GW_RETURN_IF_ERROR(arena.Allocate(c.max_crop_points, crop));
+  GW_RETURN_IF_ERROR(arena.Allocate(c.max_voxels, voxels));
+  GW_RETURN_IF_ERROR(arena.Allocate(c.max_object_points, object));
+  GW_RETURN_IF_ERROR(arena.Allocate(c.max_object_points, curvature_));
+  crop_.bind(crop);
+  voxels_.bind(voxels);
+  object_.bind(object);
   GW_RETURN_IF_ERROR(voxel_grid_.Init(arena, c.max_crop_points));
   GW_RETURN_IF_ERROR(segmenter_.Init(arena, c.max_voxels));
   GW_RETURN_IF_ERROR(curvature_index_.Init(arena, c.max_object_points));
@@ -207,6 +203,12 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
         pulse = d->pulse;
       }
     }
+  }
+  // A deformation needs a hand on the object: without contact a change of the signature is the
+  // view changing (the moving hand occluding other parts), not the object being squeezed.
+  if (cfg_.deformation_requires_contact && pulse) {
+    const double level = m.object_volume > 0.0 ? m.intersection_volume / m.object_volume : 0.0;
+    pulse = evaluation_.in_contact() || level >= static_cast<double>(cfg_.evaluation.contact_on);
   }
   m.fsm = fsm_.Update(pulse);
   m.deformation_level = out.detector.level;

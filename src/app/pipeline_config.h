@@ -49,6 +49,9 @@ struct PipelineConfig {
   DeltaConfig delta;
   DetectorConfig detector;
   FsmConfig fsm;
+  /// Deformation pulses count only while the hand touches the object (I/O >= contact_on, or in
+  /// contact per GraspEvaluation's hysteresis).
+  bool deformation_requires_contact = true;
   GraspEvaluationConfig evaluation;
   CapacityConfig capacity;
 };

@@ -61,6 +61,16 @@ class Arena {
     return std::span<T>(p, n);
   }
 
+  /// As Allocate<T>(n), storing the span in `out` (left unchanged on error), so Init code reads
+  /// `GW_RETURN_IF_ERROR(arena.Allocate(n, buffer_));`.
+  template <typename T>
+  [[nodiscard]] Status Allocate(std::size_t n, std::span<T>& out) {
+    Result<std::span<T>> r = Allocate<T>(n);
+    if (!r.ok()) return r.status();
+    out = *r;
+    return Status::Ok();
+  }
+
   /// Worst-case padding the caller should add to a sizing result when its buffer is not
   /// max-aligned.
   static constexpr std::size_t kSlack = alignof(std::max_align_t);

@@ -8,13 +8,6 @@
 namespace gw {
 namespace {
 
-template <typename T>
-Status Take(Arena& arena, std::size_t n, std::span<T>& out) {
-  auto r = arena.Allocate<T>(n);
-  if (!r.ok()) return r.status();
-  out = *r;
-  return Status::Ok();
-}
 
 inline double Dist(const Eigen::Vector3d& n, double d, const Eigen::Vector3d& x) {
   return n.x() * x.x() + n.y() * x.y() + n.z() * x.z() + d;
@@ -31,11 +24,11 @@ Status ConvexIntersection::Init(Arena& arena, std::size_t max_points_a, std::siz
   const std::size_t fb = FacetCapacity(max_points_b);
   // A triangle clipped by k planes keeps at most 3 + k vertices; a few spare for rounding.
   const std::size_t poly = 6 + std::max(fa, fb);
-  GW_RETURN_IF_ERROR(Take(arena, fa, planes_a_));
-  GW_RETURN_IF_ERROR(Take(arena, fb, planes_b_));
-  GW_RETURN_IF_ERROR(Take(arena, poly, poly0_));
-  GW_RETURN_IF_ERROR(Take(arena, poly, poly1_));
-  GW_RETURN_IF_ERROR(Take(arena, poly, dist_));
+  GW_RETURN_IF_ERROR(arena.Allocate(fa, planes_a_));
+  GW_RETURN_IF_ERROR(arena.Allocate(fb, planes_b_));
+  GW_RETURN_IF_ERROR(arena.Allocate(poly, poly0_));
+  GW_RETURN_IF_ERROR(arena.Allocate(poly, poly1_));
+  GW_RETURN_IF_ERROR(arena.Allocate(poly, dist_));
   return Status::Ok();
 }
 

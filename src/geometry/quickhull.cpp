@@ -16,13 +16,6 @@ inline double Dist(const Eigen::Vector3d& n, double d, const Eigen::Vector3d& x)
   return n.x() * x.x() + n.y() * x.y() + n.z() * x.z() + d;
 }
 
-template <typename T>
-Status Take(Arena& arena, std::size_t n, std::span<T>& out) {
-  auto r = arena.Allocate<T>(n);
-  if (!r.ok()) return r.status();
-  out = *r;
-  return Status::Ok();
-}
 
 }  // namespace
 
@@ -39,19 +32,19 @@ Status Quickhull::Init(Arena& arena, std::size_t max_points) {
     return InvalidArgument("quickhull: max_points %zu exceeds %zu", max_points, kMaxCapacity);
   }
   const std::size_t nf = std::max<std::size_t>(4, 2 * max_points);
-  GW_RETURN_IF_ERROR(Take(arena, max_points, p_));
-  GW_RETURN_IF_ERROR(Take(arena, max_points, next_));
-  GW_RETURN_IF_ERROR(Take(arena, max_points, mark_));
-  GW_RETURN_IF_ERROR(Take(arena, max_points, pending_));
-  GW_RETURN_IF_ERROR(Take(arena, max_points, vertices_));
-  GW_RETURN_IF_ERROR(Take(arena, max_points, horizon_));
-  GW_RETURN_IF_ERROR(Take(arena, max_points, new_plane_));
-  GW_RETURN_IF_ERROR(Take(arena, nf, facet_));
-  GW_RETURN_IF_ERROR(Take(arena, nf, free_));
-  GW_RETURN_IF_ERROR(Take(arena, nf, visible_));
-  GW_RETURN_IF_ERROR(Take(arena, nf, work_));
-  GW_RETURN_IF_ERROR(Take(arena, nf, dfs_));
-  GW_RETURN_IF_ERROR(Take(arena, nf, out_facets_));
+  GW_RETURN_IF_ERROR(arena.Allocate(max_points, p_));
+  GW_RETURN_IF_ERROR(arena.Allocate(max_points, next_));
+  GW_RETURN_IF_ERROR(arena.Allocate(max_points, mark_));
+  GW_RETURN_IF_ERROR(arena.Allocate(max_points, pending_));
+  GW_RETURN_IF_ERROR(arena.Allocate(max_points, vertices_));
+  GW_RETURN_IF_ERROR(arena.Allocate(max_points, horizon_));
+  GW_RETURN_IF_ERROR(arena.Allocate(max_points, new_plane_));
+  GW_RETURN_IF_ERROR(arena.Allocate(nf, facet_));
+  GW_RETURN_IF_ERROR(arena.Allocate(nf, free_));
+  GW_RETURN_IF_ERROR(arena.Allocate(nf, visible_));
+  GW_RETURN_IF_ERROR(arena.Allocate(nf, work_));
+  GW_RETURN_IF_ERROR(arena.Allocate(nf, dfs_));
+  GW_RETURN_IF_ERROR(arena.Allocate(nf, out_facets_));
   max_points_ = max_points;
   Clear();
   return Status::Ok();

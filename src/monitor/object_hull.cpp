@@ -13,10 +13,7 @@ Status Degenerate(const Status& s, bool* degenerate) {
 
 Status ObjectHull::Init(Arena& arena, std::size_t max_points) {
   GW_RETURN_IF_ERROR(hull_.Init(arena, max_points));
-  auto p = arena.Allocate<Eigen::Vector3f>(max_points);
-  GW_RETURN_IF_ERROR(p.status());
-  positions_ = *p;
-  return Status::Ok();
+  return arena.Allocate(max_points, positions_);
 }
 
 Status ObjectHull::Update(std::span<const Point> object) {

@@ -21,15 +21,9 @@ Status ValidateSegmenterConfig(const SegmenterConfig& c) {
 
 Status EuclideanSegmenter::Init(Arena& arena, std::size_t max_points) {
   GW_RETURN_IF_ERROR(index_.Init(arena, max_points));
-  auto l = arena.Allocate<std::uint32_t>(max_points);
-  GW_RETURN_IF_ERROR(l.status());
-  auto q = arena.Allocate<std::uint32_t>(max_points);
-  GW_RETURN_IF_ERROR(q.status());
-  auto c = arena.Allocate<Cluster>(kMaxClusters);
-  GW_RETURN_IF_ERROR(c.status());
-  label_ = *l;
-  queue_ = *q;
-  clusters_info_ = *c;
+  GW_RETURN_IF_ERROR(arena.Allocate(max_points, label_));
+  GW_RETURN_IF_ERROR(arena.Allocate(max_points, queue_));
+  GW_RETURN_IF_ERROR(arena.Allocate(kMaxClusters, clusters_info_));
   return Status::Ok();
 }
 

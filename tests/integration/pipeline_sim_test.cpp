@@ -1,0 +1,104 @@
+// The whole pipeline on simulated sequences with ground truth (tests/sim): the events it must
+// and must not raise. Scores (sensitivity etc.) are the evaluate command's business; here only
+// facts that hold for any sound detector.
+#include <doctest/doctest.h>
+
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "app/pipeline.h"
+#include "core/alloc_counter.h"
+#include "sim/sequence.h"
+
+namespace gw {
+namespace {
+
+struct Run {
+  std::vector<GraspEvent> events;
+  int first_contact = -1, contact_end = -1, deformed = -1;
+  std::uint64_t allocations = 0;
+};
+
+Run Simulate(sim::ObjectKind object, sim::SequenceKind kind) {
+  Run run;
+  sim::SequenceSpec spec;
+  spec.object = object;
+  spec.kind = kind;
+  sim::SequenceGenerator gen;
+  REQUIRE(gen.Init(spec).ok());
+  PipelineConfig cfg;
+  cfg.intrinsics = gen.intrinsics();
+  cfg.depth_scale = spec.depth_scale;
+  cfg.camera_T_base = gen.camera_T_base();
+  const HandModel& model = gen.hand().model();
+  auto pipeline = std::make_unique<Pipeline>();
+  Arena sizing;
+  REQUIRE(pipeline->Init(cfg, model, sizing).ok());
+  std::vector<std::byte> memory(sizing.used() + Arena::kSlack);
+  Arena arena(memory);
+  REQUIRE(pipeline->Init(cfg, model, arena).ok());
+  sim::SequenceFrame fr;
+  auto out = std::make_unique<FrameOutput>();
+  bool was_contact = false;
+  for (int i = 0; i < gen.frames(); ++i) {
+    REQUIRE(gen.Render(i, fr).ok());
+    alloc::Scope scope;
+    REQUIRE(pipeline->Process(FrameInput{static_cast<std::uint32_t>(i), fr.image.depth, fr.image.rgb, fr.joints}, *out).ok());
+    run.allocations += scope.allocations();
+    for (const GraspEvent& e : out->events) run.events.push_back(e);
+    const sim::GroundTruth& t = gen.truth(i);
+    if (t.in_contact && run.first_contact < 0) run.first_contact = i;
+    if (was_contact && !t.in_contact && run.contact_end < 0) run.contact_end = i;
+    if (t.deformed && run.deformed < 0) run.deformed = i;
+    was_contact = t.in_contact;
+  }
+  for (const GraspEvent& e : run.events) {
+    MESSAGE(std::string(EventKindName(e.kind)) << " at frame " << e.frame << " (truth: contact " << run.first_contact
+                                  << ", deformed " << run.deformed << ", contact end " << run.contact_end << ")");
+  }
+  return run;
+}
+
+int Count(const Run& r, EventKind k) {
+  int n = 0;
+  for (const GraspEvent& e : r.events) n += e.kind == k;
+  return n;
+}
+
+TEST_CASE("a hand closing in the air raises no event") {
+  const Run r = Simulate(sim::ObjectKind::kSponge, sim::SequenceKind::kNoContact);
+  CHECK(r.events.empty());
+  CHECK(r.allocations == 0);
+}
+
+TEST_CASE("squeezing the sponge: one deformation event, after contact, no contact loss") {
+  const Run r = Simulate(sim::ObjectKind::kSponge, sim::SequenceKind::kGrasp);
+  REQUIRE(Count(r, EventKind::kDeformed) == 1);
+  CHECK(Count(r, EventKind::kContactLost) == 0);
+  const GraspEvent& e = r.events.front();
+  CHECK(e.kind == EventKind::kDeformed);
+  CHECK(static_cast<int>(e.frame) >= r.first_contact);
+  CHECK(e.intersection_level > 0.0f);
+  CHECK(r.allocations == 0);
+}
+
+// I(t) is the overlap with the hull of fingertips and palm, so it reaches 0 as the object leaves
+// that hull, which can be a few frames before the last fingertip stops touching it (the
+// simulator's in_contact truth): the event must come within 5 frames of that truth either way.
+TEST_CASE("the sponge slipping out: contact lost when the fingers let go") {
+  const Run r = Simulate(sim::ObjectKind::kSponge, sim::SequenceKind::kSlip);
+  REQUIRE(r.contact_end > 0);
+  REQUIRE(Count(r, EventKind::kContactLost) == 1);
+  for (const GraspEvent& e : r.events) {
+    if (e.kind != EventKind::kContactLost) continue;
+    CHECK(static_cast<int>(e.frame) >= r.contact_end - 5);
+    CHECK(static_cast<int>(e.frame) <= r.contact_end + 5);
+    CHECK(e.intersection_level < 0.01f);
+  }
+}
+
+}  // namespace
+}  // namespace gw
