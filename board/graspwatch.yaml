@@ -79,4 +79,4 @@ evaluation:
 capacity:
   max_crop_points: 120000  # points in the workspace sphere
   max_voxels: 60000  # voxels of the scene
-  max_object_points: 30000  # points of the object
+  max_object_points: 10000  # points of the object

@@ -25,7 +25,7 @@ namespace gw {
 struct CapacityConfig {
   std::size_t max_crop_points = 120000;  ///< points inside the workspace sphere
   std::size_t max_voxels = 60000;        ///< after the voxel grid (scene, before table removal)
-  std::size_t max_object_points = 30000; ///< P^O
+  std::size_t max_object_points = 10000; ///< P^O (a sponge at 0.8 m: ~800; hull work memory ~400 B/point)
 };
 
 struct CurvatureConfig {
