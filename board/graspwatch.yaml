@@ -47,6 +47,7 @@ segmenter:
   max_seed_distance: 0.15  # m, seed point to hand centroid
 curvature:
   radius: 0.015  # m, PCA neighbourhood radius r
+  query_leaf_factor: 3  # curvature at a voxel grid of this x leaf over P^O (1 = every point)
   min_neighbors: 8  # fewest neighbours for a curvature
 signature:
   bins: 32  # histogram bins

@@ -55,6 +55,7 @@ std::vector<Field> Fields(PipelineConfig& c) {
       {"segmenter.touch_distance", Kind::kFloat, &c.segmenter.touch_distance, "m, a cluster this close to a hand link touches it"},
       {"segmenter.max_seed_distance", Kind::kFloat, &c.segmenter.max_seed_distance, "m, seed point to hand centroid"},
       {"curvature.radius", Kind::kFloat, &c.curvature.radius, "m, PCA neighbourhood radius r"},
+      {"curvature.query_leaf_factor", Kind::kFloat, &c.curvature.query_leaf_factor, "curvature at a voxel grid of this x leaf over P^O (1 = every point)"},
       {"curvature.min_neighbors", Kind::kInt, &c.curvature.min_neighbors, "fewest neighbours for a curvature"},
       {"signature.bins", Kind::kInt, &c.signature.bins, "histogram bins"},
       {"signature.c_min", Kind::kFloat, &c.signature.c_min, "curvature of the first bin's lower edge"},

@@ -29,11 +29,14 @@ Status Pipeline::Init(const PipelineConfig& cfg, const HandModel& model, Arena& 
   cfg_ = cfg;
   model_ = &model;
   const CapacityConfig& c = cfg.capacity;
-  std::span<Point> crop, voxels, object;
+  std::span<Point> crop, voxels, object, queries;
   GW_RETURN_IF_ERROR(arena.Allocate(c.max_crop_points, crop));
   GW_RETURN_IF_ERROR(arena.Allocate(c.max_voxels, voxels));
   GW_RETURN_IF_ERROR(arena.Allocate(c.max_object_points, object));
+  GW_RETURN_IF_ERROR(arena.Allocate(c.max_object_points, queries));
   GW_RETURN_IF_ERROR(arena.Allocate(c.max_object_points, curvature_));
+  curvature_queries_.bind(queries);
+  GW_RETURN_IF_ERROR(query_grid_.Init(arena, c.max_object_points));
   crop_.bind(crop);
   voxels_.bind(voxels);
   object_.bind(object);
@@ -174,15 +177,21 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
   }
   lap(Stage::kHulls);
 
-  // Curvature (Eq. 9–11) on P^O.
+  // Curvature (Eq. 9–11) on P^O, at every point or at a coarser subset of query points.
   if (have_object) {
     const float r = cfg_.curvature.radius;
     Status s = curvature_index_.Build(object_.span(), r);
+    std::span<const Point> queries = object_.span();
+    if (s.ok() && cfg_.curvature.query_leaf_factor > 1.0f) {
+      s = query_grid_.Filter(object_.span(), cfg_.curvature.query_leaf_factor * out.workspace.leaf,
+                             curvature_queries_);
+      queries = curvature_queries_.span();
+    }
     std::size_t n_valid = 0;
     if (s.ok()) {
-      curvature_n_ = object_.size();
-      s = ComputeCurvature(curvature_index_, r, cfg_.curvature.min_neighbors,
-                           curvature_.first(curvature_n_), &n_valid);
+      curvature_n_ = queries.size();
+      s = ComputeCurvatureAt(curvature_index_, queries, r, cfg_.curvature.min_neighbors,
+                             curvature_.first(curvature_n_), &n_valid);
     }
     note(s);
     out.counts.curvature_valid = static_cast<std::uint32_t>(n_valid);

@@ -93,12 +93,14 @@ class Pipeline {
   SpanVector<Point> crop_;
   SpanVector<Point> voxels_;
   SpanVector<Point> object_;
+  SpanVector<Point> curvature_queries_;
   std::span<float> curvature_;
   std::size_t curvature_n_ = 0;
   Plane table_plane_;
   bool table_valid_ = false;
   int table_age_ = 0;
   VoxelGrid voxel_grid_;
+  VoxelGrid query_grid_;
   EuclideanSegmenter segmenter_;
   RadiusSearch curvature_index_;
   HandHull hand_hull_;

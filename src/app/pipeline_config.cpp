@@ -31,6 +31,7 @@ Status ValidatePipelineConfig(const PipelineConfig& c) {
   GW_RETURN_IF_ERROR(ValidateSegmenterConfig(c.segmenter));
   if (!(c.segment_leaf_factor >= 1.0f) || c.segment_leaf_factor > 20.0f) return InvalidArgument("segment_leaf_factor must be in [1, 20]");
   if (!(c.curvature.radius > 0.0f) || c.curvature.radius > 0.1f) return InvalidArgument("curvature.radius must be in (0, 0.1] m");
+  if (!(c.curvature.query_leaf_factor >= 1.0f) || c.curvature.query_leaf_factor > 20.0f) return InvalidArgument("curvature.query_leaf_factor must be in [1, 20]");
   if (c.curvature.min_neighbors < 3 || c.curvature.min_neighbors > 10000) return InvalidArgument("curvature.min_neighbors must be in [3, 10000]");
   GW_RETURN_IF_ERROR(Prefixed("signature", ValidateSignatureConfig(c.signature)));
   GW_RETURN_IF_ERROR(Prefixed("delta", ValidateDeltaConfig(c.delta)));

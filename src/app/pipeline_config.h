@@ -31,6 +31,10 @@ struct CapacityConfig {
 struct CurvatureConfig {
   float radius = 0.015f;     ///< m: neighbourhood radius r of Eq. 9
   int min_neighbors = 8;     ///< fewer -> the point gets no curvature
+  /// Curvature is evaluated at the centroids of a voxel grid over P^O with leaf = this × the
+  /// workspace leaf (neighbourhoods still use every point of P^O). 1 = at every point of P^O (the
+  /// paper). 3 (~6 mm apart) cuts the stage 4x and gives less correlated histogram samples.
+  float query_leaf_factor = 3.0f;
 };
 
 struct PipelineConfig {

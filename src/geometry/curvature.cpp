@@ -40,6 +40,15 @@ Status ComputeCurvature(const RadiusSearch& index, float r, int min_neighbors,
     return InvalidArgument("ComputeCurvature: out has %zu values, index has %zu points",
                            out.size(), index.size());
   }
+  return ComputeCurvatureAt(index, index.points(), r, min_neighbors, out, n_valid);
+}
+
+Status ComputeCurvatureAt(const RadiusSearch& index, std::span<const Point> queries, float r,
+                          int min_neighbors, std::span<float> out, std::size_t* n_valid) {
+  if (out.size() != queries.size()) {
+    return InvalidArgument("ComputeCurvatureAt: out has %zu values, %zu queries", out.size(),
+                           queries.size());
+  }
   if (!std::isfinite(r) || r < 0.0f) {
     return InvalidArgument("ComputeCurvature: r must be finite and >= 0, got %g",
                            static_cast<double>(r));
@@ -47,10 +56,10 @@ Status ComputeCurvature(const RadiusSearch& index, float r, int min_neighbors,
   const std::size_t min_n = min_neighbors < 3 ? 3 : static_cast<std::size_t>(min_neighbors);
   const std::span<const Point> pts = index.points();
   std::size_t finite = 0;
-  for (std::size_t i = 0; i < pts.size(); ++i) {
+  for (std::size_t i = 0; i < queries.size(); ++i) {
     out[i] = kNaN;
-    if (pts[i].valid == 0 || !pts[i].p.allFinite()) continue;
-    const Eigen::Vector3f q = pts[i].p;
+    if (queries[i].valid == 0 || !queries[i].p.allFinite()) continue;
+    const Eigen::Vector3f q = queries[i].p;
     std::size_t n = 0;
     double s[3] = {0, 0, 0};
     double ss[6] = {0, 0, 0, 0, 0, 0};  // xx xy xz yy yz zz

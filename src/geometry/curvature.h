@@ -31,6 +31,13 @@ namespace gw {
 [[nodiscard]] Status ComputeCurvature(const RadiusSearch& index, float r, int min_neighbors,
                                       std::span<float> out, std::size_t* n_valid);
 
+/// As ComputeCurvature, at arbitrary query points (e.g. a coarser subset of the indexed cloud):
+/// out[i] = curvature of the indexed points within r of queries[i] (NaN: fewer than
+/// min_neighbors, or queries[i] not valid/finite). out.size() must equal queries.size().
+[[nodiscard]] Status ComputeCurvatureAt(const RadiusSearch& index, std::span<const Point> queries,
+                                        float r, int min_neighbors, std::span<float> out,
+                                        std::size_t* n_valid);
+
 /// The curvature of a symmetric covariance matrix (only the upper triangle is read):
 /// l0 / (l0 + l1 + l2) with a double Jacobi solver; NaN if the trace is not > 0.
 [[nodiscard]] double CovarianceCurvature(const Eigen::Matrix3d& cov);

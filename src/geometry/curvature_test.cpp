@@ -67,6 +67,48 @@ double CapCurvature(double r, double radius) {
 
 double Rel(double got, double want) { return std::abs(got - want) / std::abs(want); }
 
+
+TEST_CASE("ComputeCurvatureAt at a subset of the indexed points equals ComputeCurvature there") {
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<float> u(-0.05f, 0.05f);
+  std::normal_distribution<float> bump(0.0f, 0.002f);
+  std::vector<gw::Point> pts(3000);
+  for (gw::Point& p : pts) {
+    const float x = u(rng), y = u(rng);
+    p.p = Eigen::Vector3f(x, y, 1.0f + 4.0f * x * x + bump(rng));
+    p.valid = 1;
+  }
+  std::vector<std::byte> mem(4 << 20);
+  gw::Arena arena(mem);
+  gw::RadiusSearch index;
+  REQUIRE(index.Init(arena, pts.size()).ok());
+  REQUIRE(index.Build(pts, 0.015f).ok());
+  std::vector<float> all(pts.size());
+  REQUIRE(gw::ComputeCurvature(index, 0.015f, 8, all, nullptr).ok());
+  std::vector<gw::Point> queries;
+  std::vector<std::size_t> which;
+  for (std::size_t i = 0; i < pts.size(); i += 7) {
+    queries.push_back(pts[i]);
+    which.push_back(i);
+  }
+  gw::Point off;  // an invalid query gets NaN
+  queries.push_back(off);
+  std::vector<float> at(queries.size());
+  std::size_t n_valid = 0;
+  REQUIRE(gw::ComputeCurvatureAt(index, queries, 0.015f, 8, at, &n_valid).ok());
+  for (std::size_t k = 0; k < which.size(); ++k) {
+    if (std::isnan(all[which[k]])) {
+      CHECK(std::isnan(at[k]));
+    } else {
+      CHECK(at[k] == all[which[k]]);
+    }
+  }
+  CHECK(std::isnan(at.back()));
+  CHECK(n_valid <= which.size());
+  CHECK(gw::ComputeCurvatureAt(index, queries, 0.015f, 8, std::span(at).first(3), nullptr).code() ==
+        gw::StatusCode::kInvalidArgument);
+}
+
 }  // namespace
 
 TEST_CASE("PcaCurvature of a plane is ~0 and of degenerate sets NaN") {
