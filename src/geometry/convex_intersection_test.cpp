@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/alloc_counter.h"
+#include "testing/arena_init.h"
 #include "geometry/quickhull.h"
 
 namespace gw {
@@ -26,11 +27,7 @@ struct Hull {
   Pts pts;
   explicit Hull(Pts p, std::size_t cap = 0) : pts(std::move(p)) {
     if (cap == 0) cap = pts.size();
-    Arena sizing;
-    REQUIRE(qh.Init(sizing, cap).ok());
-    buf.resize(sizing.used() + Arena::kSlack);
-    Arena arena(buf);
-    REQUIRE(qh.Init(arena, cap).ok());
+    testing::InitInArena(buf, [&](Arena& a) { return qh.Init(a, cap); });
     const Status s = qh.Compute(pts);
     (void)s;  // degenerate sets are tested on purpose
   }
@@ -40,11 +37,7 @@ struct Inter {
   std::vector<std::byte> buf;
   ConvexIntersection ci;
   Inter(std::size_t ca, std::size_t cb) {
-    Arena sizing;
-    REQUIRE(ci.Init(sizing, ca, cb).ok());
-    buf.resize(sizing.used() + Arena::kSlack);
-    Arena arena(buf);
-    REQUIRE(ci.Init(arena, ca, cb).ok());
+    testing::InitInArena(buf, [&](Arena& a) { return ci.Init(a, ca, cb); });
   }
   double operator()(const Quickhull& a, const Quickhull& b) {
     const Result<double> r = ci.Volume(a, b);

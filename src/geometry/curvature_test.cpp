@@ -9,16 +9,13 @@
 #include <vector>
 
 #include "core/alloc_counter.h"
+#include "testing/arena_init.h"
 
 namespace {
 
 struct Index {
   explicit Index(std::size_t max_points) {
-    gw::Arena sizing;
-    REQUIRE(search.Init(sizing, max_points).ok());
-    buffer.resize(sizing.used() + gw::Arena::kSlack);
-    gw::Arena arena(buffer);
-    REQUIRE(search.Init(arena, max_points).ok());
+    gw::testing::InitInArena(buffer, [&](gw::Arena& a) { return search.Init(a, max_points); });
   }
   std::vector<std::byte> buffer;
   gw::RadiusSearch search;

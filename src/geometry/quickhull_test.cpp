@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/alloc_counter.h"
+#include "testing/arena_init.h"
 
 namespace gw {
 namespace {
@@ -25,11 +26,7 @@ struct Hull {
   std::vector<std::byte> buf;
   Quickhull qh;
   explicit Hull(std::size_t cap) {
-    Arena sizing;
-    REQUIRE(qh.Init(sizing, cap).ok());
-    buf.resize(sizing.used() + Arena::kSlack);
-    Arena arena(buf);
-    REQUIRE(qh.Init(arena, cap).ok());
+    testing::InitInArena(buf, [&](Arena& a) { return qh.Init(a, cap); });
   }
 };
 

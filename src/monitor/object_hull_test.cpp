@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/alloc_counter.h"
+#include "testing/arena_init.h"
 
 namespace gw {
 namespace {
@@ -16,11 +17,7 @@ struct Hulls {
   HandHull hand;
   Intersection inter;
   explicit Hulls(std::size_t n) {
-    Arena sizing;
-    REQUIRE(Build(sizing, n).ok());
-    mem.resize(sizing.used() + Arena::kSlack);
-    Arena arena(mem);
-    REQUIRE(Build(arena, n).ok());
+    testing::InitInArena(mem, [&](Arena& a) { return Build(a, n); });
   }
   Status Build(Arena& a, std::size_t n) {
     GW_RETURN_IF_ERROR(object.Init(a, n));

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/alloc_counter.h"
+#include "testing/arena_init.h"
 
 namespace gw {
 namespace {
@@ -36,12 +37,8 @@ TEST_CASE("the component at the seed, not its neighbours") {
   Blob(scene, {0.1f, 0, 1}, 0.03f, 800, rng);   // 4 cm gap: another object
   Blob(scene, {0, 0.2f, 1}, 0.02f, 300, rng);
   std::vector<std::byte> mem;
-  Arena sizing;
   EuclideanSegmenter seg;
-  REQUIRE(seg.Init(sizing, scene.size()).ok());
-  mem.resize(sizing.used() + Arena::kSlack);
-  Arena arena(mem);
-  REQUIRE(seg.Init(arena, scene.size()).ok());
+  testing::InitInArena(mem, [&](Arena& a) { return seg.Init(a, scene.size()); });
   SegmenterConfig cfg;
   cfg.tolerance = 0.012f;  // well above the blobs' point spacing (~4 mm), far below the 4 cm gaps
   seg.set_config(cfg);
