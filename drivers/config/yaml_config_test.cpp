@@ -79,3 +79,34 @@ TEST_CASE("the shipped board/graspwatch.yaml is valid and states the built-in de
 
 }  // namespace
 }  // namespace gw
+
+#include <random>
+
+#include "testing/mutate.h"
+
+namespace gw {
+namespace {
+
+TEST_CASE("mutated configuration files: a configuration or an error with a message") {
+  const std::string share = std::string(GW_SOURCE_DIR) + "/board";
+  std::ifstream f(share + "/graspwatch.yaml");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  const std::string text = ss.str();
+  REQUIRE(!text.empty());
+  std::mt19937 rng(640);
+  int rejected = 0;
+  for (int i = 0; i < 1500; ++i) {
+    Result<DeploymentConfig> r = ParseConfig(testing::Mutate(text, rng), share, Base());
+    if (!r.ok()) {
+      ++rejected;
+      CHECK(std::string(r.status().message()).size() > 0);
+    } else {
+      CHECK(ValidatePipelineConfig(r->pipeline).ok());
+    }
+  }
+  CHECK(rejected > 100);
+}
+
+}  // namespace
+}  // namespace gw

@@ -545,3 +545,36 @@ TEST_CASE("board/hands collision bodies are the simulator's body model") {
 
 }  // namespace
 }  // namespace gw
+
+#include <memory>
+#include <random>
+
+#include "testing/mutate.h"
+
+namespace gw {
+namespace {
+
+TEST_CASE("mutated URDFs: a model or an error with a message, never a crash") {
+  std::ifstream f(std::string(GW_SOURCE_DIR) + "/board/hands/allegro_hand_v4_right.urdf");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  const std::string urdf = ss.str();
+  REQUIRE(!urdf.empty());
+  std::mt19937 rng(2016);
+  auto model = std::make_unique<HandModel>();
+  int rejected = 0;
+  for (int i = 0; i < 1500; ++i) {
+    const std::string m = testing::Mutate(urdf, rng);
+    const Status s = HandModel::Parse(m, *model);
+    if (!s.ok()) {
+      ++rejected;
+      CHECK(std::string(s.message()).size() > 0);
+    } else {
+      CHECK(model->num_actuated() <= kMaxJoints);
+    }
+  }
+  CHECK(rejected > 100);  // the mutations do break the file
+}
+
+}  // namespace
+}  // namespace gw
