@@ -197,6 +197,21 @@ float DeformableObject::SignedDistance(const Eigen::Vector3f& p_parent, Eigen::V
   return sd;
 }
 
+namespace {
+// A probe touches when it penetrates (depth > 0); the contact is reported if asked for.
+bool Contact(const Eigen::Vector3f& point, const Eigen::Vector3f& normal, float depth, int part,
+             SurfaceContact* c) {
+  if (!(depth > 0.0f)) return false;
+  if (c) {
+    c->point = point;
+    c->normal = normal;
+    c->depth = depth;
+    c->part = part;
+  }
+  return true;
+}
+}  // namespace
+
 bool DeformableObject::Probe(const Eigen::Vector3f& centre_parent, float radius,
                              SurfaceContact* c) const {
   const Eigen::Vector3f p = pose_.inverse() * centre_parent;
@@ -205,14 +220,7 @@ bool DeformableObject::Probe(const Eigen::Vector3f& centre_parent, float radius,
   const float sd = kind_ == ObjectKind::kGlass ? CylinderDistance(p, &cl, &n, &part)
                                                : BoxDistance(box_, p, &cl, &n, &part);
   const float depth = radius - sd;
-  if (!(depth > 0.0f)) return false;
-  if (c) {
-    c->point = cl;
-    c->normal = n;
-    c->depth = depth;
-    c->part = part;
-  }
-  return true;
+  return Contact(cl, n, depth, part, c);
 }
 
 bool DeformableObject::ProbeFace(const Eigen::Vector3f& centre_parent, float radius, int part,
@@ -243,14 +251,7 @@ bool DeformableObject::ProbeFace(const Eigen::Vector3f& centre_parent, float rad
     cl = qc + box_.pose.translation();
   }
   const float depth = radius - height;
-  if (!(depth > 0.0f)) return false;
-  if (c) {
-    c->point = cl;
-    c->normal = n;
-    c->depth = depth;
-    c->part = part;
-  }
-  return true;
+  return Contact(cl, n, depth, part, c);
 }
 
 Status DeformableObject::SetContacts(std::span<const SurfaceContact> contacts) {
