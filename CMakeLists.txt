@@ -29,5 +29,6 @@ endif()
 
 add_subdirectory(src)
 add_subdirectory(tests)
+add_subdirectory(protocol)
 add_subdirectory(drivers)
 add_subdirectory(src/cli)

@@ -1,0 +1,104 @@
+#pragma once
+/// \file
+/// A recorded grasp session, whatever its form on disk: the camera, the hand and where it is
+/// (rig), then per frame the depth (+ colour) image, the joint angles at that instant and,
+/// optionally, the ground truth. Two forms implement it:
+///  - the TUM-style folder (tum_session.h): rgb.txt, depth.txt, rgb/*.png, depth/*.png,
+///    camera.yaml, hand.urdf, rig.yaml, joints.csv, truth.csv (see the README);
+///  - the native recording `.gwrec` (gwrec_session.h): one FlatBuffers file, memory-mapped.
+/// `OpenSession` / `CreateSession` pick the form from the path (a `.gwrec` file, else a folder).
+///
+/// This is the host side (drivers/): it may allocate while opening a session. Reading frame i
+/// into a SessionFrame reuses that frame's buffers, so a replay loop allocates nothing once the
+/// first frame has been read (the vectors keep their capacity).
+/// Errors: kUnavailable (cannot open / read / write a file, naming it), kInvalidArgument or
+/// kDataLoss (malformed or truncated content: the message names the file, the line or byte
+/// offset and the field), kInvalidArgument for a frame index >= frames().
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/status.h"
+#include "geometry/point.h"
+
+namespace gw::rec {
+
+/// One row of truth.csv: 0/1 per frame.
+struct FrameTruth {
+  bool deformed = false;
+  bool contact = false;
+  bool in_hand = false;
+};
+
+/// A raw CAN frame as candump logs it (classic or FD, up to 64 data bytes).
+struct CanRecord {
+  double timestamp = 0.0;   ///< s
+  std::uint32_t id = 0;     ///< 11- or 29-bit identifier
+  bool extended = false;
+  bool fd = false;
+  std::uint8_t len = 0;     ///< data bytes
+  std::uint8_t data[64] = {};
+  std::string interface;    ///< e.g. "can0"
+};
+
+struct SessionInfo {
+  Intrinsics intrinsics;
+  float depth_scale = 5000.0f;              ///< raw depth units per metre (TUM: 5000)
+  std::string distortion_model = "plumb_bob";
+  std::vector<double> distortion;           ///< as camera_info; the pipeline ignores it
+  std::string urdf;                         ///< the hand's URDF text (hand.urdf)
+  std::string base_link;                    ///< rig.yaml
+  std::vector<std::string> fingertip_links; ///< rig.yaml, in the pipeline's order
+  std::string palm_link;                    ///< rig.yaml
+  /// camera <- hand base (rig.yaml camera_T_base, row-major 4x4 in the file).
+  Eigen::Matrix4d camera_T_base = Eigen::Matrix4d::Identity();
+  std::vector<std::string> joint_names;     ///< joints.csv header order (URDF joint names)
+  std::size_t frames = 0;                   ///< depth frames that replay (depth.txt lines)
+  bool has_rgb = false;
+  bool has_truth = false;
+  /// CAN frames of the whole session (can.log in candump format, or the .gwrec's), in order.
+  std::vector<CanRecord> can;
+  /// Things the reader skipped or could not match, each counted and described (never silent),
+  /// e.g. "3 depth frames without a joint sample within 50 ms were skipped".
+  std::vector<std::string> warnings;
+};
+
+struct SessionFrame {
+  std::size_t index = 0;         ///< 0-based frame number in the session
+  double timestamp = 0.0;        ///< s, the depth image's
+  std::vector<std::uint16_t> depth;  ///< width x height, depth_scale units per metre, 0 = none
+  std::vector<std::uint8_t> rgb;     ///< width x height x 3, or empty (no colour)
+  std::vector<float> joints;         ///< rad (m for prismatic), SessionInfo::joint_names order
+  bool has_truth = false;
+  FrameTruth truth;
+};
+
+class SessionReader {
+ public:
+  virtual ~SessionReader() = default;
+  [[nodiscard]] virtual const SessionInfo& info() const = 0;
+  /// Reads frame `i` (0 <= i < info().frames) into `out`, reusing its buffers.
+  [[nodiscard]] virtual Status Read(std::size_t i, SessionFrame& out) = 0;
+};
+
+class SessionWriter {
+ public:
+  virtual ~SessionWriter() = default;
+  /// Writes the session header (camera, URDF, rig, joint names). Once, before Append.
+  [[nodiscard]] virtual Status Begin(const SessionInfo& info) = 0;
+  /// Appends one frame (its index must be the number of frames appended so far).
+  [[nodiscard]] virtual Status Append(const SessionFrame& frame) = 0;
+  /// Flushes and closes; the session is complete only after Finish returned OK.
+  [[nodiscard]] virtual Status Finish() = 0;
+};
+
+/// A folder (TUM-style) or a `.gwrec` file.
+[[nodiscard]] Result<std::unique_ptr<SessionReader>> OpenSession(const std::string& path);
+/// `.gwrec` suffix -> native recording, else a TUM-style folder (created; must be empty or new).
+[[nodiscard]] Result<std::unique_ptr<SessionWriter>> CreateSession(const std::string& path);
+
+}  // namespace gw::rec

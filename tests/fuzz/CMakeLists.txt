@@ -1,0 +1,4 @@
+# Fuzz targets, one per decoder (non-negotiable 3). See gw_add_fuzz in cmake/graspwatch.cmake.
+gw_add_fuzz(urdf SOURCES urdf_fuzz.cpp DEPS gw_kinematics CORPUS ${PROJECT_SOURCE_DIR}/board/hands)
+gw_add_fuzz(config SOURCES config_fuzz.cpp DEPS gw_config_yaml
+            CORPUS ${PROJECT_SOURCE_DIR}/board/graspwatch.yaml)
