@@ -19,6 +19,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -77,12 +78,27 @@ struct SessionFrame {
   FrameTruth truth;
 };
 
+/// Frame i without copying: spans into the reader's memory (the .gwrec mapping, or the
+/// reader's own decode buffers for a folder), valid until the next View/Read call or the
+/// reader's destruction.
+struct FrameView {
+  std::size_t index = 0;
+  double timestamp = 0.0;
+  std::span<const std::uint16_t> depth;
+  std::span<const std::uint8_t> rgb;   ///< empty if the session has no colour
+  std::span<const float> joints;
+  bool has_truth = false;
+  FrameTruth truth;
+};
+
 class SessionReader {
  public:
   virtual ~SessionReader() = default;
   [[nodiscard]] virtual const SessionInfo& info() const = 0;
   /// Reads frame `i` (0 <= i < info().frames) into `out`, reusing its buffers.
   [[nodiscard]] virtual Status Read(std::size_t i, SessionFrame& out) = 0;
+  /// Frame `i` as spans (zero-copy for .gwrec). Same errors as Read.
+  [[nodiscard]] virtual Status View(std::size_t i, FrameView& out) = 0;
 };
 
 class SessionWriter {
