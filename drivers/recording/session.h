@@ -47,6 +47,10 @@ struct CanRecord {
 };
 
 struct SessionInfo {
+  /// What the session shows, for grouping results ("sponge"); "" if unknown. Optional
+  /// session.yaml in a folder; a field of the .gwrec.
+  std::string object;
+  std::string scenario;                     ///< e.g. "grasp", "slip", "no_contact"; optional
   Intrinsics intrinsics;
   float depth_scale = 5000.0f;              ///< raw depth units per metre (TUM: 5000)
   std::string distortion_model = "plumb_bob";
