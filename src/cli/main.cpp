@@ -11,6 +11,13 @@ int main(int argc, char** argv) {
   gw::cli::AddDemoCommand(app, exit_code);
   gw::cli::AddBenchCommand(app, exit_code);
   gw::cli::AddConfigCommand(app, exit_code);
+#if GW_HAVE_RECORDING
+  gw::cli::AddSimCommand(app, exit_code);
+  gw::cli::AddReplayCommand(app, exit_code);
+  gw::cli::AddEvaluateCommand(app, exit_code);
+  gw::cli::AddReportCommand(app, exit_code);
+  gw::cli::AddConvertCommand(app, exit_code);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

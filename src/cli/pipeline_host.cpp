@@ -28,12 +28,17 @@ Result<DeploymentConfig> LoadDeployment(const std::string& config_path) {
   return LoadConfigFile(config_path, base);
 }
 
-Result<std::unique_ptr<PipelineHost>> PipelineHost::Create(const DeploymentConfig& cfg) {
+Result<std::unique_ptr<PipelineHost>> PipelineHost::Create(const DeploymentConfig& cfg,
+                                                           std::string_view urdf_xml) {
   auto host = std::make_unique<PipelineHost>();
   host->cfg_ = cfg;
-  Result<std::string> urdf = ReadFile(cfg.urdf_path);
-  if (!urdf.ok()) return urdf.status();
-  Status s = HandModel::Parse(*urdf, host->model_);
+  std::string text(urdf_xml);
+  if (text.empty()) {
+    Result<std::string> urdf = ReadFile(cfg.urdf_path);
+    if (!urdf.ok()) return urdf.status();
+    text = std::move(*urdf);
+  }
+  Status s = HandModel::Parse(text, host->model_);
   if (!s.ok()) return Status(s.code(), "%s: %s", cfg.urdf_path.c_str(), s.message());
   std::vector<std::string_view> tips(cfg.fingertip_links.begin(), cfg.fingertip_links.end());
   GW_RETURN_IF_ERROR(host->model_.SetKeyLinks(tips, cfg.palm_link));

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <memory>
 #include <string>
+#include <string_view>
 
 #include "app/pipeline.h"
 #include "config/yaml_config.h"
@@ -24,8 +25,10 @@ Result<DeploymentConfig> LoadDeployment(const std::string& config_path);
 
 class PipelineHost {
  public:
-  /// Parses the URDF, sets the key links, sizes and builds the pipeline (the only allocation).
-  static Result<std::unique_ptr<PipelineHost>> Create(const DeploymentConfig& cfg);
+  /// Parses the URDF (`urdf_xml`, or the file cfg.urdf_path if empty), sets the key links, sizes
+  /// and builds the pipeline (the only allocation).
+  static Result<std::unique_ptr<PipelineHost>> Create(const DeploymentConfig& cfg,
+                                                      std::string_view urdf_xml = {});
   Pipeline& pipeline() { return pipeline_; }
   const HandModel& model() const { return model_; }
   const DeploymentConfig& config() const { return cfg_; }

@@ -1,0 +1,33 @@
+#include "cli/replay_csv.h"
+
+#include <cstdio>
+
+namespace gw::cli {
+
+std::string ReplayCsvHeader() {
+  return "frame,timestamp,H,O,I,O_minus_I,curvature_mean,deformation_level,deformation_threshold,"
+         "deformation_pulse,fsm_state,fsm,event,object_points,truth_deformed,truth_contact,truth_in_hand\n";
+}
+
+std::string ReplayCsvRow(const ReplayFrame& f) {
+  const FrameOutput& o = *f.out;
+  const FrameMeasurements& m = o.measurements;
+  std::string events;
+  for (const GraspEvent& e : o.events) {
+    if (!events.empty()) events += '+';
+    events += EventKindName(e.kind);
+  }
+  const int td = f.has_truth ? f.truth.deformed : -1;
+  const int tc = f.has_truth ? f.truth.contact : -1;
+  const int th = f.has_truth ? f.truth.in_hand : -1;
+  char line[512];
+  std::snprintf(line, sizeof line, "%zu,%.6f,%.6e,%.6e,%.6e,%.6e,%.6f,%.4f,%.4f,%d,%d,%s,%s,%u,%d,%d,%d\n", f.frame,
+                f.timestamp, m.hand_volume, m.object_volume, m.intersection_volume,
+                m.object_volume - m.intersection_volume, static_cast<double>(o.curvature_mean),
+                static_cast<double>(o.detector.level), static_cast<double>(o.detector.threshold),
+                o.detector.pulse ? 1 : 0, static_cast<int>(m.fsm), FsmStateName(m.fsm), events.c_str(),
+                o.counts.object, td, tc, th);
+  return line;
+}
+
+}  // namespace gw::cli

@@ -1,0 +1,18 @@
+#pragma once
+/// \file
+/// The replay CSV (graspwatch replay --csv; the input of graspwatch report). One row per frame:
+///   frame,timestamp,H,O,I,O_minus_I,curvature_mean,deformation_level,deformation_threshold,
+///   deformation_pulse,fsm_state,fsm,event,object_points,truth_deformed,truth_contact,truth_in_hand
+/// Volumes in m³; fsm_state 0 undeformed, 1 on-hold, 2 deformed (fsm: its name); event: the
+/// frame's event names joined by '+', empty if none; truth columns 0/1, or -1 without truth.
+
+#include <string>
+
+#include "cli/session_replay.h"
+
+namespace gw::cli {
+
+std::string ReplayCsvHeader();
+std::string ReplayCsvRow(const ReplayFrame& f);
+
+}  // namespace gw::cli

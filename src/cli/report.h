@@ -1,0 +1,21 @@
+#pragma once
+/// \file
+/// The report figure (graspwatch report, demo): replay to CSV, then gnuplot draws the PNG.
+
+#include <functional>
+#include <string>
+
+#include "cli/session_replay.h"
+
+namespace gw::cli {
+
+/// Replays `replay` writing the replay CSV (cli/replay_csv.h) to `csv_path`; `also` (may be
+/// empty) sees every frame too. Errors: the replay's, or kUnavailable on a write error.
+Status ReplayToCsv(SessionReplay& replay, const std::string& csv_path,
+                   const std::function<void(const ReplayFrame&)>& also);
+
+/// Draws the figure from a replay CSV with gnuplot (pngcairo). Errors: kUnavailable if
+/// gnuplot is missing or fails, or wrote no PNG.
+Status WriteReportFigure(const std::string& csv_path, const std::string& png_path, const std::string& title);
+
+}  // namespace gw::cli

@@ -1,0 +1,101 @@
+#include "cli/session_replay.h"
+
+#include <cstdio>
+#include <filesystem>
+
+namespace gw::cli {
+
+Result<std::unique_ptr<SessionReplay>> SessionReplay::Open(const std::string& session_path,
+                                                           const std::string& config_path) {
+  auto r = std::unique_ptr<SessionReplay>(new SessionReplay());
+  r->path_ = session_path;
+  Result<std::unique_ptr<rec::SessionReader>> reader = rec::OpenSession(session_path);
+  if (!reader.ok()) return reader.status();
+  r->reader_ = std::move(*reader);
+  const rec::SessionInfo& info = r->reader_->info();
+
+  Result<DeploymentConfig> base = LoadDeployment(config_path);
+  if (!base.ok()) return base.status();
+  DeploymentConfig cfg = *base;
+  cfg.pipeline.intrinsics = info.intrinsics;
+  cfg.pipeline.depth_scale = info.depth_scale;
+  Eigen::Matrix4f m = info.camera_T_base.cast<float>();
+  cfg.pipeline.camera_T_base.matrix() = m;
+  cfg.urdf_path = session_path + "/hand.urdf";
+  cfg.fingertip_links = info.fingertip_links;
+  cfg.palm_link = info.palm_link;
+  Result<std::unique_ptr<PipelineHost>> host = PipelineHost::Create(cfg, info.urdf);
+  if (!host.ok()) return host.status();
+  r->host_ = std::move(*host);
+
+  const HandModel& model = r->host_->model();
+  r->column_.assign(model.num_actuated(), -1);
+  for (std::size_t a = 0; a < model.num_actuated(); ++a) {
+    const std::string_view name = model.actuated_name(a);
+    for (std::size_t c = 0; c < info.joint_names.size(); ++c)
+      if (info.joint_names[c] == name) r->column_[a] = static_cast<int>(c);
+    if (r->column_[a] < 0)
+      return InvalidArgument("%s: the joints lack '%.*s', an actuated joint of the hand URDF",
+                             session_path.c_str(), static_cast<int>(name.size()), name.data());
+  }
+  return r;
+}
+
+std::string SessionReplay::label() const {
+  if (!info().object.empty()) return info().object;
+  std::filesystem::path p(path_);
+  if (p.filename().empty()) p = p.parent_path();
+  return p.stem().string();
+}
+
+Status SessionReplay::Run(const std::function<void(const ReplayFrame&)>& on_frame) {
+  const rec::SessionInfo& info = reader_->info();
+  Pipeline& pipeline = host_->pipeline();
+  GW_RETURN_IF_ERROR(pipeline.Reset());
+  scored_.clear();
+  scored_.reserve(info.frames);
+  std::vector<float> q(column_.size());
+  std::vector<float> first_q;
+  motion_onset_ = kNoFrame;
+  frames_ = 0;
+  total_ms_ = 0.0;
+  rec::FrameView view;
+  FrameOutput out;
+  for (std::size_t i = 0; i < info.frames; ++i) {
+    Status s = reader_->View(i, view);
+    if (!s.ok()) return s;
+    for (std::size_t a = 0; a < column_.size(); ++a) q[a] = view.joints[static_cast<std::size_t>(column_[a])];
+    if (i == 0) first_q = q;
+    if (motion_onset_ == kNoFrame) {
+      for (std::size_t a = 0; a < q.size(); ++a)
+        if (std::abs(q[a] - first_q[a]) > 1e-3f) motion_onset_ = static_cast<int>(i);
+    }
+    s = pipeline.Process(FrameInput{static_cast<std::uint32_t>(i), view.depth, view.rgb, q}, out);
+    if (!s.ok()) return Status(s.code(), "frame %zu: %s", i, s.message());
+    ++frames_;
+    total_ms_ += static_cast<double>(out.total_ns) * 1e-6;
+    ScoredFrame sf;
+    sf.predicted_deformed = out.measurements.fsm == FsmState::kDeformed;
+    sf.intersection = out.measurements.intersection_volume;
+    for (const GraspEvent& e : out.events) {
+      sf.event_deformed |= e.kind == EventKind::kDeformed;
+      sf.event_contact_lost |= e.kind == EventKind::kContactLost || e.kind == EventKind::kObjectFell;
+    }
+    sf.has_truth = view.has_truth;
+    sf.truth_deformed = view.truth.deformed;
+    sf.truth_contact = view.truth.contact;
+    sf.truth_in_hand = view.truth.in_hand;
+    scored_.push_back(sf);
+    on_frame(ReplayFrame{i, view.timestamp, &out, view.has_truth, view.truth});
+  }
+  return Status::Ok();
+}
+
+std::string EventLine(double timestamp, const GraspEvent& e) {
+  char line[160];
+  std::snprintf(line, sizeof line, "t=%.6f frame=%u event=%s deformation_level=%.3f intersection_level=%.3f",
+                timestamp, e.frame, EventKindName(e.kind), e.deformation_level, e.intersection_level);
+  return line;
+}
+
+}  // namespace gw::cli

@@ -1,0 +1,65 @@
+#pragma once
+/// \file
+/// Replaying a recorded session (drivers/recording) through a pipeline built for it: the
+/// session's camera, hand URDF, rig and joint order override the deployment configuration.
+/// Used by replay, evaluate, report and demo. Each frame is viewed (zero-copy for .gwrec),
+/// its joints reordered into the model's actuated order, processed, and handed to a callback.
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "app/session_score.h"
+#include "cli/pipeline_host.h"
+#include "recording/session.h"
+
+namespace gw::cli {
+
+/// What replay learnt about one frame: a row of the CSV.
+struct ReplayFrame {
+  std::size_t frame = 0;
+  double timestamp = 0.0;
+  const FrameOutput* out = nullptr;  ///< the pipeline's output (valid during the callback)
+  bool has_truth = false;
+  rec::FrameTruth truth;
+};
+
+class SessionReplay {
+ public:
+  /// Opens the session and builds the pipeline (config: built-in default or `config_path`,
+  /// then the session's camera/hand/rig). Errors: the session's, the config's, a hand joint
+  /// missing from the session's joint names (named).
+  static Result<std::unique_ptr<SessionReplay>> Open(const std::string& session_path,
+                                                     const std::string& config_path);
+  const rec::SessionInfo& info() const { return reader_->info(); }
+  Pipeline& pipeline() { return host_->pipeline(); }
+  const std::string& path() const { return path_; }
+  /// "sponge" etc.: the session's object label, else the folder/file name.
+  std::string label() const;
+
+  /// Runs every frame; stops at the first error (frame read or pipeline), naming the frame.
+  Status Run(const std::function<void(const ReplayFrame&)>& on_frame);
+
+  /// After Run: one ScoredFrame per frame and the first frame of hand motion (kNoFrame if the
+  /// joints never move), for ScoreSession.
+  const std::vector<ScoredFrame>& scored() const { return scored_; }
+  int motion_onset() const { return motion_onset_; }
+  double mean_ms() const { return frames_ ? total_ms_ / static_cast<double>(frames_) : 0.0; }
+
+ private:
+  std::string path_;
+  std::unique_ptr<rec::SessionReader> reader_;
+  std::unique_ptr<PipelineHost> host_;
+  std::vector<int> column_;  // model actuated index -> session joint column
+  std::vector<ScoredFrame> scored_;
+  int motion_onset_ = kNoFrame;
+  std::size_t frames_ = 0;
+  double total_ms_ = 0.0;
+};
+
+/// The event as a line of text (until the CAN protocol carries it):
+/// `t=4.033333 frame=121 event=deformed deformation_level=0.451 intersection_level=0.618`.
+std::string EventLine(double timestamp, const GraspEvent& e);
+
+}  // namespace gw::cli
