@@ -32,3 +32,8 @@ add_subdirectory(tests)
 add_subdirectory(protocol)
 add_subdirectory(drivers)
 add_subdirectory(src/cli)
+
+# The list of fuzz targets and their seed corpora, for scripts/fuzz.sh.
+get_property(gw_fuzz_targets GLOBAL PROPERTY GW_FUZZ_TARGETS)
+string(REPLACE ";" "\n" gw_fuzz_lines "${gw_fuzz_targets}")
+file(WRITE ${CMAKE_BINARY_DIR}/fuzz_targets.txt "${gw_fuzz_lines}\n")

@@ -15,11 +15,16 @@ struct EvaluateOptions {
   std::string config;
   std::string rule = "truth";
   bool json = false;
+  std::string json_file;
 };
 
 int Run(const EvaluateOptions& o) {
-  EvaluationReport report;
+  // One replay per session, scored under one rule or both (--rule both: the truth table, then
+  // the paper's).
+  EvaluationReport report, paper;
   report.rule = o.rule == "paper" ? ScoreRule::kPaper : ScoreRule::kTruth;
+  paper.rule = ScoreRule::kPaper;
+  const bool both = o.rule == "both";
   int failures = 0;
   for (std::size_t k = 0; k < o.sessions.size(); ++k) {
     const std::string& path = o.sessions[k];
@@ -37,8 +42,29 @@ int Run(const EvaluateOptions& o) {
     if ((*replay)->scored().empty() || (*score).scored == 0)
       std::fprintf(stderr, "graspwatch evaluate: warning: %s has no truth.csv rows: not scored\n", path.c_str());
     AddSession(report, SessionResult{path, (*replay)->label(), (*replay)->info().scenario, *score, (*replay)->mean_ms()});
+    if (both) {
+      Result<SessionScore> p = ScoreSession((*replay)->scored(), ScoreRule::kPaper, (*replay)->motion_onset());
+      if (p.ok()) AddSession(paper, SessionResult{path, (*replay)->label(), (*replay)->info().scenario, *p, (*replay)->mean_ms()});
+      else std::fprintf(stderr, "graspwatch evaluate: %s: rule paper: %s\n", path.c_str(), p.status().message());
+    }
   }
-  std::fputs(o.json ? FormatJson(report).c_str() : FormatTable(report).c_str(), stdout);
+  const std::string json = FormatJson(report);
+  if (o.json) {
+    std::fputs(json.c_str(), stdout);
+  } else {
+    std::fputs(FormatTable(report).c_str(), stdout);
+    if (both) {
+      const std::string t = FormatTable(paper);
+      std::fputs(("\n" + t.substr(t.find("\n\n") + 2)).c_str(), stdout);  // the pooled part
+    }
+  }
+  if (!o.json_file.empty()) {
+    std::FILE* f = std::fopen(o.json_file.c_str(), "w");
+    if (f == nullptr || std::fputs(json.c_str(), f) < 0 || std::fclose(f) != 0) {
+      std::fprintf(stderr, "graspwatch evaluate: cannot write %s\n", o.json_file.c_str());
+      return 2;
+    }
+  }
   return failures ? 1 : 0;
 }
 
@@ -49,9 +75,11 @@ void AddEvaluateCommand(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<EvaluateOptions>();
   cmd->add_option("sessions", o->sessions, "TUM-style folders or .gwrec files")->required();
   cmd->add_option("--config,-c", o->config, "YAML configuration (default: built-in)");
-  cmd->add_option("--rule", o->rule, "truth: against truth.csv 'deformed'; paper: a step at the onset of hand motion")
-      ->capture_default_str()->check(CLI::IsMember({"truth", "paper"}));
+  cmd->add_option("--rule", o->rule,
+                  "truth: against truth.csv 'deformed'; paper: a step at the onset of hand motion; both: two tables")
+      ->capture_default_str()->check(CLI::IsMember({"truth", "paper", "both"}));
   cmd->add_flag("--json", o->json, "one JSON object instead of the table");
+  cmd->add_option("--json-file", o->json_file, "also write the JSON object to this file");
   cmd->callback([o, &exit_code] { exit_code = Run(*o); });
 }
 
