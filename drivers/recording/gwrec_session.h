@@ -1,0 +1,83 @@
+#pragma once
+/// \file
+/// The native recording `.gwrec`: one FlatBuffers file (schema protocol/gwrec.fbs, identifier
+/// "GWRC") holding a whole session, read through a read-only memory mapping. Implements
+/// session.h; `OpenSession` / `CreateSession` call these for paths ending in `.gwrec`.
+///
+/// Reading: the file is mapped (PROT_READ, MAP_PRIVATE) and verified once, in full, before any
+/// use: the file identifier, the FlatBuffers Verifier (every offset, vector and string inside
+/// the file; at most 8 levels of nesting, at most one table per 8 bytes), the format version,
+/// then what the Verifier cannot know: camera sizes 1..8192 with finite positive focal lengths
+/// and depth scale, camera_T_base finite with last row 0 0 0 1, at least one frame, for every
+/// frame depth == width*height values, rgb empty or width*height*3 bytes, as many joints as
+/// joint names, timestamps finite and non-decreasing (frames, and CAN records), and each CAN
+/// record's id within 11/29 bits, len <= 64 (<= 8 classic) and <= its data. After that, View and
+/// Read cannot fail on content. SessionInfo::has_rgb / has_truth are true if any frame has
+/// colour / truth; SessionInfo::warnings is always empty (a .gwrec has nothing to skip).
+///
+/// Writing: the session is built in memory with a FlatBufferBuilder as frames are appended (the
+/// input is checked against the same rules, so the writer never produces a file the reader
+/// refuses) and written at Finish to `path + ".tmp"`, fsync'ed, then renamed onto `path`, so a
+/// crash never leaves a partial file under the real name. A FlatBuffers buffer is limited to
+/// 2 GiB: an Append that would exceed it is refused before anything is added.
+///
+/// Size: 2 bytes per depth pixel + 3 per rgb pixel + 4 per joint + ~50 bytes per frame, plus the
+/// header (URDF text, names) and ~40 bytes + payload per CAN record. 640x480 depth + rgb with 16
+/// joints is 1,536,114 bytes a frame (100 frames: 153.6 MB), so at most ~1397 such frames
+/// (46 s at 30 Hz) fit in one file.
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+
+#include "core/status.h"
+#include "recording/session.h"
+
+namespace gw::rec {
+
+/// The layout version this build writes and reads (Recording.format_version).
+inline constexpr std::uint32_t kGwrecFormatVersion = 1;
+/// Largest .gwrec in bytes: FlatBuffers' limit (2^31 - 1) minus one, as its Verifier wants a
+/// buffer strictly smaller than the limit.
+inline constexpr std::size_t kGwrecMaxBytes = (std::size_t{1} << 31) - 2;
+
+/// Opens and fully verifies `path` (see the file comment). Memory: the mapping (file size, paged
+/// in on demand) plus a SessionInfo copy of the header and CAN records. Verifying is
+/// O(frames + CAN records): it reads the tables and length prefixes, not the pixel payload.
+/// Errors: kUnavailable (cannot open, stat or map the file, naming it); kDataLoss (not a
+/// .gwrec, truncated, corrupt, wrong version or a failed check: the message names the file, the
+/// frame or record index and the field); kInvalidArgument (larger than kGwrecMaxBytes).
+/// Frames: View(i) returns spans into the mapping (zero-copy, no allocation, O(1)), valid for
+/// the reader's lifetime; Read(i) copies into `out`, reusing its vectors' capacity (no
+/// allocation once they are large enough), O(frame size). Both: kInvalidArgument if
+/// i >= frames(). The file must not be truncated by someone else while it is open (SIGBUS).
+[[nodiscard]] Result<std::unique_ptr<SessionReader>> OpenGwrecSession(const std::string& path);
+
+/// As OpenGwrecSession on a caller-owned buffer (no copy; the reader's spans point into it, so
+/// it must outlive the reader). `bytes` must start on an 8-byte boundary (kInvalidArgument
+/// otherwise), as the doubles and the depth are read in place. Errors: as OpenGwrecSession,
+/// naming "buffer" instead of a file.
+[[nodiscard]] Result<std::unique_ptr<SessionReader>> OpenGwrecBuffer(
+    std::span<const std::uint8_t> bytes);
+
+/// A writer of a .gwrec at `path` (nothing is created until Finish). Memory: the whole file
+/// in a buffer that grows by 1.5x (briefly ~2.5x the data while it is copied), released at
+/// Finish. Append is O(frame size); Finish writes the file once, O(file size).
+/// Begin: kInvalidArgument if the camera, camera_T_base or a CAN record breaks the reader's
+/// rules; kResourceExhausted if the header alone exceeds the limit. Append: kInvalidArgument
+/// (wrong index, depth/rgb/joints sizes, timestamp not finite or before the previous frame's);
+/// kResourceExhausted when the frame would take the file past kGwrecMaxBytes (the message
+/// says how many frames of this size fit); the frame is then not added and the writer stays
+/// usable. Finish: kFailedPrecondition without Begin or frames, or when called twice;
+/// kUnavailable if writing or renaming fails (the .tmp file is removed). Calls out of order:
+/// kFailedPrecondition. Destroying the writer without Finish writes nothing.
+[[nodiscard]] Result<std::unique_ptr<SessionWriter>> CreateGwrecSession(const std::string& path);
+
+/// As CreateGwrecSession with a smaller size limit (1 KiB .. kGwrecMaxBytes; kInvalidArgument
+/// otherwise), for tests of the limit and for callers that want smaller files.
+[[nodiscard]] Result<std::unique_ptr<SessionWriter>> CreateGwrecSession(const std::string& path,
+                                                                        std::size_t max_bytes);
+
+}  // namespace gw::rec
