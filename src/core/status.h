@@ -55,7 +55,11 @@ class [[nodiscard]] Status {
 #define GW_STATUS_FACTORY(Name)                                                   \
   template <typename... Args>                                                     \
   [[nodiscard]] inline Status Name(const char* fmt, Args... args) {               \
-    return Status(StatusCode::k##Name, fmt, args...);                             \
+    if constexpr (sizeof...(Args) == 0) {                                         \
+      return Status(StatusCode::k##Name, "%s", fmt);                              \
+    } else {                                                                      \
+      return Status(StatusCode::k##Name, fmt, args...);                           \
+    }                                                                             \
   }
 GW_STATUS_FACTORY(InvalidArgument)
 GW_STATUS_FACTORY(ResourceExhausted)
