@@ -310,6 +310,8 @@ Status GwrecReader::Load(const fb::Recording& root) {
   const auto distortion = ToSpan(cam->distortion());
   info.distortion.assign(distortion.begin(), distortion.end());
   info.urdf = ToString(root.urdf());
+  info.object = ToString(root.object());
+  info.scenario = ToString(root.scenario());
   info.base_link = ToString(rig->base_link());
   info.palm_link = ToString(rig->palm_link());
   info.fingertip_links.clear();
@@ -363,6 +365,8 @@ class GwrecWriter final : public SessionWriter {
   flatbuffers::Offset<fb::Camera> camera_;
   flatbuffers::Offset<fb::Rig> rig_;
   flatbuffers::Offset<flatbuffers::String> urdf_;
+  flatbuffers::Offset<flatbuffers::String> object_;
+  flatbuffers::Offset<flatbuffers::String> scenario_;
   flatbuffers::Offset<flatbuffers::Vector<flatbuffers::Offset<flatbuffers::String>>> joints_;
   flatbuffers::Offset<flatbuffers::Vector<flatbuffers::Offset<fb::CanFrame>>> can_;
   std::vector<flatbuffers::Offset<fb::Frame>> frames_;
@@ -379,7 +383,7 @@ Status GwrecWriter::Begin(const SessionInfo& info) {
     for (int c = 0; c < 4; ++c) m[4 * r + c] = info.camera_T_base(r, c);
   GW_RETURN_IF_ERROR(CheckPose(kBad, m));
   double previous = -std::numeric_limits<double>::infinity();
-  std::size_t bytes = info.urdf.size() + info.base_link.size() + info.palm_link.size() +
+  std::size_t bytes = info.urdf.size() + info.object.size() + info.scenario.size() + info.base_link.size() + info.palm_link.size() +
                       info.distortion_model.size() + 8 * info.distortion.size() +
                       16 * kStringOverhead;
   for (std::size_t i = 0; i < info.can.size(); ++i) {
@@ -417,6 +421,8 @@ Status GwrecWriter::Begin(const SessionInfo& info) {
   const fb::Matrix4d pose(flatbuffers::span<const double, 16>(m, 16));
   rig_ = fb::CreateRig(builder_, base_link, tips, palm_link, &pose);
   urdf_ = builder_.CreateString(info.urdf);
+  object_ = builder_.CreateString(info.object);
+  scenario_ = builder_.CreateString(info.scenario);
   joints_ = builder_.CreateVectorOfStrings(info.joint_names);
   shape_ = FrameShape{std::size_t{in.width} * in.height, info.joint_names.size()};
   state_ = State::kBegun;
@@ -461,7 +467,7 @@ Status GwrecWriter::Finish() {
   const auto frames = builder_.CreateVector(frames_);
   const auto root =
       fb::CreateRecording(builder_, kGwrecFormatVersion, camera_, rig_, urdf_, joints_, frames,
-                          can_);
+                          can_, object_, scenario_);
   fb::FinishRecordingBuffer(builder_, root);
   state_ = State::kFinished;
   const Status s = WriteFile(builder_.GetBufferPointer(), builder_.GetSize());

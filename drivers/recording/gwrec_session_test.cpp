@@ -96,6 +96,8 @@ SessionInfo MakeInfo(std::uint16_t w, std::uint16_t h, std::size_t joints, bool 
   info.depth_scale = 1000.0f;
   info.distortion_model = "plumb_bob";
   info.distortion = {0.1, -0.25, 0.001, -0.002, 0.0625};
+  info.object = "sponge";
+  info.scenario = "grasp";
   info.urdf = "<robot name=\"h\"><link name=\"base\"/></robot>";
   info.base_link = "base";
   info.fingertip_links = {"tip_a", "tip_b"};
@@ -169,6 +171,8 @@ void CheckInfoEqual(const SessionInfo& a, const SessionInfo& b) {
   CHECK(a.distortion_model == b.distortion_model);
   CHECK(a.distortion == b.distortion);
   CHECK(a.urdf == b.urdf);
+  CHECK(a.object == b.object);
+  CHECK(a.scenario == b.scenario);
   CHECK(a.base_link == b.base_link);
   CHECK(a.fingertip_links == b.fingertip_links);
   CHECK(a.palm_link == b.palm_link);
