@@ -66,10 +66,15 @@ detector:
   min_threshold: 0.05  # floor of the bit-difference threshold
   smoothing: 3  # odd temporal median window, frames
   phases: 4  # delta-modulation level grids pooled
+  reference_until_contact: true  # reference follows the signature until fingertip contact (t0)
 fsm:
   hold_frames: 3  # consecutive pulses from on-hold to deformed
-  requires_contact: true  # deformation pulses count only while the hand touches the object
+  requires_contact: true  # deformation pulses count only after fingertip contact
   release_frames: 0  # frames without pulse to release (0 = latch)
+contact:
+  touch_gap: 0.004  # m, fingertip sphere to object hull gap that counts as touching
+  fallback_radius: 0.012  # m, fingertip radius if the URDF has no tip sphere
+  touch_frames: 2  # consecutive touching frames that latch contact
 evaluation:
   contact_on: 0.02  # I/O above this: in contact
   contact_off: 0.005  # I/O below this after contact: lost

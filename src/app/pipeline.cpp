@@ -48,6 +48,7 @@ Status Pipeline::Init(const PipelineConfig& cfg, const HandModel& model, Arena& 
   GW_RETURN_IF_ERROR(intersection_.Init(arena, c.max_object_points));
   GW_RETURN_IF_ERROR(detector_.Configure(cfg.detector, cfg.delta));
   GW_RETURN_IF_ERROR(fsm_.Configure(cfg.fsm));
+  GW_RETURN_IF_ERROR(contact_.Configure(cfg.contact));
   GW_RETURN_IF_ERROR(evaluation_.Configure(cfg.evaluation));
   return Reset();
 }
@@ -57,6 +58,7 @@ Status Pipeline::Reset() {
   table_age_ = 0;
   GW_RETURN_IF_ERROR(detector_.Reset());
   fsm_.Reset();
+  contact_.Reset();
   GW_RETURN_IF_ERROR(evaluation_.Reset());
   return Status::Ok();
 }
@@ -77,6 +79,10 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
   out.stage_status = Status::Ok();
   out.table_found = false;
   out.curvature_mean = 0.0f;
+  out.fingertip_gap = FingertipContact::kNoGap;
+  out.touching = false;
+  out.in_contact = false;
+  curvature_points_ = {};
   std::fill(std::begin(out.stage_ns), std::end(out.stage_ns), 0);
   curvature_n_ = 0;
   crop_.clear();
@@ -174,7 +180,13 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
     m.object_volume = object_hull_.volume();
     m.intersection_volume = s.ok() ? intersection_.volume() : 0.0;
     m.object_centroid = object_hull_.centroid();
+    contact_.Update(pose_, object_hull_);  // a failed hull is degenerate: no contact
+  } else {
+    contact_.NoObject();
   }
+  out.fingertip_gap = contact_.min_gap();
+  out.touching = have_object && contact_.touching();
+  out.in_contact = contact_.in_contact();
   lap(Stage::kHulls);
 
   // Curvature (Eq. 9–11) on P^O, at every point or at a coarser subset of query points.
@@ -190,6 +202,7 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
     std::size_t n_valid = 0;
     if (s.ok()) {
       curvature_n_ = queries.size();
+      curvature_points_ = queries;
       s = ComputeCurvatureAt(curvature_index_, queries, r, cfg_.curvature.min_neighbors,
                              curvature_.first(curvature_n_), &n_valid);
     }
@@ -205,6 +218,8 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
     note(s);
     if (s.ok()) {
       out.curvature_mean = signature_.mean();
+      // Reference re-estimation until contact (DeformationDetector step 6): t0 = first contact.
+      detector_.set_reference_tracking(cfg_.reference_until_contact && !contact_.in_contact());
       Result<DetectorOutput> d = detector_.Update(signature_);
       note(d.status());
       if (d.ok()) {
@@ -215,10 +230,7 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
   }
   // A deformation needs a hand on the object: without contact a change of the signature is the
   // view changing (the moving hand occluding other parts), not the object being squeezed.
-  if (cfg_.deformation_requires_contact && pulse) {
-    const double level = m.object_volume > 0.0 ? m.intersection_volume / m.object_volume : 0.0;
-    pulse = evaluation_.in_contact() || level >= static_cast<double>(cfg_.evaluation.contact_on);
-  }
+  if (cfg_.deformation_requires_contact && pulse) pulse = contact_.in_contact();
   m.fsm = fsm_.Update(pulse);
   m.deformation_level = out.detector.level;
   evaluation_.Update(m, out.events);

@@ -25,6 +25,7 @@
 #include "geometry/voxel_grid.h"
 #include "kinematics/forward_kinematics.h"
 #include "kinematics/hand_model.h"
+#include "monitor/fingertip_contact.h"
 #include "monitor/object_hull.h"
 
 namespace gw {
@@ -58,6 +59,9 @@ struct FrameOutput {
   FrameCounts counts;
   Workspace workspace;
   bool table_found = false;
+  float fingertip_gap = FingertipContact::kNoGap;  ///< m, smallest fingertip–O gap (+inf: none)
+  bool touching = false;    ///< a fingertip within contact.touch_gap of O this frame
+  bool in_contact = false;  ///< latched fingertip contact (the detector's t0 has passed)
   float curvature_mean = 0.0f;
   Status stage_status;  ///< first non-fatal stage problem of this frame (OK if none)
   std::uint64_t stage_ns[kStageCount] = {};
@@ -82,6 +86,8 @@ class Pipeline {
   [[nodiscard]] std::span<const Point> object_points() const { return object_.span(); }
   [[nodiscard]] std::span<const float> curvature() const;
   [[nodiscard]] const Signature& signature() const { return signature_; }
+  /// The points the curvature of the last frame was evaluated at (same order as curvature()).
+  [[nodiscard]] std::span<const Point> curvature_points() const { return curvature_points_; }
 
  private:
   std::uint64_t Now() const { return now_ != nullptr ? now_() : 0; }
@@ -95,6 +101,7 @@ class Pipeline {
   SpanVector<Point> object_;
   SpanVector<Point> curvature_queries_;
   std::span<float> curvature_;
+  std::span<const Point> curvature_points_;
   std::size_t curvature_n_ = 0;
   Plane table_plane_;
   bool table_valid_ = false;
@@ -106,6 +113,7 @@ class Pipeline {
   HandHull hand_hull_;
   ObjectHull object_hull_;
   Intersection intersection_;
+  FingertipContact contact_;
   Signature signature_;
   DeformationDetector detector_;
   DeformationFsm fsm_;

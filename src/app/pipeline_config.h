@@ -11,6 +11,7 @@
 #include "geometry/point.h"
 #include "monitor/deformation_detector.h"
 #include "monitor/deformation_fsm.h"
+#include "monitor/fingertip_contact.h"
 #include "monitor/delta_modulator.h"
 #include "monitor/grasp_evaluation.h"
 #include "monitor/signature.h"
@@ -53,9 +54,15 @@ struct PipelineConfig {
   DeltaConfig delta;
   DetectorConfig detector;
   FsmConfig fsm;
-  /// Deformation pulses count only while the hand touches the object (I/O >= contact_on, or in
-  /// contact per GraspEvaluation's hysteresis).
+  /// Deformation pulses count only once a fingertip has touched the object (FingertipContact's
+  /// latched in_contact: a fingertip sphere within contact.touch_gap of O(t)).
   bool deformation_requires_contact = true;
+  /// The fingertip–object contact test (gates deformation, ends reference tracking).
+  FingertipContactConfig contact;
+  /// Until fingertip contact the detector's reference follows the signature (the mean of the
+  /// last detector.reference_frames frames; DeformationDetector step 6), so t0 is the moment
+  /// of contact and the view changing as the hand approaches is not a deformation.
+  bool reference_until_contact = true;
   GraspEvaluationConfig evaluation;
   CapacityConfig capacity;
 };

@@ -47,6 +47,8 @@ Status DeformationDetector::Reset() {
   frames_ = 0;
   calibrated_ = false;
   have_smoothed_ = false;
+  tracking_ = false;
+  track_head_ = 0;
   threshold_ = 0.0f;
   noise_mean_ = 0.0f;
   noise_std_ = 0.0f;
@@ -124,6 +126,9 @@ Status DeformationDetector::SetReference(std::span<const float> reference, float
   GW_RETURN_IF_ERROR(Reset());
   bins_ = reference.size();
   std::copy(reference.begin(), reference.end(), reference_.begin());
+  for (int i = 0; i < config_.reference_frames; ++i) {
+    std::copy(reference.begin(), reference.end(), calibration_[static_cast<std::size_t>(i)].begin());
+  }
   GW_RETURN_IF_ERROR(
       ModulateAll(std::span<const float>(reference_.data(), bins_), reference_bits_));
   threshold_ = threshold;
@@ -156,11 +161,9 @@ void DeformationDetector::MedianOf(const Row* const* rows, int count, Row& out) 
   }
 }
 
-Status DeformationDetector::Calibrate() {
+Status DeformationDetector::RebuildReference() {
   const int r = config_.reference_frames;
-  const int w = config_.smoothing;
-  const std::span<const float> ref(reference_.data(), bins_);
-  // Reference: mean of the R calibration frames (accumulated in double).
+  // Mean of the R reference frames (accumulated in double).
   for (std::size_t b = 0; b < bins_; ++b) {
     double s = 0.0;
     for (int i = 0; i < r; ++i) {
@@ -168,7 +171,13 @@ Status DeformationDetector::Calibrate() {
     }
     reference_[b] = static_cast<float>(s / r);
   }
-  GW_RETURN_IF_ERROR(ModulateAll(ref, reference_bits_));
+  return ModulateAll(std::span<const float>(reference_.data(), bins_), reference_bits_);
+}
+
+Status DeformationDetector::Calibrate() {
+  const int r = config_.reference_frames;
+  const int w = config_.smoothing;
+  GW_RETURN_IF_ERROR(RebuildReference());
   const double total_bits =
       static_cast<double>(reference_bits_[0].size()) * static_cast<double>(config_.phases);
 
@@ -259,6 +268,12 @@ Result<DetectorOutput> DeformationDetector::Update(std::span<const float> signat
   out.level = static_cast<float>(static_cast<double>(*h) / static_cast<double>(total));
   out.threshold = threshold_;
   out.pulse = out.level > threshold_;
+  if (tracking_) {
+    std::copy(signature.begin(), signature.end(),
+              calibration_[static_cast<std::size_t>(track_head_)].begin());
+    track_head_ = (track_head_ + 1) % config_.reference_frames;
+    GW_RETURN_IF_ERROR(RebuildReference());
+  }
   return out;
 }
 

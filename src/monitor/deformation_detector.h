@@ -35,6 +35,14 @@
 ///     too few and too correlated for a stable σ. threshold = max(min_threshold, μ + sigma_k·σ)
 ///     over those windows (σ with n−1).
 ///  5. pulse = d(t) > threshold.
+///  6. Reference re-estimation (optional, set_reference_tracking): while tracking is on, every
+///     detection frame's raw signature replaces the oldest of the R reference frames and the
+///     reference (and its bits) is their mean again, so the reference follows slow changes of
+///     the VIEW (an approaching hand occluding parts of the object) and t0 becomes the moment
+///     tracking is switched off (the pipeline does so at fingertip contact, when the hand
+///     starts acting on the object). The output of a tracking frame is computed against the
+///     reference before the frame is added. The R-frame mean keeps the noise statistics the
+///     threshold was calibrated for.
 /// Defaults come from a simulation (1000 points of c ~ Gamma(mean 0.02, sd 0.008) per frame, 15 %
 /// of them gaining 0.005–0.015 from frame 80, default Signature/Delta configs, FSM hold 3, 200
 /// sequences): R = 20, K = 4 gave frame specificity 0.995, sensitivity 1.000 and 1 % of sequences
@@ -109,6 +117,11 @@ class DeformationDetector {
   [[nodiscard]] Result<DetectorOutput> Update(const Signature& signature);
   [[nodiscard]] Result<DetectorOutput> Update(std::span<const float> signature);
 
+  /// Turns reference re-estimation (step 6) on or off; takes effect from the next Update.
+  /// Reset leaves it off.
+  void set_reference_tracking(bool on) { tracking_ = on; }
+  [[nodiscard]] bool reference_tracking() const { return tracking_; }
+
   [[nodiscard]] bool calibrated() const { return calibrated_; }
   [[nodiscard]] float threshold() const { return threshold_; }
   /// Mean and standard deviation of the calibration distances (0 after SetReference).
@@ -137,6 +150,8 @@ class DeformationDetector {
   // Per-bin median over `count` rows of `rows` (pointers), into out.
   void MedianOf(const Row* const* rows, int count, Row& out) const;
   [[nodiscard]] Status Calibrate();
+  // reference_ = mean of the R rows of calibration_, and its bits.
+  [[nodiscard]] Status RebuildReference();
   [[nodiscard]] DeltaConfig Phase(int k) const;
   // Modulates `s` with every phase k into out[k]; Differing sums the Hamming distances.
   [[nodiscard]] Status ModulateAll(std::span<const float> s,
@@ -151,6 +166,8 @@ class DeformationDetector {
   int frames_ = 0;             // calibration frames stored
   bool calibrated_ = false;
   bool have_smoothed_ = false;
+  bool tracking_ = false;
+  int track_head_ = 0;  // oldest of the R reference frames in calibration_ (tracking)
   float threshold_ = 0.0f;
   float noise_mean_ = 0.0f;
   float noise_std_ = 0.0f;

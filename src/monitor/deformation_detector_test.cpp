@@ -155,6 +155,68 @@ TEST_CASE("calibration: R frames without output, reference = their mean, then de
   CHECK(d.reference().empty());
 }
 
+TEST_CASE("reference tracking: the reference is the mean of the last R frames until switched off") {
+  DetectorConfig c;
+  c.reference_frames = 6;
+  DeformationDetector d = Make(c);
+  std::mt19937 rng(5);
+  std::vector<Vec> frames;
+  // A slow drift of the bump (the view changing) during and after calibration.
+  auto frame = [&](int t) { return Noisy(Bump(32, 8.0f + 0.1f * t, 3.0f), 0.001f, rng); };
+  for (int t = 0; t < 6; ++t) {
+    frames.push_back(frame(t));
+    REQUIRE(d.Update(frames.back()).ok());
+  }
+  d.set_reference_tracking(true);
+  CHECK(d.reference_tracking());
+  for (int t = 6; t < 40; ++t) {
+    const Vec before(d.reference().begin(), d.reference().end());
+    frames.push_back(frame(t));
+    const Result<DetectorOutput> r = d.Update(frames.back());
+    REQUIRE(r.ok());
+    // The output compares against the reference BEFORE this frame joined it.
+    const std::vector<Vec> win(frames.end() - 3, frames.end());
+    CHECK(r->differing_bits == RefHamming(RefMedian(win), before, DeltaConfig{}, 4));
+    // Now the reference is the mean of the last 6 raw frames.
+    for (int b = 0; b < 32; ++b) {
+      double m = 0.0;
+      for (int i = 0; i < 6; ++i) m += frames[frames.size() - 1 - i][b];
+      CHECK(d.reference()[b] == doctest::Approx(m / 6).epsilon(1e-5));
+    }
+  }
+  // Switched off: frozen.
+  d.set_reference_tracking(false);
+  const Vec frozen(d.reference().begin(), d.reference().end());
+  for (int t = 40; t < 50; ++t) REQUIRE(d.Update(frame(t)).ok());
+  CHECK(Vec(d.reference().begin(), d.reference().end()) == frozen);
+  REQUIRE(d.Reset().ok());
+  CHECK_FALSE(d.reference_tracking());
+}
+
+TEST_CASE("tracking the view keeps a slow drift from pulsing; a frozen reference pulses") {
+  DetectorConfig c;
+  DeformationDetector track = Make(c), frozen = Make(c);
+  std::mt19937 rng(6);
+  const Vec still = Bump(32, 8.0f, 3.0f);
+  for (int t = 0; t < 20; ++t) {
+    const Vec f = Noisy(still, 0.001f, rng);
+    REQUIRE(track.Update(f).ok());
+    REQUIRE(frozen.Update(f).ok());
+  }
+  track.set_reference_tracking(true);
+  int pulses_track = 0, pulses_frozen = 0;
+  for (int t = 0; t < 100; ++t) {
+    const Vec f = Noisy(Bump(32, 8.0f + 0.003f * t, 3.0f), 0.001f, rng);  // 0.3 bins in 100 frames
+    const Result<DetectorOutput> a = track.Update(f), b = frozen.Update(f);
+    REQUIRE(a.ok());
+    REQUIRE(b.ok());
+    pulses_track += a->pulse;
+    pulses_frozen += b->pulse;
+  }
+  CHECK(pulses_track <= 10);  // the lag of an R-frame mean, near the noise threshold
+  CHECK(pulses_frozen >= 60);
+}
+
 TEST_CASE("calibration statistics equal a leave-one-out reference computation (w = 1)") {
   DetectorConfig c;
   c.reference_frames = 8;
