@@ -85,6 +85,20 @@ TEST_CASE("squeezing the sponge: one deformation event, after contact, no contac
   CHECK(r.allocations == 0);
 }
 
+// The 10 cm glass reaches into conv(fingertips, palm) long before a finger touches it (I/O ~0.3),
+// and the fingers entering the crop change its visible surface: deformation must wait for a
+// fingertip to touch it (FingertipContact) and be measured against the signature at contact.
+TEST_CASE("squeezing the glass: deformed only after the first fingertip contact") {
+  const Run r = Simulate(sim::ObjectKind::kGlass, sim::SequenceKind::kGrasp);
+  REQUIRE(r.first_contact > 0);
+  CHECK(Count(r, EventKind::kDeformed) == 1);
+  CHECK(Count(r, EventKind::kContactLost) == 0);
+  for (const GraspEvent& e : r.events) {
+    if (e.kind == EventKind::kDeformed) CHECK(static_cast<int>(e.frame) >= r.first_contact);
+  }
+  CHECK(r.allocations == 0);
+}
+
 // I(t) is the overlap with the hull of fingertips and palm, so it reaches 0 as the object leaves
 // that hull, which can be a few frames before the last fingertip stops touching it (the
 // simulator's in_contact truth): the event must come within 5 frames of that truth either way.
