@@ -1,9 +1,24 @@
 #!/usr/bin/env bash
-# The demo: builds graspwatch if needed, then runs it on its embedded default (simulated sensor and
-# simulated bus): a sponge grasp, events printed as they happen.
+# The demo: builds graspwatch if needed, then, on its embedded default (simulated Kinect and
+# Allegro hand):
+#   1. graspwatch sim      renders a sponge grasp to a TUM-style session folder,
+#   2. graspwatch replay   runs the pipeline on it, printing each event as it happens,
+#   3. graspwatch evaluate scores it against the session's ground truth (paper Eq. 16-18),
+#   4. graspwatch report   draws the figure (H, O, I, curvature, deformation, FSM).
+# Everything goes to build/demo/. Options after the script name go to `sim` (e.g. --object brick).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/deps.sh
 if [ ! -f build/host/build.ninja ]; then cmake --preset host >/dev/null; fi
 cmake --build --preset host --target graspwatch >/dev/null
-exec build/host/bin/graspwatch demo "$@"
+gw=build/host/bin/graspwatch
+out=build/demo
+rm -rf "$out"; mkdir -p "$out"
+echo "== graspwatch sim --out $out/session $*"
+"$gw" sim --out "$out/session" "$@"
+echo "== graspwatch replay $out/session --csv $out/replay.csv --events $out/events.txt"
+"$gw" replay "$out/session" --csv "$out/replay.csv" --events "$out/events.txt"
+echo "== graspwatch evaluate $out/session"
+"$gw" evaluate "$out/session" 2>/dev/null | sed -n '/^object/,$p'
+echo "== graspwatch report $out/session -o $out/report.png"
+"$gw" report "$out/session" -o "$out/report.png"

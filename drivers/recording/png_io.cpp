@@ -198,6 +198,11 @@ Status Encode(const void* image, std::size_t bytes, int width, int height, std::
   ihdr.color_type = colour_type;
   int e = spng_set_png_stream(ctx, AppendToVector, &out);
   if (e == 0) e = spng_set_ihdr(ctx, &ihdr);
+  // Speed over size: a session is hundreds of frames. zlib level 3 with the "up" filter alone
+  // (measured on a simulated 640x480 depth + rgb session) encodes ~2.5x faster than libspng's
+  // defaults for ~35 % more bytes (0.22 MB per frame pair instead of 0.16).
+  if (e == 0) e = spng_set_option(ctx, SPNG_IMG_COMPRESSION_LEVEL, 3);
+  if (e == 0) e = spng_set_option(ctx, SPNG_FILTER_CHOICE, SPNG_FILTER_CHOICE_UP);
   if (e == 0) e = spng_encode_image(ctx, image, bytes, SPNG_FMT_RAW, SPNG_ENCODE_FINALIZE);
   if (e != 0) {
     out.clear();

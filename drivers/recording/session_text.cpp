@@ -548,6 +548,35 @@ std::string FormatRigYaml(const RigYaml& rig) {
   return o;
 }
 
+// ---- session.yaml ----------------------------------------------------------------------------
+
+namespace {
+
+Result<SessionYaml> ParseSessionYamlImpl(std::string_view text, std::string_view file) {
+  const Result<YAML::Node> loaded = LoadYamlMap(text, file);
+  if (!loaded.ok()) return loaded.status();
+  const YAML::Node root = *loaded;
+  SessionYaml out;
+  static constexpr const char* kKnown[] = {"object", "scenario"};
+  WarnUnknownKeys(root, kKnown, file, out.warnings);
+  if (const YAML::Node o = root["object"]) GW_RETURN_IF_ERROR(ToName(o, file, "object", out.object));
+  if (const YAML::Node c = root["scenario"]) GW_RETURN_IF_ERROR(ToName(c, file, "scenario", out.scenario));
+  return out;
+}
+
+}  // namespace
+
+Result<SessionYaml> ParseSessionYaml(std::string_view text, std::string_view name) {
+  return Guarded<SessionYaml>(name, [&] { return ParseSessionYamlImpl(text, name); });
+}
+
+std::string FormatSessionYaml(const SessionYaml& s) {
+  std::string o;
+  if (!s.object.empty()) o += "object: " + YamlString(s.object) + "\n";
+  if (!s.scenario.empty()) o += "scenario: " + YamlString(s.scenario) + "\n";
+  return o.empty() ? "{}\n" : o;
+}
+
 // ---- joints.csv ------------------------------------------------------------------------------
 
 namespace {

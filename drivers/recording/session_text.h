@@ -101,6 +101,24 @@ struct RigYaml {
 std::string FormatRigYaml(const RigYaml& rig);
 
 // ---------------------------------------------------------------------------------------------
+// session.yaml (optional): labels for grouping results
+
+struct SessionYaml {
+  std::string object;    ///< e.g. "sponge"; "" if absent
+  std::string scenario;  ///< e.g. "grasp", "slip", "no_contact"; "" if absent
+  std::vector<std::string> warnings;  ///< unknown keys ignored, counted
+};
+
+/// Decodes `object: name` and `scenario: name` (both optional; present -> non-empty names
+/// without control characters). Unknown keys are ignored and listed in warnings.
+/// Complexity: O(text size).
+[[nodiscard]] Result<SessionYaml> ParseSessionYaml(std::string_view text,
+                                                   std::string_view name = "session.yaml");
+
+/// Writes the YAML above (only the non-empty keys).
+std::string FormatSessionYaml(const SessionYaml& s);
+
+// ---------------------------------------------------------------------------------------------
 // joints.csv
 
 struct JointRow {

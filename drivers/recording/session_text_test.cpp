@@ -412,3 +412,26 @@ TEST_CASE("candump: bad lines name the line and field") {
 }
 
 }  // namespace gw::rec
+
+TEST_CASE("session.yaml: labels, optional keys, errors name the line") {
+  const auto r = gw::rec::ParseSessionYaml("object: sponge\nscenario: slip\n");
+  REQUIRE(r.ok());
+  CHECK(r->object == "sponge");
+  CHECK(r->scenario == "slip");
+  CHECK(r->warnings.empty());
+  const auto back = gw::rec::ParseSessionYaml(gw::rec::FormatSessionYaml(*r));
+  REQUIRE(back.ok());
+  CHECK(back->object == "sponge");
+  CHECK(back->scenario == "slip");
+  const auto empty = gw::rec::ParseSessionYaml(gw::rec::FormatSessionYaml({}));
+  REQUIRE(empty.ok());
+  CHECK(empty->object.empty());
+  const auto extra = gw::rec::ParseSessionYaml("object: glass\nsurface: wet\n");
+  REQUIRE(extra.ok());
+  CHECK(extra->warnings.size() == 1);
+  const auto bad = gw::rec::ParseSessionYaml("scenario: grasp\nobject: [1, 2]\n");
+  REQUIRE_FALSE(bad.ok());
+  CHECK(std::string(bad.status().message()).find("session.yaml") == 0);
+  CHECK(std::string(bad.status().message()).find("line 2") != std::string::npos);
+  CHECK(std::string(bad.status().message()).find("object") != std::string::npos);
+}

@@ -218,6 +218,12 @@ class TumSessionReader final : public SessionReader {
     if (i >= frames_.size()) return InvalidArgument("frame %zu >= frames() = %zu", i, frames_.size());
     const Frame& f = frames_[i];
     const int w = info_.intrinsics.width, h = info_.intrinsics.height;
+    if (file_.capacity() == 0) {
+      // Compressed sizes vary from frame to frame: reserve what a PNG of this size can take
+      // (raw RGB + a filter byte per row + deflate's ~0.1 % worst case + chunks), once.
+      const std::size_t raw = std::size_t{3} * static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+      file_.reserve(raw + static_cast<std::size_t>(h) + raw / 500 + (std::size_t{64} << 10));
+    }
     GW_RETURN_IF_ERROR(ReadFile(f.depth_path, f.depth_name, file_));
     Status s = DecodeDepthPng(file_, w, h, depth);
     if (!s.ok()) return Prefixed(s, f.depth_name);
@@ -425,6 +431,10 @@ class TumSessionWriter final : public SessionWriter {
     rig.camera_T_base = info.camera_T_base;
     const std::string rig_text = FormatRigYaml(rig);
     GW_RETURN_IF_ERROR(WriteWholeFile(dir_, "rig.yaml", rig_text.data(), rig_text.size()));
+    if (!info.object.empty() || !info.scenario.empty()) {
+      const std::string labels = FormatSessionYaml(SessionYaml{info.object, info.scenario, {}});
+      GW_RETURN_IF_ERROR(WriteWholeFile(dir_, "session.yaml", labels.data(), labels.size()));
+    }
     if (!info.can.empty()) {
       std::string log;
       for (const CanRecord& r : info.can) log += FormatCandumpLine(r);
@@ -548,6 +558,15 @@ Result<std::unique_ptr<SessionReader>> OpenTumSessionImpl(const std::string& dir
       info.warnings.push_back("truth.csv: " + Plural(t->ignored_columns.size(), "extra column") +
                               " ignored (" + names + (t->ignored_columns.size() > 4 ? ", ..." : "") + ")");
     }
+  }
+  if (IsFile(dir + "/session.yaml")) {
+    text = ReadText(dir + "/session.yaml", "session.yaml");
+    if (!text.ok()) return text.status();
+    Result<SessionYaml> labels = ParseSessionYaml(*text);
+    if (!labels.ok()) return labels.status();
+    info.object = labels->object;
+    info.scenario = labels->scenario;
+    for (const std::string& w : labels->warnings) info.warnings.push_back(w);
   }
   if (IsFile(dir + "/can.log")) {
     text = ReadText(dir + "/can.log", "can.log");

@@ -115,10 +115,12 @@ Status WriteSession(const std::string& dir, const SessionInfo& info, int frames,
 
 TEST_CASE("TUM session: write a session and read it back exactly") {
   TempDir tmp("roundtrip");
-  const SessionInfo in = MakeInfo();
+  SessionInfo in = MakeInfo();
+  in.object = "sponge";
+  in.scenario = "slip";
   REQUIRE(WriteSession(tmp.path, in, 4, true, true).ok());
   for (const char* f : {"rgb.txt", "depth.txt", "camera.yaml", "hand.urdf", "rig.yaml", "joints.csv",
-                        "truth.csv", "can.log", "depth/1700000000.500000.png", "rgb/1700000001.250000.png"}) {
+                        "truth.csv", "can.log", "session.yaml", "depth/1700000000.500000.png", "rgb/1700000001.250000.png"}) {
     CHECK_MESSAGE(fs::is_regular_file(tmp.path + "/" + f), f);
   }
 
@@ -145,6 +147,8 @@ TEST_CASE("TUM session: write a session and read it back exactly") {
   CHECK(info.palm_link == in.palm_link);
   CHECK(info.camera_T_base == in.camera_T_base);
   CHECK(info.joint_names == in.joint_names);
+  CHECK(info.object == "sponge");
+  CHECK(info.scenario == "slip");
   REQUIRE(info.can.size() == 3);
   for (std::size_t i = 0; i < 3; ++i) {
     CHECK(info.can[i].timestamp == in.can[i].timestamp);

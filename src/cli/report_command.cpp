@@ -42,7 +42,7 @@ Status WriteReportFigure(const std::string& csv, const std::string& png, const s
             "'' skip 1 using 2:($6*1e6) with lines lw 1 dt 2 title 'O - I'\n";
   script += "set ylabel 'mean curvature'\n";
   script += "plot " + GnuplotString(csv) + " skip 1 using 2:7 with lines lw 2 title 'mean c = λ0/Σλ'\n";
-  script += "set ylabel 'deformation level d(t)'\nset y2label 'FSM state'\nset y2range [-0.2:2.2]\n";
+  script += "set key inside left top\nset ylabel 'deformation level d(t)'\nset y2label 'FSM state'\nset y2range [-0.2:2.2]\n";
   script += "set y2tics ('undeformed' 0, 'on-hold' 1, 'deformed' 2)\nset ytics nomirror\n";
   script += "plot " + GnuplotString(csv) +
             " skip 1 using 2:8 with lines lw 2 title 'd(t)', "

@@ -8,3 +8,4 @@ gw_add_fuzz(rig_yaml SOURCES rig_yaml_fuzz.cpp DEPS gw_recording_tum CORPUS ${GW
 gw_add_fuzz(joints_csv SOURCES joints_csv_fuzz.cpp DEPS gw_recording_tum CORPUS ${GW_TUM_CORPUS}/joints_csv)
 gw_add_fuzz(truth_csv SOURCES truth_csv_fuzz.cpp DEPS gw_recording_tum CORPUS ${GW_TUM_CORPUS}/truth_csv)
 gw_add_fuzz(candump SOURCES candump_fuzz.cpp DEPS gw_recording_tum CORPUS ${GW_TUM_CORPUS}/candump)
+gw_add_fuzz(session_yaml SOURCES session_yaml_fuzz.cpp DEPS gw_recording_tum CORPUS ${GW_TUM_CORPUS}/session_yaml)

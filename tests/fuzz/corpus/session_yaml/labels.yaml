@@ -1,0 +1,2 @@
+object: sponge
+scenario: grasp

@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# End to end through the CLI on a short simulated session: sim -> replay (CSV, events) ->
+# convert to .gwrec -> replay again (the same frames must give the same CSV, byte for byte) ->
+# evaluate (JSON checked against the CSV) -> report (a PNG) -> convert back to a folder; and
+# bad input (missing folder, truncated .gwrec, missing camera.yaml) fails with a message.
+# Usage: session_cli_test.sh GRASPWATCH WORK_DIR
+set -euo pipefail
+gw="$1"; work="$2"
+rm -rf "$work"; mkdir -p "$work"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+"$gw" sim --quiet --out "$work/s" --object brick --frames 40 --seed 7
+[ -f "$work/s/camera.yaml" ] && [ -f "$work/s/truth.csv" ] || fail "sim wrote no session"
+[ "$(grep -vc '^#' "$work/s/depth.txt")" -eq 40 ] || fail "depth.txt should list 40 frames"
+
+"$gw" replay --quiet "$work/s" --csv "$work/a.csv" --events "$work/a.events"
+[ "$(wc -l < "$work/a.csv")" -eq 41 ] || fail "replay CSV: header + 40 rows expected"
+head -1 "$work/a.csv" | grep -q '^frame,timestamp,H,O,I,O_minus_I,curvature_mean,deformation_level' ||
+  fail "replay CSV header"
+
+"$gw" convert --quiet "$work/s" "$work/s.gwrec"
+"$gw" replay --quiet "$work/s.gwrec" --csv "$work/b.csv"
+cmp "$work/a.csv" "$work/b.csv" || fail "folder and .gwrec replays differ"
+"$gw" convert --quiet "$work/s.gwrec" "$work/back"
+"$gw" replay --quiet "$work/back" --csv "$work/c.csv"
+cmp "$work/a.csv" "$work/c.csv" || fail "folder -> gwrec -> folder replay differs"
+
+"$gw" evaluate --json "$work/s" "$work/s.gwrec" > "$work/eval.json" 2>/dev/null
+/usr/bin/python3 - "$work/eval.json" "$work/a.csv" <<'PY'
+import csv, json, sys
+e = json.load(open(sys.argv[1]))
+rows = list(csv.DictReader(open(sys.argv[2])))
+# The independent count: FSM 'deformed' vs truth 'deformed', frame by frame (Eq. 16-18).
+tp = sum(r["fsm"] == "deformed" and r["truth_deformed"] == "1" for r in rows)
+tn = sum(r["fsm"] != "deformed" and r["truth_deformed"] == "0" for r in rows)
+s = e["sessions"][0]
+assert e["rule"] == "truth", e["rule"]
+assert set(e["objects"]) == {"brick"}, e["objects"].keys()
+assert e["objects"]["brick"]["sessions"] == 2
+assert e["overall"]["tp"] == 2 * tp and e["overall"]["tn"] == 2 * tn, (e["overall"], tp, tn)
+assert s["frames"] == 40 and s["scored"] == 40, s
+assert e["sessions"][0]["accuracy"] == e["sessions"][1]["accuracy"]
+for k in ("sensitivity", "specificity", "accuracy", "onset_latency_frames", "false_deformation_events"):
+    assert k in e["objects"]["brick"], k
+print("evaluate JSON agrees with the replay CSV: tp", tp, "tn", tn)
+PY
+
+"$gw" report "$work/s" -o "$work/r.png" > /dev/null
+[ "$(head -c 4 "$work/r.png" | od -An -c | tr -d ' ')" = "211PNG" ] || fail "report did not write a PNG"
+
+# Bad input: a clear message and a non-zero exit, never a crash.
+if "$gw" replay "$work/nowhere" 2> "$work/err1"; then fail "replay of a missing folder succeeded"; fi
+grep -q "nowhere" "$work/err1" || fail "missing-folder message should name it: $(cat "$work/err1")"
+head -c 5000 "$work/s.gwrec" > "$work/t.gwrec"
+if "$gw" replay "$work/t.gwrec" 2> "$work/err2"; then fail "truncated .gwrec replayed"; fi
+[ -s "$work/err2" ] || fail "no message for a truncated .gwrec"
+cp -r "$work/s" "$work/nocam"; rm "$work/nocam/camera.yaml"
+if "$gw" evaluate "$work/nocam" > /dev/null 2> "$work/err3"; then fail "evaluate without camera.yaml succeeded"; fi
+grep -q "camera.yaml" "$work/err3" || fail "missing camera.yaml not named: $(cat "$work/err3")"
+if "$gw" sim --out "$work/s" --frames 2 2> "$work/err4"; then fail "sim overwrote a non-empty folder"; fi
+echo "session CLI: all checks passed"
+rm -rf "$work"
