@@ -29,3 +29,28 @@ sessions=("$out"/*_s*)
 echo "suite: ${#sessions[@]} sessions in $out ($(du -sh "$out" | cut -f1))"
 "$gw" evaluate --rule both --json-file "$out/evaluation.json" "${sessions[@]}" 2>"$out/evaluate.log" |
   tee "$out/table.txt"
+# Regression floor: every session scored; no false deformation or contact-loss event anywhere;
+# no deformed state before the truth (specificity 1.0 per object, to 3 decimals); every release
+# detected; and per-object accuracy no lower than measured when the floor was last raised (the
+# goal is >= 0.95 on all three metrics; the README's table says how far each object is).
+/usr/bin/python3 - "$out/evaluation.json" "${#sessions[@]}" <<'PY'
+import json, sys
+e = json.load(open(sys.argv[1]))
+floor_accuracy = {"sponge": 0.95, "brick": 0.60, "glass": 0.80, "insole": 0.55}
+problems = []
+if len(e["sessions"]) != int(sys.argv[2]):
+    problems.append(f"{len(e['sessions'])} of {sys.argv[2]} sessions scored")
+for name, o in e["objects"].items():
+    if o["false_deformation_events"] or o["false_contact_loss_events"]:
+        problems.append(f"{name}: false alarms {o['false_deformation_events']} + {o['false_contact_loss_events']}")
+    if o["specificity"] is None or o["specificity"] < 0.999:
+        problems.append(f"{name}: specificity {o['specificity']}")
+    if o["contact_loss_detected"] != o["releases"]:
+        problems.append(f"{name}: {o['contact_loss_detected']} of {o['releases']} releases detected")
+    if o["accuracy"] is None or o["accuracy"] < floor_accuracy.get(name, 0.95):
+        problems.append(f"{name}: accuracy {o['accuracy']} below the floor {floor_accuracy.get(name, 0.95)}")
+for p in problems:
+    print("suite: REGRESSION:", p)
+print("suite: regression floor", "FAILED" if problems else "holds")
+sys.exit(1 if problems else 0)
+PY

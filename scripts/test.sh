@@ -1,7 +1,12 @@
 #!/usr/bin/env bash
-# Builds and runs every test: host (release + debug info) and asan (ASan + UBSan) presets.
-# Usage: scripts/test.sh            (everything)
-#        GW_PRESETS="host" scripts/test.sh   (a subset)
+# Builds and runs every test:
+#   1. host preset (release + debug info): every doctest suite, the fuzz targets' corpus +
+#      seeded-mutation replays, the session CLI test, and the evaluation suite (16 simulated
+#      sessions scored like the paper's Table 1; the table is printed at the end);
+#   2. asan preset (ASan + UBSan): the same but the slow tests (simulator-heavy);
+#   3. fuzz: clang + libFuzzer, every decoder's fuzz target for GW_FUZZ_SECONDS (default 10) s.
+# Usage: scripts/test.sh                         (everything)
+#        GW_PRESETS="host" GW_FUZZ_SECONDS=0 scripts/test.sh   (a subset)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/deps.sh
@@ -18,5 +23,14 @@ for preset in ${GW_PRESETS:-host asan}; do
   total_pass=$((total_pass + ${p:-0})); total_fail=$((total_fail + ${f:-1}))
   rm -f "$log"
 done
+fuzz_seconds="${GW_FUZZ_SECONDS:-10}"
+if [ "$fuzz_seconds" -gt 0 ]; then
+  echo "=== fuzz (libFuzzer, ${fuzz_seconds} s per target) ==="
+  if bash scripts/fuzz.sh "$fuzz_seconds"; then total_pass=$((total_pass + 1)); else total_fail=$((total_fail + 1)); fi
+fi
+if [ -f build/host/suite/table.txt ]; then
+  echo "=== evaluation suite (build/host/suite/table.txt) ==="
+  cat build/host/suite/table.txt
+fi
 echo "total: ${total_pass} passed, ${total_fail} failed"
 [ "$total_fail" -eq 0 ]

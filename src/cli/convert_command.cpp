@@ -15,6 +15,7 @@ Status Convert(const std::string& in, const std::string& out, bool quiet) {
   Result<std::unique_ptr<rec::SessionWriter>> writer = rec::CreateSession(out);
   GW_RETURN_IF_ERROR(writer.status());
   const rec::SessionInfo& info = (*reader)->info();
+  for (const std::string& w : info.warnings) std::fprintf(stderr, "graspwatch convert: warning: %s\n", w.c_str());
   GW_RETURN_IF_ERROR((*writer)->Begin(info));
   rec::SessionFrame frame;
   Progress progress("convert", info.frames, quiet);

@@ -31,7 +31,11 @@ int Run(const EvaluateOptions& o) {
     std::fprintf(stderr, "evaluate: [%zu/%zu] %s\n", k + 1, o.sessions.size(), path.c_str());
     Result<std::unique_ptr<SessionReplay>> replay = SessionReplay::Open(path, o.config);
     Status s = replay.status();
-    if (s.ok()) s = (*replay)->Run([](const ReplayFrame&) {});
+    if (s.ok()) {
+      for (const std::string& w : (*replay)->info().warnings)
+        std::fprintf(stderr, "graspwatch evaluate: %s: warning: %s\n", path.c_str(), w.c_str());
+      s = (*replay)->Run([](const ReplayFrame&) {});
+    }
     Result<SessionScore> score = s.ok() ? ScoreSession((*replay)->scored(), report.rule, (*replay)->motion_onset())
                                         : Result<SessionScore>(s);
     if (!score.ok()) {

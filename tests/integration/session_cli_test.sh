@@ -9,12 +9,12 @@ gw="$1"; work="$2"
 rm -rf "$work"; mkdir -p "$work"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
-"$gw" sim --quiet --out "$work/s" --object brick --frames 40 --seed 7
+"$gw" sim --quiet --out "$work/s" --object sponge --frames 140 --seed 7
 [ -f "$work/s/camera.yaml" ] && [ -f "$work/s/truth.csv" ] || fail "sim wrote no session"
-[ "$(grep -vc '^#' "$work/s/depth.txt")" -eq 40 ] || fail "depth.txt should list 40 frames"
+[ "$(grep -vc '^#' "$work/s/depth.txt")" -eq 140 ] || fail "depth.txt should list 140 frames"
 
 "$gw" replay --quiet "$work/s" --csv "$work/a.csv" --events "$work/a.events"
-[ "$(wc -l < "$work/a.csv")" -eq 41 ] || fail "replay CSV: header + 40 rows expected"
+[ "$(wc -l < "$work/a.csv")" -eq 141 ] || fail "replay CSV: header + 140 rows expected"
 head -1 "$work/a.csv" | grep -q '^frame,timestamp,H,O,I,O_minus_I,curvature_mean,deformation_level' ||
   fail "replay CSV header"
 
@@ -35,13 +35,14 @@ tp = sum(r["fsm"] == "deformed" and r["truth_deformed"] == "1" for r in rows)
 tn = sum(r["fsm"] != "deformed" and r["truth_deformed"] == "0" for r in rows)
 s = e["sessions"][0]
 assert e["rule"] == "truth", e["rule"]
-assert set(e["objects"]) == {"brick"}, e["objects"].keys()
-assert e["objects"]["brick"]["sessions"] == 2
+assert set(e["objects"]) == {"sponge"}, e["objects"].keys()
+assert e["objects"]["sponge"]["sessions"] == 2
 assert e["overall"]["tp"] == 2 * tp and e["overall"]["tn"] == 2 * tn, (e["overall"], tp, tn)
-assert s["frames"] == 40 and s["scored"] == 40, s
+assert s["frames"] == 140 and s["scored"] == 140, s
+assert tp > 0, "the sponge should be deformed by frame 140"
 assert e["sessions"][0]["accuracy"] == e["sessions"][1]["accuracy"]
 for k in ("sensitivity", "specificity", "accuracy", "onset_latency_frames", "false_deformation_events"):
-    assert k in e["objects"]["brick"], k
+    assert k in e["objects"]["sponge"], k
 print("evaluate JSON agrees with the replay CSV: tp", tp, "tn", tn)
 PY
 
