@@ -103,15 +103,17 @@ std::string FormatTable(const EvaluationReport& r) {
     t += line;
   }
   t += "\n";
-  std::snprintf(line, sizeof line, "%-9s %8s %11s %11s %9s %14s %14s %14s %12s\n", "object", "sessions", "sensitivity",
-                "specificity", "accuracy", "onset lat mean", "contact losses", "c-loss lat", "false alarms");
+  std::snprintf(line, sizeof line, "%-9s %8s %11s %11s %9s %14s %14s %10s %12s %12s\n", "object", "sessions",
+                "sensitivity", "specificity", "accuracy", "onset lat mean", "contact losses", "c-loss lat",
+                "after I->0", "false alarms");
   t += line;
   auto row = [&](const std::string& name, const PooledScore& p) {
     const std::string losses = std::to_string(p.contact_loss_detected) + "/" + std::to_string(p.releases);
-    std::snprintf(line, sizeof line, "%-9s %8d %11s %11s %9s %14s %14s %14s %12d\n", name.c_str(), p.sessions,
+    std::snprintf(line, sizeof line, "%-9s %8d %11s %11s %9s %14s %14s %10s %12s %12d\n", name.c_str(), p.sessions,
                   Cell(p.confusion.sensitivity()).c_str(), Cell(p.confusion.specificity()).c_str(),
                   Cell(p.confusion.accuracy()).c_str(), p.onset_sessions ? Num(p.onset_latency_mean, "%+.1f").c_str() : "-",
                   losses.c_str(), p.contact_loss_detected ? Num(p.contact_loss_latency_mean, "%+.1f").c_str() : "-",
+                  p.contact_loss_detected ? Signed(true, p.contact_loss_after_i_zero_max).c_str() : "-",
                   p.false_deformation_events + p.false_contact_loss_events);
     t += line;
   };
@@ -120,7 +122,8 @@ std::string FormatTable(const EvaluationReport& r) {
   t += std::string("rule: ") + ScoreRuleName(r.rule) +
        (r.rule == ScoreRule::kPaper ? " (reference: a step at the onset of hand motion, as the paper)"
                                     : " (reference: truth.csv 'deformed')") +
-       "; latencies in frames (30 Hz), c-loss vs the frame the object left the hand\n";
+       "; latencies in frames (30 Hz): onset vs the reference's rising edge, c-loss (mean) vs the\n"
+       "frame the object left the hand, after I->0 (max) vs the first frame with I = 0\n";
   return t;
 }
 
