@@ -31,7 +31,7 @@ echo "suite: ${#sessions[@]} sessions in $out ($(du -sh "$out" | cut -f1))"
   tee "$out/table.txt"
 # Regression floor: every session scored; no false deformation or contact-loss event anywhere;
 # no deformed state before the truth (specificity 1.0 per object, to 3 decimals); every release
-# detected; and per-object accuracy no lower than measured when the floor was last raised (the
+# detected, at most 2 frames after I -> 0; and per-object accuracy no lower than measured when the floor was last raised (the
 # goal is >= 0.95 on all three metrics; the README's table says how far each object is).
 /usr/bin/python3 - "$out/evaluation.json" "${#sessions[@]}" <<'PY'
 import json, sys
@@ -47,6 +47,9 @@ for name, o in e["objects"].items():
         problems.append(f"{name}: specificity {o['specificity']}")
     if o["contact_loss_detected"] != o["releases"]:
         problems.append(f"{name}: {o['contact_loss_detected']} of {o['releases']} releases detected")
+    late = o["contact_loss_after_i_zero_max_frames"]
+    if late is not None and late > 2:
+        problems.append(f"{name}: contact loss reported {late} frames after I -> 0 (goal <= 2)")
     if o["accuracy"] is None or o["accuracy"] < floor_accuracy.get(name, 0.95):
         problems.append(f"{name}: accuracy {o['accuracy']} below the floor {floor_accuracy.get(name, 0.95)}")
 for p in problems:
