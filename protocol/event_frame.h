@@ -1,0 +1,40 @@
+#pragma once
+/// \file
+/// GW_EVENT (default id 0x040, the highest priority of ours): one grasp event, E2E-protected
+/// (protocol/e2e.h, data ID 0x4701). 8 bytes, little-endian bit fields:
+///   bits  0..7   CRC-8/SAE-J1850 (E2E)      bits 8..11  E2E counter (0..15)
+///   bits 12..15  kind: 1 deformed, 2 contact lost, 3 object fell, 4 tracking lost (EventKind)
+///   bits 16..27  deformation level d(t), 0..4000 counts of 0.00025 (0..1)
+///   bits 28..39  intersection level I/O,  0..4000 counts of 0.00025 (0..1)
+///   bits 40..63  frame index, the low 24 bits of GraspEvent::frame (wraps after 155 h at 30 fps)
+/// Encode/decode O(1), allocation-free.
+
+#include <cstdint>
+
+#include "core/status.h"
+#include "monitor/grasp_evaluation.h"
+#include "protocol/can_frame.h"
+#include "protocol/e2e.h"
+
+namespace gw::can {
+
+inline constexpr double kLevelUnit = 0.00025;  // per count, event levels
+inline constexpr std::uint32_t kLevelMaxCount = 4000;
+inline constexpr std::uint32_t kEventFrameMask = 0xFFFFFF;
+
+struct EventMessage {
+  GraspEvent event;  ///< frame holds the 24-bit wire index when decoded
+  E2eInfo e2e;
+};
+
+/// kInvalidArgument: kind not 1..4, a level non-finite or outside [0, 1], id > 0x7FF. The
+/// frame index is sent modulo 2^24. `out` untouched on error.
+[[nodiscard]] Status EncodeEvent(const GraspEvent& event, std::uint8_t counter, std::uint32_t id, CanFrame& out);
+
+/// Checks in order: id (kInvalidArgument), len == 8 (kInvalidArgument), CRC (kDataLoss, counted
+/// by `rx`), field ranges (kInvalidArgument: kind, levels > 4000), counter (kDataLoss if
+/// repeated; a jump is accepted and reported in out.e2e.lost_before and rx's counters).
+/// `out` and `rx`'s sequence state change only on success.
+[[nodiscard]] Status DecodeEvent(const CanFrame& frame, std::uint32_t id, E2eReceiver& rx, EventMessage& out);
+
+}  // namespace gw::can
