@@ -46,7 +46,7 @@ segmenter:
   touch_distance: 0.03  # m, a cluster this close to a hand link touches it
   max_seed_distance: 0.15  # m, seed point to hand centroid
 curvature:
-  radius: 0.015  # m, PCA neighbourhood radius r
+  radius: 0.025  # m, PCA neighbourhood radius r
   query_leaf_factor: 3  # curvature at a voxel grid of this x leaf over P^O (1 = every point)
   min_neighbors: 8  # fewest neighbours for a curvature
 signature:
@@ -57,7 +57,7 @@ signature:
   poly_degree: 4  # polynomial degree
   cumulative: false  # use the cumulative histogram
 delta:
-  delta: 0.01  # delta-modulation step
+  delta: 0.03  # delta-modulation step
   alpha: 8  # delta-modulation sampling interval
   grid_offset: 0.5  # staircase grid phase in [0,1)
 detector:
@@ -70,6 +70,7 @@ detector:
 fsm:
   hold_frames: 3  # consecutive pulses from on-hold to deformed
   requires_contact: true  # deformation pulses count only after fingertip contact
+  ends_at_contact_loss: true  # no deformation pulses after the grasp lost contact
   release_frames: 0  # frames without pulse to release (0 = latch)
 contact:
   touch_gap: 0.004  # m, fingertip sphere to object hull gap that counts as touching

@@ -74,6 +74,7 @@ std::vector<Field> Fields(PipelineConfig& c) {
       {"detector.reference_until_contact", Kind::kBool, &c.reference_until_contact, "reference follows the signature until fingertip contact (t0)"},
       {"fsm.hold_frames", Kind::kInt, &c.fsm.hold_frames, "consecutive pulses from on-hold to deformed"},
       {"fsm.requires_contact", Kind::kBool, &c.deformation_requires_contact, "deformation pulses count only after fingertip contact"},
+      {"fsm.ends_at_contact_loss", Kind::kBool, &c.deformation_ends_at_contact_loss, "no deformation pulses after the grasp lost contact"},
       {"fsm.release_frames", Kind::kInt, &c.fsm.release_frames, "frames without pulse to release (0 = latch)"},
       {"contact.touch_gap", Kind::kFloat, &c.contact.touch_gap, "m, fingertip sphere to object hull gap that counts as touching"},
       {"contact.fallback_radius", Kind::kFloat, &c.contact.fallback_radius, "m, fingertip radius if the URDF has no tip sphere"},

@@ -231,6 +231,10 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
   // A deformation needs a hand on the object: without contact a change of the signature is the
   // view changing (the moving hand occluding other parts), not the object being squeezed.
   if (cfg_.deformation_requires_contact && pulse) pulse = contact_.in_contact();
+  // After the grasp has lost contact (GraspEvaluation's kContactLost, up to the previous frame)
+  // the object is sliding out of or has left the hand: a changing signature is the view, not a
+  // squeeze.
+  if (cfg_.deformation_ends_at_contact_loss && pulse) pulse = !evaluation_.contact_lost();
   m.fsm = fsm_.Update(pulse);
   m.deformation_level = out.detector.level;
   evaluation_.Update(m, out.events);

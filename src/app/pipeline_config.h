@@ -30,7 +30,12 @@ struct CapacityConfig {
 };
 
 struct CurvatureConfig {
-  float radius = 0.015f;     ///< m: neighbourhood radius r of Eq. 9
+  /// m: neighbourhood radius r of Eq. 9. Sized to the fingertip dents the monitor must see
+  /// (Gaussian dents of sigma 1.2-1.8 cm under a 1.2 cm fingertip): a neighbourhood has to span
+  /// the dent's curved core. Per-point noise falls like 1/r² (c ≈ 2σ_z²/r² on a plane) while a
+  /// dent's c grows like r²: at 1.5 cm a 6 mm brick dent (c ≈ 0.002) was below the noise
+  /// (0.007); at 2.5 cm the noise is ~0.0025 and the dent ~3x larger.
+  float radius = 0.025f;
   int min_neighbors = 8;     ///< fewer -> the point gets no curvature
   /// Curvature is evaluated at the centroids of a voxel grid over P^O with leaf = this × the
   /// workspace leaf (neighbourhoods still use every point of P^O). 1 = at every point of P^O (the
@@ -57,6 +62,9 @@ struct PipelineConfig {
   /// Deformation pulses count only once a fingertip has touched the object (FingertipContact's
   /// latched in_contact: a fingertip sphere within contact.touch_gap of O(t)).
   bool deformation_requires_contact = true;
+  /// No deformation pulses once the grasp has lost contact (GraspEvaluation's kContactLost fired
+  /// on an earlier frame): a slipping or falling object changes its view, not its shape.
+  bool deformation_ends_at_contact_loss = true;
   /// The fingertip–object contact test (gates deformation, ends reference tracking).
   FingertipContactConfig contact;
   /// Until fingertip contact the detector's reference follows the signature (the mean of the

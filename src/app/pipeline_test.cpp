@@ -118,10 +118,12 @@ TEST_CASE("pipeline finds the sphere between the fingers and measures it") {
   CHECK(out.measurements.hand_volume > 0.0);
   CHECK(out.measurements.intersection_volume > 0.0);
   CHECK(out.measurements.intersection_volume <= out.measurements.object_volume + 1e-12);
-  // Noise-free sphere, r = 1.5 cm: curvature ≈ r²/(24R²) = 0.0059 on the interior of the cap.
-  // (Relative check by hand: doctest's Approx adds an absolute 1.0 scale.) Edge points of the cap
-  // have one-sided neighbourhoods and read higher, so allow a factor of 2 on the mean.
-  const double expect = 0.015 * 0.015 / (24 * kR * kR);
+  // Noise-free sphere: curvature ≈ r²/(24R²) on the interior of the cap (0.016 at the default
+  // r = 2.5 cm). (Relative check by hand: doctest's Approx adds an absolute 1.0 scale.) Edge
+  // points of the cap have one-sided neighbourhoods and read higher, so allow a factor of 2 on
+  // the mean.
+  const double r = f.pipeline.config().curvature.radius;
+  const double expect = r * r / (24 * kR * kR);
   CHECK(out.curvature_mean > 0.5 * expect);
   CHECK(out.curvature_mean < 2.0 * expect);
 }

@@ -195,7 +195,9 @@ TEST_CASE("reference tracking: the reference is the mean of the last R frames un
 
 TEST_CASE("tracking the view keeps a slow drift from pulsing; a frozen reference pulses") {
   DetectorConfig c;
-  DeformationDetector track = Make(c), frozen = Make(c);
+  DeltaConfig dm;
+  dm.delta = 0.01f;  // a step matched to this test's per-bin noise (0.001) and drift
+  DeformationDetector track = Make(c, dm), frozen = Make(c, dm);
   std::mt19937 rng(6);
   const Vec still = Bump(32, 8.0f, 3.0f);
   for (int t = 0; t < 20; ++t) {

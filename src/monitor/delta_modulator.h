@@ -39,9 +39,12 @@ enum class StaircaseStart : std::uint8_t { kFirstSample, kEvenGrid };
 inline constexpr int kMaxDeltaAlpha = 64;
 
 struct DeltaConfig {
-  /// Step δ (> 0), in signature units. For a density signature δ should scale like 1/bins
-  /// (0.01 suits 32 bins summing to 1).
-  float delta = 0.01f;
+  /// Step δ (> 0), in signature units. It must exceed the frame-to-frame noise of the
+  /// signature's values, else the XOR of two noisy copies saturates near 1/2 of the bits and no
+  /// threshold separates a deformation: with 32 polynomial-fitted density bins from a few
+  /// hundred curvature samples that noise is ~0.01-0.03 per bin (δ = 0.01 gave calibrated
+  /// thresholds of 0.45-0.5 in simulation, δ = 0.03 gives 0.1-0.3).
+  float delta = 0.03f;
   /// Samples per bin interval, 1..kMaxDeltaAlpha (sampling interval 1/α). 8 (249 bits for 32
   /// bins) avoids slope overload on the signature's peak and averages the XOR over more decisions.
   int alpha = 8;

@@ -114,5 +114,20 @@ TEST_CASE("the sponge slipping out: contact lost when the fingers let go") {
   }
 }
 
+// Sliding out of the hand changes the brick's view (fingers leave, the carton tilts): after the
+// grasp has lost contact that change must not read as a deformation (fsm.ends_at_contact_loss).
+TEST_CASE("the brick slipping out: no deformation event after contact is lost") {
+  const Run r = Simulate(sim::ObjectKind::kBrick, sim::SequenceKind::kSlip);
+  int lost = -1;
+  for (const GraspEvent& e : r.events) {
+    if (e.kind == EventKind::kContactLost && lost < 0) lost = static_cast<int>(e.frame);
+  }
+  REQUIRE(lost >= 0);
+  for (const GraspEvent& e : r.events) {
+    if (e.kind == EventKind::kDeformed) CHECK(static_cast<int>(e.frame) < lost);
+  }
+  CHECK(r.allocations == 0);
+}
+
 }  // namespace
 }  // namespace gw
