@@ -11,3 +11,16 @@ set(GW_PROTOCOL_TESTS crc8_test.cpp e2e_test.cpp can_id_plan_test.cpp allegro_fr
 gw_add_module(protocol SOURCES ${GW_PROTOCOL_SOURCES} TESTS ${GW_PROTOCOL_TESTS} DEPS gw_core)
 target_include_directories(gw_protocol PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(gw_protocol PUBLIC EIGEN_RUNTIME_NO_MALLOC)
+
+# Independent cross-check against the DBC: protocol_golden prints frames the codecs encoded (as
+# candump lines) with the values given and decoded; canmatrix (Debian python3-canmatrix, run by
+# the system /usr/bin/python3) decodes them with graspwatch.dbc and must agree.
+if(GW_BUILD_TESTS)
+  add_executable(protocol_golden protocol_golden_test.cpp)
+  target_compile_options(protocol_golden PRIVATE ${GW_WARNINGS} -Wno-conversion)
+  target_link_libraries(protocol_golden PRIVATE gw_protocol)
+  add_test(NAME protocol_dbc_crosscheck
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dbc_crosscheck_test.py
+                   $<TARGET_FILE:protocol_golden> ${CMAKE_CURRENT_SOURCE_DIR}/graspwatch.dbc)
+  set_tests_properties(protocol_dbc_crosscheck PROPERTIES TIMEOUT 120)
+endif()

@@ -1,0 +1,224 @@
+// protocol_golden: encodes frames of every kind with known values through the project's codecs
+// and prints, per frame, one JSON object on a line:
+//   {"candump": "<candump -l line>", "input": {...}, "decoded": {...}}
+// "input" holds the values given to the encoder and "decoded" what the project's decoder read
+// back, both per DBC signal name in the DBC's units. dbc_crosscheck_test.py decodes the candump
+// lines with canmatrix using graspwatch.dbc and compares. A test tool (hence *_test.cpp): it may
+// use std::string and stdio. (Written without drivers/: protocol/ is configured first.)
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "protocol/allegro_frames.h"
+#include "protocol/arm_pose_frames.h"
+#include "protocol/event_frame.h"
+#include "protocol/joint_frames.h"
+#include "protocol/measurement_frame.h"
+#include "protocol/status_frame.h"
+
+namespace {
+
+using namespace gw::can;
+using gw::EventKind;
+using gw::GraspEvent;
+using Fields = std::vector<std::pair<std::string, double>>;
+
+constexpr double kPi = 3.14159265358979323846;
+int g_failures = 0;
+unsigned g_usec = 0;
+
+std::string Json(const Fields& f) {
+  std::string o = "{";
+  char buf[96];
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    std::snprintf(buf, sizeof(buf), "%s\"%s\": %.17g", i ? ", " : "", f[i].first.c_str(), f[i].second);
+    o += buf;
+  }
+  return o + "}";
+}
+
+void Emit(const CanFrame& f, const Fields& input, const Fields& decoded) {
+  // candump -l: "(sec.usec) iface ID#DATA", standard ids as 3 hex digits.
+  char line[96];
+  int n = std::snprintf(line, sizeof(line), "(1700000000.%06u) can0 %03X#", g_usec, static_cast<unsigned>(f.id));
+  g_usec += 1000;
+  for (int i = 0; i < f.len; ++i) n += std::snprintf(line + n, sizeof(line) - static_cast<std::size_t>(n), "%02X", f.data[i]);
+  std::printf("{\"candump\": \"%s\", \"input\": %s, \"decoded\": %s}\n", line, Json(input).c_str(),
+              Json(decoded).c_str());
+}
+
+bool Ok(const gw::Status& s, const char* what) {
+  if (s.ok()) return true;
+  std::fprintf(stderr, "protocol_golden: %s: %s\n", what, s.message());
+  ++g_failures;
+  return false;
+}
+
+void Events() {
+  struct In { EventKind kind; float d, io; std::uint32_t frame; };
+  const In ins[] = {{EventKind::kContactLost, 0.5f, 0.25f, 0x123456}, {EventKind::kDeformed, 0.0f, 1.0f, 0},
+                    {EventKind::kObjectFell, 0.12345f, 0.0061f, 0xFFFFFF}, {EventKind::kTrackingLost, 1.0f, 0.0f, 77}};
+  E2eSender tx;
+  E2eReceiver rx;
+  for (const In& in : ins) {
+    GraspEvent e;
+    e.kind = in.kind;
+    e.deformation_level = in.d;
+    e.intersection_level = in.io;
+    e.frame = in.frame;
+    CanFrame f;
+    const std::uint8_t counter = tx.Next();
+    if (!Ok(EncodeEvent(e, counter, 0x040, f), "encode event")) continue;
+    EventMessage m;
+    if (!Ok(DecodeEvent(f, 0x040, rx, m), "decode event")) continue;
+    Emit(f,
+         {{"Counter", counter}, {"Kind", static_cast<double>(in.kind)}, {"DeformationLevel", in.d},
+          {"IntersectionLevel", in.io}, {"FrameIndex", in.frame}},
+         {{"Crc", f.data[0]}, {"Counter", m.e2e.counter}, {"Kind", static_cast<double>(m.event.kind)},
+          {"DeformationLevel", m.event.deformation_level}, {"IntersectionLevel", m.event.intersection_level},
+          {"FrameIndex", m.event.frame}});
+  }
+}
+
+void Statuses() {
+  E2eSender tx;
+  E2eReceiver rx;
+  for (unsigned k = 0; k < 5; ++k) {
+    StatusMessage s;
+    s.state = static_cast<ModuleState>(k);
+    s.fps = 29.97f + static_cast<float>(k) * 3.3f;
+    s.errors = static_cast<std::uint8_t>((k * 5u) & kErrorMask);
+    s.uptime_s = 3600u * k + 17u;
+    CanFrame f;
+    const std::uint8_t counter = tx.Next();
+    if (!Ok(EncodeStatus(s, counter, 0x041, f), "encode status")) continue;
+    StatusMessage m;
+    if (!Ok(DecodeStatus(f, 0x041, rx, m), "decode status")) continue;
+    auto bits = [](std::uint8_t e) {
+      return Fields{{"ErrSensorStalled", (e & kErrorSensorStalled) ? 1 : 0}, {"ErrJointsStale", (e & kErrorJointsStale) ? 1 : 0},
+                    {"ErrCan", (e & kErrorCan) ? 1 : 0}, {"ErrOverload", (e & kErrorOverload) ? 1 : 0}};
+    };
+    Fields in = {{"Counter", counter}, {"State", k}, {"Fps", s.fps}, {"Uptime", s.uptime_s}};
+    Fields out = {{"Crc", f.data[0]}, {"Counter", m.e2e.counter}, {"State", static_cast<double>(m.state)},
+                  {"Fps", m.fps}, {"Reserved", 0}, {"Uptime", m.uptime_s}};
+    for (auto& b : bits(s.errors)) in.push_back(b);
+    for (auto& b : bits(m.errors)) out.push_back(b);
+    Emit(f, in, out);
+  }
+}
+
+void Measurements() {
+  struct In { gw::FsmState fsm; float d; bool found; double h, o, i; };  // volumes in cm^3
+  const In ins[] = {{gw::FsmState::kDeformed, 0.2f, true, 1000, 65, 1.5},
+                    {gw::FsmState::kUndeformed, 0.0f, false, 1000, 0, 0},
+                    {gw::FsmState::kOnHold, 0.996f, true, 4095.5, 123.37, 0.13}};
+  E2eSender tx;
+  E2eReceiver rx;
+  for (const In& in : ins) {
+    MeasurementMessage msg;
+    msg.fsm = in.fsm;
+    msg.deformation_level = in.d;
+    msg.object_found = in.found;
+    msg.hand_volume = in.h * 1e-6;
+    msg.object_volume = in.o * 1e-6;
+    msg.intersection_volume = in.i * 1e-6;
+    CanFrame f;
+    const std::uint8_t counter = tx.Next();
+    if (!Ok(EncodeMeasurement(msg, counter, 0x400, f), "encode measurement")) continue;
+    MeasurementMessage m;
+    if (!Ok(DecodeMeasurement(f, 0x400, rx, m), "decode measurement")) continue;
+    // "not available" is raw 16383, i.e. 4095.75 cm^3 in the DBC's physical units.
+    const double na = kVolumeNotAvailable * 0.25;
+    Emit(f,
+         {{"Counter", counter}, {"FsmState", static_cast<double>(in.fsm)}, {"DeformationLevel", in.d},
+          {"HandVolume", in.h}, {"ObjectVolume", in.found ? in.o : na}, {"IntersectionVolume", in.found ? in.i : na}},
+         {{"Crc", f.data[0]}, {"Counter", m.e2e.counter}, {"FsmState", static_cast<double>(m.fsm)},
+          {"DeformationLevel", m.deformation_level}, {"HandVolume", m.hand_volume * 1e6},
+          {"ObjectVolume", m.object_found ? m.object_volume * 1e6 : na},
+          {"IntersectionVolume", m.object_found ? m.intersection_volume * 1e6 : na}});
+  }
+}
+
+void Joints() {
+  std::vector<float> q(22);  // a 22-joint hand: 8 frames, the last carrying one joint
+  for (std::size_t j = 0; j < q.size(); ++j) q[j] = static_cast<float>(std::sin(0.7 * j) * 3.0);
+  q[0] = 3.2767f;
+  q[1] = -3.2767f;
+  CanFrame frames[kMaxJointFrames];
+  const gw::Result<std::size_t> n = EncodeJointSample(q, 200, 0x048, frames);
+  if (!Ok(n.ok() ? gw::Status::Ok() : n.status(), "encode joints")) return;
+  for (std::size_t i = 0; i < *n; ++i) {
+    JointFrame jf;
+    if (!Ok(DecodeJointFrame(frames[i], 0x048, jf), "decode joints")) continue;
+    Fields in = {{"SampleCounter", 200}, {"FrameIndex", i}, {"LastFrameIndex", *n - 1}};
+    Fields out = {{"SampleCounter", jf.counter}, {"FrameIndex", jf.frame_index}, {"LastFrameIndex", jf.last_frame}};
+    for (int s = 0; s < kJointsPerFrame; ++s) {
+      const std::size_t j = i * kJointsPerFrame + static_cast<std::size_t>(s);
+      const std::string name = "JointSlot" + std::to_string(s);
+      in.push_back({name, j < q.size() ? q[j] : kJointNotPresent * kJointUnit});
+      out.push_back({name, s < jf.present ? jf.joints[s] : kJointNotPresent * kJointUnit});
+    }
+    Emit(frames[i], in, out);
+  }
+}
+
+void ArmPoses() {
+  ArmPose p;
+  p.counter = 42;
+  p.position[0] = 0.5;
+  p.position[1] = -0.25;
+  p.position[2] = 1.2345;
+  const double w = 0.8;  // a rotation of 2 acos(0.8) about (1, 1, -1) / sqrt(3)
+  const double s = std::sqrt((1.0 - w * w) / 3.0);
+  p.orientation[0] = w;
+  p.orientation[1] = s;
+  p.orientation[2] = s;
+  p.orientation[3] = -s;
+  CanFrame pf;
+  CanFrame of;
+  if (!Ok(EncodeArmPose(p, 0x04C, 0x04D, pf, of), "encode arm pose")) return;
+  ArmPose a;
+  ArmPose b;
+  if (!Ok(DecodeArmPosePosition(pf, 0x04C, a), "decode arm position")) return;
+  if (!Ok(DecodeArmPoseOrientation(of, 0x04D, b), "decode arm orientation")) return;
+  Emit(pf, {{"Counter", 42}, {"X", p.position[0]}, {"Y", p.position[1]}, {"Z", p.position[2]}},
+       {{"Counter", a.counter}, {"X", a.position[0]}, {"Y", a.position[1]}, {"Z", a.position[2]}, {"Reserved", 0}});
+  // The decoder returns the quaternion renormalized: within one count of the raw value.
+  Emit(of, {{"Counter", 42}, {"Qw", w}, {"Qx", s}, {"Qy", s}, {"Qz", -s}},
+       {{"Counter", b.counter}, {"Qw", b.orientation[0]}, {"Qx", b.orientation[1]}, {"Qy", b.orientation[2]},
+        {"Qz", b.orientation[3]}});
+}
+
+void Allegro() {
+  for (std::uint8_t finger = 0; finger < 4; ++finger) {
+    AllegroFingerPose p;
+    p.finger = finger;
+    for (int k = 0; k < 4; ++k) p.joints[k] = static_cast<float>(-1.2 + 0.37 * (4 * finger + k) * 0.5);
+    if (finger == 3) p.joints[3] = static_cast<float>(166.6 * kPi / 180.0);
+    CanFrame f;
+    if (!Ok(EncodeAllegroFingerPose(p, 0, f), "encode allegro")) continue;
+    AllegroFingerPose d;
+    if (!Ok(DecodeAllegroFingerPose(f, 0, d), "decode allegro")) continue;
+    Fields in;
+    Fields out;
+    for (int k = 0; k < 4; ++k) {
+      const std::string name = "Joint" + std::to_string(d.first_joint() + k);
+      in.push_back({name, p.joints[k] * 180.0 / kPi});
+      out.push_back({name, d.joints[k] * 180.0 / kPi});
+    }
+    Emit(f, in, out);
+  }
+}
+
+}  // namespace
+
+int main() {
+  Events();
+  Statuses();
+  Measurements();
+  Joints();
+  ArmPoses();
+  Allegro();
+  return g_failures == 0 ? 0 : 1;
+}
