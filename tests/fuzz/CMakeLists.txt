@@ -5,3 +5,4 @@ gw_add_fuzz(config SOURCES config_fuzz.cpp DEPS gw_config_yaml
 # Session decoders (drivers/recording): the TUM-folder text/PNG decoders and the .gwrec verifier.
 include(${CMAKE_CURRENT_SOURCE_DIR}/recording_fuzz.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/gwrec_fuzz.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/can_fuzz.cmake OPTIONAL)
