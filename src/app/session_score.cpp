@@ -34,6 +34,7 @@ Result<SessionScore> ScoreSession(std::span<const ScoredFrame> frames, ScoreRule
     if (!f.has_truth) continue;
     if (truth_onset == kNoFrame && f.truth_deformed) truth_onset = i;
     if (first_in_hand == kNoFrame && f.truth_in_hand) first_in_hand = i;
+    if (s.first_contact_frame == kNoFrame && f.truth_contact) s.first_contact_frame = i;
     if (first_in_hand != kNoFrame && s.release_frame == kNoFrame && !f.truth_in_hand) s.release_frame = i;
   }
   // The reference step (Eq. 16-18 score against a single rising edge).
@@ -54,7 +55,8 @@ Result<SessionScore> ScoreSession(std::span<const ScoredFrame> frames, ScoreRule
     if (s.detected_onset == kNoFrame && f.predicted_deformed) s.detected_onset = i;
     if (f.event_deformed) {
       ++s.deformation_events;
-      if (!reference) ++s.false_deformation_events;
+      if (s.first_contact_frame == kNoFrame || i < s.first_contact_frame) ++s.false_deformation_events;
+      else if (!reference) ++s.early_deformation_events;
     }
     if (f.event_contact_lost) {
       ++s.contact_loss_events;

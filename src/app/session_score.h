@@ -13,9 +13,12 @@
 /// Eq. 16-18 per frame: a 1 before the rising edge of the reference is a false positive, a 0
 /// after it a false negative. Frames without truth are not scored.
 ///
-/// Events: a deformed event on a frame whose reference is 0 is a false deformation alarm; a
-/// contact-lost (or object-fell) event in a session where the object never leaves the hand
-/// (truth in_hand never falls from 1 to 0) is a false contact-loss alarm.
+/// Events: a deformed event before the hand first touches the object (truth contact), or in a
+/// session where it never does, is a false deformation alarm; one after contact but before the
+/// reference's rising edge is early (the object is already being pressed; its frames count as
+/// false positives in Eq. 17 all the same). A contact-lost (or object-fell) event in a session
+/// where the object never leaves the hand (truth in_hand never falls from 1 to 0) is a false
+/// contact-loss alarm.
 /// Complexity O(frames); no memory beyond the result.
 
 #include <cstdint>
@@ -71,7 +74,9 @@ struct SessionScore {
   bool has_contact_loss_after_i_zero = false;
   int deformation_events = 0;
   int contact_loss_events = 0;
-  int false_deformation_events = 0;
+  int first_contact_frame = kNoFrame;  ///< truth contact, first frame
+  int false_deformation_events = 0;    ///< before any contact
+  int early_deformation_events = 0;    ///< in contact, before the reference's rising edge
   int false_contact_loss_events = 0;
   bool missed_contact_loss = false;   ///< the object left the hand and no event said so
 };

@@ -22,6 +22,7 @@ std::vector<ScoredFrame> Session(int n, int truth_on, int pred_on, int hand_on =
     f.predicted_deformed = pred_on >= 0 && i >= pred_on;
     f.event_deformed = pred_on >= 0 && i == pred_on;
     f.truth_in_hand = hand_on >= 0 && i >= hand_on && i < hand_off;
+    f.truth_contact = truth_on >= 0 && i >= truth_on - 10;  // contact 10 frames before 3 mm
     f.intersection = (i_on >= 0 && i >= i_on && i < i_off) ? 1e-5 : 0.0;
   }
   return v;
@@ -47,7 +48,16 @@ TEST_CASE("Eq. 16-18 against a step: late detection gives false negatives, early
   CHECK(early->confusion.tn == 25);
   CHECK(early->confusion.specificity() == doctest::Approx(25.0 / 40.0));
   CHECK(early->onset_latency_frames == -15);
+  // Contact from 30: the event at 25 came before any contact — a false alarm.
+  CHECK(early->first_contact_frame == 30);
   CHECK(early->false_deformation_events == 1);
+  CHECK(early->early_deformation_events == 0);
+  // Detection at 35: in contact, 5 frames before the truth — early, not false.
+  Result<SessionScore> pressed = ScoreSession(Session(100, 40, 35), ScoreRule::kTruth, 30);
+  REQUIRE(pressed.ok());
+  CHECK(pressed->confusion.fp == 5);
+  CHECK(pressed->false_deformation_events == 0);
+  CHECK(pressed->early_deformation_events == 1);
 }
 
 TEST_CASE("rule 'paper' steps at the onset of hand motion") {

@@ -47,6 +47,7 @@ std::string PooledJson(const PooledScore& p) {
   j += ", \"contact_loss_after_i_zero_max_frames\": " +
        (p.contact_loss_detected ? std::to_string(p.contact_loss_after_i_zero_max) : "null");
   j += ", \"false_deformation_events\": " + std::to_string(p.false_deformation_events);
+  j += ", \"early_deformation_events\": " + std::to_string(p.early_deformation_events);
   j += ", \"false_contact_loss_events\": " + std::to_string(p.false_contact_loss_events);
   return j + "}";
 }
@@ -75,6 +76,7 @@ void PooledScore::Add(const SessionScore& s) {
       contact_loss_after_i_zero_max = std::max(contact_loss_after_i_zero_max, s.contact_loss_after_i_zero_frames);
   }
   false_deformation_events += s.false_deformation_events;
+  early_deformation_events += s.early_deformation_events;
   false_contact_loss_events += s.false_contact_loss_events;
 }
 
@@ -88,7 +90,7 @@ std::string FormatTable(const EvaluationReport& r) {
   std::string t;
   char line[320];
   std::snprintf(line, sizeof line, "%-34s %-7s %-10s %6s %6s %6s %6s %6s %7s %7s %5s %5s\n", "session", "object",
-                "scenario", "frames", "sens", "spec", "acc", "onset", "latency", "c-loss", "falseD", "falseL");
+                "scenario", "frames", "sens", "spec", "acc", "onset", "latency", "c-loss", "early", "false");
   t += line;
   for (const SessionResult& s : r.sessions) {
     const SessionScore& c = s.score;
@@ -99,22 +101,24 @@ std::string FormatTable(const EvaluationReport& r) {
                   Cell(c.confusion.specificity()).c_str(), Cell(c.confusion.accuracy()).c_str(), c.reference_onset,
                   Signed(c.has_onset_latency, c.onset_latency_frames).c_str(),
                   c.missed_contact_loss ? "missed" : Signed(c.has_contact_loss_latency, c.contact_loss_latency_frames).c_str(),
-                  c.false_deformation_events, c.false_contact_loss_events);
+                  c.early_deformation_events, c.false_deformation_events + c.false_contact_loss_events);
     t += line;
   }
   t += "\n";
   std::snprintf(line, sizeof line, "%-9s %8s %11s %11s %9s %14s %14s %10s %12s %12s\n", "object", "sessions",
                 "sensitivity", "specificity", "accuracy", "onset lat mean", "contact losses", "c-loss lat",
-                "after I->0", "false alarms");
+                "after I->0", "early / false");
   t += line;
   auto row = [&](const std::string& name, const PooledScore& p) {
     const std::string losses = std::to_string(p.contact_loss_detected) + "/" + std::to_string(p.releases);
-    std::snprintf(line, sizeof line, "%-9s %8d %11s %11s %9s %14s %14s %10s %12s %12d\n", name.c_str(), p.sessions,
+    const std::string alarms = std::to_string(p.early_deformation_events) + " / " +
+                               std::to_string(p.false_deformation_events + p.false_contact_loss_events);
+    std::snprintf(line, sizeof line, "%-9s %8d %11s %11s %9s %14s %14s %10s %12s %13s\n", name.c_str(), p.sessions,
                   Cell(p.confusion.sensitivity()).c_str(), Cell(p.confusion.specificity()).c_str(),
                   Cell(p.confusion.accuracy()).c_str(), p.onset_sessions ? Num(p.onset_latency_mean, "%+.1f").c_str() : "-",
                   losses.c_str(), p.contact_loss_detected ? Num(p.contact_loss_latency_mean, "%+.1f").c_str() : "-",
                   p.contact_loss_detected ? Signed(true, p.contact_loss_after_i_zero_max).c_str() : "-",
-                  p.false_deformation_events + p.false_contact_loss_events);
+                  alarms.c_str());
     t += line;
   };
   for (const auto& [name, p] : r.objects) row(name, p);
@@ -123,7 +127,8 @@ std::string FormatTable(const EvaluationReport& r) {
        (r.rule == ScoreRule::kPaper ? " (reference: a step at the onset of hand motion, as the paper)"
                                     : " (reference: truth.csv 'deformed')") +
        "; latencies in frames (30 Hz): onset vs the reference's rising edge, c-loss (mean) vs the\n"
-       "frame the object left the hand, after I->0 (max) vs the first frame with I = 0\n";
+       "frame the object left the hand, after I->0 (max) vs the first frame with I = 0; early = deformed\n"
+       "events in contact before the reference, false = deformed events before any contact + false contact losses\n";
   return t;
 }
 
@@ -153,7 +158,9 @@ std::string FormatJson(const EvaluationReport& r) {
          (c.has_contact_loss_latency ? std::to_string(c.contact_loss_latency_frames) : "null");
     j += ", \"contact_loss_after_i_zero_frames\": " +
          (c.has_contact_loss_after_i_zero ? std::to_string(c.contact_loss_after_i_zero_frames) : "null");
+    j += ", \"first_contact_frame\": " + (c.first_contact_frame >= 0 ? std::to_string(c.first_contact_frame) : "null");
     j += ", \"false_deformation_events\": " + std::to_string(c.false_deformation_events);
+    j += ", \"early_deformation_events\": " + std::to_string(c.early_deformation_events);
     j += ", \"false_contact_loss_events\": " + std::to_string(c.false_contact_loss_events);
     j += ", \"missed_contact_loss\": " + std::string(c.missed_contact_loss ? "true" : "false");
     j += ", \"pipeline_ms_mean\": " + Num(s.mean_ms, "%.3f") + "}";

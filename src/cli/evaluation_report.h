@@ -32,6 +32,7 @@ struct PooledScore {
   double contact_loss_latency_mean = 0.0;   ///< vs the truth release
   int contact_loss_after_i_zero_max = 0;    ///< vs I -> 0 (the goal: <= 2)
   int false_deformation_events = 0;
+  int early_deformation_events = 0;
   int false_contact_loss_events = 0;
   void Add(const SessionScore& s);
 };
