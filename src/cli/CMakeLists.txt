@@ -4,7 +4,7 @@ set(GW_CLI_LIBS gw_app gw_config_yaml gw_sim gw_alloc_counter CLI11::CLI11)
 if(TARGET gw_recording)
   list(APPEND GW_CLI_SOURCES session_replay.cpp replay_csv.cpp evaluation_report.cpp sim_command.cpp
        replay_command.cpp evaluate_command.cpp report_command.cpp convert_command.cpp)
-  list(APPEND GW_CLI_LIBS gw_recording)
+  list(APPEND GW_CLI_LIBS gw_recording gw_protocol)
   set(GW_HAVE_RECORDING 1)
 else()
   set(GW_HAVE_RECORDING 0)
@@ -14,3 +14,16 @@ target_compile_options(graspwatch PRIVATE ${GW_WARNINGS})
 target_compile_definitions(graspwatch PRIVATE GW_VERSION="${PROJECT_VERSION}"
                            GW_DEFAULT_SHARE_DIR="${PROJECT_SOURCE_DIR}/board" GW_HAVE_RECORDING=${GW_HAVE_RECORDING})
 target_link_libraries(graspwatch PRIVATE ${GW_CLI_LIBS})
+
+# The session tools end to end through the CLI (sim, replay, convert, evaluate, report), and the
+# evaluation suite (issue #3): 16 simulated sessions scored like the paper's Table 1. Defined
+# here, after drivers/, because they need the graspwatch executable with gw_recording.
+if(GW_BUILD_TESTS AND TARGET gw_recording)
+  add_test(NAME session_cli_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/session_cli_test.sh
+           $<TARGET_FILE:graspwatch> ${CMAKE_BINARY_DIR}/session_cli_test)
+  # slow: the simulator renders 140 frames (minutes under ASan; the readers have their own ASan suites)
+  set_tests_properties(session_cli_test PROPERTIES TIMEOUT 300 LABELS slow)
+  add_test(NAME suite_evaluation COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/suite.sh
+           $<TARGET_FILE:graspwatch> ${CMAKE_BINARY_DIR}/suite)
+  set_tests_properties(suite_evaluation PROPERTIES TIMEOUT 1800 LABELS "slow;suite")
+endif()

@@ -1,5 +1,6 @@
 // graspwatch replay: runs the pipeline on every frame of a recorded session, printing each
 // event as it happens; optionally the per-frame CSV and the event lines to files.
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -7,6 +8,10 @@
 #include "cli/commands.h"
 #include "cli/replay_csv.h"
 #include "cli/session_replay.h"
+#include "protocol/can_id_plan.h"
+#include "protocol/event_frame.h"
+#include "protocol/measurement_frame.h"
+#include "recording/session_text.h"
 
 namespace gw::cli {
 namespace {
@@ -16,7 +21,54 @@ struct ReplayOptions {
   std::string config;
   std::string csv;
   std::string events;
+  std::string candump;
   bool quiet = false;
+};
+
+// The frames this replay would have put on the bus, as a candump -l log: a GW_MEASUREMENT per
+// frame and a GW_EVENT per event (protocol/graspwatch.dbc), E2E-protected, on "can0".
+class BusLog {
+ public:
+  Status Open(const std::string& path) {
+    out_.open(path);
+    if (!out_) return Unavailable("cannot write %s", path.c_str());
+    return Status::Ok();
+  }
+  bool is_open() const { return out_.is_open(); }
+  Status Frame(const ReplayFrame& f) {
+    const FrameMeasurements& m = f.out->measurements;
+    can::MeasurementMessage msg;
+    msg.fsm = m.fsm;
+    msg.deformation_level = std::clamp(f.out->detector.level, 0.0f, 1.0f);
+    msg.object_found = m.object_found;
+    msg.hand_volume = m.hand_volume;
+    msg.object_volume = m.object_found ? m.object_volume : 0.0;
+    msg.intersection_volume = m.object_found ? m.intersection_volume : 0.0;
+    can::CanFrame frame;
+    GW_RETURN_IF_ERROR(can::EncodeMeasurement(msg, measurement_.Next(), plan_.measurement, frame));
+    Write(f.timestamp, frame);
+    for (const GraspEvent& e : f.out->events) {
+      GW_RETURN_IF_ERROR(can::EncodeEvent(e, event_.Next(), plan_.event, frame));
+      Write(f.timestamp, frame);
+    }
+    return out_ ? Status::Ok() : Unavailable("write error on the candump log");
+  }
+  bool Flush() { return static_cast<bool>(out_.flush()); }
+
+ private:
+  void Write(double t, const can::CanFrame& frame) {
+    rec::CanRecord r;
+    r.timestamp = t;
+    r.id = frame.id;
+    r.extended = frame.extended;
+    r.len = frame.len;
+    std::copy(frame.data, frame.data + frame.len, r.data);
+    r.interface = "can0";
+    out_ << rec::FormatCandumpLine(r);
+  }
+  std::ofstream out_;
+  can::CanIdPlan plan_;
+  can::E2eSender event_, measurement_;
 };
 
 int Run(const ReplayOptions& o) {
@@ -43,8 +95,18 @@ int Run(const ReplayOptions& o) {
       return 2;
     }
   }
+  BusLog bus;
+  if (!o.candump.empty()) {
+    Status b = bus.Open(o.candump);
+    if (!b.ok()) {
+      std::fprintf(stderr, "graspwatch replay: %s\n", b.message());
+      return 2;
+    }
+  }
+  Status bus_status;
   Status s = r.Run([&](const ReplayFrame& f) {
     if (csv.is_open()) csv << ReplayCsvRow(f);
+    if (bus.is_open() && bus_status.ok()) bus_status = bus.Frame(f);
     for (const GraspEvent& e : f.out->events) {
       const std::string line = EventLine(f.timestamp, e);
       if (!o.quiet) std::printf("%s\n", line.c_str());
@@ -55,7 +117,12 @@ int Run(const ReplayOptions& o) {
     std::fprintf(stderr, "graspwatch replay: %s: %s\n", o.session.c_str(), s.message());
     return 1;
   }
-  if ((csv.is_open() && !csv.flush()) || (events.is_open() && !events.flush())) {
+  if (s.ok()) s = bus_status;
+  if (!s.ok()) {
+    std::fprintf(stderr, "graspwatch replay: %s: %s\n", o.session.c_str(), s.message());
+    return 1;
+  }
+  if ((csv.is_open() && !csv.flush()) || (events.is_open() && !events.flush()) || (bus.is_open() && !bus.Flush())) {
     std::fprintf(stderr, "graspwatch replay: write error\n");
     return 1;
   }
@@ -74,6 +141,9 @@ void AddReplayCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--config,-c", o->config, "YAML configuration (default: built-in)");
   cmd->add_option("--csv", o->csv, "write one CSV row per frame (columns: see README)");
   cmd->add_option("--events", o->events, "write the event lines to this file");
+  cmd->add_option("--candump", o->candump,
+                  "write the CAN frames the replay would send (GW_MEASUREMENT per frame, GW_EVENT per event; "
+                  "protocol/graspwatch.dbc) as a candump -l log");
   cmd->add_flag("--quiet,-q", o->quiet, "print nothing but errors");
   cmd->callback([o, &exit_code] { exit_code = Run(*o); });
 }

@@ -18,6 +18,39 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 head -1 "$work/a.csv" | grep -q '^frame,timestamp,H,O,I,O_minus_I,curvature_mean,deformation_level' ||
   fail "replay CSV header"
 
+# The bus view of the same replay: canmatrix (an independent DBC decoder) reads the candump log
+# and must agree with the event lines and the CSV.
+"$gw" replay --quiet "$work/s" --events "$work/a2.events" --candump "$work/bus.log"
+/usr/bin/python3 - "$work/bus.log" "$work/a2.events" "$work/a.csv" "$(dirname "$0")/../../protocol/graspwatch.dbc" <<'PY'
+import csv, re, sys
+import canmatrix, canmatrix.formats
+log, events, table, dbc = sys.argv[1:5]
+db = canmatrix.formats.loadp_flat(dbc)
+kinds = {1: "deformed", 2: "contact-lost", 3: "object-fell", 4: "tracking-lost"}
+rows = list(csv.DictReader(open(table)))
+bus_events, measurements = [], []
+for line in open(log):
+    m = re.match(r"\((\d+\.\d+)\) can0 ([0-9A-F]{3})#([0-9A-F]*)$", line.strip())
+    assert m, line
+    ident, data = int(m.group(2), 16), bytes.fromhex(m.group(3))
+    d = db.frame_by_id(canmatrix.ArbitrationId(ident)).decode(data)
+    if ident == 0x040:
+        bus_events.append((int(d["FrameIndex"].raw_value), kinds[int(d["Kind"].raw_value)],
+                           float(d["DeformationLevel"].phys_value)))
+    elif ident == 0x400:
+        measurements.append(int(d["FsmState"].raw_value))
+text_events = []
+for line in open(events):
+    f = dict(kv.split("=") for kv in line.split())
+    text_events.append((int(f["frame"]), f["event"], float(f["deformation_level"])))
+assert len(measurements) == len(rows), (len(measurements), len(rows))
+assert measurements == [int(r["fsm_state"]) for r in rows], "FSM state on the bus != CSV"
+assert [(a, b) for a, b, _ in bus_events] == [(a, b) for a, b, _ in text_events], (bus_events, text_events)
+assert all(abs(x[2] - y[2]) <= 0.0005 for x, y in zip(bus_events, text_events))
+assert bus_events, "the sponge should raise an event by frame 140"
+print("candump log decoded by canmatrix agrees:", len(measurements), "measurements,", len(bus_events), "events")
+PY
+
 "$gw" convert --quiet "$work/s" "$work/s.gwrec"
 "$gw" replay --quiet "$work/s.gwrec" --csv "$work/b.csv"
 cmp "$work/a.csv" "$work/b.csv" || fail "folder and .gwrec replays differ"
