@@ -55,7 +55,8 @@ Status SessionReplay::Run(const std::function<void(const ReplayFrame&)>& on_fram
   scored_.clear();
   scored_.reserve(info.frames);
   std::vector<float> q(column_.size());
-  std::vector<float> first_q;
+  std::vector<float> all_q;  // every frame's joints, for MotionOnset after the loop
+  all_q.reserve(info.frames * q.size());
   motion_onset_ = kNoFrame;
   frames_ = 0;
   total_ms_ = 0.0;
@@ -65,11 +66,7 @@ Status SessionReplay::Run(const std::function<void(const ReplayFrame&)>& on_fram
     Status s = reader_->View(i, view);
     if (!s.ok()) return s;
     for (std::size_t a = 0; a < column_.size(); ++a) q[a] = view.joints[static_cast<std::size_t>(column_[a])];
-    if (i == 0) first_q = q;
-    if (motion_onset_ == kNoFrame) {
-      for (std::size_t a = 0; a < q.size(); ++a)
-        if (std::abs(q[a] - first_q[a]) > 1e-3f) motion_onset_ = static_cast<int>(i);
-    }
+    all_q.insert(all_q.end(), q.begin(), q.end());
     s = pipeline.Process(FrameInput{static_cast<std::uint32_t>(i), view.depth, view.rgb, q}, out);
     if (!s.ok()) return Status(s.code(), "frame %zu: %s", i, s.message());
     ++frames_;
@@ -87,6 +84,11 @@ Status SessionReplay::Run(const std::function<void(const ReplayFrame&)>& on_fram
     sf.truth_in_hand = view.truth.in_hand;
     scored_.push_back(sf);
     on_frame(ReplayFrame{i, view.timestamp, &out, view.has_truth, view.truth});
+  }
+  if (!q.empty()) {
+    Result<int> onset = MotionOnset(all_q, q.size());
+    GW_RETURN_IF_ERROR(onset.status());
+    motion_onset_ = *onset;
   }
   return Status::Ok();
 }
