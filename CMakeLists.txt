@@ -31,6 +31,9 @@ add_subdirectory(src)
 add_subdirectory(tests)
 add_subdirectory(protocol)
 add_subdirectory(drivers)
+if(EXISTS ${PROJECT_SOURCE_DIR}/firmware_link/CMakeLists.txt)
+  add_subdirectory(firmware_link)
+endif()
 add_subdirectory(src/cli)
 
 # The list of fuzz targets and their seed corpora, for scripts/fuzz.sh.

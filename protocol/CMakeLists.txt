@@ -24,3 +24,6 @@ if(GW_BUILD_TESTS)
                    $<TARGET_FILE:protocol_golden> ${CMAKE_CURRENT_SOURCE_DIR}/graspwatch.dbc)
   set_tests_properties(protocol_dbc_crosscheck PROPERTIES TIMEOUT 120)
 endif()
+
+# The service channel (issue #4): ISO-TP state machine and nanopb messages, own targets.
+include(${CMAKE_CURRENT_SOURCE_DIR}/service.cmake OPTIONAL)

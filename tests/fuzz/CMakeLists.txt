@@ -6,3 +6,4 @@ gw_add_fuzz(config SOURCES config_fuzz.cpp DEPS gw_config_yaml
 include(${CMAKE_CURRENT_SOURCE_DIR}/recording_fuzz.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/gwrec_fuzz.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/can_fuzz.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/service_fuzz.cmake OPTIONAL)
