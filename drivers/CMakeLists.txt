@@ -9,3 +9,5 @@ add_subdirectory(recording)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/can/CMakeLists.txt)
   add_subdirectory(can)
 endif()
+# Atomic persistence of the configuration (service channel writes).
+include(${CMAKE_CURRENT_SOURCE_DIR}/config/store.cmake OPTIONAL)

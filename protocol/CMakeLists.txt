@@ -27,3 +27,5 @@ endif()
 
 # The service channel (issue #4): ISO-TP state machine and nanopb messages, own targets.
 include(${CMAKE_CURRENT_SOURCE_DIR}/service.cmake OPTIONAL)
+# Golden CAN vectors shared with firmware_link/ (both sides decode the same file).
+include(${CMAKE_CURRENT_SOURCE_DIR}/golden.cmake OPTIONAL)
