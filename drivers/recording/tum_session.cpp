@@ -376,21 +376,29 @@ class TumSessionWriter final : public SessionWriter {
     return s;
   }
 
-  // Decodes what Begin would write with the reader's decoders.
-  static Status Validate(const SessionInfo& info) {
+  // camera.yaml and rig.yaml as the session describes them (Validate decodes what Begin writes).
+  static CameraYaml CameraOf(const SessionInfo& info) {
     CameraYaml cam;
     cam.intrinsics = info.intrinsics;
     cam.distortion_model = info.distortion_model;
     cam.distortion = info.distortion;
     cam.depth_scale = info.depth_scale;
-    const Result<CameraYaml> c = ParseCameraYaml(FormatCameraYaml(cam));
-    if (!c.ok()) return InvalidArgument("SessionInfo -> %s", c.status().message());
+    return cam;
+  }
+  static RigYaml RigOf(const SessionInfo& info) {
     RigYaml rig;
     rig.base_link = info.base_link;
     rig.fingertip_links = info.fingertip_links;
     rig.palm_link = info.palm_link;
     rig.camera_T_base = info.camera_T_base;
-    const Result<RigYaml> r = ParseRigYaml(FormatRigYaml(rig));
+    return rig;
+  }
+
+  // Decodes what Begin would write with the reader's decoders.
+  static Status Validate(const SessionInfo& info) {
+    const Result<CameraYaml> c = ParseCameraYaml(FormatCameraYaml(CameraOf(info)));
+    if (!c.ok()) return InvalidArgument("SessionInfo -> %s", c.status().message());
+    const Result<RigYaml> r = ParseRigYaml(FormatRigYaml(RigOf(info)));
     if (!r.ok()) return InvalidArgument("SessionInfo -> %s", r.status().message());
     if (info.urdf.empty()) return InvalidArgument("SessionInfo: urdf is empty (hand.urdf)");
     const Result<JointsCsv> j = ParseJointsCsv(FormatJointsHeader(info.joint_names));
@@ -416,20 +424,10 @@ class TumSessionWriter final : public SessionWriter {
     std::error_code ec;
     fs::create_directory(dir_ + "/depth", ec);
     if (ec) return Unavailable("cannot create %.60s/depth: %s", dir_.c_str(), ec.message().c_str());
-    CameraYaml cam;
-    cam.intrinsics = info.intrinsics;
-    cam.distortion_model = info.distortion_model;
-    cam.distortion = info.distortion;
-    cam.depth_scale = info.depth_scale;
-    const std::string camera = FormatCameraYaml(cam);
+    const std::string camera = FormatCameraYaml(CameraOf(info));
     GW_RETURN_IF_ERROR(WriteWholeFile(dir_, "camera.yaml", camera.data(), camera.size()));
     GW_RETURN_IF_ERROR(WriteWholeFile(dir_, "hand.urdf", info.urdf.data(), info.urdf.size()));
-    RigYaml rig;
-    rig.base_link = info.base_link;
-    rig.fingertip_links = info.fingertip_links;
-    rig.palm_link = info.palm_link;
-    rig.camera_T_base = info.camera_T_base;
-    const std::string rig_text = FormatRigYaml(rig);
+    const std::string rig_text = FormatRigYaml(RigOf(info));
     GW_RETURN_IF_ERROR(WriteWholeFile(dir_, "rig.yaml", rig_text.data(), rig_text.size()));
     if (!info.object.empty() || !info.scenario.empty()) {
       const std::string labels = FormatSessionYaml(SessionYaml{info.object, info.scenario, {}});
