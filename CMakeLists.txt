@@ -1,6 +1,14 @@
 cmake_minimum_required(VERSION 3.25)
 project(graspwatch VERSION 0.1.0 LANGUAGES C CXX)
 
+# The `firmware` preset: only firmware_link/ (C99, freestanding), cross-built for Cortex-M4F
+# with toolchains/arm-none-eabi-cortex-m4.cmake, before any host library is looked for.
+option(GW_FIRMWARE_ONLY "Build only firmware_link/ (for the firmware cross toolchain)" OFF)
+if(GW_FIRMWARE_ONLY)
+  add_subdirectory(firmware_link)
+  return()
+endif()
+
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)

@@ -1,0 +1,50 @@
+# firmware_link: gwlink, the C99 freestanding CAN link library of the hand controller's
+# firmware (issue #4). Two builds of the same sources:
+#  - host (part of the graspwatch project): static library gw_firmware_link and the test
+#    firmware_link_golden, which checks it against protocol/golden/can_vectors.txt;
+#  - firmware (preset `firmware`: toolchains/arm-none-eabi-cortex-m4.cmake, GW_FIRMWARE_ONLY=ON):
+#    the library for Cortex-M4F plus gwlink_size.elf, a minimal image calling every function,
+#    whose flash / RAM use is printed after each build.
+set(GWLINK_SOURCES src/bits.c src/e2e.c src/encode.c src/decode.c)
+set(GWLINK_C_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wstrict-prototypes
+    -Wmissing-prototypes -Werror)
+
+add_library(gw_firmware_link STATIC ${GWLINK_SOURCES})
+target_include_directories(gw_firmware_link PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+set_target_properties(gw_firmware_link PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+# -ffp-contract=off: no fused multiply-add, so the quaternion arithmetic rounds as the host's.
+target_compile_options(gw_firmware_link PRIVATE ${GWLINK_C_WARNINGS} -ffreestanding -ffp-contract=off)
+
+if(GW_FIRMWARE_ONLY)
+  add_executable(gwlink_size target/size_main.c)
+  set_target_properties(gwlink_size PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF SUFFIX .elf)
+  target_compile_options(gwlink_size PRIVATE ${GWLINK_C_WARNINGS} -ffreestanding)
+  # No C library at all: only libgcc (the soft double routines of the quaternion path).
+  target_link_options(gwlink_size PRIVATE -nostdlib -nostartfiles
+                      -T${CMAKE_CURRENT_SOURCE_DIR}/target/cortex_m4.ld
+                      -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/gwlink_size.map)
+  set_target_properties(gwlink_size PROPERTIES LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/target/cortex_m4.ld)
+  target_link_libraries(gwlink_size PRIVATE gw_firmware_link gcc)
+  if(NOT CMAKE_SIZE)
+    find_program(CMAKE_SIZE arm-none-eabi-size REQUIRED)
+  endif()
+  add_custom_command(TARGET gw_firmware_link POST_BUILD
+                     COMMAND ${CMAKE_SIZE} --totals $<TARGET_OBJECTS:gw_firmware_link>
+                     COMMAND_EXPAND_LISTS VERBATIM)
+  add_custom_command(TARGET gwlink_size POST_BUILD
+                     COMMAND ${CMAKE_COMMAND} -DSIZE=${CMAKE_SIZE} -DELF=$<TARGET_FILE:gwlink_size>
+                             -P ${CMAKE_CURRENT_SOURCE_DIR}/target/print_size.cmake
+                     VERBATIM)
+  return()
+endif()
+
+if(GW_BUILD_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/gwlink_golden_test.c)
+  add_executable(firmware_link_golden test/gwlink_golden_test.c)
+  set_target_properties(firmware_link_golden PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  target_compile_options(firmware_link_golden PRIVATE ${GWLINK_C_WARNINGS})
+  target_link_libraries(firmware_link_golden PRIVATE gw_firmware_link)
+  add_test(NAME firmware_link_golden
+           COMMAND firmware_link_golden ${PROJECT_SOURCE_DIR}/protocol/golden/can_vectors.txt)
+  set_tests_properties(firmware_link_golden PROPERTIES TIMEOUT 60)
+endif()

@@ -1,0 +1,82 @@
+#include "gwlink_internal.h"
+
+#define GWLINK_COUNTER_MODULO 16u
+
+static uint8_t crc8_update(uint8_t crc, uint8_t byte) {
+  crc = (uint8_t)(crc ^ byte);
+  for (int b = 0; b < 8; ++b) {
+    crc = (crc & 0x80u) ? (uint8_t)((crc << 1) ^ 0x1Du) : (uint8_t)(crc << 1);
+  }
+  return crc;
+}
+
+uint8_t gwlink_crc8_sae_j1850(const uint8_t* bytes, size_t n) {
+  uint8_t crc = 0xFFu;
+  for (size_t i = 0; i < n; ++i) crc = crc8_update(crc, bytes[i]);
+  return (uint8_t)(crc ^ 0xFFu);
+}
+
+uint8_t gwlink_e2e_crc(uint16_t data_id, const gwlink_frame* frame) {
+  uint8_t crc = 0xFFu;
+  crc = crc8_update(crc, (uint8_t)(data_id & 0xFFu));
+  crc = crc8_update(crc, (uint8_t)(data_id >> 8));
+  for (int i = 1; i < 8; ++i) crc = crc8_update(crc, frame->data[i]);
+  return (uint8_t)(crc ^ 0xFFu);
+}
+
+void gwlink_e2e_receiver_init(gwlink_e2e_receiver* rx) {
+  if (rx == NULL) return;
+  rx->accepted = 0;
+  rx->crc_errors = 0;
+  rx->repeated = 0;
+  rx->counter_jumps = 0;
+  rx->lost_frames = 0;
+  rx->last_counter = 0;
+  rx->synced = false;
+}
+
+void gwlink_e2e_resync(gwlink_e2e_receiver* rx) {
+  if (rx != NULL) rx->synced = false;
+}
+
+gwlink_status gwlink_e2e_check(gwlink_e2e_receiver* rx, uint16_t data_id, const gwlink_frame* frame,
+                               uint8_t* counter, uint8_t* lost_before) {
+  if (rx == NULL || frame == NULL) return GWLINK_INVALID_ARGUMENT;
+  if (frame->data[0] != gwlink_e2e_crc(data_id, frame)) {
+    ++rx->crc_errors;
+    return GWLINK_CRC_MISMATCH;
+  }
+  const uint8_t c = (uint8_t)(frame->data[1] & 0x0Fu);
+  uint8_t lost = 0;
+  if (rx->synced) {
+    const uint8_t delta = (uint8_t)((c + GWLINK_COUNTER_MODULO - rx->last_counter) % GWLINK_COUNTER_MODULO);
+    if (delta == 0) {
+      ++rx->repeated;
+      return GWLINK_REPEATED_COUNTER;
+    }
+    lost = (uint8_t)(delta - 1u);
+  }
+  if (lost > 0) {
+    ++rx->counter_jumps;
+    rx->lost_frames += lost;
+  }
+  ++rx->accepted;
+  rx->last_counter = c;
+  rx->synced = true;
+  if (counter != NULL) *counter = c;
+  if (lost_before != NULL) *lost_before = lost;
+  return GWLINK_OK;
+}
+
+const char* gwlink_status_name(gwlink_status s) {
+  switch (s) {
+    case GWLINK_OK: return "ok";
+    case GWLINK_INVALID_ARGUMENT: return "invalid argument";
+    case GWLINK_BUFFER_TOO_SMALL: return "buffer too small";
+    case GWLINK_WRONG_FRAME: return "wrong frame";
+    case GWLINK_BAD_FIELD: return "bad field";
+    case GWLINK_CRC_MISMATCH: return "crc mismatch";
+    case GWLINK_REPEATED_COUNTER: return "repeated counter";
+  }
+  return "unknown";
+}
