@@ -4,10 +4,10 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/gwrec.cmake OPTIONAL)
 # The CAN wire contract (issue #4): graspwatch.dbc and its pure, allocation-free codecs.
 # Uses monitor's vocabulary (EventKind, FsmState, GraspEvent: header-only types, no link).
 set(GW_PROTOCOL_SOURCES can_id_plan.cpp crc8.cpp e2e.cpp allegro_frames.cpp joint_frames.cpp
-    arm_pose_frames.cpp event_frame.cpp status_frame.cpp measurement_frame.cpp frame_receiver.cpp)
+    arm_pose_frames.cpp event_frame.cpp status_frame.cpp measurement_frame.cpp frame_receiver.cpp tx_queue.cpp)
 set(GW_PROTOCOL_TESTS crc8_test.cpp e2e_test.cpp can_id_plan_test.cpp allegro_frames_test.cpp
     joint_frames_test.cpp arm_pose_frames_test.cpp event_frame_test.cpp status_frame_test.cpp
-    measurement_frame_test.cpp frame_receiver_test.cpp)
+    measurement_frame_test.cpp frame_receiver_test.cpp tx_queue_test.cpp)
 gw_add_module(protocol SOURCES ${GW_PROTOCOL_SOURCES} TESTS ${GW_PROTOCOL_TESTS} DEPS gw_core)
 target_include_directories(gw_protocol PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(gw_protocol PUBLIC EIGEN_RUNTIME_NO_MALLOC)
