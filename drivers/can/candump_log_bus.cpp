@@ -1,0 +1,150 @@
+#include "can/candump_log_bus.h"
+
+#include <cerrno>
+#include <cstring>
+#include <ctime>
+
+#include "can/bus_frame_check.h"
+#include "can/error_frame.h"
+
+namespace gw::can {
+namespace {
+
+std::int64_t RealtimeUs() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000 + ts.tv_nsec / 1000;
+}
+
+std::string_view BaseName(std::string_view path) {
+  const std::size_t slash = path.rfind('/');
+  return slash == std::string_view::npos ? path : path.substr(slash + 1);
+}
+
+bool IsBlankLine(std::string_view s) {
+  for (const char c : s) {
+    if (c != ' ' && c != '\t' && c != '\r') return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+CandumpLogBus::~CandumpLogBus() { Close(); }
+
+Status CandumpLogBus::Open(const CandumpLogOptions& options) {
+  if (in_ != nullptr || out_ != nullptr) return FailedPrecondition("candump log bus %s is already open", name_.c_str());
+  BusFrame probe;
+  char buf[kCandumpLineMax];
+  const Result<std::size_t> ok = FormatCandumpLine(probe, options.interface, buf);
+  if (!ok.ok()) return ok.status();
+  options_ = options;
+  if (!options_.clock) options_.clock = RealtimeUs;
+  name_ = !options.read_path.empty() ? options.read_path : options.write_path;
+  if (!options.read_path.empty()) {
+    in_ = std::fopen(options.read_path.c_str(), "rb");
+    if (in_ == nullptr) {
+      const int e = errno;
+      return Unavailable("cannot read %.60s: %s (errno %d)", options.read_path.c_str(), std::strerror(e), e);
+    }
+  }
+  if (!options.write_path.empty()) {
+    out_ = std::fopen(options.write_path.c_str(), options.append ? "ab" : "wb");
+    if (out_ == nullptr) {
+      const int e = errno;
+      Close();
+      return Unavailable("cannot write %.60s: %s (errno %d)", options.write_path.c_str(), std::strerror(e), e);
+    }
+  }
+  at_end_ = false;
+  line_ = 0;
+  counters_ = BusCounters();
+  return Status::Ok();
+}
+
+void CandumpLogBus::Close() {
+  if (in_ != nullptr) std::fclose(in_);
+  if (out_ != nullptr) std::fclose(out_);
+  in_ = nullptr;
+  out_ = nullptr;
+}
+
+Status CandumpLogBus::Flush() {
+  if (out_ != nullptr && (std::fflush(out_) != 0 || std::ferror(out_) != 0)) {
+    const int e = errno;
+    return Unavailable("write error on %.60s: %s (errno %d)", options_.write_path.c_str(), std::strerror(e), e);
+  }
+  return Status::Ok();
+}
+
+bool CandumpLogBus::ReadLine(std::size_t& size, bool& overlong) {
+  size = 0;
+  overlong = false;
+  int c = std::getc(in_);
+  if (c == EOF) return false;
+  for (; c != EOF && c != '\n'; c = std::getc(in_)) {
+    if (size < sizeof(line_buf_)) {
+      line_buf_[size++] = static_cast<char>(c);
+    } else {
+      overlong = true;
+    }
+  }
+  return true;
+}
+
+Status CandumpLogBus::Receive(BusFrame& out, bool& got) {
+  got = false;
+  if (in_ == nullptr || at_end_) return Status::Ok();
+  const std::string_view source = BaseName(options_.read_path);
+  std::size_t size = 0;
+  bool overlong = false;
+  while (true) {
+    if (!ReadLine(size, overlong)) {
+      if (std::ferror(in_) != 0) {
+        const int e = errno;
+        at_end_ = true;
+        return Unavailable("read error on %.60s: %s (errno %d)", options_.read_path.c_str(), std::strerror(e), e);
+      }
+      at_end_ = true;
+      return Status::Ok();
+    }
+    ++line_;
+    if (overlong) {
+      ++counters_.rx_dropped;
+      return DataLoss("%.*s line %zu: longer than %zu characters", static_cast<int>(source.size() < 40 ? source.size() : 40),
+                      source.data(), line_, sizeof(line_buf_));
+    }
+    const std::string_view text(line_buf_, size);
+    if (IsBlankLine(text)) continue;
+    CandumpLine parsed;
+    const Status s = ParseCandumpLine(text, parsed, line_, source);
+    if (!s.ok()) {
+      ++counters_.rx_dropped;
+      return DataLoss("%s", s.message());
+    }
+    out = parsed.frame;
+    last_interface_ = parsed.interface;
+    ++counters_.rx_frames;
+    CountErrorFrame(out, counters_);
+    got = true;
+    return Status::Ok();
+  }
+}
+
+Status CandumpLogBus::Send(const BusFrame& frame) {
+  if (out_ == nullptr) return FailedPrecondition("candump log bus %s: not opened for writing", name_.c_str());
+  GW_RETURN_IF_ERROR(CheckBusFrame(frame, options_.fd));
+  BusFrame stamped = frame;
+  stamped.t_us = options_.clock();
+  const Result<std::size_t> n = FormatCandumpLine(stamped, options_.interface, out_buf_);
+  if (!n.ok()) return n.status();
+  if (std::fwrite(out_buf_, 1, *n, out_) != *n) {
+    const int e = errno;
+    ++counters_.tx_dropped;
+    return Unavailable("write error on %.60s: %s (errno %d)", options_.write_path.c_str(), std::strerror(e), e);
+  }
+  ++counters_.tx_frames;
+  return Status::Ok();
+}
+
+}  // namespace gw::can
