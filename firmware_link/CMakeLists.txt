@@ -39,11 +39,11 @@ if(GW_FIRMWARE_ONLY)
   return()
 endif()
 
-if(GW_BUILD_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/gwlink_golden_test.c)
+if(GW_BUILD_TESTS)
   add_executable(firmware_link_golden test/gwlink_golden_test.c)
   set_target_properties(firmware_link_golden PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
   target_compile_options(firmware_link_golden PRIVATE ${GWLINK_C_WARNINGS})
-  target_link_libraries(firmware_link_golden PRIVATE gw_firmware_link)
+  target_link_libraries(firmware_link_golden PRIVATE gw_firmware_link m)
   add_test(NAME firmware_link_golden
            COMMAND firmware_link_golden ${PROJECT_SOURCE_DIR}/protocol/golden/can_vectors.txt)
   set_tests_properties(firmware_link_golden PROPERTIES TIMEOUT 60)
