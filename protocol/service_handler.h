@@ -1,0 +1,113 @@
+#pragma once
+/// \file
+/// ServiceHandler: serves decoded service requests (protocol/service_codec.h) against the live
+/// PipelineConfig of the composition root.
+///
+///   GetConfig       every field of the table below, any module state
+///   SetConfig       one or more fields, all or nothing, only in ModuleState::kMaintenance:
+///                   each value is type- and range-checked, the whole candidate configuration
+///                   is checked by ValidatePipelineConfig, then persisted through the PersistFn;
+///                   only when that succeeds is the live configuration replaced
+///   GetDiagnostics  stage timings, signature histogram and counters from the caller's
+///                   Diagnostics (any state)
+///
+/// Rejections (ServiceResponse::reason, the message says why and names the field):
+/// kNotInMaintenance (a write outside maintenance, e.g. while a grasp is supervised),
+/// kUnknownField (a number not in the table), kMalformed (no value, the wrong value type, a
+/// field twice, an empty write), kOutOfRange (outside the C++ type or ValidatePipelineConfig),
+/// kPersistFailed (the PersistFn failed). A rejected write changes nothing.
+///
+/// The field table mirrors the YAML keys of drivers/config/yaml_config.cpp and service.proto's
+/// ConfigField numbers; the value kind is deduced from each member's C++ type.
+/// Complexity: O(fields) per request (a set is O(values × fields) plus one validation and one
+/// copy of PipelineConfig). Memory: one PipelineConfig scratch copy inside the handler; no heap.
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "app/pipeline.h"
+#include "app/pipeline_config.h"
+#include "core/status.h"
+#include "protocol/service_codec.h"
+#include "protocol/status_frame.h"
+
+namespace gw::service {
+
+/// Saves a configuration durably (drivers/config/config_store.h provides the real one).
+/// Called with the candidate before it becomes live; an error rejects the write.
+using PersistFn = Status (*)(const PipelineConfig& config, void* ctx);
+
+enum class FieldKind : std::uint8_t { kFloat, kInt, kBool, kU16, kU32, kSize };
+
+struct ConfigFieldInfo {
+  std::uint32_t id;    ///< service.proto ConfigField number
+  const char* path;    ///< YAML key path, e.g. "curvature.radius"
+  FieldKind kind;
+  void* (*address)(PipelineConfig& config);
+};
+
+/// The table, in ascending id order. O(1).
+std::span<const ConfigFieldInfo> ConfigFields();
+/// The entry for `id`, or nullptr. O(fields).
+const ConfigFieldInfo* FindConfigField(std::uint32_t id);
+/// The value of one field of `config` (kind kReal / kInteger / kFlag by the field's type).
+FieldValue ReadField(const ConfigFieldInfo& info, const PipelineConfig& config);
+
+struct DiagnosticCounter {
+  const char* name;  ///< truncated to kMaxCounterName - 1 characters on the wire
+  std::uint64_t value;
+};
+
+/// What GetDiagnostics reports; owned and refreshed by the caller (e.g. once per frame).
+struct Diagnostics {
+  std::uint64_t stage_ns[kStageCount] = {};   ///< FrameOutput::stage_ns of the latest frame
+  std::span<const float> signature;           ///< the current signature histogram
+  std::span<const DiagnosticCounter> counters;
+};
+
+struct HandlerCounters {
+  std::uint32_t get_config = 0;
+  std::uint32_t get_diagnostics = 0;
+  std::uint32_t writes_accepted = 0;
+  std::uint32_t writes_rejected = 0;
+};
+
+class ServiceHandler {
+ public:
+  /// `config` is the live configuration (outlives the handler). `persist` must not be null;
+  /// `persist_ctx` is passed through. Errors: kInvalidArgument for a null persist hook.
+  [[nodiscard]] Status Init(PipelineConfig& config, PersistFn persist, void* persist_ctx);
+
+  void set_state(can::ModuleState state) { state_ = state; }
+  [[nodiscard]] can::ModuleState state() const { return state_; }
+  /// Where GetDiagnostics reads from (null: an empty diagnostics block). Not owned.
+  void set_diagnostics(const Diagnostics* diagnostics) { diagnostics_ = diagnostics; }
+
+  /// Serves one request; `resp` is always filled completely (sequence echoed, current state).
+  /// Precondition: Init succeeded.
+  void Handle(const ServiceRequest& req, ServiceResponse& resp);
+
+  /// A response carrying only a rejection (used by the endpoint for BUSY and MALFORMED).
+  void FillRejection(std::uint32_t sequence, Reason reason, const char* message, ServiceResponse& resp) const;
+
+  [[nodiscard]] const PipelineConfig& config() const { return *config_; }
+  /// Incremented by every accepted write: the composition root rebuilds what depends on it.
+  [[nodiscard]] std::uint32_t config_generation() const { return generation_; }
+  [[nodiscard]] const HandlerCounters& counters() const { return counters_; }
+
+ private:
+  void SetConfig(const ServiceRequest& req, ServiceResponse& resp);
+  void Diagnose(ServiceResponse& resp) const;
+
+  PipelineConfig* config_ = nullptr;
+  PipelineConfig scratch_;
+  PersistFn persist_ = nullptr;
+  void* persist_ctx_ = nullptr;
+  const Diagnostics* diagnostics_ = nullptr;
+  can::ModuleState state_ = can::ModuleState::kStarting;
+  std::uint32_t generation_ = 0;
+  HandlerCounters counters_;
+};
+
+}  // namespace gw::service
