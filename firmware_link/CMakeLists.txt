@@ -17,6 +17,8 @@ set_target_properties(gw_firmware_link PROPERTIES C_STANDARD 99 C_STANDARD_REQUI
 target_compile_options(gw_firmware_link PRIVATE ${GWLINK_C_WARNINGS} -ffreestanding -ffp-contract=off)
 
 if(GW_FIRMWARE_ONLY)
+  # Per-function stack use (<object>.su next to each object), summarized by scripts/firmware.sh.
+  target_compile_options(gw_firmware_link PRIVATE -fstack-usage)
   add_executable(gwlink_size target/size_main.c)
   set_target_properties(gwlink_size PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF SUFFIX .elf)
   target_compile_options(gwlink_size PRIVATE ${GWLINK_C_WARNINGS} -ffreestanding)

@@ -15,3 +15,7 @@ if ! cmake --build --preset firmware --clean-first >"$log" 2>&1; then
   exit 1
 fi
 grep -vE '^\[[0-9]+/[0-9]+\] |^Cleaning' "$log" || true
+# The deepest library function's own frame (none recurses; arm_pose calls libgcc's soft-double
+# routines, which add a few words).
+su=$(cat build/firmware/firmware_link/CMakeFiles/gw_firmware_link.dir/src/*.su | sort -t$'\t' -k2 -n | tail -1)
+echo "gwlink worst stack frame: $(echo "$su" | awk -F'\t' '{print $2 " B in " $1 " (" $3 ")"}')"

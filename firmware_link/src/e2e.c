@@ -3,11 +3,9 @@
 #define GWLINK_COUNTER_MODULO 16u
 
 static uint8_t crc8_update(uint8_t crc, uint8_t byte) {
-  crc = (uint8_t)(crc ^ byte);
-  for (int b = 0; b < 8; ++b) {
-    crc = (crc & 0x80u) ? (uint8_t)((crc << 1) ^ 0x1Du) : (uint8_t)(crc << 1);
-  }
-  return crc;
+  unsigned int c = (unsigned int)crc ^ (unsigned int)byte;
+  for (int b = 0; b < 8; ++b) c = ((c & 0x80u) != 0u) ? (((c << 1) ^ 0x1Du) & 0xFFu) : ((c << 1) & 0xFFu);
+  return (uint8_t)c;
 }
 
 uint8_t gwlink_crc8_sae_j1850(const uint8_t* bytes, size_t n) {

@@ -42,7 +42,7 @@ int main(void) {
   acc += gwlink_crc8_sae_j1850(g_frames[0].data, 8);
   acc += (uint32_t)gwlink_e2e_check(&g_event_rx, GWLINK_DATA_ID_EVENT, &g_frames[2], NULL, NULL);
   gwlink_e2e_resync(&g_event_rx);
-  acc += (uint32_t)gwlink_status_name(GWLINK_OK)[0];
+  acc += (uint8_t)gwlink_status_name(GWLINK_OK)[0];
   g_sink = acc + (uint32_t)n;
   return 0;
 }
