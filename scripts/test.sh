@@ -4,7 +4,8 @@
 #      seeded-mutation replays, the session CLI test, and the evaluation suite (16 simulated
 #      sessions scored like the paper's Table 1; the table is printed at the end);
 #   2. asan preset (ASan + UBSan): the same but the slow tests (simulator-heavy);
-#   3. fuzz: clang + libFuzzer, every decoder's fuzz target for GW_FUZZ_SECONDS (default 10) s.
+#   3. firmware: firmware_link cross-built for Cortex-M4F (scripts/firmware.sh), sizes printed;
+#   4. fuzz: clang + libFuzzer, every decoder's fuzz target for GW_FUZZ_SECONDS (default 10) s.
 # Usage: scripts/test.sh                         (everything)
 #        GW_PRESETS="host" GW_FUZZ_SECONDS=0 scripts/test.sh   (a subset)
 set -euo pipefail
@@ -23,6 +24,10 @@ for preset in ${GW_PRESETS:-host asan}; do
   total_pass=$((total_pass + ${p:-0})); total_fail=$((total_fail + ${f:-1}))
   rm -f "$log"
 done
+if [[ " ${GW_PRESETS:-host asan} " == *" host "* ]]; then
+  echo "=== firmware (firmware_link for Cortex-M4F, arm-none-eabi) ==="
+  if bash scripts/firmware.sh; then total_pass=$((total_pass + 1)); else total_fail=$((total_fail + 1)); fi
+fi
 fuzz_seconds="${GW_FUZZ_SECONDS:-10}"
 if [ "$fuzz_seconds" -gt 0 ]; then
   echo "=== fuzz (libFuzzer, ${fuzz_seconds} s per target) ==="
