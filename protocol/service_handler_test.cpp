@@ -1,1 +1,288 @@
+#include "protocol/service_handler.h"
+
 #include <doctest/doctest.h>
+
+#include <cctype>
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/alloc_counter.h"
+#include "service.pb.h"  // the generated ConfigField names, to cross-check the table
+
+namespace gw::service {
+namespace {
+
+struct PersistSpy {
+  int calls = 0;
+  bool fail = false;
+  PipelineConfig last;
+};
+
+Status Persist(const PipelineConfig& cfg, void* ctx) {
+  auto* spy = static_cast<PersistSpy*>(ctx);
+  ++spy->calls;
+  spy->last = cfg;
+  if (spy->fail) return Unavailable("disk full writing /etc/graspwatch.yaml");
+  return Status::Ok();
+}
+
+// Every field as text, through the table: equal maps <=> equal configurations (for the fields
+// the channel can reach).
+std::map<std::uint32_t, std::string> Snapshot(const PipelineConfig& c) {
+  std::map<std::uint32_t, std::string> m;
+  for (const ConfigFieldInfo& f : ConfigFields()) {
+    const FieldValue v = ReadField(f, c);
+    m[f.id] = v.kind == ValueKind::kReal ? std::to_string(v.real) : std::to_string(v.integer) + "/" + std::to_string(v.flag);
+  }
+  return m;
+}
+
+FieldValue Real(std::uint32_t id, float x) { return {id, ValueKind::kReal, x, 0, false}; }
+FieldValue Int(std::uint32_t id, std::int64_t x) { return {id, ValueKind::kInteger, 0.0f, x, false}; }
+FieldValue Flag(std::uint32_t id, bool x) { return {id, ValueKind::kFlag, 0.0f, 0, x}; }
+
+ServiceRequest Set(std::initializer_list<FieldValue> values) {
+  ServiceRequest r;
+  r.sequence = 9;
+  r.kind = RequestKind::kSetConfig;
+  for (const FieldValue& v : values) r.values[r.value_count++] = v;
+  return r;
+}
+
+bool Says(const ServiceResponse& r, const char* word) { return std::string(r.message).find(word) != std::string::npos; }
+
+struct Fixture {
+  PipelineConfig config;
+  PersistSpy spy;
+  ServiceHandler handler;
+  ServiceResponse resp;
+  Fixture() {
+    REQUIRE(handler.Init(config, &Persist, &spy).ok());
+    handler.set_state(can::ModuleState::kMaintenance);
+  }
+};
+
+TEST_CASE("the field table matches service.proto's ConfigField names and the YAML key paths") {
+  std::size_t enum_values = 0;
+  for (std::uint32_t id = 1; id <= _gw_service_ConfigField_MAX; ++id) {
+    const std::string name = gw_service_ConfigField_name(static_cast<gw_service_ConfigField>(id));
+    if (name == "unknown") continue;
+    ++enum_values;
+    const ConfigFieldInfo* f = FindConfigField(id);
+    REQUIRE_MESSAGE(f != nullptr, name);
+    std::string expect = f->path;
+    for (char& ch : expect) ch = ch == '.' ? '_' : static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+    CHECK(name == expect);
+  }
+  CHECK(enum_values == ConfigFields().size());
+  CHECK(ConfigFields().size() == 66);
+  CHECK(FindConfigField(0) == nullptr);
+  CHECK(FindConfigField(9999) == nullptr);
+  CHECK(FindConfigField(60)->kind == FieldKind::kFloat);
+  CHECK(FindConfigField(70)->kind == FieldKind::kInt);
+  CHECK(FindConfigField(1)->kind == FieldKind::kU16);
+  CHECK(FindConfigField(42)->kind == FieldKind::kU32);
+  CHECK(FindConfigField(130)->kind == FieldKind::kSize);
+  CHECK(FindConfigField(73)->kind == FieldKind::kBool);
+}
+
+TEST_CASE("get config returns every field with the live values, in any state") {
+  Fixture fx;
+  fx.config.curvature.radius = 0.031f;
+  fx.config.signature.bins = 40;
+  fx.config.signature.polynomial = false;
+  fx.config.capacity.max_voxels = 54321;
+  fx.handler.set_state(can::ModuleState::kSupervising);
+  ServiceRequest req;
+  req.sequence = 4;
+  req.kind = RequestKind::kGetConfig;
+  fx.handler.Handle(req, fx.resp);
+  CHECK(fx.resp.reason == Reason::kOk);
+  CHECK(fx.resp.sequence == 4);
+  CHECK(fx.resp.state == can::ModuleState::kSupervising);
+  REQUIRE(fx.resp.value_count == 66);
+  std::map<std::uint32_t, FieldValue> got;
+  for (std::size_t i = 0; i < fx.resp.value_count; ++i) got[fx.resp.values[i].field] = fx.resp.values[i];
+  CHECK(got.size() == 66);
+  CHECK(got[60].kind == ValueKind::kReal);
+  CHECK(got[60].real == 0.031f);
+  CHECK(got[70].integer == 40);
+  CHECK(got[73].kind == ValueKind::kFlag);
+  CHECK_FALSE(got[73].flag);
+  CHECK(got[131].integer == 54321);
+  CHECK(got[80].real == fx.config.delta.delta);
+  CHECK(got[81].integer == fx.config.delta.alpha);
+  CHECK(got[11].real == fx.config.workspace.leaf_fraction);
+  CHECK(got[1].integer == fx.config.intrinsics.width);
+}
+
+TEST_CASE("a write outside maintenance is NOT_IN_MAINTENANCE and changes nothing") {
+  Fixture fx;
+  const auto before = Snapshot(fx.config);
+  for (can::ModuleState s : {can::ModuleState::kStarting, can::ModuleState::kIdle, can::ModuleState::kSupervising,
+                             can::ModuleState::kFault}) {
+    fx.handler.set_state(s);
+    fx.handler.Handle(Set({Real(60, 0.03f)}), fx.resp);
+    CHECK(fx.resp.reason == Reason::kNotInMaintenance);
+    CHECK(fx.resp.sequence == 9);
+    CHECK(Says(fx.resp, "maintenance"));
+  }
+  CHECK(Snapshot(fx.config) == before);
+  CHECK(fx.spy.calls == 0);
+  CHECK(fx.handler.config_generation() == 0);
+  CHECK(fx.handler.counters().writes_rejected == 4);
+}
+
+TEST_CASE("accepted writes: all fields applied, persisted first, echoed") {
+  Fixture fx;
+  fx.handler.Handle(Set({Real(60, 0.03f), Int(70, 48), Flag(73, false), Real(80, 0.002f), Int(81, 2), Int(131, 50000)}),
+                    fx.resp);
+  REQUIRE_MESSAGE(fx.resp.reason == Reason::kOk, fx.resp.message);
+  CHECK(fx.config.curvature.radius == 0.03f);
+  CHECK(fx.config.signature.bins == 48);
+  CHECK_FALSE(fx.config.signature.polynomial);
+  CHECK(fx.config.delta.delta == 0.002f);
+  CHECK(fx.config.delta.alpha == 2);
+  CHECK(fx.config.capacity.max_voxels == 50000u);
+  CHECK(fx.spy.calls == 1);
+  CHECK(Snapshot(fx.spy.last) == Snapshot(fx.config));
+  CHECK(fx.handler.config_generation() == 1);
+  REQUIRE(fx.resp.value_count == 6);
+  CHECK(fx.resp.values[0].field == 60);
+  CHECK(fx.resp.values[0].real == 0.03f);
+  CHECK(fx.resp.values[1].integer == 48);
+}
+
+TEST_CASE("out of range: OUT_OF_RANGE naming the field, nothing applied") {
+  Fixture fx;
+  const auto before = Snapshot(fx.config);
+  // ValidatePipelineConfig's range (0, 0.1] m.
+  fx.handler.Handle(Set({Int(70, 40), Real(60, 0.5f)}), fx.resp);
+  CHECK(fx.resp.reason == Reason::kOutOfRange);
+  CHECK(Says(fx.resp, "curvature.radius"));
+  CHECK(fx.resp.field == 60);
+  // The C++ type's range.
+  fx.handler.Handle(Set({Int(70, std::int64_t{1} << 40)}), fx.resp);
+  CHECK(fx.resp.reason == Reason::kOutOfRange);
+  CHECK(Says(fx.resp, "signature.bins"));
+  CHECK(fx.resp.field == 70);
+  fx.handler.Handle(Set({Int(1, -1)}), fx.resp);
+  CHECK(fx.resp.reason == Reason::kOutOfRange);
+  CHECK(Says(fx.resp, "camera.width"));
+  fx.handler.Handle(Set({Real(80, std::numeric_limits<float>::quiet_NaN())}), fx.resp);
+  CHECK(fx.resp.reason == Reason::kOutOfRange);
+  CHECK(Says(fx.resp, "delta.delta"));
+  // A cross-field rule: max_object_points <= max_voxels.
+  fx.handler.Handle(Set({Int(131, 100)}), fx.resp);
+  CHECK(fx.resp.reason == Reason::kOutOfRange);
+  CHECK(Says(fx.resp, "capacity"));
+  CHECK(Snapshot(fx.config) == before);
+  CHECK(fx.spy.calls == 0);
+}
+
+TEST_CASE("unknown fields, wrong types, duplicates and empty writes are rejected") {
+  Fixture fx;
+  const auto before = Snapshot(fx.config);
+  fx.handler.Handle(Set({Real(60, 0.03f), Real(9999, 1.0f)}), fx.resp);
+  CHECK(fx.resp.reason == Reason::kUnknownField);
+  CHECK(fx.resp.field == 9999);
+  CHECK(Says(fx.resp, "9999"));
+  fx.handler.Handle(Set({Int(60, 1)}), fx.resp);
+  CHECK(fx.resp.reason == Reason::kMalformed);
+  CHECK(Says(fx.resp, "curvature.radius"));
+  fx.handler.Handle(Set({Real(73, 1.0f)}), fx.resp);
+  CHECK(fx.resp.reason == Reason::kMalformed);
+  fx.handler.Handle(Set({Flag(70, true)}), fx.resp);
+  CHECK(fx.resp.reason == Reason::kMalformed);
+  fx.handler.Handle(Set({FieldValue{60, ValueKind::kNone, 0.0f, 0, false}}), fx.resp);
+  CHECK(fx.resp.reason == Reason::kMalformed);
+  fx.handler.Handle(Set({Real(60, 0.03f), Real(60, 0.04f)}), fx.resp);
+  CHECK(fx.resp.reason == Reason::kMalformed);
+  CHECK(Says(fx.resp, "twice"));
+  fx.handler.Handle(Set({}), fx.resp);
+  CHECK(fx.resp.reason == Reason::kMalformed);
+  CHECK(Snapshot(fx.config) == before);
+  CHECK(fx.spy.calls == 0);
+}
+
+TEST_CASE("persist failure: PERSIST_FAILED with the store's reason, config unchanged") {
+  Fixture fx;
+  fx.spy.fail = true;
+  const auto before = Snapshot(fx.config);
+  fx.handler.Handle(Set({Real(60, 0.03f)}), fx.resp);
+  CHECK(fx.resp.reason == Reason::kPersistFailed);
+  CHECK(Says(fx.resp, "disk full"));
+  CHECK(fx.spy.calls == 1);
+  CHECK(fx.spy.last.curvature.radius == 0.03f);  // the candidate was offered
+  CHECK(Snapshot(fx.config) == before);
+  CHECK(fx.handler.config_generation() == 0);
+  CHECK(fx.resp.value_count == 0);
+  ServiceHandler h;
+  CHECK(h.Init(fx.config, nullptr, nullptr).code() == StatusCode::kInvalidArgument);
+}
+
+TEST_CASE("diagnostics: stage timings by name, signature and counters, truncation reported") {
+  Fixture fx;
+  Diagnostics d;
+  for (std::size_t i = 0; i < kStageCount; ++i) d.stage_ns[i] = 1000 * (i + 1);
+  std::vector<float> sig(32);
+  for (std::size_t i = 0; i < sig.size(); ++i) sig[i] = 1.0f / 32.0f + static_cast<float>(i) * 1e-4f;
+  const DiagnosticCounter counters[] = {{"frames", 1234}, {"a_name_longer_than_the_wire_allows", 7}};
+  d.signature = sig;
+  d.counters = counters;
+  fx.handler.set_diagnostics(&d);
+  fx.handler.set_state(can::ModuleState::kSupervising);
+  ServiceRequest req;
+  req.kind = RequestKind::kGetDiagnostics;
+  fx.handler.Handle(req, fx.resp);
+  CHECK(fx.resp.reason == Reason::kOk);
+  REQUIRE(fx.resp.has_diagnostics);
+  const DiagnosticsData& out = fx.resp.diagnostics;
+  REQUIRE(out.stage_count == kStageCount);
+  CHECK(std::string(out.stages[0].name) == "kinematics");
+  for (std::size_t i = 0; i < kStageCount; ++i) {
+    CHECK(std::string(out.stages[i].name) == StageName(static_cast<Stage>(i)));
+    CHECK(out.stages[i].ns == 1000 * (i + 1));
+  }
+  REQUIRE(out.signature_count == 32);
+  CHECK(out.signature[31] == sig[31]);
+  REQUIRE(out.counter_count == 2);
+  CHECK(std::string(out.counters[0].name) == "frames");
+  CHECK(out.counters[0].value == 1234);
+  CHECK(std::string(out.counters[1].name) == std::string("a_name_longer_than_the_wire_allows").substr(0, kMaxCounterName - 1));
+  CHECK(fx.resp.message[0] == '\0');
+  std::vector<float> huge(kMaxSignature + 5, 0.0f);
+  d.signature = huge;
+  fx.handler.Handle(req, fx.resp);
+  CHECK(fx.resp.diagnostics.signature_count == kMaxSignature);
+  CHECK(Says(fx.resp, "truncated"));
+  // No provider: stage names with zeros, nothing else.
+  fx.handler.set_diagnostics(nullptr);
+  fx.handler.Handle(req, fx.resp);
+  CHECK(fx.resp.diagnostics.stage_count == kStageCount);
+  CHECK(fx.resp.diagnostics.signature_count == 0);
+}
+
+TEST_CASE("serving requests is allocation-free") {
+  Fixture fx;
+  static ServiceResponse resp;
+  ServiceRequest get;
+  get.kind = RequestKind::kGetConfig;
+  const ServiceRequest set = Set({Real(60, 0.03f), Int(70, 40)});
+  Eigen::internal::set_is_malloc_allowed(false);
+  gw::alloc::Scope scope;
+  for (int i = 0; i < 5; ++i) {
+    fx.handler.Handle(get, resp);
+    fx.handler.Handle(set, resp);
+  }
+  const std::uint64_t allocations = scope.allocations();
+  Eigen::internal::set_is_malloc_allowed(true);
+  CHECK(allocations == 0);
+  CHECK(resp.reason == Reason::kOk);
+  CHECK(fx.handler.counters().writes_accepted == 5);
+}
+
+}  // namespace
+}  // namespace gw::service
