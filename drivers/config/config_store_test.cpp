@@ -1,0 +1,133 @@
+#include "config/config_store.h"
+
+#include <doctest/doctest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <unistd.h>
+
+namespace gw {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct TempDir {
+  fs::path dir;
+  TempDir() {
+    dir = fs::temp_directory_path() / ("gw_store_test_" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  ~TempDir() { fs::remove_all(dir); }
+};
+
+std::string Read(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+PipelineConfig Tuned() {
+  PipelineConfig c;
+  c.curvature.radius = 0.0317f;
+  c.signature.bins = 48;
+  c.signature.polynomial = false;
+  c.delta.delta = 0.0023f;
+  c.delta.alpha = 3;
+  c.workspace.leaf_fraction = 0.0731f;
+  c.table.ransac.seed = 4000000000u;
+  c.capacity.max_voxels = 54321;
+  c.camera_T_base.translation() = Eigen::Vector3f(0.1f, -0.2f, 0.7f);
+  return c;
+}
+
+TEST_CASE("a saved deployment config loads back identically") {
+  TempDir t;
+  DeploymentConfig d = DefaultDeploymentConfig("/opt/graspwatch/share");
+  d.pipeline = Tuned();
+  const std::string path = (t.dir / "graspwatch.yaml").string();
+  REQUIRE(SaveConfigYaml(d, path).ok());
+  const Result<DeploymentConfig> back = LoadConfigFile(path, DefaultDeploymentConfig("/elsewhere"));
+  REQUIRE_MESSAGE(back.ok(), back.status().message());
+  CHECK(DumpConfig(*back) == DumpConfig(d));  // every key of the table, the hand and the rig
+  CHECK(back->pipeline.curvature.radius == 0.0317f);
+  CHECK(back->pipeline.table.ransac.seed == 4000000000u);
+  CHECK(back->urdf_path == d.urdf_path);
+  CHECK(back->pipeline.camera_T_base.translation().isApprox(Eigen::Vector3f(0.1f, -0.2f, 0.7f)));
+  // No temporary file is left behind.
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(t.dir)) {
+    (void)e;
+    ++files;
+  }
+  CHECK(files == 1);
+}
+
+TEST_CASE("a saved pipeline config loads back identically over any base, keeping the base's hand") {
+  TempDir t;
+  const std::string path = (t.dir / "pipeline.yaml").string();
+  const PipelineConfig tuned = Tuned();
+  REQUIRE(SaveConfigYaml(tuned, path).ok());
+  const std::string text = Read(path);
+  CHECK(text.find("urdf") == std::string::npos);
+  CHECK(text.find("camera_T_base") != std::string::npos);
+  DeploymentConfig base = DefaultDeploymentConfig("/x");
+  base.palm_link = "my_palm";
+  const Result<DeploymentConfig> back = LoadConfigFile(path, base);
+  REQUIRE_MESSAGE(back.ok(), back.status().message());
+  DeploymentConfig expect = base;
+  expect.pipeline = tuned;
+  CHECK(DumpConfig(*back) == DumpConfig(expect));
+  CHECK(back->palm_link == "my_palm");
+}
+
+TEST_CASE("the persist hook saves the candidate into the store's file") {
+  TempDir t;
+  ConfigStore store{(t.dir / "g.yaml").string(), DefaultDeploymentConfig("/s")};
+  PipelineConfig c = Tuned();
+  REQUIRE(PersistToConfigStore(c, &store).ok());
+  CHECK(store.deployment.pipeline.signature.bins == 48);
+  const Result<DeploymentConfig> back = LoadConfigFile(store.path, DefaultDeploymentConfig("/s"));
+  REQUIRE(back.ok());
+  CHECK(back->pipeline.signature.bins == 48);
+  // A failing save leaves the store's copy as it was.
+  ConfigStore bad{(t.dir / "missing" / "g.yaml").string(), DefaultDeploymentConfig("/s")};
+  c.signature.bins = 20;
+  CHECK_FALSE(PersistToConfigStore(c, &bad).ok());
+  CHECK(bad.deployment.pipeline.signature.bins == 32);
+  CHECK(PersistToConfigStore(c, nullptr).code() == StatusCode::kInvalidArgument);
+}
+
+TEST_CASE("errors name the path and the errno text; the old file survives") {
+  TempDir t;
+  const std::string missing = (t.dir / "no_such_dir" / "g.yaml").string();
+  Status s = WriteFileAtomically(missing, "x: 1\n");
+  CHECK(s.code() == StatusCode::kUnavailable);
+  CHECK(std::string(s.message()).find("no_such_dir") != std::string::npos);
+  CHECK(std::string(s.message()).find("No such file or directory") != std::string::npos);
+  // Target is a non-empty folder: the rename fails, the folder is untouched, no temp file left.
+  const fs::path target = t.dir / "occupied";
+  fs::create_directories(target / "inside");
+  s = WriteFileAtomically(target.string(), "x: 1\n");
+  CHECK(s.code() == StatusCode::kUnavailable);
+  CHECK(std::string(s.message()).find("rename") != std::string::npos);
+  CHECK(fs::is_directory(target / "inside"));
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(t.dir)) {
+    (void)e;
+    ++files;
+  }
+  CHECK(files == 1);
+  // Replacing an existing file.
+  const std::string path = (t.dir / "f.txt").string();
+  REQUIRE(WriteFileAtomically(path, "old\n").ok());
+  REQUIRE(WriteFileAtomically(path, "new\n").ok());
+  CHECK(Read(path) == "new\n");
+  CHECK(WriteFileAtomically((t.dir / "").string(), "x").code() == StatusCode::kInvalidArgument);
+}
+
+}  // namespace
+}  // namespace gw
