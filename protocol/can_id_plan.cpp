@@ -17,7 +17,9 @@ Status ValidateIdPlan(const CanIdPlan& plan) {
                            {"joints", plan.joints},
                            {"arm_pose_position", plan.arm_pose_position},
                            {"arm_pose_orientation", plan.arm_pose_orientation},
-                           {"measurement", plan.measurement}};
+                           {"measurement", plan.measurement},
+                           {"service_request", plan.service_request},
+                           {"service_response", plan.service_response}};
   for (const Entry& e : entries) {
     if (e.id > kMaxStandardId) {
       return InvalidArgument("CAN id plan: %s id 0x%X is not an 11-bit id", e.name, e.id);
@@ -37,6 +39,13 @@ Status ValidateIdPlan(const CanIdPlan& plan) {
     if (&e != &entries[0] && e.id < plan.event) {
       return InvalidArgument("CAN id plan: event id 0x%03X must be the lowest (highest priority), %s is 0x%03X",
                              plan.event, e.name, e.id);
+    }
+  }
+  for (const Entry& e : entries) {
+    if (e.id != plan.service_request && e.id != plan.service_response &&
+        (e.id > plan.service_request || e.id > plan.service_response)) {
+      return InvalidArgument("CAN id plan: service ids 0x%03X/0x%03X must be above %s id 0x%03X (lowest priority)",
+                             plan.service_request, plan.service_response, e.name, e.id);
     }
   }
   if (plan.allegro_hand_id > 3) {

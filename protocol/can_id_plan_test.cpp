@@ -16,7 +16,10 @@ TEST_CASE("the default plan is valid and outside every Allegro id") {
   const CanIdPlan p;
   CHECK(ValidateIdPlan(p).ok());
   CHECK(p.event == 0x040);
-  for (std::uint32_t id : {p.event, p.status, p.joints, p.arm_pose_position, p.arm_pose_orientation, p.measurement}) {
+  CHECK(p.service_request == 0x7A0);
+  CHECK(p.service_response == 0x7A8);
+  for (std::uint32_t id : {p.event, p.status, p.joints, p.arm_pose_position, p.arm_pose_orientation, p.measurement,
+                           p.service_request, p.service_response}) {
     CHECK_FALSE(IsAllegroId(id));
   }
 }
@@ -45,6 +48,21 @@ TEST_CASE("invalid plans name the problem") {
   p = CanIdPlan{};
   p.event = 0x050;
   CHECK(Fails(p, "lowest"));
+  p = CanIdPlan{};
+  p.service_request = 0x800;
+  CHECK(Fails(p, "service_request"));
+  p = CanIdPlan{};
+  p.service_response = p.service_request;
+  CHECK(Fails(p, "share"));
+  p = CanIdPlan{};
+  p.service_response = 0x100;  // an Allegro command id
+  CHECK(Fails(p, "service_response"));
+  p = CanIdPlan{};
+  p.service_request = 0x3F0;  // below the measurement frame: would outrank telemetry
+  CHECK(Fails(p, "service ids"));
+  p = CanIdPlan{};
+  p.service_request = 0x7B0;  // any order between the two service ids is fine
+  CHECK(ValidateIdPlan(p).ok());
   p = CanIdPlan{};
   p.allegro_hand_id = 4;
   CHECK(Fails(p, "allegro_hand_id"));
