@@ -25,7 +25,7 @@ static_assert(gw_service_Request_size <= kMaxRequestBytes);
 static_assert(static_cast<int>(gw_service_Reason_BUSY) == static_cast<int>(Reason::kBusy));
 static_assert(static_cast<int>(gw_service_ModuleState_FAULT) == static_cast<int>(can::ModuleState::kFault));
 
-Status ToValue(const gw_service_FieldValue& in, FieldValue& out) {
+void ToValue(const gw_service_FieldValue& in, FieldValue& out) {
   out.field = in.field;
   out.kind = ValueKind::kNone;
   switch (in.which_value) {
@@ -34,7 +34,6 @@ Status ToValue(const gw_service_FieldValue& in, FieldValue& out) {
     case gw_service_FieldValue_flag_tag: out.kind = ValueKind::kFlag; out.flag = in.value.flag; break;
     default: break;  // no value: the handler rejects it as malformed
   }
-  return Status::Ok();
 }
 
 void FromValue(const FieldValue& in, gw_service_FieldValue& out) {
@@ -107,7 +106,7 @@ Status DecodeRequest(std::span<const std::uint8_t> bytes, ServiceRequest& out) {
     case gw_service_Request_set_config_tag: {
       out.kind = RequestKind::kSetConfig;
       const gw_service_SetConfig& set = msg.kind.set_config;
-      for (pb_size_t i = 0; i < set.values_count; ++i) GW_RETURN_IF_ERROR(ToValue(set.values[i], out.values[i]));
+      for (pb_size_t i = 0; i < set.values_count; ++i) ToValue(set.values[i], out.values[i]);
       out.value_count = set.values_count;
       break;
     }
@@ -155,7 +154,7 @@ Status DecodeResponse(std::span<const std::uint8_t> bytes, ServiceResponse& out)
   CopyFixed(msg.message, sizeof(msg.message), out.message, sizeof(out.message));
   out.field = msg.field;
   out.value_count = msg.config_count;
-  for (pb_size_t i = 0; i < msg.config_count; ++i) GW_RETURN_IF_ERROR(ToValue(msg.config[i], out.values[i]));
+  for (pb_size_t i = 0; i < msg.config_count; ++i) ToValue(msg.config[i], out.values[i]);
   out.has_diagnostics = msg.has_diagnostics;
   DiagnosticsData& d = out.diagnostics;
   d = DiagnosticsData{};
