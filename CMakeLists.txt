@@ -5,6 +5,7 @@ project(graspwatch VERSION 0.1.0 LANGUAGES C CXX)
 # with toolchains/arm-none-eabi-cortex-m4.cmake, before any host library is looked for.
 option(GW_FIRMWARE_ONLY "Build only firmware_link/ (for the firmware cross toolchain)" OFF)
 if(GW_FIRMWARE_ONLY)
+  enable_testing()  # firmware_link_golden_qemu (preset cortex-m4), run on qemu-system-arm
   add_subdirectory(firmware_link)
   return()
 endif()

@@ -4,7 +4,8 @@
 #    firmware_link_golden, which checks it against protocol/golden/can_vectors.txt;
 #  - firmware (preset `firmware`: toolchains/arm-none-eabi-cortex-m4.cmake, GW_FIRMWARE_ONLY=ON):
 #    the library for Cortex-M4F plus gwlink_size.elf, a minimal image calling every function,
-#    whose flash / RAM use is printed after each build.
+#    whose flash / RAM use is printed after each build; preset `cortex-m4` is the same build and
+#    also runs the golden test on an emulated Cortex-M4 (firmware_link_golden_qemu, below).
 set(GWLINK_SOURCES src/bits.c src/e2e.c src/encode.c src/decode.c)
 set(GWLINK_C_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wstrict-prototypes
     -Wmissing-prototypes -Werror)
@@ -38,6 +39,32 @@ if(GW_FIRMWARE_ONLY)
                      COMMAND ${CMAKE_COMMAND} -DSIZE=${CMAKE_SIZE} -DELF=$<TARGET_FILE:gwlink_size>
                              -P ${CMAKE_CURRENT_SOURCE_DIR}/target/print_size.cmake
                      VERBATIM)
+
+  # firmware_link_golden_qemu: the golden test (test/gwlink_golden_test.c, unchanged) built for
+  # the Cortex-M4F with newlib + semihosting (librdimon) and run by ctest on an emulated MPS2
+  # AN386 board (qemu-system-arm -M mps2-an386). Semihosting carries printf/stderr to the host,
+  # opens protocol/golden/can_vectors.txt on the host (argv[1] comes from -append) and turns
+  # exit()'s status into qemu's exit code.
+  if(NOT DEFINED GW_BUILD_TESTS OR GW_BUILD_TESTS)
+    add_executable(firmware_link_golden_qemu test/gwlink_golden_test.c target/qemu_start.c)
+    set_target_properties(firmware_link_golden_qemu PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF SUFFIX .elf
+                          LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/target/mps2_an386.ld)
+    target_compile_options(firmware_link_golden_qemu PRIVATE ${GWLINK_C_WARNINGS})
+    target_link_options(firmware_link_golden_qemu PRIVATE --specs=rdimon.specs
+                        -T${CMAKE_CURRENT_SOURCE_DIR}/target/mps2_an386.ld)
+    target_link_libraries(firmware_link_golden_qemu PRIVATE gw_firmware_link m)
+    find_program(GW_QEMU_SYSTEM_ARM qemu-system-arm)
+    if(GW_QEMU_SYSTEM_ARM)
+      add_test(NAME firmware_link_golden_qemu
+               COMMAND ${GW_QEMU_SYSTEM_ARM} -M mps2-an386 -cpu cortex-m4 -nographic -monitor none
+                       -serial none -semihosting-config enable=on,target=native
+                       -kernel $<TARGET_FILE:firmware_link_golden_qemu>
+                       -append ${PROJECT_SOURCE_DIR}/protocol/golden/can_vectors.txt)
+      set_tests_properties(firmware_link_golden_qemu PROPERTIES TIMEOUT 120 LABELS qemu)
+    else()
+      message(STATUS "graspwatch: qemu-system-arm not found: firmware_link_golden_qemu is built but not run")
+    endif()
+  endif()
   return()
 endif()
 

@@ -5,7 +5,8 @@ set -euo pipefail
 pkgs=(cmake ninja-build g++ pkgconf libeigen3-dev doctest-dev libcli11-dev libtinyxml2-dev
       libyaml-cpp-dev libspng-dev flatbuffers-compiler libflatbuffers-dev gnuplot-nox
       clang libclang-rt-14-dev python3-canmatrix python3-can nanopb libnanopb-dev
-      gcc-arm-none-eabi libnewlib-arm-none-eabi tshark)
+      gcc-arm-none-eabi libnewlib-arm-none-eabi tshark
+      g++-aarch64-linux-gnu g++-arm-linux-gnueabihf qemu-user-static qemu-system-arm)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
