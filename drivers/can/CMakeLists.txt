@@ -9,8 +9,8 @@ gw_add_library(gw_can_drivers SOURCES error_frame.cpp candump_log_bus.cpp loopba
 
 gw_add_test(can_drivers_test
   SOURCES candump_line_test.cpp error_frame_test.cpp candump_log_bus_test.cpp loopback_bus_test.cpp
-          socketcan_bus_test.cpp
-  DEPS gw_can_drivers)
+          socketcan_bus_test.cpp monitor_fixture_test.cpp
+  DEPS gw_can_drivers gw_protocol)
 
 # Independent cross-check: python-can (Debian python3-can, seen only by the system
 # /usr/bin/python3) reads a log CandumpLogBus wrote and must find the frames the C++ side lists.

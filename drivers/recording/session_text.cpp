@@ -1,5 +1,7 @@
 #include "recording/session_text.h"
 
+#include "can/candump_line.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/LU>
@@ -391,48 +393,6 @@ bool CsvHeader(Lines& lines, std::vector<std::string_view>& fields) {
   return false;
 }
 
-// ---- candump ---------------------------------------------------------------------------------
-
-int HexDigit(char c) {
-  if (c >= '0' && c <= '9') return c - '0';
-  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-  return -1;
-}
-
-bool ParseHex(std::string_view s, std::uint32_t& out) {
-  std::uint32_t v = 0;
-  for (const char c : s) {
-    const int d = HexDigit(c);
-    if (d < 0) return false;
-    v = v << 4 | static_cast<std::uint32_t>(d);
-  }
-  out = v;
-  return !s.empty();
-}
-
-bool ValidFdLength(std::size_t n) {
-  return n <= 8 || n == 12 || n == 16 || n == 20 || n == 24 || n == 32 || n == 48 || n == 64;
-}
-
-// Data bytes: hex pairs, optionally '.'-separated. Returns false on a bad digit or odd count.
-bool ParseCanData(std::string_view s, std::size_t max, std::uint8_t* data, std::size_t& len) {
-  len = 0;
-  std::size_t i = 0;
-  while (i < s.size()) {
-    if (s[i] == '.') {
-      ++i;
-      continue;
-    }
-    if (i + 1 >= s.size()) return false;
-    const int hi = HexDigit(s[i]), lo = HexDigit(s[i + 1]);
-    if (hi < 0 || lo < 0 || len >= max) return false;
-    data[len++] = static_cast<std::uint8_t>(hi << 4 | lo);
-    i += 2;
-  }
-  return true;
-}
-
 }  // namespace
 
 std::string FormatTimestamp(double seconds) {
@@ -731,71 +691,26 @@ Result<CanLog> ParseCandumpImpl(std::string_view text, std::string_view name) {
   Lines lines(text);
   std::string_view line;
   while (lines.Next(line)) {
-    const std::string_view t = Trim(line);
-    if (t.empty()) continue;
-    const std::size_t ln = lines.number();
-    std::string_view f[3];
-    const std::size_t n = SplitBlanks(t, f, 3);
-    if (n != 3) {
-      return Fail(name, ln, "expected '(timestamp) interface id#data', got %zu field%s", n, n == 1 ? "" : "s");
-    }
-    CanRecord r;
-    // (seconds.micros): digits, one '.', digits.
-    const std::string_view ts = f[0];
-    const std::size_t dot = ts.find('.');
-    const bool ts_ok = ts.size() >= 5 && ts.front() == '(' && ts.back() == ')' && dot != std::string_view::npos &&
-                       dot > 1 && dot + 2 < ts.size() &&
-                       std::all_of(ts.begin() + 1, ts.end() - 1, [](char c) { return (c >= '0' && c <= '9') || c == '.'; }) &&
-                       ts.find('.', dot + 1) == std::string_view::npos &&
-                       ParseNumber(ts.substr(1, ts.size() - 2), r.timestamp);
-    if (!ts_ok) return Fail(name, ln, "timestamp: expected (seconds.micros), got %s", Show(ts).c_str());
-    if (HasControl(f[1])) return Fail(name, ln, "interface: %s has a control character", Show(f[1]).c_str());
-    r.interface = std::string(f[1]);
-
-    const std::string_view frame = f[2];
-    const std::size_t hash = frame.find('#');
-    if (hash == std::string_view::npos) return Fail(name, ln, "frame: expected id#data, got %s", Show(frame).c_str());
-    const std::string_view id = frame.substr(0, hash);
-    std::string_view body = frame.substr(hash + 1);
-    std::uint32_t v = 0;
-    if ((id.size() != 3 && id.size() != 8) || !ParseHex(id, v)) {
-      return Fail(name, ln, "id: expected 3 (standard) or 8 (extended) hex digits, got %s", Show(id).c_str());
-    }
-    r.extended = id.size() == 8;
-    if (!r.extended && v > 0x7FF) return Fail(name, ln, "id: standard id 0x%X > 0x7FF", v);
-    if (r.extended && v > 0x3FFFFFFF) return Fail(name, ln, "id: extended id 0x%X > 0x1FFFFFFF", v);
-    const bool error_frame = r.extended && (v & 0x20000000) != 0;
-    r.id = v;
-
-    std::size_t len = 0;
-    if (!body.empty() && body[0] == '#') {  // CAN FD: flags nibble, then data
-      if (body.size() < 2 || HexDigit(body[1]) < 0) {
-        return Fail(name, ln, "CAN FD: expected a flags hex digit after '##'");
-      }
-      if (!ParseCanData(body.substr(2), 64, r.data, len)) {
-        return Fail(name, ln, "CAN FD data: expected up to 64 hex byte pairs, got %s", Show(body.substr(2)).c_str());
-      }
-      if (!ValidFdLength(len)) return Fail(name, ln, "CAN FD data: %zu bytes is not a valid FD length", len);
-      r.fd = true;
-    } else if (!body.empty() && (body[0] == 'R' || body[0] == 'r')) {
-      if (body.size() > 2 || (body.size() == 2 && (body[1] < '0' || body[1] > '8'))) {
-        return Fail(name, ln, "remote frame: expected R or R<0..8>, got %s", Show(body).c_str());
-      }
+    if (Trim(line).empty()) continue;
+    can::CandumpLine parsed;
+    GW_RETURN_IF_ERROR(can::ParseCandumpLine(line, parsed, lines.number(), name));
+    const can::BusFrame& f = parsed.frame;
+    if (f.rtr) {
       ++out.remote_frames;
       continue;
-    } else {
-      if (body.find('_') != std::string_view::npos) {
-        return Fail(name, ln, "data: raw DLC suffix '_' is not supported");
-      }
-      if (!ParseCanData(body, 8, r.data, len)) {
-        return Fail(name, ln, "data: expected up to 8 hex byte pairs, got %s", Show(body).c_str());
-      }
     }
-    r.len = static_cast<std::uint8_t>(len);
-    if (error_frame) {
+    if (f.error) {
       ++out.error_frames;
       continue;
     }
+    CanRecord r;
+    r.timestamp = static_cast<double>(f.t_us) / 1e6;
+    r.id = f.id;
+    r.extended = f.extended;
+    r.fd = f.fd;
+    r.len = f.len;
+    std::copy(f.data, f.data + f.len, r.data);
+    r.interface = std::string(parsed.interface);
     out.records.push_back(std::move(r));
   }
   return out;
@@ -808,20 +723,21 @@ Result<CanLog> ParseCandump(std::string_view text, std::string_view name) {
 }
 
 std::string FormatCandumpLine(const CanRecord& r) {
-  std::string ts = FormatTimestamp(r.timestamp);
-  if (ts.size() < 17 && ts[0] != '-') ts.insert(0, 17 - ts.size(), '0');  // candump's %010u.%06u
-  std::string o = "(" + ts + ") " + r.interface;
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), r.extended ? " %08X#" : " %03X#", static_cast<unsigned>(r.id));
-  o += buf;
-  if (r.fd) o += "#0";
-  static const char kHex[] = "0123456789ABCDEF";
-  const std::size_t len = std::min<std::size_t>(r.len, sizeof(r.data));
-  for (std::size_t i = 0; i < len; ++i) {
-    o += kHex[r.data[i] >> 4];
-    o += kHex[r.data[i] & 0xF];
-  }
-  return o + "\n";
+  can::BusFrame f;
+  // 1e12 s: the codec's 12 second digits; llround turns the double back into exact microseconds.
+  const bool time_ok = std::isfinite(r.timestamp) && r.timestamp >= 0.0 && r.timestamp < 1e12;
+  if (!time_ok) return "(invalid) CanRecord timestamp " + FormatTimestamp(r.timestamp) + " s outside 0 .. 1e12\n";
+  f.t_us = std::llround(r.timestamp * 1e6);
+  f.id = r.id;
+  f.extended = r.extended;
+  f.fd = r.fd;
+  f.len = r.len;
+  std::copy(r.data, r.data + std::min<std::size_t>(r.len, sizeof(r.data)), f.data);
+  char buf[can::kCandumpLineMax];
+  const Result<std::size_t> n = can::FormatCandumpLine(f, r.interface, buf);
+  // Not representable: a line ParseCandump rejects (as documented, callers decode to validate).
+  if (!n.ok()) return std::string("(invalid) ") + n.status().message() + "\n";
+  return std::string(buf, *n);
 }
 
 }  // namespace gw::rec

@@ -178,19 +178,24 @@ struct CanLog {
   std::size_t error_frames = 0;
 };
 
-/// Decodes candump's log format, one frame per line:
+/// Decodes candump's log format, one frame per line, with the codec of drivers/can
+/// (can/candump_line.h: classic, extended, remote, CAN FD with its BRS/ESI flags, error frames):
 ///   `(1700000000.123456) can0 123#DEADBEEF`   classic: 3 hex digits id (<= 0x7FF), 0..8 bytes
 ///   `(...) can0 12345678#00`                   extended: 8 hex digits (<= 0x1FFFFFFF)
 ///   `(...) can0 123#R` or `123#R4`             remote frame (counted, not stored)
-///   `(...) can0 123##1DEADBEEF`                CAN FD: flags nibble (read, not stored), then a
-///                                              valid FD length (0..8, 12, 16, 20, 24, 32, 48, 64)
-/// Data bytes are hex pairs, optionally separated by '.'. Blank lines are skipped. Errors name
-/// the line and the field. Complexity: O(text size).
+///   `(...) can0 123##1DEADBEEF`                CAN FD: flags nibble (BRS 1, ESI 2; read, not
+///                                              stored: CanRecord has no field), then a valid FD
+///                                              length
+///   `(...) can0 20000080#...`                  error frame (CAN_ERR_FLAG; counted, not stored)
+/// Data bytes are hex pairs, optionally separated by '.'. Blank lines are skipped. Timestamps
+/// are read to the microsecond. Errors name the line and the field. Complexity: O(text size).
 [[nodiscard]] Result<CanLog> ParseCandump(std::string_view text,
                                           std::string_view name = "can.log");
 
-/// One candump -l line with '\n' (timestamp "%017.6f" as candump, FD flags written as 0).
-/// Formats whatever `record` holds; decode the line to validate it.
+/// One candump -l line with '\n' (timestamp "%010u.%06u" as candump, FD flags written as 0).
+/// A record the format cannot hold (negative or non-finite time, id or len out of range, an
+/// empty interface or one with blanks) gives a line that ParseCandump rejects with the reason:
+/// decode the line to validate it.
 std::string FormatCandumpLine(const CanRecord& record);
 
 }  // namespace gw::rec

@@ -391,6 +391,30 @@ TEST_CASE("candump: classic, extended, remote, FD, error frames") {
   }
 }
 
+TEST_CASE("candump: unrepresentable records give a line ParseCandump rejects") {
+  const auto r = ParseCandump("(1.000000) can0 456##1" + std::string(16, '0') + "\n(3.000000) can0 456##3\n");
+  REQUIRE_MESSAGE(r.ok(), Msg(r));
+  REQUIRE(r->records.size() == 2);
+  CHECK(FormatCandumpLine(r->records[0]) == "(0000000001.000000) can0 456##00000000000000000\n");
+  CHECK(FormatCandumpLine(r->records[1]) == "(0000000003.000000) can0 456##0\n");
+  CanRecord bad = r->records[0];
+  bad.timestamp = -1.0;
+  CHECK(FormatCandumpLine(bad) == "(invalid) CanRecord timestamp -1.000000 s outside 0 .. 1e12\n");
+  CHECK(!ParseCandump(FormatCandumpLine(bad)).ok());
+  bad.timestamp = std::nan("");
+  CHECK(!ParseCandump(FormatCandumpLine(bad)).ok());
+  bad = r->records[0];
+  bad.len = 9;
+  CHECK(!ParseCandump(FormatCandumpLine(bad)).ok());
+  bad = r->records[0];
+  bad.interface = "";
+  CHECK(!ParseCandump(FormatCandumpLine(bad)).ok());
+  bad = r->records[0];
+  bad.fd = false;
+  bad.id = 0x800;
+  CHECK(!ParseCandump(FormatCandumpLine(bad)).ok());
+}
+
 TEST_CASE("candump: bad lines name the line and field") {
   auto line2 = [](const std::string& l) { return Msg(ParseCandump("(1.000000) can0 123#00\n" + l + "\n")); };
   CHECK(line2("(1.5) can0 800#00") == "can.log line 2: id: standard id 0x800 > 0x7FF");

@@ -5,6 +5,8 @@ if(TARGET gw_recording)
   list(APPEND GW_CLI_SOURCES session_replay.cpp replay_csv.cpp evaluation_report.cpp sim_command.cpp
        replay_command.cpp evaluate_command.cpp report_command.cpp convert_command.cpp)
   list(APPEND GW_CLI_LIBS gw_recording gw_protocol)
+  list(APPEND GW_CLI_SOURCES monitor_command.cpp)
+  list(APPEND GW_CLI_LIBS gw_can_drivers)
   set(GW_HAVE_RECORDING 1)
 else()
   set(GW_HAVE_RECORDING 0)
@@ -23,6 +25,10 @@ if(GW_BUILD_TESTS AND TARGET gw_recording)
            $<TARGET_FILE:graspwatch> ${CMAKE_BINARY_DIR}/session_cli_test)
   # slow: the simulator renders 140 frames (minutes under ASan; the readers have their own ASan suites)
   set_tests_properties(session_cli_test PROPERTIES TIMEOUT 300 LABELS slow)
+  # graspwatch monitor on a checked-in candump log (fast).
+  add_test(NAME monitor_cli_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/monitor_test.sh
+           $<TARGET_FILE:graspwatch> ${CMAKE_BINARY_DIR}/monitor_cli_test)
+  set_tests_properties(monitor_cli_test PROPERTIES TIMEOUT 60)
   add_test(NAME suite_evaluation COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/suite.sh
            $<TARGET_FILE:graspwatch> ${CMAKE_BINARY_DIR}/suite)
   set_tests_properties(suite_evaluation PROPERTIES TIMEOUT 1800 LABELS "slow;suite")

@@ -7,3 +7,5 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/recording_fuzz.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/gwrec_fuzz.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/can_fuzz.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/service_fuzz.cmake OPTIONAL)
+# Fuzz target of the candump line codec (drivers/can).
+include(${CMAKE_CURRENT_SOURCE_DIR}/can_drivers_fuzz.cmake OPTIONAL)
