@@ -117,3 +117,55 @@ function(gw_add_fuzz name)
     set_tests_properties(${target} PROPERTIES TIMEOUT 300 LABELS fuzz)
   endif()
 endfunction()
+
+# Cross builds (CMAKE_CROSSCOMPILING_EMULATOR set by toolchains/linux-cross.cmake): ctest runs a
+# test whose command is a target executable under the emulator, but a test driven by a host
+# program (bash or python3 running `$<TARGET_FILE:tgt>` argument) would exec a foreign binary,
+# which this kernel cannot (no binfmt_misc). So, in cross builds only, add_test rewrites every
+# whole `$<TARGET_FILE:tgt>` argument of such a test to build/<preset>/emulated/<tgt>, a shell
+# wrapper that execs the target binary under the emulator. Host builds are untouched.
+if(CMAKE_CROSSCOMPILING AND CMAKE_CROSSCOMPILING_EMULATOR)
+  function(gw_emulated_wrapper tgt out_var)
+    set(wrapper ${CMAKE_BINARY_DIR}/emulated/${tgt})
+    get_property(done GLOBAL PROPERTY GW_EMULATED_WRAPPERS)
+    if(NOT tgt IN_LIST done)
+      set_property(GLOBAL APPEND PROPERTY GW_EMULATED_WRAPPERS ${tgt})
+      set(emu "")
+      foreach(part IN LISTS CMAKE_CROSSCOMPILING_EMULATOR)
+        string(APPEND emu "'${part}' ")
+      endforeach()
+      file(GENERATE OUTPUT ${wrapper}
+           CONTENT "#!/bin/sh\n# ${tgt} under the cross build's emulator (cmake/graspwatch.cmake)\nexec ${emu}'$<TARGET_FILE:${tgt}>' \"$@\"\n"
+           FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
+                            WORLD_READ WORLD_EXECUTE)
+    endif()
+    set(${out_var} ${wrapper} PARENT_SCOPE)
+  endfunction()
+
+  function(add_test)
+    if(NOT ARGV0 STREQUAL "NAME")
+      _add_test(${ARGV})
+      return()
+    endif()
+    cmake_parse_arguments(T "COMMAND_EXPAND_LISTS" "NAME;WORKING_DIRECTORY" "COMMAND;CONFIGURATIONS" ${ARGV})
+    list(GET T_COMMAND 0 program)
+    set(command "")
+    foreach(arg IN LISTS T_COMMAND)
+      if(NOT TARGET ${program} AND arg MATCHES "^\\$<TARGET_FILE:([A-Za-z0-9_.+-]+)>$")
+        gw_emulated_wrapper(${CMAKE_MATCH_1} arg)
+      endif()
+      list(APPEND command "${arg}")
+    endforeach()
+    set(extra "")
+    if(T_WORKING_DIRECTORY)
+      list(APPEND extra WORKING_DIRECTORY ${T_WORKING_DIRECTORY})
+    endif()
+    if(T_CONFIGURATIONS)
+      list(APPEND extra CONFIGURATIONS ${T_CONFIGURATIONS})
+    endif()
+    if(T_COMMAND_EXPAND_LISTS)
+      list(APPEND extra COMMAND_EXPAND_LISTS)
+    endif()
+    _add_test(NAME ${T_NAME} COMMAND ${command} ${extra})
+  endfunction()
+endif()

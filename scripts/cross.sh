@@ -5,8 +5,9 @@
 #   armhf      Debian armhf (g++-arm-linux-gnueabihf), tests under qemu-arm-static
 #   cortex-m4  firmware_link/ for Cortex-M4F (arm-none-eabi), golden test on qemu-system-arm
 #              -M mps2-an386 with semihosting
-# The Linux test presets skip label `slow` (simulator-heavy) and the two python cross-checks
-# that execute a target binary from the host's python (no binfmt_misc to run it).
+# The Linux test presets skip label `slow` (simulator-heavy). Tests driven by host programs
+# (python3/bash running a target binary) reach it through build/<preset>/emulated/<target>, a
+# qemu wrapper (cmake/graspwatch.cmake).
 # Prints `cross <preset>: N passed, M failed` per preset and `cross: N passed, M failed` overall
 # (a failed configure or build counts as one failure); exit status 0 only when nothing failed.
 # Usage: scripts/cross.sh [aarch64|armhf|cortex-m4 ...]     (default: all three)
