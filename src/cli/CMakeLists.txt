@@ -7,6 +7,7 @@ if(TARGET gw_recording)
   list(APPEND GW_CLI_LIBS gw_recording gw_protocol)
   list(APPEND GW_CLI_SOURCES monitor_command.cpp)
   list(APPEND GW_CLI_LIBS gw_can_drivers)
+  list(APPEND GW_CLI_SOURCES run_command.cpp run_loop.cpp joint_track.cpp frame_sources.cpp)  # graspwatch run
   set(GW_HAVE_RECORDING 1)
 else()
   set(GW_HAVE_RECORDING 0)
@@ -16,6 +17,18 @@ target_compile_options(graspwatch PRIVATE ${GW_WARNINGS})
 target_compile_definitions(graspwatch PRIVATE GW_VERSION="${PROJECT_VERSION}"
                            GW_DEFAULT_SHARE_DIR="${PROJECT_SOURCE_DIR}/board" GW_HAVE_RECORDING=${GW_HAVE_RECORDING})
 target_link_libraries(graspwatch PRIVATE ${GW_CLI_LIBS})
+
+# The run loop (issue #4): simulated hand and sensor on a loopback bus, as a doctest suite.
+if(GW_BUILD_TESTS AND TARGET gw_recording AND TARGET gw_can_drivers)
+  gw_add_test(run_loop_test SOURCES run_loop_test.cpp run_loop.cpp joint_track.cpp frame_sources.cpp
+              pipeline_host.cpp sim_source.cpp
+              DEPS gw_app gw_config_yaml gw_sim gw_recording gw_protocol gw_can_drivers)
+  target_compile_definitions(run_loop_test PRIVATE GW_DEFAULT_SHARE_DIR="${PROJECT_SOURCE_DIR}/board")
+  # graspwatch run / replay --joints can through the CLI, the bus output decoded by canmatrix.
+  add_test(NAME run_cli_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/run_cli_test.sh
+           $<TARGET_FILE:graspwatch> ${CMAKE_BINARY_DIR}/run_cli_test)
+  set_tests_properties(run_cli_test PROPERTIES TIMEOUT 300 LABELS slow)
+endif()
 
 # The session tools end to end through the CLI (sim, replay, convert, evaluate, report), and the
 # evaluation suite (issue #3): 16 simulated sessions scored like the paper's Table 1. Defined

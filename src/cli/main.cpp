@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   gw::cli::AddEvaluateCommand(app, exit_code);
   gw::cli::AddReportCommand(app, exit_code);
   gw::cli::AddConvertCommand(app, exit_code);
+  gw::cli::AddRunCommand(app, exit_code);
   gw::cli::AddMonitorCommand(app, exit_code);
 #endif
   try {

@@ -22,6 +22,9 @@ struct ReplayOptions {
   std::string csv;
   std::string events;
   std::string candump;
+  std::string joints = "csv";
+  std::string joint_frames = "generic";
+  double stale_ms = 50.0;
   bool quiet = false;
 };
 
@@ -79,6 +82,14 @@ int Run(const ReplayOptions& o) {
   }
   SessionReplay& r = **replay;
   for (const std::string& w : r.info().warnings) std::fprintf(stderr, "graspwatch replay: warning: %s\n", w.c_str());
+  if (o.joints == "can") {
+    Result<JointInput> input = ParseJointInput(o.joint_frames);
+    Status u = input.ok() ? r.UseCanJoints(*input, static_cast<std::int64_t>(o.stale_ms * 1000.0)) : input.status();
+    if (!u.ok()) {
+      std::fprintf(stderr, "graspwatch replay: --joints can: %s\n", u.message());
+      return 2;
+    }
+  }
   std::ofstream csv, events;
   if (!o.csv.empty()) {
     csv.open(o.csv);
@@ -126,6 +137,16 @@ int Run(const ReplayOptions& o) {
     std::fprintf(stderr, "graspwatch replay: write error\n");
     return 1;
   }
+  if (o.joints == "can") {
+    const JointTrackCounters& j = r.can_joint_counters();
+    if (r.stale_frames() > 0)
+      std::fprintf(stderr, "graspwatch replay: warning: %zu frames not processed: joints from can.log older than %.0f ms "
+                   "(or none yet)\n", r.stale_frames(), o.stale_ms);
+    if (!o.quiet)
+      std::printf("joints from can.log: %llu samples, %llu decode errors, %llu of the other joint input\n",
+                  static_cast<unsigned long long>(j.samples), static_cast<unsigned long long>(j.decode_errors),
+                  static_cast<unsigned long long>(j.other_input));
+  }
   if (!o.quiet)
     std::printf("replayed %zu frames of %s, pipeline %.2f ms/frame mean\n", r.scored().size(), o.session.c_str(),
                 r.mean_ms());
@@ -144,6 +165,15 @@ void AddReplayCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--candump", o->candump,
                   "write the CAN frames the replay would send (GW_MEASUREMENT per frame, GW_EVENT per event; "
                   "protocol/graspwatch.dbc) as a candump -l log");
+  cmd->add_option("--joints", o->joints, "joint source: csv (joints.csv) or can (the session's can.log)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"csv", "can"}));
+  cmd->add_option("--joint-frames", o->joint_frames, "with --joints can: generic (GW_JOINTS) or allegro (FINGER_POSE)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"generic", "allegro"}));
+  cmd->add_option("--stale-ms", o->stale_ms, "with --joints can: frames whose joint sample is older are not processed")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("--quiet,-q", o->quiet, "print nothing but errors");
   cmd->callback([o, &exit_code] { exit_code = Run(*o); });
 }

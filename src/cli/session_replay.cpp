@@ -1,5 +1,6 @@
 #include "cli/session_replay.h"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -48,6 +49,17 @@ std::string SessionReplay::label() const {
   return p.stem().string();
 }
 
+Status SessionReplay::UseCanJoints(JointInput input, std::int64_t stale_us) {
+  if (info().can.empty()) return FailedPrecondition("%s: no can.log to take the joints from", path_.c_str());
+  if (stale_us <= 0) return InvalidArgument("stale timeout must be positive");
+  JointTrack probe;
+  GW_RETURN_IF_ERROR(probe.Configure(can::CanIdPlan{}, input, host_->model()));
+  can_joints_ = true;
+  can_input_ = input;
+  stale_us_ = stale_us;
+  return Status::Ok();
+}
+
 Status SessionReplay::Run(const std::function<void(const ReplayFrame&)>& on_frame) {
   const rec::SessionInfo& info = reader_->info();
   Pipeline& pipeline = host_->pipeline();
@@ -62,10 +74,37 @@ Status SessionReplay::Run(const std::function<void(const ReplayFrame&)>& on_fram
   total_ms_ = 0.0;
   rec::FrameView view;
   FrameOutput out;
+  // --joints can: the can.log records are fed in time order up to each frame's timestamp.
+  auto track = std::make_unique<JointTrack>();
+  std::size_t next_record = 0;
+  stale_frames_ = 0;
+  if (can_joints_) GW_RETURN_IF_ERROR(track->Configure(can::CanIdPlan{}, can_input_, host_->model()));
+  const auto to_us = [](double t) { return static_cast<std::int64_t>(std::llround(t * 1e6)); };
   for (std::size_t i = 0; i < info.frames; ++i) {
     Status s = reader_->View(i, view);
     if (!s.ok()) return s;
-    for (std::size_t a = 0; a < column_.size(); ++a) q[a] = view.joints[static_cast<std::size_t>(column_[a])];
+    if (can_joints_) {
+      const std::int64_t frame_us = to_us(view.timestamp);
+      for (; next_record < info.can.size() && to_us(info.can[next_record].timestamp) <= frame_us; ++next_record) {
+        const rec::CanRecord& r = info.can[next_record];
+        if (r.fd || r.len > 8) continue;  // not a classic frame: not ours
+        can::CanFrame f;
+        f.id = r.id;
+        f.extended = r.extended;
+        f.len = r.len;
+        std::copy(r.data, r.data + r.len, f.data);
+        can::Received rx;
+        (void)track->Receive(f, to_us(r.timestamp), rx);  // rejections are counted by the track
+      }
+      if (track->Age(frame_us) > stale_us_) {
+        ++stale_frames_;
+        continue;
+      }
+      const std::span<const float> tq = track->joints();
+      std::copy(tq.begin(), tq.end(), q.begin());
+    } else {
+      for (std::size_t a = 0; a < column_.size(); ++a) q[a] = view.joints[static_cast<std::size_t>(column_[a])];
+    }
     all_q.insert(all_q.end(), q.begin(), q.end());
     s = pipeline.Process(FrameInput{static_cast<std::uint32_t>(i), view.depth, view.rgb, q}, out);
     if (!s.ok()) return Status(s.code(), "frame %zu: %s", i, s.message());
@@ -85,7 +124,8 @@ Status SessionReplay::Run(const std::function<void(const ReplayFrame&)>& on_fram
     scored_.push_back(sf);
     on_frame(ReplayFrame{i, view.timestamp, &out, view.has_truth, view.truth});
   }
-  if (!q.empty()) {
+  can_counters_ = track->counters();
+  if (!q.empty() && !all_q.empty()) {
     Result<int> onset = MotionOnset(all_q, q.size());
     GW_RETURN_IF_ERROR(onset.status());
     motion_onset_ = *onset;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "app/session_score.h"
+#include "cli/joint_track.h"
 #include "cli/pipeline_host.h"
 #include "recording/session.h"
 
@@ -38,8 +39,24 @@ class SessionReplay {
   /// "sponge" etc.: the session's object label, else the folder/file name.
   std::string label() const;
 
+  /// Takes the joints from the session's can.log (SessionInfo::can) instead of joints.csv:
+  /// GW_JOINTS or Allegro FINGER_POSE frames (`input`) through a JointTrack, the latest sample
+  /// completed at or before each depth frame's timestamp (to the microsecond). A frame whose
+  /// sample is older than `stale_us` (or that has none) is not processed, as on the board: no
+  /// callback, no ScoredFrame, counted in stale_frames(). Errors: kInvalidArgument (the model
+  /// vs the input, JointTrack::Configure), kFailedPrecondition (the session has no can.log).
+  [[nodiscard]] Status UseCanJoints(JointInput input, std::int64_t stale_us);
+
   /// Runs every frame; stops at the first error (frame read or pipeline), naming the frame.
   Status Run(const std::function<void(const ReplayFrame&)>& on_frame);
+  /// After Run with UseCanJoints: frames skipped for stale (or no) joints, and the track's counts.
+  std::size_t stale_frames() const { return stale_frames_; }
+  const JointTrackCounters& can_joint_counters() const { return can_counters_; }
+
+  /// For the run loop: the reader, the hand model and the session column of each actuated joint.
+  rec::SessionReader& reader() { return *reader_; }
+  const HandModel& model() const { return host_->model(); }
+  const std::vector<int>& joint_columns() const { return column_; }
 
   /// After Run: one ScoredFrame per frame and the first frame of hand motion (kNoFrame if the
   /// joints never move), for ScoreSession.
@@ -54,6 +71,11 @@ class SessionReplay {
   std::vector<int> column_;  // model actuated index -> session joint column
   std::vector<ScoredFrame> scored_;
   int motion_onset_ = kNoFrame;
+  bool can_joints_ = false;
+  JointInput can_input_ = JointInput::kGeneric;
+  std::int64_t stale_us_ = 50'000;
+  std::size_t stale_frames_ = 0;
+  JointTrackCounters can_counters_;
   std::size_t frames_ = 0;
   double total_ms_ = 0.0;
 };

@@ -2,12 +2,15 @@
 // folder, or as a .gwrec recording when --out ends in .gwrec.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 
 #include "cli/commands.h"
 #include "cli/sim_command.h"
 #include "cli/sim_source.h"
+#include "protocol/can_id_plan.h"
+#include "protocol/joint_frames.h"
 #include "recording/session.h"
 
 namespace gw::cli {
@@ -71,6 +74,23 @@ Status SimulateSession(const SimOptions& opt, const std::string& out, bool rgb, 
   info.frames = static_cast<std::size_t>(gen.frames());
   info.has_rgb = rgb;
   info.has_truth = true;
+  // can.log: the hand's joints as it would put them on the bus, one GW_JOINTS sample (default id
+  // plan, counter = frame mod 256) at each frame's time; `replay --joints can` reads them back.
+  const can::CanIdPlan plan;
+  for (int i = 0; i < gen.frames(); ++i) {
+    can::CanFrame frames[can::kMaxJointFrames];
+    Result<std::size_t> n = can::EncodeJointSample(gen.joints(i), static_cast<std::uint8_t>(i), plan.joints, frames);
+    if (!n.ok()) return Status(n.status().code(), "can.log, frame %d: %s", i, n.status().message());
+    for (std::size_t k = 0; k < *n; ++k) {
+      rec::CanRecord r;
+      r.timestamp = i / static_cast<double>(gen.spec().fps);
+      r.id = frames[k].id;
+      r.len = frames[k].len;
+      std::copy(frames[k].data, frames[k].data + frames[k].len, r.data);
+      r.interface = "can0";
+      info.can.push_back(std::move(r));
+    }
+  }
 
   Result<std::unique_ptr<rec::SessionWriter>> writer = rec::CreateSession(out);
   GW_RETURN_IF_ERROR(writer.status());

@@ -1,0 +1,371 @@
+// graspwatch run: the board's main job (issue #4). Joints in over CAN, depth frames from a
+// source, events / measurements / heartbeat out over CAN (RunLoop).
+//   --can IFACE      SocketCAN, real time: joints from the bus, frames to the bus
+//   --can-log IN     a candump log as the bus input (joints), on the source's time line
+//   (neither)        the embedded default: a LoopbackBus; the simulated hand (or the session's
+//                    can.log / joints.csv) publishes the joints on it, the module's frames are
+//                    read back, decoded, and printed / written to --tx-log
+// The source: --sim (default; --object --kind --grasp --seed) or --session DIR.
+// Without --can the clock is simulated (as fast as the pipeline goes) unless --realtime.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "can/candump_log_bus.h"
+#include "can/loopback_bus.h"
+#include "can/socketcan_bus.h"
+#include "cli/commands.h"
+#include "cli/frame_sources.h"
+#include "cli/run_loop.h"
+#include "cli/session_replay.h"
+#include "cli/sim_command.h"
+#include "cli/sim_source.h"
+#include "protocol/frame_receiver.h"
+#include "recording/session_text.h"
+
+namespace gw::cli {
+namespace {
+
+struct RunOptions {
+  std::string can;
+  std::string can_log;
+  std::string tx_log;
+  std::string session;
+  std::string config;
+  std::string joints = "generic";
+  bool sim = false;
+  SimOptions sim_opt;
+  double stale_ms = 50.0;
+  int frames = 0;
+  int tx_capacity = 32;
+  bool realtime = false;
+  bool print_frames = false;
+  bool quiet = false;
+};
+
+// A log as the bus input: each frame is delivered once the loop clock has reached its time
+// (mapped onto the loop's time line), so the log replays in step with the sensor.
+class PacedBus final : public can::CanBus {
+ public:
+  PacedBus(can::CanBus& inner, LoopClock& clock, std::function<std::int64_t(std::int64_t)> to_loop)
+      : inner_(inner), clock_(clock), to_loop_(std::move(to_loop)) {}
+  Status Receive(can::BusFrame& out, bool& got) override {
+    got = false;
+    if (!have_) {
+      GW_RETURN_IF_ERROR(inner_.Receive(next_, have_));
+      if (!have_) return Status::Ok();
+      next_.t_us = to_loop_(next_.t_us);
+    }
+    if (next_.t_us > clock_.NowUs()) return Status::Ok();
+    out = next_;
+    have_ = false;
+    got = true;
+    return Status::Ok();
+  }
+  // A log is input only: what the module sends is taken (the observer records it).
+  Status Send(const can::BusFrame&) override { return Status::Ok(); }
+  bool AtEnd() const override { return !have_ && inner_.AtEnd(); }
+  const can::BusCounters& counters() const override { return inner_.counters(); }
+  const char* name() const override { return inner_.name(); }
+  std::int64_t NextDueUs() {
+    if (!have_) {
+      if (!inner_.Receive(next_, have_).ok() || !have_) return kNeverUs;
+      next_.t_us = to_loop_(next_.t_us);
+    }
+    return next_.t_us;
+  }
+
+ private:
+  can::CanBus& inner_;
+  LoopClock& clock_;
+  std::function<std::int64_t(std::int64_t)> to_loop_;
+  can::BusFrame next_;
+  bool have_ = false;
+};
+
+// What leaves the module: decoded (event lines, counts) and optionally logged / printed.
+class OutputSink {
+ public:
+  Status Open(const RunOptions& o, const can::CanIdPlan& plan) {
+    quiet_ = o.quiet;
+    print_ = o.print_frames;
+    GW_RETURN_IF_ERROR(rx_.Configure(plan, 0));
+    if (!o.tx_log.empty()) {
+      log_.open(o.tx_log);
+      if (!log_) return Unavailable("cannot write %s", o.tx_log.c_str());
+    }
+    return Status::Ok();
+  }
+  void Frame(const can::CanFrame& f, std::int64_t t_us) {
+    ++frames_;
+    if (log_.is_open() || print_) {
+      rec::CanRecord r;
+      r.timestamp = static_cast<double>(t_us) * 1e-6;
+      r.id = f.id;
+      r.extended = f.extended;
+      r.len = f.len;
+      std::copy(f.data, f.data + f.len, r.data);
+      r.interface = "can0";
+      const std::string line = rec::FormatCandumpLine(r);
+      if (log_.is_open()) log_ << line;
+      if (print_) std::fputs(line.c_str(), stdout);
+    }
+    can::Received r;
+    if (!rx_.Receive(f, r).ok()) {
+      ++decode_errors_;
+      return;
+    }
+    if (r.kind == can::FrameKind::kEvent) {
+      ++events_;
+      if (!quiet_) std::printf("%s\n", EventLine(static_cast<double>(t_us) * 1e-6, r.event.event).c_str());
+    } else if (r.kind == can::FrameKind::kStatus) {
+      ++status_;
+      errors_ = static_cast<std::uint8_t>(errors_ | r.status.errors);
+    } else if (r.kind == can::FrameKind::kMeasurement) {
+      ++measurements_;
+    }
+  }
+  bool Close() { return !log_.is_open() || static_cast<bool>(log_.flush()); }
+  std::uint64_t frames_ = 0, events_ = 0, status_ = 0, measurements_ = 0, decode_errors_ = 0;
+  std::uint8_t errors_ = 0;
+
+ private:
+  can::FrameReceiver rx_;
+  std::ofstream log_;
+  bool quiet_ = false;
+  bool print_ = false;
+};
+
+// A live bus: the frames the loop sent are the output.
+class SentObserver final : public RunObserver {
+ public:
+  explicit SentObserver(OutputSink& sink) : sink_(sink) {}
+  void OnFrame(const RunFrame&) override {}
+  void OnSent(const can::CanFrame& f, std::int64_t now_us) override { sink_.Frame(f, now_us); }
+
+ private:
+  OutputSink& sink_;
+};
+
+std::string ErrorNames(std::uint8_t bits) {
+  std::string s;
+  const char* names[] = {"sensor-stalled", "joints-stale", "can", "overload"};
+  for (int i = 0; i < 4; ++i)
+    if (bits & (1u << i)) s += (s.empty() ? "" : ",") + std::string(names[i]);
+  return s.empty() ? "none" : s;
+}
+
+int Fail(const char* what, const Status& s, int code = 2) {
+  std::fprintf(stderr, "graspwatch run: %s%s%s\n", what, *what ? ": " : "", s.message());
+  return code;
+}
+
+int Run(const RunOptions& o) {
+  if (!o.can.empty() && !o.can_log.empty()) return Fail("", InvalidArgument("--can and --can-log exclude each other"));
+  if (o.sim && !o.session.empty()) return Fail("", InvalidArgument("--sim and --session exclude each other"));
+  if (!(o.stale_ms > 0.0)) return Fail("", InvalidArgument("--stale-ms must be positive"));
+  Result<JointInput> input = ParseJointInput(o.joints);
+  if (!input.ok()) return Fail("--joint-frames", input.status());
+  const bool live = !o.can.empty();
+
+  RunLoopConfig cfg;
+  cfg.joints = *input;
+  cfg.stale_us = static_cast<std::int64_t>(o.stale_ms * 1000.0);
+
+  // The clock: real for a live bus or --realtime, else simulated from t0 = 0.
+  SteadyLoopClock steady;
+  ManualLoopClock manual;
+  const bool real_time = live || o.realtime;
+  LoopClock& clock = real_time ? static_cast<LoopClock&>(steady) : manual;
+  const std::int64_t t0 = real_time ? steady.NowUs() : 0;
+
+  // Source and pipeline.
+  std::unique_ptr<SessionReplay> replay;
+  std::unique_ptr<PipelineHost> host;
+  sim::SequenceGenerator gen;
+  std::unique_ptr<FrameSource> source;
+  Pipeline* pipeline = nullptr;
+  const HandModel* model = nullptr;
+  ScheduledFrames hand;  // the joints the default bus carries
+  std::function<std::int64_t(std::int64_t)> log_to_loop;
+  Status joint_error;  // a joints.csv sample the wire cannot carry
+  if (!o.session.empty()) {
+    Result<std::unique_ptr<SessionReplay>> r = SessionReplay::Open(o.session, o.config);
+    if (!r.ok()) return Fail(o.session.c_str(), r.status());
+    replay = std::move(*r);
+    for (const std::string& w : replay->info().warnings) std::fprintf(stderr, "graspwatch run: warning: %s\n", w.c_str());
+    auto* s = new SessionFrameSource(replay->reader(), t0, o.frames);
+    source.reset(s);
+    pipeline = &replay->pipeline();
+    model = &replay->model();
+    log_to_loop = [s](std::int64_t log_us) { return s->ToLoopUs(static_cast<double>(log_us) * 1e-6); };
+    if (o.can.empty() && o.can_log.empty()) {
+      if (!replay->info().can.empty()) {
+        std::size_t skipped = 0;
+        ScheduleSessionCan(replay->info(), *s, hand, &skipped);
+        if (skipped > 0) std::fprintf(stderr, "graspwatch run: can.log: %zu FD frames skipped\n", skipped);
+      } else {
+        // No can.log: each frame's joints.csv sample, published at the frame's time.
+        const std::vector<int>& column = replay->joint_columns();
+        s->set_on_load([&, column, q = std::vector<float>(column.size()), counter = std::uint8_t{0}](
+                           const rec::FrameView& v, std::int64_t due) mutable {
+          for (std::size_t a = 0; a < column.size(); ++a) q[a] = v.joints[static_cast<std::size_t>(column[a])];
+          const Status e = ScheduleJointSample(q, counter++, due, cfg.joints, cfg.plan, *model, hand);
+          if (!e.ok() && joint_error.ok()) joint_error = e;
+        });
+      }
+    }
+  } else {
+    Result<DeploymentConfig> base = LoadDeployment(o.config);
+    if (!base.ok()) return Fail("config", base.status());
+    SimOptions so = o.sim_opt;
+    if (o.frames > 0) so.frames = o.frames;
+    DeploymentConfig dc;
+    Status st = MakeSimulation(so, *base, gen, dc);
+    if (!st.ok()) return Fail("simulation", st);
+    Result<std::unique_ptr<PipelineHost>> h = PipelineHost::Create(dc);
+    if (!h.ok()) return Fail("", h.status());
+    host = std::move(*h);
+    auto* s = new SimFrameSource(gen, t0);
+    source.reset(s);
+    pipeline = &host->pipeline();
+    model = &host->model();
+    log_to_loop = [t0](std::int64_t log_us) { return t0 + log_us; };
+    if (o.can.empty() && o.can_log.empty()) {
+      for (int i = 0; i < s->frames(); ++i) {
+        st = ScheduleJointSample(gen.joints(i), static_cast<std::uint8_t>(i), s->DueUs(i), cfg.joints, cfg.plan, *model,
+                                 hand);
+        if (!st.ok()) return Fail("simulated hand", st);
+      }
+      hand.Finish();
+    }
+  }
+
+  // The bus.
+  can::LoopbackPair pair(4096, false);
+  can::SocketCanBus socket;
+  can::CandumpLogBus log_in;
+  std::unique_ptr<PacedBus> paced;
+  can::CanBus* bus = &pair.a();
+  if (live) {
+    can::SocketCanOptions so;
+    so.interface = o.can;
+    Status st = socket.Open(so);
+    if (!st.ok()) return Fail(o.can.c_str(), st);
+    bus = &socket;
+  } else if (!o.can_log.empty()) {
+    can::CandumpLogOptions lo;
+    lo.read_path = o.can_log;
+    Status st = log_in.Open(lo);
+    if (!st.ok()) return Fail(o.can_log.c_str(), st);
+    paced = std::make_unique<PacedBus>(log_in, clock, log_to_loop);
+    bus = paced.get();
+  }
+
+  OutputSink sink;
+  Status st = sink.Open(o, cfg.plan);
+  if (!st.ok()) return Fail("", st);
+  SentObserver sent(sink);
+  const bool loopback = bus == &pair.a();
+
+  std::vector<can::TxQueue::Entry> tx(static_cast<std::size_t>(std::max(1, o.tx_capacity)));
+  RunLoop loop;
+  if (!real_time) manual.Set(t0);
+  st = loop.Init(cfg, *pipeline, *model, *bus, *source, clock, tx);
+  if (!st.ok()) return Fail("", st);
+  if (!loopback) loop.set_observer(&sent);  // a log input has no listener: what was sent is the output
+
+  if (!o.quiet)
+    std::fprintf(stderr, "graspwatch run: %s joints (%s) on %s, %s source, stale after %.0f ms, %s clock\n",
+                 JointInputName(cfg.joints), live ? "bus" : (o.can_log.empty() ? "simulated hand" : o.can_log.c_str()),
+                 live ? o.can.c_str() : (o.can_log.empty() ? "loopback" : "log"),
+                 o.session.empty() ? "simulated" : o.session.c_str(), o.stale_ms, real_time ? "real" : "simulated");
+  std::int64_t end_at = kNeverUs;
+  while (true) {
+    std::int64_t due = std::min(loop.NextDueUs(), hand.NextDueUs());
+    if (paced) due = std::min(due, paced->NextDueUs());
+    if (real_time) {
+      const std::int64_t now = clock.NowUs();
+      if (due > now) std::this_thread::sleep_for(std::chrono::microseconds(std::min<std::int64_t>(due - now, 1000)));
+    } else if (due != kNeverUs && due > manual.now()) {
+      manual.Set(due);
+    } else if (due == kNeverUs) {
+      manual.Advance(1000);
+    }
+    hand.Publish(clock.NowUs(), pair.b());
+    st = loop.Tick();
+    if (!st.ok()) return Fail("", st, 1);
+    if (!joint_error.ok()) return Fail("session joints", joint_error, 1);
+    if (loopback) {
+      can::BusFrame f;
+      bool got = true;
+      while (pair.b().Receive(f, got).ok() && got) sink.Frame(f.ToClassic(), f.t_us);
+    }
+    // The source is done: one more heartbeat period for the queue to drain, then stop.
+    if (source->AtEnd() && end_at == kNeverUs) end_at = clock.NowUs() + cfg.status_period_us;
+    if (loop.done() || clock.NowUs() >= end_at) break;
+  }
+  if (!sink.Close()) return Fail("", Unavailable("write error on %s", o.tx_log.c_str()), 1);
+
+  const RunCounters& c = loop.counters();
+  const can::TxQueue& q = loop.tx();
+  if (!o.quiet) {
+    std::printf("graspwatch run: %llu frames, %llu processed, %llu stale (not processed), %llu overloaded; "
+                "%llu events, %llu measurements, %llu status out; status errors seen: %s\n",
+                static_cast<unsigned long long>(c.frames), static_cast<unsigned long long>(c.processed),
+                static_cast<unsigned long long>(c.stale_frames), static_cast<unsigned long long>(c.overload_frames),
+                static_cast<unsigned long long>(c.events), static_cast<unsigned long long>(c.measurements),
+                static_cast<unsigned long long>(c.status_frames), ErrorNames(loop.errors_seen()).c_str());
+    std::printf("  tx: %llu sent, %llu refused by the bus (retried), queue high water %zu/%zu, dropped: event %llu, "
+                "status %llu, measurement %llu, other %llu\n",
+                static_cast<unsigned long long>(c.tx_sent), static_cast<unsigned long long>(c.tx_refused),
+                q.high_water(), q.capacity(),
+                static_cast<unsigned long long>(q.counters(can::TxClass::kEvent).dropped()),
+                static_cast<unsigned long long>(q.counters(can::TxClass::kStatus).dropped()),
+                static_cast<unsigned long long>(q.counters(can::TxClass::kMeasurement).dropped()),
+                static_cast<unsigned long long>(q.counters(can::TxClass::kOther).dropped()));
+    const JointTrackCounters& j = loop.joints().counters();
+    std::printf("  joints: %llu samples, %llu decode errors, %llu of the other input; rx %llu frames "
+                "(%llu error frames); output decoded: %llu events, %llu status, %llu decode errors\n",
+                static_cast<unsigned long long>(j.samples), static_cast<unsigned long long>(j.decode_errors),
+                static_cast<unsigned long long>(j.other_input), static_cast<unsigned long long>(c.rx_frames),
+                static_cast<unsigned long long>(c.rx_error_frames), static_cast<unsigned long long>(sink.events_),
+                static_cast<unsigned long long>(sink.status_), static_cast<unsigned long long>(sink.decode_errors_));
+  }
+  return 0;
+}
+
+}  // namespace
+
+void AddRunCommand(CLI::App& app, int& exit_code) {
+  auto* cmd = app.add_subcommand("run", "The board's run loop: joints in over CAN, events and status out over CAN");
+  auto o = std::make_shared<RunOptions>();
+  cmd->add_option("--can", o->can, "SocketCAN interface (e.g. can0): joints in, frames out, real time");
+  cmd->add_option("--can-log", o->can_log, "candump log as the bus input (joints), on the source's time line");
+  cmd->add_option("--tx-log", o->tx_log, "write the module's output frames as a candump -l log");
+  cmd->add_option("--session", o->session, "frames from a recorded session (folder or .gwrec)");
+  cmd->add_flag("--sim", o->sim, "frames from the simulator (the default)");
+  AddSimOptions(cmd, o->sim_opt);
+  cmd->add_option("--config,-c", o->config, "YAML configuration (default: built-in)");
+  cmd->add_option("--joint-frames", o->joints, "joint input: generic (GW_JOINTS) or allegro (FINGER_POSE)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"generic", "allegro"}));
+  cmd->add_option("--stale-ms", o->stale_ms, "joint samples older than this are stale")->capture_default_str();
+  cmd->add_option("--tx-capacity", o->tx_capacity, "TX queue capacity, frames")->capture_default_str()->check(CLI::Range(1, 4096));
+  cmd->add_flag("--realtime", o->realtime, "pace the simulated sensor and bus by the real clock");
+  cmd->add_flag("--print-frames", o->print_frames, "print every output frame as a candump line");
+  cmd->add_flag("--quiet,-q", o->quiet, "print nothing but errors");
+  cmd->callback([o, cmd, &exit_code] {
+    // --frames (from the simulator's options) also limits a session, when given.
+    o->frames = cmd->count("--frames") > 0 ? o->sim_opt.frames : 0;
+    exit_code = Run(*o);
+  });
+}
+
+}  // namespace gw::cli

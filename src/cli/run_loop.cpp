@@ -1,0 +1,261 @@
+#include "cli/run_loop.h"
+
+#include <algorithm>
+#include <chrono>
+
+#include "protocol/event_frame.h"
+#include "protocol/measurement_frame.h"
+
+namespace gw::cli {
+
+std::int64_t SteadyLoopClock::NowUs() {
+  return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+Status RunLoop::Init(const RunLoopConfig& cfg, Pipeline& pipeline, const HandModel& model, can::CanBus& bus,
+                     FrameSource& source, LoopClock& clock, std::span<can::TxQueue::Entry> tx_storage) {
+  initialized_ = false;
+  if (cfg.stale_us <= 0 || cfg.status_period_us <= 0 || cfg.frame_period_us <= 0 || cfg.stall_us <= 0) {
+    return InvalidArgument("run loop: stale, status, frame and stall periods must be positive");
+  }
+  if (cfg.max_rx_per_tick <= 0) return InvalidArgument("run loop: max_rx_per_tick must be positive");
+  if (cfg.service_request_id > can::kMaxStandardId) {
+    return InvalidArgument("run loop: service request id 0x%X is not an 11-bit id", cfg.service_request_id);
+  }
+  GW_RETURN_IF_ERROR(joints_.Configure(cfg.plan, cfg.joints, model));
+  GW_RETURN_IF_ERROR(tx_.Init(tx_storage, cfg.plan));
+  cfg_ = cfg;
+  pipeline_ = &pipeline;
+  bus_ = &bus;
+  source_ = &source;
+  clock_ = &clock;
+  event_seq_ = can::E2eSender();
+  status_seq_ = can::E2eSender();
+  measurement_seq_ = can::E2eSender();
+  state_ = can::ModuleState::kStarting;
+  counters_ = RunCounters{};
+  start_us_ = clock.NowUs();
+  last_frame_us_ = start_us_;
+  // The first heartbeat goes out on the first Tick: a listener learns at once that we are up.
+  next_status_us_ = start_us_;
+  frame_times_n_ = 0;
+  frame_times_head_ = 0;
+  window_stale_ = false;
+  window_overload_ = false;
+  can_at_status_ = CanErrorSnapshot();
+  skipped_at_status_ = source.skipped();
+  errors_seen_ = 0;
+  initialized_ = true;
+  return Status::Ok();
+}
+
+RunLoop::BusErrorSnapshot RunLoop::CanErrorSnapshot() const {
+  BusErrorSnapshot s;
+  if (bus_ != nullptr) {
+    const can::BusCounters& c = bus_->counters();
+    s.bus = c.error_frames + c.bus_off + c.error_passive + c.error_warning + c.rx_overflow + c.rx_dropped +
+            c.tx_dropped;
+  }
+  s.tx = counters_.tx_refused + counters_.tx_errors + tx_.dropped();
+  s.rx = counters_.rx_failures + counters_.rx_error_frames;
+  return s;
+}
+
+Status RunLoop::Tick() {
+  if (!initialized_) return FailedPrecondition("run loop: Init first");
+  ++counters_.ticks;
+  const std::int64_t now = clock_->NowUs();
+  DrainRx(now);
+
+  SensorFrame frame;
+  bool got = false;
+  if (!source_->AtEnd()) {
+    const Status s = source_->Next(now, frame, got);
+    if (!s.ok()) return s;
+  }
+  if (got) GW_RETURN_IF_ERROR(HandleFrame(frame, now));
+
+  if (service_ != nullptr) {
+    service_->SetState(state_);
+    service_->Tick(now);
+    // At most one queue's worth per Tick, so a chatty endpoint cannot starve the loop.
+    can::CanFrame f;
+    for (std::size_t i = 0; i < tx_.capacity() && service_->PopTx(f, now); ++i) Queue(f, now);
+  }
+
+  if (now >= next_status_us_) {
+    SendStatus(now);
+    next_status_us_ += cfg_.status_period_us;
+    if (next_status_us_ <= now) {
+      // The loop was away for more than a period: count the slots, then keep the phase of now.
+      const std::int64_t missed = (now - next_status_us_) / cfg_.status_period_us + 1;
+      counters_.status_slots_missed += static_cast<std::uint64_t>(missed);
+      next_status_us_ += missed * cfg_.status_period_us;
+    }
+  }
+  FlushTx(now);
+  return Status::Ok();
+}
+
+void RunLoop::DrainRx(std::int64_t now_us) {
+  for (int i = 0; i < cfg_.max_rx_per_tick; ++i) {
+    can::BusFrame bf;
+    bool got = false;
+    const Status s = bus_->Receive(bf, got);
+    if (!s.ok()) {
+      ++counters_.rx_failures;
+      // kDataLoss (a malformed log line) is skipped by the bus; anything else: try next Tick.
+      if (s.code() == StatusCode::kDataLoss) continue;
+      return;
+    }
+    if (!got) return;
+    ++counters_.rx_frames;
+    if (bf.error) {
+      ++counters_.rx_error_frames;
+      continue;
+    }
+    if (!bf.IsClassicData()) {
+      ++counters_.rx_not_classic;
+      continue;
+    }
+    const can::CanFrame f = bf.ToClassic();
+    if (!f.extended && f.id == cfg_.service_request_id) {
+      if (service_ == nullptr) {
+        ++counters_.service_unrouted;
+        continue;
+      }
+      ++counters_.service_frames;
+      if (!service_->OnFrame(f, now_us).ok()) ++counters_.service_errors;
+      continue;
+    }
+    // The joint sample's age counts from when this loop saw it (the loop clock), not from the
+    // bus's timestamp, which may be on another clock (kernel, log file).
+    can::Received r;
+    (void)joints_.Receive(f, now_us, r);  // rejections are counted by the track / receiver
+  }
+}
+
+Status RunLoop::HandleFrame(const SensorFrame& f, std::int64_t now_us) {
+  ++counters_.frames;
+  last_frame_us_ = now_us;
+  frame_times_[frame_times_head_] = now_us;
+  frame_times_head_ = (frame_times_head_ + 1) % kFpsWindow;
+  if (frame_times_n_ < kFpsWindow) ++frame_times_n_;
+
+  RunFrame rf;
+  rf.frame = &f;
+  rf.joint_age_us = joints_.Age(now_us);
+  if (service_ != nullptr && service_->maintenance()) {
+    ++counters_.maintenance_frames;
+    if (observer_ != nullptr) observer_->OnFrame(rf);
+    return Status::Ok();
+  }
+  if (rf.joint_age_us > cfg_.stale_us) {
+    // No events from stale kinematics: the frame is not shown to the monitor at all.
+    ++counters_.stale_frames;
+    window_stale_ = true;
+    if (observer_ != nullptr) observer_->OnFrame(rf);
+    return Status::Ok();
+  }
+  const std::int64_t t0 = clock_->NowUs();
+  const Status s = pipeline_->Process(FrameInput{f.index, f.depth, f.rgb, joints_.joints()}, out_);
+  const std::int64_t t1 = clock_->NowUs();
+  if (!s.ok()) return Status(s.code(), "frame %u: %s", f.index, s.message());
+  ++counters_.processed;
+  if (t1 - t0 > cfg_.frame_period_us) {
+    ++counters_.overload_frames;
+    window_overload_ = true;
+  }
+  state_ = out_.in_contact ? can::ModuleState::kSupervising : can::ModuleState::kIdle;
+
+  can::MeasurementMessage m = can::ToMeasurementMessage(out_.measurements);
+  m.deformation_level = std::clamp(m.deformation_level, 0.0f, 1.0f);
+  can::CanFrame cf;
+  if (can::EncodeMeasurement(m, measurement_seq_.Next(), cfg_.plan.measurement, cf).ok()) {
+    ++counters_.measurements;
+    Queue(cf, now_us);
+  } else {
+    ++counters_.encode_errors;
+  }
+  for (const GraspEvent& e : out_.events) {
+    if (can::EncodeEvent(e, event_seq_.Next(), cfg_.plan.event, cf).ok()) {
+      ++counters_.events;
+      Queue(cf, now_us);
+    } else {
+      ++counters_.encode_errors;
+    }
+  }
+  rf.processed = true;
+  rf.out = &out_;
+  if (observer_ != nullptr) observer_->OnFrame(rf);
+  return Status::Ok();
+}
+
+void RunLoop::Queue(const can::CanFrame& f, std::int64_t now_us) {
+  // A refusal or an eviction is counted by the queue (per class); nothing else to do here.
+  if (tx_.Push(f).ok() && observer_ != nullptr) observer_->OnQueued(f, now_us);
+}
+
+std::uint8_t RunLoop::ErrorBits(std::int64_t now_us) const {
+  std::uint8_t bits = 0;
+  if (now_us - last_frame_us_ > cfg_.stall_us) bits |= can::kErrorSensorStalled;
+  if (window_stale_ || joints_.Age(now_us) > cfg_.stale_us) bits |= can::kErrorJointsStale;
+  const BusErrorSnapshot c = CanErrorSnapshot();
+  if (c.bus != can_at_status_.bus || c.tx != can_at_status_.tx || c.rx != can_at_status_.rx) bits |= can::kErrorCan;
+  if (window_overload_ || source_->skipped() != skipped_at_status_) bits |= can::kErrorOverload;
+  return bits;
+}
+
+float RunLoop::fps(std::int64_t now_us) const {
+  if (frame_times_n_ < 2 || now_us - last_frame_us_ > cfg_.stall_us) return 0.0f;
+  const int newest = (frame_times_head_ + kFpsWindow - 1) % kFpsWindow;
+  const int oldest = (frame_times_head_ + kFpsWindow - frame_times_n_) % kFpsWindow;
+  const std::int64_t span = frame_times_[newest] - frame_times_[oldest];
+  if (span <= 0) return 0.0f;
+  return static_cast<float>(static_cast<double>(frame_times_n_ - 1) * 1e6 / static_cast<double>(span));
+}
+
+void RunLoop::SendStatus(std::int64_t now_us) {
+  can::StatusMessage msg;
+  msg.state = state_;
+  msg.fps = std::clamp(fps(now_us), 0.0f, 655.35f);
+  msg.errors = ErrorBits(now_us);
+  const std::int64_t up = (now_us - start_us_) / 1'000'000;
+  msg.uptime_s = static_cast<std::uint32_t>(std::clamp<std::int64_t>(up, 0, can::kMaxUptime));
+  can::CanFrame cf;
+  if (can::EncodeStatus(msg, status_seq_.Next(), cfg_.plan.status, cf).ok()) {
+    ++counters_.status_frames;
+    Queue(cf, now_us);
+  } else {
+    ++counters_.encode_errors;
+  }
+  errors_seen_ = static_cast<std::uint8_t>(errors_seen_ | msg.errors);
+  window_stale_ = false;
+  window_overload_ = false;
+  can_at_status_ = CanErrorSnapshot();
+  skipped_at_status_ = source_->skipped();
+}
+
+void RunLoop::FlushTx(std::int64_t now_us) {
+  while (const can::CanFrame* f = tx_.Front()) {
+    const Status s = bus_->Send(can::BusFrame::FromClassic(*f, now_us));
+    if (s.code() == StatusCode::kUnavailable) {
+      ++counters_.tx_refused;  // kept at the head of the queue: retried next Tick
+      return;
+    }
+    if (s.ok()) {
+      ++counters_.tx_sent;
+      if (observer_ != nullptr) observer_->OnSent(*f, now_us);
+    } else {
+      ++counters_.tx_errors;
+    }
+    tx_.Pop();
+  }
+}
+
+std::int64_t RunLoop::NextDueUs() const {
+  return std::min(source_->NextDueUs(), next_status_us_);
+}
+
+}  // namespace gw::cli

@@ -1,0 +1,259 @@
+#pragma once
+/// \file
+/// RunLoop: what the board runs (`graspwatch run`). One CanBus carries the kinematics in and
+/// the module's frames out; a FrameSource delivers depth (+ colour) frames:
+///
+///   bus RX ─▶ JointTrack (GW_JOINTS or Allegro FINGER_POSE; latest sample + receive time)
+///          └▶ service request id ─▶ ServicePort (optional)
+///   FrameSource ─▶ joint age <= stale_us ? ─▶ Pipeline ─▶ GW_MEASUREMENT, GW_EVENT ─┐
+///                 └ else: counted, not processed (no events from stale kinematics) │
+///   every status_period_us: GW_STATUS (state, fps, error bits, uptime) ───────────────┤
+///   ServicePort::PopTx ───────────────────────────────────────────────────────────────┤
+///                                                            TxQueue (priority) ─▶ bus.Send
+///
+/// Status error bits (protocol/status_frame.h), each about the time since the previous status:
+///  - kErrorSensorStalled: no depth frame for stall_us (500 ms) (also before the first frame);
+///  - kErrorJointsStale: the latest joint sample is older than stale_us (or none yet), or a
+///    frame was skipped as stale in the window;
+///  - kErrorCan: the bus's error counters (error frames, bus-off, error passive/warning,
+///    overflow, rx/tx dropped) grew, a Receive failed, Send refused a frame or the TX queue
+///    dropped one;
+///  - kErrorOverload: a frame took longer than frame_period_us to process (loop clock), or the
+///    source skipped frames that came due while the loop was busy.
+/// A Send refused with kUnavailable leaves the frame queued (retried next Tick; the queue's
+/// capacity bounds what waits, its evictions and rejections are the drop counts); any other
+/// Send error removes the frame and counts it in tx_errors.
+/// Time comes only from the injected LoopClock, so tests are deterministic.
+/// Memory: the TX queue on the caller's span, the pipeline's arena (the caller's); the loop
+/// itself allocates nothing after Init (checked in run_loop_test with core/alloc_counter.h).
+/// Tick is O(RX frames drained + one pipeline frame + TX queue capacity^2).
+
+#include <cstdint>
+#include <limits>
+#include <span>
+
+#include "app/pipeline.h"
+#include "cli/joint_track.h"
+#include "can/can_bus.h"
+#include "protocol/status_frame.h"
+#include "protocol/tx_queue.h"
+
+namespace gw::cli {
+
+inline constexpr std::int64_t kNeverUs = std::numeric_limits<std::int64_t>::max();
+
+/// Microseconds on one monotonic time line (real or simulated).
+class LoopClock {
+ public:
+  virtual ~LoopClock() = default;
+  [[nodiscard]] virtual std::int64_t NowUs() = 0;
+};
+
+/// std::chrono::steady_clock.
+class SteadyLoopClock final : public LoopClock {
+ public:
+  [[nodiscard]] std::int64_t NowUs() override;
+};
+
+/// A clock the caller sets; optionally it moves on by `advance_per_read` at every read (a
+/// test's way to make work take time).
+class ManualLoopClock final : public LoopClock {
+ public:
+  [[nodiscard]] std::int64_t NowUs() override {
+    const std::int64_t t = now_;
+    now_ += advance_per_read_;
+    return t;
+  }
+  void Set(std::int64_t t_us) { now_ = t_us; }
+  void Advance(std::int64_t dt_us) { now_ += dt_us; }
+  void set_advance_per_read(std::int64_t dt_us) { advance_per_read_ = dt_us; }
+  [[nodiscard]] std::int64_t now() const { return now_; }
+
+ private:
+  std::int64_t now_ = 0;
+  std::int64_t advance_per_read_ = 0;
+};
+
+/// One depth (+ colour) frame as a source delivers it.
+struct SensorFrame {
+  std::uint32_t index = 0;
+  std::int64_t t_us = 0;                 ///< capture time on the loop clock
+  std::span<const std::uint16_t> depth;  ///< valid until the source's next Next()
+  std::span<const std::uint8_t> rgb;     ///< empty: no colour
+};
+
+/// The sensor side: the simulator, a recorded session, a camera.
+class FrameSource {
+ public:
+  virtual ~FrameSource() = default;
+  /// OK + got: the newest frame captured at or before now_us (older ones not yet taken are
+  /// skipped and counted in skipped()). OK + !got: none due. Errors: the source's (fatal).
+  [[nodiscard]] virtual Status Next(std::int64_t now_us, SensorFrame& out, bool& got) = 0;
+  /// No frame will ever come again.
+  [[nodiscard]] virtual bool AtEnd() const = 0;
+  /// When the next frame is due (kNeverUs: unknown or at the end), for a simulated clock.
+  [[nodiscard]] virtual std::int64_t NextDueUs() const { return kNeverUs; }
+  /// Frames passed over because a newer one was due when Next was called.
+  [[nodiscard]] virtual std::uint64_t skipped() const { return 0; }
+};
+
+/// The seam for the service channel (protocol/service_endpoint.h): request frames go to
+/// OnFrame, responses come back through PopTx into the TX queue. Implementations must not
+/// allocate per frame.
+class ServicePort {
+ public:
+  virtual ~ServicePort() = default;
+  /// One request frame (id RunLoopConfig::service_request_id). Errors are counted, not fatal.
+  [[nodiscard]] virtual Status OnFrame(const can::CanFrame& frame, std::int64_t now_us) = 0;
+  virtual void Tick(std::int64_t now_us) = 0;
+  /// Next response frame, false when none.
+  virtual bool PopTx(can::CanFrame& out, std::int64_t now_us) = 0;
+  /// The module state the loop reports (kMaintenance may come from the service side: state()).
+  virtual void SetState(can::ModuleState state) = 0;
+  /// True while the service side holds the module in maintenance (frames not processed).
+  [[nodiscard]] virtual bool maintenance() const { return false; }
+};
+
+/// Adapts any class with the ServiceEndpoint member functions to ServicePort.
+template <typename Endpoint>
+class ServiceEndpointPort final : public ServicePort {
+ public:
+  explicit ServiceEndpointPort(Endpoint& e) : e_(e) {}
+  [[nodiscard]] Status OnFrame(const can::CanFrame& f, std::int64_t now_us) override { return e_.OnFrame(f, now_us); }
+  void Tick(std::int64_t now_us) override { e_.Tick(now_us); }
+  bool PopTx(can::CanFrame& out, std::int64_t now_us) override { return e_.PopTx(out, now_us); }
+  void SetState(can::ModuleState s) override { e_.set_state(s); }
+
+ private:
+  Endpoint& e_;
+};
+
+struct RunLoopConfig {
+  can::CanIdPlan plan;
+  JointInput joints = JointInput::kGeneric;
+  std::int64_t stale_us = 50'000;          ///< joint sample older than this: stale
+  std::int64_t status_period_us = 100'000; ///< GW_STATUS every 100 ms (>= 10 Hz)
+  std::int64_t frame_period_us = 33'333;   ///< processing longer than this: overload
+  std::int64_t stall_us = 500'000;         ///< no depth frame for this long: sensor stalled
+  std::uint32_t service_request_id = 0x7A0;
+  int max_rx_per_tick = 256;               ///< frames drained per Tick (the rest wait)
+};
+
+struct RunCounters {
+  std::uint64_t ticks = 0;
+  std::uint64_t frames = 0;          ///< taken from the source
+  std::uint64_t processed = 0;       ///< fed to the pipeline
+  std::uint64_t stale_frames = 0;    ///< not fed: joints older than stale_us (or none yet)
+  std::uint64_t maintenance_frames = 0;  ///< not fed: the service side holds maintenance
+  std::uint64_t overload_frames = 0; ///< processed slower than frame_period_us
+  std::uint64_t events = 0;          ///< events queued
+  std::uint64_t measurements = 0;    ///< measurements queued
+  std::uint64_t status_frames = 0;   ///< status frames queued
+  std::uint64_t status_slots_missed = 0;  ///< status periods that passed without a Tick
+  std::uint64_t encode_errors = 0;   ///< a pipeline value the codec refused
+  std::uint64_t tx_sent = 0;         ///< frames Send accepted
+  std::uint64_t tx_refused = 0;      ///< Send said kUnavailable (frame kept, retried)
+  std::uint64_t tx_errors = 0;       ///< Send failed otherwise (frame removed)
+  std::uint64_t rx_frames = 0;       ///< frames Receive delivered
+  std::uint64_t rx_error_frames = 0; ///< of them, bus error frames
+  std::uint64_t rx_not_classic = 0;  ///< of them, FD / RTR frames (not ours; ignored)
+  std::uint64_t rx_failures = 0;     ///< Receive returned an error
+  std::uint64_t service_frames = 0;  ///< frames to the service port
+  std::uint64_t service_errors = 0;  ///< OnFrame errors
+  std::uint64_t service_unrouted = 0;///< service requests with no port attached
+};
+
+/// What the observer sees for each depth frame.
+struct RunFrame {
+  const SensorFrame* frame = nullptr;
+  std::int64_t joint_age_us = kNeverUs;
+  bool processed = false;              ///< false: skipped (stale joints / maintenance)
+  const FrameOutput* out = nullptr;    ///< when processed
+};
+
+class RunObserver {
+ public:
+  virtual ~RunObserver() = default;
+  virtual void OnFrame(const RunFrame& f) = 0;
+  /// Every frame the loop queued, when it queued it.
+  virtual void OnQueued(const can::CanFrame& f, std::int64_t now_us) { (void)f, (void)now_us; }
+  /// Every frame Send accepted.
+  virtual void OnSent(const can::CanFrame& f, std::int64_t now_us) { (void)f, (void)now_us; }
+};
+
+class RunLoop {
+ public:
+  /// Binds everything (all must outlive the loop) and configures the joint input for `model`
+  /// (the pipeline's). Errors: kInvalidArgument for a non-positive period/timeout, empty TX
+  /// storage, the plan, or the model vs the joint input (JointTrack::Configure).
+  [[nodiscard]] Status Init(const RunLoopConfig& cfg, Pipeline& pipeline, const HandModel& model,
+                            can::CanBus& bus, FrameSource& source, LoopClock& clock,
+                            std::span<can::TxQueue::Entry> tx_storage);
+  /// Attach (or detach with nullptr) the service channel.
+  void set_service(ServicePort* port) { service_ = port; }
+  void set_observer(RunObserver* observer) { observer_ = observer; }
+
+  /// One iteration: drain the bus, take at most one due frame (process it if the joints are
+  /// fresh), service channel, status if due, send what the bus takes. Errors (fatal): the
+  /// source's and the pipeline's (kInvalidArgument: the frame does not match the config),
+  /// naming the frame. Everything else is counted.
+  [[nodiscard]] Status Tick();
+
+  /// The source is at its end and the TX queue is empty.
+  [[nodiscard]] bool done() const { return source_->AtEnd() && tx_.empty(); }
+  /// The earliest time something is due (next frame or status), for a simulated clock.
+  [[nodiscard]] std::int64_t NextDueUs() const;
+
+  /// The error bits as of now_us (what a status sent now would carry).
+  [[nodiscard]] std::uint8_t ErrorBits(std::int64_t now_us) const;
+  [[nodiscard]] can::ModuleState state() const { return state_; }
+  /// Depth frames per second taken from the source over (up to) the last 16 frames.
+  [[nodiscard]] float fps(std::int64_t now_us) const;
+  [[nodiscard]] const RunCounters& counters() const { return counters_; }
+  [[nodiscard]] const can::TxQueue& tx() const { return tx_; }
+  [[nodiscard]] const JointTrack& joints() const { return joints_; }
+  /// Error bits of every status sent so far, OR-ed.
+  [[nodiscard]] std::uint8_t errors_seen() const { return errors_seen_; }
+
+ private:
+  struct BusErrorSnapshot {
+    std::uint64_t bus = 0, tx = 0, rx = 0;
+  };
+  void DrainRx(std::int64_t now_us);
+  Status HandleFrame(const SensorFrame& f, std::int64_t now_us);
+  void Queue(const can::CanFrame& f, std::int64_t now_us);
+  void SendStatus(std::int64_t now_us);
+  void FlushTx(std::int64_t now_us);
+  BusErrorSnapshot CanErrorSnapshot() const;
+
+  static constexpr int kFpsWindow = 16;
+
+  RunLoopConfig cfg_;
+  Pipeline* pipeline_ = nullptr;
+  can::CanBus* bus_ = nullptr;
+  FrameSource* source_ = nullptr;
+  LoopClock* clock_ = nullptr;
+  ServicePort* service_ = nullptr;
+  RunObserver* observer_ = nullptr;
+  JointTrack joints_;
+  can::TxQueue tx_;
+  can::E2eSender event_seq_, status_seq_, measurement_seq_;
+  FrameOutput out_;
+  can::ModuleState state_ = can::ModuleState::kStarting;
+  RunCounters counters_;
+  std::int64_t start_us_ = 0;
+  std::int64_t last_frame_us_ = 0;
+  std::int64_t next_status_us_ = 0;
+  std::int64_t frame_times_[kFpsWindow] = {};
+  int frame_times_n_ = 0;
+  int frame_times_head_ = 0;
+  // Window since the previous status.
+  bool window_stale_ = false;
+  bool window_overload_ = false;
+  BusErrorSnapshot can_at_status_;
+  std::uint64_t skipped_at_status_ = 0;
+  std::uint8_t errors_seen_ = 0;
+  bool initialized_ = false;
+};
+
+}  // namespace gw::cli

@@ -1,0 +1,630 @@
+// RunLoop end to end on a simulated hand and sensor, with an in-test bus whose sends can be
+// refused: events out decodable by FrameReceiver and equal to the pipeline's, stale joints ->
+// status flag and no events, a full bus -> drop counts, the heartbeat rate, sensor stall,
+// overload, CAN errors, the service seam, and no allocation per frame.
+#include "cli/run_loop.h"
+
+#include <doctest/doctest.h>
+
+#include <Eigen/Core>
+#include <array>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <memory>
+#include <vector>
+
+#include "cli/frame_sources.h"
+#include "cli/pipeline_host.h"
+#include "cli/sim_source.h"
+#include "can/loopback_bus.h"
+#include "core/alloc_counter.h"
+#include "protocol/event_frame.h"
+#include "protocol/joint_frames.h"
+
+namespace gw::cli {
+namespace {
+
+// The bus: a LoopbackPair; the loop owns end a, the test (the hand, a listener) end b.
+struct Bus {
+  explicit Bus(std::size_t capacity = 4096) : pair(capacity, false) {}
+  can::LoopbackPair pair;
+  can::LoopbackBus& loop() { return pair.a(); }
+  can::LoopbackBus& peer() { return pair.b(); }
+  // Everything the loop sent that the peer has not read yet.
+  std::vector<can::BusFrame> Drain() {
+    std::vector<can::BusFrame> v;
+    can::BusFrame f;
+    bool got = true;
+    while (peer().Receive(f, got).ok() && got) v.push_back(f);
+    return v;
+  }
+};
+
+// Repeats one rendered frame at 30 Hz from t0 (no allocation); `stop` frames at most.
+class RepeatSource final : public FrameSource {
+ public:
+  RepeatSource(std::span<const std::uint16_t> depth, std::int64_t t0, int stop) : depth_(depth), t0_(t0), stop_(stop) {}
+  Status Next(std::int64_t now_us, SensorFrame& out, bool& got) override {
+    got = next_ < stop_ && Due(next_) <= now_us;
+    if (!got) return Status::Ok();
+    out.index = static_cast<std::uint32_t>(next_);
+    out.t_us = Due(next_);
+    out.depth = depth_;
+    out.rgb = {};
+    ++next_;
+    return Status::Ok();
+  }
+  bool AtEnd() const override { return next_ >= stop_; }
+  std::int64_t NextDueUs() const override { return AtEnd() ? kNeverUs : Due(next_); }
+  std::int64_t Due(int i) const { return t0_ + static_cast<std::int64_t>(i) * 33'333; }
+  void set_stop(int stop) { stop_ = stop; }
+
+ private:
+  std::span<const std::uint16_t> depth_;
+  std::int64_t t0_;
+  int stop_;
+  int next_ = 0;
+};
+
+// The simulated world: sequence, matching pipeline, frame 0 rendered.
+struct World {
+  sim::SequenceGenerator gen;
+  std::unique_ptr<PipelineHost> host;
+  sim::SequenceFrame frame0;
+  explicit World(int frames = 40, const char* object = "sponge", std::uint32_t seed = 3) {
+    Result<DeploymentConfig> base = LoadDeployment("");
+    REQUIRE(base.ok());
+    SimOptions opt;
+    opt.object = object;
+    opt.frames = frames;
+    opt.seed = seed;
+    DeploymentConfig cfg;
+    REQUIRE(MakeSimulation(opt, *base, gen, cfg).ok());
+    Result<std::unique_ptr<PipelineHost>> h = PipelineHost::Create(cfg);
+    REQUIRE(h.ok());
+    host = std::move(*h);
+    REQUIRE(gen.Render(0, frame0).ok());
+  }
+  const HandModel& model() const { return host->model(); }
+};
+
+struct DecodedOut {
+  std::vector<can::EventMessage> events;
+  std::vector<std::pair<std::int64_t, can::StatusMessage>> status;
+  int measurements = 0;
+  int errors = 0;
+};
+
+DecodedOut Decode(const std::vector<can::BusFrame>& frames) {
+  can::FrameReceiver rx;
+  REQUIRE(rx.Configure(can::CanIdPlan{}, 0).ok());
+  DecodedOut d;
+  for (const can::BusFrame& b : frames) {
+    can::Received r;
+    if (!rx.Receive(b.ToClassic(), r).ok()) {
+      ++d.errors;
+      continue;
+    }
+    if (r.kind == can::FrameKind::kEvent) d.events.push_back(r.event);
+    if (r.kind == can::FrameKind::kStatus) d.status.emplace_back(b.t_us, r.status);
+    if (r.kind == can::FrameKind::kMeasurement) ++d.measurements;
+  }
+  return d;
+}
+
+struct Recorder final : RunObserver {
+  std::vector<GraspEvent> events;
+  int processed = 0, skipped = 0;
+  void OnFrame(const RunFrame& f) override {
+    if (!f.processed) {
+      ++skipped;
+      return;
+    }
+    ++processed;
+    for (const GraspEvent& e : f.out->events) events.push_back(e);
+  }
+};
+
+// Receives from one loopback end (the hand's pair), sends into another (the listener's).
+class SplitBus final : public can::CanBus {
+ public:
+  SplitBus(can::CanBus& rx, can::CanBus& tx) : rx_(rx), tx_(tx) {}
+  Status Receive(can::BusFrame& out, bool& got) override { return rx_.Receive(out, got); }
+  Status Send(const can::BusFrame& f) override { return tx_.Send(f); }
+  const can::BusCounters& counters() const override { return tx_.counters(); }
+  const char* name() const override { return "split"; }
+
+ private:
+  can::CanBus& rx_;
+  can::CanBus& tx_;
+};
+
+// One step of a simulated clock: to the next thing due (frame, status, hand sample), capped at
+// `max_step`; the hand publishes what is due, then the loop ticks.
+void Step(RunLoop& loop, ManualLoopClock& clock, ScheduledFrames* hand, can::CanBus& peer,
+          std::int64_t max_step = 1'000'000) {
+  std::int64_t t = loop.NextDueUs();
+  if (hand != nullptr) t = std::min(t, hand->NextDueUs());
+  t = std::min(t, clock.now() + max_step);
+  if (t > clock.now()) clock.Set(t);
+  if (hand != nullptr) hand->Publish(clock.now(), peer);
+  REQUIRE(loop.Tick().ok());
+}
+
+// Frame i's joints at frame i's time, for frames [0, n).
+ScheduledFrames SimHand(const World& w, std::span<const float> q_fixed, int n, std::int64_t t0,
+                        JointInput input = JointInput::kGeneric) {
+  ScheduledFrames hand;
+  for (int i = 0; i < n; ++i) {
+    const std::span<const float> q = q_fixed.empty() ? w.gen.joints(i) : q_fixed;
+    REQUIRE(ScheduleJointSample(q, static_cast<std::uint8_t>(i), t0 + static_cast<std::int64_t>(i) * 33'333, input,
+                                can::CanIdPlan{}, w.model(), hand)
+                .ok());
+  }
+  hand.Finish();
+  return hand;
+}
+
+}  // namespace
+
+TEST_CASE("run_loop: simulated grasp -> GW_EVENT frames decodable and equal to the pipeline's events") {
+  World w(140, "sponge", 7);
+  Bus bus;
+  ManualLoopClock clock;
+  clock.Set(5'000'000);
+  const std::int64_t t0 = clock.now();
+  SimFrameSource source(w.gen, t0);
+  ScheduledFrames hand;
+  for (int i = 0; i < source.frames(); ++i) {
+    REQUIRE(ScheduleJointSample(w.gen.joints(i), static_cast<std::uint8_t>(i), source.DueUs(i), JointInput::kGeneric,
+                                can::CanIdPlan{}, w.model(), hand)
+                .ok());
+  }
+  hand.Finish();
+  RunLoop loop;
+  std::vector<can::TxQueue::Entry> tx(32);
+  REQUIRE(loop.Init(RunLoopConfig{}, w.host->pipeline(), w.model(), bus.loop(), source, clock, tx).ok());
+  Recorder rec;
+  loop.set_observer(&rec);
+  std::vector<can::BusFrame> out;
+  while (!loop.done()) {
+    Step(loop, clock, &hand, bus.peer());
+    for (const can::BusFrame& f : bus.Drain()) out.push_back(f);
+  }
+  const DecodedOut d = Decode(out);
+  CHECK(d.errors == 0);
+  CHECK(loop.counters().processed == 140);
+  CHECK(loop.counters().stale_frames == 0);
+  CHECK(d.measurements == 140);
+  REQUIRE(!rec.events.empty());
+  bool deformed = false;
+  REQUIRE(d.events.size() == rec.events.size());
+  for (std::size_t i = 0; i < d.events.size(); ++i) {
+    const GraspEvent& a = d.events[i].event;
+    const GraspEvent& b = rec.events[i];
+    CHECK(a.kind == b.kind);
+    CHECK(a.frame == (b.frame & can::kEventFrameMask));
+    CHECK(std::abs(a.deformation_level - std::clamp(b.deformation_level, 0.0f, 1.0f)) <= 0.5 * can::kLevelUnit + 1e-6);
+    CHECK(std::abs(a.intersection_level - std::clamp(b.intersection_level, 0.0f, 1.0f)) <= 0.5 * can::kLevelUnit + 1e-6);
+    CHECK(d.events[i].e2e.lost_before == 0);
+    deformed |= a.kind == EventKind::kDeformed;
+  }
+  CHECK(deformed);
+  // Heartbeat: one every 100 ms from the start, none lost; joints never stale once flowing.
+  const std::int64_t duration = clock.now() - t0;
+  CHECK(d.status.size() == static_cast<std::size_t>(duration / 100'000 + 1));
+  for (std::size_t i = 1; i < d.status.size(); ++i) {
+    CHECK(d.status[i].first - d.status[i - 1].first == 100'000);
+    CHECK((d.status[i].second.errors & can::kErrorJointsStale) == 0);
+    CHECK((d.status[i].second.errors & can::kErrorSensorStalled) == 0);
+    CHECK(std::abs(d.status[i].second.fps - 30.0f) < 0.02f);
+  }
+  CHECK(loop.tx().dropped() == 0);
+}
+
+TEST_CASE("run_loop: joints stop -> stale flag in the status, frames not processed, no frames out of them") {
+  World w;
+  Bus bus;
+  ManualLoopClock clock;
+  const std::int64_t t0 = 1'000'000;
+  clock.Set(t0);
+  RepeatSource source(w.frame0.image.depth, t0, 45);
+  ScheduledFrames hand = SimHand(w, w.gen.joints(0), 15, t0);  // samples with frames 0..14
+  RunLoop loop;
+  std::vector<can::TxQueue::Entry> tx(32);
+  RunLoopConfig cfg;
+  REQUIRE(loop.Init(cfg, w.host->pipeline(), w.model(), bus.loop(), source, clock, tx).ok());
+  Recorder rec;
+  loop.set_observer(&rec);
+  std::vector<can::BusFrame> out;
+  while (!loop.done()) {
+    Step(loop, clock, &hand, bus.peer());
+    for (const can::BusFrame& f : bus.Drain()) out.push_back(f);
+  }
+  // Frame 15 comes 33 ms after the last sample (fresh), frame 16 66 ms after (stale).
+  CHECK(loop.counters().processed == 16);
+  CHECK(loop.counters().stale_frames == 45 - 16);
+  CHECK(rec.processed == 16);
+  CHECK(rec.skipped == 45 - 16);
+  const DecodedOut d = Decode(out);
+  CHECK(d.measurements == 16);
+  CHECK(d.events.empty());
+  const std::int64_t last_sample = t0 + 14 * 33'333;
+  for (const can::BusFrame& f : out) {
+    if (f.id == can::CanIdPlan{}.measurement || f.id == can::CanIdPlan{}.event) CHECK(f.t_us <= t0 + 15 * 33'333);
+  }
+  int stale_status = 0;
+  for (const auto& [t, st] : d.status) {
+    const bool stale = (st.errors & can::kErrorJointsStale) != 0;
+    if (t <= last_sample + cfg.stale_us) CHECK_FALSE(stale);
+    else if (t > last_sample + cfg.stale_us) CHECK(stale);
+    stale_status += stale;
+  }
+  CHECK(stale_status == 9);  // 0.6 .. 1.4 s
+  CHECK((loop.ErrorBits(clock.now()) & can::kErrorJointsStale) != 0);
+  // The hand comes back: fresh again from the next sample on.
+  ScheduledFrames back = SimHand(w, w.gen.joints(0), 1, clock.now() + 1000);
+  source.set_stop(60);
+  for (int i = 0; i < 10; ++i) Step(loop, clock, &back, bus.peer());
+  CHECK(loop.counters().processed > 16);
+}
+
+TEST_CASE("run_loop: a bus that takes nothing -> refusals, bounded queue, drops counted by class, status first") {
+  World w;
+  Bus hand_bus;   // the hand's frames in
+  Bus listen(4);  // the loop's frames out: the listener's queue holds 4; it stops reading a while
+  SplitBus split(hand_bus.loop(), listen.loop());
+  ManualLoopClock clock;
+  const std::int64_t t0 = 1'000'000;
+  clock.Set(t0);
+  RepeatSource source(w.frame0.image.depth, t0, 90);
+  ScheduledFrames hand = SimHand(w, w.gen.joints(0), 90, t0);
+  RunLoop loop;
+  std::vector<can::TxQueue::Entry> tx(6);
+  REQUIRE(loop.Init(RunLoopConfig{}, w.host->pipeline(), w.model(), split, source, clock, tx).ok());
+  std::vector<can::BusFrame> out;
+  // 0.0 - 1.0 s: the listener reads; 1.0 - 2.0 s: it does not; then it reads again.
+  while (!loop.done()) {
+    Step(loop, clock, &hand, hand_bus.peer());
+    const std::int64_t t = clock.now() - t0;
+    if (t < 1'000'000 || t >= 2'000'000)
+      for (const can::BusFrame& f : listen.Drain()) out.push_back(f);
+  }
+  for (int i = 0; i < 5; ++i) {
+    Step(loop, clock, nullptr, hand_bus.peer());
+    for (const can::BusFrame& f : listen.Drain()) out.push_back(f);
+  }
+  const RunCounters& c = loop.counters();
+  CHECK(c.tx_refused > 0);
+  CHECK(listen.loop().counters().tx_dropped == c.tx_refused);
+  CHECK(c.encode_errors == 0);
+  CHECK(c.tx_errors == 0);
+  CHECK(loop.tx().high_water() == 6);
+  const can::TxClassCounters& m = loop.tx().counters(can::TxClass::kMeasurement);
+  const can::TxClassCounters& s = loop.tx().counters(can::TxClass::kStatus);
+  CHECK(m.dropped() > 0);
+  // Measurements give way to the heartbeat: statuses evict them, none of the statuses is lost
+  // while measurements are queued.
+  CHECK(m.evicted > 0);
+  // Every frame accounted for: queued = sent + evicted (+ still queued, here none).
+  CHECK(loop.tx().empty());
+  CHECK(m.queued == m.sent + m.evicted);
+  CHECK(s.queued == s.sent + s.evicted);
+  CHECK(m.queued + m.rejected == c.processed);
+  CHECK(s.queued + s.rejected == c.status_frames);
+  CHECK(c.tx_sent == m.sent + s.sent);
+  const DecodedOut d = Decode(out);
+  CHECK(d.errors == 0);
+  CHECK(static_cast<std::uint64_t>(d.measurements) == m.sent);
+  CHECK(d.status.size() == s.sent);
+  // A status sent after the blockage reports the CAN problem; one a window later does not.
+  bool can_error = false;
+  for (const auto& [t, st] : d.status) {
+    if (t > t0 + 2'000'000 && t < t0 + 2'200'000) can_error |= (st.errors & can::kErrorCan) != 0;
+    if (t > t0 + 2'400'000) CHECK((st.errors & can::kErrorCan) == 0);
+  }
+  CHECK(can_error);
+}
+
+TEST_CASE("run_loop: heartbeat >= 10 Hz at any tick rate; sensor stall after 500 ms; uptime") {
+  World w;
+  Bus bus;
+  ManualLoopClock clock;
+  const std::int64_t t0 = 2'000'000;
+  clock.Set(t0);
+  RepeatSource source(w.frame0.image.depth, t0, 10);  // 10 frames, then the sensor stops
+  ScheduledFrames hand = SimHand(w, w.gen.joints(0), 200, t0);
+  RunLoop loop;
+  std::vector<can::TxQueue::Entry> tx(16);
+  REQUIRE(loop.Init(RunLoopConfig{}, w.host->pipeline(), w.model(), bus.loop(), source, clock, tx).ok());
+  std::vector<can::BusFrame> out;
+  for (int i = 0; i < 3000 / 7; ++i) {
+    clock.Advance(7'000);
+    hand.Publish(clock.now(), bus.peer());
+    REQUIRE(loop.Tick().ok());
+    for (const can::BusFrame& f : bus.Drain()) out.push_back(f);
+  }
+  const DecodedOut d = Decode(out);
+  const double seconds = static_cast<double>(clock.now() - t0) * 1e-6;
+  CHECK(static_cast<double>(d.status.size()) / seconds >= 10.0);
+  const std::int64_t last_frame = t0 + 9 * 33'333;  // at the tick on or after
+  for (std::size_t i = 0; i < d.status.size(); ++i) {
+    const auto& [t, st] = d.status[i];
+    if (i > 0) CHECK(t - d.status[i - 1].first <= 100'000 + 7'000);
+    const bool stalled = (st.errors & can::kErrorSensorStalled) != 0;
+    if (t <= last_frame + 500'000) CHECK_FALSE(stalled);
+    if (t > last_frame + 500'000 + 7'000) {
+      CHECK(stalled);
+      CHECK(st.fps == 0.0f);
+    }
+    CHECK(st.uptime_s == static_cast<std::uint32_t>((t - t0) / 1'000'000));
+  }
+}
+
+TEST_CASE("run_loop: processing slower than the frame period -> overload") {
+  World w;
+  Bus bus;
+  ManualLoopClock clock;
+  const std::int64_t t0 = 1'000'000;
+  clock.Set(t0);
+  RepeatSource source(w.frame0.image.depth, t0, 1000);
+  ScheduledFrames hand = SimHand(w, w.gen.joints(0), 1000, t0);
+  RunLoop loop;
+  std::vector<can::TxQueue::Entry> tx(16);
+  REQUIRE(loop.Init(RunLoopConfig{}, w.host->pipeline(), w.model(), bus.loop(), source, clock, tx).ok());
+  for (int i = 0; i < 20; ++i) Step(loop, clock, &hand, bus.peer());
+  CHECK(loop.counters().overload_frames == 0);
+  CHECK((loop.ErrorBits(clock.now()) & can::kErrorOverload) == 0);
+  clock.set_advance_per_read(40'000);  // every clock read moves 40 ms: Process "takes" 40 ms
+  const std::uint64_t before = loop.counters().processed;
+  for (int i = 0; i < 10; ++i) Step(loop, clock, &hand, bus.peer());
+  CHECK(loop.counters().processed > before);
+  CHECK(loop.counters().overload_frames == loop.counters().processed - before);
+  CHECK((loop.errors_seen() & can::kErrorOverload) != 0);
+}
+
+namespace {
+// Delegates to a loopback end, with error counters the test can raise.
+class ErrorBus final : public can::CanBus {
+ public:
+  explicit ErrorBus(can::CanBus& inner) : inner_(inner) {}
+  Status Receive(can::BusFrame& out, bool& got) override { return inner_.Receive(out, got); }
+  Status Send(const can::BusFrame& f) override { return inner_.Send(f); }
+  const can::BusCounters& counters() const override {
+    c_ = inner_.counters();
+    c_.error_frames += extra_errors;
+    c_.bus_off += extra_bus_off;
+    return c_;
+  }
+  const char* name() const override { return "error-bus"; }
+  std::uint64_t extra_errors = 0, extra_bus_off = 0;
+
+ private:
+  can::CanBus& inner_;
+  mutable can::BusCounters c_;
+};
+
+class EchoPort final : public ServicePort {
+ public:
+  Status OnFrame(const can::CanFrame& f, std::int64_t) override {
+    if (f.len == 0) return InvalidArgument("empty request");
+    pending_ = f;
+    pending_.id = 0x7A8;
+    has_ = true;
+    ++frames;
+    return Status::Ok();
+  }
+  void Tick(std::int64_t) override { ++ticks; }
+  bool PopTx(can::CanFrame& out, std::int64_t) override {
+    if (!has_) return false;
+    out = pending_;
+    has_ = false;
+    return true;
+  }
+  void SetState(can::ModuleState s) override { state = s; }
+  int frames = 0, ticks = 0;
+  can::ModuleState state = can::ModuleState::kFault;
+
+ private:
+  can::CanFrame pending_;
+  bool has_ = false;
+};
+}  // namespace
+
+TEST_CASE("run_loop: bus error counters -> kErrorCan for one status window") {
+  World w;
+  Bus bus;
+  ErrorBus ebus(bus.loop());
+  ManualLoopClock clock;
+  clock.Set(1'000'000);
+  RepeatSource source(w.frame0.image.depth, clock.now(), 0);
+  RunLoop loop;
+  std::vector<can::TxQueue::Entry> tx(8);
+  REQUIRE(loop.Init(RunLoopConfig{}, w.host->pipeline(), w.model(), ebus, source, clock, tx).ok());
+  for (int i = 0; i < 3; ++i) Step(loop, clock, nullptr, bus.peer());
+  CHECK((loop.ErrorBits(clock.now()) & can::kErrorCan) == 0);
+  ebus.extra_errors = 3;
+  CHECK((loop.ErrorBits(clock.now()) & can::kErrorCan) != 0);
+  Step(loop, clock, nullptr, bus.peer());  // this status carries it
+  std::vector<can::BusFrame> out = bus.Drain();
+  DecodedOut d = Decode(out);
+  REQUIRE(!d.status.empty());
+  CHECK((d.status.back().second.errors & can::kErrorCan) != 0);
+  Step(loop, clock, nullptr, bus.peer());  // the next does not
+  d = Decode(bus.Drain());
+  REQUIRE(!d.status.empty());
+  CHECK((d.status.back().second.errors & can::kErrorCan) == 0);
+  ebus.extra_bus_off = 1;
+  CHECK((loop.ErrorBits(clock.now()) & can::kErrorCan) != 0);
+}
+
+TEST_CASE("run_loop: service requests reach the port, its responses go out through the TX queue") {
+  World w;
+  Bus bus;
+  ManualLoopClock clock;
+  clock.Set(1'000'000);
+  RepeatSource source(w.frame0.image.depth, clock.now(), 0);
+  RunLoop loop;
+  std::vector<can::TxQueue::Entry> tx(8);
+  REQUIRE(loop.Init(RunLoopConfig{}, w.host->pipeline(), w.model(), bus.loop(), source, clock, tx).ok());
+  can::CanFrame req;
+  req.id = 0x7A0;
+  req.len = 3;
+  req.data[0] = 0x22;
+  req.data[1] = 0xF1;
+  req.data[2] = 0x90;
+  // No port attached: counted, not routed.
+  REQUIRE(bus.peer().Send(can::BusFrame::FromClassic(req, 0)).ok());
+  Step(loop, clock, nullptr, bus.peer());
+  CHECK(loop.counters().service_unrouted == 1);
+  (void)bus.Drain();
+  EchoPort port;
+  loop.set_service(&port);
+  REQUIRE(bus.peer().Send(can::BusFrame::FromClassic(req, 0)).ok());
+  can::CanFrame empty = req;
+  empty.len = 0;
+  REQUIRE(bus.peer().Send(can::BusFrame::FromClassic(empty, 0)).ok());
+  Step(loop, clock, nullptr, bus.peer());
+  CHECK(port.frames == 1);
+  CHECK(loop.counters().service_frames == 2);
+  CHECK(loop.counters().service_errors == 1);
+  CHECK(port.state == can::ModuleState::kStarting);
+  CHECK(port.ticks >= 1);
+  bool echoed = false;
+  for (const can::BusFrame& f : bus.Drain()) {
+    if (f.id == 0x7A8) {
+      echoed = true;
+      CHECK(f.len == 3);
+      CHECK(f.data[1] == 0xF1);
+    }
+  }
+  CHECK(echoed);
+  CHECK(loop.tx().counters(can::TxClass::kOther).sent == 1);
+}
+
+TEST_CASE("run_loop: steady state allocates nothing per frame") {
+  World w;
+  Bus bus;
+  ManualLoopClock clock;
+  const std::int64_t t0 = 1'000'000;
+  clock.Set(t0);
+  RepeatSource source(w.frame0.image.depth, t0, 1000);
+  ScheduledFrames hand = SimHand(w, w.gen.joints(0), 1000, t0);
+  RunLoop loop;
+  std::vector<can::TxQueue::Entry> tx(16);
+  REQUIRE(loop.Init(RunLoopConfig{}, w.host->pipeline(), w.model(), bus.loop(), source, clock, tx).ok());
+  auto drain = [&bus] {
+    can::BusFrame f;
+    bool got = true;
+    int n = 0;
+    while (bus.peer().Receive(f, got).ok() && got) ++n;
+    return n;
+  };
+  for (int i = 0; i < 40; ++i) {
+    Step(loop, clock, &hand, bus.peer());
+    drain();
+  }
+  const std::uint64_t before = loop.counters().processed;
+  int out = 0;
+  Eigen::internal::set_is_malloc_allowed(false);
+  {
+    gw::alloc::Scope scope;
+    for (int i = 0; i < 120; ++i) {
+      std::int64_t t = std::min(loop.NextDueUs(), hand.NextDueUs());
+      clock.Set(t);
+      hand.Publish(t, bus.peer());
+      const Status s = loop.Tick();
+      if (!s.ok()) break;
+      out += drain();
+    }
+    CHECK(scope.allocations() == 0);
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  const std::uint64_t frames = loop.counters().processed - before;
+  MESSAGE("steady state: " << frames << " frames processed, " << out << " frames sent, 0 allocations");
+  CHECK(frames >= 40);
+  CHECK(out >= static_cast<int>(frames));
+}
+
+TEST_CASE("joint_track: GW_JOINTS and Allegro FINGER_POSE onto the URDF's joints, with the sample's age") {
+  World w;
+  const HandModel& model = w.model();
+  REQUIRE(model.num_actuated() == 16);
+  std::vector<float> q(16);
+  for (std::size_t i = 0; i < q.size(); ++i) q[i] = 0.05f * static_cast<float>(i) - 0.3f;
+
+  for (JointInput input : {JointInput::kGeneric, JointInput::kAllegro}) {
+    JointTrack track;
+    REQUIRE(track.Configure(can::CanIdPlan{}, input, model).ok());
+    CHECK_FALSE(track.has_sample());
+    CHECK(track.Age(123) == JointTrack::kNever);
+    ScheduledFrames s;
+    REQUIRE(ScheduleJointSample(q, 7, 0, input, can::CanIdPlan{}, model, s).ok());
+    s.Finish();
+    // Replay the scheduled frames by hand: the last one completes the sample.
+    Bus bus;
+    s.Publish(0, bus.peer());
+    can::BusFrame f;
+    bool got = true;
+    std::int64_t t = 1000;
+    while (bus.loop().Receive(f, got).ok() && got) {
+      can::Received r;
+      REQUIRE(track.Receive(f.ToClassic(), t, r).ok());
+      t += 100;
+    }
+    REQUIRE(track.has_sample());
+    CHECK(track.sample_us() == t - 100);
+    CHECK(track.Age(t + 50'000) == 50'100);
+    const double tol = input == JointInput::kGeneric ? 0.5e-4 : 0.5 * can::kAllegroDegPerCount * std::numbers::pi / 180.0;
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      // Allegro: joint_k.0 is the model's actuated joint named so, wherever it is.
+      CHECK(std::abs(track.joints()[i] - q[i]) <= tol + 1e-6);
+    }
+    CHECK(track.counters().samples == 1);
+    // The other input's frames are counted, not used.
+    ScheduledFrames other;
+    const JointInput o = input == JointInput::kGeneric ? JointInput::kAllegro : JointInput::kGeneric;
+    REQUIRE(ScheduleJointSample(q, 8, 0, o, can::CanIdPlan{}, model, other).ok());
+    other.Finish();
+    other.Publish(0, bus.peer());
+    while (bus.loop().Receive(f, got).ok() && got) {
+      can::Received r;
+      (void)track.Receive(f.ToClassic(), 99'999, r);
+    }
+    CHECK(track.counters().other_input >= 1);
+    CHECK(track.sample_us() == t - 100);
+  }
+  // A model without the Allegro joints cannot take the Allegro input.
+  HandModel shadow;
+  Result<std::string> urdf = ReadFile(std::string(GW_SOURCE_DIR) + "/board/hands/shadow_hand_e_right.urdf");
+  REQUIRE(urdf.ok());
+  REQUIRE(HandModel::Parse(*urdf, shadow).ok());
+  JointTrack track;
+  const Status s = track.Configure(can::CanIdPlan{}, JointInput::kAllegro, shadow);
+  CHECK(s.code() == StatusCode::kInvalidArgument);
+  CHECK(std::string(s.message()).find("joint_0.0") != std::string::npos);
+  CHECK(track.Configure(can::CanIdPlan{}, JointInput::kGeneric, shadow).ok());
+}
+
+TEST_CASE("run_loop: Init errors") {
+  World w;
+  Bus bus;
+  ManualLoopClock clock;
+  RepeatSource source(w.frame0.image.depth, 0, 0);
+  RunLoop loop;
+  CHECK(loop.Tick().code() == StatusCode::kFailedPrecondition);
+  std::vector<can::TxQueue::Entry> tx(4);
+  RunLoopConfig cfg;
+  cfg.stale_us = 0;
+  CHECK(loop.Init(cfg, w.host->pipeline(), w.model(), bus.loop(), source, clock, tx).code() ==
+        StatusCode::kInvalidArgument);
+  CHECK(loop.Init(RunLoopConfig{}, w.host->pipeline(), w.model(), bus.loop(), source, clock, {}).code() ==
+        StatusCode::kInvalidArgument);
+  cfg = RunLoopConfig{};
+  cfg.plan.status = cfg.plan.event;
+  CHECK(loop.Init(cfg, w.host->pipeline(), w.model(), bus.loop(), source, clock, tx).code() ==
+        StatusCode::kInvalidArgument);
+}
+
+}  // namespace gw::cli
