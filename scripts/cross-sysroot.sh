@@ -17,7 +17,8 @@
 # installed.
 # Usage: scripts/cross-sysroot.sh arm64|aarch64|armhf     (prints the sysroot path on stdout)
 set -euo pipefail
-cd "$(dirname "$0")/.."
+self=$(realpath "$0")
+cd "$(dirname "$self")/.."
 case "${1:-}" in
   arm64|aarch64) arch=arm64; triple=aarch64-linux-gnu; loader=ld-linux-aarch64.so.1 ;;
   armhf|arm) arch=armhf; triple=arm-linux-gnueabihf; loader=ld-linux-armhf.so.3 ;;
@@ -50,7 +51,7 @@ fi
 
 # Fast path: the stamp is newer than this script (the package list) and than apt's package
 # lists (the versions), so nothing can have changed.
-if [ -f "$stamp" ] && [ -d "$sysroot" ] && [ "$stamp" -nt "$0" ] &&
+if [ -f "$stamp" ] && [ -d "$sysroot" ] && [ "$stamp" -nt "$self" ] &&
    [ -z "$(find /var/lib/apt/lists -maxdepth 1 -name '*_Packages*' -newer "$stamp" -print -quit)" ]; then
   echo "$sysroot"
   exit 0
@@ -100,7 +101,7 @@ if ((${#fetch[@]})); then
   (cd "$debs" && apt-get download -qq "${fetch[@]}" 2>&1 | grep -v "unsandboxed as root" >&2 || true)
 fi
 for f in "${files[@]}"; do
-  [ -s "$f" ] || { echo "cross-sysroot: download failed: $f" >&2; exit 1; }
+  [ -s "$f" ] || { echo "cross-sysroot: download failed: $f (stale package lists? apt-get update)" >&2; exit 1; }
 done
 
 rm -rf "$sysroot" "$stamp"
