@@ -19,9 +19,12 @@ std::string Fmt(const BusFrame& f, std::string_view ifc = "can0") {
   return std::string(buf, *n);
 }
 
+// The parsed interface is a view into the line: keep the last line alive.
 CandumpLine Parse(const std::string& line) {
+  static std::string kept;
+  kept = line;
   CandumpLine out;
-  const Status s = ParseCandumpLine(line, out, 1, "t.log");
+  const Status s = ParseCandumpLine(kept, out, 1, "t.log");
   REQUIRE_MESSAGE(s.ok(), s.message());
   return out;
 }
