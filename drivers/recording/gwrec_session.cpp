@@ -66,7 +66,8 @@ Status CheckPose(StatusCode code, const double* m) {
 }
 
 Status CheckCan(StatusCode code, std::size_t i, double timestamp, double previous,
-                std::uint32_t id, bool extended, bool fd, unsigned len, std::size_t data_size) {
+                std::uint32_t id, bool extended, bool fd, unsigned fd_flags, unsigned len,
+                std::size_t data_size) {
   if (!std::isfinite(timestamp)) return Status(code, "can[%zu]: timestamp is not finite", i);
   if (timestamp < previous)
     return Status(code, "can[%zu]: timestamp %.6f before the previous record's %.6f", i,
@@ -80,6 +81,8 @@ Status CheckCan(StatusCode code, std::size_t i, double timestamp, double previou
                   fd ? "CAN FD" : "classic CAN");
   if (len > data_size)
     return Status(code, "can[%zu]: len %u but only %zu data bytes", i, len, data_size);
+  if (fd_flags > 3u || (!fd && fd_flags != 0u))
+    return Status(code, "can[%zu]: fd_flags 0x%X (only BRS 1 and ESI 2, on CAN FD frames)", i, fd_flags);
   return Status::Ok();
 }
 
@@ -285,15 +288,19 @@ Status GwrecReader::Load(const fb::Recording& root) {
       const fb::CanFrame* r = records->Get(i);
       const std::size_t data_size = r->data() != nullptr ? r->data()->size() : 0u;
       GW_RETURN_IF_ERROR(CheckCan(kBad, i, r->timestamp(), previous, r->id(), r->extended(),
-                                  r->fd(), r->len(), data_size));
+                                  r->fd(), r->fd_flags(), r->len(), data_size));
       previous = r->timestamp();
       CanRecord& c = can[i];
       c.timestamp = r->timestamp();
       c.id = r->id();
       c.extended = r->extended();
       c.fd = r->fd();
+      c.fd_flags = r->fd_flags();
       c.len = r->len();
-      if (c.len != 0) std::memcpy(c.data, r->data()->data(), c.len);
+      // CheckCan bounded len by 64 and by the stored vector. (A byte loop: GCC 12 reports a
+      // false -Warray-bounds on a memcpy from the vector's data() here.)
+      const flatbuffers::Vector<std::uint8_t>* bytes = r->data();
+      for (unsigned k = 0; k < c.len; ++k) c.data[k] = bytes->Get(k);
       c.interface = ToString(r->interface());
     }
   }
@@ -388,7 +395,7 @@ Status GwrecWriter::Begin(const SessionInfo& info) {
                       16 * kStringOverhead;
   for (std::size_t i = 0; i < info.can.size(); ++i) {
     const CanRecord& r = info.can[i];
-    GW_RETURN_IF_ERROR(CheckCan(kBad, i, r.timestamp, previous, r.id, r.extended, r.fd, r.len,
+    GW_RETURN_IF_ERROR(CheckCan(kBad, i, r.timestamp, previous, r.id, r.extended, r.fd, r.fd_flags, r.len,
                                 sizeof(r.data)));
     previous = r.timestamp;
     bytes += kCanOverhead + r.len + r.interface.size();
@@ -408,7 +415,7 @@ Status GwrecWriter::Begin(const SessionInfo& info) {
     const auto interface = builder_.CreateSharedString(r.interface);
     const auto data = builder_.CreateVector(r.data, r.len);
     can[i] = fb::CreateCanFrame(builder_, r.timestamp, r.id, r.extended, r.fd, r.len, data,
-                                interface);
+                                interface, r.fd_flags);
   }
   can_ = builder_.CreateVector(can);
   const auto distortion_model = builder_.CreateString(info.distortion_model);

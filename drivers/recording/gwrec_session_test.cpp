@@ -116,6 +116,7 @@ SessionInfo MakeInfo(std::uint16_t w, std::uint16_t h, std::size_t joints, bool 
     b.id = 0x1ABCDEF0;
     b.extended = true;
     b.fd = true;
+    b.fd_flags = 3;  // BRS + ESI
     b.len = 64;
     for (int k = 0; k < 64; ++k) b.data[k] = static_cast<std::uint8_t>(3 * k + 1);
     b.interface = "can1";
@@ -185,6 +186,7 @@ void CheckInfoEqual(const SessionInfo& a, const SessionInfo& b) {
     CHECK(a.can[i].id == b.can[i].id);
     CHECK(a.can[i].extended == b.can[i].extended);
     CHECK(a.can[i].fd == b.can[i].fd);
+    CHECK(a.can[i].fd_flags == b.can[i].fd_flags);
     CHECK(a.can[i].len == b.can[i].len);
     CHECK(std::memcmp(a.can[i].data, b.can[i].data, sizeof(a.can[i].data)) == 0);
     CHECK(a.can[i].interface == b.can[i].interface);
@@ -748,6 +750,9 @@ TEST_CASE("gwrec writer: input is checked with the reader's rules; a refused fra
     bad = info;
     bad.can[2].timestamp = 0.0;
     CHECK(Contains((*w)->Begin(bad).message(), "can[2]: timestamp"));
+    bad = info;
+    bad.can[0].fd_flags = 1;  // BRS on a classic frame
+    CHECK(Contains((*w)->Begin(bad).message(), "can[0]: fd_flags 0x1"));
   }
   REQUIRE((*w)->Begin(info).ok());
   CHECK((*w)->Begin(info).code() == StatusCode::kFailedPrecondition);

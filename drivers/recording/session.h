@@ -41,6 +41,7 @@ struct CanRecord {
   std::uint32_t id = 0;     ///< 11- or 29-bit identifier
   bool extended = false;
   bool fd = false;
+  std::uint8_t fd_flags = 0;  ///< CAN FD flags as candump's nibble: 1 = BRS, 2 = ESI (0 if classic)
   std::uint8_t len = 0;     ///< data bytes
   std::uint8_t data[64] = {};
   std::string interface;    ///< e.g. "can0"

@@ -708,6 +708,7 @@ Result<CanLog> ParseCandumpImpl(std::string_view text, std::string_view name) {
     r.id = f.id;
     r.extended = f.extended;
     r.fd = f.fd;
+    r.fd_flags = static_cast<std::uint8_t>((f.brs ? 1u : 0u) | (f.esi ? 2u : 0u));
     r.len = f.len;
     std::copy(f.data, f.data + f.len, r.data);
     r.interface = std::string(parsed.interface);
@@ -731,6 +732,8 @@ std::string FormatCandumpLine(const CanRecord& r) {
   f.id = r.id;
   f.extended = r.extended;
   f.fd = r.fd;
+  f.brs = r.fd && (r.fd_flags & 1u) != 0;
+  f.esi = r.fd && (r.fd_flags & 2u) != 0;
   f.len = r.len;
   std::copy(r.data, r.data + std::min<std::size_t>(r.len, sizeof(r.data)), f.data);
   char buf[can::kCandumpLineMax];

@@ -364,6 +364,8 @@ TEST_CASE("candump: classic, extended, remote, FD, error frames") {
   CHECK(r->records[1].interface == "can1");
   CHECK(r->records[2].len == 0);
   CHECK(r->records[3].fd);
+  CHECK(r->records[3].fd_flags == 1);  // "##1": bit-rate switch
+  CHECK(a.fd_flags == 0);
   CHECK(r->records[3].len == 12);
   CHECK(r->records[3].data[11] == 0xAA);
   CHECK(r->records[4].timestamp == 5.0);
@@ -385,6 +387,7 @@ TEST_CASE("candump: classic, extended, remote, FD, error frames") {
     CHECK(x.id == y.id);
     CHECK(x.extended == y.extended);
     CHECK(x.fd == y.fd);
+    CHECK(x.fd_flags == y.fd_flags);
     CHECK(x.len == y.len);
     CHECK(std::memcmp(x.data, y.data, 64) == 0);
     CHECK(x.interface == y.interface);
@@ -395,8 +398,9 @@ TEST_CASE("candump: unrepresentable records give a line ParseCandump rejects") {
   const auto r = ParseCandump("(1.000000) can0 456##1" + std::string(16, '0') + "\n(3.000000) can0 456##3\n");
   REQUIRE_MESSAGE(r.ok(), Msg(r));
   REQUIRE(r->records.size() == 2);
-  CHECK(FormatCandumpLine(r->records[0]) == "(0000000001.000000) can0 456##00000000000000000\n");
-  CHECK(FormatCandumpLine(r->records[1]) == "(0000000003.000000) can0 456##0\n");
+  // The FD flags nibble survives (CanRecord::fd_flags).
+  CHECK(FormatCandumpLine(r->records[0]) == "(0000000001.000000) can0 456##10000000000000000\n");
+  CHECK(FormatCandumpLine(r->records[1]) == "(0000000003.000000) can0 456##3\n");
   CanRecord bad = r->records[0];
   bad.timestamp = -1.0;
   CHECK(FormatCandumpLine(bad) == "(invalid) CanRecord timestamp -1.000000 s outside 0 .. 1e12\n");

@@ -79,6 +79,7 @@ SessionInfo MakeInfo() {
   b.len = 0;
   CanRecord c = a;
   c.fd = true;
+  c.fd_flags = 2;  // ESI
   c.len = 16;
   for (int i = 0; i < 16; ++i) c.data[i] = static_cast<std::uint8_t>(i * 17);
   info.can = {a, b, c};
@@ -155,6 +156,7 @@ TEST_CASE("TUM session: write a session and read it back exactly") {
     CHECK(info.can[i].id == in.can[i].id);
     CHECK(info.can[i].extended == in.can[i].extended);
     CHECK(info.can[i].fd == in.can[i].fd);
+    CHECK(info.can[i].fd_flags == in.can[i].fd_flags);
     CHECK(info.can[i].len == in.can[i].len);
     CHECK(std::memcmp(info.can[i].data, in.can[i].data, in.can[i].len) == 0);
     CHECK(info.can[i].interface == in.can[i].interface);
