@@ -17,6 +17,12 @@ target_compile_options(graspwatch PRIVATE ${GW_WARNINGS})
 target_compile_definitions(graspwatch PRIVATE GW_VERSION="${PROJECT_VERSION}"
                            GW_DEFAULT_SHARE_DIR="${PROJECT_SOURCE_DIR}/board" GW_HAVE_RECORDING=${GW_HAVE_RECORDING})
 target_link_libraries(graspwatch PRIVATE ${GW_CLI_LIBS})
+# graspwatch run answers the service channel when it is built (nanopb present).
+if(TARGET gw_protocol_service AND TARGET gw_can_drivers)
+  target_sources(graspwatch PRIVATE service_channel.cpp)
+  target_link_libraries(graspwatch PRIVATE gw_protocol_service)
+  target_compile_definitions(graspwatch PRIVATE GW_HAVE_SERVICE=1)
+endif()
 
 # The run loop (issue #4): simulated hand and sensor on a loopback bus, as a doctest suite.
 if(GW_BUILD_TESTS AND TARGET gw_recording AND TARGET gw_can_drivers)
@@ -24,6 +30,11 @@ if(GW_BUILD_TESTS AND TARGET gw_recording AND TARGET gw_can_drivers)
               pipeline_host.cpp sim_source.cpp
               DEPS gw_app gw_config_yaml gw_sim gw_recording gw_protocol gw_can_drivers)
   target_compile_definitions(run_loop_test PRIVATE GW_DEFAULT_SHARE_DIR="${PROJECT_SOURCE_DIR}/board")
+  if(TARGET gw_protocol_service)
+    target_sources(run_loop_test PRIVATE service_channel.cpp)
+    target_link_libraries(run_loop_test PRIVATE gw_protocol_service)
+    target_compile_definitions(run_loop_test PRIVATE GW_HAVE_SERVICE=1)
+  endif()
   # graspwatch run / replay --joints can through the CLI, the bus output decoded by canmatrix.
   add_test(NAME run_cli_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/run_cli_test.sh
            $<TARGET_FILE:graspwatch> ${CMAKE_BINARY_DIR}/run_cli_test)

@@ -28,6 +28,9 @@
 #include "cli/sim_source.h"
 #include "protocol/frame_receiver.h"
 #include "recording/session_text.h"
+#if GW_HAVE_SERVICE
+#include "cli/service_channel.h"
+#endif
 
 namespace gw::cli {
 namespace {
@@ -46,6 +49,7 @@ struct RunOptions {
   int tx_capacity = 32;
   bool realtime = false;
   bool print_frames = false;
+  bool no_service = false;
   bool quiet = false;
 };
 
@@ -225,14 +229,15 @@ int Run(const RunOptions& o) {
     Result<DeploymentConfig> base = LoadDeployment(o.config);
     if (!base.ok()) return Fail("config", base.status());
     SimOptions so = o.sim_opt;
-    if (o.frames > 0) so.frames = o.frames;
+    // --frames limits the source; the sequence needs room for its motion onset (frame 30).
+    if (o.frames > 0) so.frames = std::max(o.frames, 60);
     DeploymentConfig dc;
     Status st = MakeSimulation(so, *base, gen, dc);
     if (!st.ok()) return Fail("simulation", st);
     Result<std::unique_ptr<PipelineHost>> h = PipelineHost::Create(dc);
     if (!h.ok()) return Fail("", h.status());
     host = std::move(*h);
-    auto* s = new SimFrameSource(gen, t0);
+    auto* s = new SimFrameSource(gen, t0, o.frames);
     source.reset(s);
     pipeline = &host->pipeline();
     model = &host->model();
@@ -280,6 +285,17 @@ int Run(const RunOptions& o) {
   st = loop.Init(cfg, *pipeline, *model, *bus, *source, clock, tx);
   if (!st.ok()) return Fail("", st);
   if (!loopback) loop.set_observer(&sent);  // a log input has no listener: what was sent is the output
+#if GW_HAVE_SERVICE
+  // The service channel on 0x7A0 / 0x7A8: reads of the running configuration and diagnostics.
+  PipelineConfig live_config = pipeline->config();
+  std::unique_ptr<ServiceChannel> service;
+  if (!o.no_service) {
+    Result<std::unique_ptr<ServiceChannel>> ch = ServiceChannel::Create(live_config);
+    if (!ch.ok()) return Fail("service channel", ch.status());
+    service = std::move(*ch);
+    loop.set_service(service.get());
+  }
+#endif
 
   if (!o.quiet)
     std::fprintf(stderr, "graspwatch run: %s joints (%s) on %s, %s source, stale after %.0f ms, %s clock\n",
@@ -359,6 +375,7 @@ void AddRunCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--stale-ms", o->stale_ms, "joint samples older than this are stale")->capture_default_str();
   cmd->add_option("--tx-capacity", o->tx_capacity, "TX queue capacity, frames")->capture_default_str()->check(CLI::Range(1, 4096));
   cmd->add_flag("--realtime", o->realtime, "pace the simulated sensor and bus by the real clock");
+  cmd->add_flag("--no-service", o->no_service, "do not answer service requests (0x7A0)");
   cmd->add_flag("--print-frames", o->print_frames, "print every output frame as a candump line");
   cmd->add_flag("--quiet,-q", o->quiet, "print nothing but errors");
   cmd->callback([o, cmd, &exit_code] {

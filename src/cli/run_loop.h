@@ -97,9 +97,9 @@ class FrameSource {
   [[nodiscard]] virtual std::uint64_t skipped() const { return 0; }
 };
 
-/// The seam for the service channel (protocol/service_endpoint.h): request frames go to
-/// OnFrame, responses come back through PopTx into the TX queue. Implementations must not
-/// allocate per frame.
+/// The seam for the service channel (cli/service_channel.h wraps protocol/service_endpoint.h):
+/// request frames go to OnFrame, responses come back through PopTx into the TX queue.
+/// Implementations must not allocate per frame.
 class ServicePort {
  public:
   virtual ~ServicePort() = default;
@@ -112,20 +112,6 @@ class ServicePort {
   virtual void SetState(can::ModuleState state) = 0;
   /// True while the service side holds the module in maintenance (frames not processed).
   [[nodiscard]] virtual bool maintenance() const { return false; }
-};
-
-/// Adapts any class with the ServiceEndpoint member functions to ServicePort.
-template <typename Endpoint>
-class ServiceEndpointPort final : public ServicePort {
- public:
-  explicit ServiceEndpointPort(Endpoint& e) : e_(e) {}
-  [[nodiscard]] Status OnFrame(const can::CanFrame& f, std::int64_t now_us) override { return e_.OnFrame(f, now_us); }
-  void Tick(std::int64_t now_us) override { e_.Tick(now_us); }
-  bool PopTx(can::CanFrame& out, std::int64_t now_us) override { return e_.PopTx(out, now_us); }
-  void SetState(can::ModuleState s) override { e_.set_state(s); }
-
- private:
-  Endpoint& e_;
 };
 
 struct RunLoopConfig {

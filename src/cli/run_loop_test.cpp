@@ -21,6 +21,12 @@
 #include "core/alloc_counter.h"
 #include "protocol/event_frame.h"
 #include "protocol/joint_frames.h"
+#if GW_HAVE_SERVICE
+#include <cstring>
+
+#include "cli/service_channel.h"
+#include "protocol/isotp.h"
+#endif
 
 namespace gw::cli {
 namespace {
@@ -626,5 +632,77 @@ TEST_CASE("run_loop: Init errors") {
   CHECK(loop.Init(cfg, w.host->pipeline(), w.model(), bus.loop(), source, clock, tx).code() ==
         StatusCode::kInvalidArgument);
 }
+
+#if GW_HAVE_SERVICE
+// A tester on the other end of the bus (ISO-TP on 0x7A0, responses on 0x7A8), through the loop:
+// requests reach the real ServiceEndpoint, responses leave through the TX queue.
+static bool ServiceExchange(RunLoop& loop, ManualLoopClock& clock, Bus& bus, const service::ServiceRequest& req,
+                            service::ServiceResponse& resp) {
+  namespace isotp = can::isotp;
+  isotp::Sender tester_tx;
+  isotp::Receiver tester_rx;
+  std::vector<std::uint8_t> buffer(isotp::kMaxPayload), bytes(service::kMaxRequestBytes);
+  isotp::SenderConfig sc;
+  sc.tx_id = 0x7A0;
+  isotp::ReceiverConfig rc;
+  rc.tx_id = 0x7A0;
+  if (!tester_tx.Init(sc).ok() || !tester_rx.Init(buffer, rc).ok()) return false;
+  const Result<std::size_t> n = service::EncodeRequest(req, bytes);
+  if (!n.ok() || !tester_tx.Start(std::span<const std::uint8_t>(bytes.data(), *n), clock.now()).ok()) return false;
+  for (int guard = 0; guard < 5000; ++guard) {
+    can::CanFrame f;
+    while (tester_tx.NextFrame(clock.now(), f)) (void)bus.peer().Send(can::BusFrame::FromClassic(f, clock.now()));
+    if (!loop.Tick().ok()) return false;
+    for (const can::BusFrame& b : bus.Drain()) {
+      if (b.id != 0x7A8) continue;
+      const can::CanFrame g = b.ToClassic();
+      if (isotp::PciType(g) == 3) {
+        if (!tester_tx.OnFlowControl(g, clock.now()).ok()) return false;
+        continue;
+      }
+      isotp::Receiver::Output out;
+      if (!tester_rx.OnFrame(g, clock.now(), out).ok()) return false;
+      if (out.send_flow_control) (void)bus.peer().Send(can::BusFrame::FromClassic(out.flow_control, clock.now()));
+      if (out.message_ready) return service::DecodeResponse(out.message, resp).ok();
+    }
+    clock.Advance(200);
+  }
+  return false;
+}
+
+TEST_CASE("run_loop + ServiceChannel: GetConfig answered over the bus, writes refused outside maintenance") {
+  World w;
+  Bus bus;
+  ManualLoopClock clock;
+  clock.Set(1'000'000);
+  RepeatSource source(w.frame0.image.depth, clock.now(), 0);
+  RunLoop loop;
+  std::vector<can::TxQueue::Entry> tx(32);
+  REQUIRE(loop.Init(RunLoopConfig{}, w.host->pipeline(), w.model(), bus.loop(), source, clock, tx).ok());
+  PipelineConfig live = w.host->pipeline().config();
+  Result<std::unique_ptr<ServiceChannel>> ch = ServiceChannel::Create(live);
+  REQUIRE(ch.ok());
+  loop.set_service(ch->get());
+  static service::ServiceResponse resp;
+  service::ServiceRequest req;
+  req.sequence = 5;
+  req.kind = service::RequestKind::kGetConfig;
+  REQUIRE(ServiceExchange(loop, clock, bus, req, resp));
+  CHECK(resp.sequence == 5);
+  CHECK(resp.reason == service::Reason::kOk);
+  CHECK(resp.value_count == service::ConfigFields().size());
+  CHECK(resp.state == can::ModuleState::kStarting);  // the loop's state, via the handler
+  req.sequence = 6;
+  req.kind = service::RequestKind::kSetConfig;
+  req.value_count = 1;
+  req.values[0] = resp.values[0];
+  REQUIRE(ServiceExchange(loop, clock, bus, req, resp));
+  CHECK(resp.sequence == 6);
+  CHECK(resp.reason == service::Reason::kNotInMaintenance);
+  CHECK((*ch)->endpoint().counters().requests == 2);
+  CHECK(loop.tx().counters(can::TxClass::kOther).sent > 2);  // multi-frame responses
+  CHECK(loop.tx().counters(can::TxClass::kOther).dropped() == 0);
+}
+#endif
 
 }  // namespace gw::cli
