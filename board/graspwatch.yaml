@@ -67,8 +67,10 @@ detector:
   smoothing: 3  # odd temporal median window, frames
   phases: 4  # delta-modulation level grids pooled
   reference_until_contact: true  # reference follows the signature until fingertip contact (t0)
+  shape: true  # whole-object shape channel (thickness of P^O along its normal axis) next to the histogram
+  shape_sigma_k: 8  # shape pulse when the thickness is this many calibrated sigma from t0
 fsm:
-  hold_frames: 3  # consecutive pulses from on-hold to deformed
+  hold_frames: 2  # consecutive pulses from on-hold to deformed
   requires_contact: true  # deformation pulses count only after fingertip contact
   ends_at_contact_loss: true  # no deformation pulses after the grasp lost contact
   release_frames: 0  # frames without pulse to release (0 = latch)

@@ -72,6 +72,8 @@ std::vector<Field> Fields(PipelineConfig& c) {
       {"detector.smoothing", Kind::kInt, &c.detector.smoothing, "odd temporal median window, frames"},
       {"detector.phases", Kind::kInt, &c.detector.phases, "delta-modulation level grids pooled"},
       {"detector.reference_until_contact", Kind::kBool, &c.reference_until_contact, "reference follows the signature until fingertip contact (t0)"},
+      {"detector.shape", Kind::kBool, &c.detector.shape, "whole-object shape channel (thickness of P^O along its normal axis) next to the histogram"},
+      {"detector.shape_sigma_k", Kind::kFloat, &c.detector.shape_sigma_k, "shape pulse when the thickness is this many calibrated sigma from t0"},
       {"fsm.hold_frames", Kind::kInt, &c.fsm.hold_frames, "consecutive pulses from on-hold to deformed"},
       {"fsm.requires_contact", Kind::kBool, &c.deformation_requires_contact, "deformation pulses count only after fingertip contact"},
       {"fsm.ends_at_contact_loss", Kind::kBool, &c.deformation_ends_at_contact_loss, "no deformation pulses after the grasp lost contact"},

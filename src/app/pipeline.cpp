@@ -220,7 +220,12 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
       out.curvature_mean = signature_.mean();
       // Reference re-estimation until contact (DeformationDetector step 6): t0 = first contact.
       detector_.set_reference_tracking(cfg_.reference_until_contact && !contact_.in_contact());
-      Result<DetectorOutput> d = detector_.Update(signature_);
+      // The whole-object shape channel (shape_term.h) next to the histogram, seen from the
+      // camera (the origin of the camera frame).
+      ShapeFeatures shape;
+      const bool have_shape = cfg_.detector.shape &&
+          ComputeShapeFeatures(object_.span(), Eigen::Vector3f::Zero(), shape).ok();
+      Result<DetectorOutput> d = detector_.Update(signature_, have_shape ? &shape : nullptr);
       note(d.status());
       if (d.ok()) {
         out.detector = *d;

@@ -29,6 +29,16 @@ Status ValidateDetectorConfig(const DetectorConfig& config, const DeltaConfig& d
     return InvalidArgument("detector.phases must be in [1, %d], got %d", kMaxPhases,
                            config.phases);
   }
+  if (!std::isfinite(config.shape_sigma_k) || !(config.shape_sigma_k > 0.0f)) {
+    return InvalidArgument("detector.shape_sigma_k must be finite and > 0, got %g",
+                           static_cast<double>(config.shape_sigma_k));
+  }
+  for (float m : config.shape_min_sigma) {
+    if (!std::isfinite(m) || m < 0.0f) {
+      return InvalidArgument("detector.shape_min_sigma must be finite and >= 0, got %g",
+                             static_cast<double>(m));
+    }
+  }
   if (config.phases > 1 && dm.start != StaircaseStart::kEvenGrid) {
     return InvalidArgument("detector.phases > 1 needs delta.start = kEvenGrid");
   }
@@ -54,6 +64,12 @@ Status DeformationDetector::Reset() {
   noise_std_ = 0.0f;
   window_head_ = 0;
   window_count_ = 0;
+  shape_window_head_ = 0;
+  shape_window_count_ = 0;
+  shape_count_ = 0;
+  shape_calibrated_ = false;
+  shape_reference_ = {};
+  shape_sigma_ = {};
   for (BitString& b : reference_bits_) b.Clear();
   for (BitString& b : bits_) b.Clear();
   return Status::Ok();
@@ -112,6 +128,21 @@ Status CheckBits(std::size_t bins, const DeltaConfig& dm) {
                              bins, dm.alpha, m, BitString::kCapacity, m - BitString::kCapacity);
   }
   return Status::Ok();
+}
+
+// Median of v[0..n) (n <= kMaxSmoothing; insertion sort in place; mean of the middle two for
+// an even n).
+float SmallMedian(float* v, int n) {
+  for (int i = 1; i < n; ++i) {
+    const float x = v[i];
+    int j = i - 1;
+    while (j >= 0 && v[j] > x) {
+      v[j + 1] = v[j];
+      --j;
+    }
+    v[j + 1] = x;
+  }
+  return (n % 2 == 1) ? v[n / 2] : 0.5f * (v[n / 2 - 1] + v[n / 2]);
 }
 
 }  // namespace
@@ -174,6 +205,15 @@ Status DeformationDetector::RebuildReference() {
   return ModulateAll(std::span<const float>(reference_.data(), bins_), reference_bits_);
 }
 
+void DeformationDetector::RebuildShapeReference() {
+  const int r = config_.reference_frames;
+  for (std::size_t f = 0; f < static_cast<std::size_t>(kShapeFeatures); ++f) {
+    double s = 0.0;
+    for (int i = 0; i < r; ++i) s += static_cast<double>(shape_frames_[static_cast<std::size_t>(i)][f]);
+    shape_reference_[f] = static_cast<float>(s / r);
+  }
+}
+
 Status DeformationDetector::Calibrate() {
   const int r = config_.reference_frames;
   const int w = config_.smoothing;
@@ -187,6 +227,9 @@ Status DeformationDetector::Calibrate() {
   int order[kMaxReferenceFrames];
   std::uint32_t lcg = 0x9E3779B9u;
   double sum = 0.0, sum2 = 0.0;
+  const bool shape = shape_count_ == r;
+  if (shape) RebuildShapeReference();
+  std::array<double, kShapeFeatures> shape_sum2{};
   int n = 0;
   const int consecutive = r - w + 1;
   const int windows = w == 1 ? r : kCalibrationWindows;
@@ -214,6 +257,19 @@ Status DeformationDetector::Calibrate() {
     GW_RETURN_IF_ERROR(ModulateAll(std::span<const float>(scratch_.data(), bins_), loo_bits_));
     const Result<std::size_t> h = Differing(bits_, loo_bits_);
     if (!h.ok()) return h.status();
+    if (shape) {
+      // Step 7: the same window's median against the leave-window-out mean, per feature.
+      for (std::size_t f = 0; f < static_cast<std::size_t>(kShapeFeatures); ++f) {
+        float v[kMaxSmoothing];
+        double s = static_cast<double>(shape_reference_[f]) * r;
+        for (int i = 0; i < w; ++i) {
+          v[i] = shape_frames_[static_cast<std::size_t>(order[i])][f];
+          s -= static_cast<double>(v[i]);
+        }
+        const double diff = static_cast<double>(SmallMedian(v, w)) - s / (r - w);
+        shape_sum2[f] += diff * diff;
+      }
+    }
     const double d = static_cast<double>(*h) / total_bits;
     sum += d;
     sum2 += d * d;
@@ -226,16 +282,38 @@ Status DeformationDetector::Calibrate() {
   noise_std_ = static_cast<float>(sd);
   threshold_ = std::max(config_.min_threshold,
                         static_cast<float>(mean + static_cast<double>(config_.sigma_k) * sd));
+  if (shape) {
+    for (std::size_t f = 0; f < static_cast<std::size_t>(kShapeFeatures); ++f) {
+      shape_sigma_[f] = std::max(config_.shape_min_sigma[f],
+                                 static_cast<float>(std::sqrt(shape_sum2[f] / n)));
+    }
+    shape_calibrated_ = true;
+  }
   calibrated_ = true;
   return Status::Ok();
 }
 
 Result<DetectorOutput> DeformationDetector::Update(const Signature& signature) {
-  return Update(signature.values());
+  return Update(signature.values(), nullptr);
 }
 
 Result<DetectorOutput> DeformationDetector::Update(std::span<const float> signature) {
+  return Update(signature, nullptr);
+}
+
+Result<DetectorOutput> DeformationDetector::Update(const Signature& signature,
+                                                   const ShapeFeatures* shape) {
+  return Update(signature.values(), shape);
+}
+
+Result<DetectorOutput> DeformationDetector::Update(std::span<const float> signature,
+                                                   const ShapeFeatures* shape) {
   GW_RETURN_IF_ERROR(CheckSignal(signature));
+  if (shape != nullptr) {
+    for (float v : shape->values) {
+      if (!std::isfinite(v)) return InvalidArgument("detector: non-finite shape feature");
+    }
+  }
   if (bins_ != 0 && signature.size() != bins_) {
     return InvalidArgument("detector: signature has %zu bins, reference %zu", signature.size(),
                            bins_);
@@ -243,11 +321,20 @@ Result<DetectorOutput> DeformationDetector::Update(std::span<const float> signat
   GW_RETURN_IF_ERROR(CheckBits(signature.size(), dm_));
   bins_ = signature.size();
   PushWindow(signature);
+  if (shape != nullptr) {
+    shape_window_[static_cast<std::size_t>(shape_window_head_)] = shape->values;
+    shape_window_head_ = (shape_window_head_ + 1) % config_.smoothing;
+    if (shape_window_count_ < config_.smoothing) ++shape_window_count_;
+  }
 
   DetectorOutput out;
   if (!calibrated_) {
     std::copy(signature.begin(), signature.end(),
               calibration_[static_cast<std::size_t>(frames_)].begin());
+    if (shape != nullptr && shape_count_ == frames_) {
+      shape_frames_[static_cast<std::size_t>(frames_)] = shape->values;
+      ++shape_count_;
+    }
     ++frames_;
     if (frames_ == config_.reference_frames) GW_RETURN_IF_ERROR(Calibrate());
     out.threshold = threshold_;
@@ -268,9 +355,30 @@ Result<DetectorOutput> DeformationDetector::Update(std::span<const float> signat
   out.level = static_cast<float>(static_cast<double>(*h) / static_cast<double>(total));
   out.threshold = threshold_;
   out.pulse = out.level > threshold_;
+  if (shape_calibrated_ && shape != nullptr) {
+    // Step 7: per-feature median of the window, Δ against t0 in units of its σ.
+    float z = 0.0f;
+    for (std::size_t f = 0; f < static_cast<std::size_t>(kShapeFeatures); ++f) {
+      if (!config_.shape_use[f]) continue;
+      float v[kMaxSmoothing];
+      const int c = shape_window_count_;
+      for (int i = 0; i < c; ++i) v[i] = shape_window_[static_cast<std::size_t>(i)][f];
+      const float med = SmallMedian(v, c);
+      z = std::max(z, std::fabs(med - shape_reference_[f]) / std::max(shape_sigma_[f], 1e-12f));
+    }
+    out.shape_valid = true;
+    out.shape_level = z;
+    out.shape_threshold = config_.shape_sigma_k;
+    out.shape_pulse = z > config_.shape_sigma_k;
+    out.pulse = out.pulse || out.shape_pulse;
+  }
   if (tracking_) {
     std::copy(signature.begin(), signature.end(),
               calibration_[static_cast<std::size_t>(track_head_)].begin());
+    if (shape_calibrated_ && shape != nullptr) {
+      shape_frames_[static_cast<std::size_t>(track_head_)] = shape->values;
+      RebuildShapeReference();
+    }
     track_head_ = (track_head_ + 1) % config_.reference_frames;
     GW_RETURN_IF_ERROR(RebuildReference());
   }

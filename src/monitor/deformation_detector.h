@@ -43,6 +43,20 @@
 ///     starts acting on the object). The output of a tracking frame is computed against the
 ///     reference before the frame is added. The R-frame mean keeps the noise statistics the
 ///     threshold was calibrated for.
+///  7. Shape channel (optional, Update with ShapeFeatures; shape_term.h): whole-object shape
+///     features (quadric bend, twist, thickness of P^O in its own PCA frame) follow the same
+///     path as the histogram, per feature: the smoothing median of the last w frames, the
+///     reference = mean of the R reference frames (tracked like step 6, so t0 is the same), the
+///     noise σ_f = RMS of the leave-window-out differences of step 4 (floored at
+///     shape_min_sigma[f]: twenty quiet frames can underestimate it). Its level is
+///     z(t) = max over the used features (shape_use) of |smoothed_f − reference_f| / σ_f, the Δ of each feature against t0 in units
+///     of its calibrated noise, and shape pulse = z(t) > shape_sigma_k. The combined pulse is
+///     the histogram's OR the shape's. Why a separate channel: a deformation of the whole object
+///     (a plate bending by a few mm over 25 cm) changes no local curvature measurably (radius
+///     ~3 m) but moves the quadric's bend by ~10 σ; appended to the histogram as one more bin it
+///     would sit far off the DM staircase's level grid and its bits would not follow it.
+///     Frames without features (nullptr) give no shape pulse and are not stored; the shape
+///     channel calibrates only if all R calibration frames had features.
 /// Defaults come from a simulation (1000 points of c ~ Gamma(mean 0.02, sd 0.008) per frame, 15 %
 /// of them gaining 0.005–0.015 from frame 80, default Signature/Delta configs, FSM hold 3, 200
 /// sequences): R = 20, K = 4 gave frame specificity 0.995, sensitivity 1.000 and 1 % of sequences
@@ -53,7 +67,7 @@
 /// R−w+1..R, so detection starts with no warm-up). After SetReference the window starts empty:
 /// until it holds w frames the median is over the frames seen (mean of the two middle values
 /// for an even count).
-/// Memory: inline, about 30 KB (kMaxReferenceFrames + kMaxSmoothing signatures, 3·kMaxPhases bit
+/// Memory: inline, about 31 KB (kMaxReferenceFrames + kMaxSmoothing signatures, 3·kMaxPhases bit
 /// strings). Complexity per frame O(bins·w + K·bits); the calibrating frame
 /// O(kCalibrationWindows·(bins·w + K·bits)). No heap.
 
@@ -64,6 +78,7 @@
 
 #include "core/status.h"
 #include "monitor/delta_modulator.h"
+#include "monitor/shape_term.h"
 #include "monitor/signature.h"
 
 namespace gw {
@@ -80,6 +95,20 @@ struct DetectorConfig {
   float min_threshold = 0.05f; ///< lower bound of the threshold, fraction of bits in [0, 1)
   int smoothing = 3;           ///< w: odd temporal median window in frames, 1..15 (1 = off)
   int phases = 4;              ///< K: DM level grids pooled, 1..kMaxPhases (1 = the paper's one)
+  /// Shape channel (step 7) on: the pipeline computes ShapeFeatures of P^O and passes them.
+  bool shape = true;
+  /// Shape channel (step 7): pulse when a used feature is this many calibrated σ from t0 (> 0).
+  /// 8: the first 1.5 mm pinch of a 25 cm plate moves its thickness by 6–10 σ and the second
+  /// (a ~4 mm bend) by 40–50 σ, while boxes and cups under approaching fingers stay < 5 σ
+  /// before contact (simulated dev sessions, seeds 1–9).
+  float shape_sigma_k = 8.0f;
+  /// Floor of each feature's calibrated σ (>= 0; units: bend and twist 1/m, thickness m).
+  std::array<float, kShapeFeatures> shape_min_sigma = {0.005f, 0.005f, 0.000005f};
+  /// Which features the shape level uses. Default: thickness only. The quadric's bend and twist
+  /// fit a box or a cup badly, so fingers covering parts of it after contact move them by
+  /// several σ without a deformation (on the dev sessions they added brick false positives and
+  /// no insole detections the thickness did not already give).
+  std::array<bool, kShapeFeatures> shape_use = {false, false, true};
 };
 
 /// kInvalidArgument naming the bad field (also checks the DeltaConfig; phases > 1 needs
@@ -93,6 +122,10 @@ struct DetectorOutput {
   float threshold = 0.0f;   ///< the calibrated (or set) threshold
   int differing_bits = 0;
   int total_bits = 0;
+  bool shape_valid = false;    ///< the shape channel measured this frame (calibrated + features)
+  bool shape_pulse = false;    ///< shape_level > shape_threshold
+  float shape_level = 0.0f;    ///< z(t): largest feature change since t0, in calibrated σ
+  float shape_threshold = 0.0f;
 };
 
 class DeformationDetector {
@@ -116,6 +149,12 @@ class DeformationDetector {
   /// changes no state.
   [[nodiscard]] Result<DetectorOutput> Update(const Signature& signature);
   [[nodiscard]] Result<DetectorOutput> Update(std::span<const float> signature);
+  /// The same with the frame's shape features (step 7; nullptr = none this frame). Errors as
+  /// above, plus kInvalidArgument for non-finite features.
+  [[nodiscard]] Result<DetectorOutput> Update(const Signature& signature,
+                                              const ShapeFeatures* shape);
+  [[nodiscard]] Result<DetectorOutput> Update(std::span<const float> signature,
+                                              const ShapeFeatures* shape);
 
   /// Turns reference re-estimation (step 6) on or off; takes effect from the next Update.
   /// Reset leaves it off.
@@ -140,6 +179,14 @@ class DeformationDetector {
   /// The last smoothed signature fed to the DM (empty before the first detection frame).
   [[nodiscard]] std::span<const float> smoothed() const {
     return {smoothed_.data(), have_smoothed_ ? bins_ : 0};
+  }
+  /// Shape channel state (step 7): calibrated, the t0 features and their noise σ.
+  [[nodiscard]] bool shape_calibrated() const { return shape_calibrated_; }
+  [[nodiscard]] const std::array<float, kShapeFeatures>& shape_reference() const {
+    return shape_reference_;
+  }
+  [[nodiscard]] const std::array<float, kShapeFeatures>& shape_sigma() const {
+    return shape_sigma_;
   }
   [[nodiscard]] const DetectorConfig& config() const { return config_; }
   [[nodiscard]] const DeltaConfig& delta_config() const { return dm_; }
@@ -182,6 +229,18 @@ class DeformationDetector {
   std::array<BitString, kMaxPhases> reference_bits_{};
   std::array<BitString, kMaxPhases> bits_{};
   std::array<BitString, kMaxPhases> loo_bits_{};
+
+  // Shape channel (step 7).
+  using ShapeRow = std::array<float, kShapeFeatures>;
+  void RebuildShapeReference();
+  std::array<ShapeRow, kMaxSmoothing> shape_window_{};
+  int shape_window_head_ = 0;
+  int shape_window_count_ = 0;
+  std::array<ShapeRow, kMaxReferenceFrames> shape_frames_{};  // parallel to calibration_
+  int shape_count_ = 0;  // calibration frames that had features
+  bool shape_calibrated_ = false;
+  ShapeRow shape_reference_{};
+  ShapeRow shape_sigma_{};
 };
 
 }  // namespace gw

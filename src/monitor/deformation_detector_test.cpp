@@ -446,6 +446,98 @@ TEST_CASE("the paper's first-sample staircase start makes the XOR noise several 
   }
 }
 
+TEST_CASE("shape channel: reference = mean of R, sigma = RMS of leave-window-out differences") {
+  // w = 1: every calibration window is one frame; its difference to the mean of the other R-1
+  // frames is x_i - (R·m - x_i)/(R-1) = R/(R-1)·(x_i - m).
+  DetectorConfig c;
+  c.smoothing = 1;
+  c.shape_min_sigma = {0.0f, 0.0f, 0.0f};
+  c.shape_use = {true, true, true};
+  DeformationDetector d = Make(c);
+  std::mt19937 rng(41);
+  std::normal_distribution<float> n(0.0f, 1.0f);
+  const Vec base = Bump(32, 10.0f, 3.0f);
+  std::vector<ShapeFeatures> cal;
+  for (int t = 0; t < c.reference_frames; ++t) {
+    ShapeFeatures f;
+    f.values = {0.1f + 0.01f * n(rng), 2.0f + 0.1f * n(rng), 0.0008f + 0.00001f * n(rng)};
+    cal.push_back(f);
+    const Result<DetectorOutput> r = d.Update(base, &f);
+    REQUIRE(r.ok());
+    CHECK_FALSE(r->shape_valid);
+  }
+  REQUIRE(d.shape_calibrated());
+  const double rr = c.reference_frames;
+  for (std::size_t k = 0; k < static_cast<std::size_t>(kShapeFeatures); ++k) {
+    double m = 0.0;
+    for (const ShapeFeatures& f : cal) m += f.values[k];
+    m /= rr;
+    double ss = 0.0;
+    for (const ShapeFeatures& f : cal) ss += std::pow(rr / (rr - 1.0) * (f.values[k] - m), 2);
+    CHECK(d.shape_reference()[k] == doctest::Approx(m).epsilon(1e-5));
+    CHECK(d.shape_sigma()[k] == doctest::Approx(std::sqrt(ss / rr)).epsilon(1e-4));
+  }
+  // A frame at the reference: level 0; one feature moved by 10 σ: level 10, shape pulse.
+  ShapeFeatures f;
+  f.values = d.shape_reference();
+  Result<DetectorOutput> r = d.Update(base, &f);
+  REQUIRE(r.ok());
+  CHECK(r->shape_valid);
+  CHECK(r->shape_level == doctest::Approx(0.0f).epsilon(1e-3));
+  CHECK_FALSE(r->pulse);
+  f.values[2] += 10.0f * d.shape_sigma()[2];
+  r = d.Update(base, &f);
+  REQUIRE(r.ok());
+  CHECK(r->shape_level == doctest::Approx(10.0f).epsilon(1e-3));
+  CHECK(r->shape_pulse);
+  CHECK(r->pulse);  // the histogram did not change: the pulse is the shape channel's
+  CHECK(r->level < r->threshold);
+  // Without features: no shape measurement.
+  r = d.Update(base, nullptr);
+  REQUIRE(r.ok());
+  CHECK_FALSE(r->shape_valid);
+  CHECK_FALSE(r->pulse);
+}
+
+TEST_CASE("shape channel: a thickness step at frame 50 pulses from 50 + (w-1)/2; unused features do not") {
+  for (int w : {1, 3, 5}) {
+    DetectorConfig c;
+    c.smoothing = w;
+    DeformationDetector d = Make(c);  // default: thickness only, k = 8
+    std::mt19937 rng(5);
+    std::normal_distribution<float> n(0.0f, 1.0f);
+    const Vec base = Bump(32, 10.0f, 3.0f);
+    int first = -1;
+    for (int t = 0; t < 100; ++t) {
+      ShapeFeatures f;
+      // bend jumps by 100 σ at frame 30 (unused), thickness by 30 σ at frame 50.
+      f.values = {(t >= 30 ? 1.0f : 0.0f) + 0.01f * n(rng), 2.0f,
+                  (t >= 50 ? 0.0011f : 0.0008f) + 0.00001f * n(rng)};
+      const Result<DetectorOutput> r = d.Update(Noisy(base, 0.0005f, rng), &f);
+      REQUIRE(r.ok());
+      if (r->pulse && first < 0) first = t;
+      if (t >= 50 + (w - 1) / 2) CHECK(r->shape_pulse);
+    }
+    CHECK(first == 50 + (w - 1) / 2);
+  }
+}
+
+TEST_CASE("shape channel: tracking moves the shape reference with the histogram's") {
+  DeformationDetector d = Make();
+  const Vec base = Bump(32, 10.0f, 3.0f);
+  ShapeFeatures f;
+  f.values = {0.0f, 0.0f, 0.001f};
+  for (int t = 0; t < 20; ++t) REQUIRE(d.Update(base, &f).ok());
+  d.set_reference_tracking(true);
+  f.values[2] = 0.002f;  // a slow view change before contact: 20 frames replace the reference
+  for (int t = 0; t < 20; ++t) REQUIRE(d.Update(base, &f).ok());
+  CHECK(d.shape_reference()[2] == doctest::Approx(0.002f));
+  d.set_reference_tracking(false);
+  const Result<DetectorOutput> r = d.Update(base, &f);
+  REQUIRE(r.ok());
+  CHECK_FALSE(r->shape_pulse);
+}
+
 TEST_CASE("Update allocates nothing (calibrating frame and steady state)") {
   DeformationDetector d = Make();
   std::mt19937 rng(8);
@@ -457,11 +549,13 @@ TEST_CASE("Update allocates nothing (calibrating frame and steady state)") {
   int calibrated = 0;
   Eigen::internal::set_is_malloc_allowed(false);
   gw::alloc::Scope scope;
+  ShapeFeatures shape;
+  shape.values = {0.1f, 1.0f, 0.001f};
   for (const Vec& f : frames) {
-    const Result<DetectorOutput> r = d.Update(f);
+    const Result<DetectorOutput> r = d.Update(f, &shape);
     calibrated += r.ok() && r->calibrated;
   }
-  const Result<DetectorOutput> r = d.Update(s);
+  const Result<DetectorOutput> r = d.Update(s, &shape);
   const auto allocations = scope.allocations();
   Eigen::internal::set_is_malloc_allowed(true);
   CHECK(calibrated == 20);
