@@ -111,7 +111,7 @@ Status ScheduleJointSample(std::span<const float> joints, std::uint8_t counter, 
     can::AllegroFingerPose pose;
     pose.finger = static_cast<std::uint8_t>(finger);
     for (int k = 0; k < 4; ++k) {
-      char name[16];
+      char name[32];
       std::snprintf(name, sizeof name, "joint_%d.0", pose.first_joint() + k);
       const int a = model.FindActuated(name);
       if (a < 0 || static_cast<std::size_t>(a) >= joints.size()) {

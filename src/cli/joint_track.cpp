@@ -25,7 +25,7 @@ Status JointTrack::Configure(const can::CanIdPlan& plan, JointInput input, const
     GW_RETURN_IF_ERROR(rx_.Configure(plan, static_cast<int>(n)));
   } else {
     for (int k = 0; k < can::kAllegroJoints; ++k) {
-      char name[16];
+      char name[32];
       std::snprintf(name, sizeof name, "joint_%d.0", k);
       const int a = model.FindActuated(name);
       if (a < 0) return InvalidArgument("Allegro joint input: the hand model has no actuated joint '%s'", name);
