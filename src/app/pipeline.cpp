@@ -28,6 +28,12 @@ Status Pipeline::Init(const PipelineConfig& cfg, const HandModel& model, Arena& 
   if (model.num_tips() == 0) return FailedPrecondition("pipeline: hand model has no fingertip links (SetKeyLinks)");
   cfg_ = cfg;
   model_ = &model;
+  if (!arena.sizing()) {
+    // Where this pipeline's memory starts and what the arena leaves it: Rebuild's region.
+    Result<std::span<std::byte>> base = arena.Allocate<std::byte>(0);
+    if (!base.ok()) return base.status();
+    arena_region_ = std::span<std::byte>(base->data(), arena.capacity() - arena.used());
+  }
   const CapacityConfig& c = cfg.capacity;
   std::span<Point> crop, voxels, object, queries;
   GW_RETURN_IF_ERROR(arena.Allocate(c.max_crop_points, crop));

@@ -80,6 +80,18 @@ class Pipeline {
   [[nodiscard]] Status Process(const FrameInput& in, FrameOutput& out);
   /// Forgets the reference signature and grasp state (a new grasp).
   [[nodiscard]] Status Reset();
+  /// Init again with `cfg` (same model) over the memory the last real Init was given
+  /// (arena_region()): a configuration change without a new allocation. The grasp state is
+  /// reset. Errors: Init's (kResourceExhausted when `cfg`'s capacities do not fit the region:
+  /// the pipeline must then be rebuilt with a config that fits before Process);
+  /// kFailedPrecondition before a real Init. O(Init); allocation-free.
+  [[nodiscard]] Status Rebuild(const PipelineConfig& cfg) {
+    if (model_ == nullptr || arena_region_.data() == nullptr) return FailedPrecondition("pipeline: Rebuild before Init");
+    Arena arena(arena_region_);
+    return Init(cfg, *model_, arena);
+  }
+  /// From the start of this pipeline's memory to the end of the arena of the last real Init.
+  [[nodiscard]] std::span<std::byte> arena_region() const { return arena_region_; }
 
   [[nodiscard]] const PipelineConfig& config() const { return cfg_; }
   [[nodiscard]] const HandPose& hand_pose() const { return pose_; }
@@ -95,6 +107,7 @@ class Pipeline {
   PipelineConfig cfg_;
   const HandModel* model_ = nullptr;
   NowFn now_ = nullptr;
+  std::span<std::byte> arena_region_;
   HandPose pose_;
   SpanVector<Point> crop_;
   SpanVector<Point> voxels_;
