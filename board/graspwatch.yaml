@@ -75,7 +75,7 @@ fsm:
   ends_at_contact_loss: true  # no deformation pulses after the grasp lost contact
   release_frames: 0  # frames without pulse to release (0 = latch)
 contact:
-  touch_gap: 0.004  # m, fingertip sphere to object hull gap that counts as touching
+  touch_gap: 0.003  # m, fingertip sphere to object hull gap that counts as touching
   fallback_radius: 0.012  # m, fingertip radius if the URDF has no tip sphere
   touch_frames: 2  # consecutive touching frames that latch contact
 evaluation:

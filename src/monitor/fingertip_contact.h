@@ -30,8 +30,12 @@ namespace gw {
 
 struct FingertipContactConfig {
   /// m: a fingertip whose sphere is within this of O(t) touches. Covers the hull's outward bias
-  /// (its facets lie on the outermost noisy points, ~2σ of the depth noise) and one voxel leaf.
-  float touch_gap = 0.004f;
+  /// (its facets lie on the outermost noisy points, ~2σ of the depth noise ≈ 2 mm at 0.8 m).
+  /// 3 mm (was 4): at 4 mm the latch (t0) came up to 7 frames before the fingertip touched
+  /// (sponge, glass), so view changes of the last approach frames pulsed as deformation; on the
+  /// dev sessions (seeds 1–9) 3 mm removed both false alarms and raised every object's
+  /// specificity (brick 0.989 -> 0.997) with no loss of sensitivity.
+  float touch_gap = 0.003f;
   float fallback_radius = 0.012f;  ///< m: tip radius when the model has no tip sphere
   int touch_frames = 2;  ///< consecutive touching frames that latch in_contact(), 1..100
 };
