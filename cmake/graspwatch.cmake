@@ -16,6 +16,14 @@ function(gw_add_library name)
   target_link_libraries(${name} PUBLIC ${A_PUBLIC_DEPS} PRIVATE ${A_DEPS})
 endfunction()
 
+# Cross builds run the tests under qemu-user (CMAKE_CROSSCOMPILING_EMULATOR), several times
+# slower than native: their timeouts are scaled by this factor.
+if(CMAKE_CROSSCOMPILING_EMULATOR)
+  set(GW_TEST_TIMEOUT_FACTOR 3)
+else()
+  set(GW_TEST_TIMEOUT_FACTOR 1)
+endif()
+
 # gw_add_test(NAME SOURCES ... DEPS ...): a doctest binary run by ctest, with the counting
 # allocator linked in so every suite can assert "0 allocations".
 function(gw_add_test name)
@@ -29,11 +37,11 @@ function(gw_add_test name)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_link_libraries(${name} PRIVATE ${A_DEPS} gw_alloc_counter doctest::doctest)
   add_test(NAME ${name} COMMAND ${name})
-  if(A_TIMEOUT)
-    set_tests_properties(${name} PROPERTIES TIMEOUT ${A_TIMEOUT})
-  else()
-    set_tests_properties(${name} PROPERTIES TIMEOUT 300)
+  if(NOT A_TIMEOUT)
+    set(A_TIMEOUT 300)
   endif()
+  math(EXPR A_TIMEOUT "${A_TIMEOUT} * ${GW_TEST_TIMEOUT_FACTOR}")
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${A_TIMEOUT})
 endfunction()
 
 # Configure-time purity check (non-negotiable 2 and 1): the core (src/ but src/cli/) and
@@ -114,7 +122,8 @@ function(gw_add_fuzz name)
   target_link_libraries(${target} PRIVATE ${A_DEPS})
   if(NOT GW_LIBFUZZER)
     add_test(NAME ${target} COMMAND ${target} --runs ${A_RUNS} ${A_CORPUS})
-    set_tests_properties(${target} PROPERTIES TIMEOUT 300 LABELS fuzz)
+    math(EXPR timeout "300 * ${GW_TEST_TIMEOUT_FACTOR}")
+    set_tests_properties(${target} PROPERTIES TIMEOUT ${timeout} LABELS fuzz)
   endif()
 endfunction()
 

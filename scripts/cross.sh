@@ -36,10 +36,14 @@ for preset in "${presets[@]}"; do
   elif ! cmake --preset "$preset" >/dev/null; then
     echo "cross $preset: configure failed" >&2
     fail=1
-  elif ! cmake --build --preset "$preset" -j "$jobs"; then
-    echo "cross $preset: build failed" >&2
-    fail=1
   else
+    # -k 0: build everything that can be built, and still run the tests that were (a test whose
+    # executable is missing fails in ctest); the failed build itself counts as one failure.
+    build_fail=0
+    if ! cmake --build --preset "$preset" -j "$jobs" -- -k 0; then
+      echo "cross $preset: build failed (the tests that were built still run)" >&2
+      build_fail=1
+    fi
     log=$(mktemp)
     if ctest --preset "$preset" 2>&1 | tee "$log"; then :; fi
     counts=$(grep -oE '[0-9]+ tests failed out of [0-9]+' "$log" | tail -1 || true)
@@ -50,6 +54,7 @@ for preset in "${presets[@]}"; do
       echo "cross $preset: no ctest summary" >&2
       fail=1
     fi
+    fail=$((fail + build_fail))
     rm -f "$log"
   fi
   line="cross $preset: $pass passed, $fail failed"
