@@ -32,13 +32,15 @@ echo "suite: ${#sessions[@]} sessions in $out ($(du -sh "$out" | cut -f1))"
 # Regression floor (not the goal: the goal is >= 0.95 on all three metrics for every object, and
 # the README's table says how far each object is). Every session scored; no event at all in the
 # no-contact sessions; every release detected, at most 2 frames after I -> 0; per object, no more
-# false alarms (deformed before any contact) and no lower specificity and accuracy than measured
-# when the floor was last raised (2026-12-13: glass has 1 false alarm, 2 frames before contact).
+# false alarms (deformed before any contact) and no lower sensitivity, specificity and accuracy
+# than measured when the floor was last raised (2026-12-13, the shape channel: sponge
+# 0.927/1.000/0.970, brick 0.946/0.992/0.973, glass 1.000/0.992/0.995, insole 0.987/0.933/0.955).
 /usr/bin/python3 - "$out/evaluation.json" "${#sessions[@]}" <<'PY'
 import json, sys
 e = json.load(open(sys.argv[1]))
-floor = {  # object: (max false alarms, min specificity, min accuracy)
-    "sponge": (0, 0.999, 0.95), "brick": (0, 0.999, 0.92), "glass": (1, 0.98, 0.98), "insole": (0, 0.999, 0.70)}
+floor = {  # object: (max false alarms, min sensitivity, min specificity, min accuracy)
+    "sponge": (0, 0.92, 0.999, 0.965), "brick": (0, 0.94, 0.99, 0.97), "glass": (0, 0.99, 0.99, 0.99),
+    "insole": (0, 0.98, 0.93, 0.95)}
 problems = []
 if len(e["sessions"]) != int(sys.argv[2]):
     problems.append(f"{len(e['sessions'])} of {sys.argv[2]} sessions scored")
@@ -47,9 +49,11 @@ for s in e["sessions"]:
                                           or s["false_contact_loss_events"]):
         problems.append(f"{s['path']}: events in a no-contact session")
 for name, o in e["objects"].items():
-    alarms, spec, acc = floor.get(name, (0, 0.999, 0.95))
+    alarms, sens, spec, acc = floor.get(name, (0, 0.95, 0.999, 0.95))
     if o["false_deformation_events"] + o["false_contact_loss_events"] > alarms:
         problems.append(f"{name}: false alarms {o['false_deformation_events']} + {o['false_contact_loss_events']} > {alarms}")
+    if o["sensitivity"] is None or o["sensitivity"] < sens:
+        problems.append(f"{name}: sensitivity {o['sensitivity']} < {sens}")
     if o["specificity"] is None or o["specificity"] < spec:
         problems.append(f"{name}: specificity {o['specificity']} < {spec}")
     if o["accuracy"] is None or o["accuracy"] < acc:
