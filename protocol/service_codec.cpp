@@ -23,6 +23,8 @@ static_assert(sizeof(gw_service_Counter::name) == kMaxCounterName);
 static_assert(gw_service_Response_size <= kMaxResponseBytes);
 static_assert(gw_service_Request_size <= kMaxRequestBytes);
 static_assert(static_cast<int>(gw_service_Reason_BUSY) == static_cast<int>(Reason::kBusy));
+static_assert(static_cast<int>(gw_service_Reason_NOT_IDLE) == static_cast<int>(Reason::kNotIdle));
+static_assert(static_cast<int>(_gw_service_Reason_MAX) == static_cast<int>(Reason::kNotIdle));
 static_assert(static_cast<int>(gw_service_ModuleState_FAULT) == static_cast<int>(can::ModuleState::kFault));
 
 void ToValue(const gw_service_FieldValue& in, FieldValue& out) {
@@ -82,6 +84,7 @@ const char* ReasonName(Reason r) {
     case Reason::kMalformed: return "MALFORMED";
     case Reason::kPersistFailed: return "PERSIST_FAILED";
     case Reason::kBusy: return "BUSY";
+    case Reason::kNotIdle: return "NOT_IDLE";
   }
   return "UNKNOWN";
 }
@@ -103,6 +106,10 @@ Status DecodeRequest(std::span<const std::uint8_t> bytes, ServiceRequest& out) {
   switch (msg.which_kind) {
     case gw_service_Request_get_config_tag: out.kind = RequestKind::kGetConfig; break;
     case gw_service_Request_get_diagnostics_tag: out.kind = RequestKind::kGetDiagnostics; break;
+    case gw_service_Request_set_maintenance_tag:
+      out.kind = RequestKind::kSetMaintenance;
+      out.maintenance = msg.kind.set_maintenance.enable;
+      break;
     case gw_service_Request_set_config_tag: {
       out.kind = RequestKind::kSetConfig;
       const gw_service_SetConfig& set = msg.kind.set_config;
@@ -123,6 +130,10 @@ Result<std::size_t> EncodeRequest(const ServiceRequest& req, std::span<std::uint
   switch (req.kind) {
     case RequestKind::kGetConfig: msg.which_kind = gw_service_Request_get_config_tag; break;
     case RequestKind::kGetDiagnostics: msg.which_kind = gw_service_Request_get_diagnostics_tag; break;
+    case RequestKind::kSetMaintenance:
+      msg.which_kind = gw_service_Request_set_maintenance_tag;
+      msg.kind.set_maintenance.enable = req.maintenance;
+      break;
     case RequestKind::kSetConfig: {
       if (req.value_count > kMaxSetValues) {
         return InvalidArgument("service: %zu values in one set request, at most %zu", req.value_count, kMaxSetValues);
@@ -146,7 +157,7 @@ Status DecodeResponse(std::span<const std::uint8_t> bytes, ServiceResponse& out)
   int state = 0;
   std::memcpy(&reason, &msg.reason, sizeof(int));
   std::memcpy(&state, &msg.state, sizeof(int));
-  if (reason < 0 || reason > static_cast<int>(Reason::kBusy)) return DataLoss("service: response reason %d unknown", reason);
+  if (reason < 0 || reason > static_cast<int>(Reason::kNotIdle)) return DataLoss("service: response reason %d unknown", reason);
   if (state < 0 || state > static_cast<int>(can::ModuleState::kFault)) return DataLoss("service: response state %d unknown", state);
   out.sequence = msg.sequence;
   out.reason = static_cast<Reason>(reason);

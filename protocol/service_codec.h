@@ -47,6 +47,7 @@ enum class Reason : std::uint8_t {
   kMalformed = 4,
   kPersistFailed = 5,
   kBusy = 6,
+  kNotIdle = 7,  ///< SetMaintenance(enable) outside IDLE (e.g. while a grasp is supervised)
 };
 /// "OK", "NOT_IN_MAINTENANCE", ... Never null.
 const char* ReasonName(Reason r);
@@ -62,12 +63,13 @@ struct FieldValue {
   bool flag = false;
 };
 
-enum class RequestKind : std::uint8_t { kGetConfig, kSetConfig, kGetDiagnostics };
+enum class RequestKind : std::uint8_t { kGetConfig, kSetConfig, kGetDiagnostics, kSetMaintenance };
 
 struct ServiceRequest {
   std::uint32_t sequence = 0;
   RequestKind kind = RequestKind::kGetConfig;
   std::size_t value_count = 0;  ///< kSetConfig: values[0 .. value_count)
+  bool maintenance = false;     ///< kSetMaintenance: enter (true) or leave (false)
   FieldValue values[kMaxSetValues];
 };
 

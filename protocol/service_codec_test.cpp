@@ -39,6 +39,25 @@ TEST_CASE("hand-encoded protobuf requests decode as the schema says") {
   CHECK(r.values[0].integer == -3);
   CHECK(r.values[1].field == 73);
   CHECK(r.values[1].kind == ValueKind::kNone);  // no value: the handler calls it malformed
+  // sequence 7, set_maintenance (field 5) { enable: true }; then { enable: false }.
+  REQUIRE(DecodeRequest(Bytes({0x08, 0x07, 0x2A, 0x02, 0x08, 0x01}), r).ok());
+  CHECK(r.kind == RequestKind::kSetMaintenance);
+  CHECK(r.sequence == 7);
+  CHECK(r.maintenance);
+  REQUIRE(DecodeRequest(Bytes({0x2A, 0x02, 0x08, 0x00}), r).ok());
+  CHECK(r.kind == RequestKind::kSetMaintenance);
+  CHECK_FALSE(r.maintenance);
+  // enable is required.
+  CHECK(DecodeRequest(Bytes({0x2A, 0x00}), r).code() == StatusCode::kDataLoss);
+  // And the encoder writes exactly these bytes.
+  ServiceRequest m;
+  m.sequence = 7;
+  m.kind = RequestKind::kSetMaintenance;
+  m.maintenance = true;
+  std::uint8_t buf[16];
+  const Result<std::size_t> n = EncodeRequest(m, buf);
+  REQUIRE(n.ok());
+  CHECK(std::vector<std::uint8_t>(buf, buf + *n) == std::vector<std::uint8_t>({0x08, 0x07, 0x2A, 0x02, 0x08, 0x01}));
 }
 
 TEST_CASE("undecodable requests are kDataLoss or kInvalidArgument with a reason") {
@@ -154,6 +173,11 @@ TEST_CASE("a response with an unknown reason or state is rejected") {
   REQUIRE(DecodeResponse(Bytes({0x10, 0x01, 0x28, 0x03}), out).ok());
   CHECK(out.reason == Reason::kNotInMaintenance);
   CHECK(std::string(ReasonName(out.reason)) == "NOT_IN_MAINTENANCE");
+  // NOT_IDLE (7) is the last known reason.
+  REQUIRE(DecodeResponse(Bytes({0x10, 0x07, 0x28, 0x02}), out).ok());
+  CHECK(out.reason == Reason::kNotIdle);
+  CHECK(std::string(ReasonName(out.reason)) == "NOT_IDLE");
+  CHECK(DecodeResponse(Bytes({0x10, 0x08, 0x28, 0x01}), out).code() == StatusCode::kDataLoss);
 }
 
 }  // namespace

@@ -192,6 +192,7 @@ Status ServiceHandler::Init(PipelineConfig& config, PersistFn persist, void* per
   persist_ctx_ = persist_ctx;
   generation_ = 0;
   counters_ = {};
+  maintenance_ = false;
   return Status::Ok();
 }
 
@@ -224,6 +225,9 @@ void ServiceHandler::Handle(const ServiceRequest& req, ServiceResponse& resp) {
       } else {
         ++counters_.writes_rejected;
       }
+      return;
+    case RequestKind::kSetMaintenance:
+      SetMaintenance(req, resp);
       return;
   }
   Reject(Reason::kMalformed, 0, InvalidArgument("unknown request kind"), resp);
@@ -271,6 +275,18 @@ void ServiceHandler::SetConfig(const ServiceRequest& req, ServiceResponse& resp)
     Reject(Reason::kOutOfRange, field, valid, resp);
     return;
   }
+  if (check_ != nullptr) {
+    const Status fits = check_(scratch_, check_ctx_);
+    if (!fits.ok()) {
+      std::uint32_t field = req.value_count == 1 ? req.values[0].field : 0;
+      for (std::size_t i = 0; i < req.value_count && field == 0; ++i) {
+        const ConfigFieldInfo* f = FindConfigField(req.values[i].field);
+        if (std::strstr(fits.message(), f->path) != nullptr) field = f->id;
+      }
+      Reject(Reason::kOutOfRange, field, fits, resp);
+      return;
+    }
+  }
   const Status saved = persist_(scratch_, persist_ctx_);
   if (!saved.ok()) {
     Reject(Reason::kPersistFailed, 0, saved, resp);
@@ -281,6 +297,31 @@ void ServiceHandler::SetConfig(const ServiceRequest& req, ServiceResponse& resp)
   for (std::size_t i = 0; i < req.value_count; ++i) {
     resp.values[resp.value_count++] = ReadField(*FindConfigField(req.values[i].field), *config_);
   }
+  if (write_note_ != nullptr) CopyName(write_note_, resp.message, sizeof(resp.message));
+}
+
+void ServiceHandler::SetMaintenance(const ServiceRequest& req, ServiceResponse& resp) {
+  if (!req.maintenance) {
+    // Leaving: back to IDLE; the owner rebuilds what the writes changed. Not in maintenance:
+    // nothing to leave, OK (idempotent).
+    if (maintenance_ || state_ == can::ModuleState::kMaintenance) {
+      maintenance_ = false;
+      state_ = can::ModuleState::kIdle;
+    }
+    resp.state = state_;
+    return;
+  }
+  if (state_ != can::ModuleState::kIdle && state_ != can::ModuleState::kMaintenance) {
+    ++counters_.maintenance_refused;
+    const char* why = state_ == can::ModuleState::kSupervising ? "a grasp is supervised" : "the module is not idle";
+    Reject(Reason::kNotIdle, 0,
+           FailedPrecondition("maintenance is entered only from IDLE: %s (state %u)", why, unsigned(state_)), resp);
+    return;
+  }
+  if (!maintenance_) ++counters_.maintenance_entered;
+  maintenance_ = true;
+  state_ = can::ModuleState::kMaintenance;
+  resp.state = state_;
 }
 
 void ServiceHandler::Diagnose(ServiceResponse& resp) const {

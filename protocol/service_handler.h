@@ -10,12 +10,20 @@
 ///                   only when that succeeds is the live configuration replaced
 ///   GetDiagnostics  stage timings, signature histogram and counters from the caller's
 ///                   Diagnostics (any state)
+///   SetMaintenance  enable: accepted in kIdle (or already kMaintenance), else kNotIdle (never
+///                   while a grasp is supervised); the handler's state becomes kMaintenance
+///                   and maintenance() true. disable: back to kIdle, maintenance() false (OK and
+///                   no change when not in maintenance). The owner reads maintenance() (the
+///                   RunLoop holds the module in maintenance while it is true) and reports its
+///                   state back through set_state.
 ///
 /// Rejections (ServiceResponse::reason, the message says why and names the field):
 /// kNotInMaintenance (a write outside maintenance, e.g. while a grasp is supervised),
 /// kUnknownField (a number not in the table), kMalformed (no value, the wrong value type, a
-/// field twice, an empty write), kOutOfRange (outside the C++ type or ValidatePipelineConfig),
-/// kPersistFailed (the PersistFn failed). A rejected write changes nothing.
+/// field twice, an empty write), kOutOfRange (outside the C++ type, ValidatePipelineConfig or
+/// the owner's CheckFn, e.g. capacities beyond the start-up arena), kPersistFailed (the
+/// PersistFn failed), kNotIdle (maintenance requested outside kIdle). A rejected write changes
+/// nothing.
 ///
 /// The field table mirrors the YAML keys of drivers/config/yaml_config.cpp and service.proto's
 /// ConfigField numbers; the value kind is deduced from each member's C++ type.
@@ -37,6 +45,10 @@ namespace gw::service {
 /// Saves a configuration durably (drivers/config/config_store.h provides the real one).
 /// Called with the candidate before it becomes live; an error rejects the write.
 using PersistFn = Status (*)(const PipelineConfig& config, void* ctx);
+/// The owner's extra check of a candidate that passed ValidatePipelineConfig (e.g. that its
+/// capacities fit the memory reserved at start-up); an error rejects the write as kOutOfRange
+/// with the error's message.
+using CheckFn = Status (*)(const PipelineConfig& candidate, void* ctx);
 
 enum class FieldKind : std::uint8_t { kFloat, kInt, kBool, kU16, kU32, kSize };
 
@@ -71,6 +83,8 @@ struct HandlerCounters {
   std::uint32_t get_diagnostics = 0;
   std::uint32_t writes_accepted = 0;
   std::uint32_t writes_rejected = 0;
+  std::uint32_t maintenance_entered = 0;
+  std::uint32_t maintenance_refused = 0;
 };
 
 class ServiceHandler {
@@ -79,8 +93,16 @@ class ServiceHandler {
   /// `persist_ctx` is passed through. Errors: kInvalidArgument for a null persist hook.
   [[nodiscard]] Status Init(PipelineConfig& config, PersistFn persist, void* persist_ctx);
 
+  /// The module state as the owner reports it (kMaintenance while maintenance() holds).
   void set_state(can::ModuleState state) { state_ = state; }
   [[nodiscard]] can::ModuleState state() const { return state_; }
+  /// True from an accepted SetMaintenance(enable) to an accepted SetMaintenance(disable).
+  [[nodiscard]] bool maintenance() const { return maintenance_; }
+  /// Optional extra check of write candidates (null: none). `ctx` is passed through.
+  void set_check(CheckFn check, void* ctx) { check_ = check, check_ctx_ = ctx; }
+  /// A note put in the message of every accepted write (e.g. "applied, not persisted"); null
+  /// or empty: none. Not owned (a string literal).
+  void set_write_note(const char* note) { write_note_ = note; }
   /// Where GetDiagnostics reads from (null: an empty diagnostics block). Not owned.
   void set_diagnostics(const Diagnostics* diagnostics) { diagnostics_ = diagnostics; }
 
@@ -98,6 +120,7 @@ class ServiceHandler {
 
  private:
   void SetConfig(const ServiceRequest& req, ServiceResponse& resp);
+  void SetMaintenance(const ServiceRequest& req, ServiceResponse& resp);
   void Diagnose(ServiceResponse& resp) const;
 
   PipelineConfig* config_ = nullptr;
@@ -105,6 +128,10 @@ class ServiceHandler {
   PersistFn persist_ = nullptr;
   void* persist_ctx_ = nullptr;
   const Diagnostics* diagnostics_ = nullptr;
+  CheckFn check_ = nullptr;
+  void* check_ctx_ = nullptr;
+  const char* write_note_ = nullptr;
+  bool maintenance_ = false;
   can::ModuleState state_ = can::ModuleState::kStarting;
   std::uint32_t generation_ = 0;
   HandlerCounters counters_;

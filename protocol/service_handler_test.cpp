@@ -265,6 +265,90 @@ TEST_CASE("diagnostics: stage timings by name, signature and counters, truncatio
   CHECK(fx.resp.diagnostics.signature_count == 0);
 }
 
+ServiceRequest Maintenance(bool enable) {
+  ServiceRequest r;
+  r.sequence = 11;
+  r.kind = RequestKind::kSetMaintenance;
+  r.maintenance = enable;
+  return r;
+}
+
+TEST_CASE("set maintenance: entered only from IDLE (NOT_IDLE otherwise), left back to IDLE") {
+  Fixture fx;
+  for (can::ModuleState s : {can::ModuleState::kStarting, can::ModuleState::kSupervising, can::ModuleState::kFault}) {
+    fx.handler.set_state(s);
+    fx.handler.Handle(Maintenance(true), fx.resp);
+    CHECK(fx.resp.reason == Reason::kNotIdle);
+    CHECK(fx.resp.sequence == 11);
+    CHECK(fx.resp.state == s);
+    CHECK(Says(fx.resp, "IDLE"));
+    CHECK_FALSE(fx.handler.maintenance());
+    CHECK(fx.handler.state() == s);
+  }
+  fx.handler.set_state(can::ModuleState::kSupervising);
+  fx.handler.Handle(Maintenance(true), fx.resp);
+  CHECK(Says(fx.resp, "supervised"));
+  CHECK(fx.handler.counters().maintenance_refused == 4);
+  // A write while supervising stays refused.
+  fx.handler.Handle(Set({Real(91, 5.5f)}), fx.resp);
+  CHECK(fx.resp.reason == Reason::kNotInMaintenance);
+  // From IDLE: accepted, the response and the handler say MAINTENANCE; writes now accepted.
+  fx.handler.set_state(can::ModuleState::kIdle);
+  fx.handler.Handle(Maintenance(true), fx.resp);
+  CHECK(fx.resp.reason == Reason::kOk);
+  CHECK(fx.resp.state == can::ModuleState::kMaintenance);
+  CHECK(fx.handler.maintenance());
+  CHECK(fx.handler.state() == can::ModuleState::kMaintenance);
+  fx.handler.Handle(Maintenance(true), fx.resp);  // again: OK, no change
+  CHECK(fx.resp.reason == Reason::kOk);
+  CHECK(fx.handler.counters().maintenance_entered == 1);
+  fx.handler.Handle(Set({Real(91, 5.5f)}), fx.resp);
+  CHECK(fx.resp.reason == Reason::kOk);
+  CHECK(fx.config.detector.sigma_k == 5.5f);
+  // Leaving: IDLE, writes refused again; leaving twice is OK and changes nothing.
+  fx.handler.Handle(Maintenance(false), fx.resp);
+  CHECK(fx.resp.reason == Reason::kOk);
+  CHECK(fx.resp.state == can::ModuleState::kIdle);
+  CHECK_FALSE(fx.handler.maintenance());
+  fx.handler.Handle(Set({Real(91, 6.5f)}), fx.resp);
+  CHECK(fx.resp.reason == Reason::kNotInMaintenance);
+  fx.handler.set_state(can::ModuleState::kSupervising);
+  fx.handler.Handle(Maintenance(false), fx.resp);
+  CHECK(fx.resp.reason == Reason::kOk);
+  CHECK(fx.resp.state == can::ModuleState::kSupervising);
+  CHECK(fx.config.detector.sigma_k == 5.5f);
+}
+
+Status RefuseBigVoxels(const PipelineConfig& c, void* ctx) {
+  ++*static_cast<int*>(ctx);
+  if (c.capacity.max_voxels > 60000) return ResourceExhausted("capacity.max_voxels: %zu beyond the arena", c.capacity.max_voxels);
+  return Status::Ok();
+}
+
+TEST_CASE("the owner's check rejects a valid write as OUT_OF_RANGE before persisting; the write note") {
+  Fixture fx;
+  int checks = 0;
+  fx.handler.set_check(&RefuseBigVoxels, &checks);
+  const auto before = Snapshot(fx.config);
+  fx.handler.Handle(Set({Real(60, 0.03f), Int(131, 70000)}), fx.resp);
+  CHECK(fx.resp.reason == Reason::kOutOfRange);
+  CHECK(fx.resp.field == 131);
+  CHECK(Says(fx.resp, "beyond the arena"));
+  CHECK(checks == 1);
+  CHECK(fx.spy.calls == 0);
+  CHECK(Snapshot(fx.config) == before);
+  // Invalid values never reach the check.
+  fx.handler.Handle(Set({Real(60, -1.0f)}), fx.resp);
+  CHECK(fx.resp.reason == Reason::kOutOfRange);
+  CHECK(checks == 1);
+  fx.handler.set_write_note("applied, not persisted");
+  fx.handler.Handle(Set({Int(131, 50000)}), fx.resp);
+  CHECK(fx.resp.reason == Reason::kOk);
+  CHECK(checks == 2);
+  CHECK(Says(fx.resp, "not persisted"));
+  CHECK(fx.config.capacity.max_voxels == 50000u);
+}
+
 TEST_CASE("serving requests is allocation-free") {
   Fixture fx;
   static ServiceResponse resp;

@@ -20,7 +20,7 @@ target_link_libraries(graspwatch PRIVATE ${GW_CLI_LIBS})
 # graspwatch run answers the service channel when it is built (nanopb present).
 if(TARGET gw_protocol_service AND TARGET gw_can_drivers)
   target_sources(graspwatch PRIVATE service_channel.cpp)
-  target_link_libraries(graspwatch PRIVATE gw_protocol_service)
+  target_link_libraries(graspwatch PRIVATE gw_protocol_service gw_config_store)
   target_compile_definitions(graspwatch PRIVATE GW_HAVE_SERVICE=1)
 endif()
 
@@ -32,7 +32,7 @@ if(GW_BUILD_TESTS AND TARGET gw_recording AND TARGET gw_can_drivers)
   target_compile_definitions(run_loop_test PRIVATE GW_DEFAULT_SHARE_DIR="${PROJECT_SOURCE_DIR}/board")
   if(TARGET gw_protocol_service)
     target_sources(run_loop_test PRIVATE service_channel.cpp)
-    target_link_libraries(run_loop_test PRIVATE gw_protocol_service)
+    target_link_libraries(run_loop_test PRIVATE gw_protocol_service gw_config_store)
     target_compile_definitions(run_loop_test PRIVATE GW_HAVE_SERVICE=1)
   endif()
   # graspwatch run / replay --joints can through the CLI, the bus output decoded by canmatrix.

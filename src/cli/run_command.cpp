@@ -7,6 +7,12 @@
 //                    read back, decoded, and printed / written to --tx-log
 // The source: --sim (default; --object --kind --grasp --seed) or --session DIR.
 // Without --can the clock is simulated (as fast as the pipeline goes) unless --realtime.
+// The service channel (0x7A0 / 0x7A8, unless --no-service): reads of the configuration and the
+// diagnostics at any time; writes in maintenance (SetMaintenance from IDLE). --config FILE is
+// both the configuration loaded and where accepted writes are persisted (atomically,
+// drivers/config/config_store.h): FILE is rewritten with its own values plus the fields the
+// service changed (a simulated camera or a session's config never leaks into it). Without
+// --config, writes are applied in memory only and each reply says "applied, not persisted".
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -29,7 +35,10 @@
 #include "protocol/frame_receiver.h"
 #include "recording/session_text.h"
 #if GW_HAVE_SERVICE
+#include <cstring>
+
 #include "cli/service_channel.h"
+#include "config/config_store.h"
 #endif
 
 namespace gw::cli {
@@ -165,6 +174,35 @@ std::string ErrorNames(std::uint8_t bits) {
   return s.empty() ? "none" : s;
 }
 
+#if GW_HAVE_SERVICE
+// The persistence behind `--config FILE`: the file's deployment, rewritten with only the
+// fields a write changed relative to the running configuration.
+struct RunConfigStore {
+  ConfigStore store;                  // path + the deployment as the file has it
+  const PipelineConfig* live = nullptr;  // the running configuration before the write
+};
+
+Status PersistChangedFields(const PipelineConfig& candidate, void* ctx) {
+  auto* s = static_cast<RunConfigStore*>(ctx);
+  PipelineConfig merged = s->store.deployment.pipeline;
+  PipelineConfig before = *s->live;
+  PipelineConfig cand = candidate;
+  for (const service::ConfigFieldInfo& f : service::ConfigFields()) {
+    const service::FieldValue a = service::ReadField(f, before);
+    const service::FieldValue b = service::ReadField(f, cand);
+    if (a.real == b.real && a.integer == b.integer && a.flag == b.flag) continue;
+    std::size_t bytes = 4;
+    if (f.kind == service::FieldKind::kBool) bytes = sizeof(bool);
+    if (f.kind == service::FieldKind::kU16) bytes = 2;
+    if (f.kind == service::FieldKind::kSize) bytes = sizeof(std::size_t);
+    std::memcpy(f.address(merged), f.address(cand), bytes);
+  }
+  Status valid = ValidatePipelineConfig(merged);
+  if (!valid.ok()) return Status(valid.code(), "%s: the merged file would be invalid: %s", s->store.path.c_str(), valid.message());
+  return PersistToConfigStore(merged, &s->store);
+}
+#endif
+
 int Fail(const char* what, const Status& s, int code = 2) {
   std::fprintf(stderr, "graspwatch run: %s%s%s\n", what, *what ? ": " : "", s.message());
   return code;
@@ -289,8 +327,21 @@ int Run(const RunOptions& o) {
   // The service channel on 0x7A0 / 0x7A8: reads of the running configuration and diagnostics.
   PipelineConfig live_config = pipeline->config();
   std::unique_ptr<ServiceChannel> service;
+  RunConfigStore config_store;
   if (!o.no_service) {
-    Result<std::unique_ptr<ServiceChannel>> ch = ServiceChannel::Create(live_config);
+    ServiceChannelOptions so;
+    so.model = model;
+    so.arena_bytes = pipeline->arena_region().size();
+    if (!o.config.empty()) {
+      Result<DeploymentConfig> file = LoadDeployment(o.config);
+      if (!file.ok()) return Fail("config", file.status());
+      config_store.store.path = o.config;
+      config_store.store.deployment = std::move(*file);
+      config_store.live = &live_config;
+      so.persist = &PersistChangedFields;
+      so.persist_ctx = &config_store;
+    }
+    Result<std::unique_ptr<ServiceChannel>> ch = ServiceChannel::Create(live_config, so);
     if (!ch.ok()) return Fail("service channel", ch.status());
     service = std::move(*ch);
     loop.set_service(service.get());

@@ -46,6 +46,9 @@ Status RunLoop::Init(const RunLoopConfig& cfg, Pipeline& pipeline, const HandMod
   can_at_status_ = CanErrorSnapshot();
   skipped_at_status_ = source.skipped();
   errors_seen_ = 0;
+  in_maintenance_ = false;
+  applied_generation_ = service_ != nullptr ? service_->config_generation() : 0;
+  for (std::uint64_t& ns : out_.stage_ns) ns = 0;
   initialized_ = true;
   return Status::Ok();
 }
@@ -67,6 +70,7 @@ Status RunLoop::Tick() {
   ++counters_.ticks;
   const std::int64_t now = clock_->NowUs();
   DrainRx(now);
+  GW_RETURN_IF_ERROR(FollowMaintenance());
 
   SensorFrame frame;
   bool got = false;
@@ -77,11 +81,17 @@ Status RunLoop::Tick() {
   if (got) GW_RETURN_IF_ERROR(HandleFrame(frame, now));
 
   if (service_ != nullptr) {
+    ShowDiagnostics();
     service_->SetState(state_);
     service_->Tick(now);
-    // At most one queue's worth per Tick, so a chatty endpoint cannot starve the loop.
+    // Only into free slots, less one for the status this Tick may still queue: a higher-priority
+    // frame evicting a frame from the middle of an ISO-TP transfer would break the transfer
+    // (the endpoint keeps what is not taken for the next Tick).
+    const std::size_t reserve = now >= next_status_us_ ? 1 : 0;
+    const std::size_t room = tx_.capacity() - tx_.size();
+    const std::size_t budget = room > reserve ? room - reserve : 0;
     can::CanFrame f;
-    for (std::size_t i = 0; i < tx_.capacity() && service_->PopTx(f, now); ++i) Queue(f, now);
+    for (std::size_t i = 0; i < budget && service_->PopTx(f, now); ++i) Queue(f, now);
   }
 
   if (now >= next_status_us_) {
@@ -96,6 +106,45 @@ Status RunLoop::Tick() {
   }
   FlushTx(now);
   return Status::Ok();
+}
+
+Status RunLoop::FollowMaintenance() {
+  const bool want = service_ != nullptr && service_->maintenance();
+  if (want == in_maintenance_) return Status::Ok();
+  in_maintenance_ = want;
+  if (want) {
+    ++counters_.maintenance_entered;
+    state_ = can::ModuleState::kMaintenance;
+    return Status::Ok();
+  }
+  state_ = can::ModuleState::kIdle;
+  if (service_ == nullptr || service_->config_generation() == applied_generation_) return Status::Ok();
+  applied_generation_ = service_->config_generation();
+  const PipelineConfig* written = service_->written_config();
+  if (written == nullptr) return Status::Ok();
+  // The calibration is not the service's to write: it stays what the pipeline runs with.
+  PipelineConfig next = *written;
+  const PipelineConfig previous = pipeline_->config();
+  next.camera_T_base = previous.camera_T_base;
+  if (pipeline_->Rebuild(next).ok()) {
+    ++counters_.rebuilds;
+    return Status::Ok();
+  }
+  ++counters_.rebuild_failures;
+  const Status back = pipeline_->Rebuild(previous);
+  if (!back.ok()) return Status(back.code(), "run loop: the pipeline cannot be rebuilt: %s", back.message());
+  return Status::Ok();
+}
+
+void RunLoop::ShowDiagnostics() {
+  LoopDiagnostics d;
+  d.stage_ns = out_.stage_ns;
+  d.signature = pipeline_->signature().values();
+  d.counters = &counters_;
+  d.tx_dropped = tx_.dropped();
+  d.bus_errors = CanErrorSnapshot().bus;
+  d.source_skipped = source_->skipped();
+  service_->Observe(d);
 }
 
 void RunLoop::DrainRx(std::int64_t now_us) {
@@ -146,7 +195,7 @@ Status RunLoop::HandleFrame(const SensorFrame& f, std::int64_t now_us) {
   RunFrame rf;
   rf.frame = &f;
   rf.joint_age_us = joints_.Age(now_us);
-  if (service_ != nullptr && service_->maintenance()) {
+  if (in_maintenance_) {
     ++counters_.maintenance_frames;
     if (observer_ != nullptr) observer_->OnFrame(rf);
     return Status::Ok();

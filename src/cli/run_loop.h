@@ -23,6 +23,17 @@
 /// A Send refused with kUnavailable leaves the frame queued (retried next Tick; the queue's
 /// capacity bounds what waits, its evictions and rejections are the drop counts); any other
 /// Send error removes the frame and counts it in tx_errors.
+/// Maintenance (issue #4): while the service port holds maintenance() the state is
+/// kMaintenance and depth frames are taken but not processed (no events, no measurements;
+/// counted in maintenance_frames). On leaving it, a configuration written meanwhile
+/// (config_generation() moved) comes into force: the pipeline is rebuilt in place
+/// (Pipeline::Rebuild over its start-up memory; the only time it is rebuilt); should that fail,
+/// the previous configuration is rebuilt and the failure counted (rebuild_failures). The state
+/// is then kIdle until the next processed frame.
+/// Diagnostics: every Tick the port is shown the latest processed frame's stage timings, the
+/// pipeline's signature histogram and the loop's counters (ServicePort::Observe).
+/// Service frames go only into free TX slots (less one for a due status), so no frame of ours
+/// evicts one from the middle of an ISO-TP transfer.
 /// Time comes only from the injected LoopClock, so tests are deterministic.
 /// Memory: the TX queue on the caller's span, the pipeline's arena (the caller's); the loop
 /// itself allocates nothing after Init (checked in run_loop_test with core/alloc_counter.h).
@@ -97,6 +108,18 @@ class FrameSource {
   [[nodiscard]] virtual std::uint64_t skipped() const { return 0; }
 };
 
+struct RunCounters;
+
+/// What the loop shows the service port each Tick (views valid during the call).
+struct LoopDiagnostics {
+  std::span<const std::uint64_t> stage_ns;  ///< FrameOutput::stage_ns of the latest processed frame
+  std::span<const float> signature;         ///< the pipeline's current signature histogram
+  const RunCounters* counters = nullptr;
+  std::uint64_t tx_dropped = 0;      ///< TX queue drops (evicted + rejected)
+  std::uint64_t bus_errors = 0;      ///< the bus's error counters, summed
+  std::uint64_t source_skipped = 0;  ///< frames the source passed over
+};
+
 /// The seam for the service channel (cli/service_channel.h wraps protocol/service_endpoint.h):
 /// request frames go to OnFrame, responses come back through PopTx into the TX queue.
 /// Implementations must not allocate per frame.
@@ -112,6 +135,13 @@ class ServicePort {
   virtual void SetState(can::ModuleState state) = 0;
   /// True while the service side holds the module in maintenance (frames not processed).
   [[nodiscard]] virtual bool maintenance() const { return false; }
+  /// Moves with every accepted configuration write; the loop rebuilds the pipeline from
+  /// written_config() when it leaves maintenance and this moved.
+  [[nodiscard]] virtual std::uint32_t config_generation() const { return 0; }
+  /// The configuration the service side holds (null: none).
+  [[nodiscard]] virtual const PipelineConfig* written_config() const { return nullptr; }
+  /// Once per Tick: the diagnostics (copy what is needed; no allocation).
+  virtual void Observe(const LoopDiagnostics& d) { (void)d; }
 };
 
 struct RunLoopConfig {
@@ -131,6 +161,9 @@ struct RunCounters {
   std::uint64_t processed = 0;       ///< fed to the pipeline
   std::uint64_t stale_frames = 0;    ///< not fed: joints older than stale_us (or none yet)
   std::uint64_t maintenance_frames = 0;  ///< not fed: the service side holds maintenance
+  std::uint64_t maintenance_entered = 0; ///< times the loop entered maintenance
+  std::uint64_t rebuilds = 0;        ///< pipeline rebuilt with a written configuration
+  std::uint64_t rebuild_failures = 0;///< a written configuration did not build (previous kept)
   std::uint64_t overload_frames = 0; ///< processed slower than frame_period_us
   std::uint64_t events = 0;          ///< events queued
   std::uint64_t measurements = 0;    ///< measurements queued
@@ -176,7 +209,10 @@ class RunLoop {
                             can::CanBus& bus, FrameSource& source, LoopClock& clock,
                             std::span<can::TxQueue::Entry> tx_storage);
   /// Attach (or detach with nullptr) the service channel.
-  void set_service(ServicePort* port) { service_ = port; }
+  void set_service(ServicePort* port) {
+    service_ = port;
+    applied_generation_ = port != nullptr ? port->config_generation() : 0;
+  }
   void set_observer(RunObserver* observer) { observer_ = observer; }
 
   /// One iteration: drain the bus, take at most one due frame (process it if the joints are
@@ -206,6 +242,8 @@ class RunLoop {
     std::uint64_t bus = 0, tx = 0, rx = 0;
   };
   void DrainRx(std::int64_t now_us);
+  Status FollowMaintenance();
+  void ShowDiagnostics();
   Status HandleFrame(const SensorFrame& f, std::int64_t now_us);
   void Queue(const can::CanFrame& f, std::int64_t now_us);
   void SendStatus(std::int64_t now_us);
@@ -240,6 +278,8 @@ class RunLoop {
   std::uint64_t skipped_at_status_ = 0;
   std::uint8_t errors_seen_ = 0;
   bool initialized_ = false;
+  bool in_maintenance_ = false;
+  std::uint32_t applied_generation_ = 0;
 };
 
 }  // namespace gw::cli

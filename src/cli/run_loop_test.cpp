@@ -22,9 +22,13 @@
 #include "protocol/event_frame.h"
 #include "protocol/joint_frames.h"
 #if GW_HAVE_SERVICE
+#include <unistd.h>
+
 #include <cstring>
+#include <filesystem>
 
 #include "cli/service_channel.h"
+#include "config/config_store.h"
 #include "protocol/isotp.h"
 #endif
 
@@ -702,6 +706,257 @@ TEST_CASE("run_loop + ServiceChannel: GetConfig answered over the bus, writes re
   CHECK((*ch)->endpoint().counters().requests == 2);
   CHECK(loop.tx().counters(can::TxClass::kOther).sent > 2);  // multi-frame responses
   CHECK(loop.tx().counters(can::TxClass::kOther).dropped() == 0);
+}
+
+namespace {
+service::ServiceRequest MaintenanceRequest(std::uint32_t seq, bool enable) {
+  service::ServiceRequest r;
+  r.sequence = seq;
+  r.kind = service::RequestKind::kSetMaintenance;
+  r.maintenance = enable;
+  return r;
+}
+service::ServiceRequest SetOne(std::uint32_t seq, service::FieldValue v) {
+  service::ServiceRequest r;
+  r.sequence = seq;
+  r.kind = service::RequestKind::kSetConfig;
+  r.value_count = 1;
+  r.values[0] = v;
+  return r;
+}
+}  // namespace
+
+TEST_CASE("run_loop + ServiceChannel: maintenance is refused while a grasp is supervised") {
+  World w(140, "sponge", 7);
+  Bus bus;
+  ManualLoopClock clock;
+  clock.Set(5'000'000);
+  SimFrameSource source(w.gen, clock.now());
+  ScheduledFrames hand;
+  for (int i = 0; i < source.frames(); ++i) {
+    REQUIRE(ScheduleJointSample(w.gen.joints(i), static_cast<std::uint8_t>(i), source.DueUs(i), JointInput::kGeneric,
+                                can::CanIdPlan{}, w.model(), hand)
+                .ok());
+  }
+  hand.Finish();
+  RunLoop loop;
+  std::vector<can::TxQueue::Entry> tx(32);
+  REQUIRE(loop.Init(RunLoopConfig{}, w.host->pipeline(), w.model(), bus.loop(), source, clock, tx).ok());
+  PipelineConfig live = w.host->pipeline().config();
+  Result<std::unique_ptr<ServiceChannel>> ch = ServiceChannel::Create(live);
+  REQUIRE(ch.ok());
+  loop.set_service(ch->get());
+  while (!loop.done() && loop.state() != can::ModuleState::kSupervising) {
+    Step(loop, clock, &hand, bus.peer());
+    (void)bus.Drain();
+  }
+  REQUIRE(loop.state() == can::ModuleState::kSupervising);
+  const std::uint64_t processed = loop.counters().processed;
+  static service::ServiceResponse resp;
+  REQUIRE(ServiceExchange(loop, clock, bus, MaintenanceRequest(21, true), resp));
+  CHECK(resp.sequence == 21);
+  CHECK(resp.reason == service::Reason::kNotIdle);
+  CHECK(resp.state == can::ModuleState::kSupervising);
+  CHECK(std::string(resp.message).find("supervised") != std::string::npos);
+  CHECK_FALSE((*ch)->maintenance());
+  // Still supervising: frames keep being processed, writes stay refused.
+  hand.Publish(clock.now(), bus.peer());
+  for (int i = 0; i < 5; ++i) Step(loop, clock, &hand, bus.peer());
+  CHECK(loop.counters().processed > processed);
+  CHECK(loop.counters().maintenance_frames == 0);
+  REQUIRE(ServiceExchange(loop, clock, bus, SetOne(22, {91, service::ValueKind::kReal, 7.0f, 0, false}), resp));
+  CHECK(resp.reason == service::Reason::kNotInMaintenance);
+}
+
+TEST_CASE("run_loop + ServiceChannel: maintenance from IDLE, a write persisted and in force on leaving; diagnostics") {
+  World w;
+  Bus bus;
+  ManualLoopClock clock;
+  const std::int64_t t0 = 1'000'000;
+  clock.Set(t0);
+  RepeatSource source(w.frame0.image.depth, t0, 100000);
+  ScheduledFrames hand = SimHand(w, w.gen.joints(0), 100000, t0);
+  RunLoop loop;
+  std::vector<can::TxQueue::Entry> tx(32);
+  Pipeline& pipeline = w.host->pipeline();
+  REQUIRE(loop.Init(RunLoopConfig{}, pipeline, w.model(), bus.loop(), source, clock, tx).ok());
+
+  // The configuration file the writes go to (a temp folder), holding the running configuration.
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("gw_run_loop_maint_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  ConfigStore store;
+  store.path = (dir / "graspwatch.yaml").string();
+  store.deployment = w.host->config();
+  REQUIRE(SaveConfigYaml(store.deployment, store.path).ok());
+
+  PipelineConfig live = pipeline.config();
+  ServiceChannelOptions opt;
+  opt.persist = &PersistToConfigStore;
+  opt.persist_ctx = &store;
+  opt.model = &w.model();
+  opt.arena_bytes = pipeline.arena_region().size();
+  REQUIRE(opt.arena_bytes == w.host->arena_bytes());
+  Result<std::unique_ptr<ServiceChannel>> ch = ServiceChannel::Create(live, opt);
+  REQUIRE(ch.ok());
+  loop.set_service(ch->get());
+  for (int i = 0; i < 12; ++i) {
+    Step(loop, clock, &hand, bus.peer());
+    (void)bus.Drain();
+  }
+  REQUIRE(loop.counters().processed >= 5);
+  REQUIRE(loop.state() == can::ModuleState::kIdle);
+  auto keep_fresh = [&] { hand.Publish(clock.now(), bus.peer()); };
+
+  // Diagnostics: the stages by name, timings of the latest frame, the signature, the counters.
+  static service::ServiceResponse resp;
+  service::ServiceRequest diag;
+  diag.sequence = 30;
+  diag.kind = service::RequestKind::kGetDiagnostics;
+  keep_fresh();
+  REQUIRE(ServiceExchange(loop, clock, bus, diag, resp));
+  REQUIRE(resp.reason == service::Reason::kOk);
+  REQUIRE(resp.has_diagnostics);
+  const service::DiagnosticsData& d = resp.diagnostics;
+  REQUIRE(d.stage_count == 9);
+  const char* names[] = {"kinematics", "crop", "voxel", "table", "hand_filter", "segment", "hulls", "curvature", "monitor"};
+  for (std::size_t i = 0; i < 9; ++i) {
+    CHECK(std::string(d.stages[i].name) == names[i]);
+    CHECK_MESSAGE(d.stages[i].ns > 0, names[i]);
+  }
+  REQUIRE(pipeline.signature().bins() > 0);
+  CHECK(d.signature_count == pipeline.signature().bins());
+  CHECK(d.signature[0] == pipeline.signature().values()[0]);
+  std::map<std::string, std::uint64_t> counters;
+  for (std::size_t i = 0; i < d.counter_count; ++i) counters[d.counters[i].name] = d.counters[i].value;
+  CHECK(counters.size() == 16);
+  CHECK(counters["processed"] > 0);
+  CHECK(counters["processed"] <= loop.counters().processed);
+  CHECK(counters.count("skipped_maintenance") == 1);
+  CHECK(counters.count("skipped_stale") == 1);
+  CHECK(counters.count("tx_dropped") == 1);
+  CHECK(counters.count("bus_errors") == 1);
+
+  // A write before maintenance: refused. Enter: MAINTENANCE in the reply and in the heartbeat.
+  const float sigma0 = pipeline.config().detector.sigma_k;
+  const float sigma1 = sigma0 + 1.5f;
+  keep_fresh();
+  REQUIRE(ServiceExchange(loop, clock, bus, SetOne(31, {91, service::ValueKind::kReal, sigma1, 0, false}), resp));
+  CHECK(resp.reason == service::Reason::kNotInMaintenance);
+  keep_fresh();
+  REQUIRE(ServiceExchange(loop, clock, bus, MaintenanceRequest(32, true), resp));
+  CHECK(resp.reason == service::Reason::kOk);
+  CHECK(resp.state == can::ModuleState::kMaintenance);
+  CHECK(loop.state() == can::ModuleState::kMaintenance);
+  const std::uint64_t processed = loop.counters().processed;
+  const std::uint64_t skipped = loop.counters().maintenance_frames;
+  std::vector<can::BusFrame> out;
+  for (int i = 0; i < 12; ++i) {
+    Step(loop, clock, &hand, bus.peer());
+    for (const can::BusFrame& f : bus.Drain()) out.push_back(f);
+  }
+  DecodedOut heard = Decode(out);
+  REQUIRE(!heard.status.empty());
+  for (const auto& st : heard.status) CHECK(st.second.state == can::ModuleState::kMaintenance);
+  CHECK(heard.measurements == 0);
+  CHECK(heard.events.empty());
+  CHECK(loop.counters().processed == processed);
+  CHECK(loop.counters().maintenance_frames > skipped);
+
+  // The write: accepted, persisted (the file reloads with it), live in GetConfig, not yet run.
+  keep_fresh();
+  REQUIRE(ServiceExchange(loop, clock, bus, SetOne(33, {91, service::ValueKind::kReal, sigma1, 0, false}), resp));
+  REQUIRE_MESSAGE(resp.reason == service::Reason::kOk, resp.message);
+  CHECK(resp.state == can::ModuleState::kMaintenance);
+  Result<DeploymentConfig> reloaded = LoadDeployment(store.path);
+  REQUIRE(reloaded.ok());
+  CHECK(reloaded->pipeline.detector.sigma_k == sigma1);
+  CHECK(reloaded->pipeline.curvature.radius == pipeline.config().curvature.radius);
+  CHECK(live.detector.sigma_k == sigma1);
+  CHECK(pipeline.config().detector.sigma_k == sigma0);
+  // A capacity beyond the start-up memory: OUT_OF_RANGE, nothing changed, file untouched.
+  const std::size_t crop = live.capacity.max_crop_points;
+  keep_fresh();
+  REQUIRE(ServiceExchange(loop, clock, bus,
+                          SetOne(34, {130, service::ValueKind::kInteger, 0.0f, static_cast<std::int64_t>(crop + 1000), false}),
+                          resp));
+  CHECK(resp.reason == service::Reason::kOutOfRange);
+  CHECK(resp.field == 130);
+  CHECK(std::string(resp.message).find("restart to grow") != std::string::npos);
+  CHECK(live.capacity.max_crop_points == crop);
+  CHECK(LoadDeployment(store.path)->pipeline.capacity.max_crop_points == crop);
+  // The camera size is the sensor's.
+  keep_fresh();
+  REQUIRE(ServiceExchange(loop, clock, bus, SetOne(35, {1, service::ValueKind::kInteger, 0.0f, 320, false}), resp));
+  CHECK(resp.reason == service::Reason::kOutOfRange);
+  CHECK(live.intrinsics.width == pipeline.config().intrinsics.width);
+  keep_fresh();
+  REQUIRE(ServiceExchange(loop, clock, bus, diag, resp));
+  CHECK(resp.state == can::ModuleState::kMaintenance);
+
+  // Leaving: IDLE, the pipeline rebuilt in place with the written value, frames processed again.
+  keep_fresh();
+  REQUIRE(ServiceExchange(loop, clock, bus, MaintenanceRequest(36, false), resp));
+  CHECK(resp.reason == service::Reason::kOk);
+  CHECK(resp.state == can::ModuleState::kIdle);
+  CHECK(loop.counters().rebuilds == 1);
+  CHECK(loop.counters().rebuild_failures == 0);
+  CHECK(pipeline.config().detector.sigma_k == sigma1);
+  CHECK(pipeline.arena_region().size() == opt.arena_bytes);
+  service::ServiceRequest get;
+  get.sequence = 37;
+  get.kind = service::RequestKind::kGetConfig;
+  keep_fresh();
+  REQUIRE(ServiceExchange(loop, clock, bus, get, resp));
+  bool seen = false;
+  for (std::size_t i = 0; i < resp.value_count; ++i) {
+    if (resp.values[i].field == 91) seen = resp.values[i].real == sigma1;
+  }
+  CHECK(seen);
+  for (int i = 0; i < 20; ++i) {
+    Step(loop, clock, &hand, bus.peer());
+    (void)bus.Drain();
+  }
+  CHECK(loop.counters().processed > processed);
+  CHECK(loop.state() == can::ModuleState::kIdle);
+
+  // Steady state with the channel attached (diagnostics refreshed every Tick): no allocation.
+  const std::uint64_t before = loop.counters().processed;
+  Eigen::internal::set_is_malloc_allowed(false);
+  {
+    gw::alloc::Scope scope;
+    for (int i = 0; i < 60; ++i) {
+      const std::int64_t t = std::min(loop.NextDueUs(), hand.NextDueUs());
+      clock.Set(t);
+      hand.Publish(t, bus.peer());
+      if (!loop.Tick().ok()) break;
+      can::BusFrame f;
+      bool got = true;
+      while (bus.peer().Receive(f, got).ok() && got) {
+      }
+    }
+    CHECK(scope.allocations() == 0);
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  CHECK(loop.counters().processed - before >= 20);
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("ServiceChannel without a persist hook: writes applied in memory, the reply says not persisted") {
+  PipelineConfig live;
+  Result<std::unique_ptr<ServiceChannel>> ch = ServiceChannel::Create(live);
+  REQUIRE(ch.ok());
+  service::ServiceHandler& h = const_cast<service::ServiceHandler&>((*ch)->handler());
+  static service::ServiceResponse resp;
+  (*ch)->SetState(can::ModuleState::kIdle);
+  h.Handle(MaintenanceRequest(1, true), resp);
+  REQUIRE(resp.reason == service::Reason::kOk);
+  CHECK((*ch)->maintenance());
+  h.Handle(SetOne(2, {91, service::ValueKind::kReal, 6.25f, 0, false}), resp);
+  CHECK(resp.reason == service::Reason::kOk);
+  CHECK(std::string(resp.message).find("not persisted") != std::string::npos);
+  CHECK(live.detector.sigma_k == 6.25f);
+  CHECK((*ch)->config_generation() == 1);
 }
 #endif
 

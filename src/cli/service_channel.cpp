@@ -3,25 +3,76 @@
 namespace gw::cli {
 namespace {
 
-// Writes need maintenance, which `graspwatch run` never enters: this hook is a guard.
-Status RefusePersist(const PipelineConfig&, void*) {
-  return FailedPrecondition("graspwatch run: configuration writes are not persisted outside maintenance");
-}
+// No file to persist to: the write is applied in memory (the reply's message says so).
+Status InMemoryOnly(const PipelineConfig&, void*) { return Status::Ok(); }
+
+// The counters GetDiagnostics reports, in this order (names <= 23 characters).
+constexpr const char* kCounterNames[] = {
+    "frames",         "processed",   "skipped_maintenance", "skipped_stale",
+    "skipped_source", "overload",    "events",              "measurements",
+    "tx_sent",        "tx_dropped",  "tx_errors",           "bus_errors",
+    "rx_error_frames", "service_errors", "rebuilds",        "rebuild_failures",
+};
 
 }  // namespace
 
 Result<std::unique_ptr<ServiceChannel>> ServiceChannel::Create(PipelineConfig& live_config,
-                                                               const service::ServiceEndpointConfig& cfg) {
+                                                               const ServiceChannelOptions& options) {
+  static_assert(std::size(kCounterNames) == kCounters);
   auto ch = std::make_unique<ServiceChannel>();
-  GW_RETURN_IF_ERROR(ch->handler_.Init(live_config, &RefusePersist, nullptr));
+  const bool persisted = options.persist != nullptr;
+  GW_RETURN_IF_ERROR(ch->handler_.Init(live_config, persisted ? options.persist : &InMemoryOnly,
+                                       persisted ? options.persist_ctx : nullptr));
+  if (!persisted) ch->handler_.set_write_note(kNotPersisted);
+  ch->model_ = options.model;
+  ch->arena_bytes_ = options.arena_bytes;
+  ch->width_ = live_config.intrinsics.width;
+  ch->height_ = live_config.intrinsics.height;
+  ch->handler_.set_check(&ServiceChannel::Check, ch.get());
+  for (std::size_t i = 0; i < kCounters; ++i) ch->counters_[i].name = kCounterNames[i];
+  ch->diagnostics_.counters = ch->counters_;
+  ch->handler_.set_diagnostics(&ch->diagnostics_);
   Arena sizing;
   service::ServiceEndpoint probe;
-  GW_RETURN_IF_ERROR(probe.Init(sizing, ch->handler_, cfg));
+  GW_RETURN_IF_ERROR(probe.Init(sizing, ch->handler_, options.endpoint));
   const std::size_t bytes = sizing.used() + Arena::kSlack;
   ch->memory_ = std::make_unique<std::byte[]>(bytes);
   Arena arena(std::span<std::byte>(ch->memory_.get(), bytes));
-  GW_RETURN_IF_ERROR(ch->endpoint_.Init(arena, ch->handler_, cfg));
+  GW_RETURN_IF_ERROR(ch->endpoint_.Init(arena, ch->handler_, options.endpoint));
   return ch;
+}
+
+Status ServiceChannel::Check(const PipelineConfig& c, void* ctx) {
+  auto* ch = static_cast<ServiceChannel*>(ctx);
+  if (c.intrinsics.width != ch->width_ || c.intrinsics.height != ch->height_) {
+    return InvalidArgument("camera.width/camera.height are the sensor's (%ux%u): not writable while running",
+                           unsigned{ch->width_}, unsigned{ch->height_});
+  }
+  if (ch->model_ == nullptr || ch->arena_bytes_ == 0) return Status::Ok();
+  // The same sizing pass as at start-up (PipelineHost), on a probe: the live pipeline's
+  // memory is fixed, so a candidate that needs more is refused now, not at the rebuild.
+  Arena sizing;
+  GW_RETURN_IF_ERROR(ch->probe_.Init(c, *ch->model_, sizing));
+  const std::size_t need = sizing.used() + Arena::kSlack;
+  if (need > ch->arena_bytes_) {
+    return ResourceExhausted("capacity: needs %zu B of pipeline memory, %zu B reserved at start-up (restart to grow)",
+                             need, ch->arena_bytes_);
+  }
+  return Status::Ok();
+}
+
+void ServiceChannel::Observe(const LoopDiagnostics& d) {
+  for (std::size_t i = 0; i < kStageCount && i < d.stage_ns.size(); ++i) diagnostics_.stage_ns[i] = d.stage_ns[i];
+  diagnostics_.signature = d.signature;
+  if (d.counters == nullptr) return;
+  const RunCounters& c = *d.counters;
+  const std::uint64_t values[kCounters] = {
+      c.frames,        c.processed,  c.maintenance_frames, c.stale_frames,
+      d.source_skipped, c.overload_frames, c.events,        c.measurements,
+      c.tx_sent,       d.tx_dropped, c.tx_errors,          d.bus_errors,
+      c.rx_error_frames, c.service_errors, c.rebuilds,     c.rebuild_failures,
+  };
+  for (std::size_t i = 0; i < kCounters; ++i) counters_[i].value = values[i];
 }
 
 }  // namespace gw::cli

@@ -2,28 +2,53 @@
 /// \file
 /// ServiceChannel: the service endpoint (protocol/service_endpoint.h: ISO-TP on the request /
 /// response ids, nanopb messages, ServiceHandler) behind the run loop's ServicePort seam. The
-/// loop feeds it the request frames, ticks it, reports the module state to its handler, and
-/// sends its response frames through the TX queue.
-/// In `graspwatch run` the module never enters maintenance, so configuration writes are refused
-/// (kNotInMaintenance) and the persist hook is never reached; reads (GetConfig,
-/// GetDiagnostics) are served. Memory: the endpoint's buffers in one start-up allocation
-/// (~14 KB); allocation-free per frame.
+/// loop feeds it the request frames, ticks it, reports the module state to its handler, shows
+/// it the diagnostics (Observe), and sends its response frames through the TX queue.
+///
+/// Maintenance: a tester's SetMaintenance(enable) in IDLE puts the handler (and so the loop:
+/// maintenance()) in maintenance; SetConfig is then accepted: range-checked by the handler,
+/// then by this channel's check (the camera size is the sensor's and stays; the capacities must
+/// fit the pipeline memory reserved at start-up: a sizing pass of the candidate on a probe
+/// pipeline, else OUT_OF_RANGE "... restart to grow"), persisted through the options' hook,
+/// and only then made live. The running pipeline takes it when the loop leaves maintenance.
+/// Without a persist hook, accepted writes are applied in memory only and every such response
+/// says so in its message ("applied, not persisted: ...").
+/// Diagnostics: GetDiagnostics reports the 9 stage timings of the latest processed frame, the
+/// current signature histogram and the loop's counters (names in service_channel.cpp).
+/// Memory: the endpoint's buffers in one start-up allocation (~14 KB) plus the probe pipeline
+/// object (its sizing passes carve nothing); allocation-free per frame (a write's sizing pass is
+/// allocation-free too).
 
 #include <cstddef>
 #include <memory>
 
 #include "cli/run_loop.h"
+#include "kinematics/hand_model.h"
 #include "protocol/service_endpoint.h"
 #include "protocol/service_handler.h"
 
 namespace gw::cli {
 
+struct ServiceChannelOptions {
+  service::ServiceEndpointConfig endpoint;
+  /// Saves accepted writes (e.g. PersistToConfigStore); null: in memory only (said in the reply).
+  service::PersistFn persist = nullptr;
+  void* persist_ctx = nullptr;
+  /// With arena_bytes: capacity writes are checked against the pipeline memory. Null: no check.
+  const HandModel* model = nullptr;
+  std::size_t arena_bytes = 0;  ///< the running pipeline's memory (Pipeline::arena_region().size())
+};
+
 class ServiceChannel final : public ServicePort {
  public:
-  /// `live_config` (the running pipeline's configuration) must outlive the channel. Errors:
-  /// the handler's and the endpoint's Init (ids, timeouts, arena).
+  /// The note of accepted writes without a persist hook.
+  static constexpr const char* kNotPersisted = "applied, not persisted: graspwatch run has no --config file";
+
+  /// `live_config` (the running pipeline's configuration) must outlive the channel, as the
+  /// options' model and persist context. Errors: the handler's and the endpoint's Init (ids,
+  /// timeouts, arena).
   static Result<std::unique_ptr<ServiceChannel>> Create(PipelineConfig& live_config,
-                                                        const service::ServiceEndpointConfig& cfg = {});
+                                                        const ServiceChannelOptions& options = {});
 
   [[nodiscard]] Status OnFrame(const can::CanFrame& f, std::int64_t now_us) override {
     return endpoint_.OnFrame(f, now_us);
@@ -31,14 +56,29 @@ class ServiceChannel final : public ServicePort {
   void Tick(std::int64_t now_us) override { endpoint_.Tick(now_us); }
   bool PopTx(can::CanFrame& out, std::int64_t now_us) override { return endpoint_.PopTx(out, now_us); }
   void SetState(can::ModuleState s) override { handler_.set_state(s); }
+  [[nodiscard]] bool maintenance() const override { return handler_.maintenance(); }
+  [[nodiscard]] std::uint32_t config_generation() const override { return handler_.config_generation(); }
+  [[nodiscard]] const PipelineConfig* written_config() const override { return &handler_.config(); }
+  void Observe(const LoopDiagnostics& d) override;
 
   [[nodiscard]] const service::ServiceEndpoint& endpoint() const { return endpoint_; }
   [[nodiscard]] const service::ServiceHandler& handler() const { return handler_; }
+  [[nodiscard]] const service::Diagnostics& diagnostics() const { return diagnostics_; }
 
  private:
+  static Status Check(const PipelineConfig& candidate, void* ctx);
+
+  static constexpr std::size_t kCounters = 16;
+
   service::ServiceHandler handler_;
   service::ServiceEndpoint endpoint_;
   std::unique_ptr<std::byte[]> memory_;
+  service::Diagnostics diagnostics_;
+  service::DiagnosticCounter counters_[kCounters] = {};
+  const HandModel* model_ = nullptr;
+  std::size_t arena_bytes_ = 0;
+  std::uint16_t width_ = 0, height_ = 0;
+  Pipeline probe_;  // sizing passes only (Check)
 };
 
 }  // namespace gw::cli
