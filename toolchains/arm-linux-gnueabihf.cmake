@@ -5,4 +5,7 @@ set(GW_CROSS_TRIPLE arm-linux-gnueabihf)
 set(GW_CROSS_DEBARCH armhf)
 set(GW_CROSS_PROCESSOR armv7l)
 set(GW_CROSS_QEMU qemu-arm-static)
+# -Wno-psabi: silence GCC's note that the AAPCS passing of some std::vector iterators changed in
+# GCC 7.1 (printed for every instantiation; nothing here mixes code from older compilers).
+set(CMAKE_CXX_FLAGS_INIT "-Wno-psabi")
 include(${CMAKE_CURRENT_LIST_DIR}/linux-cross.cmake)
