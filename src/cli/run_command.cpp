@@ -383,10 +383,11 @@ int Run(const RunOptions& o) {
   const RunCounters& c = loop.counters();
   const can::TxQueue& q = loop.tx();
   if (!o.quiet) {
-    std::printf("graspwatch run: %llu frames, %llu processed, %llu stale (not processed), %llu overloaded; "
-                "%llu events, %llu measurements, %llu status out; status errors seen: %s\n",
+    std::printf("graspwatch run: %llu frames, %llu processed, %llu stale (not processed), %llu in maintenance, "
+                "%llu overloaded; %llu events, %llu measurements, %llu status out; status errors seen: %s\n",
                 static_cast<unsigned long long>(c.frames), static_cast<unsigned long long>(c.processed),
-                static_cast<unsigned long long>(c.stale_frames), static_cast<unsigned long long>(c.overload_frames),
+                static_cast<unsigned long long>(c.stale_frames), static_cast<unsigned long long>(c.maintenance_frames),
+                static_cast<unsigned long long>(c.overload_frames),
                 static_cast<unsigned long long>(c.events), static_cast<unsigned long long>(c.measurements),
                 static_cast<unsigned long long>(c.status_frames), ErrorNames(loop.errors_seen()).c_str());
     std::printf("  tx: %llu sent, %llu refused by the bus (retried), queue high water %zu/%zu, dropped: event %llu, "
