@@ -158,22 +158,38 @@ std::string Resolve(std::string_view base_dir, const std::string& p) {
   return std::string(base_dir) + "/" + p;
 }
 
+// Link names and the URDF path are written back verbatim by DumpConfig, so only characters that
+// a plain YAML scalar keeps as they are are accepted (found by fuzz_config: a tag `!x` in the
+// fingertip list parsed as an empty name that did not survive the dump).
+bool IsPlainName(const std::string& s) {
+  if (s.empty()) return false;
+  for (const char c : s) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '.' || c == '/' || c == '+' || c == '-';
+    if (!ok) return false;
+  }
+  return s[0] != '-';
+}
+
 Status ParseHand(const YAML::Node& hand, std::string_view base_dir, DeploymentConfig& out) {
   if (!hand.IsMap()) return Error(hand, "hand", "expected a map");
   for (const auto& kv : hand) {
     const std::string key = kv.first.as<std::string>();
     const YAML::Node& v = kv.second;
     if (key == "urdf") {
-      if (!v.IsScalar()) return Error(v, "hand.urdf", "expected a path");
+      if (!v.IsScalar() || !IsPlainName(v.as<std::string>()))
+        return Error(v, "hand.urdf", "expected a path (letters, digits, _ . / + -)");
       out.urdf_path = Resolve(base_dir, v.as<std::string>());
     } else if (key == "palm") {
-      if (!v.IsScalar()) return Error(v, "hand.palm", "expected a link name");
+      if (!v.IsScalar() || !IsPlainName(v.as<std::string>()))
+        return Error(v, "hand.palm", "expected a link name (letters, digits, _ . / + -)");
       out.palm_link = v.as<std::string>();
     } else if (key == "fingertips") {
       if (!v.IsSequence() || v.size() == 0) return Error(v, "hand.fingertips", "expected a list of link names");
       out.fingertip_links.clear();
       for (const auto& e : v) {
-        if (!e.IsScalar()) return Error(e, "hand.fingertips", "expected a link name");
+        if (!e.IsScalar() || !IsPlainName(e.as<std::string>()))
+          return Error(e, "hand.fingertips", "expected a link name (letters, digits, _ . / + -)");
         out.fingertip_links.push_back(e.as<std::string>());
       }
     } else if (key == "camera_T_base") {

@@ -51,6 +51,11 @@ TEST_CASE("bad files give errors that name the key and the line") {
   CHECK(err("camera: {fx: 1\n").find("line") != std::string::npos);  // YAML syntax error
   CHECK(err("- 1\n- 2\n").find("map") != std::string::npos);
   CHECK(err("signature: {polynomial: maybe}\n").find("true or false") != std::string::npos);
+  // Names are dumped verbatim: a tagged empty node (found by fuzz_config) or YAML syntax in a
+  // name would not survive DumpConfig -> ParseConfig.
+  CHECK(err("hand: {fingertips: [a, !b]}\n").find("hand.fingertips: expected a link name") != std::string::npos);
+  CHECK(err("hand: {palm: 'a #b'}\n").find("hand.palm") != std::string::npos);
+  CHECK(err("hand: {urdf: ''}\n").find("hand.urdf") != std::string::npos);
 }
 
 TEST_CASE("missing file is kUnavailable") {
