@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "can/bus_frame_check.h"
+#include "common/text_fields.h"
 
 namespace gw::can {
 namespace {
@@ -43,7 +44,7 @@ Shown Show(std::string_view s) {
   return o;
 }
 
-bool IsBlank(char c) { return c == ' ' || c == '\t'; }
+using text::IsBlank;
 bool IsDigit(char c) { return c >= '0' && c <= '9'; }
 
 int HexDigit(char c) {
@@ -61,19 +62,6 @@ bool HasControl(std::string_view s) {
   return false;
 }
 
-// Up to `max` blank-separated fields; returns how many there are (may exceed max).
-std::size_t Split(std::string_view s, std::string_view* out, std::size_t max) {
-  std::size_t n = 0, i = 0;
-  while (i < s.size()) {
-    while (i < s.size() && IsBlank(s[i])) ++i;
-    if (i == s.size()) break;
-    const std::size_t b = i;
-    while (i < s.size() && !IsBlank(s[i])) ++i;
-    if (n < max) out[n] = s.substr(b, i - b);
-    ++n;
-  }
-  return n;
-}
 
 // "(seconds.fraction)" -> microseconds (digits past the 6th decimal dropped).
 bool ParseTimestamp(std::string_view ts, std::int64_t& us) {
@@ -133,7 +121,7 @@ constexpr char kHex[] = "0123456789ABCDEF";
 Status ParseCandumpLine(std::string_view line, CandumpLine& out, std::size_t ln, std::string_view src) {
   if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
   std::string_view f[4];
-  const std::size_t n = Split(line, f, 4);
+  const std::size_t n = text::SplitBlanks(line, f, 4);
   const bool direction = n == 4 && f[3].size() == 1 &&
                          (f[3][0] == 'R' || f[3][0] == 'T' || f[3][0] == 'r' || f[3][0] == 't');
   if (n != 3 && !direction) {

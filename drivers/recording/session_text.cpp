@@ -1,6 +1,7 @@
 #include "recording/session_text.h"
 
 #include "can/candump_line.h"
+#include "common/text_fields.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -74,7 +75,8 @@ class Lines {
   std::size_t number_ = 0;
 };
 
-bool IsBlank(char c) { return c == ' ' || c == '\t'; }
+using text::IsBlank;
+using text::SplitBlanks;
 
 std::string_view Trim(std::string_view s) {
   while (!s.empty() && IsBlank(s.front())) s.remove_prefix(1);
@@ -82,19 +84,6 @@ std::string_view Trim(std::string_view s) {
   return s;
 }
 
-// Splits on runs of spaces/tabs; returns the number of fields (stores at most `max`).
-std::size_t SplitBlanks(std::string_view s, std::string_view* out, std::size_t max) {
-  std::size_t n = 0, i = 0;
-  while (i < s.size()) {
-    while (i < s.size() && IsBlank(s[i])) ++i;
-    if (i == s.size()) break;
-    const std::size_t b = i;
-    while (i < s.size() && !IsBlank(s[i])) ++i;
-    if (n < max) out[n] = s.substr(b, i - b);
-    ++n;
-  }
-  return n;
-}
 
 void SplitCsv(std::string_view line, std::vector<std::string_view>& out) {
   out.clear();
