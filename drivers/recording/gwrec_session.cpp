@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <bit>
 #include <cerrno>
 #include <cmath>
@@ -282,26 +283,28 @@ Status GwrecReader::Load(const fb::Recording& root) {
 
   std::vector<CanRecord> can;
   if (const auto* records = root.can(); records != nullptr) {
-    can.resize(records->size());
+    can.reserve(records->size());
     previous = -std::numeric_limits<double>::infinity();
     for (flatbuffers::uoffset_t i = 0; i < records->size(); ++i) {
       const fb::CanFrame* r = records->Get(i);
-      const std::size_t data_size = r->data() != nullptr ? r->data()->size() : 0u;
+      const auto bytes = ToSpan(r->data());
       GW_RETURN_IF_ERROR(CheckCan(kBad, i, r->timestamp(), previous, r->id(), r->extended(),
-                                  r->fd(), r->fd_flags(), r->len(), data_size));
+                                  r->fd(), r->fd_flags(), r->len(), bytes.size()));
       previous = r->timestamp();
-      CanRecord& c = can[i];
+      // Filled locally and appended: GCC 12 cannot see that can[i] of a resize()d vector is
+      // non-empty storage and reported a false -Warray-bounds on the copy below (armhf -O2).
+      CanRecord c;
       c.timestamp = r->timestamp();
       c.id = r->id();
       c.extended = r->extended();
       c.fd = r->fd();
       c.fd_flags = r->fd_flags();
       c.len = r->len();
-      // CheckCan bounded len by 64 and by the stored vector. (A byte loop: GCC 12 reports a
-      // false -Warray-bounds on a memcpy from the vector's data() here.)
-      const flatbuffers::Vector<std::uint8_t>* bytes = r->data();
-      for (unsigned k = 0; k < c.len; ++k) c.data[k] = bytes->Get(k);
+      // CheckCan bounded len by 64 and by the stored vector; the min states it for the compiler.
+      const std::size_t n = std::min({std::size_t{c.len}, sizeof c.data, bytes.size()});
+      if (n > 0) std::memcpy(c.data, bytes.data(), n);
       c.interface = ToString(r->interface());
+      can.push_back(std::move(c));
     }
   }
 
