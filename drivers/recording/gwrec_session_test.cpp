@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cmath>
+#include <cinttypes>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -141,8 +142,12 @@ SessionFrame MakeFrame(const SessionInfo& info, std::size_t i, bool rgb, bool tr
     f.rgb.resize(3 * n);
     for (auto& c : f.rgb) c = static_cast<std::uint8_t>(rng() % 256);
   }
+  // One multiplication of an exact integer, one rounding: the same float on every target. (The
+  // former `x * 1e-4f - 1.0f` was contracted to one fused multiply-subtract by GCC on aarch64,
+  // rounding once instead of twice, so the joints - and the seed corpus bytes - differed from
+  // x86-64's. The writer and reader were exact; the test's input was not.)
   for (std::size_t j = 0; j < info.joint_names.size(); ++j)
-    f.joints.push_back(static_cast<float>(rng() % 20000) * 1e-4f - 1.0f);
+    f.joints.push_back(static_cast<float>(static_cast<int>(rng() % 20000) - 10000) * 1e-4f);
   f.has_truth = truth;
   if (truth) f.truth = {i % 2 == 1, i % 3 != 0, i >= 2};
   return f;
@@ -250,7 +255,7 @@ bool FindMapping(const std::string& path, std::uintptr_t& begin, std::uintptr_t&
     if (line.size() < want.size() || line.compare(line.size() - want.size(), want.size(), want) != 0)
       continue;
     std::uintptr_t b = 0, e = 0;
-    if (std::sscanf(line.c_str(), "%lx-%lx", &b, &e) != 2) continue;
+    if (std::sscanf(line.c_str(), "%" SCNxPTR "-%" SCNxPTR, &b, &e) != 2) continue;
     begin = b;
     end = e;
     return true;
