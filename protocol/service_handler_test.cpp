@@ -6,6 +6,7 @@
 #include <limits>
 #include <map>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "core/alloc_counter.h"
@@ -84,7 +85,10 @@ TEST_CASE("the field table matches service.proto's ConfigField names and the YAM
   CHECK(FindConfigField(70)->kind == FieldKind::kInt);
   CHECK(FindConfigField(1)->kind == FieldKind::kU16);
   CHECK(FindConfigField(42)->kind == FieldKind::kU32);
-  CHECK(FindConfigField(130)->kind == FieldKind::kSize);
+  // A std::size_t field is described by its type: on 32-bit targets (armhf) std::size_t is
+  // std::uint32_t, so the table says kU32 there, with the same range the field can hold.
+  CHECK(FindConfigField(130)->kind ==
+        (std::is_same_v<std::size_t, std::uint32_t> ? FieldKind::kU32 : FieldKind::kSize));
   CHECK(FindConfigField(73)->kind == FieldKind::kBool);
 }
 
