@@ -72,9 +72,18 @@ Pts RandomBall(std::mt19937& rng, std::size_t n, const Eigen::Vector3f& c, float
 // Independent reference (the vertex-enumeration method): the vertices of A∩B are the vertices
 // of each hull inside the other and the points where an edge of one crosses the boundary of the
 // other (segment clipped by the half-spaces, Cyrus-Beck). Volume = volume of their hull. The
-// candidates are handed to Quickhull as floats relative to `origin`; that rounding (~3e-8 of the
-// extent per vertex) limits the agreement to ~3e-8 relative here (observed), hence kRefTol.
-constexpr double kRefTol = 3e-7;
+// candidates are handed to Quickhull as floats relative to `origin`, which moves each vertex by
+// up to delta = sqrt(3) * 2^-24 * R (R: the largest |candidate - origin|; half an ulp per
+// coordinate). Moving the vertices of a convex polytope by <= delta changes its volume by at most
+// delta * (surface area) to first order (the hull stays between the inward and outward offsets
+// of the boundary by delta), so the reference is good to `tolerance` = 2 * delta * area: the
+// factor 2 covers the second-order term and the double-precision clipping, whose errors are
+// ~1e-16 relative. This scales with the sliver: a thin intersection of small volume has a large
+// area per volume, and a tolerance relative to the volume alone would be too tight there.
+struct Reference {
+  double volume = 0.0;
+  double tolerance = 0.0;
+};
 
 void ClipSegment(const Eigen::Vector3d& p, const Eigen::Vector3d& q, const Quickhull& h,
                  const Eigen::Vector3d& origin, std::vector<Eigen::Vector3f>& out) {
@@ -91,8 +100,8 @@ void ClipSegment(const Eigen::Vector3d& p, const Eigen::Vector3d& q, const Quick
   out.push_back((p + t1 * (q - p) - origin).cast<float>());
 }
 
-double ReferenceVolume(const Quickhull& a, const Quickhull& b) {
-  if (a.facets().empty() || b.facets().empty()) return 0.0;
+Reference ReferenceVolume(const Quickhull& a, const Quickhull& b) {
+  if (a.facets().empty() || b.facets().empty()) return {};
   std::vector<Eigen::Vector3f> cand;
   const Eigen::Vector3d origin = a.points()[a.vertex_indices()[0]].cast<double>();
   for (int side = 0; side < 2; ++side) {
@@ -109,12 +118,16 @@ double ReferenceVolume(const Quickhull& a, const Quickhull& b) {
       ClipSegment(x.points()[u].cast<double>(), x.points()[v].cast<double>(), y, origin, cand);
     }
   }
-  if (cand.size() < 4) return 0.0;
+  if (cand.size() < 4) return {};
   Quickhull qh;
   std::vector<std::byte> buf(cand.size() * Quickhull::BytesPerPoint() + 4096);
   Arena arena(buf);
   REQUIRE(qh.Init(arena, cand.size()).ok());
-  return qh.Compute(cand).ok() ? qh.volume() : 0.0;
+  if (!qh.Compute(cand).ok()) return {};
+  double extent = 0.0;
+  for (const Eigen::Vector3f& c : cand) extent = std::max(extent, c.cast<double>().norm());
+  const double delta = std::sqrt(3.0) * std::ldexp(1.0, -24) * extent;
+  return {qh.volume(), 2.0 * delta * qh.area()};
 }
 
 TEST_CASE("axis-aligned cubes: overlaps, shared faces, touching, disjoint, nested, identical") {
@@ -209,8 +222,10 @@ TEST_CASE("random convex sets agree with the vertex-enumeration reference and Mo
     REQUIRE(b.qh.facets().size() > 0);
     const double v_ab = inter(a.qh, b.qh);
     const double v_ba = inter(b.qh, a.qh);
-    const double ref = ReferenceVolume(a.qh, b.qh);
-    CHECK(std::abs(v_ab - ref) <= kRefTol * ref + 1e-15);
+    const Reference ref = ReferenceVolume(a.qh, b.qh);
+    CAPTURE(ref.volume);
+    CAPTURE(ref.tolerance);
+    CHECK(std::abs(v_ab - ref.volume) <= ref.tolerance);
     CHECK(v_ab == doctest::Approx(v_ba).epsilon(1e-12).scale(1e-18));  // symmetric
     CHECK(v_ab <= std::min(a.qh.volume(), b.qh.volume()));
     nonzero += v_ab > 0 ? 1 : 0;
@@ -260,7 +275,9 @@ TEST_CASE("6-point hand hull against an 800-point object hull") {
   const double v = inter(hand.qh, object.qh);
   CHECK(v > 0.0);
   CHECK(v < hand.qh.volume());
-  CHECK(v == doctest::Approx(ReferenceVolume(hand.qh, object.qh)).epsilon(kRefTol));
+  const Reference ref = ReferenceVolume(hand.qh, object.qh);
+  CHECK(ref.tolerance < 1e-5 * ref.volume);  // the bound is tight enough to mean something
+  CHECK(std::abs(v - ref.volume) <= ref.tolerance);
   Inter reverse(800, 8);
   CHECK(v == doctest::Approx(reverse(object.qh, hand.qh)).epsilon(1e-12));
 }
