@@ -24,19 +24,27 @@ else()
   set(GW_TEST_TIMEOUT_FACTOR 1)
 endif()
 
-# gw_add_test(NAME SOURCES ... DEPS ...): a doctest binary run by ctest, with the counting
-# allocator linked in so every suite can assert "0 allocations".
+# doctest's main(), compiled once per build tree and linked into every suite (it is the largest
+# translation unit of a suite: compiling it per suite cost ~2 min of a CI run).
+if(GW_BUILD_TESTS AND NOT TARGET gw_doctest_main)
+  add_library(gw_doctest_main OBJECT ${PROJECT_SOURCE_DIR}/tests/doctest_main.cpp)
+  target_link_libraries(gw_doctest_main PRIVATE doctest::doctest)
+endif()
+
+# gw_add_test(NAME SOURCES ... DEPS ... [ARGS ...] [TIMEOUT s]): a doctest binary run by ctest
+# (with ARGS, e.g. a --test-case-exclude filter), with the counting allocator linked in so every
+# suite can assert "0 allocations".
 function(gw_add_test name)
   if(NOT GW_BUILD_TESTS)
     return()
   endif()
-  cmake_parse_arguments(A "" "TIMEOUT" "SOURCES;DEPS" ${ARGN})
-  add_executable(${name} ${A_SOURCES} ${PROJECT_SOURCE_DIR}/tests/doctest_main.cpp)
+  cmake_parse_arguments(A "" "TIMEOUT" "SOURCES;DEPS;ARGS" ${ARGN})
+  add_executable(${name} ${A_SOURCES} $<TARGET_OBJECTS:gw_doctest_main>)
   target_compile_options(${name} PRIVATE ${GW_WARNINGS} -Wno-conversion)
   target_compile_definitions(${name} PRIVATE GW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_link_libraries(${name} PRIVATE ${A_DEPS} gw_alloc_counter doctest::doctest)
-  add_test(NAME ${name} COMMAND ${name})
+  add_test(NAME ${name} COMMAND ${name} ${A_ARGS})
   if(NOT A_TIMEOUT)
     set(A_TIMEOUT 300)
   endif()

@@ -17,6 +17,11 @@ target_compile_options(graspwatch PRIVATE ${GW_WARNINGS})
 target_compile_definitions(graspwatch PRIVATE GW_VERSION="${PROJECT_VERSION}"
                            GW_DEFAULT_SHARE_DIR="${PROJECT_SOURCE_DIR}/board" GW_HAVE_RECORDING=${GW_HAVE_RECORDING})
 target_link_libraries(graspwatch PRIVATE ${GW_CLI_LIBS})
+# CLI11 2.1 (Debian) is header-only and defines its validators as globals in every translation
+# unit that includes it: ~8 s of code generation per command file at -O2 -g, half the cost of
+# building graspwatch. The files compile as unity batches, so CLI11 is compiled a few times, not
+# twenty. (Each file still compiles alone: anonymous-namespace names must not clash across files.)
+set_target_properties(graspwatch PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
 # graspwatch run answers the service channel when it is built (nanopb present).
 if(TARGET gw_protocol_service AND TARGET gw_can_drivers)
   target_sources(graspwatch PRIVATE service_channel.cpp)
@@ -26,9 +31,15 @@ endif()
 
 # The run loop (issue #4): simulated hand and sensor on a loopback bus, as a doctest suite.
 if(GW_BUILD_TESTS AND TARGET gw_recording AND TARGET gw_can_drivers)
+  # Two cases replay a whole rendered grasp (~2 min under ASan, the renderer): they run as
+  # run_loop_sim_test, labelled slow (host preset only); run_loop_test runs the rest.
+  set(run_loop_sim_cases "run_loop: simulated grasp*,run_loop + ServiceChannel: maintenance is refused*")
   gw_add_test(run_loop_test SOURCES run_loop_test.cpp run_loop.cpp joint_track.cpp frame_sources.cpp
               pipeline_host.cpp sim_source.cpp
-              DEPS gw_app gw_config_yaml gw_sim gw_recording gw_protocol gw_can_drivers)
+              DEPS gw_app gw_config_yaml gw_sim gw_recording gw_protocol gw_can_drivers
+              ARGS "--test-case-exclude=${run_loop_sim_cases}")
+  add_test(NAME run_loop_sim_test COMMAND run_loop_test "--test-case=${run_loop_sim_cases}")
+  set_tests_properties(run_loop_sim_test PROPERTIES TIMEOUT 300 LABELS slow)
   target_compile_definitions(run_loop_test PRIVATE GW_DEFAULT_SHARE_DIR="${PROJECT_SOURCE_DIR}/board")
   if(TARGET gw_protocol_service)
     target_sources(run_loop_test PRIVATE service_channel.cpp)
