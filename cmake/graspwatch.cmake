@@ -41,7 +41,16 @@ function(gw_add_test name)
   cmake_parse_arguments(A "" "TIMEOUT" "SOURCES;DEPS;ARGS" ${ARGN})
   add_executable(${name} ${A_SOURCES} $<TARGET_OBJECTS:gw_doctest_main>)
   target_compile_options(${name} PRIVATE ${GW_WARNINGS} -Wno-conversion)
-  target_compile_definitions(${name} PRIVATE GW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # GW_SOURCE_DIR (the source tree, where fixtures are) is defined only for the files that
+  # mention it (scanned at configure time: re-run cmake after adding a use): an absolute path in
+  # a file's flags makes its object unique to one clone, which the compiler cache cannot share.
+  foreach(src IN LISTS A_SOURCES)
+    get_filename_component(abs ${src} ABSOLUTE)
+    file(STRINGS ${abs} uses REGEX "GW_SOURCE_DIR" LIMIT_COUNT 1)
+    if(uses)
+      set_property(SOURCE ${abs} APPEND PROPERTY COMPILE_DEFINITIONS GW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    endif()
+  endforeach()
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_link_libraries(${name} PRIVATE ${A_DEPS} gw_alloc_counter doctest::doctest)
   add_test(NAME ${name} COMMAND ${name} ${A_ARGS})

@@ -6,7 +6,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-20}"; shift || true
-cmake --preset fuzz >/dev/null
+source scripts/build-env.sh  # compiler cache (ccache)
+cmake --preset fuzz "${gw_cmake_args[@]}" >/dev/null
 cmake --build --preset fuzz -j "$(nproc)"
 work=build/fuzz/work; art=build/fuzz/artifacts
 mkdir -p "$art"

@@ -11,11 +11,13 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/deps.sh
+source scripts/build-env.sh  # compiler cache (ccache)
+[ -z "${CCACHE_DIR:-}" ] || ccache --zero-stats >/dev/null
 jobs=$(nproc)
 total_pass=0; total_fail=0
 for preset in ${GW_PRESETS:-host asan}; do
   echo "=== preset $preset ==="
-  cmake --preset "$preset" >/dev/null
+  cmake --preset "$preset" "${gw_cmake_args[@]}" >/dev/null
   cmake --build --preset "$preset" -j "$jobs"
   log=$(mktemp)
   if ctest --preset "$preset" 2>&1 | tee "$log"; then :; fi
@@ -36,6 +38,10 @@ fi
 if [ -f build/host/suite/table.txt ]; then
   echo "=== evaluation suite (build/host/suite/table.txt) ==="
   cat build/host/suite/table.txt
+fi
+if [ -n "${CCACHE_DIR:-}" ]; then
+  echo "=== compiler cache ==="
+  ccache --show-stats 2>/dev/null | grep -E "Hits|Misses|Cache size" || true
 fi
 echo "total: ${total_pass} passed, ${total_fail} failed"
 [ "$total_fail" -eq 0 ]

@@ -14,8 +14,11 @@ else()
 endif()
 add_executable(graspwatch ${GW_CLI_SOURCES})
 target_compile_options(graspwatch PRIVATE ${GW_WARNINGS})
-target_compile_definitions(graspwatch PRIVATE GW_VERSION="${PROJECT_VERSION}"
-                           GW_DEFAULT_SHARE_DIR="${PROJECT_SOURCE_DIR}/board" GW_HAVE_RECORDING=${GW_HAVE_RECORDING})
+target_compile_definitions(graspwatch PRIVATE GW_VERSION="${PROJECT_VERSION}" GW_HAVE_RECORDING=${GW_HAVE_RECORDING})
+# The share folder's path only where it is used (an absolute path in every file's flags would
+# keep the compiler cache from sharing objects between clones).
+set_property(SOURCE pipeline_host.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             GW_DEFAULT_SHARE_DIR="${PROJECT_SOURCE_DIR}/board")
 target_link_libraries(graspwatch PRIVATE ${GW_CLI_LIBS})
 # CLI11 2.1 (Debian) is header-only and defines its validators as globals in every translation
 # unit that includes it: ~8 s of code generation per command file at -O2 -g, half the cost of
@@ -40,7 +43,6 @@ if(GW_BUILD_TESTS AND TARGET gw_recording AND TARGET gw_can_drivers)
               ARGS "--test-case-exclude=${run_loop_sim_cases}")
   add_test(NAME run_loop_sim_test COMMAND run_loop_test "--test-case=${run_loop_sim_cases}")
   set_tests_properties(run_loop_sim_test PROPERTIES TIMEOUT 300 LABELS slow)
-  target_compile_definitions(run_loop_test PRIVATE GW_DEFAULT_SHARE_DIR="${PROJECT_SOURCE_DIR}/board")
   if(TARGET gw_protocol_service)
     target_sources(run_loop_test PRIVATE service_channel.cpp)
     target_link_libraries(run_loop_test PRIVATE gw_protocol_service gw_config_store)
