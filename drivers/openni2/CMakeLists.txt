@@ -1,0 +1,55 @@
+# OpenNI2 (issue #6): the graspwatch driver plugin (a recorded session as an OpenNI2 device), the
+# OpenNi2Source (devices and .oni files into a ring of preallocated frame buffers), their tests.
+# Added from drivers/CMakeLists.txt only when pkg-config finds libopenni2.
+
+# The runtime folder OpenNI2 is loaded from in the build tree (graspwatch_device.h): Debian's
+# libOpenNI2 looks for its drivers in OpenNI2/Drivers next to the library file it was loaded
+# from, so a symlink to the system library in a folder of ours, plus OpenNI2/Drivers/ holding the
+# plugin and the system's file device, makes OpenNI2 find the plugin without installing it.
+set(GW_OPENNI2_RUNTIME_DIR ${CMAKE_BINARY_DIR}/openni2 CACHE INTERNAL "libOpenNI2 + drivers for the build tree")
+find_library(GW_OPENNI2_LIBRARY NAMES OpenNI2 HINTS ${OPENNI2_LIBRARY_DIRS})
+get_filename_component(gw_oni_real ${GW_OPENNI2_LIBRARY} REALPATH)
+get_filename_component(gw_oni_dir ${gw_oni_real} DIRECTORY)
+file(MAKE_DIRECTORY ${GW_OPENNI2_RUNTIME_DIR}/OpenNI2/Drivers)
+file(CREATE_LINK ${gw_oni_real} ${GW_OPENNI2_RUNTIME_DIR}/libOpenNI2.so.0 SYMBOLIC)
+if(EXISTS ${gw_oni_dir}/OpenNI2/Drivers/libOniFile.so.0)
+  file(CREATE_LINK ${gw_oni_dir}/OpenNI2/Drivers/libOniFile.so.0
+       ${GW_OPENNI2_RUNTIME_DIR}/OpenNI2/Drivers/libOniFile.so.0 SYMBOLIC)
+endif()
+
+# The plugin: a shared object, so the static graspwatch libraries it links are built as
+# position-independent code (Debian's GCC defaults to PIE, whose thread-locals a shared object
+# cannot use). Only the oniDriver* entry points are exported (version script): the plugin's own
+# copy of gw_recording never interposes the host program's.
+foreach(t gw_recording gw_recording_tum gw_recording_gwrec gw_candump_line gw_core)
+  if(TARGET ${t})
+    set_target_properties(${t} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  endif()
+endforeach()
+add_library(gw_openni2_plugin SHARED graspwatch_device.cpp)
+set_target_properties(gw_openni2_plugin PROPERTIES OUTPUT_NAME GraspwatchDevice SOVERSION 0
+                      LIBRARY_OUTPUT_DIRECTORY ${GW_OPENNI2_RUNTIME_DIR}/OpenNI2/Drivers
+                      LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/plugin.map)
+target_include_directories(gw_openni2_plugin PRIVATE ${PROJECT_SOURCE_DIR}/drivers)
+target_compile_options(gw_openni2_plugin PRIVATE ${GW_WARNINGS} -fvisibility=hidden)
+target_link_options(gw_openni2_plugin PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/plugin.map -Wl,--no-undefined)
+target_link_libraries(gw_openni2_plugin PRIVATE gw_recording PkgConfig::OPENNI2)
+
+# OpenNi2Source + the FrameRing it acquires into.
+add_library(gw_openni2 STATIC openni2_source.cpp)
+target_include_directories(gw_openni2 PUBLIC ${PROJECT_SOURCE_DIR}/drivers ${PROJECT_SOURCE_DIR}/src)
+target_compile_options(gw_openni2 PRIVATE ${GW_WARNINGS})
+target_link_libraries(gw_openni2 PUBLIC gw_core PRIVATE PkgConfig::OPENNI2)
+add_dependencies(gw_openni2 gw_openni2_plugin)
+
+# gw_use_openni2_runtime(target): `target` loads libOpenNI2 from the build tree's runtime folder.
+function(gw_use_openni2_runtime tgt)
+  set_property(TARGET ${tgt} APPEND PROPERTY BUILD_RPATH ${GW_OPENNI2_RUNTIME_DIR})
+  add_dependencies(${tgt} gw_openni2_plugin)
+endfunction()
+
+gw_add_test(openni2_test SOURCES graspwatch_device_test.cpp openni2_source_test.cpp
+            DEPS gw_openni2 gw_recording PkgConfig::OPENNI2)
+if(TARGET openni2_test)
+  gw_use_openni2_runtime(openni2_test)
+endif()
