@@ -51,3 +51,13 @@ set(CMAKE_SHARED_LINKER_FLAGS_INIT "${_gw_rpath_link}")
 # ctest (and add_custom_command on target executables) run target binaries under qemu-user,
 # with the sysroot (target libraries + the cross toolchain's glibc) as the guest root.
 set(CMAKE_CROSSCOMPILING_EMULATOR ${GW_CROSS_QEMU} -L ${GW_CROSS_SYSROOT})
+
+# Floating-point contraction stays at GCC's default (-ffp-contract=fast for GNU C++), on purpose:
+# aarch64 fuses a*b+c into one FMA (one rounding) where x86-64 without -mfma rounds twice, so
+# float results can differ in the last bit between targets. -ffp-contract=off would not make the
+# targets bit-identical anyway (armhf has no NEON: Eigen reduces in a different order; libm
+# differs), and FMA is what makes the 15 M instructions/frame budget on the board. So: the
+# pipeline's outputs are compared across targets within tolerances (the board test: frame ±1,
+# levels within a stated tolerance); byte-exact golden files (the .gwrec seed corpus, CAN frame
+# encodings) must come from exact inputs - integers, or one rounding per value - never from
+# a*b+c in test code (drivers/recording/gwrec_session_test.cpp MakeFrame).
