@@ -95,6 +95,18 @@ Status SocketCanBus::Open(const SocketCanOptions& o) {
     const can_err_mask_t mask = CAN_ERR_MASK;
     if (::setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &mask, sizeof(mask)) < 0) return fail("CAN_RAW_ERR_FILTER");
   }
+  if (o.filter_id > static_cast<int>(CAN_SFF_MASK)) {
+    Close();
+    return InvalidArgument("socketcan %s: filter id 0x%X is not an 11-bit id", ifc, static_cast<unsigned>(o.filter_id));
+  }
+  if (!o.receive) {
+    if (::setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_FILTER, nullptr, 0) < 0) return fail("CAN_RAW_FILTER");
+  } else if (o.filter_id >= 0) {
+    can_filter f{};
+    f.can_id = static_cast<canid_t>(o.filter_id);
+    f.can_mask = CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG;
+    if (::setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_FILTER, &f, sizeof(f)) < 0) return fail("CAN_RAW_FILTER");
+  }
   if (o.fd) {
     const int on = 1;
     if (::setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, &on, sizeof(on)) < 0) return fail("CAN_RAW_FD_FRAMES");

@@ -26,6 +26,8 @@ struct SocketCanOptions {
   bool fd = false;            ///< enable CAN FD frames
   bool error_frames = true;   ///< receive error frames (CAN_RAW_ERR_FILTER)
   bool receive_own = false;   ///< also receive the frames this socket sent (CAN_RAW_RECV_OWN_MSGS)
+  bool receive = true;        ///< false: send only (an empty CAN_RAW_FILTER: no data frame is queued)
+  int filter_id = -1;         ///< 0..0x7FF: receive only this standard id (CAN_RAW_FILTER); -1: all
 };
 
 /// The kernel frame -> BusFrame, given the bytes read (CAN_MTU or CANFD_MTU). kDataLoss for

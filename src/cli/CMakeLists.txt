@@ -8,6 +8,7 @@ if(TARGET gw_recording)
   list(APPEND GW_CLI_SOURCES monitor_command.cpp)
   list(APPEND GW_CLI_LIBS gw_can_drivers)
   list(APPEND GW_CLI_SOURCES run_command.cpp run_loop.cpp joint_track.cpp frame_sources.cpp)  # graspwatch run
+  list(APPEND GW_CLI_SOURCES handsim_command.cpp)  # graspwatch handsim (the emulated board's hand)
   set(GW_HAVE_RECORDING 1)
 else()
   set(GW_HAVE_RECORDING 0)

@@ -16,5 +16,6 @@ void AddReportCommand(CLI::App& app, int& exit_code);
 void AddConvertCommand(CLI::App& app, int& exit_code);
 void AddRunCommand(CLI::App& app, int& exit_code);
 void AddMonitorCommand(CLI::App& app, int& exit_code);
+void AddHandsimCommand(CLI::App& app, int& exit_code);
 
 }  // namespace gw::cli

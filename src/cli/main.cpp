@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   gw::cli::AddConvertCommand(app, exit_code);
   gw::cli::AddRunCommand(app, exit_code);
   gw::cli::AddMonitorCommand(app, exit_code);
+  gw::cli::AddHandsimCommand(app, exit_code);
 #endif
   try {
     app.parse(argc, argv);

@@ -13,8 +13,11 @@
 // drivers/config/config_store.h): FILE is rewritten with its own values plus the fields the
 // service changed (a simulated camera or a session's config never leaks into it). Without
 // --config, writes are applied in memory only and each reply says "applied, not persisted".
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <functional>
@@ -54,6 +57,7 @@ struct RunOptions {
   bool sim = false;
   SimOptions sim_opt;
   double stale_ms = 50.0;
+  double time_scale = 1.0;
   int frames = 0;
   int tx_capacity = 32;
   bool realtime = false;
@@ -100,6 +104,38 @@ class PacedBus final : public can::CanBus {
   std::function<std::int64_t(std::int64_t)> to_loop_;
   can::BusFrame next_;
   bool have_ = false;
+};
+
+// A session played `scale` times slower than it was recorded (a board slower than the
+// session's camera, e.g. the emulated one): frame k is due at t0 + scale * (its time - t0) on
+// the loop clock. The inner source keeps its own time line; only the clock it is shown is
+// scaled.
+class ScaledFrameSource final : public FrameSource {
+ public:
+  ScaledFrameSource(std::unique_ptr<FrameSource> inner, std::int64_t t0_us, double scale)
+      : inner_(std::move(inner)), t0_us_(t0_us), scale_(scale) {}
+  Status Next(std::int64_t now_us, SensorFrame& out, bool& got) override {
+    GW_RETURN_IF_ERROR(inner_->Next(ToInner(now_us), out, got));
+    if (got) out.t_us = ToLoop(out.t_us);
+    return Status::Ok();
+  }
+  bool AtEnd() const override { return inner_->AtEnd(); }
+  std::int64_t NextDueUs() const override {
+    const std::int64_t due = inner_->NextDueUs();
+    return due == kNeverUs ? kNeverUs : ToLoop(due);
+  }
+  std::uint64_t skipped() const override { return inner_->skipped(); }
+
+ private:
+  std::int64_t ToInner(std::int64_t t) const {
+    return t0_us_ + static_cast<std::int64_t>(std::floor(static_cast<double>(t - t0_us_) / scale_));
+  }
+  std::int64_t ToLoop(std::int64_t t) const {
+    return t0_us_ + static_cast<std::int64_t>(std::ceil(static_cast<double>(t - t0_us_) * scale_));
+  }
+  std::unique_ptr<FrameSource> inner_;
+  std::int64_t t0_us_;
+  double scale_;
 };
 
 // What leaves the module: decoded (event lines, counts) and optionally logged / printed.
@@ -212,6 +248,10 @@ int Run(const RunOptions& o) {
   if (!o.can.empty() && !o.can_log.empty()) return Fail("", InvalidArgument("--can and --can-log exclude each other"));
   if (o.sim && !o.session.empty()) return Fail("", InvalidArgument("--sim and --session exclude each other"));
   if (!(o.stale_ms > 0.0)) return Fail("", InvalidArgument("--stale-ms must be positive"));
+  if (!(o.time_scale >= 1.0) || o.time_scale > 1000.0) return Fail("", InvalidArgument("--time-scale must be in 1..1000"));
+  if (o.time_scale != 1.0 && (o.session.empty() || !o.can_log.empty() || o.can.empty())) {
+    return Fail("", InvalidArgument("--time-scale is for a session on a live bus (--session with --can)"));
+  }
   Result<JointInput> input = ParseJointInput(o.joints);
   if (!input.ok()) return Fail("--joint-frames", input.status());
   const bool live = !o.can.empty();
@@ -219,6 +259,8 @@ int Run(const RunOptions& o) {
   RunLoopConfig cfg;
   cfg.joints = *input;
   cfg.stale_us = static_cast<std::int64_t>(o.stale_ms * 1000.0);
+  // A slowed session has longer frame periods (the overload threshold).
+  cfg.frame_period_us = static_cast<std::int64_t>(static_cast<double>(cfg.frame_period_us) * o.time_scale);
 
   // The clock: real for a live bus or --realtime, else simulated from t0 = 0.
   SteadyLoopClock steady;
@@ -318,11 +360,6 @@ int Run(const RunOptions& o) {
   const bool loopback = bus == &pair.a();
 
   std::vector<can::TxQueue::Entry> tx(static_cast<std::size_t>(std::max(1, o.tx_capacity)));
-  RunLoop loop;
-  if (!real_time) manual.Set(t0);
-  st = loop.Init(cfg, *pipeline, *model, *bus, *source, clock, tx);
-  if (!st.ok()) return Fail("", st);
-  if (!loopback) loop.set_observer(&sent);  // a log input has no listener: what was sent is the output
 #if GW_HAVE_SERVICE
   // The service channel on 0x7A0 / 0x7A8: reads of the running configuration and diagnostics.
   PipelineConfig live_config = pipeline->config();
@@ -344,8 +381,24 @@ int Run(const RunOptions& o) {
     Result<std::unique_ptr<ServiceChannel>> ch = ServiceChannel::Create(live_config, so);
     if (!ch.ok()) return Fail("service channel", ch.status());
     service = std::move(*ch);
-    loop.set_service(service.get());
   }
+#endif
+  // Live: the session's frame 0 is due when the loop starts, not when the process did (opening
+  // the session, the bus and the service channel takes a while on a small board, and the
+  // frames would start late). The first heartbeat goes out in the first Tick, at that time:
+  // a hand that starts its time line there (graspwatch handsim) runs in step with the frames.
+  if (live && replay) {
+    const std::int64_t start = steady.NowUs();
+    source.reset(new SessionFrameSource(replay->reader(), start, o.frames));
+    if (o.time_scale != 1.0) source = std::make_unique<ScaledFrameSource>(std::move(source), start, o.time_scale);
+  }
+  RunLoop loop;
+  if (!real_time) manual.Set(t0);
+  st = loop.Init(cfg, *pipeline, *model, *bus, *source, clock, tx);
+  if (!st.ok()) return Fail("", st);
+  if (!loopback) loop.set_observer(&sent);  // a log input has no listener: what was sent is the output
+#if GW_HAVE_SERVICE
+  if (service) loop.set_service(service.get());
 #endif
 
   if (!o.quiet)
@@ -353,6 +406,7 @@ int Run(const RunOptions& o) {
                  JointInputName(cfg.joints), live ? "bus" : (o.can_log.empty() ? "simulated hand" : o.can_log.c_str()),
                  live ? o.can.c_str() : (o.can_log.empty() ? "loopback" : "log"),
                  o.session.empty() ? "simulated" : o.session.c_str(), o.stale_ms, real_time ? "real" : "simulated");
+  const std::int64_t wall_start = steady.NowUs();
   std::int64_t end_at = kNeverUs;
   while (true) {
     std::int64_t due = std::min(loop.NextDueUs(), hand.NextDueUs());
@@ -405,6 +459,21 @@ int Run(const RunOptions& o) {
                 static_cast<unsigned long long>(j.other_input), static_cast<unsigned long long>(c.rx_frames),
                 static_cast<unsigned long long>(c.rx_error_frames), static_cast<unsigned long long>(sink.events_),
                 static_cast<unsigned long long>(sink.status_), static_cast<unsigned long long>(sink.decode_errors_));
+    // The bus's own counts and what the loop cost (the board test bounds its CPU under load).
+    const can::BusCounters& b = bus->counters();
+    rusage ru{};
+    (void)getrusage(RUSAGE_SELF, &ru);
+    const double cpu_s = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+                         static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) * 1e-6;
+    const double wall_s = static_cast<double>(steady.NowUs() - wall_start) * 1e-6;
+    std::printf("  bus %s: rx %llu, tx %llu, rx dropped %llu, tx dropped %llu, error frames %llu (bus-off %llu, "
+                "passive %llu, warning %llu, overflow %llu, restarted %llu); cpu %.2f s in %.2f s\n",
+                bus->name(), static_cast<unsigned long long>(b.rx_frames), static_cast<unsigned long long>(b.tx_frames),
+                static_cast<unsigned long long>(b.rx_dropped), static_cast<unsigned long long>(b.tx_dropped),
+                static_cast<unsigned long long>(b.error_frames), static_cast<unsigned long long>(b.bus_off),
+                static_cast<unsigned long long>(b.error_passive), static_cast<unsigned long long>(b.error_warning),
+                static_cast<unsigned long long>(b.rx_overflow), static_cast<unsigned long long>(b.restarted),
+                cpu_s, wall_s);
   }
   return 0;
 }
@@ -425,6 +494,10 @@ void AddRunCommand(CLI::App& app, int& exit_code) {
       ->capture_default_str()
       ->check(CLI::IsMember({"generic", "allegro"}));
   cmd->add_option("--stale-ms", o->stale_ms, "joint samples older than this are stale")->capture_default_str();
+  cmd->add_option("--time-scale", o->time_scale,
+                  "with --session on --can: play the session this many times slower than recorded (a board slower "
+                  "than the camera, e.g. emulated); the joints' stale rule stays in real time")
+      ->capture_default_str();
   cmd->add_option("--tx-capacity", o->tx_capacity, "TX queue capacity, frames")->capture_default_str()->check(CLI::Range(1, 4096));
   cmd->add_flag("--realtime", o->realtime, "pace the simulated sensor and bus by the real clock");
   cmd->add_flag("--no-service", o->no_service, "do not answer service requests (0x7A0)");

@@ -1,0 +1,152 @@
+#!/usr/bin/env bash
+# The board test (issue #5): the cross-built graspwatch on an emulated arm64 board (Debian's
+# arm64 kernel under qemu-system-aarch64, TCG) with real SocketCAN: vcan0, and three kvaser_pci
+# controllers on one QEMU can-bus (the kernel's sja1000 driver): can0 the hand
+# (`graspwatch handsim`, Allegro FINGER_POSE every 3 ms), can1 graspwatch (`graspwatch run`),
+# can2 a third node (candump, and the foreign flood).
+#
+# Phases (elapsed seconds printed for each):
+#   build    the `board` preset (cmake --build --preset board: graspwatch only)
+#   host     build/host/bin/graspwatch (built with the host preset if missing; GW_HOST_GRASPWATCH)
+#   image    board/emu/image.sh: kernel + initramfs from Debian arm64 packages (cached)
+#   session  a simulated slip of the sponge (graspwatch sim), frames 100..159 (deformation,
+#            contact lost, object fell), as a .gwrec; cached by the simulator's sources. The host's
+#            `graspwatch replay` of it gives the expected events.
+#   boot     one boot runs every case (board/emu/board-test.sh): main, stale, link, flood
+#   check    board/emu/check.py: one line per check
+# Ends with `board: N passed, M failed`; exit 0 only if none failed.
+#
+# Usage: scripts/board.sh [--icount] [--keep]
+#   --icount  instead: graspwatch bench inside the board under -icount shift=0,align=off
+#             (1 guest ns = 1 instruction): aarch64 instructions per frame per stage (a figure)
+# Environment: GW_BOARD_CACHE (default /var/cache/graspwatch/board), GW_BOARD_JOBS (2),
+#   GW_BOARD_SCALE (session slowed down this much: the emulated CPU is ~10x slower than the
+#   real board's; 5), GW_BOARD_OUT (build/board-test).
+set -uo pipefail
+root=$(cd "$(dirname "$(realpath "$0")")/.." && pwd)
+cd "$root"
+mode=test
+for a in "$@"; do
+  case $a in
+    --icount) mode=icount ;;
+    --keep) ;;
+    *) echo "usage: $0 [--icount]" >&2; exit 2 ;;
+  esac
+done
+export GW_BOARD_CACHE=${GW_BOARD_CACHE:-/var/cache/graspwatch/board}
+jobs=${GW_BOARD_JOBS:-2}
+scale=${GW_BOARD_SCALE:-5}
+out=${GW_BOARD_OUT:-$root/build/board-test}
+t_all=$SECONDS
+t_phase=$SECONDS
+phase() { echo "board: phase $1: $((SECONDS - t_phase)) s"; t_phase=$SECONDS; }
+die() { echo "board: $*" >&2; echo "board: 0 passed, 1 failed"; exit 1; }
+
+for tool in qemu-system-aarch64 aarch64-linux-gnu-g++ cpio dpkg-deb apt-get python3; do
+  command -v $tool > /dev/null || die "missing $tool (apt-get install --no-install-recommends qemu-system-arm g++-aarch64-linux-gnu cpio python3)"
+done
+
+# build
+scripts/cross-sysroot.sh arm64 > /dev/null || die "cross-sysroot.sh arm64 failed"
+if [ ! -f build/board/build.ninja ]; then
+  cmake --preset board > build-board-configure.log 2>&1 || { cat build-board-configure.log; die "configure failed"; }
+  rm -f build-board-configure.log
+fi
+cmake --build --preset board -j "$jobs" > /dev/null || { cmake --build --preset board -j 1 2>&1 | tail -30; die "build failed"; }
+phase build
+
+# host: the same sources built for the host (the expected events come from its replay)
+if [ -n "${GW_HOST_GRASPWATCH:-}" ]; then
+  host_gw=$GW_HOST_GRASPWATCH
+else
+  host_gw=build/host/bin/graspwatch
+  [ -f build/host/build.ninja ] || cmake --preset host > /dev/null || die "host configure failed"
+  cmake --build --preset host -j "$jobs" --target graspwatch > /dev/null || die "host build failed"
+fi
+[ -x "$host_gw" ] || die "no host graspwatch at $host_gw"
+phase host
+
+# image
+mapfile -t img < <(board/emu/image.sh build/board/bin/graspwatch) || true
+[ ${#img[@]} = 2 ] || die "image.sh failed"
+kernel=${img[0]}; initrd=${img[1]}
+phase image
+
+rm -rf "$out"
+mkdir -p "$out/share/out" "$out/data"
+qemu_base=(qemu-system-aarch64 -M virt -cpu cortex-a53 -m 1G -nographic -no-reboot -nic none
+           -kernel "$kernel" -initrd "$initrd" -append "console=ttyAMA0 panic=-1 quiet"
+           -virtfs "local,path=$out/share,mount_tag=host,security_model=none,id=host")
+boot() {  # boot LOG [qemu args...]: the guest's exit code (board-exit: N), 98 when none
+  local log=$1; shift
+  timeout 900 "${qemu_base[@]}" "$@" < /dev/null > "$log" 2>&1
+  local rc
+  rc=$(sed -n 's/^board-exit: \([0-9]*\).*/\1/p' "$log" | tail -1)
+  echo "${rc:-98}"
+}
+
+if [ $mode = icount ]; then
+  cp board/emu/board-test.sh "$out/share/run.sh"
+  cat > "$out/share/params.sh" <<EOF
+CASES=bench
+BENCH_ARGS="--frames 60 --distinct 20"
+EOF
+  rc=$(boot "$out/console.log" -icount shift=0,align=off)
+  phase boot
+  echo "board: graspwatch bench on the emulated Cortex-A53 under -icount shift=0 (1 ns = 1 aarch64 instruction):"
+  sed 's/^/  /' "$out/share/out/bench.txt"
+  if [ "$rc" = 0 ] && [ "$(cat "$out/share/out/bench_rc" 2>/dev/null)" = 0 ]; then
+    echo "board: 1 passed, 0 failed"; exit 0
+  fi
+  tail -20 "$out/console.log"
+  echo "board: 0 passed, 1 failed"; exit 1
+fi
+
+# session: frames 100..159 of a simulated sponge slip, cached by what renders it.
+key=$( { echo "sponge slip 170 100 60 v1"; find tests/sim board/hands board/graspwatch.yaml src/cli/sim_command.cpp \
+          src/cli/sim_source.cpp drivers/recording -type f \( -name '*.cpp' -o -name '*.h' -o -name '*.urdf' \
+          -o -name '*.yaml' \) -print0 | LC_ALL=C sort -z | xargs -0 sha256sum; } | sha256sum | cut -c1-16)
+sess=$GW_BOARD_CACHE/session-$key
+if [ ! -s "$sess/session.gwrec" ]; then
+  rm -rf "$sess.new"
+  mkdir -p "$sess.new"
+  "$host_gw" sim --out "$sess.new/full" --object sponge --kind slip --frames 170 --no-rgb -q || die "sim failed"
+  board/emu/trim-session.sh "$sess.new/full" "$sess.new/slice" 100 60 || die "trim failed"
+  "$host_gw" convert -q "$sess.new/slice" "$sess.new/session.gwrec" || die "convert failed"
+  rm -rf "$sess.new/full" "$sess"
+  mv "$sess.new" "$sess"
+  ls -1dt "$GW_BOARD_CACHE"/session-* | tail -n +3 | xargs -r rm -rf
+fi
+"$host_gw" replay "$sess/session.gwrec" --events "$out/host_events.txt" -q || die "host replay failed"
+phase session
+
+cp board/emu/board-test.sh "$out/share/run.sh"
+cat > "$out/share/params.sh" <<EOF
+CASES="${GW_BOARD_CASES:-main stale link flood}"
+SESSION=session.gwrec
+SCALE=$scale
+LEAD=12
+FAULT_FRAMES=30
+STOP_S=1.5
+DOWN_AT_S=3
+DOWN_FOR_S=1
+EOF
+rc=$(boot "$out/console.log" -smp 2
+     -virtfs "local,path=$sess,mount_tag=data,security_model=none,id=data,readonly=on"
+     -object can-bus,id=canbus0 -device kvaser_pci,canbus=canbus0 -device kvaser_pci,canbus=canbus0
+     -device kvaser_pci,canbus=canbus0)
+grep '^guest:' "$out/console.log" | sed 's/^/  /'
+phase boot
+
+python3 board/emu/check.py --out "$out/share/out" --expected "$out/host_events.txt" --guest-rc "$rc" \
+  --monitor "$host_gw" --scale "$scale" --cases "${GW_BOARD_CASES:-main stale link flood}" > "$out/checks.txt" 2>&1 ||
+  echo "FAIL check.py: exit $?" >> "$out/checks.txt"
+cat "$out/checks.txt"
+[ "$rc" = 0 ] || { echo "board: the guest's console ($out/console.log) ends:"; tail -25 "$out/console.log" | sed 's/^/  /'; }
+phase check
+passed=$(grep -c '^PASS ' "$out/checks.txt")
+failed=$(grep -c '^FAIL ' "$out/checks.txt")
+[ $((passed + failed)) -gt 0 ] || failed=1
+echo "board: total $((SECONDS - t_all)) s"
+echo "board: $passed passed, $failed failed"
+[ "$failed" = 0 ]
