@@ -11,6 +11,8 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/can/CMakeLists.txt)
 endif()
 # Atomic persistence of the configuration (service channel writes).
 include(${CMAKE_CURRENT_SOURCE_DIR}/config/store.cmake OPTIONAL)
+# systemd notification (Type=notify, watchdog) for the board's service.
+include(${CMAKE_CURRENT_SOURCE_DIR}/systemd/systemd.cmake OPTIONAL)
 # Sensors (issue #6): OpenNI2 devices and files, USB supervision; each only where pkg-config
 # finds the library, so builds without them still configure.
 find_package(PkgConfig QUIET)
@@ -18,9 +20,9 @@ if(PkgConfig_FOUND)
   pkg_check_modules(OPENNI2 QUIET IMPORTED_TARGET GLOBAL libopenni2)
   pkg_check_modules(LIBUSB QUIET IMPORTED_TARGET GLOBAL libusb-1.0)
 endif()
-if(OPENNI2_FOUND AND TARGET gw_recording AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/openni2/CMakeLists.txt)
-  add_subdirectory(openni2)
-endif()
 if(LIBUSB_FOUND AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/usb/CMakeLists.txt)
   add_subdirectory(usb)
+endif()
+if(OPENNI2_FOUND AND TARGET gw_recording AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/openni2/CMakeLists.txt)
+  add_subdirectory(openni2)
 endif()
