@@ -4,6 +4,17 @@
 
 namespace gw::can {
 
+const char* ModuleStateName(ModuleState s) {
+  switch (s) {
+    case ModuleState::kStarting: return "starting";
+    case ModuleState::kIdle: return "idle";
+    case ModuleState::kSupervising: return "supervising";
+    case ModuleState::kMaintenance: return "maintenance";
+    case ModuleState::kFault: return "fault";
+  }
+  return "?";
+}
+
 Status EncodeStatus(const StatusMessage& msg, std::uint8_t counter, std::uint32_t id, CanFrame& out) {
   const auto state = static_cast<unsigned>(msg.state);
   if (state > 4) return InvalidArgument("GW_STATUS: state %u, must be 0..4", state);

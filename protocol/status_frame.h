@@ -25,6 +25,9 @@ enum class ModuleState : std::uint8_t {
   kFault = 4,
 };
 
+/// "starting", "idle", "supervising", "maintenance", "fault"; "?" outside the enum. Never null.
+const char* ModuleStateName(ModuleState s);
+
 inline constexpr std::uint8_t kErrorSensorStalled = 1u << 0;
 inline constexpr std::uint8_t kErrorJointsStale = 1u << 1;
 inline constexpr std::uint8_t kErrorCan = 1u << 2;

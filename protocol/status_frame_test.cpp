@@ -87,3 +87,12 @@ TEST_CASE("status errors are reported") {
 
 }  // namespace
 }  // namespace gw::can
+
+TEST_CASE("status: ModuleStateName names every state, '?' outside the enum") {
+  CHECK(std::string(gw::can::ModuleStateName(gw::can::ModuleState::kStarting)) == "starting");
+  CHECK(std::string(gw::can::ModuleStateName(gw::can::ModuleState::kIdle)) == "idle");
+  CHECK(std::string(gw::can::ModuleStateName(gw::can::ModuleState::kSupervising)) == "supervising");
+  CHECK(std::string(gw::can::ModuleStateName(gw::can::ModuleState::kMaintenance)) == "maintenance");
+  CHECK(std::string(gw::can::ModuleStateName(gw::can::ModuleState::kFault)) == "fault");
+  CHECK(std::string(gw::can::ModuleStateName(static_cast<gw::can::ModuleState>(9))) == "?");
+}

@@ -28,7 +28,7 @@ target_link_libraries(graspwatch PRIVATE ${GW_CLI_LIBS})
 set_target_properties(graspwatch PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
 # graspwatch run answers the service channel when it is built (nanopb present).
 if(TARGET gw_protocol_service AND TARGET gw_can_drivers)
-  target_sources(graspwatch PRIVATE service_channel.cpp)
+  target_sources(graspwatch PRIVATE service_channel.cpp service_client.cpp service_command.cpp)  # + graspwatch service
   target_link_libraries(graspwatch PRIVATE gw_protocol_service gw_config_store)
   target_compile_definitions(graspwatch PRIVATE GW_HAVE_SERVICE=1)
 endif()
@@ -48,11 +48,19 @@ if(GW_BUILD_TESTS AND TARGET gw_recording AND TARGET gw_can_drivers)
     target_sources(run_loop_test PRIVATE service_channel.cpp)
     target_link_libraries(run_loop_test PRIVATE gw_protocol_service gw_config_store)
     target_compile_definitions(run_loop_test PRIVATE GW_HAVE_SERVICE=1)
+    # graspwatch service's client against the module's service channel, in process.
+    gw_add_test(service_client_test SOURCES service_client_test.cpp service_client.cpp service_channel.cpp
+                DEPS gw_app gw_protocol_service gw_config_store gw_protocol gw_can_drivers)
   endif()
   # graspwatch run / replay --joints can through the CLI, the bus output decoded by canmatrix.
   add_test(NAME run_cli_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/run_cli_test.sh
            $<TARGET_FILE:graspwatch> ${CMAKE_BINARY_DIR}/run_cli_test)
   set_tests_properties(run_cli_test PROPERTIES TIMEOUT 300 LABELS slow)
+  if(TARGET gw_protocol_service)
+    add_test(NAME service_cli_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/service_cli_test.sh
+             $<TARGET_FILE:graspwatch>)
+    set_tests_properties(service_cli_test PROPERTIES TIMEOUT 60)
+  endif()
 endif()
 
 # The session tools end to end through the CLI (sim, replay, convert, evaluate, report), and the

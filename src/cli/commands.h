@@ -16,6 +16,7 @@ void AddReportCommand(CLI::App& app, int& exit_code);
 void AddConvertCommand(CLI::App& app, int& exit_code);
 void AddRunCommand(CLI::App& app, int& exit_code);
 void AddMonitorCommand(CLI::App& app, int& exit_code);
+void AddServiceCommand(CLI::App& app, int& exit_code);  // with the service channel (GW_HAVE_SERVICE)
 void AddHandsimCommand(CLI::App& app, int& exit_code);
 
 }  // namespace gw::cli

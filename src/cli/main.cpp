@@ -19,6 +19,9 @@ int main(int argc, char** argv) {
   gw::cli::AddConvertCommand(app, exit_code);
   gw::cli::AddRunCommand(app, exit_code);
   gw::cli::AddMonitorCommand(app, exit_code);
+#if GW_HAVE_SERVICE
+  gw::cli::AddServiceCommand(app, exit_code);
+#endif
   gw::cli::AddHandsimCommand(app, exit_code);
 #endif
   try {

@@ -37,17 +37,6 @@ struct MonitorOptions {
 std::atomic<bool> g_stop{false};
 void OnSignal(int) { g_stop = true; }
 
-const char* ModuleStateName(can::ModuleState s) {
-  switch (s) {
-    case can::ModuleState::kStarting: return "starting";
-    case can::ModuleState::kIdle: return "idle";
-    case can::ModuleState::kSupervising: return "supervising";
-    case can::ModuleState::kMaintenance: return "maintenance";
-    case can::ModuleState::kFault: return "fault";
-  }
-  return "?";
-}
-
 constexpr const char* kFingerNames[] = {"INDEX", "MIDDLE", "RING", "THUMB"};
 
 std::string Hex(const std::uint8_t* data, int len) {
@@ -234,7 +223,7 @@ class Monitor {
         if (m.errors & can::kErrorJointsStale) err += ",joints-stale";
         if (m.errors & can::kErrorCan) err += ",can";
         if (m.errors & can::kErrorOverload) err += ",overload";
-        return Printf(" state=%s fps=%.2f errors=%s uptime=%us", ModuleStateName(m.state), static_cast<double>(m.fps),
+        return Printf(" state=%s fps=%.2f errors=%s uptime=%us", can::ModuleStateName(m.state), static_cast<double>(m.fps),
                       err.empty() ? "none" : err.c_str() + 1, m.uptime_s) +
                ctr(m.e2e);
       }
