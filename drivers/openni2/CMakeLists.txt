@@ -36,7 +36,7 @@ target_link_options(gw_openni2_plugin PRIVATE -Wl,--version-script=${CMAKE_CURRE
 target_link_libraries(gw_openni2_plugin PRIVATE gw_recording PkgConfig::OPENNI2)
 
 # OpenNi2Source + the FrameRing it acquires into.
-add_library(gw_openni2 STATIC openni2_source.cpp)
+add_library(gw_openni2 STATIC openni2_source.cpp oni_recorder.cpp)
 target_include_directories(gw_openni2 PUBLIC ${PROJECT_SOURCE_DIR}/drivers ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(gw_openni2 PRIVATE ${GW_WARNINGS})
 target_link_libraries(gw_openni2 PUBLIC gw_core PRIVATE PkgConfig::OPENNI2)
@@ -52,4 +52,20 @@ gw_add_test(openni2_test SOURCES graspwatch_device_test.cpp openni2_source_test.
             DEPS gw_openni2 gw_recording PkgConfig::OPENNI2)
 if(TARGET openni2_test)
   gw_use_openni2_runtime(openni2_test)
+  if(TARGET gw_frame_watchdog)  # drivers/usb (libusb found)
+    target_sources(openni2_test PRIVATE openni2_watchdog_test.cpp)
+    target_link_libraries(openni2_test PRIVATE gw_frame_watchdog)
+  endif()
+endif()
+
+# End to end (simulated session -> plugin -> openni::Recorder -> .oni -> OpenNi2Source -> the
+# pipeline): needs the simulator and the CLI's replay helpers, compiled in as run_loop_test does.
+if(GW_BUILD_TESTS AND TARGET gw_sim AND TARGET gw_can_drivers)
+  set(cli ${PROJECT_SOURCE_DIR}/src/cli)
+  gw_add_test(openni2_e2e_test SOURCES openni2_e2e_test.cpp ${cli}/sim_command.cpp ${cli}/sim_source.cpp
+              ${cli}/session_replay.cpp ${cli}/pipeline_host.cpp ${cli}/joint_track.cpp
+              DEPS gw_openni2 gw_app gw_config_yaml gw_sim gw_recording gw_protocol gw_can_drivers CLI11::CLI11
+                   PkgConfig::OPENNI2)
+  target_compile_definitions(openni2_e2e_test PRIVATE GW_DEFAULT_SHARE_DIR="${PROJECT_SOURCE_DIR}/board")
+  gw_use_openni2_runtime(openni2_e2e_test)
 endif()

@@ -263,13 +263,14 @@ class SessionDevice final : public oni::driver::DeviceBase {
       case kPropertyRepeat: return put(static_cast<int>(repeat_));
       case kPropertySpeed: return put(speed_);
       case kPropertyFrames: return put(static_cast<int>(reader_->info().frames));
+      case kPropertyDelivered: return put(delivered_);
       case ONI_DEVICE_PROPERTY_IMAGE_REGISTRATION: return put(registration_);
       default: return ONI_STATUS_NOT_SUPPORTED;
     }
   }
 
   OniBool isPropertySupported(int id) override {
-    return id == kPropertyStall || id == kPropertyRepeat || id == kPropertySpeed || id == kPropertyFrames ||
+    return id == kPropertyStall || id == kPropertyRepeat || id == kPropertySpeed || id == kPropertyFrames || id == kPropertyDelivered ||
                    id == ONI_DEVICE_PROPERTY_IMAGE_REGISTRATION
                ? TRUE
                : FALSE;
@@ -320,6 +321,7 @@ class SessionDevice final : public oni::driver::DeviceBase {
       for (std::size_t i = 0; i < n; ++i) targets[i]->Deliver(view, static_cast<double>(info.depth_scale), ts_us);
       delivering.unlock();
       lock.lock();
+      ++delivered_;
     }
   }
 
@@ -334,6 +336,7 @@ class SessionDevice final : public oni::driver::DeviceBase {
   std::vector<std::unique_ptr<SessionStream>> streams_;
   std::vector<SessionStream*> started_;
   std::size_t next_ = 0;
+  int delivered_ = 0;
   bool quit_ = false, stall_ = false, repeat_ = false, reanchor_ = true;
   float speed_ = 1.0f;
   int registration_ = ONI_IMAGE_REGISTRATION_OFF;

@@ -17,7 +17,7 @@
 /// separated paths) are also announced at initialisation, so enumerateDevices shows them.
 /// Vendor "graspwatch", name "session replay", USB ids 0000:0000.
 /// Streams: depth (PIXEL_FORMAT_DEPTH_1_MM, rounded; or PIXEL_FORMAT_DEPTH_100_UM, exact for
-/// sessions whose scale divides 10000 units/m, e.g. TUM's 5000) and, if the session has colour,
+/// sessions whose scale divides 10000 units/m, e.g. TUM's 5000, up to 6.55 m; see ToDeviceDepth) and, if the session has colour,
 /// RGB888; both at the session's resolution and frame rate (from its timestamps, 30 if one
 /// frame). Frames carry the session's timestamps (microseconds, llround(ts * 1e6)) and the
 /// session frame number as frameIndex; depth and colour of one session frame are delivered
@@ -42,23 +42,25 @@ inline constexpr int kPropertyStall = 0x1e570001;   ///< int: 1 stall, 0 deliver
 inline constexpr int kPropertySpeed = 0x1e570002;   ///< float: playback speed (0 = fastest)
 inline constexpr int kPropertyRepeat = 0x1e570003;  ///< int: 1 loop the session
 inline constexpr int kPropertyFrames = 0x1e570004;  ///< int (get): frames in the session
+inline constexpr int kPropertyDelivered = 0x1e570005;  ///< int (get): frames delivered since open
 
 /// Depth units per metre of the two depth pixel formats.
 inline constexpr double kUnitsPerMetre1Mm = 1000.0;
 inline constexpr double kUnitsPerMetre100Um = 10000.0;
 
 /// A session depth value (`scale` units per metre) in a device unit (`device_units_per_m`):
-/// round half away from zero, saturated at 65535. Exact when device_units_per_m / scale is an
-/// integer (5000 -> 10000: raw * 2).
+/// round half away from zero. A depth the 16-bit format cannot hold (> 65534) becomes 0, "no
+/// reading", as a sensor reports a point out of its range (100 um: beyond 6.5534 m). Exact
+/// when device_units_per_m / scale is an integer (5000 -> 10000: raw * 2).
 inline std::uint16_t ToDeviceDepth(std::uint16_t raw, double scale, double device_units_per_m) {
   const double v = std::round(static_cast<double>(raw) * (device_units_per_m / scale));
-  return v >= 65535.0 ? std::uint16_t{65535} : static_cast<std::uint16_t>(v);
+  return v > 65534.0 ? std::uint16_t{0} : static_cast<std::uint16_t>(v);
 }
 
 /// The inverse: a device depth value in session units (exact inverse of the exact case).
 inline std::uint16_t FromDeviceDepth(std::uint16_t v, double scale, double device_units_per_m) {
   const double raw = std::round(static_cast<double>(v) * (scale / device_units_per_m));
-  return raw >= 65535.0 ? std::uint16_t{65535} : static_cast<std::uint16_t>(raw);
+  return raw > 65535.0 ? std::uint16_t{0} : static_cast<std::uint16_t>(raw);
 }
 
 }  // namespace gw::oni2

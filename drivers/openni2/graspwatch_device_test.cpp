@@ -37,7 +37,9 @@ TEST_CASE("graspwatch_device: conversions") {
       REQUIRE(gw::oni2::FromDeviceDepth(static_cast<std::uint16_t>(2 * raw), 5000.0, 10000.0) == r);
     }
   }
-  CHECK(gw::oni2::ToDeviceDepth(40000, 5000.0, 10000.0) == 65535);  // saturates
+  CHECK(gw::oni2::ToDeviceDepth(32767, 5000.0, 10000.0) == 65534);
+  CHECK(gw::oni2::ToDeviceDepth(32768, 5000.0, 10000.0) == 0);  // beyond 6.5534 m: no reading
+  CHECK(gw::oni2::ToDeviceDepth(65535, 5000.0, 1000.0) == 13107);
 }
 
 TEST_CASE("graspwatch_device: a session as an OpenNI2 device, frame by frame") {

@@ -78,6 +78,7 @@ struct OpenNi2Source::Impl {
   openni::VideoStream depth, color;
   bool use_color = false;
   bool is_file = false;
+  bool lossless = false;
   int file_frames = 0;
   int wait_timeout_ms = 100;
   std::size_t pixels = 0;
@@ -138,7 +139,10 @@ void OpenNi2Source::Impl::Loop() {
     }
     int slot;
     {
-      std::lock_guard<std::mutex> lock(mu);
+      std::unique_lock<std::mutex> lock(mu);
+      if (lossless) {
+        cv.wait(lock, [&] { return !running.load() || ring.queued() < ring.slots() - 1; });
+      }
       slot = ring.BeginWrite();
     }
     if (slot == FrameRing::kNoSlot) continue;
@@ -193,6 +197,7 @@ Result<std::unique_ptr<OpenNi2Source>> OpenNi2Source::Open(const OpenNi2Options&
   im.is_file = im.device.isFile() || EndsWith(o.uri, ".oni");
   src->info_.is_file = im.is_file;
   im.wait_timeout_ms = o.wait_timeout_ms;
+  im.lossless = o.lossless;
 
   if (im.depth.create(im.device, openni::SENSOR_DEPTH) != openni::STATUS_OK) {
     return Unavailable("openni2: %s has no depth stream: %s", src->info_.uri.c_str(), openni::OpenNI::getExtendedError());
@@ -307,6 +312,10 @@ Status OpenNi2Source::Start() {
 void OpenNi2Source::Stop() {
   Impl& im = *impl_;
   if (!im.running.exchange(false)) return;
+  {
+    std::lock_guard<std::mutex> lock(im.mu);  // wakes a lossless wait for a free slot
+  }
+  im.cv.notify_all();
   im.thread.join();
   im.depth.stop();
   if (im.use_color) im.color.stop();
@@ -345,8 +354,11 @@ Status OpenNi2Source::Read(std::span<std::uint16_t> depth, std::span<std::uint8_
       std::memset(rgb.data(), 0, rgb.size());
     }
   }
-  std::lock_guard<std::mutex> lock(im.mu);
-  im.ring.EndRead(slot);
+  {
+    std::lock_guard<std::mutex> lock(im.mu);
+    im.ring.EndRead(slot);
+  }
+  if (im.lossless) im.cv.notify_all();
   got = true;
   return Status::Ok();
 }

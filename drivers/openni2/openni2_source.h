@@ -48,6 +48,10 @@ struct OpenNi2Options {
   float playback_speed = 1.0f;  ///< files: 1 real time, 2 twice as fast, -1 as fast as read
   std::optional<Intrinsics> intrinsics;  ///< overrides the FOV-derived ones
   int ring_slots = 4;                    ///< 2..FrameRing::kMaxSlots
+  /// Tools and tests (record, convert): the acquisition thread waits for a free slot instead of
+  /// dropping the oldest frame, so with playback_speed -1 no frame of a file is lost. Off for
+  /// the pipeline (drop-oldest: the sensor never waits for it).
+  bool lossless = false;
   int wait_timeout_ms = 100;             ///< acquisition thread's wait per frame
 };
 

@@ -156,7 +156,8 @@ TEST_CASE("openni2_source: ring drop-oldest, newest-first reads, stall, 0 alloca
   // Stall: no frame arrives; released: frames again.
   const int on = 1, off = 0;
   REQUIRE(s.SetDeviceProperty(gw::oni2::kPropertyStall, &on, sizeof on).ok());
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  // Longer than the acquisition thread's colour wait (100 ms) for the frame in flight.
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
   while (s.Read(depth, rgb, f, got).ok() && got) {
   }
   const std::uint64_t before = s.counters().acquired;

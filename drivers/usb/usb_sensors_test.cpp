@@ -1,0 +1,74 @@
+// The sensor table and the errors a user acts on (no USB device needed); listing and hotplug
+// registration on whatever buses this machine has (in CI: usually none -> the no-sensor error).
+#include "usb/usb_sensors.h"
+
+#include <doctest/doctest.h>
+#include <libusb.h>
+
+#include <set>
+#include <string>
+
+TEST_CASE("usb: the supported table") {
+  const auto t = gw::usb::SupportedSensors();
+  std::set<std::pair<int, int>> ids;
+  for (const auto& s : t) ids.insert({s.vendor_id, s.product_id});
+  CHECK(ids.size() == t.size());  // no duplicates
+  for (auto [v, p] : {std::pair{0x045e, 0x02ae}, {0x1d27, 0x0600}, {0x1d27, 0x0601}, {0x2bc5, 0x0401}, {0x2bc5, 0x0403}}) {
+    CAPTURE(v);
+    CAPTURE(p);
+    const auto* s = gw::usb::FindSupportedSensor(static_cast<std::uint16_t>(v), static_cast<std::uint16_t>(p));
+    REQUIRE(s != nullptr);
+    CHECK(s->vendor_id == v);
+    CHECK(s->product_id == p);
+  }
+  CHECK(gw::usb::FindSupportedSensor(0x045e, 0x02ad) == nullptr);  // the Kinect's audio, not its camera
+}
+
+TEST_CASE("usb: errors name what to do") {
+  gw::usb::AttachedSensor s;
+  s.model = *gw::usb::FindSupportedSensor(0x1d27, 0x0601);
+  s.bus = 3;
+  s.address = 7;
+  s.port_path = "3-1.2";
+  const gw::Status denied = gw::usb::UsbError(LIBUSB_ERROR_ACCESS, "open", s);
+  CHECK(denied.code() == gw::StatusCode::kFailedPrecondition);
+  CHECK(std::string(denied.message()).find("board/udev/60-graspwatch-sensors.rules") != std::string::npos);
+  CHECK(std::string(denied.message()).find("1d27:0601") != std::string::npos);
+  const gw::Status busy = gw::usb::UsbError(LIBUSB_ERROR_BUSY, "open", s);
+  CHECK(busy.code() == gw::StatusCode::kUnavailable);
+  CHECK(std::string(busy.message()).find("device busy") != std::string::npos);
+  CHECK(gw::usb::UsbError(LIBUSB_SUCCESS, "open", s).ok());
+  CHECK(std::string(gw::usb::UsbError(LIBUSB_ERROR_IO, "open", s).message()).find("LIBUSB_ERROR_IO") != std::string::npos);
+  CHECK(std::string(gw::usb::NoSensorError().message()).find("045e:02ae") != std::string::npos);
+  CHECK(s.Describe().find("port 3-1.2") != std::string::npos);
+}
+
+TEST_CASE("usb: list and hotplug on this machine") {
+  auto u = gw::usb::UsbSensors::Open();
+  if (!u.ok()) {
+    MESSAGE("libusb unavailable here: " << u.status().message());
+    CHECK(u.status().code() == gw::StatusCode::kUnavailable);
+    return;
+  }
+  auto list = (*u)->List();
+  REQUIRE(list.ok());
+  for (const auto& s : *list) {
+    CHECK(gw::usb::FindSupportedSensor(s.model.vendor_id, s.model.product_id) != nullptr);
+    CHECK(s.port_path.rfind(std::to_string(s.bus), 0) == 0);
+  }
+  CHECK((*u)->HotplugSupported() == (libusb_has_capability(LIBUSB_CAP_HAS_HOTPLUG) != 0));
+  const gw::Status w = (*u)->WatchHotplug([](const gw::usb::AttachedSensor&, bool) {});
+  if ((*u)->HotplugSupported()) {
+    CHECK_MESSAGE(w.ok(), w.message());
+  } else {
+    CHECK(w.code() == gw::StatusCode::kFailedPrecondition);
+  }
+  CHECK((*u)->HandleEvents(0).ok());
+  // A device that is not there: reset and access say it is gone.
+  gw::usb::AttachedSensor ghost;
+  ghost.model = gw::usb::SupportedSensors()[0];
+  ghost.bus = 250;
+  ghost.address = 250;
+  CHECK((*u)->Reset(ghost).code() == gw::StatusCode::kUnavailable);
+  CHECK(std::string((*u)->CheckAccess(ghost).message()).find("is gone") != std::string::npos);
+}
