@@ -62,7 +62,8 @@ endif()
 # pipeline): needs the simulator and the CLI's replay helpers, compiled in as run_loop_test does.
 if(GW_BUILD_TESTS AND TARGET gw_sim AND TARGET gw_can_drivers)
   set(cli ${PROJECT_SOURCE_DIR}/src/cli)
-  gw_add_test(openni2_e2e_test SOURCES openni2_e2e_test.cpp ${cli}/sim_command.cpp ${cli}/sim_source.cpp
+  gw_add_test(openni2_e2e_test SOURCES openni2_e2e_test.cpp openni2_frame_source_test.cpp
+              ${cli}/openni2_frame_source.cpp ${cli}/sim_command.cpp ${cli}/sim_source.cpp
               ${cli}/session_replay.cpp ${cli}/pipeline_host.cpp ${cli}/joint_track.cpp
               DEPS gw_openni2 gw_app gw_config_yaml gw_sim gw_recording gw_protocol gw_can_drivers CLI11::CLI11
                    PkgConfig::OPENNI2)

@@ -26,6 +26,17 @@ target_link_libraries(graspwatch PRIVATE ${GW_CLI_LIBS})
 # building graspwatch. The files compile as unity batches, so CLI11 is compiled a few times, not
 # twenty. (Each file still compiles alone: anonymous-namespace names must not clash across files.)
 set_target_properties(graspwatch PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
+# graspwatch sensors / record, and the OpenNI2 FrameSource (drivers/openni2, drivers/usb).
+if(TARGET gw_openni2 AND TARGET gw_recording)
+  target_sources(graspwatch PRIVATE sensors_command.cpp record_command.cpp openni2_frame_source.cpp)
+  target_link_libraries(graspwatch PRIVATE gw_openni2)
+  target_compile_definitions(graspwatch PRIVATE GW_HAVE_OPENNI2=1)
+  gw_use_openni2_runtime(graspwatch)
+  if(TARGET gw_usb)
+    target_link_libraries(graspwatch PRIVATE gw_usb)
+    target_compile_definitions(graspwatch PRIVATE GW_HAVE_USB=1)
+  endif()
+endif()
 # graspwatch run answers the service channel when it is built (nanopb present).
 if(TARGET gw_protocol_service AND TARGET gw_can_drivers)
   target_sources(graspwatch PRIVATE service_channel.cpp service_client.cpp service_command.cpp)  # + graspwatch service

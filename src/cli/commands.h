@@ -18,5 +18,7 @@ void AddRunCommand(CLI::App& app, int& exit_code);
 void AddMonitorCommand(CLI::App& app, int& exit_code);
 void AddServiceCommand(CLI::App& app, int& exit_code);  // with the service channel (GW_HAVE_SERVICE)
 void AddHandsimCommand(CLI::App& app, int& exit_code);
+void AddSensorsCommand(CLI::App& app, int& exit_code);  // GW_HAVE_OPENNI2
+void AddRecordCommand(CLI::App& app, int& exit_code);   // GW_HAVE_OPENNI2
 
 }  // namespace gw::cli

@@ -23,6 +23,10 @@ int main(int argc, char** argv) {
   gw::cli::AddServiceCommand(app, exit_code);
 #endif
   gw::cli::AddHandsimCommand(app, exit_code);
+#if GW_HAVE_OPENNI2
+  gw::cli::AddSensorsCommand(app, exit_code);
+  gw::cli::AddRecordCommand(app, exit_code);
+#endif
 #endif
   try {
     app.parse(argc, argv);
