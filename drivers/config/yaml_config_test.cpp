@@ -32,6 +32,12 @@ TEST_CASE("values override, relative paths resolve against the config folder") {
   CHECK(c->urdf_path == "/etc/gw/my.urdf");
   CHECK(c->fingertip_links.size() == 2);
   CHECK(c->pipeline.intrinsics.fy == 525.0f);  // untouched default
+  // The fingertip indentation channel (contact.indent_depth, 0 = off).
+  Result<DeploymentConfig> d = ParseConfig("contact: {indent_depth: 0.004}\n", "", Base());
+  REQUIRE_MESSAGE(d.ok(), d.status().message());
+  CHECK(d->pipeline.contact.indent_depth == doctest::Approx(0.004f));
+  CHECK(Base().pipeline.contact.indent_depth == doctest::Approx(0.002f));
+  CHECK(DumpConfig(*d).find("indent_depth: 0.004") != std::string::npos);
 }
 
 TEST_CASE("bad files give errors that name the key and the line") {
@@ -46,6 +52,8 @@ TEST_CASE("bad files give errors that name the key and the line") {
   CHECK(err("camera: {width: 70000}\n").find("out of range") != std::string::npos);
   CHECK(err("camera: {fx: nan}\n").find("finite") != std::string::npos);
   CHECK(err("curvature: {radius: 5}\n").find("curvature.radius") != std::string::npos);
+  CHECK(err("contact: {indent_depth: -0.001}\n").find("contact.indent_depth") != std::string::npos);
+  CHECK(err("contact: {indent_depth: 0.2}\n").find("contact.indent_depth") != std::string::npos);
   CHECK(err("hand: {camera_T_base: [1,2,3]}\n").find("16 numbers") != std::string::npos);
   CHECK(err("hand: {camera_T_base: [2,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1]}\n").find("rigid") != std::string::npos);
   CHECK(err("camera: {fx: 1\n").find("line") != std::string::npos);  // YAML syntax error

@@ -88,6 +88,8 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
   out.fingertip_gap = FingertipContact::kNoGap;
   out.touching = false;
   out.in_contact = false;
+  out.indentation = 0.0f;
+  out.indenting = false;
   curvature_points_ = {};
   std::fill(std::begin(out.stage_ns), std::end(out.stage_ns), 0);
   curvature_n_ = 0;
@@ -186,13 +188,16 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
     m.object_volume = object_hull_.volume();
     m.intersection_volume = s.ok() ? intersection_.volume() : 0.0;
     m.object_centroid = object_hull_.centroid();
-    contact_.Update(pose_, object_hull_);  // a failed hull is degenerate: no contact
+    // Seen from the camera (the origin of the camera frame); a failed hull is degenerate: no contact.
+    contact_.Update(pose_, object_hull_, object_.span(), Eigen::Vector3f::Zero());
   } else {
     contact_.NoObject();
   }
   out.fingertip_gap = contact_.min_gap();
   out.touching = have_object && contact_.touching();
   out.in_contact = contact_.in_contact();
+  out.indentation = contact_.indentation();
+  out.indenting = have_object && contact_.indenting();
   lap(Stage::kHulls);
 
   // Curvature (Eq. 9–11) on P^O, at every point or at a coarser subset of query points.
@@ -239,6 +244,9 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
       }
     }
   }
+  // A fingertip inside the object's hull: the surface under it has given way (fingertip_contact.h),
+  // also where the histogram cannot see the dent (hidden under the finger).
+  if (out.indenting) pulse = true;
   // A deformation needs a hand on the object: without contact a change of the signature is the
   // view changing (the moving hand occluding other parts), not the object being squeezed.
   if (cfg_.deformation_requires_contact && pulse) pulse = contact_.in_contact();

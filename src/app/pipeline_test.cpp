@@ -172,6 +172,11 @@ TEST_CASE("pipeline: a too-small arena or a bad config fails cleanly") {
   bad.curvature.radius = -1;
   Arena sizing;
   CHECK(p.Init(bad, f.model, sizing).code() == StatusCode::kInvalidArgument);
+  PipelineConfig bad_indent = f.cfg;
+  bad_indent.contact.indent_depth = -0.001f;
+  const Status s = ValidatePipelineConfig(bad_indent);
+  CHECK(s.code() == StatusCode::kInvalidArgument);
+  CHECK(std::string(s.message()).find("contact.indent_depth") != std::string::npos);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace gw {
 
@@ -16,6 +17,10 @@ Status ValidateFingertipContactConfig(const FingertipContactConfig& c) {
   }
   if (c.touch_frames < 1 || c.touch_frames > 100) {
     return InvalidArgument("contact.touch_frames must be in [1, 100], got %d", c.touch_frames);
+  }
+  if (!(c.indent_depth >= 0.0f && c.indent_depth <= 0.05f)) {
+    return InvalidArgument("contact.indent_depth must be in [0, 0.05] m, got %g",
+                           static_cast<double>(c.indent_depth));
   }
   return Status::Ok();
 }
@@ -34,6 +39,9 @@ void FingertipContact::Reset() {
   min_gap_ = kNoGap;
   nearest_ = -1;
   tips_ = 0;
+  indent_head_ = 0;
+  indent_count_ = 0;
+  indentation_ = 0.0f;
 }
 
 void FingertipContact::NoObject() {
@@ -42,15 +50,37 @@ void FingertipContact::NoObject() {
   min_gap_ = kNoGap;
   nearest_ = -1;
   tips_ = 0;
+  PushIndentation(0.0f);
 }
 
-void FingertipContact::Update(const HandPose& pose, const ObjectHull& object) {
+void FingertipContact::PushIndentation(float depth) {
+  indent_window_[static_cast<std::size_t>(indent_head_)] = depth;
+  indent_head_ = (indent_head_ + 1) % kIndentWindow;
+  if (indent_count_ < kIndentWindow) ++indent_count_;
+  float v[kIndentWindow];
+  for (int i = 0; i < indent_count_; ++i) v[i] = indent_window_[static_cast<std::size_t>(i)];
+  for (int i = 1; i < indent_count_; ++i) {  // insertion sort of <= kIndentWindow values
+    for (int j = i; j > 0 && v[j - 1] > v[j]; --j) std::swap(v[j - 1], v[j]);
+  }
+  const int mid = indent_count_ / 2;
+  indentation_ = (indent_count_ % 2 == 1) ? v[mid] : 0.5f * (v[mid - 1] + v[mid]);
+}
+
+void FingertipContact::Update(const HandPose& pose, const ObjectHull& object,
+                              const Eigen::Vector3f& viewpoint) {
+  Update(pose, object, {}, viewpoint);
+}
+
+void FingertipContact::Update(const HandPose& pose, const ObjectHull& object,
+                              std::span<const Point> points, const Eigen::Vector3f& viewpoint) {
   tips_ = std::min<std::size_t>(pose.fingertips.size(), kMaxTips);
   min_gap_ = kNoGap;
   nearest_ = -1;
   touching_ = false;
   const std::span<const HullFacet> facets = object.hull().facets();
   const bool hull = !object.degenerate() && !facets.empty();
+  const Eigen::Vector3d eye = viewpoint.cast<double>();
+  float depth = 0.0f;
   for (std::size_t t = 0; t < tips_; ++t) {
     const Eigen::Vector3f& tip = pose.fingertips[t];
     float radius = config_.fallback_radius;
@@ -61,13 +91,45 @@ void FingertipContact::Update(const HandPose& pose, const ObjectHull& object) {
       }
     }
     float gap = kNoGap;
+    bool seen = false;
+    bias_[t] = 0.0f;
     if (hull) {
       const Eigen::Vector3d p = tip.cast<double>();
       double d = -1e30;
-      for (const HullFacet& f : facets) d = std::max(d, f.normal.dot(p) + f.offset);
+      const HullFacet* nearest = nullptr;
+      for (const HullFacet& f : facets) {
+        const double e = f.normal.dot(p) + f.offset;
+        if (e > d) {
+          d = e;
+          nearest = &f;
+        }
+      }
       gap = static_cast<float>(d) - radius;
+      seen = nearest != nullptr && nearest->normal.dot(eye - p) > 0.0;
+      if (seen && gap < 0.0f && !points.empty()) {
+        // The facet is a supporting plane on the outermost noisy points: measure the depth
+        // from the mean of the face's points around the tip instead (file comment).
+        double sum = 0.0;
+        std::size_t n = 0;
+        const double r2 = static_cast<double>(kIndentRadius) * kIndentRadius;
+        for (const Point& q : points) {
+          if (q.valid == 0) continue;
+          const Eigen::Vector3d x = q.p.cast<double>();
+          const double e = nearest->normal.dot(x) + nearest->offset;
+          if (e < -static_cast<double>(kIndentFaceBand) || (x - p).squaredNorm() > r2) continue;
+          sum += e;
+          ++n;
+        }
+        if (n >= kMinIndentPoints) {
+          bias_[t] = static_cast<float>(-sum / static_cast<double>(n));
+        } else {
+          seen = false;  // no surface seen around the tip
+        }
+      }
     }
     gaps_[t] = gap;
+    seen_[t] = seen;
+    if (seen && gap < 0.0f) depth = std::max(depth, -gap - bias_[t]);
     if (gap < min_gap_) {
       min_gap_ = gap;
       nearest_ = static_cast<int>(t);
@@ -76,6 +138,7 @@ void FingertipContact::Update(const HandPose& pose, const ObjectHull& object) {
   touching_ = hull && min_gap_ <= config_.touch_gap;
   run_ = touching_ ? std::min(run_ + 1, config_.touch_frames) : 0;
   if (run_ >= config_.touch_frames) in_contact_ = true;
+  PushIndentation(depth);
 }
 
 }  // namespace gw

@@ -180,5 +180,173 @@ TEST_CASE("steady-state Update allocates nothing") {
   CHECK(c.min_gap() == doctest::Approx(0.1 - 0.05 - 0.012).epsilon(1e-4));
 }
 
+TEST_CASE("indentation: depth of a seen fingertip inside the hull, median of 3 frames") {
+  // Box 10 x 7 x 4 cm at the origin, camera 0.8 m in front of its +y face.
+  const Eigen::Vector3f h(0.05f, 0.035f, 0.02f);
+  Box box(h);
+  const Eigen::Vector3f eye(0.0f, 0.8f, 0.0f);
+  FingertipContact c;
+  FingertipContactConfig cfg;
+  cfg.indent_depth = 0.0035f;
+  REQUIRE(c.Configure(cfg).ok());
+  const float r = 0.012f;
+  // A tip pressing d into the seen +y face: its sphere centre is r − d outside the face.
+  auto front = [&](float d) { return Tips({Eigen::Vector3f(0.01f, h.y() + r - d, 0.0f)}, r); };
+  // A tip pressing 6 mm into the unseen −y face (the thumb behind): not counted.
+  const HandPose back = Tips({Eigen::Vector3f(0.0f, -h.y() - r + 0.006f, 0.0f)}, r);
+  c.Update(back, box.hull, eye);
+  CHECK_FALSE(c.seen(0));
+  CHECK(c.gap(0) == doctest::Approx(-0.006).epsilon(1e-3));
+  CHECK(c.indentation() == 0.0f);
+  // Depths 2, 4, 5 mm: the median of the frames so far (an even count: the mean of the two).
+  c.Reset();
+  c.Update(front(0.002f), box.hull, eye);
+  CHECK(c.seen(0));
+  CHECK(c.indentation() == doctest::Approx(0.002).epsilon(1e-3));
+  c.Update(front(0.004f), box.hull, eye);
+  CHECK(c.indentation() == doctest::Approx(0.003).epsilon(1e-3));  // mean of 2 and 4 mm
+  CHECK_FALSE(c.indenting());  // not above 3.5 mm
+  c.Update(front(0.005f), box.hull, eye);
+  CHECK(c.indentation() == doctest::Approx(0.004).epsilon(1e-3));  // median of 2, 4, 5
+  CHECK(c.indenting());
+  c.Update(front(0.005f), box.hull, eye);
+  CHECK(c.indentation() == doctest::Approx(0.005).epsilon(1e-3));  // median of 4, 5, 5
+  // A single frame without the tip inside (a tip outside, then no object) is outvoted ...
+  c.Update(front(-0.003f), box.hull, eye);
+  CHECK(c.indentation() == doctest::Approx(0.005).epsilon(1e-3));
+  // ... two are not.
+  c.NoObject();
+  CHECK(c.indentation() == 0.0f);
+  CHECK_FALSE(c.indenting());
+  // The deepest seen tip counts; the unseen one does not.
+  c.Reset();
+  const HandPose two = Tips({Eigen::Vector3f(0.02f, h.y() + r - 0.004f, 0.0f),
+                             Eigen::Vector3f(-0.02f, h.y() + r - 0.007f, 0.0f),
+                             Eigen::Vector3f(0.0f, -h.y() - r + 0.009f, 0.0f)},
+                            r);
+  c.Update(two, box.hull, eye);
+  CHECK(c.seen(0));
+  CHECK(c.seen(1));
+  CHECK_FALSE(c.seen(2));
+  CHECK(c.indentation() == doctest::Approx(0.007).epsilon(1e-3));
+  // indent_depth 0: never indenting.
+  cfg.indent_depth = 0.0f;
+  REQUIRE(c.Configure(cfg).ok());
+  for (int i = 0; i < 3; ++i) c.Update(front(0.01f), box.hull, eye);
+  CHECK(c.indentation() == doctest::Approx(0.01).epsilon(1e-3));
+  CHECK_FALSE(c.indenting());
+  FingertipContactConfig bad;
+  bad.indent_depth = -0.001f;
+  CHECK(c.Configure(bad).code() == StatusCode::kInvalidArgument);
+  bad.indent_depth = 0.06f;
+  CHECK(c.Configure(bad).code() == StatusCode::kInvalidArgument);
+  CHECK(c.config().indent_depth == 0.0f);
+}
+
+TEST_CASE("indentation against a brute-force reference on random tips") {
+  // Reference: for a tip inside the solid box, the depth below its nearest face plus nothing
+  // else (sphere radius 0 here, fallback_radius 0); seen if that face's outward normal points
+  // to the eye. Outside the box: no indentation.
+  const Eigen::Vector3f h(0.04f, 0.03f, 0.02f);
+  Box box(h);
+  const Eigen::Vector3f eye(0.3f, 0.5f, 0.7f);
+  FingertipContact c;
+  FingertipContactConfig cfg;
+  cfg.fallback_radius = 0.0f;
+  REQUIRE(c.Configure(cfg).ok());
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<float> u(-0.06f, 0.06f);
+  int seen_inside = 0;
+  for (int i = 0; i < 400; ++i) {
+    c.Reset();
+    const Eigen::Vector3f p(u(rng), u(rng), u(rng));
+    for (int k = 0; k < 3; ++k) c.Update(Tips({p}, 0.0f), box.hull, eye);
+    const bool inside = (p.cwiseAbs().array() < h.array()).all();
+    float want = 0.0f;
+    if (inside) {
+      const Eigen::Vector3f slack = h - p.cwiseAbs();
+      int axis = 0;
+      slack.minCoeff(&axis);
+      Eigen::Vector3f n = Eigen::Vector3f::Zero();
+      n[axis] = p[axis] >= 0.0f ? 1.0f : -1.0f;
+      if (n.dot(eye - p) > 0.0f) {
+        want = slack[axis];
+        ++seen_inside;
+      }
+    }
+    CHECK(c.indentation() == doctest::Approx(want).epsilon(1e-3).scale(1e-4));
+  }
+  CHECK(seen_inside > 10);
+}
+
+TEST_CASE("indentation with the points: depth from the face's mean surface, not the facet") {
+  // A 10 x 7 x 4 cm box whose seen +y face is sampled on a 2 mm grid with a checkerboard of
+  // +1 / −1 mm depth noise: the hull's facet lies on the +1 mm points, the face's mean at the
+  // true surface y = h.y. A tip pressing d into the true surface reads d + 1 mm from the facet
+  // and d from the points.
+  const Eigen::Vector3f h(0.05f, 0.035f, 0.02f);
+  std::vector<Point> pts;
+  auto add = [&](float x, float y, float z) {
+    Point p;
+    p.p = Eigen::Vector3f(x, y, z);
+    p.valid = 1;
+    pts.push_back(p);
+  };
+  for (int i = -25; i <= 25; ++i) {
+    for (int k = -10; k <= 10; ++k) {
+      add(0.002f * static_cast<float>(i), h.y() + (((i + k) & 1) ? -0.001f : 0.001f),
+          0.002f * static_cast<float>(k));
+    }
+  }
+  for (int i = 0; i < 4; ++i) add((i & 1) ? h.x() : -h.x(), -h.y(), (i & 2) ? h.z() : -h.z());
+  std::vector<std::byte> mem;
+  ObjectHull hull;
+  testing::InitInArena(mem, [&](Arena& a) { return hull.Init(a, 2048); });
+  REQUIRE(hull.Update(pts).ok());
+  const Eigen::Vector3f eye(0.0f, 0.8f, 0.0f);
+  FingertipContact c;
+  REQUIRE(c.Configure(FingertipContactConfig{}).ok());
+  const float r = 0.012f;
+  for (float d : {0.002f, 0.004f, 0.006f}) {
+    const HandPose tip = Tips({Eigen::Vector3f(0.004f, h.y() + r - d, 0.002f)}, r);
+    c.Reset();
+    c.Update(tip, hull, eye);  // facet only
+    CHECK(c.indentation() == doctest::Approx(d + 0.001f).epsilon(1e-3));
+    c.Reset();
+    c.Update(tip, hull, pts, eye);
+    CHECK(c.seen(0));
+    CHECK(c.gap(0) == doctest::Approx(-(d + 0.001f)).epsilon(1e-3));
+    CHECK(std::fabs(c.indentation() - d) < 0.0001f);
+  }
+  // Without face points near the tip (only the far corners given): the tip does not count.
+  const std::vector<Point> far(pts.end() - 4, pts.end());
+  c.Reset();
+  c.Update(Tips({Eigen::Vector3f(0.0f, h.y() + r - 0.005f, 0.0f)}, r), hull, far, eye);
+  CHECK_FALSE(c.seen(0));
+  CHECK(c.indentation() == 0.0f);
+  CHECK(c.gap(0) < 0.0f);
+}
+
+TEST_CASE("indentation: steady-state Update allocates nothing") {
+  Box box(Eigen::Vector3f(0.05f, 0.05f, 0.05f));
+  FingertipContact c;
+  REQUIRE(c.Configure(FingertipContactConfig{}).ok());
+  const HandPose pose = Tips({Eigen::Vector3f(0.0f, 0.05f + 0.012f - 0.004f, 0), Eigen::Vector3f(0, -0.1f, 0)}, 0.012f);
+  const Eigen::Vector3f eye(0.0f, 1.0f, 0.0f);
+  Eigen::internal::set_is_malloc_allowed(false);
+  gw::alloc::Scope s;
+  for (int i = 0; i < 10; ++i) {
+    c.Update(pose, box.hull, box.pts, eye);
+    c.Update(pose, box.hull, eye);
+  }
+  c.NoObject();
+  CHECK(s.allocations() == 0);
+  Eigen::internal::set_is_malloc_allowed(true);
+  c.Update(pose, box.hull, eye);
+  c.Update(pose, box.hull, eye);
+  CHECK(c.indentation() == doctest::Approx(0.004).epsilon(1e-3));
+  CHECK(c.indenting());
+}
+
 }  // namespace
 }  // namespace gw
