@@ -232,8 +232,15 @@ class SessionDevice final : public oni::driver::DeviceBase {
 
   OniStatus setProperty(int id, const void* data, int size) override {
     std::unique_lock<std::mutex> lock(mu_);
-    if ((id == kPropertyStall || id == kPropertyRepeat) && size == static_cast<int>(sizeof(int))) {
+    if (id == kPropertyStep && size == static_cast<int>(sizeof(int))) {
+      const int n = *static_cast<const int*>(data);
+      if (n <= 0) return ONI_STATUS_BAD_PARAMETER;
+      step_ = n;
+      stall_ = false;
+      reanchor_ = true;
+    } else if ((id == kPropertyStall || id == kPropertyRepeat) && size == static_cast<int>(sizeof(int))) {
       (id == kPropertyStall ? stall_ : repeat_) = *static_cast<const int*>(data) != 0;
+      if (id == kPropertyStall) step_ = 0;
       reanchor_ = true;
     } else if (id == kPropertySpeed && size == static_cast<int>(sizeof(float))) {
       const float s = *static_cast<const float*>(data);
@@ -270,7 +277,7 @@ class SessionDevice final : public oni::driver::DeviceBase {
   }
 
   OniBool isPropertySupported(int id) override {
-    return id == kPropertyStall || id == kPropertyRepeat || id == kPropertySpeed || id == kPropertyFrames || id == kPropertyDelivered ||
+    return id == kPropertyStall || id == kPropertyStep || id == kPropertyRepeat || id == kPropertySpeed || id == kPropertyFrames || id == kPropertyDelivered ||
                    id == ONI_DEVICE_PROPERTY_IMAGE_REGISTRATION
                ? TRUE
                : FALSE;
@@ -322,6 +329,7 @@ class SessionDevice final : public oni::driver::DeviceBase {
       delivering.unlock();
       lock.lock();
       ++delivered_;
+      if (step_ > 0 && --step_ == 0) stall_ = true;
     }
   }
 
@@ -337,6 +345,7 @@ class SessionDevice final : public oni::driver::DeviceBase {
   std::vector<SessionStream*> started_;
   std::size_t next_ = 0;
   int delivered_ = 0;
+  int step_ = 0;  // frames left before stalling again (kPropertyStep); 0 = free running
   bool quit_ = false, stall_ = false, repeat_ = false, reanchor_ = true;
   float speed_ = 1.0f;
   int registration_ = ONI_IMAGE_REGISTRATION_OFF;

@@ -43,6 +43,10 @@ inline constexpr int kPropertySpeed = 0x1e570002;   ///< float: playback speed (
 inline constexpr int kPropertyRepeat = 0x1e570003;  ///< int: 1 loop the session
 inline constexpr int kPropertyFrames = 0x1e570004;  ///< int (get): frames in the session
 inline constexpr int kPropertyDelivered = 0x1e570005;  ///< int (get): frames delivered since open
+/// int (set) n > 0: deliver n more frames, then stall (kPropertyStall reads 1 again). For tests
+/// that must see every frame whatever the consumer's speed (OpenNI2 keeps only a stream's
+/// newest frame, so a free-running device loses frames to a slow reader).
+inline constexpr int kPropertyStep = 0x1e570006;
 
 /// Depth units per metre of the two depth pixel formats.
 inline constexpr double kUnitsPerMetre1Mm = 1000.0;

@@ -26,10 +26,14 @@ TEST_CASE("OpenNi2FrameSource: newest frame, loop-clock stamp, skipped counted, 
   REQUIRE_MESSAGE(src.ok(), src.status().message());
   const float speed = 0.0f;
   REQUIRE((*src)->SetDeviceProperty(gw::oni2::kPropertySpeed, &speed, sizeof speed).ok());
+  const int repeat = 1;  // at full speed the 20 frames would be over in a burst
+  REQUIRE((*src)->SetDeviceProperty(gw::oni2::kPropertyRepeat, &repeat, sizeof repeat).ok());
   REQUIRE((*src)->Start().ok());
   gw::cli::OpenNi2FrameSource fs(**src);
   // Let several frames queue up: one Next takes the newest, the rest are skipped.
-  for (int i = 0; i < 200 && (*src)->counters().acquired < 4; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  for (int i = 0; i < 1000 && (*src)->counters().acquired < 4; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const auto before = (*src)->counters();
+  REQUIRE(before.acquired >= 4);
   gw::cli::SensorFrame f;
   bool got = false;
   REQUIRE(fs.Next(12345, f, got).ok());
@@ -38,7 +42,7 @@ TEST_CASE("OpenNi2FrameSource: newest frame, loop-clock stamp, skipped counted, 
   CHECK(f.index == 0);
   CHECK(f.depth.size() == 32u * 24u);
   CHECK(f.rgb.size() == 32u * 24u * 3u);
-  CHECK(fs.skipped() >= 3);
+  CHECK(fs.skipped() + 1 >= before.acquired);  // all queued but the newest
   const auto ref = gw::oni2::testing::SyntheticFrame(info, static_cast<std::size_t>(fs.last().device_index));
   int bad = 0;
   for (std::size_t p = 0; p < f.depth.size(); ++p) bad += f.depth[p] != 2 * ref.depth[p];

@@ -59,15 +59,20 @@ TEST_CASE("openni2_source: plays a session through the plugin, exact depth, colo
   CHECK(s.intrinsics().fx == doctest::Approx(50.0).epsilon(1e-5));
   CHECK(s.intrinsics().fy == doctest::Approx(52.0).epsilon(1e-5));
   CHECK(s.intrinsics().width == kW);
-  const float speed = 4.0f;
+  const float speed = 0.0f;
   REQUIRE(s.SetDeviceProperty(gw::oni2::kPropertySpeed, &speed, sizeof speed).ok());
+  const int on = 1;
+  REQUIRE(s.SetDeviceProperty(gw::oni2::kPropertyStall, &on, sizeof on).ok());
   REQUIRE(s.Start().ok());
 
   std::vector<std::uint16_t> depth(kW * kH);
   std::vector<std::uint8_t> rgb(kW * kH * 3);
   int got_frames = 0;
   for (int i = 0; i < kFrames; ++i) {
-    REQUIRE(s.WaitForFrame(3000));
+    // One frame at a time (kPropertyStep): every frame is seen, whatever the machine's speed.
+    const int one = 1;
+    REQUIRE(s.SetDeviceProperty(gw::oni2::kPropertyStep, &one, sizeof one).ok());
+    REQUIRE(s.WaitForFrame(5000));
     gw::oni2::OpenNi2Frame f;
     bool got = false;
     REQUIRE(s.Read(depth, rgb, f, got).ok());
