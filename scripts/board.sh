@@ -35,7 +35,7 @@ for a in "$@"; do
 done
 export GW_BOARD_CACHE=${GW_BOARD_CACHE:-/var/cache/graspwatch/board}
 jobs=${GW_BOARD_JOBS:-2}
-scale=${GW_BOARD_SCALE:-5}
+scale=${GW_BOARD_SCALE:-1}
 out=${GW_BOARD_OUT:-$root/build/board-test}
 t_all=$SECONDS
 t_phase=$SECONDS
@@ -87,6 +87,8 @@ boot() {  # boot LOG [qemu args...]: the guest's exit code (board-exit: N), 98 w
 
 if [ $mode = icount ]; then
   cp board/emu/board-test.sh "$out/share/run.sh"
+  mkdir -p "$out/share/boardshare"
+  cp -r board/graspwatch.yaml board/hands "$out/share/boardshare/"
   cat > "$out/share/params.sh" <<EOF
 CASES=bench
 BENCH_ARGS="--frames 60 --distinct 20"
@@ -126,14 +128,14 @@ CASES="${GW_BOARD_CASES:-main stale link flood}"
 SESSION=session.gwrec
 SCALE=$scale
 LEAD=12
-FAULT_FRAMES=30
-STOP_S=1.5
-DOWN_AT_S=3
-DOWN_FOR_S=1
+FAULT_FRAMES=60
+STOP_S=0.5
+DOWN_AT_S=1.0
+DOWN_FOR_S=0.3
 EOF
-rc=$(boot "$out/console.log" -smp 2
-     -virtfs "local,path=$sess,mount_tag=data,security_model=none,id=data,readonly=on"
-     -object can-bus,id=canbus0 -device kvaser_pci,canbus=canbus0 -device kvaser_pci,canbus=canbus0
+rc=$(boot "$out/console.log" -icount shift=0,align=off \
+     -virtfs "local,path=$sess,mount_tag=data,security_model=none,id=data,readonly=on" \
+     -object can-bus,id=canbus0 -device kvaser_pci,canbus=canbus0 -device kvaser_pci,canbus=canbus0 \
      -device kvaser_pci,canbus=canbus0)
 grep '^guest:' "$out/console.log" | sed 's/^/  /'
 phase boot

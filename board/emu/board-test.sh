@@ -16,7 +16,7 @@ mkdir -p $OUT /mnt/data
 
 if [ "$CASES" = bench ]; then
   mark "bench $BENCH_ARGS"
-  graspwatch bench $BENCH_ARGS > $OUT/bench.txt 2>&1
+  GRASPWATCH_SHARE=/mnt/host/boardshare graspwatch bench $BENCH_ARGS > $OUT/bench.txt 2>&1
   echo $? > $OUT/bench_rc
   cat $OUT/bench.txt
   exit 0
@@ -69,7 +69,9 @@ case_link() {
   cansend can2 7EE#01; $IP link set can1 down; mark "can1 down"
   sleep $DOWN_FOR_S
   $IP link set can1 up; cansend can2 7EE#02; mark "can1 up"
+  $IP -s link show can1 > /tmp/link_ip_after_up.txt 2>&1
   wait $r; echo $? > /tmp/link_rc
+  $IP -s -details link show can1 > /tmp/link_ip_end.txt 2>&1
   wait $h; echo $? > /tmp/link_hand_rc
   sleep 0.1; kill $d; wait $d
   finish link
@@ -77,7 +79,8 @@ case_link() {
 
 case_flood() {
   candump -L can2,$FILTER > /tmp/flood_bus.log & d=$!
-  cangen can2 -g 0 -i -x -I 5A5 -L 8 -D r & g=$!
+  # 8 frames every millisecond: a 1 Mbit/s bus is full at ~8000 8-byte frames/s.
+  cangen can2 -g 1 -c 8 -i -x -I 5A5 -L 8 -D r & g=$!
   sleep 0.3
   $HAND --can can0 > /tmp/flood_hand.txt 2>&1 & h=$!
   timeout 300 $RUN --can can1 > /tmp/flood_run.txt 2>&1; echo $? > /tmp/flood_rc

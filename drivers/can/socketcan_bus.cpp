@@ -7,6 +7,7 @@
 #include <sys/ioctl.h>
 #include <sys/socket.h>
 #include <sys/time.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -60,20 +61,67 @@ Status ToKernelFrame(const BusFrame& in, bool fd_allowed, canfd_frame& out, std:
   return Status::Ok();
 }
 
+namespace {
+std::int64_t MonotonicUs() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000 + ts.tv_nsec / 1000;
+}
+}  // namespace
+
 SocketCanBus::~SocketCanBus() { Close(); }
 
 void SocketCanBus::Close() {
   if (fd_ >= 0) ::close(fd_);
   fd_ = -1;
+  lost_ = false;
 }
 
 Status SocketCanBus::Open(const SocketCanOptions& o) {
-  if (fd_ >= 0) return FailedPrecondition("%s is already open", name_);
+  if (fd_ >= 0 || lost_) return FailedPrecondition("%s is already open", name_);
   if (o.interface.empty() || o.interface.size() >= IFNAMSIZ) {
     return InvalidArgument("socketcan: interface name '%.40s' must be 1..%d characters", o.interface.c_str(),
                            IFNAMSIZ - 1);
   }
+  if (o.filter_id > static_cast<int>(CAN_SFF_MASK)) {
+    return InvalidArgument("socketcan %s: filter id 0x%X is not an 11-bit id", o.interface.c_str(),
+                           static_cast<unsigned>(o.filter_id));
+  }
+  if (o.reopen_ms < 0) return InvalidArgument("socketcan %s: reopen_ms %d < 0", o.interface.c_str(), o.reopen_ms);
   std::snprintf(name_, sizeof(name_), "%s", o.interface.c_str());
+  options_ = o;
+  GW_RETURN_IF_ERROR(OpenSocket());
+  counters_ = BusCounters();
+  reopened_ = 0;
+  return Status::Ok();
+}
+
+Status SocketCanBus::Lost(const char* step, int err) {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+  lost_ = options_.reopen_ms > 0;
+  retry_at_us_ = MonotonicUs() + static_cast<std::int64_t>(options_.reopen_ms) * 1000;
+  if (!lost_) return Unavailable("socketcan %s: %s: %s (errno %d)", name_, step, std::strerror(err), err);
+  return Unavailable("socketcan %s: %s: %s (errno %d); reopening every %d ms", name_, step, std::strerror(err), err,
+                     options_.reopen_ms);
+}
+
+Status SocketCanBus::TryReopen() {
+  const std::int64_t now = MonotonicUs();
+  if (now < retry_at_us_) return Unavailable("socketcan %s: interface gone, reopening", name_);
+  retry_at_us_ = now + static_cast<std::int64_t>(options_.reopen_ms) * 1000;
+  const Status s = OpenSocket();
+  if (!s.ok()) {
+    lost_ = true;  // OpenSocket's Close cleared it
+    return Status(s.code(), "%s; reopening every %d ms", s.message(), options_.reopen_ms);
+  }
+  lost_ = false;
+  ++reopened_;
+  return Status::Ok();
+}
+
+Status SocketCanBus::OpenSocket() {
+  const SocketCanOptions& o = options_;
   const char* ifc = name_;
   auto fail = [&](const char* step) {
     const int e = errno;
@@ -95,10 +143,6 @@ Status SocketCanBus::Open(const SocketCanOptions& o) {
     const can_err_mask_t mask = CAN_ERR_MASK;
     if (::setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &mask, sizeof(mask)) < 0) return fail("CAN_RAW_ERR_FILTER");
   }
-  if (o.filter_id > static_cast<int>(CAN_SFF_MASK)) {
-    Close();
-    return InvalidArgument("socketcan %s: filter id 0x%X is not an 11-bit id", ifc, static_cast<unsigned>(o.filter_id));
-  }
   if (!o.receive) {
     if (::setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_FILTER, nullptr, 0) < 0) return fail("CAN_RAW_FILTER");
   } else if (o.filter_id >= 0) {
@@ -115,6 +159,11 @@ Status SocketCanBus::Open(const SocketCanOptions& o) {
     const int on = 1;
     if (::setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_RECV_OWN_MSGS, &on, sizeof(on)) < 0) return fail("CAN_RAW_RECV_OWN_MSGS");
   }
+  if (o.rcvbuf_bytes > 0 &&
+      ::setsockopt(fd_, SOL_SOCKET, SO_RCVBUFFORCE, &o.rcvbuf_bytes, sizeof(o.rcvbuf_bytes)) < 0 &&
+      ::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &o.rcvbuf_bytes, sizeof(o.rcvbuf_bytes)) < 0) {
+    return fail("SO_RCVBUF");
+  }
   const int on = 1;
   if (::setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMP, &on, sizeof(on)) < 0) return fail("SO_TIMESTAMP");
   // Optional: kernels without SO_RXQ_OVFL simply report no drops.
@@ -124,13 +173,13 @@ Status SocketCanBus::Open(const SocketCanOptions& o) {
   addr.can_ifindex = ifr.ifr_ifindex;
   if (::bind(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) < 0) return fail("bind");
   fd_frames_ = o.fd;
-  counters_ = BusCounters();
   kernel_drops_ = 0;
   return Status::Ok();
 }
 
 Status SocketCanBus::Receive(BusFrame& out, bool& got) {
   got = false;
+  if (fd_ < 0 && lost_) GW_RETURN_IF_ERROR(TryReopen());
   if (fd_ < 0) return FailedPrecondition("%s: not open", name_);
   canfd_frame frame{};
   iovec iov{&frame, sizeof(frame)};
@@ -144,6 +193,7 @@ Status SocketCanBus::Receive(BusFrame& out, bool& got) {
   if (n < 0) {
     if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) return Status::Ok();
     const int e = errno;
+    if (e == ENODEV || e == ENXIO) return Lost("recvmsg", e);
     return Unavailable("socketcan %s: recvmsg: %s (errno %d)", name_, std::strerror(e), e);
   }
   std::int64_t t_us = 0;
@@ -172,6 +222,13 @@ Status SocketCanBus::Receive(BusFrame& out, bool& got) {
 }
 
 Status SocketCanBus::Send(const BusFrame& frame) {
+  if (fd_ < 0 && lost_) {
+    const Status r = TryReopen();
+    if (!r.ok()) {
+      ++counters_.tx_dropped;
+      return r;
+    }
+  }
   if (fd_ < 0) return FailedPrecondition("%s: not open", name_);
   canfd_frame k{};
   std::size_t nbytes = 0;
@@ -184,6 +241,7 @@ Status SocketCanBus::Send(const BusFrame& frame) {
       return Unavailable("socketcan %s: transmit queue full, frame 0x%X dropped (errno %d)", name_,
                          static_cast<unsigned>(frame.id), e);
     }
+    if (e == ENODEV || e == ENXIO) return Lost("write", e);
     return Unavailable("socketcan %s: write: %s (errno %d)", name_, std::strerror(e), e);
   }
   if (static_cast<std::size_t>(n) != nbytes) {

@@ -9,6 +9,12 @@
 ///  - Optional CAN FD (CAN_RAW_FD_FRAMES): FD frames are received and may be sent.
 ///  - t_us: the kernel's receive time (SO_TIMESTAMP, CLOCK_REALTIME, microseconds), as candump.
 ///  - Send: EAGAIN / ENOBUFS (transmit queue full) -> kUnavailable, counted in tx_dropped.
+///  - Interface down (`ip link set can0 down`): the kernel keeps the socket bound; Receive
+///    reports ENETDOWN once and Send fails with ENETDOWN (kUnavailable) until it is up again,
+///    then frames flow on the same socket. Interface gone (ENODEV: the driver was reloaded, the
+///    adapter re-plugged): the socket is dead; with reopen_ms > 0 it is closed and opened again
+///    by name every reopen_ms (Receive/Send return kUnavailable "... reopening" meanwhile), and
+///    reopened() counts the successes. Counters carry on across a reopen.
 /// Memory: none beyond the object; Receive/Send are one recvmsg/write each, allocation-free.
 
 #include <linux/can.h>
@@ -28,6 +34,10 @@ struct SocketCanOptions {
   bool receive_own = false;   ///< also receive the frames this socket sent (CAN_RAW_RECV_OWN_MSGS)
   bool receive = true;        ///< false: send only (an empty CAN_RAW_FILTER: no data frame is queued)
   int filter_id = -1;         ///< 0..0x7FF: receive only this standard id (CAN_RAW_FILTER); -1: all
+  int reopen_ms = 0;          ///< > 0: reopen the socket this often after its interface went away
+  /// > 0: the socket's receive buffer (SO_RCVBUFFORCE when permitted, else SO_RCVBUF, which the
+  /// kernel caps at net.core.rmem_max): room for the frames that arrive while the owner is busy.
+  int rcvbuf_bytes = 0;
 };
 
 /// The kernel frame -> BusFrame, given the bytes read (CAN_MTU or CANFD_MTU). kDataLoss for
@@ -46,20 +56,34 @@ class SocketCanBus final : public CanBus {
   SocketCanBus& operator=(const SocketCanBus&) = delete;
 
   /// Creates, configures and binds the socket. kInvalidArgument: empty or too long interface
-  /// name. kUnavailable naming the interface, the failing step and errno, e.g. "socketcan can0:
+  /// name, filter_id above 0x7FF, negative reopen_ms. kUnavailable naming the interface, the failing step and errno, e.g. "socketcan can0:
   /// socket(PF_CAN): Address family not supported by protocol (errno 97)" (no SocketCAN in the
   /// kernel) or "socketcan can7: no such interface (errno 19)". kFailedPrecondition if open.
   [[nodiscard]] Status Open(const SocketCanOptions& options);
   void Close();
 
-  /// kUnavailable when the interface went down or the socket failed (message with errno).
+  /// kUnavailable when the interface went down or the socket failed (message with errno), or
+  /// while it is being reopened.
   [[nodiscard]] Status Receive(BusFrame& out, bool& got) override;
   [[nodiscard]] Status Send(const BusFrame& frame) override;
   [[nodiscard]] int PollFd() const override { return fd_; }
   [[nodiscard]] const BusCounters& counters() const override { return counters_; }
   [[nodiscard]] const char* name() const override { return name_; }
+  /// Times the socket was opened again after its interface went away (reopen_ms).
+  [[nodiscard]] std::uint64_t reopened() const { return reopened_; }
+  /// True while the interface is gone and the socket is to be reopened.
+  [[nodiscard]] bool reopening() const { return lost_; }
 
  private:
+  Status OpenSocket();
+  // The interface went away: close, and reopen from the next call on (reopen_ms > 0).
+  Status Lost(const char* step, int err);
+  Status TryReopen();
+
+  SocketCanOptions options_;
+  bool lost_ = false;
+  std::int64_t retry_at_us_ = 0;
+  std::uint64_t reopened_ = 0;
   int fd_ = -1;
   bool fd_frames_ = false;
   std::uint32_t kernel_drops_ = 0;

@@ -33,6 +33,17 @@ TEST_CASE("socketcan: Open on a missing interface is kUnavailable naming it and 
   CHECK(bus.Open(o).code() == StatusCode::kInvalidArgument);
   o.interface = "a_name_too_long_";
   CHECK(bus.Open(o).code() == StatusCode::kInvalidArgument);
+  // Options are checked before any socket is made (so also on a kernel without SocketCAN).
+  o.interface = "gwcan9";
+  o.filter_id = 0x800;
+  const Status bad_filter = bus.Open(o);
+  CHECK(bad_filter.code() == StatusCode::kInvalidArgument);
+  CHECK(std::string(bad_filter.message()).find("0x800") != std::string::npos);
+  o.filter_id = -1;
+  o.reopen_ms = -1;
+  CHECK(bus.Open(o).code() == StatusCode::kInvalidArgument);
+  CHECK(bus.reopened() == 0);
+  CHECK(!bus.reopening());
 }
 
 TEST_CASE("socketcan: kernel frames <-> BusFrame") {

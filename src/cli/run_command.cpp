@@ -341,6 +341,9 @@ int Run(const RunOptions& o) {
   if (live) {
     can::SocketCanOptions so;
     so.interface = o.can;
+    so.reopen_ms = 200;  // the interface may go away (driver reload, adapter re-plugged): reopen it
+    // ~2000 frames: a full 1 Mbit/s bus (~8000 frames/s) for the length of a slow frame.
+    so.rcvbuf_bytes = 2 << 20;
     Status st = socket.Open(so);
     if (!st.ok()) return Fail(o.can.c_str(), st);
     bus = &socket;
@@ -467,13 +470,13 @@ int Run(const RunOptions& o) {
                          static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) * 1e-6;
     const double wall_s = static_cast<double>(steady.NowUs() - wall_start) * 1e-6;
     std::printf("  bus %s: rx %llu, tx %llu, rx dropped %llu, tx dropped %llu, error frames %llu (bus-off %llu, "
-                "passive %llu, warning %llu, overflow %llu, restarted %llu); cpu %.2f s in %.2f s\n",
+                "passive %llu, warning %llu, overflow %llu, restarted %llu), reopened %llu; cpu %.2f s in %.2f s\n",
                 bus->name(), static_cast<unsigned long long>(b.rx_frames), static_cast<unsigned long long>(b.tx_frames),
                 static_cast<unsigned long long>(b.rx_dropped), static_cast<unsigned long long>(b.tx_dropped),
                 static_cast<unsigned long long>(b.error_frames), static_cast<unsigned long long>(b.bus_off),
                 static_cast<unsigned long long>(b.error_passive), static_cast<unsigned long long>(b.error_warning),
                 static_cast<unsigned long long>(b.rx_overflow), static_cast<unsigned long long>(b.restarted),
-                cpu_s, wall_s);
+                static_cast<unsigned long long>(live ? socket.reopened() : 0), cpu_s, wall_s);
   }
   return 0;
 }
