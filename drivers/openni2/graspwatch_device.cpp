@@ -316,6 +316,9 @@ class SessionDevice final : public oni::driver::DeviceBase {
       }
       const auto ts_us = static_cast<std::uint64_t>(std::llround(view.timestamp * 1e6));
       ++next_;
+      // Counted down here, under mu_: a step set while this frame is being delivered is for
+      // the next frame.
+      if (step_ > 0 && --step_ == 0) stall_ = true;
       // Delivered without mu_ (property calls, e.g. a stall, never wait for a frame), under
       // deliver_mu_, which destroyStream / stop take after mu_, so no stream goes away meanwhile.
       std::unique_lock<std::mutex> delivering(deliver_mu_);
@@ -329,7 +332,6 @@ class SessionDevice final : public oni::driver::DeviceBase {
       delivering.unlock();
       lock.lock();
       ++delivered_;
-      if (step_ > 0 && --step_ == 0) stall_ = true;
     }
   }
 

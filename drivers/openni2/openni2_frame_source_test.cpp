@@ -48,6 +48,11 @@ TEST_CASE("OpenNi2FrameSource: newest frame, loop-clock stamp, skipped counted, 
   for (std::size_t p = 0; p < f.depth.size(); ++p) bad += f.depth[p] != 2 * ref.depth[p];
   CHECK(bad == 0);
 
+  // The allocation counter is process-wide: OpenNI2's threads are stopped from delivering
+  // (stall) so that only our side is measured, reading what the ring holds.
+  const int stall = 1;
+  REQUIRE((*src)->SetDeviceProperty(gw::oni2::kPropertyStall, &stall, sizeof stall).ok());
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
   std::uint64_t allocs = 0;
   int frames = 0;
   {

@@ -133,8 +133,15 @@ TEST_CASE("openni2_source: ring drop-oldest, newest-first reads, stall, 0 alloca
   for (int i = 0; i < 300 && s.counters().dropped < 5; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   CHECK(s.counters().dropped >= 5);
 
-  // Steady state: reads allocate nothing (the OpenNI2 side keeps running meanwhile).
+  // Steady state: reads allocate nothing. The counter is process-wide and OpenNI2's threads
+  // allocate now and then on their side of the copy, so the device is stalled first and the
+  // frames already in the ring are read.
   REQUIRE(s.Read(depth, rgb, f, got).ok());  // warm-up
+  {
+    const int stall = 1;
+    REQUIRE(s.SetDeviceProperty(gw::oni2::kPropertyStall, &stall, sizeof stall).ok());
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  }
   std::uint64_t allocs = 0;
   int reads = 0;
   std::uint64_t last_seq = f.sequence;
@@ -160,6 +167,8 @@ TEST_CASE("openni2_source: ring drop-oldest, newest-first reads, stall, 0 alloca
 
   // Stall: no frame arrives; released: frames again.
   const int on = 1, off = 0;
+  REQUIRE(s.SetDeviceProperty(gw::oni2::kPropertyStall, &off, sizeof off).ok());
+  REQUIRE(s.WaitForFrame(3000));
   REQUIRE(s.SetDeviceProperty(gw::oni2::kPropertyStall, &on, sizeof on).ok());
   // Longer than the acquisition thread's colour wait (100 ms) for the frame in flight.
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
