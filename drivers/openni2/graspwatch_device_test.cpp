@@ -71,8 +71,6 @@ TEST_CASE("graspwatch_device: a session as an OpenNI2 device, frame by frame") {
   CHECK(frames == kFrames);
   CHECK(dev.isImageRegistrationModeSupported(openni::IMAGE_REGISTRATION_DEPTH_TO_COLOR));
   CHECK(dev.setImageRegistrationMode(openni::IMAGE_REGISTRATION_DEPTH_TO_COLOR) == openni::STATUS_OK);
-  // Real time (30 fps): each frame is read long before the next replaces it in OpenNI2's
-  // one-frame stream queue.
   for (const bool fine : {false, true}) {
     CAPTURE(fine);
     openni::VideoStream depth;
@@ -80,9 +78,13 @@ TEST_CASE("graspwatch_device: a session as an OpenNI2 device, frame by frame") {
     REQUIRE(depth.setVideoMode(modes[fine ? 1 : 0]) == openni::STATUS_OK);
     CHECK(depth.getHorizontalFieldOfView() == doctest::Approx(2.0 * std::atan(kW / (2.0 * 50.0))).epsilon(1e-6));
     CHECK(depth.getVerticalFieldOfView() == doctest::Approx(2.0 * std::atan(kH / (2.0 * 52.0))).epsilon(1e-6));
+    const int on = 1, one = 1;
+    REQUIRE(dev.setProperty(gw::oni2::kPropertyStall, on) == openni::STATUS_OK);
     REQUIRE(depth.start() == openni::STATUS_OK);
     int last = -1;
     for (int i = 0; i < kFrames; ++i) {
+      // One frame at a time: OpenNI2 keeps only the newest, and the reader may be slow (ASan).
+      REQUIRE(dev.setProperty(gw::oni2::kPropertyStep, one) == openni::STATUS_OK);
       openni::VideoStream* s[] = {&depth};
       int which = -1;
       REQUIRE(openni::OpenNI::waitForAnyStream(s, 1, &which, 2000) == openni::STATUS_OK);
