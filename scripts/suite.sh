@@ -33,13 +33,14 @@ echo "suite: ${#sessions[@]} sessions in $out ($(du -sh "$out" | cut -f1))"
 # the README's table says how far each object is). Every session scored; no event at all in the
 # no-contact sessions; every release detected, at most 2 frames after I -> 0; per object, no more
 # false alarms (deformed before any contact) and no lower sensitivity, specificity and accuracy
-# than measured when the floor was last raised (2026-12-13, the shape channel: sponge
-# 0.927/1.000/0.970, brick 0.946/0.992/0.973, glass 1.000/0.992/0.995, insole 0.987/0.933/0.955).
+# than measured when the floor was last raised (2026-12-13, the fingertip indentation channel:
+# sponge 0.941/1.000/0.975, brick 0.966/0.992/0.981, glass 1.000/0.992/0.995, insole
+# 0.987/0.933/0.955).
 /usr/bin/python3 - "$out/evaluation.json" "${#sessions[@]}" <<'PY'
 import json, sys
 e = json.load(open(sys.argv[1]))
 floor = {  # object: (max false alarms, min sensitivity, min specificity, min accuracy)
-    "sponge": (0, 0.92, 0.999, 0.965), "brick": (0, 0.94, 0.99, 0.97), "glass": (0, 0.99, 0.99, 0.99),
+    "sponge": (0, 0.94, 0.999, 0.97), "brick": (0, 0.96, 0.99, 0.98), "glass": (0, 0.99, 0.99, 0.99),
     "insole": (0, 0.98, 0.93, 0.95)}
 problems = []
 if len(e["sessions"]) != int(sys.argv[2]):
