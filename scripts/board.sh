@@ -56,7 +56,9 @@ cmake --build --preset board -j "$jobs" > /dev/null || { cmake --build --preset 
 phase build
 
 # host: the same sources built for the host (the expected events come from its replay)
-if [ -n "${GW_HOST_GRASPWATCH:-}" ]; then
+if [ $mode = icount ]; then
+  host_gw=/bin/true  # the bench needs no host side
+elif [ -n "${GW_HOST_GRASPWATCH:-}" ]; then
   host_gw=$GW_HOST_GRASPWATCH
 else
   host_gw=build/host/bin/graspwatch
@@ -91,7 +93,8 @@ if [ $mode = icount ]; then
   cp -r board/graspwatch.yaml board/hands "$out/share/boardshare/"
   cat > "$out/share/params.sh" <<EOF
 CASES=bench
-BENCH_ARGS="--frames 60 --distinct 20"
+SHARE_PATH=$root/board
+BENCH_ARGS="--frames 30 --distinct 5"
 EOF
   rc=$(boot "$out/console.log" -icount shift=0,align=off)
   phase boot

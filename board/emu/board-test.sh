@@ -16,6 +16,8 @@ mkdir -p $OUT /mnt/data
 
 if [ "$CASES" = bench ]; then
   mark "bench $BENCH_ARGS"
+  # The simulator looks for the hand models where graspwatch was built from.
+  mkdir -p "${SHARE_PATH%/*}" && ln -s /mnt/host/boardshare "$SHARE_PATH"
   GRASPWATCH_SHARE=/mnt/host/boardshare graspwatch bench $BENCH_ARGS > $OUT/bench.txt 2>&1
   echo $? > $OUT/bench_rc
   cat $OUT/bench.txt
