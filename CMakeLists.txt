@@ -44,6 +44,8 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/firmware_link/CMakeLists.txt)
   add_subdirectory(firmware_link)
 endif()
 add_subdirectory(src/cli)
+# install() rules and the .deb (cpack): cmake/packaging.cmake, checked by scripts/package.sh.
+include(cmake/packaging.cmake)
 
 # The list of fuzz targets and their seed corpora, for scripts/fuzz.sh.
 get_property(gw_fuzz_targets GLOBAL PROPERTY GW_FUZZ_TARGETS)
