@@ -32,6 +32,7 @@ macro(_gw_add_shlibs text rename_from)
   foreach(_line IN LISTS _lines)
     if(_line MATCHES "^([A-Za-z0-9_.+-]+) ([^ ]+) (.+)$")  # skips "udeb: ..." lines
       set(_dep "${CMAKE_MATCH_3}")
+      string(REPLACE ":${GW_PKG_ARCH}" "" _dep "${_dep}")  # same-arch: no multiarch qualifier
       if(NOT "${rename_from}" STREQUAL "")
         string(REPLACE "${rename_from}" "" _dep "${_dep}")
       endif()
