@@ -48,8 +48,9 @@ done
 
 # build
 scripts/cross-sysroot.sh arm64 > /dev/null || die "cross-sysroot.sh arm64 failed"
+source scripts/build-env.sh  # compiler cache (ccache)
 if [ ! -f build/board/build.ninja ]; then
-  cmake --preset board > build-board-configure.log 2>&1 || { cat build-board-configure.log; die "configure failed"; }
+  cmake --preset board "${gw_cmake_args[@]}" > build-board-configure.log 2>&1 || { cat build-board-configure.log; die "configure failed"; }
   rm -f build-board-configure.log
 fi
 cmake --build --preset board -j "$jobs" > /dev/null || { cmake --build --preset board -j 1 2>&1 | tail -30; die "build failed"; }

@@ -6,7 +6,7 @@ pkgs=(cmake ninja-build g++ pkgconf libeigen3-dev doctest-dev libcli11-dev libti
       libyaml-cpp-dev libspng-dev flatbuffers-compiler libflatbuffers-dev gnuplot-nox libopenni2-dev libusb-1.0-0-dev
       clang libclang-rt-14-dev python3-canmatrix python3-can nanopb libnanopb-dev
       gcc-arm-none-eabi libnewlib-arm-none-eabi tshark
-      g++-aarch64-linux-gnu g++-arm-linux-gnueabihf qemu-user-static qemu-system-arm ccache)
+      g++-aarch64-linux-gnu g++-arm-linux-gnueabihf qemu-user-static qemu-system-arm ccache cpio)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

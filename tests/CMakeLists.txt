@@ -4,5 +4,7 @@ add_subdirectory(fuzz)
 # Labelled slow: ~20 s on the host preset, but > 10 min under ASan (the renderer), so the asan
 # test preset skips it; the pipeline's own 1000-frame test runs under ASan instead.
 gw_add_test(pipeline_sim_test SOURCES integration/pipeline_sim_test.cpp DEPS gw_app gw_sim TIMEOUT 600)
-set_tests_properties(pipeline_sim_test PROPERTIES LABELS slow)
+if(GW_BUILD_TESTS)
+  set_tests_properties(pipeline_sim_test PROPERTIES LABELS slow)
+endif()
 

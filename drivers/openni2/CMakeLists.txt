@@ -76,7 +76,9 @@ if(GW_BUILD_TESTS AND TARGET gw_sim AND TARGET gw_can_drivers)
   # The FrameSource case runs in a process of its own: after the e2e case (Recorder, file
   # device, OpenNI2 shut down) a new plugin device in the same process delivered no frames
   # (not understood yet; alone it passes).
-  set_tests_properties(openni2_e2e_test PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+  # Labelled slow (host preset only): it renders a 60-frame session and runs the pipeline, which
+  # takes minutes under ASan, like pipeline_sim_test.
+  set_tests_properties(openni2_e2e_test PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0" LABELS slow)
   add_test(NAME openni2_frame_source_test COMMAND openni2_e2e_test "--test-case=OpenNi2FrameSource*")
   set_tests_properties(openni2_frame_source_test PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()

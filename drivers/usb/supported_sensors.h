@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// The RGB-D sensors graspwatch supports, by USB vendor:product id: the one table (issue #6).
-/// The udev rule board/udev/60-graspwatch-sensors.rules grants access to the same ids.
+/// The udev rule board/udev/70-graspwatch-sensors.rules grants access to the same ids.
 /// Pure: constant data, O(table) lookups, no memory.
 
 #include <cstdint>
@@ -21,6 +21,6 @@ struct SupportedSensor {
 [[nodiscard]] const SupportedSensor* FindSupportedSensor(std::uint16_t vendor_id, std::uint16_t product_id);
 
 /// The udev rule to install when a sensor is attached but not accessible.
-inline constexpr const char* kUdevRule = "board/udev/60-graspwatch-sensors.rules";
+inline constexpr const char* kUdevRule = "board/udev/70-graspwatch-sensors.rules";
 
 }  // namespace gw::usb

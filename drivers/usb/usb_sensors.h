@@ -6,7 +6,7 @@
 /// Host side (drivers/): allocates while listing; nothing here is on the frame path.
 /// Errors are meant to be read by whoever installs the module:
 ///  - kUnavailable "no supported sensor attached (...)" listing the ids looked for;
-///  - kFailedPrecondition "permission denied ... install board/udev/60-graspwatch-sensors.rules";
+///  - kFailedPrecondition "permission denied ... install board/udev/70-graspwatch-sensors.rules";
 ///  - kUnavailable "device busy: another process holds <sensor> ..." (claim refused);
 ///  - kUnavailable for any other libusb failure, naming the call and libusb's error name.
 

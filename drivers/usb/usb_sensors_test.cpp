@@ -5,6 +5,7 @@
 #include <doctest/doctest.h>
 #include <libusb.h>
 
+#include <cstdio>
 #include <set>
 #include <string>
 
@@ -32,7 +33,7 @@ TEST_CASE("usb: errors name what to do") {
   s.port_path = "3-1.2";
   const gw::Status denied = gw::usb::UsbError(LIBUSB_ERROR_ACCESS, "open", s);
   CHECK(denied.code() == gw::StatusCode::kFailedPrecondition);
-  CHECK(std::string(denied.message()).find("board/udev/60-graspwatch-sensors.rules") != std::string::npos);
+  CHECK(std::string(denied.message()).find("board/udev/70-graspwatch-sensors.rules") != std::string::npos);
   CHECK(std::string(denied.message()).find("1d27:0601") != std::string::npos);
   const gw::Status busy = gw::usb::UsbError(LIBUSB_ERROR_BUSY, "open", s);
   CHECK(busy.code() == gw::StatusCode::kUnavailable);
@@ -71,4 +72,29 @@ TEST_CASE("usb: list and hotplug on this machine") {
   ghost.address = 250;
   CHECK((*u)->Reset(ghost).code() == gw::StatusCode::kUnavailable);
   CHECK(std::string((*u)->CheckAccess(ghost).message()).find("is gone") != std::string::npos);
+}
+
+// The one table and the udev rule the deployment installs must name the same sensors.
+TEST_CASE("usb: board/udev/70-graspwatch-sensors.rules grants access to exactly the supported sensors") {
+  const std::string path = std::string(GW_SOURCE_DIR) + "/" + gw::usb::kUdevRule;
+  FILE* f = std::fopen(path.c_str(), "r");
+  REQUIRE_MESSAGE(f != nullptr, path);
+  std::string text;
+  char buf[512];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, n);
+  std::fclose(f);
+  std::size_t rules = 0;
+  for (std::size_t at = text.find("ATTR{idVendor}==\""); at != std::string::npos;
+       at = text.find("ATTR{idVendor}==\"", at + 1)) {
+    const std::size_t line_start = text.rfind('\n', at) + 1;
+    if (text[line_start] == '#') continue;
+    ++rules;
+  }
+  for (const gw::usb::SupportedSensor& s : gw::usb::SupportedSensors()) {
+    char want[96];
+    std::snprintf(want, sizeof want, "ATTR{idVendor}==\"%04x\", ATTR{idProduct}==\"%04x\"", s.vendor_id, s.product_id);
+    CHECK_MESSAGE(text.find(want) != std::string::npos, s.name, " missing: ", want);
+  }
+  CHECK(rules == gw::usb::SupportedSensors().size());
 }

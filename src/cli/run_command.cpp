@@ -16,6 +16,8 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <atomic>
+#include <csignal>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -37,6 +39,12 @@
 #include "cli/sim_source.h"
 #include "protocol/frame_receiver.h"
 #include "recording/session_text.h"
+#if GW_HAVE_SD_NOTIFY
+#include "systemd/sd_notify.h"
+#endif
+#if GW_HAVE_OPENNI2
+#include "cli/openni2_frame_source.h"
+#endif
 #if GW_HAVE_SERVICE
 #include <cstring>
 
@@ -47,11 +55,16 @@
 namespace gw::cli {
 namespace {
 
+// SIGINT / SIGTERM (Ctrl-C, systemctl stop): leave the loop, flush the logs, print the summary.
+std::atomic<bool> g_run_stop{false};
+void OnRunStopSignal(int) { g_run_stop = true; }
+
 struct RunOptions {
   std::string can;
   std::string can_log;
   std::string tx_log;
   std::string session;
+  std::string sensor;  // OpenNI2 device URI, FILE.oni, or "first"
   std::string config;
   std::string joints = "generic";
   bool sim = false;
@@ -247,6 +260,8 @@ int Fail(const char* what, const Status& s, int code = 2) {
 int Run(const RunOptions& o) {
   if (!o.can.empty() && !o.can_log.empty()) return Fail("", InvalidArgument("--can and --can-log exclude each other"));
   if (o.sim && !o.session.empty()) return Fail("", InvalidArgument("--sim and --session exclude each other"));
+  if (!o.sensor.empty() && (o.sim || !o.session.empty()))
+    return Fail("", InvalidArgument("--sensor excludes --sim and --session"));
   if (!(o.stale_ms > 0.0)) return Fail("", InvalidArgument("--stale-ms must be positive"));
   if (!(o.time_scale >= 1.0) || o.time_scale > 1000.0) return Fail("", InvalidArgument("--time-scale must be in 1..1000"));
   if (o.time_scale != 1.0 && (o.session.empty() || !o.can_log.empty() || o.can.empty())) {
@@ -262,10 +277,10 @@ int Run(const RunOptions& o) {
   // A slowed session has longer frame periods (the overload threshold).
   cfg.frame_period_us = static_cast<std::int64_t>(static_cast<double>(cfg.frame_period_us) * o.time_scale);
 
-  // The clock: real for a live bus or --realtime, else simulated from t0 = 0.
+  // The clock: real for a live bus, a sensor or --realtime, else simulated from t0 = 0.
   SteadyLoopClock steady;
   ManualLoopClock manual;
-  const bool real_time = live || o.realtime;
+  const bool real_time = live || o.realtime || !o.sensor.empty();  // a sensor runs on its own clock
   LoopClock& clock = real_time ? static_cast<LoopClock&>(steady) : manual;
   const std::int64_t t0 = real_time ? steady.NowUs() : 0;
 
@@ -273,6 +288,9 @@ int Run(const RunOptions& o) {
   std::unique_ptr<SessionReplay> replay;
   std::unique_ptr<PipelineHost> host;
   sim::SequenceGenerator gen;
+#if GW_HAVE_OPENNI2
+  std::unique_ptr<oni2::OpenNi2Source> sensor;  // declared before `source`, which reads it
+#endif
   std::unique_ptr<FrameSource> source;
   Pipeline* pipeline = nullptr;
   const HandModel* model = nullptr;
@@ -305,7 +323,32 @@ int Run(const RunOptions& o) {
         });
       }
     }
-  } else {
+  }
+#if GW_HAVE_OPENNI2
+  else if (!o.sensor.empty()) {
+    // A live sensor (or an .oni file) through OpenNI2: its intrinsics (from the field of view)
+    // and depth unit replace the configuration's; the joints come from the bus.
+    oni2::OpenNi2Options so;
+    so.uri = o.sensor == "first" ? "" : o.sensor;
+    Result<std::unique_ptr<oni2::OpenNi2Source>> dev = oni2::OpenNi2Source::Open(so);
+    if (!dev.ok()) return Fail(o.sensor.c_str(), dev.status());
+    sensor = std::move(*dev);
+    Result<DeploymentConfig> base = LoadDeployment(o.config);
+    if (!base.ok()) return Fail("config", base.status());
+    DeploymentConfig dc = *base;
+    dc.pipeline.intrinsics = sensor->intrinsics();
+    dc.pipeline.depth_scale = static_cast<float>(sensor->depth_units_per_metre());
+    Result<std::unique_ptr<PipelineHost>> h = PipelineHost::Create(dc);
+    if (!h.ok()) return Fail("", h.status());
+    host = std::move(*h);
+    if (Status st = sensor->Start(); !st.ok()) return Fail(o.sensor.c_str(), st);
+    source = std::make_unique<OpenNi2FrameSource>(*sensor);
+    pipeline = &host->pipeline();
+    model = &host->model();
+    log_to_loop = [t0](std::int64_t log_us) { return t0 + log_us; };
+  }
+#endif
+  else {
     Result<DeploymentConfig> base = LoadDeployment(o.config);
     if (!base.ok()) return Fail("config", base.status());
     SimOptions so = o.sim_opt;
@@ -408,10 +451,27 @@ int Run(const RunOptions& o) {
     std::fprintf(stderr, "graspwatch run: %s joints (%s) on %s, %s source, stale after %.0f ms, %s clock\n",
                  JointInputName(cfg.joints), live ? "bus" : (o.can_log.empty() ? "simulated hand" : o.can_log.c_str()),
                  live ? o.can.c_str() : (o.can_log.empty() ? "loopback" : "log"),
-                 o.session.empty() ? "simulated" : o.session.c_str(), o.stale_ms, real_time ? "real" : "simulated");
+                 !o.sensor.empty() ? o.sensor.c_str() : o.session.empty() ? "simulated" : o.session.c_str(), o.stale_ms, real_time ? "real" : "simulated");
+#if GW_HAVE_SD_NOTIFY
+  // Under systemd (Type=notify, WatchdogSec; board/systemd/graspwatch.service): ready now, a
+  // keep-alive from the loop (rate-limited to a quarter of the interval), stopping at the end.
+  // Not under systemd ($NOTIFY_SOCKET unset) every call is a no-op.
+  Result<sysd::Notifier> notify = sysd::Notifier::FromEnvironment();
+  if (!notify.ok()) {
+    std::fprintf(stderr, "graspwatch run: systemd notification off: %s\n", notify.status().message());
+    notify = sysd::Notifier();
+  }
+  if (Status ns = notify->Ready("supervising on the bus"); !ns.ok())
+    std::fprintf(stderr, "graspwatch run: READY=1 not sent: %s\n", ns.message());
+#endif
   const std::int64_t wall_start = steady.NowUs();
   std::int64_t end_at = kNeverUs;
-  while (true) {
+  std::signal(SIGINT, OnRunStopSignal);
+  std::signal(SIGTERM, OnRunStopSignal);
+  while (!g_run_stop) {
+#if GW_HAVE_SD_NOTIFY
+    notify->MaybeWatchdog(steady.NowUs()).IgnoreError();  // a lost keep-alive shows as a watchdog restart
+#endif
     std::int64_t due = std::min(loop.NextDueUs(), hand.NextDueUs());
     if (paced) due = std::min(due, paced->NextDueUs());
     if (real_time) {
@@ -435,6 +495,9 @@ int Run(const RunOptions& o) {
     if (source->AtEnd() && end_at == kNeverUs) end_at = clock.NowUs() + cfg.status_period_us;
     if (loop.done() || clock.NowUs() >= end_at) break;
   }
+#if GW_HAVE_SD_NOTIFY
+  notify->Stopping().IgnoreError();  // best effort: systemd also sees the exit
+#endif
   if (!sink.Close()) return Fail("", Unavailable("write error on %s", o.tx_log.c_str()), 1);
 
   const RunCounters& c = loop.counters();
@@ -491,6 +554,10 @@ void AddRunCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--tx-log", o->tx_log, "write the module's output frames as a candump -l log");
   cmd->add_option("--session", o->session, "frames from a recorded session (folder or .gwrec)");
   cmd->add_flag("--sim", o->sim, "frames from the simulator (the default)");
+#if GW_HAVE_OPENNI2
+  cmd->add_option("--sensor", o->sensor, "frames from an OpenNI2 sensor: device URI (graspwatch sensors lists them), "
+                                         "FILE.oni, or 'first' (the first device)");
+#endif
   AddSimOptions(cmd, o->sim_opt);
   cmd->add_option("--config,-c", o->config, "YAML configuration (default: built-in)");
   cmd->add_option("--joint-frames", o->joints, "joint input: generic (GW_JOINTS) or allegro (FINGER_POSE)")
