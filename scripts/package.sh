@@ -113,7 +113,9 @@ for dir in "${dirs[@]}"; do
     pkg=""
     if [ -n "$sysroot" ]; then
       for d in "$sysroot"/../debs/*_"$arch".deb; do
-        if dpkg-deb -c "$d" 2>/dev/null | grep -q "/$so\( \|$\)"; then pkg=$(dpkg-deb -f "$d" Package); break; fi
+        # grep without -q reads the whole listing: -q's early exit would SIGPIPE dpkg-deb and
+        # pipefail would call the match a failure.
+        if dpkg-deb -c "$d" 2>/dev/null | grep "/$so\( \|$\)" > /dev/null; then pkg=$(dpkg-deb -f "$d" Package); break; fi
       done
     fi
     if [ -z "$pkg" ]; then

@@ -5,6 +5,10 @@
 #      sessions scored like the paper's Table 1; the table is printed at the end);
 #   2. asan preset (ASan + UBSan): the same but the slow tests (simulator-heavy);
 #   3. firmware: firmware_link cross-built for Cortex-M4F (scripts/firmware.sh), sizes printed;
+#      board: graspwatch cross-built for arm64 (the `board` preset) on an emulated board
+#      (qemu-system-aarch64, Debian's arm64 kernel, real SocketCAN: scripts/board.sh), and its
+#      instructions-per-frame figure (scripts/board.sh --icount), and the .deb packages of both
+#      (scripts/package.sh; GW_BOARD=0 skips these);
 #   4. fuzz: clang + libFuzzer, every decoder's fuzz target for GW_FUZZ_SECONDS (default 10) s.
 # Usage: scripts/test.sh                         (everything)
 #        GW_PRESETS="host" GW_FUZZ_SECONDS=0 scripts/test.sh   (a subset)
@@ -29,6 +33,16 @@ done
 if [[ " ${GW_PRESETS:-host asan} " == *" host "* ]]; then
   echo "=== firmware (firmware_link for Cortex-M4F, arm-none-eabi) ==="
   if bash scripts/firmware.sh; then total_pass=$((total_pass + 1)); else total_fail=$((total_fail + 1)); fi
+  if [ "${GW_BOARD:-1}" != 0 ]; then
+    echo "=== board (graspwatch for arm64 on an emulated board with real SocketCAN: scripts/board.sh) ==="
+    if GW_HOST_GRASPWATCH=build/host/bin/graspwatch bash scripts/board.sh; then
+      total_pass=$((total_pass + 1)); else total_fail=$((total_fail + 1)); fi
+    echo "=== packages (the amd64 and arm64 .deb: files, Depends, unit, udev rules: scripts/package.sh) ==="
+    if bash scripts/package.sh build/host build/board; then
+      total_pass=$((total_pass + 1)); else total_fail=$((total_fail + 1)); fi
+    echo "=== board benchmark (aarch64 instructions per frame: scripts/board.sh --icount; a figure, not a test) ==="
+    GW_HOST_GRASPWATCH=build/host/bin/graspwatch bash scripts/board.sh --icount || echo "board benchmark: did not run"
+  fi
 fi
 fuzz_seconds="${GW_FUZZ_SECONDS:-10}"
 if [ "$fuzz_seconds" -gt 0 ]; then
