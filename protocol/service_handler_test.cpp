@@ -78,7 +78,7 @@ TEST_CASE("the field table matches service.proto's ConfigField names and the YAM
     CHECK(name == expect);
   }
   CHECK(enum_values == ConfigFields().size());
-  CHECK(ConfigFields().size() == 66);
+  CHECK(ConfigFields().size() == 69);
   CHECK(FindConfigField(0) == nullptr);
   CHECK(FindConfigField(9999) == nullptr);
   CHECK(FindConfigField(60)->kind == FieldKind::kFloat);
@@ -106,10 +106,10 @@ TEST_CASE("get config returns every field with the live values, in any state") {
   CHECK(fx.resp.reason == Reason::kOk);
   CHECK(fx.resp.sequence == 4);
   CHECK(fx.resp.state == can::ModuleState::kSupervising);
-  REQUIRE(fx.resp.value_count == 66);
+  REQUIRE(fx.resp.value_count == 69);
   std::map<std::uint32_t, FieldValue> got;
   for (std::size_t i = 0; i < fx.resp.value_count; ++i) got[fx.resp.values[i].field] = fx.resp.values[i];
-  CHECK(got.size() == 66);
+  CHECK(got.size() == 69);
   CHECK(got[60].kind == ValueKind::kReal);
   CHECK(got[60].real == 0.031f);
   CHECK(got[70].integer == 40);

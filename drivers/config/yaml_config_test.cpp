@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -123,3 +124,35 @@ TEST_CASE("mutated configuration files: a configuration or an error with a messa
 
 }  // namespace
 }  // namespace gw
+
+#if GW_HAVE_SERVICE_TABLE
+#include "protocol/service_handler.h"
+
+// The configuration file and the service channel describe the same pipeline settings: every
+// key of the file but the hand's (URDF, links, rig: not settable at run time) is a service
+// field with the same path, and every service field is a key of the file.
+TEST_CASE("config: every pipeline key of the file is a service-channel field, and back") {
+  const std::string dump = gw::DumpConfig(gw::DefaultDeploymentConfig(GW_SOURCE_DIR "/board"));
+  std::set<std::string> yaml_keys;
+  std::string section;
+  std::size_t pos = 0;
+  while (pos < dump.size()) {
+    std::size_t end = dump.find('\n', pos);
+    if (end == std::string::npos) end = dump.size();
+    const std::string line = dump.substr(pos, end - pos);
+    pos = end + 1;
+    const std::size_t colon = line.find(':');
+    if (line.empty() || line[0] == '#' || colon == std::string::npos) continue;
+    if (line[0] != ' ') {
+      section = line.substr(0, colon);
+    } else if (line.rfind("  ", 0) == 0 && line[2] != ' ' && line[2] != '#') {
+      if (section != "hand") yaml_keys.insert(section + "." + line.substr(2, colon - 2));
+    }
+  }
+  std::set<std::string> service_keys;
+  for (const gw::service::ConfigFieldInfo& f : gw::service::ConfigFields()) service_keys.insert(f.path);
+  for (const std::string& k : yaml_keys) CHECK_MESSAGE(service_keys.count(k) == 1, "not a service field: ", k);
+  for (const std::string& k : service_keys) CHECK_MESSAGE(yaml_keys.count(k) == 1, "not a file key: ", k);
+  CHECK(yaml_keys.size() >= 60);
+}
+#endif
