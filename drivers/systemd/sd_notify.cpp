@@ -115,26 +115,24 @@ Status Notifier::Send(std::string_view message) {
   return Status::Ok();
 }
 
+// `prefix` + `text` as one datagram, the text truncated to fit kMaxMessage and its newlines sent
+// as spaces (so it cannot start another variable).
+Status Notifier::SendWithText(std::string_view prefix, std::string_view text) {
+  char buf[kMaxMessage];
+  const std::size_t n = std::min(text.size(), kMaxMessage - prefix.size());
+  std::memcpy(buf, prefix.data(), prefix.size());
+  for (std::size_t i = 0; i < n; ++i) buf[prefix.size() + i] = text[i] == '\n' ? ' ' : text[i];
+  return Send(std::string_view(buf, prefix.size() + n));
+}
+
 Status Notifier::Ready(std::string_view status) {
   if (status.empty()) return Send("READY=1");
-  char buf[kMaxMessage];
-  constexpr std::string_view kReady = "READY=1\nSTATUS=";
-  const std::size_t n = std::min(status.size(), kMaxMessage - kReady.size());
-  std::memcpy(buf, kReady.data(), kReady.size());
-  for (std::size_t i = 0; i < n; ++i) buf[kReady.size() + i] = status[i] == '\n' ? ' ' : status[i];
-  return Send(std::string_view(buf, kReady.size() + n));
+  return SendWithText("READY=1\nSTATUS=", status);
 }
 
 Status Notifier::Watchdog() { return Send("WATCHDOG=1"); }
 
-Status Notifier::SetStatus(std::string_view text) {
-  char buf[kMaxMessage];
-  constexpr std::string_view kStatus = "STATUS=";
-  const std::size_t n = std::min(text.size(), kMaxMessage - kStatus.size());
-  std::memcpy(buf, kStatus.data(), kStatus.size());
-  for (std::size_t i = 0; i < n; ++i) buf[kStatus.size() + i] = text[i] == '\n' ? ' ' : text[i];
-  return Send(std::string_view(buf, kStatus.size() + n));
-}
+Status Notifier::SetStatus(std::string_view text) { return SendWithText("STATUS=", text); }
 
 Status Notifier::Stopping() { return Send("STOPPING=1"); }
 

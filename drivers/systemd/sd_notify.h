@@ -66,6 +66,8 @@ class Notifier {
   [[nodiscard]] Status Send(std::string_view message);
 
  private:
+  Status SendWithText(std::string_view prefix, std::string_view text);
+
   static constexpr std::size_t kMaxName = 108;  // sizeof(sockaddr_un::sun_path) on Linux
 
   int fd_ = -1;
