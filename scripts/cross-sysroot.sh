@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Prepares the target sysroot of a Linux cross build (issue #5) without installing anything for
 # the target architecture: the Debian packages the project links against are fetched with
-# `apt-get download` into build/cache/<arch>/debs and unpacked with `dpkg-deb -x` into
+# `apt-get download` into /var/cache/graspwatch/sysroot/<arch> (outside the clone, so a fresh
+# clone fetches nothing; GW_SYSROOT_DEBS overrides it) and unpacked with `dpkg-deb -x` into
 # build/cache/<arch>/sysroot. Debian multiarch co-installation is not used (it would replace
 # host packages such as libyaml-cpp-dev:amd64).
 #
@@ -35,7 +36,7 @@ target_pkgs=(libyaml-cpp-dev libyaml-cpp0.7 libtinyxml2-dev libtinyxml2-9 libspn
 all_pkgs=(libeigen3-dev doctest-dev libcli11-dev)
 
 cache=build/cache/$arch
-debs=$cache/debs
+debs=${GW_SYSROOT_DEBS:-/var/cache/graspwatch/sysroot/$arch}
 sysroot=$PWD/$cache/sysroot
 stamp=$sysroot.stamp
 

@@ -15,6 +15,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/deps.sh  # host side: cross compilers, qemu (target libraries: cross-sysroot.sh)
+source scripts/build-env.sh  # compiler cache (ccache), shared with the host presets and clones
 presets=("$@")
 ((${#presets[@]})) || presets=(aarch64 armhf cortex-m4)
 jobs=${GW_JOBS:-$(nproc)}
@@ -33,7 +34,7 @@ for preset in "${presets[@]}"; do
   if [ -n "$sysroot_arch" ] && ! bash scripts/cross-sysroot.sh "$sysroot_arch" >/dev/null; then
     echo "cross $preset: sysroot preparation failed" >&2
     fail=1
-  elif ! cmake --preset "$preset" >/dev/null; then
+  elif ! cmake --preset "$preset" "${gw_cmake_args[@]}" >/dev/null; then
     echo "cross $preset: configure failed" >&2
     fail=1
   else

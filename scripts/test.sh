@@ -9,7 +9,9 @@
 #      (qemu-system-aarch64, Debian's arm64 kernel, real SocketCAN: scripts/board.sh), and its
 #      instructions-per-frame figure (scripts/board.sh --icount), and the .deb packages of both
 #      (scripts/package.sh; GW_BOARD=0 skips these);
-#   4. fuzz: clang + libFuzzer, every decoder's fuzz target for GW_FUZZ_SECONDS (default 10) s.
+#   4. cross: the doctest suites built for aarch64 and armhf and run under qemu-user, and
+#      firmware_link's golden test on an emulated Cortex-M4 (scripts/cross.sh; GW_CROSS=0 skips);
+#   5. fuzz: clang + libFuzzer, every decoder's fuzz target for GW_FUZZ_SECONDS (default 10) s.
 # Usage: scripts/test.sh                         (everything)
 #        GW_PRESETS="host" GW_FUZZ_SECONDS=0 scripts/test.sh   (a subset)
 set -euo pipefail
@@ -43,6 +45,19 @@ if [[ " ${GW_PRESETS:-host asan} " == *" host "* ]]; then
     echo "=== board benchmark (aarch64 instructions per frame: scripts/board.sh --icount; a figure, not a test) ==="
     GW_HOST_GRASPWATCH=build/host/bin/graspwatch bash scripts/board.sh --icount || echo "board benchmark: did not run"
   fi
+fi
+if [[ " ${GW_PRESETS:-host asan} " == *" host "* ]] && [ "${GW_CROSS:-1}" != 0 ]; then
+  echo "=== cross (aarch64 and armhf suites under qemu-user, firmware_link on qemu mps2-an386: scripts/cross.sh) ==="
+  log=$(mktemp)
+  if bash scripts/cross.sh aarch64 armhf cortex-m4 2>&1 | tee "$log"; then :; fi
+  line=$(grep -E '^cross: [0-9]+ passed, [0-9]+ failed' "$log" | tail -1 || true)
+  if [ -n "$line" ]; then
+    total_pass=$((total_pass + $(echo "$line" | awk '{print $2}')))
+    total_fail=$((total_fail + $(echo "$line" | awk '{print $4}')))
+  else
+    echo "cross: no summary" >&2; total_fail=$((total_fail + 1))
+  fi
+  rm -f "$log"
 fi
 fuzz_seconds="${GW_FUZZ_SECONDS:-10}"
 if [ "$fuzz_seconds" -gt 0 ]; then
