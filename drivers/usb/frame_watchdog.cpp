@@ -2,11 +2,27 @@
 
 namespace gw::usb {
 
-Status FrameWatchdog::Init(const WatchdogConfig& config, SensorActions& actions, std::int64_t now_us) {
+namespace {
+
+Status Check(const WatchdogConfig& config) {
   if (config.stall_us <= 0 || config.backoff_initial_us <= 0 || config.backoff_max_us < config.backoff_initial_us) {
     return InvalidArgument("watchdog: stall %lld us, back-off %lld..%lld us", static_cast<long long>(config.stall_us),
                            static_cast<long long>(config.backoff_initial_us), static_cast<long long>(config.backoff_max_us));
   }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Status FrameWatchdog::Reconfigure(const WatchdogConfig& config) {
+  GW_RETURN_IF_ERROR(Check(config));
+  config_ = config;
+  backoff_us_ = config.backoff_initial_us;
+  return Status::Ok();
+}
+
+Status FrameWatchdog::Init(const WatchdogConfig& config, SensorActions& actions, std::int64_t now_us) {
+  GW_RETURN_IF_ERROR(Check(config));
   *this = FrameWatchdog();
   config_ = config;
   actions_ = &actions;

@@ -49,6 +49,10 @@ struct WatchdogCounters {
 class FrameWatchdog {
  public:
   [[nodiscard]] Status Init(const WatchdogConfig& config, SensorActions& actions, std::int64_t now_us);
+  /// New times (a written sensor.stall_ms), keeping the counters, the last frame's time and a
+  /// stall in progress (its next attempt stays when it was due); the next back-off restarts at
+  /// backoff_initial_us. Errors as Init (nothing changes).
+  [[nodiscard]] Status Reconfigure(const WatchdogConfig& config);
   /// A frame arrived at now_us.
   void OnFrame(std::int64_t now_us);
   /// Checks the time since the last frame; runs a recovery attempt when one is due.

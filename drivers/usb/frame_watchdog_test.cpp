@@ -121,3 +121,38 @@ TEST_CASE("frame_watchdog: bounded exponential back-off while no frame comes; co
   CHECK(w.stalled());
   CHECK(w.counters().last_backoff_us == 100'000);
 }
+
+TEST_CASE("frame_watchdog: Reconfigure (a written sensor.stall_ms) keeps counts and a stall in progress") {
+  FakeActions a;
+  gw::usb::FrameWatchdog w;
+  gw::usb::WatchdogConfig c;  // 200 ms, back-off 250 ms
+  REQUIRE(w.Init(c, a, 0).ok());
+  w.OnFrame(10'000);
+  w.Tick(10'000 + 200'000);  // stalled, first attempt, next due 250 ms later
+  REQUIRE(w.stalled());
+  REQUIRE(w.counters().recovery_attempts == 1);
+  const std::int64_t due = w.next_attempt_us();
+  CHECK(due == 10'000 + 200'000 + 250'000);
+  gw::usb::WatchdogConfig bad = c;
+  bad.backoff_max_us = 1;
+  CHECK(w.Reconfigure(bad).code() == gw::StatusCode::kInvalidArgument);
+  gw::usb::WatchdogConfig longer = c;
+  longer.stall_us = 1'000'000;
+  longer.backoff_initial_us = 50'000;
+  REQUIRE(w.Reconfigure(longer).ok());
+  CHECK(w.stalled());
+  CHECK(w.counters().stalls == 1);
+  CHECK(w.counters().recovery_attempts == 1);
+  CHECK(w.next_attempt_us() == due);
+  w.Tick(due);  // the attempt that was due, then the new back-off (50 ms)
+  CHECK(w.counters().recovery_attempts == 2);
+  CHECK(w.next_attempt_us() == due + 50'000);
+  // Recovered: the new threshold applies to the next stall.
+  w.OnFrame(due + 10'000);
+  CHECK_FALSE(w.stalled());
+  w.Tick(due + 10'000 + 999'999);
+  CHECK_FALSE(w.stalled());
+  w.Tick(due + 10'000 + 1'000'000);
+  CHECK(w.stalled());
+  CHECK(w.counters().stalls == 2);
+}

@@ -61,6 +61,48 @@ std::string AttachedSensor::Describe() const {
   return buf;
 }
 
+SensorLocation LocationFromUri(std::uint16_t vid, std::uint16_t pid, std::string_view uri) {
+  SensorLocation where;
+  where.vendor_id = vid;
+  where.product_id = pid;
+  const std::size_t at = uri.rfind('@');
+  if (at == std::string_view::npos) return where;
+  const std::string tail(uri.substr(at + 1));
+  unsigned bus = 0, address = 0;
+  char extra = 0;
+  if (std::sscanf(tail.c_str(), "%u/%u%c", &bus, &address, &extra) == 2 && bus <= 255 && address <= 255) {
+    where.bus = static_cast<int>(bus);
+    where.address = static_cast<int>(address);
+  }
+  return where;
+}
+
+Result<AttachedSensor> MatchSensor(const std::vector<AttachedSensor>& attached, const SensorLocation& where) {
+  const AttachedSensor* found = nullptr;
+  int n = 0;
+  for (const AttachedSensor& s : attached) {
+    if (s.model.vendor_id != where.vendor_id || s.model.product_id != where.product_id) continue;
+    if (where.bus >= 0 && s.bus != where.bus) continue;
+    if (!where.port_path.empty()) {
+      if (s.port_path != where.port_path) continue;
+    } else if (where.address >= 0 && s.address != where.address) {
+      continue;
+    }
+    found = &s;
+    ++n;
+  }
+  if (n == 0) {
+    return Unavailable("no attached USB device %04x:%04x%s (the sensor OpenNI2 opened: unplugged, or no USB access here)",
+                       where.vendor_id, where.product_id, where.port_path.empty() ? "" : (" at " + where.port_path).c_str());
+  }
+  if (n > 1) {
+    return FailedPrecondition("%d USB devices %04x:%04x attached and OpenNI2's URI names no bus/address: cannot tell which "
+                              "to reset",
+                              n, where.vendor_id, where.product_id);
+  }
+  return *found;
+}
+
 Status NoSensorError() {
   return Unavailable("no supported sensor attached (Kinect 045e:02ae, Xtion 1d27:0600/0601, Astra 2bc5:0401/0403)");
 }

@@ -14,6 +14,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/status.h"
@@ -29,6 +30,24 @@ struct AttachedSensor {
   /// "Kinect ... 045e:02ae on bus 1 port 1-2.3 (address 5)"
   [[nodiscard]] std::string Describe() const;
 };
+
+/// Which USB device an opened OpenNI2 device is: its VID:PID and, when OpenNI2's URI says
+/// ("1d27/0601@1/5": vendor/product@bus/address, as the PS1080 driver names devices), its bus
+/// and address; after a first match also its port path, which survives re-enumeration.
+struct SensorLocation {
+  std::uint16_t vendor_id = 0, product_id = 0;
+  int bus = -1, address = -1;  ///< -1: unknown
+  std::string port_path;       ///< "": unknown
+};
+/// The location of an OpenNI2 device with USB ids vid:pid and URI `uri` (bus/address parsed
+/// when the URI ends in "@<bus>/<address>"). Pure, O(URI length).
+[[nodiscard]] SensorLocation LocationFromUri(std::uint16_t vid, std::uint16_t pid, std::string_view uri);
+/// The one sensor of `attached` at `where` (VID:PID, plus bus / address / port path where
+/// known; the address only while the port path is unknown, since a reset changes it). Errors:
+/// kUnavailable "no attached USB device vvvv:pppp ..." (none matches); kFailedPrecondition
+/// "n USB devices vvvv:pppp attached ... cannot tell which" (several, nothing to tell them
+/// apart). Pure, O(attached).
+[[nodiscard]] Result<AttachedSensor> MatchSensor(const std::vector<AttachedSensor>& attached, const SensorLocation& where);
 
 /// The libusb error `error` (LIBUSB_ERROR_*) of `what` on `sensor` as one of the errors above.
 [[nodiscard]] Status UsbError(int error, const char* what, const AttachedSensor& sensor);

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <set>
 #include <string>
+#include <vector>
 
 TEST_CASE("usb: the supported table") {
   const auto t = gw::usb::SupportedSensors();
@@ -42,6 +43,55 @@ TEST_CASE("usb: errors name what to do") {
   CHECK(std::string(gw::usb::UsbError(LIBUSB_ERROR_IO, "open", s).message()).find("LIBUSB_ERROR_IO") != std::string::npos);
   CHECK(std::string(gw::usb::NoSensorError().message()).find("045e:02ae") != std::string::npos);
   CHECK(s.Describe().find("port 3-1.2") != std::string::npos);
+}
+
+TEST_CASE("usb: the opened OpenNI2 device's USB location from its URI, and the one attached sensor it is") {
+  using gw::usb::LocationFromUri;
+  const gw::usb::SensorLocation x = LocationFromUri(0x1d27, 0x0601, "1d27/0601@3/7");
+  CHECK(x.vendor_id == 0x1d27);
+  CHECK(x.product_id == 0x0601);
+  CHECK(x.bus == 3);
+  CHECK(x.address == 7);
+  CHECK(x.port_path.empty());
+  for (const char* uri : {"freenect://0", "graspwatch:///tmp/s.gwrec", "1d27/0601@3", "1d27/0601@3/7/9", "a@b/c",
+                          "1d27/0601@300/7", ""}) {
+    const gw::usb::SensorLocation u = LocationFromUri(0x1d27, 0x0601, uri);
+    CHECK_MESSAGE(u.bus == -1, uri);
+    CHECK_MESSAGE(u.address == -1, uri);
+  }
+  auto sensor = [](std::uint16_t pid, std::uint8_t bus, std::uint8_t address, const char* port) {
+    gw::usb::AttachedSensor s;
+    s.model = *gw::usb::FindSupportedSensor(0x1d27, pid);
+    s.bus = bus;
+    s.address = address;
+    s.port_path = port;
+    return s;
+  };
+  const std::vector<gw::usb::AttachedSensor> attached = {sensor(0x0601, 3, 7, "3-1"), sensor(0x0601, 3, 9, "3-2"),
+                                                         sensor(0x0600, 1, 4, "1-4")};
+  // By the URI's bus/address.
+  auto m = gw::usb::MatchSensor(attached, x);
+  REQUIRE(m.ok());
+  CHECK(m->port_path == "3-1");
+  // By the port path (after a reset the address changed): the address is not compared.
+  gw::usb::SensorLocation after = x;
+  after.port_path = "3-2";
+  after.address = 7;
+  m = gw::usb::MatchSensor(attached, after);
+  REQUIRE(m.ok());
+  CHECK(m->address == 9);
+  // VID:PID alone: one match is fine, two cannot be told apart, none is "not attached".
+  m = gw::usb::MatchSensor(attached, LocationFromUri(0x1d27, 0x0600, "freenect://0"));
+  REQUIRE(m.ok());
+  CHECK(m->port_path == "1-4");
+  m = gw::usb::MatchSensor(attached, LocationFromUri(0x1d27, 0x0601, "freenect://0"));
+  CHECK(m.status().code() == gw::StatusCode::kFailedPrecondition);
+  CHECK(std::string(m.status().message()).find("2 USB devices 1d27:0601") != std::string::npos);
+  m = gw::usb::MatchSensor(attached, LocationFromUri(0x2bc5, 0x0401, "2bc5/0401@1/2"));
+  CHECK(m.status().code() == gw::StatusCode::kUnavailable);
+  CHECK(std::string(m.status().message()).find("no attached USB device 2bc5:0401") != std::string::npos);
+  m = gw::usb::MatchSensor({}, x);
+  CHECK(m.status().code() == gw::StatusCode::kUnavailable);
 }
 
 TEST_CASE("usb: list and hotplug on this machine") {
