@@ -90,3 +90,5 @@ capacity:
   max_crop_points: 120000  # points in the workspace sphere
   max_voxels: 60000  # voxels of the scene
   max_object_points: 10000  # points of the object
+sensor:
+  stall_ms: 200  # ms without a depth frame: heartbeat sensor-stalled bit; an OpenNI2 sensor's streams stopped, USB device reset, streams reopened (20..10000)

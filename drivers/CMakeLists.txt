@@ -1,7 +1,8 @@
 # The OS edges. Built with exceptions (libraries like yaml-cpp throw); they translate every
 # error into gw::Status before it reaches the core.
 add_library(gw_config_yaml STATIC config/yaml_config.cpp)
-target_include_directories(gw_config_yaml PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# protocol/run_settings.h (header only): the run settings the file shares with the service channel.
+target_include_directories(gw_config_yaml PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
 target_compile_options(gw_config_yaml PRIVATE ${GW_WARNINGS})
 target_link_libraries(gw_config_yaml PUBLIC gw_app PRIVATE yaml-cpp)
 gw_add_test(config_test SOURCES config/yaml_config_test.cpp DEPS gw_config_yaml)
@@ -25,8 +26,8 @@ if(PkgConfig_FOUND)
   pkg_check_modules(OPENNI2 QUIET IMPORTED_TARGET GLOBAL libopenni2)
   pkg_check_modules(LIBUSB QUIET IMPORTED_TARGET GLOBAL libusb-1.0)
 endif()
-if(LIBUSB_FOUND AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/usb/CMakeLists.txt)
-  add_subdirectory(usb)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/usb/CMakeLists.txt)
+  add_subdirectory(usb)  # the watchdog always; libusb's part where it is found
 endif()
 if(OPENNI2_FOUND AND TARGET gw_recording AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/openni2/CMakeLists.txt)
   add_subdirectory(openni2)

@@ -14,12 +14,13 @@ namespace {
 using can::CanFrame;
 namespace isotp = can::isotp;
 
-Status PersistOk(const PipelineConfig&, void*) { return Status::Ok(); }
+Status PersistOk(const PipelineConfig&, const RunSettings&, void*) { return Status::Ok(); }
 
 // The tester's side of the channel, built from the same ISO-TP machines: requests on 0x7A0,
 // responses (and our FCs) read from 0x7A8. Buffers are sized once, so exchanges allocate nothing.
 struct Bench {
   PipelineConfig config;
+  RunSettings settings;
   ServiceHandler handler;
   std::vector<std::byte> memory;
   ServiceEndpoint endpoint;
@@ -33,7 +34,7 @@ struct Bench {
   std::size_t frames_out = 0;
 
   explicit Bench(const ServiceEndpointConfig& cfg = {}) {
-    REQUIRE(handler.Init(config, &PersistOk, nullptr).ok());
+    REQUIRE(handler.Init(config, settings, &PersistOk, nullptr).ok());
     Arena sizing;
     ServiceEndpoint probe;
     REQUIRE(probe.Init(sizing, handler, cfg).ok());
@@ -225,8 +226,9 @@ TEST_CASE("the tester never sending FC: N_Bs timeout, then the endpoint serves a
 
 TEST_CASE("init checks ids; sizing pass touches nothing") {
   PipelineConfig cfg;
+  RunSettings settings;
   ServiceHandler h;
-  REQUIRE(h.Init(cfg, &PersistOk, nullptr).ok());
+  REQUIRE(h.Init(cfg, settings, &PersistOk, nullptr).ok());
   Arena sizing;
   ServiceEndpoint e;
   ServiceEndpointConfig c;

@@ -27,7 +27,13 @@ constexpr FieldKind KindOf() {
 #define GW_FIELD(id, path, member)                                                                \
   ConfigFieldInfo {                                                                               \
     id, path, KindOf<std::remove_cvref_t<decltype(std::declval<PipelineConfig&>().member)>>(),   \
-        [](PipelineConfig& c) -> void* { return &c.member; }                                     \
+        [](PipelineConfig& c) -> void* { return &c.member; }, nullptr                            \
+  }
+// A run setting (protocol/run_settings.h), not a pipeline field.
+#define GW_SETTING(id, path, member)                                                              \
+  ConfigFieldInfo {                                                                               \
+    id, path, KindOf<std::remove_cvref_t<decltype(std::declval<RunSettings&>().member)>>(), nullptr, \
+        [](RunSettings& r) -> void* { return &r.member; }                                        \
   }
 
 constexpr ConfigFieldInfo kFields[] = {
@@ -100,8 +106,10 @@ constexpr ConfigFieldInfo kFields[] = {
     GW_FIELD(130, "capacity.max_crop_points", capacity.max_crop_points),
     GW_FIELD(131, "capacity.max_voxels", capacity.max_voxels),
     GW_FIELD(132, "capacity.max_object_points", capacity.max_object_points),
+    GW_SETTING(140, "sensor.stall_ms", sensor.stall_ms),
 };
 #undef GW_FIELD
+#undef GW_SETTING
 
 constexpr bool Ascending() {
   for (std::size_t i = 1; i < std::size(kFields); ++i) {
@@ -109,12 +117,19 @@ constexpr bool Ascending() {
   }
   return true;
 }
+constexpr bool OneTarget() {
+  for (const ConfigFieldInfo& f : kFields) {
+    if ((f.address == nullptr) == (f.setting == nullptr)) return false;
+  }
+  return true;
+}
 static_assert(Ascending(), "kFields must be in ascending, unique id order");
+static_assert(OneTarget(), "each field is either a pipeline field or a run setting");
 static_assert(std::size(kFields) <= kMaxConfigValues, "GetConfig must fit one response");
 
 // Writes `v` into the field; kOutOfRange / kMalformed reasons through `reason`.
-Status WriteField(const ConfigFieldInfo& f, const FieldValue& v, PipelineConfig& c, Reason& reason) {
-  void* p = f.address(c);
+Status WriteField(const ConfigFieldInfo& f, const FieldValue& v, PipelineConfig& c, RunSettings& r, Reason& reason) {
+  void* p = FieldAddress(f, c, r);
   reason = Reason::kMalformed;
   if (f.kind == FieldKind::kFloat) {
     if (v.kind != ValueKind::kReal) return InvalidArgument("%s: expected a real value", f.path);
@@ -169,9 +184,13 @@ const ConfigFieldInfo* FindConfigField(std::uint32_t id) {
   return nullptr;
 }
 
-FieldValue ReadField(const ConfigFieldInfo& f, const PipelineConfig& config) {
-  // address() only forms a pointer; reading through it does not modify the config.
-  const void* p = f.address(const_cast<PipelineConfig&>(config));
+void* FieldAddress(const ConfigFieldInfo& f, PipelineConfig& config, RunSettings& settings) {
+  return f.address != nullptr ? f.address(config) : f.setting(settings);
+}
+
+FieldValue ReadField(const ConfigFieldInfo& f, const PipelineConfig& config, const RunSettings& settings) {
+  // FieldAddress only forms a pointer; reading through it modifies neither.
+  const void* p = FieldAddress(f, const_cast<PipelineConfig&>(config), const_cast<RunSettings&>(settings));
   FieldValue v;
   v.field = f.id;
   switch (f.kind) {
@@ -188,9 +207,10 @@ FieldValue ReadField(const ConfigFieldInfo& f, const PipelineConfig& config) {
   return v;
 }
 
-Status ServiceHandler::Init(PipelineConfig& config, PersistFn persist, void* persist_ctx) {
+Status ServiceHandler::Init(PipelineConfig& config, RunSettings& settings, PersistFn persist, void* persist_ctx) {
   if (persist == nullptr) return InvalidArgument("service handler: a persist hook is required");
   config_ = &config;
+  settings_ = &settings;
   persist_ = persist;
   persist_ctx_ = persist_ctx;
   generation_ = 0;
@@ -215,7 +235,7 @@ void ServiceHandler::Handle(const ServiceRequest& req, ServiceResponse& resp) {
   switch (req.kind) {
     case RequestKind::kGetConfig:
       ++counters_.get_config;
-      for (const ConfigFieldInfo& f : kFields) resp.values[resp.value_count++] = ReadField(f, *config_);
+      for (const ConfigFieldInfo& f : kFields) resp.values[resp.value_count++] = ReadField(f, *config_, *settings_);
       return;
     case RequestKind::kGetDiagnostics:
       ++counters_.get_diagnostics;
@@ -247,6 +267,7 @@ void ServiceHandler::SetConfig(const ServiceRequest& req, ServiceResponse& resp)
     return;
   }
   scratch_ = *config_;
+  scratch_settings_ = *settings_;
   for (std::size_t i = 0; i < req.value_count; ++i) {
     const FieldValue& v = req.values[i];
     const ConfigFieldInfo* f = FindConfigField(v.field);
@@ -261,13 +282,14 @@ void ServiceHandler::SetConfig(const ServiceRequest& req, ServiceResponse& resp)
       }
     }
     Reason reason = Reason::kOk;
-    const Status s = WriteField(*f, v, scratch_, reason);
+    const Status s = WriteField(*f, v, scratch_, scratch_settings_, reason);
     if (!s.ok()) {
       Reject(reason, v.field, s, resp);
       return;
     }
   }
-  const Status valid = ValidatePipelineConfig(scratch_);
+  Status valid = ValidatePipelineConfig(scratch_);
+  if (valid.ok()) valid = ValidateRunSettings(scratch_settings_);
   if (!valid.ok()) {
     // Name the written field the validator complained about, if its message says which.
     std::uint32_t field = req.value_count == 1 ? req.values[0].field : 0;
@@ -290,15 +312,16 @@ void ServiceHandler::SetConfig(const ServiceRequest& req, ServiceResponse& resp)
       return;
     }
   }
-  const Status saved = persist_(scratch_, persist_ctx_);
+  const Status saved = persist_(scratch_, scratch_settings_, persist_ctx_);
   if (!saved.ok()) {
     Reject(Reason::kPersistFailed, 0, saved, resp);
     return;
   }
   *config_ = scratch_;
+  *settings_ = scratch_settings_;
   ++generation_;
   for (std::size_t i = 0; i < req.value_count; ++i) {
-    resp.values[resp.value_count++] = ReadField(*FindConfigField(req.values[i].field), *config_);
+    resp.values[resp.value_count++] = ReadField(*FindConfigField(req.values[i].field), *config_, *settings_);
   }
   if (write_note_ != nullptr) CopyName(write_note_, resp.message, sizeof(resp.message));
 }

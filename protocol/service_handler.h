@@ -1,13 +1,14 @@
 #pragma once
 /// \file
 /// ServiceHandler: serves decoded service requests (protocol/service_codec.h) against the live
-/// PipelineConfig of the composition root.
+/// PipelineConfig and RunSettings (protocol/run_settings.h) of the composition root.
 ///
 ///   GetConfig       every field of the table below, any module state
 ///   SetConfig       one or more fields, all or nothing, only in ModuleState::kMaintenance:
 ///                   each value is type- and range-checked, the whole candidate configuration
-///                   is checked by ValidatePipelineConfig, then persisted through the PersistFn;
-///                   only when that succeeds is the live configuration replaced
+///                   is checked by ValidatePipelineConfig and ValidateRunSettings, then
+///                   persisted through the PersistFn; only when that succeeds are the live
+///                   configuration and settings replaced
 ///   GetDiagnostics  stage timings, signature histogram and counters from the caller's
 ///                   Diagnostics (any state)
 ///   SetMaintenance  enable: accepted in kIdle (or already kMaintenance), else kNotIdle (never
@@ -20,15 +21,17 @@
 /// Rejections (ServiceResponse::reason, the message says why and names the field):
 /// kNotInMaintenance (a write outside maintenance, e.g. while a grasp is supervised),
 /// kUnknownField (a number not in the table), kMalformed (no value, the wrong value type, a
-/// field twice, an empty write), kOutOfRange (outside the C++ type, ValidatePipelineConfig or
-/// the owner's CheckFn, e.g. capacities beyond the start-up arena), kPersistFailed (the
-/// PersistFn failed), kNotIdle (maintenance requested outside kIdle). A rejected write changes
-/// nothing.
+/// field twice, an empty write), kOutOfRange (outside the C++ type, ValidatePipelineConfig,
+/// ValidateRunSettings or the owner's CheckFn, e.g. capacities beyond the start-up arena),
+/// kPersistFailed (the PersistFn failed), kNotIdle (maintenance requested outside kIdle). A
+/// rejected write changes nothing.
 ///
 /// The field table mirrors the YAML keys of drivers/config/yaml_config.cpp and service.proto's
-/// ConfigField numbers; the value kind is deduced from each member's C++ type.
+/// ConfigField numbers; the value kind is deduced from each member's C++ type. A field is either
+/// a PipelineConfig member (ids 1..132) or a RunSettings member (SENSOR_STALL_MS = 140).
 /// Complexity: O(fields) per request (a set is O(values × fields) plus one validation and one
-/// copy of PipelineConfig). Memory: one PipelineConfig scratch copy inside the handler; no heap.
+/// copy of PipelineConfig). Memory: one PipelineConfig + RunSettings scratch copy inside the
+/// handler; no heap.
 
 #include <cstddef>
 #include <cstdint>
@@ -37,14 +40,16 @@
 #include "app/pipeline.h"
 #include "app/pipeline_config.h"
 #include "core/status.h"
+#include "protocol/run_settings.h"
 #include "protocol/service_codec.h"
 #include "protocol/status_frame.h"
 
 namespace gw::service {
 
 /// Saves a configuration durably (drivers/config/config_store.h provides the real one).
-/// Called with the candidate before it becomes live; an error rejects the write.
-using PersistFn = Status (*)(const PipelineConfig& config, void* ctx);
+/// Called with the candidate (pipeline and run settings) before it becomes live; an error
+/// rejects the write.
+using PersistFn = Status (*)(const PipelineConfig& config, const RunSettings& settings, void* ctx);
 /// The owner's extra check of a candidate that passed ValidatePipelineConfig (e.g. that its
 /// capacities fit the memory reserved at start-up); an error rejects the write as kOutOfRange
 /// with the error's message.
@@ -56,15 +61,18 @@ struct ConfigFieldInfo {
   std::uint32_t id;    ///< service.proto ConfigField number
   const char* path;    ///< YAML key path, e.g. "curvature.radius"
   FieldKind kind;
-  void* (*address)(PipelineConfig& config);
+  void* (*address)(PipelineConfig& config);  ///< a pipeline field; null for a run setting
+  void* (*setting)(RunSettings& settings);   ///< a run setting; null for a pipeline field
 };
 
 /// The table, in ascending id order. O(1).
 std::span<const ConfigFieldInfo> ConfigFields();
 /// The entry for `id`, or nullptr. O(fields).
 const ConfigFieldInfo* FindConfigField(std::uint32_t id);
-/// The value of one field of `config` (kind kReal / kInteger / kFlag by the field's type).
-FieldValue ReadField(const ConfigFieldInfo& info, const PipelineConfig& config);
+/// Where the field lives: in `config` (a pipeline field) or in `settings` (a run setting).
+void* FieldAddress(const ConfigFieldInfo& info, PipelineConfig& config, RunSettings& settings);
+/// The value of one field (kind kReal / kInteger / kFlag by the field's type).
+FieldValue ReadField(const ConfigFieldInfo& info, const PipelineConfig& config, const RunSettings& settings);
 
 struct DiagnosticCounter {
   const char* name;  ///< truncated to kMaxCounterName - 1 characters on the wire
@@ -89,9 +97,10 @@ struct HandlerCounters {
 
 class ServiceHandler {
  public:
-  /// `config` is the live configuration (outlives the handler). `persist` must not be null;
-  /// `persist_ctx` is passed through. Errors: kInvalidArgument for a null persist hook.
-  [[nodiscard]] Status Init(PipelineConfig& config, PersistFn persist, void* persist_ctx);
+  /// `config` and `settings` are the live configuration and run settings (both outlive the
+  /// handler). `persist` must not be null; `persist_ctx` is passed through. Errors:
+  /// kInvalidArgument for a null persist hook.
+  [[nodiscard]] Status Init(PipelineConfig& config, RunSettings& settings, PersistFn persist, void* persist_ctx);
 
   /// The module state as the owner reports it (kMaintenance while maintenance() holds).
   void set_state(can::ModuleState state) { state_ = state; }
@@ -114,6 +123,7 @@ class ServiceHandler {
   void FillRejection(std::uint32_t sequence, Reason reason, const char* message, ServiceResponse& resp) const;
 
   [[nodiscard]] const PipelineConfig& config() const { return *config_; }
+  [[nodiscard]] const RunSettings& settings() const { return *settings_; }
   /// Incremented by every accepted write: the composition root rebuilds what depends on it.
   [[nodiscard]] std::uint32_t config_generation() const { return generation_; }
   [[nodiscard]] const HandlerCounters& counters() const { return counters_; }
@@ -124,7 +134,9 @@ class ServiceHandler {
   void Diagnose(ServiceResponse& resp) const;
 
   PipelineConfig* config_ = nullptr;
+  RunSettings* settings_ = nullptr;
   PipelineConfig scratch_;
+  RunSettings scratch_settings_;
   PersistFn persist_ = nullptr;
   void* persist_ctx_ = nullptr;
   const Diagnostics* diagnostics_ = nullptr;

@@ -19,22 +19,24 @@ struct PersistSpy {
   int calls = 0;
   bool fail = false;
   PipelineConfig last;
+  RunSettings last_settings;
 };
 
-Status Persist(const PipelineConfig& cfg, void* ctx) {
+Status Persist(const PipelineConfig& cfg, const RunSettings& settings, void* ctx) {
   auto* spy = static_cast<PersistSpy*>(ctx);
   ++spy->calls;
   spy->last = cfg;
+  spy->last_settings = settings;
   if (spy->fail) return Unavailable("disk full writing /etc/graspwatch.yaml");
   return Status::Ok();
 }
 
 // Every field as text, through the table: equal maps <=> equal configurations (for the fields
 // the channel can reach).
-std::map<std::uint32_t, std::string> Snapshot(const PipelineConfig& c) {
+std::map<std::uint32_t, std::string> Snapshot(const PipelineConfig& c, const RunSettings& r = RunSettings{}) {
   std::map<std::uint32_t, std::string> m;
   for (const ConfigFieldInfo& f : ConfigFields()) {
-    const FieldValue v = ReadField(f, c);
+    const FieldValue v = ReadField(f, c, r);
     m[f.id] = v.kind == ValueKind::kReal ? std::to_string(v.real) : std::to_string(v.integer) + "/" + std::to_string(v.flag);
   }
   return m;
@@ -56,11 +58,12 @@ bool Says(const ServiceResponse& r, const char* word) { return std::string(r.mes
 
 struct Fixture {
   PipelineConfig config;
+  RunSettings settings;
   PersistSpy spy;
   ServiceHandler handler;
   ServiceResponse resp;
   Fixture() {
-    REQUIRE(handler.Init(config, &Persist, &spy).ok());
+    REQUIRE(handler.Init(config, settings, &Persist, &spy).ok());
     handler.set_state(can::ModuleState::kMaintenance);
   }
 };
@@ -78,7 +81,7 @@ TEST_CASE("the field table matches service.proto's ConfigField names and the YAM
     CHECK(name == expect);
   }
   CHECK(enum_values == ConfigFields().size());
-  CHECK(ConfigFields().size() == 69);
+  CHECK(ConfigFields().size() == 70);
   CHECK(FindConfigField(0) == nullptr);
   CHECK(FindConfigField(9999) == nullptr);
   CHECK(FindConfigField(60)->kind == FieldKind::kFloat);
@@ -90,6 +93,23 @@ TEST_CASE("the field table matches service.proto's ConfigField names and the YAM
   CHECK(FindConfigField(130)->kind ==
         (std::is_same_v<std::size_t, std::uint32_t> ? FieldKind::kU32 : FieldKind::kSize));
   CHECK(FindConfigField(73)->kind == FieldKind::kBool);
+  // Each field has one home: the pipeline's configuration or the run settings.
+  for (const ConfigFieldInfo& f : ConfigFields()) {
+    const bool pipeline = f.address != nullptr, setting = f.setting != nullptr;
+    CHECK_MESSAGE(pipeline != setting, f.path);
+    CHECK_MESSAGE(setting == (std::string(f.path).rfind("sensor.", 0) == 0), f.path);
+  }
+  const ConfigFieldInfo* stall = FindConfigField(140);
+  REQUIRE(stall != nullptr);
+  CHECK(std::string(stall->path) == "sensor.stall_ms");
+  CHECK(stall->kind == FieldKind::kInt);
+  CHECK((stall->address == nullptr));
+  CHECK((stall->setting != nullptr));
+  PipelineConfig c;
+  RunSettings r;
+  r.sensor.stall_ms = 345;
+  CHECK(FieldAddress(*stall, c, r) == &r.sensor.stall_ms);
+  CHECK(ReadField(*stall, c, r).integer == 345);
 }
 
 TEST_CASE("get config returns every field with the live values, in any state") {
@@ -106,10 +126,12 @@ TEST_CASE("get config returns every field with the live values, in any state") {
   CHECK(fx.resp.reason == Reason::kOk);
   CHECK(fx.resp.sequence == 4);
   CHECK(fx.resp.state == can::ModuleState::kSupervising);
-  REQUIRE(fx.resp.value_count == 69);
+  REQUIRE(fx.resp.value_count == 70);
   std::map<std::uint32_t, FieldValue> got;
   for (std::size_t i = 0; i < fx.resp.value_count; ++i) got[fx.resp.values[i].field] = fx.resp.values[i];
-  CHECK(got.size() == 69);
+  CHECK(got.size() == 70);
+  CHECK(got[140].kind == ValueKind::kInteger);
+  CHECK(got[140].integer == 200);  // sensor.stall_ms default
   CHECK(got[60].kind == ValueKind::kReal);
   CHECK(got[60].real == 0.031f);
   CHECK(got[70].integer == 40);
@@ -186,6 +208,63 @@ TEST_CASE("out of range: OUT_OF_RANGE naming the field, nothing applied") {
   CHECK(fx.spy.calls == 0);
 }
 
+TEST_CASE("sensor.stall_ms (a run setting): range 20..10000 ms, persisted with the pipeline, all or nothing") {
+  Fixture fx;
+  REQUIRE(fx.settings.sensor.stall_ms == 200);
+  const auto before = Snapshot(fx.config, fx.settings);
+  // Out of range at both ends: OUT_OF_RANGE naming the field; nothing changes, nothing persisted.
+  for (std::int64_t ms : {std::int64_t{19}, std::int64_t{0}, std::int64_t{-5}, std::int64_t{10001},
+                          std::int64_t{1} << 40}) {
+    fx.handler.Handle(Set({Int(140, ms)}), fx.resp);
+    CHECK(fx.resp.reason == Reason::kOutOfRange);
+    CHECK(fx.resp.field == 140);
+    CHECK(Says(fx.resp, "sensor.stall_ms"));
+  }
+  // A valid pipeline value written with a bad setting: neither is applied.
+  fx.handler.Handle(Set({Real(60, 0.03f), Int(140, 5)}), fx.resp);
+  CHECK(fx.resp.reason == Reason::kOutOfRange);
+  CHECK(fx.resp.field == 140);
+  fx.handler.Handle(Set({Real(140, 300.0f)}), fx.resp);
+  CHECK(fx.resp.reason == Reason::kMalformed);
+  CHECK(Snapshot(fx.config, fx.settings) == before);
+  CHECK(fx.spy.calls == 0);
+  CHECK(fx.handler.config_generation() == 0);
+  // The ends of the range are accepted; the hook sees the candidate settings first.
+  for (std::int64_t ms : {std::int64_t{20}, std::int64_t{10000}, std::int64_t{350}}) {
+    fx.handler.Handle(Set({Int(140, ms)}), fx.resp);
+    REQUIRE_MESSAGE(fx.resp.reason == Reason::kOk, fx.resp.message);
+    CHECK(fx.settings.sensor.stall_ms == ms);
+    CHECK(fx.spy.last_settings.sensor.stall_ms == ms);
+    REQUIRE(fx.resp.value_count == 1);
+    CHECK(fx.resp.values[0].field == 140);
+    CHECK(fx.resp.values[0].integer == ms);
+  }
+  CHECK(fx.handler.settings().sensor.stall_ms == 350);
+  CHECK(fx.handler.config_generation() == 3);
+  // With a pipeline field in the same write: both applied, one persist call with both.
+  fx.handler.Handle(Set({Real(60, 0.03f), Int(140, 100)}), fx.resp);
+  REQUIRE(fx.resp.reason == Reason::kOk);
+  CHECK(fx.config.curvature.radius == 0.03f);
+  CHECK(fx.settings.sensor.stall_ms == 100);
+  CHECK(fx.spy.calls == 4);
+  CHECK(fx.spy.last.curvature.radius == 0.03f);
+  CHECK(fx.spy.last_settings.sensor.stall_ms == 100);
+  // A failed persist leaves the live settings as they were.
+  fx.spy.fail = true;
+  fx.handler.Handle(Set({Int(140, 700)}), fx.resp);
+  CHECK(fx.resp.reason == Reason::kPersistFailed);
+  CHECK(fx.settings.sensor.stall_ms == 100);
+  // GetConfig reports the live value.
+  ServiceRequest get;
+  get.kind = RequestKind::kGetConfig;
+  fx.handler.Handle(get, fx.resp);
+  bool seen = false;
+  for (std::size_t i = 0; i < fx.resp.value_count; ++i) {
+    if (fx.resp.values[i].field == 140) seen = fx.resp.values[i].integer == 100;
+  }
+  CHECK(seen);
+}
+
 TEST_CASE("unknown fields, wrong types, duplicates and empty writes are rejected") {
   Fixture fx;
   const auto before = Snapshot(fx.config);
@@ -224,7 +303,7 @@ TEST_CASE("persist failure: PERSIST_FAILED with the store's reason, config uncha
   CHECK(fx.handler.config_generation() == 0);
   CHECK(fx.resp.value_count == 0);
   ServiceHandler h;
-  CHECK(h.Init(fx.config, nullptr, nullptr).code() == StatusCode::kInvalidArgument);
+  CHECK(h.Init(fx.config, fx.settings, nullptr, nullptr).code() == StatusCode::kInvalidArgument);
 }
 
 TEST_CASE("diagnostics: stage timings by name, signature and counters, truncation reported") {

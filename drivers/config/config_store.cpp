@@ -73,7 +73,7 @@ Status SaveConfigYaml(const DeploymentConfig& cfg, const std::string& path) {
 
 Status SaveConfigYaml(const PipelineConfig& cfg, const std::string& path) {
   // DumpConfig is the one writer of the key table; drop its hand lines that are not pipeline
-  // fields (urdf, fingertips, palm), keep hand.camera_T_base.
+  // fields (urdf, fingertips, palm), keep hand.camera_T_base; drop the run settings' section.
   DeploymentConfig d;
   d.pipeline = cfg;
   d.urdf_path = "-";
@@ -82,7 +82,10 @@ Status SaveConfigYaml(const PipelineConfig& cfg, const std::string& path) {
   std::istringstream in(DumpConfig(d));
   std::string out;
   std::string line;
+  bool in_sensor = false;
   while (std::getline(in, line)) {
+    if (!line.empty() && line[0] != ' ') in_sensor = line == "sensor:";
+    if (in_sensor) continue;
     if (line.rfind("  urdf: ", 0) == 0 || line.rfind("  fingertips: ", 0) == 0 || line.rfind("  palm: ", 0) == 0) continue;
     out += line;
     out += '\n';
@@ -90,11 +93,12 @@ Status SaveConfigYaml(const PipelineConfig& cfg, const std::string& path) {
   return WriteFileAtomically(path, out);
 }
 
-Status PersistToConfigStore(const PipelineConfig& cfg, void* ctx) {
+Status PersistToConfigStore(const PipelineConfig& cfg, const RunSettings& settings, void* ctx) {
   auto* store = static_cast<ConfigStore*>(ctx);
   if (store == nullptr) return InvalidArgument("config store: no store given");
   DeploymentConfig next = store->deployment;
   next.pipeline = cfg;
+  next.run = settings;
   GW_RETURN_IF_ERROR(SaveConfigYaml(next, store->path));
   store->deployment = next;
   return Status::Ok();

@@ -27,16 +27,17 @@ namespace gw {
 [[nodiscard]] Status SaveConfigYaml(const DeploymentConfig& cfg, const std::string& path);
 
 /// Only the pipeline: every PipelineConfig key plus hand.camera_T_base; the hand's URDF, palm
-/// and fingertips are left out, so loading it over a base keeps the base's hand.
+/// and fingertips and the run settings (section `sensor`) are left out, so loading it over a
+/// base keeps the base's hand and settings.
 [[nodiscard]] Status SaveConfigYaml(const PipelineConfig& cfg, const std::string& path);
 
 /// The real persistence hook of the service channel (service::PersistFn): `ctx` is a
-/// ConfigStore*; saves its deployment config with the candidate pipeline, and on success keeps
-/// the candidate in `deployment`.
+/// ConfigStore*; saves its deployment config with the candidate pipeline and run settings, and
+/// on success keeps the candidate in `deployment`.
 struct ConfigStore {
   std::string path;
   DeploymentConfig deployment;
 };
-[[nodiscard]] Status PersistToConfigStore(const PipelineConfig& cfg, void* ctx);
+[[nodiscard]] Status PersistToConfigStore(const PipelineConfig& cfg, const RunSettings& settings, void* ctx);
 
 }  // namespace gw

@@ -74,31 +74,39 @@ TEST_CASE("a saved pipeline config loads back identically over any base, keeping
   const std::string text = Read(path);
   CHECK(text.find("urdf") == std::string::npos);
   CHECK(text.find("camera_T_base") != std::string::npos);
+  CHECK(text.find("sensor:") == std::string::npos);
   DeploymentConfig base = DefaultDeploymentConfig("/x");
   base.palm_link = "my_palm";
+  base.run.sensor.stall_ms = 321;
   const Result<DeploymentConfig> back = LoadConfigFile(path, base);
   REQUIRE_MESSAGE(back.ok(), back.status().message());
   DeploymentConfig expect = base;
   expect.pipeline = tuned;
   CHECK(DumpConfig(*back) == DumpConfig(expect));
   CHECK(back->palm_link == "my_palm");
+  CHECK(back->run.sensor.stall_ms == 321);
 }
 
 TEST_CASE("the persist hook saves the candidate into the store's file") {
   TempDir t;
   ConfigStore store{(t.dir / "g.yaml").string(), DefaultDeploymentConfig("/s")};
   PipelineConfig c = Tuned();
-  REQUIRE(PersistToConfigStore(c, &store).ok());
+  RunSettings r;
+  r.sensor.stall_ms = 450;
+  REQUIRE(PersistToConfigStore(c, r, &store).ok());
   CHECK(store.deployment.pipeline.signature.bins == 48);
+  CHECK(store.deployment.run.sensor.stall_ms == 450);
   const Result<DeploymentConfig> back = LoadConfigFile(store.path, DefaultDeploymentConfig("/s"));
   REQUIRE(back.ok());
   CHECK(back->pipeline.signature.bins == 48);
+  CHECK(back->run.sensor.stall_ms == 450);
   // A failing save leaves the store's copy as it was.
   ConfigStore bad{(t.dir / "missing" / "g.yaml").string(), DefaultDeploymentConfig("/s")};
   c.signature.bins = 20;
-  CHECK_FALSE(PersistToConfigStore(c, &bad).ok());
+  CHECK_FALSE(PersistToConfigStore(c, r, &bad).ok());
   CHECK(bad.deployment.pipeline.signature.bins == 32);
-  CHECK(PersistToConfigStore(c, nullptr).code() == StatusCode::kInvalidArgument);
+  CHECK(bad.deployment.run.sensor.stall_ms == 200);
+  CHECK(PersistToConfigStore(c, r, nullptr).code() == StatusCode::kInvalidArgument);
 }
 
 TEST_CASE("errors name the path and the errno text; the old file survives") {

@@ -19,8 +19,10 @@ struct Field {
   const char* doc;
 };
 
-// One table drives parsing, defaults and dumping, so the three cannot drift apart.
-std::vector<Field> Fields(PipelineConfig& c) {
+// One table drives parsing, defaults and dumping, so the three cannot drift apart. The
+// pipeline's keys, then the run settings' (protocol/run_settings.h).
+std::vector<Field> Fields(DeploymentConfig& d) {
+  PipelineConfig& c = d.pipeline;
   return {
       {"camera.width", Kind::kU16, &c.intrinsics.width, "image width, px"},
       {"camera.height", Kind::kU16, &c.intrinsics.height, "image height, px"},
@@ -91,6 +93,7 @@ std::vector<Field> Fields(PipelineConfig& c) {
       {"capacity.max_crop_points", Kind::kSize, &c.capacity.max_crop_points, "points in the workspace sphere"},
       {"capacity.max_voxels", Kind::kSize, &c.capacity.max_voxels, "voxels of the scene"},
       {"capacity.max_object_points", Kind::kSize, &c.capacity.max_object_points, "points of the object"},
+      {"sensor.stall_ms", Kind::kInt, &d.run.sensor.stall_ms, "ms without a depth frame: heartbeat sensor-stalled bit; an OpenNI2 sensor's streams stopped, USB device reset, streams reopened (20..10000)"},
   };
 }
 
@@ -235,7 +238,7 @@ Result<DeploymentConfig> ParseConfig(std::string_view yaml, std::string_view bas
   }
   if (root.IsNull()) return out;
   if (!root.IsMap()) return InvalidArgument("config: top level must be a map");
-  std::vector<Field> fields = Fields(out.pipeline);
+  std::vector<Field> fields = Fields(out);
   std::map<std::string, const Field*> by_path;
   std::map<std::string, bool> sections;
   for (const Field& f : fields) {
@@ -263,6 +266,7 @@ Result<DeploymentConfig> ParseConfig(std::string_view yaml, std::string_view bas
     return InvalidArgument("config line %d: %s", e.mark.line + 1, e.msg.c_str());
   }
   Status s = ValidatePipelineConfig(out.pipeline);
+  if (s.ok()) s = ValidateRunSettings(out.run);
   if (!s.ok()) return InvalidArgument("config: %s", s.message());
   if (out.fingertip_links.empty()) return InvalidArgument("config: hand.fingertips is empty");
   if (out.fingertip_links.size() > kMaxTips) return InvalidArgument("config: hand.fingertips has more than %zu links", kMaxTips);
@@ -290,7 +294,7 @@ std::string DumpConfig(const DeploymentConfig& cfg) {
   o << "]  # row-major 4x4, camera <- hand base (Eq. 3)\n";
   std::string section;
   o.precision(9);
-  for (const Field& f : Fields(copy.pipeline)) {
+  for (const Field& f : Fields(copy)) {
     std::string p = f.path;
     const std::string sec = p.substr(0, p.find('.'));
     if (sec != section) {

@@ -1,8 +1,8 @@
 #pragma once
 /// \file
 /// The deployment configuration file (YAML, read with yaml-cpp at start-up, never per frame).
-/// Every key is optional (the defaults are PipelineConfig's); an unknown key, a wrong type or an
-/// out-of-range value is an error naming the key path and line, e.g.
+/// Every key is optional (the defaults are PipelineConfig's and RunSettings'); an unknown key, a
+/// wrong type or an out-of-range value is an error naming the key path and line, e.g.
 /// "config line 12: curvature.radius: expected a number".
 /// The schema with every default is what `graspwatch config --defaults` prints.
 
@@ -12,11 +12,13 @@
 
 #include "app/pipeline_config.h"
 #include "core/status.h"
+#include "protocol/run_settings.h"
 
 namespace gw {
 
 struct DeploymentConfig {
   PipelineConfig pipeline;
+  RunSettings run;        ///< section `sensor` (graspwatch run's settings, not the pipeline's)
   std::string urdf_path;  ///< resolved against the config file's folder
   std::vector<std::string> fingertip_links;
   std::string palm_link;

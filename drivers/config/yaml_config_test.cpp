@@ -41,6 +41,41 @@ TEST_CASE("values override, relative paths resolve against the config folder") {
   CHECK(DumpConfig(*d).find("indent_depth: 0.004") != std::string::npos);
 }
 
+TEST_CASE("sensor.stall_ms: default 200, parsed, dumped, range 20..10000") {
+  CHECK(Base().run.sensor.stall_ms == 200);
+  CHECK(DeploymentConfig{}.run.sensor.stall_ms == 200);
+  const std::string dump = DumpConfig(Base());
+  CHECK(dump.find("\nsensor:\n  stall_ms: 200  # ms without a depth frame") != std::string::npos);
+  Result<DeploymentConfig> c = ParseConfig("sensor:\n  stall_ms: 350\n", "", Base());
+  REQUIRE_MESSAGE(c.ok(), c.status().message());
+  CHECK(c->run.sensor.stall_ms == 350);
+  CHECK(DumpConfig(*c).find("  stall_ms: 350  #") != std::string::npos);
+  Result<DeploymentConfig> back = ParseConfig(DumpConfig(*c), "", DeploymentConfig{});
+  REQUIRE_MESSAGE(back.ok(), back.status().message());
+  CHECK(back->run.sensor.stall_ms == 350);
+  // A file without the key keeps the base's value (e.g. the running one).
+  DeploymentConfig tuned = Base();
+  tuned.run.sensor.stall_ms = 777;
+  Result<DeploymentConfig> kept = ParseConfig("camera: {fx: 500}\n", "", tuned);
+  REQUIRE(kept.ok());
+  CHECK(kept->run.sensor.stall_ms == 777);
+  // The ends of the range are in, one past them out, with the key in the message.
+  for (const char* ok : {"sensor: {stall_ms: 20}\n", "sensor: {stall_ms: 10000}\n"}) CHECK(ParseConfig(ok, "", Base()).ok());
+  for (const char* bad : {"sensor: {stall_ms: 19}\n", "sensor: {stall_ms: 10001}\n", "sensor: {stall_ms: -200}\n",
+                          "sensor: {stall_ms: 0}\n"}) {
+    Result<DeploymentConfig> r = ParseConfig(bad, "", Base());
+    REQUIRE_FALSE(r.ok());
+    CHECK_MESSAGE(std::string(r.status().message()).find("sensor.stall_ms must be in [20, 10000] ms") != std::string::npos,
+                  r.status().message());
+  }
+  Result<DeploymentConfig> frac = ParseConfig("sensor:\n  stall_ms: 2.5\n", "", Base());
+  REQUIRE_FALSE(frac.ok());
+  CHECK(std::string(frac.status().message()).find("line 2: sensor.stall_ms: expected an integer") != std::string::npos);
+  Result<DeploymentConfig> unknown = ParseConfig("sensor: {stall: 200}\n", "", Base());
+  REQUIRE_FALSE(unknown.ok());
+  CHECK(std::string(unknown.status().message()).find("sensor.stall: unknown key") != std::string::npos);
+}
+
 TEST_CASE("bad files give errors that name the key and the line") {
   auto err = [](const char* text) {
     Result<DeploymentConfig> r = ParseConfig(text, "", Base());
@@ -126,6 +161,9 @@ TEST_CASE("mutated configuration files: a configuration or an error with a messa
 }  // namespace gw
 
 #if GW_HAVE_SERVICE_TABLE
+#include <cstdlib>
+#include <map>
+
 #include "protocol/service_handler.h"
 
 // The configuration file and the service channel describe the same pipeline settings: every
@@ -154,5 +192,45 @@ TEST_CASE("config: every pipeline key of the file is a service-channel field, an
   for (const std::string& k : yaml_keys) CHECK_MESSAGE(service_keys.count(k) == 1, "not a service field: ", k);
   for (const std::string& k : service_keys) CHECK_MESSAGE(yaml_keys.count(k) == 1, "not a file key: ", k);
   CHECK(yaml_keys.size() >= 60);
+  CHECK(yaml_keys.count("sensor.stall_ms") == 1);
+}
+
+// The two tables point at the same members: each key's value in the dump of the defaults is what
+// the service channel reads for that field; and a value written through the service table's
+// address survives the file (dump -> parse) and reads back through the table.
+TEST_CASE("config: the service table reads what the file says, and a field written through it round-trips") {
+  gw::DeploymentConfig d = gw::DefaultDeploymentConfig(GW_SOURCE_DIR "/board");
+  const std::string dump = gw::DumpConfig(d);
+  std::map<std::string, std::string> text;  // key path -> value text
+  std::string section;
+  std::istringstream in(dump);
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    const std::size_t colon = line.find(':');
+    if (line[0] != ' ') {
+      section = line.substr(0, colon);
+      continue;
+    }
+    const std::size_t hash = line.find("  #");
+    text[section + "." + line.substr(2, colon - 2)] = line.substr(colon + 2, hash - colon - 2);
+  }
+  for (const gw::service::ConfigFieldInfo& f : gw::service::ConfigFields()) {
+    REQUIRE_MESSAGE(text.count(f.path) == 1, f.path);
+    const std::string& t = text[f.path];
+    const gw::service::FieldValue v = gw::service::ReadField(f, d.pipeline, d.run);
+    switch (v.kind) {
+      case gw::service::ValueKind::kReal: CHECK_MESSAGE(std::strtof(t.c_str(), nullptr) == v.real, f.path); break;
+      case gw::service::ValueKind::kInteger: CHECK_MESSAGE(std::strtoll(t.c_str(), nullptr, 10) == v.integer, f.path); break;
+      case gw::service::ValueKind::kFlag: CHECK_MESSAGE(t == (v.flag ? "true" : "false"), f.path); break;
+      case gw::service::ValueKind::kNone: FAIL(f.path); break;
+    }
+  }
+  const gw::service::ConfigFieldInfo* stall = gw::service::FindConfigField(140);
+  REQUIRE(stall != nullptr);
+  *static_cast<std::int32_t*>(gw::service::FieldAddress(*stall, d.pipeline, d.run)) = 1234;
+  CHECK(d.run.sensor.stall_ms == 1234);
+  gw::Result<gw::DeploymentConfig> back = gw::ParseConfig(gw::DumpConfig(d), "", gw::DeploymentConfig{});
+  REQUIRE_MESSAGE(back.ok(), back.status().message());
+  CHECK(gw::service::ReadField(*stall, back->pipeline, back->run).integer == 1234);
 }
 #endif

@@ -8,6 +8,7 @@ if(TARGET gw_recording)
   list(APPEND GW_CLI_SOURCES monitor_command.cpp)
   list(APPEND GW_CLI_LIBS gw_can_drivers)
   list(APPEND GW_CLI_SOURCES run_command.cpp run_loop.cpp joint_track.cpp frame_sources.cpp)  # graspwatch run
+  list(APPEND GW_CLI_LIBS gw_frame_watchdog)  # the run loop's sensor recovery (drivers/usb)
   list(APPEND GW_CLI_SOURCES handsim_command.cpp)  # graspwatch handsim (the emulated board's hand)
   set(GW_HAVE_RECORDING 1)
 else()
@@ -61,7 +62,7 @@ if(GW_BUILD_TESTS AND TARGET gw_recording AND TARGET gw_can_drivers)
   set(run_loop_sim_cases "run_loop: simulated grasp*,run_loop + ServiceChannel: maintenance is refused*")
   gw_add_test(run_loop_test SOURCES run_loop_test.cpp run_loop.cpp joint_track.cpp frame_sources.cpp
               pipeline_host.cpp sim_source.cpp
-              DEPS gw_app gw_config_yaml gw_sim gw_recording gw_protocol gw_can_drivers
+              DEPS gw_app gw_config_yaml gw_sim gw_recording gw_protocol gw_can_drivers gw_frame_watchdog
               ARGS "--test-case-exclude=${run_loop_sim_cases}")
   add_test(NAME run_loop_sim_test COMMAND run_loop_test "--test-case=${run_loop_sim_cases}")
   set_tests_properties(run_loop_sim_test PROPERTIES TIMEOUT 300 LABELS slow)

@@ -1,5 +1,7 @@
 #include "cli/openni2_frame_source.h"
 
+#include <utility>
+
 namespace gw::cli {
 
 OpenNi2FrameSource::OpenNi2FrameSource(oni2::OpenNi2Source& source)
@@ -21,5 +23,30 @@ std::uint64_t OpenNi2FrameSource::skipped() const {
   const oni2::OpenNi2Counters c = source_.counters();
   return c.dropped + c.skipped;
 }
+
+OpenNi2Recovery::OpenNi2Recovery(oni2::OpenNi2Source& source, ResetFn reset, std::string reset_name)
+    : source_(source), reset_(std::move(reset)), reset_name_(std::move(reset_name)) {
+  if (reset_name_.empty()) reset_name_ = reset_ ? "injected reset" : "no-op (no USB device)";
+}
+
+Status OpenNi2Recovery::Note(const Status& s) {
+  if (!s.ok()) last_error_ = s.message();
+  return s;
+}
+
+Status OpenNi2Recovery::StopStreams() {
+  source_.Stop();
+  return Status::Ok();
+}
+
+Status OpenNi2Recovery::ResetDevice() {
+  if (!reset_) {
+    ++resets_skipped_;
+    return Status::Ok();
+  }
+  return Note(reset_());
+}
+
+Status OpenNi2Recovery::StartStreams() { return Note(source_.Start()); }
 
 }  // namespace gw::cli

@@ -13,6 +13,12 @@
 // drivers/config/config_store.h): FILE is rewritten with its own values plus the fields the
 // service changed (a simulated camera or a session's config never leaks into it). Without
 // --config, writes are applied in memory only and each reply says "applied, not persisted".
+// The sensor (issue #6): sensor.stall_ms (the file's, default 200 ms) is the heartbeat's
+// sensor-stalled threshold; with --sensor the loop also drives a frame watchdog (RunLoop::
+// AttachRecovery over OpenNi2Recovery): streams stopped, the USB device reset (libusb, the
+// device matching the opened one's VID:PID and bus; the plugin's sessions and .oni files have
+// no USB device: a counted no-op), streams reopened, with back-off; counted in the diagnostics
+// and the summary.
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -44,6 +50,9 @@
 #endif
 #if GW_HAVE_OPENNI2
 #include "cli/openni2_frame_source.h"
+#endif
+#if GW_HAVE_OPENNI2 && GW_HAVE_USB
+#include "usb/usb_sensors.h"
 #endif
 #if GW_HAVE_SERVICE
 #include <cstring>
@@ -229,26 +238,31 @@ std::string ErrorNames(std::uint8_t bits) {
 struct RunConfigStore {
   ConfigStore store;                  // path + the deployment as the file has it
   const PipelineConfig* live = nullptr;  // the running configuration before the write
+  const RunSettings* live_settings = nullptr;  // the running settings before the write
 };
 
-Status PersistChangedFields(const PipelineConfig& candidate, void* ctx) {
+Status PersistChangedFields(const PipelineConfig& candidate, const RunSettings& candidate_settings, void* ctx) {
   auto* s = static_cast<RunConfigStore*>(ctx);
   PipelineConfig merged = s->store.deployment.pipeline;
+  RunSettings merged_settings = s->store.deployment.run;
   PipelineConfig before = *s->live;
+  RunSettings before_settings = *s->live_settings;
   PipelineConfig cand = candidate;
+  RunSettings cand_settings = candidate_settings;
   for (const service::ConfigFieldInfo& f : service::ConfigFields()) {
-    const service::FieldValue a = service::ReadField(f, before);
-    const service::FieldValue b = service::ReadField(f, cand);
+    const service::FieldValue a = service::ReadField(f, before, before_settings);
+    const service::FieldValue b = service::ReadField(f, cand, cand_settings);
     if (a.real == b.real && a.integer == b.integer && a.flag == b.flag) continue;
     std::size_t bytes = 4;
     if (f.kind == service::FieldKind::kBool) bytes = sizeof(bool);
     if (f.kind == service::FieldKind::kU16) bytes = 2;
     if (f.kind == service::FieldKind::kSize) bytes = sizeof(std::size_t);
-    std::memcpy(f.address(merged), f.address(cand), bytes);
+    std::memcpy(service::FieldAddress(f, merged, merged_settings), service::FieldAddress(f, cand, cand_settings), bytes);
   }
   Status valid = ValidatePipelineConfig(merged);
+  if (valid.ok()) valid = ValidateRunSettings(merged_settings);
   if (!valid.ok()) return Status(valid.code(), "%s: the merged file would be invalid: %s", s->store.path.c_str(), valid.message());
-  return PersistToConfigStore(merged, &s->store);
+  return PersistToConfigStore(merged, merged_settings, &s->store);
 }
 #endif
 
@@ -256,6 +270,53 @@ int Fail(const char* what, const Status& s, int code = 2) {
   std::fprintf(stderr, "graspwatch run: %s%s%s\n", what, *what ? ": " : "", s.message());
   return code;
 }
+
+#if GW_HAVE_OPENNI2
+// The watchdog's actions on the opened sensor. The reset: libusb's, on the USB device that
+// matches the opened one (VID:PID, bus/address from OpenNI2's URI; then the port path, which a
+// re-enumeration keeps), looked up again at every reset. No USB ids (the graspwatch plugin's
+// sessions, .oni files) or no libusb in this build: a counted no-op.
+std::unique_ptr<OpenNi2Recovery> MakeRecovery(oni2::OpenNi2Source& sensor, bool quiet) {
+  const oni2::OpenNi2DeviceInfo& info = sensor.info();
+  if (info.is_file || (info.usb_vendor_id == 0 && info.usb_product_id == 0)) {
+    const std::string what = info.is_file ? "a file" : "vendor '" + info.vendor + "'";
+    return std::make_unique<OpenNi2Recovery>(sensor, nullptr, "no-op (no USB device: " + what + ")");
+  }
+#if GW_HAVE_USB
+  usb::SensorLocation where = usb::LocationFromUri(info.usb_vendor_id, info.usb_product_id, info.uri);
+  char ids[16];
+  std::snprintf(ids, sizeof ids, "%04x:%04x", info.usb_vendor_id, info.usb_product_id);
+  std::string name = std::string("libusb reset of ") + ids;
+  Result<std::unique_ptr<usb::UsbSensors>> opened = usb::UsbSensors::Open();
+  if (!opened.ok()) {
+    if (!quiet) std::fprintf(stderr, "graspwatch run: warning: USB reset unavailable: %s\n", opened.status().message());
+    const Status why = opened.status();
+    return std::make_unique<OpenNi2Recovery>(sensor, [why] { return why; }, name + " (unavailable)");
+  }
+  std::shared_ptr<usb::UsbSensors> bus(std::move(*opened));
+  Result<std::vector<usb::AttachedSensor>> attached = bus->List();
+  Result<usb::AttachedSensor> found = attached.ok() ? usb::MatchSensor(*attached, where) : Result<usb::AttachedSensor>(attached.status());
+  if (found.ok()) {
+    where.bus = found->bus;
+    where.port_path = found->port_path;
+    name = "libusb reset of " + found->Describe();
+  } else if (!quiet) {
+    std::fprintf(stderr, "graspwatch run: warning: the sensor's USB device: %s\n", found.status().message());
+  }
+  auto reset = [bus, where]() -> Status {
+    Result<std::vector<usb::AttachedSensor>> now = bus->List();
+    if (!now.ok()) return now.status();
+    Result<usb::AttachedSensor> s = usb::MatchSensor(*now, where);
+    if (!s.ok()) return s.status();
+    return bus->Reset(*s);
+  };
+  return std::make_unique<OpenNi2Recovery>(sensor, reset, name);
+#else
+  (void)quiet;
+  return std::make_unique<OpenNi2Recovery>(sensor, nullptr, "no-op (built without libusb)");
+#endif
+}
+#endif
 
 int Run(const RunOptions& o) {
   if (!o.can.empty() && !o.can_log.empty()) return Fail("", InvalidArgument("--can and --can-log exclude each other"));
@@ -271,11 +332,19 @@ int Run(const RunOptions& o) {
   if (!input.ok()) return Fail("--joint-frames", input.status());
   const bool live = !o.can.empty();
 
+  // The run settings (sensor.stall_ms) are the file's whatever the source: a session overrides
+  // the camera and the hand, not these.
+  Result<DeploymentConfig> settings_file = LoadDeployment(o.config);
+  if (!settings_file.ok()) return Fail("config", settings_file.status());
+  const RunSettings run_settings = settings_file->run;
+
   RunLoopConfig cfg;
   cfg.joints = *input;
   cfg.stale_us = static_cast<std::int64_t>(o.stale_ms * 1000.0);
-  // A slowed session has longer frame periods (the overload threshold).
+  // A slowed session has longer frame periods (the overload threshold) and frame gaps (stall).
   cfg.frame_period_us = static_cast<std::int64_t>(static_cast<double>(cfg.frame_period_us) * o.time_scale);
+  cfg.stall_scale = o.time_scale;
+  cfg.stall_us = static_cast<std::int64_t>(static_cast<double>(run_settings.sensor.stall_ms) * 1000.0 * o.time_scale);
 
   // The clock: real for a live bus, a sensor or --realtime, else simulated from t0 = 0.
   SteadyLoopClock steady;
@@ -290,6 +359,7 @@ int Run(const RunOptions& o) {
   sim::SequenceGenerator gen;
 #if GW_HAVE_OPENNI2
   std::unique_ptr<oni2::OpenNi2Source> sensor;  // declared before `source`, which reads it
+  std::unique_ptr<OpenNi2Recovery> recovery;    // acts on `sensor`
 #endif
   std::unique_ptr<FrameSource> source;
   Pipeline* pipeline = nullptr;
@@ -330,6 +400,9 @@ int Run(const RunOptions& o) {
     // and depth unit replace the configuration's; the joints come from the bus.
     oni2::OpenNi2Options so;
     so.uri = o.sensor == "first" ? "" : o.sensor;
+    // The acquisition thread notices a Stop within one wait: short, because the watchdog's Stop
+    // blocks the loop (its heartbeat) that long while the sensor is stalled.
+    so.wait_timeout_ms = 20;
     Result<std::unique_ptr<oni2::OpenNi2Source>> dev = oni2::OpenNi2Source::Open(so);
     if (!dev.ok()) return Fail(o.sensor.c_str(), dev.status());
     sensor = std::move(*dev);
@@ -343,6 +416,7 @@ int Run(const RunOptions& o) {
     host = std::move(*h);
     if (Status st = sensor->Start(); !st.ok()) return Fail(o.sensor.c_str(), st);
     source = std::make_unique<OpenNi2FrameSource>(*sensor);
+    recovery = MakeRecovery(*sensor, o.quiet);
     pipeline = &host->pipeline();
     model = &host->model();
     log_to_loop = [t0](std::int64_t log_us) { return t0 + log_us; };
@@ -415,6 +489,7 @@ int Run(const RunOptions& o) {
     ServiceChannelOptions so;
     so.model = model;
     so.arena_bytes = pipeline->arena_region().size();
+    so.settings = run_settings;
     if (!o.config.empty()) {
       Result<DeploymentConfig> file = LoadDeployment(o.config);
       if (!file.ok()) return Fail("config", file.status());
@@ -427,6 +502,7 @@ int Run(const RunOptions& o) {
     Result<std::unique_ptr<ServiceChannel>> ch = ServiceChannel::Create(live_config, so);
     if (!ch.ok()) return Fail("service channel", ch.status());
     service = std::move(*ch);
+    config_store.live_settings = &service->handler().settings();
   }
 #endif
   // Live: the session's frame 0 is due when the loop starts, not when the process did (opening
@@ -443,15 +519,23 @@ int Run(const RunOptions& o) {
   st = loop.Init(cfg, *pipeline, *model, *bus, *source, clock, tx);
   if (!st.ok()) return Fail("", st);
   if (!loopback) loop.set_observer(&sent);  // a log input has no listener: what was sent is the output
+#if GW_HAVE_OPENNI2
+  if (recovery) {
+    st = loop.AttachRecovery(recovery.get());
+    if (!st.ok()) return Fail("", st);
+  }
+#endif
 #if GW_HAVE_SERVICE
   if (service) loop.set_service(service.get());
 #endif
 
   if (!o.quiet)
-    std::fprintf(stderr, "graspwatch run: %s joints (%s) on %s, %s source, stale after %.0f ms, %s clock\n",
+    std::fprintf(stderr, "graspwatch run: %s joints (%s) on %s, %s source, stale after %.0f ms, %s clock, sensor stalled "
+                 "after %.0f ms\n",
                  JointInputName(cfg.joints), live ? "bus" : (o.can_log.empty() ? "simulated hand" : o.can_log.c_str()),
                  live ? o.can.c_str() : (o.can_log.empty() ? "loopback" : "log"),
-                 !o.sensor.empty() ? o.sensor.c_str() : o.session.empty() ? "simulated" : o.session.c_str(), o.stale_ms, real_time ? "real" : "simulated");
+                 !o.sensor.empty() ? o.sensor.c_str() : o.session.empty() ? "simulated" : o.session.c_str(), o.stale_ms,
+                 real_time ? "real" : "simulated", static_cast<double>(cfg.stall_us) * 1e-3);
 #if GW_HAVE_SD_NOTIFY
   // Under systemd (Type=notify, WatchdogSec; board/systemd/graspwatch.service): ready now, a
   // keep-alive from the loop (rate-limited to a quarter of the interval), stopping at the end.
@@ -540,6 +624,25 @@ int Run(const RunOptions& o) {
                 static_cast<unsigned long long>(b.error_passive), static_cast<unsigned long long>(b.error_warning),
                 static_cast<unsigned long long>(b.rx_overflow), static_cast<unsigned long long>(b.restarted),
                 static_cast<unsigned long long>(live ? socket.reopened() : 0), cpu_s, wall_s);
+    std::printf("  sensor: %llu stalls (no frame for %.0f ms)", static_cast<unsigned long long>(c.stalls),
+                static_cast<double>(loop.stall_us()) * 1e-3);
+    if (const usb::FrameWatchdog* wd = loop.watchdog()) {
+      const usb::WatchdogCounters& w = wd->counters();
+      std::printf("; watchdog: %llu attempts, %llu stream stops (%llu failed), %llu resets (%llu failed), %llu stream "
+                  "starts (%llu failed), %llu recoveries, last back-off %lld ms, longest attempt %.1f ms",
+                  static_cast<unsigned long long>(w.recovery_attempts), static_cast<unsigned long long>(w.stream_stops),
+                  static_cast<unsigned long long>(w.stream_stop_failures), static_cast<unsigned long long>(w.resets),
+                  static_cast<unsigned long long>(w.reset_failures), static_cast<unsigned long long>(w.stream_starts),
+                  static_cast<unsigned long long>(w.stream_start_failures), static_cast<unsigned long long>(w.recoveries),
+                  static_cast<long long>(w.last_backoff_us / 1000), static_cast<double>(loop.longest_recovery_us()) * 1e-3);
+#if GW_HAVE_OPENNI2
+      if (recovery) {
+        std::printf("; reset: %s", recovery->reset_name().c_str());
+        if (!recovery->last_error().empty()) std::printf("; last failure: %s", recovery->last_error().c_str());
+      }
+#endif
+    }
+    std::printf("\n");
   }
   return 0;
 }

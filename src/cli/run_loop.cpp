@@ -19,6 +19,7 @@ Status RunLoop::Init(const RunLoopConfig& cfg, Pipeline& pipeline, const HandMod
   if (cfg.stale_us <= 0 || cfg.status_period_us <= 0 || cfg.frame_period_us <= 0 || cfg.stall_us <= 0) {
     return InvalidArgument("run loop: stale, status, frame and stall periods must be positive");
   }
+  if (!(cfg.stall_scale > 0.0)) return InvalidArgument("run loop: stall_scale must be positive");
   if (cfg.max_rx_per_tick <= 0) return InvalidArgument("run loop: max_rx_per_tick must be positive");
   if (cfg.service_request_id > can::kMaxStandardId) {
     return InvalidArgument("run loop: service request id 0x%X is not an 11-bit id", cfg.service_request_id);
@@ -47,9 +48,30 @@ Status RunLoop::Init(const RunLoopConfig& cfg, Pipeline& pipeline, const HandMod
   skipped_at_status_ = source.skipped();
   errors_seen_ = 0;
   in_maintenance_ = false;
+  stalled_ = false;
+  actions_ = nullptr;
+  longest_recovery_us_ = 0;
   applied_generation_ = service_ != nullptr ? service_->config_generation() : 0;
   for (std::uint64_t& ns : out_.stage_ns) ns = 0;
   initialized_ = true;
+  return Status::Ok();
+}
+
+usb::WatchdogConfig RunLoop::WatchdogSettings() const {
+  usb::WatchdogConfig w;
+  w.stall_us = cfg_.stall_us;
+  w.backoff_initial_us = cfg_.recovery_backoff_us;
+  w.backoff_max_us = cfg_.recovery_backoff_max_us;
+  return w;
+}
+
+Status RunLoop::AttachRecovery(usb::SensorActions* actions) {
+  if (!initialized_) return FailedPrecondition("run loop: Init before AttachRecovery");
+  actions_ = nullptr;
+  if (actions == nullptr) return Status::Ok();
+  GW_RETURN_IF_ERROR(watchdog_.Init(WatchdogSettings(), *actions, clock_->NowUs()));
+  actions_ = actions;
+  longest_recovery_us_ = 0;
   return Status::Ok();
 }
 
@@ -80,6 +102,14 @@ Status RunLoop::Tick() {
   }
   if (got) GW_RETURN_IF_ERROR(HandleFrame(frame, now));
 
+  // The stall is reported when it begins, not at the next period (issue #6: the bit within
+  // sensor.stall_ms of the last frame, where a 100 ms period alone would add up to 100 ms).
+  const bool stalled = now - last_frame_us_ >= cfg_.stall_us;
+  const bool stall_onset = stalled && !stalled_;
+  stalled_ = stalled;
+  if (stall_onset) ++counters_.stalls;
+  const bool status_due = now >= next_status_us_ || stall_onset;
+
   if (service_ != nullptr) {
     ShowDiagnostics();
     service_->SetState(state_);
@@ -87,7 +117,7 @@ Status RunLoop::Tick() {
     // Only into free slots, less one for the status this Tick may still queue: a higher-priority
     // frame evicting a frame from the middle of an ISO-TP transfer would break the transfer
     // (the endpoint keeps what is not taken for the next Tick).
-    const std::size_t reserve = now >= next_status_us_ ? 1 : 0;
+    const std::size_t reserve = status_due ? 1 : 0;
     const std::size_t room = tx_.capacity() - tx_.size();
     const std::size_t budget = room > reserve ? room - reserve : 0;
     can::CanFrame f;
@@ -103,9 +133,29 @@ Status RunLoop::Tick() {
       counters_.status_slots_missed += static_cast<std::uint64_t>(missed);
       next_status_us_ += missed * cfg_.status_period_us;
     }
+  } else if (stall_onset) {
+    SendStatus(now);  // out of the period, which keeps its phase
   }
   FlushTx(now);
+  TickRecovery(now);
   return Status::Ok();
+}
+
+void RunLoop::TickRecovery(std::int64_t now_us) {
+  // A file played out is not a stalled sensor; nothing to recover.
+  if (actions_ == nullptr || source_->AtEnd()) return;
+  const std::uint64_t attempts = watchdog_.counters().recovery_attempts;
+  watchdog_.Tick(now_us);
+  if (watchdog_.counters().recovery_attempts != attempts) {
+    longest_recovery_us_ = std::max(longest_recovery_us_, clock_->NowUs() - now_us);
+  }
+}
+
+void RunLoop::ApplySettings(const RunSettings& settings) {
+  ++counters_.settings_applied;
+  cfg_.stall_us = static_cast<std::int64_t>(static_cast<double>(settings.sensor.stall_ms) * 1000.0 * cfg_.stall_scale);
+  // The handler validated the settings, and the back-off times were valid at AttachRecovery.
+  if (actions_ != nullptr) (void)watchdog_.Reconfigure(WatchdogSettings());
 }
 
 Status RunLoop::FollowMaintenance() {
@@ -120,6 +170,7 @@ Status RunLoop::FollowMaintenance() {
   state_ = can::ModuleState::kIdle;
   if (service_ == nullptr || service_->config_generation() == applied_generation_) return Status::Ok();
   applied_generation_ = service_->config_generation();
+  if (const RunSettings* settings = service_->written_settings()) ApplySettings(*settings);
   const PipelineConfig* written = service_->written_config();
   if (written == nullptr) return Status::Ok();
   // The calibration is not the service's to write: it stays what the pipeline runs with.
@@ -144,6 +195,7 @@ void RunLoop::ShowDiagnostics() {
   d.tx_dropped = tx_.dropped();
   d.bus_errors = CanErrorSnapshot().bus;
   d.source_skipped = source_->skipped();
+  d.watchdog = actions_ != nullptr ? &watchdog_.counters() : nullptr;
   service_->Observe(d);
 }
 
@@ -188,6 +240,7 @@ void RunLoop::DrainRx(std::int64_t now_us) {
 Status RunLoop::HandleFrame(const SensorFrame& f, std::int64_t now_us) {
   ++counters_.frames;
   last_frame_us_ = now_us;
+  if (actions_ != nullptr) watchdog_.OnFrame(now_us);
   frame_times_[frame_times_head_] = now_us;
   frame_times_head_ = (frame_times_head_ + 1) % kFpsWindow;
   if (frame_times_n_ < kFpsWindow) ++frame_times_n_;
@@ -248,7 +301,7 @@ void RunLoop::Queue(const can::CanFrame& f, std::int64_t now_us) {
 
 std::uint8_t RunLoop::ErrorBits(std::int64_t now_us) const {
   std::uint8_t bits = 0;
-  if (now_us - last_frame_us_ > cfg_.stall_us) bits |= can::kErrorSensorStalled;
+  if (now_us - last_frame_us_ >= cfg_.stall_us) bits |= can::kErrorSensorStalled;
   if (window_stale_ || joints_.Age(now_us) > cfg_.stale_us) bits |= can::kErrorJointsStale;
   const BusErrorSnapshot c = CanErrorSnapshot();
   if (c.bus != can_at_status_.bus || c.tx != can_at_status_.tx || c.rx != can_at_status_.rx) bits |= can::kErrorCan;
@@ -257,7 +310,7 @@ std::uint8_t RunLoop::ErrorBits(std::int64_t now_us) const {
 }
 
 float RunLoop::fps(std::int64_t now_us) const {
-  if (frame_times_n_ < 2 || now_us - last_frame_us_ > cfg_.stall_us) return 0.0f;
+  if (frame_times_n_ < 2 || now_us - last_frame_us_ >= cfg_.stall_us) return 0.0f;
   const int newest = (frame_times_head_ + kFpsWindow - 1) % kFpsWindow;
   const int oldest = (frame_times_head_ + kFpsWindow - frame_times_n_) % kFpsWindow;
   const std::int64_t span = frame_times_[newest] - frame_times_[oldest];

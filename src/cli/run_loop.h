@@ -12,7 +12,10 @@
 ///                                                            TxQueue (priority) ─▶ bus.Send
 ///
 /// Status error bits (protocol/status_frame.h), each about the time since the previous status:
-///  - kErrorSensorStalled: no depth frame for stall_us (500 ms) (also before the first frame);
+///  - kErrorSensorStalled: no depth frame for stall_us (sensor.stall_ms, 200 ms; also before
+///    the first frame; the frame watchdog's rule too). The Tick that first sees it sends a
+///    status at once (out of the period, counted in stalls), so the bit is on the bus within
+///    stall_us + one Tick of the last frame; it clears with the first status after a frame;
 ///  - kErrorJointsStale: the latest joint sample is older than stale_us (or none yet), or a
 ///    frame was skipped as stale in the window;
 ///  - kErrorCan: the bus's error counters (error frames, bus-off, error passive/warning,
@@ -30,13 +33,23 @@
 /// (Pipeline::Rebuild over its start-up memory; the only time it is rebuilt); should that fail,
 /// the previous configuration is rebuilt and the failure counted (rebuild_failures). The state
 /// is then kIdle until the next processed frame.
+/// Run settings (protocol/run_settings.h) written meanwhile come into force at the same moment
+/// (written_settings(): stall_us = sensor.stall_ms x stall_scale, also the watchdog's).
+/// Sensor recovery (issue #6, optional: AttachRecovery): a usb::FrameWatchdog over the caller's
+/// SensorActions (cli/openni2_frame_source.h: an OpenNI2 sensor's stream stop / USB reset /
+/// stream start), told of every frame taken and ticked at the end of every Tick, after the TX
+/// flush, on the loop's thread: the heartbeat with the stalled bit is on the bus before an
+/// attempt runs, and no attempt runs while a frame is being processed (attempts run only when
+/// no frame came for stall_us; the actions block the loop for as long as they take, the longest
+/// in longest_recovery_us()). Not ticked once the source is at its end (a file played out).
 /// Diagnostics: every Tick the port is shown the latest processed frame's stage timings, the
-/// pipeline's signature histogram and the loop's counters (ServicePort::Observe).
+/// pipeline's signature histogram, the loop's counters and the watchdog's (ServicePort::Observe).
 /// Service frames go only into free TX slots (less one for a due status), so no frame of ours
 /// evicts one from the middle of an ISO-TP transfer.
 /// Time comes only from the injected LoopClock, so tests are deterministic.
 /// Memory: the TX queue on the caller's span, the pipeline's arena (the caller's); the loop
-/// itself allocates nothing after Init (checked in run_loop_test with core/alloc_counter.h).
+/// itself (watchdog included) allocates nothing after Init (checked in run_loop_test with
+/// core/alloc_counter.h).
 /// Tick is O(RX frames drained + one pipeline frame + TX queue capacity^2).
 
 #include <cstdint>
@@ -46,8 +59,10 @@
 #include "app/pipeline.h"
 #include "cli/joint_track.h"
 #include "can/can_bus.h"
+#include "protocol/run_settings.h"
 #include "protocol/status_frame.h"
 #include "protocol/tx_queue.h"
+#include "usb/frame_watchdog.h"
 
 namespace gw::cli {
 
@@ -118,6 +133,7 @@ struct LoopDiagnostics {
   std::uint64_t tx_dropped = 0;      ///< TX queue drops (evicted + rejected)
   std::uint64_t bus_errors = 0;      ///< the bus's error counters, summed
   std::uint64_t source_skipped = 0;  ///< frames the source passed over
+  const usb::WatchdogCounters* watchdog = nullptr;  ///< the sensor recovery's (null: none attached)
 };
 
 /// The seam for the service channel (cli/service_channel.h wraps protocol/service_endpoint.h):
@@ -140,6 +156,8 @@ class ServicePort {
   [[nodiscard]] virtual std::uint32_t config_generation() const { return 0; }
   /// The configuration the service side holds (null: none).
   [[nodiscard]] virtual const PipelineConfig* written_config() const { return nullptr; }
+  /// The run settings the service side holds (null: none); taken with written_config().
+  [[nodiscard]] virtual const RunSettings* written_settings() const { return nullptr; }
   /// Once per Tick: the diagnostics (copy what is needed; no allocation).
   virtual void Observe(const LoopDiagnostics& d) { (void)d; }
 };
@@ -150,7 +168,12 @@ struct RunLoopConfig {
   std::int64_t stale_us = 50'000;          ///< joint sample older than this: stale
   std::int64_t status_period_us = 100'000; ///< GW_STATUS every 100 ms (>= 10 Hz)
   std::int64_t frame_period_us = 33'333;   ///< processing longer than this: overload
-  std::int64_t stall_us = 500'000;         ///< no depth frame for this long: sensor stalled
+  std::int64_t stall_us = 200'000;         ///< no depth frame for this long: sensor stalled (sensor.stall_ms)
+  /// A written sensor.stall_ms becomes stall_us = ms x 1000 x this (graspwatch run --time-scale:
+  /// a session played that many times slower has that much longer frame gaps).
+  double stall_scale = 1.0;
+  std::int64_t recovery_backoff_us = 250'000;      ///< the watchdog's first back-off
+  std::int64_t recovery_backoff_max_us = 8'000'000; ///< it doubles up to this
   std::uint32_t service_request_id = 0x7A0;
   int max_rx_per_tick = 256;               ///< frames drained per Tick (the rest wait)
 };
@@ -180,6 +203,8 @@ struct RunCounters {
   std::uint64_t service_frames = 0;  ///< frames to the service port
   std::uint64_t service_errors = 0;  ///< OnFrame errors
   std::uint64_t service_unrouted = 0;///< service requests with no port attached
+  std::uint64_t stalls = 0;          ///< times the sensor-stalled condition began
+  std::uint64_t settings_applied = 0;///< written run settings taken on leaving maintenance
 };
 
 /// What the observer sees for each depth frame.
@@ -214,6 +239,11 @@ class RunLoop {
     applied_generation_ = port != nullptr ? port->config_generation() : 0;
   }
   void set_observer(RunObserver* observer) { observer_ = observer; }
+  /// Sensor recovery: a FrameWatchdog (stall_us, recovery_backoff_us .. recovery_backoff_max_us)
+  /// driving `actions` (outlives the loop), armed now (the first frame is due within stall_us);
+  /// nullptr detaches. Call after Init. Errors: kFailedPrecondition before Init, the
+  /// watchdog's kInvalidArgument (back-off times).
+  [[nodiscard]] Status AttachRecovery(usb::SensorActions* actions);
 
   /// One iteration: drain the bus, take at most one due frame (process it if the joints are
   /// fresh), service channel, status if due, send what the bus takes. Errors (fatal): the
@@ -236,6 +266,12 @@ class RunLoop {
   [[nodiscard]] const JointTrack& joints() const { return joints_; }
   /// Error bits of every status sent so far, OR-ed.
   [[nodiscard]] std::uint8_t errors_seen() const { return errors_seen_; }
+  /// The stall threshold in force (RunLoopConfig::stall_us, or the last written sensor.stall_ms).
+  [[nodiscard]] std::int64_t stall_us() const { return cfg_.stall_us; }
+  /// The sensor recovery's watchdog, null when none is attached.
+  [[nodiscard]] const usb::FrameWatchdog* watchdog() const { return actions_ != nullptr ? &watchdog_ : nullptr; }
+  /// The longest recovery attempt (stop + reset + start), loop-clock microseconds.
+  [[nodiscard]] std::int64_t longest_recovery_us() const { return longest_recovery_us_; }
 
  private:
   struct BusErrorSnapshot {
@@ -243,6 +279,9 @@ class RunLoop {
   };
   void DrainRx(std::int64_t now_us);
   Status FollowMaintenance();
+  void ApplySettings(const RunSettings& settings);
+  usb::WatchdogConfig WatchdogSettings() const;
+  void TickRecovery(std::int64_t now_us);
   void ShowDiagnostics();
   Status HandleFrame(const SensorFrame& f, std::int64_t now_us);
   void Queue(const can::CanFrame& f, std::int64_t now_us);
@@ -279,6 +318,10 @@ class RunLoop {
   std::uint8_t errors_seen_ = 0;
   bool initialized_ = false;
   bool in_maintenance_ = false;
+  bool stalled_ = false;  // as of the latest Tick (onsets send a status at once)
+  usb::SensorActions* actions_ = nullptr;
+  usb::FrameWatchdog watchdog_;
+  std::int64_t longest_recovery_us_ = 0;
   std::uint32_t applied_generation_ = 0;
 };
 

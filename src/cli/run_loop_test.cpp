@@ -337,17 +337,21 @@ TEST_CASE("run_loop: a bus that takes nothing -> refusals, bounded queue, drops 
   CHECK(can_error);
 }
 
-TEST_CASE("run_loop: heartbeat >= 10 Hz at any tick rate; sensor stall after 500 ms; uptime") {
+TEST_CASE("run_loop: heartbeat >= 10 Hz at any tick rate; sensor stall after stall_us (200 ms); uptime") {
   World w;
   Bus bus;
   ManualLoopClock clock;
   const std::int64_t t0 = 2'000'000;
   clock.Set(t0);
-  RepeatSource source(w.frame0.image.depth, t0, 10);  // 10 frames, then the sensor stops
+  // 12 frames, then the sensor stops: the stall begins mid-period (at ~574 ms; the periodic
+  // statuses are due at 500 and 600 ms), so only the onset status gets it out in time.
+  RepeatSource source(w.frame0.image.depth, t0, 12);
   ScheduledFrames hand = SimHand(w, w.gen.joints(0), 200, t0);
   RunLoop loop;
   std::vector<can::TxQueue::Entry> tx(16);
-  REQUIRE(loop.Init(RunLoopConfig{}, w.host->pipeline(), w.model(), bus.loop(), source, clock, tx).ok());
+  const RunLoopConfig cfg;
+  REQUIRE(cfg.stall_us == 200'000);  // sensor.stall_ms's default
+  REQUIRE(loop.Init(cfg, w.host->pipeline(), w.model(), bus.loop(), source, clock, tx).ok());
   std::vector<can::BusFrame> out;
   for (int i = 0; i < 3000 / 7; ++i) {
     clock.Advance(7'000);
@@ -358,18 +362,27 @@ TEST_CASE("run_loop: heartbeat >= 10 Hz at any tick rate; sensor stall after 500
   const DecodedOut d = Decode(out);
   const double seconds = static_cast<double>(clock.now() - t0) * 1e-6;
   CHECK(static_cast<double>(d.status.size()) / seconds >= 10.0);
-  const std::int64_t last_frame = t0 + 9 * 33'333;  // at the tick on or after
+  // Frame 11 is due at t0 + 11 x 33.333 ms and taken at the first 7 ms tick on or after it.
+  const std::int64_t last_frame = t0 + (11 * 33'333 + 6'999) / 7'000 * 7'000;
+  REQUIRE((last_frame + cfg.stall_us - t0) % cfg.status_period_us > 7'000);  // mid-period
+  std::int64_t first_stalled = -1;
   for (std::size_t i = 0; i < d.status.size(); ++i) {
     const auto& [t, st] = d.status[i];
     if (i > 0) CHECK(t - d.status[i - 1].first <= 100'000 + 7'000);
     const bool stalled = (st.errors & can::kErrorSensorStalled) != 0;
-    if (t <= last_frame + 500'000) CHECK_FALSE(stalled);
-    if (t > last_frame + 500'000 + 7'000) {
+    if (t < last_frame + cfg.stall_us) CHECK_FALSE(stalled);
+    if (t >= last_frame + cfg.stall_us) {
       CHECK(stalled);
       CHECK(st.fps == 0.0f);
+      if (first_stalled < 0) first_stalled = t;
     }
     CHECK(st.uptime_s == static_cast<std::uint32_t>((t - t0) / 1'000'000));
   }
+  // At the onset, not at the next period: within stall_us + one tick (7 ms) of the last frame.
+  REQUIRE(first_stalled > 0);
+  CHECK(first_stalled - last_frame <= cfg.stall_us + 7'000);
+  CHECK(loop.counters().stalls == 1);
+  CHECK(loop.watchdog() == nullptr);
 }
 
 TEST_CASE("run_loop: processing slower than the frame period -> overload") {
@@ -829,7 +842,12 @@ TEST_CASE("run_loop + ServiceChannel: maintenance from IDLE, a write persisted a
   CHECK(d.signature[0] == pipeline.signature().values()[0]);
   std::map<std::string, std::uint64_t> counters;
   for (std::size_t i = 0; i < d.counter_count; ++i) counters[d.counters[i].name] = d.counters[i].value;
-  CHECK(counters.size() == 16);
+  CHECK(counters.size() == 24);
+  for (const char* name : {"sensor_stalls", "sensor_stream_stops", "sensor_resets", "sensor_stream_starts",
+                           "sensor_stream_failures", "sensor_reset_failures", "sensor_recoveries", "sensor_backoff_ms"}) {
+    CHECK_MESSAGE(counters.count(name) == 1, name);
+    CHECK_MESSAGE(counters[name] == 0, name);  // no watchdog attached, the sensor never stalled
+  }
   CHECK(counters["processed"] > 0);
   CHECK(counters["processed"] <= loop.counters().processed);
   CHECK(counters.count("skipped_maintenance") == 1);
@@ -957,6 +975,324 @@ TEST_CASE("ServiceChannel without a persist hook: writes applied in memory, the 
   CHECK(std::string(resp.message).find("not persisted") != std::string::npos);
   CHECK(live.detector.sigma_k == 6.25f);
   CHECK((*ch)->config_generation() == 1);
+}
+#endif
+
+namespace {
+// 30 Hz frames from t0 while `alive`; while not, the frames that come due are lost (a stalled
+// sensor delivers nothing). Only the newest due frame is delivered.
+class GatedSource final : public FrameSource {
+ public:
+  GatedSource(std::span<const std::uint16_t> depth, std::int64_t t0) : depth_(depth), t0_(t0) {}
+  Status Next(std::int64_t now_us, SensorFrame& out, bool& got) override {
+    got = false;
+    if (Due(next_) > now_us) return Status::Ok();
+    while (Due(next_ + 1) <= now_us) ++next_;
+    const int i = next_++;
+    if (!alive) return Status::Ok();
+    got = true;
+    out.index = static_cast<std::uint32_t>(i);
+    out.t_us = Due(i);
+    out.depth = depth_;
+    out.rgb = {};
+    last_taken_us = now_us;
+    ++delivered;
+    return Status::Ok();
+  }
+  bool AtEnd() const override { return false; }
+  std::int64_t NextDueUs() const override { return Due(next_); }
+  std::int64_t Due(int i) const { return t0_ + static_cast<std::int64_t>(i) * 33'333; }
+  bool alive = true;
+  std::int64_t last_taken_us = -1;  ///< loop time the latest frame was taken
+  int delivered = 0;
+
+ private:
+  std::span<const std::uint16_t> depth_;
+  std::int64_t t0_;
+  int next_ = 0;
+};
+
+// The watchdog's actions, logged with the loop time; the `revive_at`-th reset brings the
+// source back (as a USB reset would revive a sensor). No allocation once `log` is reserved.
+struct LoggedActions final : usb::SensorActions {
+  struct Step {
+    char what;  // 'S'top, 'R'eset, 's'tart
+    std::int64_t t_us;
+  };
+  LoggedActions(ManualLoopClock& c, GatedSource& s, int revive) : clock(c), source(s), revive_at(revive) {
+    log.reserve(64);
+  }
+  Status StopStreams() override { return Log('S'); }
+  Status ResetDevice() override {
+    if (++resets == revive_at) source.alive = true;
+    return Log('R');
+  }
+  Status StartStreams() override { return Log('s'); }
+  Status Log(char c) {
+    if (log.size() < log.capacity()) log.push_back({c, clock.now()});
+    return Status::Ok();
+  }
+  ManualLoopClock& clock;
+  GatedSource& source;
+  int revive_at;
+  int resets = 0;
+  std::vector<Step> log;
+};
+}  // namespace
+
+TEST_CASE("run_loop + frame watchdog: stalled bit within stall_us + one Tick, stop -> reset -> start with doubling "
+          "back-off, frames back -> bit clears; counted, 0 allocations") {
+  World w;
+  Bus bus;
+  ManualLoopClock clock;
+  const std::int64_t t0 = 1'000'000;
+  const std::int64_t tick = 1'000;  // the loop's Tick period in this test
+  clock.Set(t0);
+  GatedSource source(w.frame0.image.depth, t0);
+  ScheduledFrames hand = SimHand(w, w.gen.joints(0), 200, t0);
+  RunLoop loop;
+  std::vector<can::TxQueue::Entry> tx(32);
+  RunLoopConfig cfg;  // stall 200 ms, back-off 250 ms doubling up to 8 s
+  REQUIRE(loop.Init(cfg, w.host->pipeline(), w.model(), bus.loop(), source, clock, tx).ok());
+  LoggedActions actions(clock, source, /*revive_at=*/3);
+  REQUIRE(loop.AttachRecovery(&actions).ok());
+  REQUIRE(loop.watchdog() != nullptr);
+#if GW_HAVE_SERVICE
+  PipelineConfig live = w.host->pipeline().config();
+  Result<std::unique_ptr<ServiceChannel>> ch = ServiceChannel::Create(live);
+  REQUIRE(ch.ok());
+  loop.set_service(ch->get());
+#endif
+  auto run_until = [&](std::int64_t t_end) {
+    while (clock.now() < t_end) {
+      clock.Advance(tick);
+      hand.Publish(clock.now(), bus.peer());
+      if (!loop.Tick().ok()) return false;
+    }
+    return true;
+  };
+  // Warm-up: frames flow and are processed (the pipeline's first frames may allocate).
+  REQUIRE(run_until(t0 + 300'000));
+  REQUIRE(loop.counters().processed > 5);
+  const std::vector<can::BusFrame> warm = bus.Drain();
+  // Everything from here to the end runs under the allocation counter: stall, three recovery
+  // attempts, frames again (the loopback queue holds the 3 s of output).
+  std::int64_t last_frame = 0, resumed = 0;
+  Eigen::internal::set_is_malloc_allowed(false);
+  {
+    gw::alloc::Scope scope;
+    // The sensor stalls after the frame of ~1.033 s: the stall begins mid-period (~1.234 s).
+    REQUIRE(run_until(t0 + 1'050'000));
+    source.alive = false;
+    last_frame = source.last_taken_us;
+    const int before = source.delivered;
+    while (source.delivered == before && clock.now() < t0 + 5'000'000) REQUIRE(run_until(clock.now() + tick));
+    resumed = source.last_taken_us;
+    REQUIRE(run_until(resumed + 500'000));
+    CHECK(scope.allocations() == 0);
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  REQUIRE(source.delivered > 0);
+  const DecodedOut d = Decode(bus.Drain());
+  CHECK(d.errors == 0);
+
+  // The heartbeat: clean up to the stall, flagged from stall_us (+ one tick) after the last
+  // frame until frames resume, clean again after.
+  std::int64_t first_flag = -1;
+  int flagged = 0;
+  for (const auto& [t, st] : d.status) {
+    const bool stalled = (st.errors & can::kErrorSensorStalled) != 0;
+    if (t < last_frame + cfg.stall_us) CHECK_FALSE(stalled);
+    if (t >= last_frame + cfg.stall_us && t < resumed) CHECK(stalled);
+    if (t >= resumed) CHECK_FALSE(stalled);
+    if (stalled && first_flag < 0) first_flag = t;
+    flagged += stalled;
+  }
+  REQUIRE(first_flag > 0);
+  MESSAGE("last frame -> first heartbeat with sensor-stalled: " << (first_flag - last_frame) << " us (stall_us "
+                                                                 << cfg.stall_us << ", tick " << tick << ")");
+  CHECK(first_flag - last_frame <= cfg.stall_us + tick);
+  CHECK(flagged >= (resumed - first_flag) / cfg.status_period_us);  // every heartbeat of the stall
+  // The watchdog: stop, reset, start, three times, the first at the stall, then 250 ms later,
+  // then 500 ms later (doubling); the third reset revives the sensor.
+  REQUIRE(actions.log.size() == 9);
+  for (std::size_t i = 0; i < 9; ++i) CHECK(actions.log[i].what == "SRs"[i % 3]);
+  for (std::size_t i = 0; i < 9; ++i) CHECK(actions.log[i].t_us == actions.log[i / 3 * 3].t_us);  // one Tick each
+  const std::int64_t a1 = actions.log[0].t_us, a2 = actions.log[3].t_us, a3 = actions.log[6].t_us;
+  CHECK(a1 == last_frame + cfg.stall_us);
+  CHECK(a1 >= first_flag);  // the flagged heartbeat leaves before the first attempt runs
+  CHECK(a2 - a1 == cfg.recovery_backoff_us);
+  CHECK(a3 - a2 == 2 * cfg.recovery_backoff_us);
+  CHECK(resumed > a3);
+  CHECK(resumed - a3 <= 33'334 + tick);  // the next frame after the reviving reset
+  const usb::WatchdogCounters& k = loop.watchdog()->counters();
+  CHECK(k.stalls == 1);
+  CHECK(k.recovery_attempts == 3);
+  CHECK(k.stream_stops == 3);
+  CHECK(k.resets == 3);
+  CHECK(k.stream_starts == 3);
+  CHECK(k.stream_stop_failures + k.reset_failures + k.stream_start_failures == 0);
+  CHECK(k.recoveries == 1);
+  CHECK(k.last_backoff_us == 4 * cfg.recovery_backoff_us);
+  CHECK_FALSE(loop.watchdog()->stalled());
+  CHECK(loop.counters().stalls == 1);
+  CHECK((loop.ErrorBits(clock.now()) & can::kErrorSensorStalled) == 0);
+  CHECK(loop.counters().processed > 30);
+
+#if GW_HAVE_SERVICE
+  // The same counts in the service channel's diagnostics.
+  static service::ServiceResponse resp;
+  service::ServiceRequest diag;
+  diag.kind = service::RequestKind::kGetDiagnostics;
+  REQUIRE(ServiceExchange(loop, clock, bus, diag, resp));
+  REQUIRE(resp.has_diagnostics);
+  std::map<std::string, std::uint64_t> c;
+  for (std::size_t i = 0; i < resp.diagnostics.counter_count; ++i) c[resp.diagnostics.counters[i].name] = resp.diagnostics.counters[i].value;
+  CHECK(c.size() == 24);
+  CHECK(c["sensor_stalls"] == 1);
+  CHECK(c["sensor_stream_stops"] == 3);
+  CHECK(c["sensor_resets"] == 3);
+  CHECK(c["sensor_stream_starts"] == 3);
+  CHECK(c["sensor_stream_failures"] == 0);
+  CHECK(c["sensor_reset_failures"] == 0);
+  CHECK(c["sensor_recoveries"] == 1);
+  CHECK(c["sensor_backoff_ms"] == 1000);
+  CHECK(c["frames"] == loop.counters().frames);
+#endif
+}
+
+namespace {
+// A reset that fails (counted), and a source that never comes back.
+struct FailingActions final : usb::SensorActions {
+  int calls = 0;
+  Status StopStreams() override { return ++calls, Status::Ok(); }
+  Status ResetDevice() override { return ++calls, Unavailable("no USB device"); }
+  Status StartStreams() override { return ++calls, FailedPrecondition("stream does not start"); }
+};
+}  // namespace
+
+TEST_CASE("run_loop + frame watchdog: failures counted, back-off bounded, nothing before the first stall, detach") {
+  World w;
+  Bus bus;
+  ManualLoopClock clock;
+  clock.Set(1'000'000);
+  GatedSource source(w.frame0.image.depth, clock.now());
+  source.alive = false;  // no frame ever: the stall counts from AttachRecovery
+  RunLoop loop;
+  std::vector<can::TxQueue::Entry> tx(16);
+  RunLoopConfig cfg;
+  cfg.stall_us = 100'000;
+  cfg.recovery_backoff_us = 100'000;
+  cfg.recovery_backoff_max_us = 400'000;
+  FailingActions actions;
+  CHECK(loop.AttachRecovery(&actions).code() == StatusCode::kFailedPrecondition);  // before Init
+  REQUIRE(loop.Init(cfg, w.host->pipeline(), w.model(), bus.loop(), source, clock, tx).ok());
+  RunLoopConfig bad = cfg;
+  bad.recovery_backoff_max_us = 1;
+  RunLoop other;
+  REQUIRE(other.Init(bad, w.host->pipeline(), w.model(), bus.loop(), source, clock, tx).ok());
+  CHECK(other.AttachRecovery(&actions).code() == StatusCode::kInvalidArgument);
+  CHECK(other.watchdog() == nullptr);
+  REQUIRE(loop.AttachRecovery(&actions).ok());
+  std::vector<std::int64_t> attempts;
+  std::uint64_t seen = 0;
+  for (int i = 0; i < 3000; ++i) {
+    clock.Advance(1'000);
+    REQUIRE(loop.Tick().ok());
+    if (loop.watchdog()->counters().recovery_attempts != seen) {
+      seen = loop.watchdog()->counters().recovery_attempts;
+      attempts.push_back(clock.now());
+    }
+  }
+  // Reference: at 100 ms after start, then +100, +200, +400, +400 ... ms.
+  std::vector<std::int64_t> want;
+  for (std::int64_t t = 1'100'000, gap = 100'000; t <= clock.now(); t += gap, gap = std::min<std::int64_t>(2 * gap, 400'000))
+    want.push_back(t);
+  CHECK(attempts == want);
+  const usb::WatchdogCounters& k = loop.watchdog()->counters();
+  CHECK(k.reset_failures == want.size());
+  CHECK(k.stream_start_failures == want.size());
+  CHECK(k.stream_stop_failures == 0);
+  CHECK(actions.calls == static_cast<int>(3 * want.size()));
+  CHECK(loop.counters().stalls == 1);
+  CHECK((loop.errors_seen() & can::kErrorSensorStalled) != 0);
+  // Detached: no more attempts.
+  REQUIRE(loop.AttachRecovery(nullptr).ok());
+  CHECK(loop.watchdog() == nullptr);
+  const int calls = actions.calls;
+  for (int i = 0; i < 1000; ++i) {
+    clock.Advance(1'000);
+    REQUIRE(loop.Tick().ok());
+  }
+  CHECK(actions.calls == calls);
+}
+
+#if GW_HAVE_SERVICE
+TEST_CASE("run_loop + ServiceChannel: sensor.stall_ms written in maintenance is in force on leaving (heartbeat, watchdog)") {
+  World w;
+  Bus bus;
+  ManualLoopClock clock;
+  const std::int64_t t0 = 1'000'000;
+  clock.Set(t0);
+  GatedSource source(w.frame0.image.depth, t0);
+  ScheduledFrames hand = SimHand(w, w.gen.joints(0), 1000, t0);
+  RunLoop loop;
+  std::vector<can::TxQueue::Entry> tx(32);
+  REQUIRE(loop.Init(RunLoopConfig{}, w.host->pipeline(), w.model(), bus.loop(), source, clock, tx).ok());
+  LoggedActions actions(clock, source, /*revive_at=*/1);
+  REQUIRE(loop.AttachRecovery(&actions).ok());
+  PipelineConfig live = w.host->pipeline().config();
+  ServiceChannelOptions opt;
+  opt.settings.sensor.stall_ms = 200;
+  Result<std::unique_ptr<ServiceChannel>> ch = ServiceChannel::Create(live, opt);
+  REQUIRE(ch.ok());
+  loop.set_service(ch->get());
+  for (int i = 0; i < 12; ++i) {
+    Step(loop, clock, &hand, bus.peer());
+    (void)bus.Drain();
+  }
+  REQUIRE(loop.state() == can::ModuleState::kIdle);
+  static service::ServiceResponse resp;
+  service::ServiceRequest get;
+  get.kind = service::RequestKind::kGetConfig;
+  REQUIRE(ServiceExchange(loop, clock, bus, get, resp));
+  bool listed = false;
+  for (std::size_t i = 0; i < resp.value_count; ++i) listed |= resp.values[i].field == 140 && resp.values[i].integer == 200;
+  CHECK(listed);
+  hand.Publish(clock.now(), bus.peer());
+  REQUIRE(ServiceExchange(loop, clock, bus, MaintenanceRequest(1, true), resp));
+  REQUIRE(resp.reason == service::Reason::kOk);
+  REQUIRE(ServiceExchange(loop, clock, bus, SetOne(2, {140, service::ValueKind::kInteger, 0.0f, 10, false}), resp));
+  CHECK(resp.reason == service::Reason::kOutOfRange);
+  CHECK(resp.field == 140);
+  REQUIRE(ServiceExchange(loop, clock, bus, SetOne(3, {140, service::ValueKind::kInteger, 0.0f, 600, false}), resp));
+  REQUIRE_MESSAGE(resp.reason == service::Reason::kOk, resp.message);
+  CHECK(loop.stall_us() == 200'000);  // not before leaving maintenance
+  REQUIRE(ServiceExchange(loop, clock, bus, MaintenanceRequest(4, false), resp));
+  REQUIRE(resp.reason == service::Reason::kOk);
+  CHECK(loop.stall_us() == 600'000);
+  CHECK(loop.counters().settings_applied == 1);
+  // The sensor stalls: no flag and no attempt at 200 ms, both at 600 ms.
+  (void)bus.Drain();
+  source.alive = false;
+  const std::int64_t last = source.last_taken_us;
+  while (clock.now() < last + 900'000) {
+    clock.Advance(1'000);
+    hand.Publish(clock.now(), bus.peer());
+    REQUIRE(loop.Tick().ok());
+  }
+  const DecodedOut d = Decode(bus.Drain());
+  std::int64_t first_flag = -1;
+  for (const auto& [t, st] : d.status) {
+    const bool stalled = (st.errors & can::kErrorSensorStalled) != 0;
+    if (t < last + 600'000) CHECK_FALSE(stalled);
+    if (stalled && first_flag < 0) first_flag = t;
+  }
+  CHECK(first_flag >= last + 600'000);
+  CHECK(first_flag <= last + 600'000 + 1'000);
+  REQUIRE(actions.log.size() >= 3);
+  CHECK(actions.log[0].t_us >= last + 600'000);
+  CHECK(actions.log[0].t_us < last + 600'000 + 1'000);  // the first 1 ms tick at or after it
 }
 #endif
 

@@ -4,7 +4,7 @@ namespace gw::cli {
 namespace {
 
 // No file to persist to: the write is applied in memory (the reply's message says so).
-Status InMemoryOnly(const PipelineConfig&, void*) { return Status::Ok(); }
+Status InMemoryOnly(const PipelineConfig&, const RunSettings&, void*) { return Status::Ok(); }
 
 // The counters GetDiagnostics reports, in this order (names <= 23 characters).
 constexpr const char* kCounterNames[] = {
@@ -12,6 +12,9 @@ constexpr const char* kCounterNames[] = {
     "skipped_source", "overload",    "events",              "measurements",
     "tx_sent",        "tx_dropped",  "tx_errors",           "bus_errors",
     "rx_error_frames", "service_errors", "rebuilds",        "rebuild_failures",
+    // The sensor: stalls (the loop's), then the frame watchdog's steps (drivers/usb).
+    "sensor_stalls",  "sensor_stream_stops", "sensor_resets", "sensor_stream_starts",
+    "sensor_stream_failures", "sensor_reset_failures", "sensor_recoveries", "sensor_backoff_ms",
 };
 
 }  // namespace
@@ -19,9 +22,11 @@ constexpr const char* kCounterNames[] = {
 Result<std::unique_ptr<ServiceChannel>> ServiceChannel::Create(PipelineConfig& live_config,
                                                                const ServiceChannelOptions& options) {
   static_assert(std::size(kCounterNames) == kCounters);
+  static_assert(kCounters <= service::kMaxCounters, "every counter must fit the response");
   auto ch = std::make_unique<ServiceChannel>();
   const bool persisted = options.persist != nullptr;
-  GW_RETURN_IF_ERROR(ch->handler_.Init(live_config, persisted ? options.persist : &InMemoryOnly,
+  ch->settings_ = options.settings;
+  GW_RETURN_IF_ERROR(ch->handler_.Init(live_config, ch->settings_, persisted ? options.persist : &InMemoryOnly,
                                        persisted ? options.persist_ctx : nullptr));
   if (!persisted) ch->handler_.set_write_note(kNotPersisted);
   ch->model_ = options.model;
@@ -66,11 +71,15 @@ void ServiceChannel::Observe(const LoopDiagnostics& d) {
   diagnostics_.signature = d.signature;
   if (d.counters == nullptr) return;
   const RunCounters& c = *d.counters;
+  const usb::WatchdogCounters w = d.watchdog != nullptr ? *d.watchdog : usb::WatchdogCounters{};
   const std::uint64_t values[kCounters] = {
       c.frames,        c.processed,  c.maintenance_frames, c.stale_frames,
       d.source_skipped, c.overload_frames, c.events,        c.measurements,
       c.tx_sent,       d.tx_dropped, c.tx_errors,          d.bus_errors,
       c.rx_error_frames, c.service_errors, c.rebuilds,     c.rebuild_failures,
+      c.stalls,        w.stream_stops, w.resets,           w.stream_starts,
+      w.stream_stop_failures + w.stream_start_failures, w.reset_failures, w.recoveries,
+      static_cast<std::uint64_t>(w.last_backoff_us / 1000),
   };
   for (std::size_t i = 0; i < kCounters; ++i) counters_[i].value = values[i];
 }

@@ -13,8 +13,13 @@
 /// and only then made live. The running pipeline takes it when the loop leaves maintenance.
 /// Without a persist hook, accepted writes are applied in memory only and every such response
 /// says so in its message ("applied, not persisted: ...").
+/// Run settings (protocol/run_settings.h, e.g. sensor.stall_ms) are read and written the same
+/// way; the channel holds the live copy (from the options at Create) and the loop takes it with
+/// the configuration (written_settings()).
 /// Diagnostics: GetDiagnostics reports the 9 stage timings of the latest processed frame, the
-/// current signature histogram and the loop's counters (names in service_channel.cpp).
+/// current signature histogram and 24 counters: the loop's, then the sensor's (stalls and the
+/// frame watchdog's steps: stream stops, resets, stream starts, their failures, recoveries, the
+/// latest back-off in ms; zeros when no watchdog is attached). Names in service_channel.cpp.
 /// Memory: the endpoint's buffers in one start-up allocation (~14 KB) plus the probe pipeline
 /// object (its sizing passes carve nothing); allocation-free per frame (a write's sizing pass is
 /// allocation-free too).
@@ -37,6 +42,7 @@ struct ServiceChannelOptions {
   /// With arena_bytes: capacity writes are checked against the pipeline memory. Null: no check.
   const HandModel* model = nullptr;
   std::size_t arena_bytes = 0;  ///< the running pipeline's memory (Pipeline::arena_region().size())
+  RunSettings settings;         ///< the run settings in force at start-up
 };
 
 class ServiceChannel final : public ServicePort {
@@ -59,6 +65,7 @@ class ServiceChannel final : public ServicePort {
   [[nodiscard]] bool maintenance() const override { return handler_.maintenance(); }
   [[nodiscard]] std::uint32_t config_generation() const override { return handler_.config_generation(); }
   [[nodiscard]] const PipelineConfig* written_config() const override { return &handler_.config(); }
+  [[nodiscard]] const RunSettings* written_settings() const override { return &handler_.settings(); }
   void Observe(const LoopDiagnostics& d) override;
 
   [[nodiscard]] const service::ServiceEndpoint& endpoint() const { return endpoint_; }
@@ -68,8 +75,9 @@ class ServiceChannel final : public ServicePort {
  private:
   static Status Check(const PipelineConfig& candidate, void* ctx);
 
-  static constexpr std::size_t kCounters = 16;
+  static constexpr std::size_t kCounters = 24;  // service::kMaxCounters: all of them fit
 
+  RunSettings settings_;  // live; the handler writes it
   service::ServiceHandler handler_;
   service::ServiceEndpoint endpoint_;
   std::unique_ptr<std::byte[]> memory_;
