@@ -37,6 +37,17 @@ if(TARGET gw_openni2 AND TARGET gw_recording)
     add_test(NAME run_sensor_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/run_sensor_test.sh
              $<TARGET_FILE:graspwatch> ${CMAKE_BINARY_DIR}/run_sensor_test)
     set_tests_properties(run_sensor_test PROPERTIES TIMEOUT 180 LABELS slow ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+    # The run loop and its frame watchdog on the plugin for real (a commanded stall, an injected
+    # reset): renders a 140-frame session first (~5 s; minutes under ASan), so labelled slow.
+    if(TARGET gw_sim AND TARGET gw_can_drivers)
+      gw_add_test(run_loop_openni2_test SOURCES run_loop_openni2_test.cpp run_loop.cpp joint_track.cpp frame_sources.cpp
+                  openni2_frame_source.cpp pipeline_host.cpp sim_source.cpp sim_command.cpp session_replay.cpp
+                  DEPS gw_openni2 gw_app gw_config_yaml gw_sim gw_recording gw_protocol gw_can_drivers gw_frame_watchdog
+                       CLI11::CLI11 PkgConfig::OPENNI2)
+      target_compile_definitions(run_loop_openni2_test PRIVATE GW_DEFAULT_SHARE_DIR="${PROJECT_SOURCE_DIR}/board")
+      gw_use_openni2_runtime(run_loop_openni2_test)
+      set_tests_properties(run_loop_openni2_test PROPERTIES TIMEOUT 300 LABELS slow ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+    endif()
   endif()
   if(TARGET gw_usb)
     target_link_libraries(graspwatch PRIVATE gw_usb)
