@@ -82,6 +82,7 @@ TEST_CASE("run_loop + OpenNI2 plugin: commanded stall -> stalled heartbeat, stop
   o.width = info.intrinsics.width;
   o.height = info.intrinsics.height;
   o.depth_unit = oni2::DepthUnit::k100Micrometre;
+  o.wait_timeout_ms = 20;  // as graspwatch run: the watchdog's Stop waits up to one wait
   Result<std::unique_ptr<oni2::OpenNi2Source>> dev = oni2::OpenNi2Source::Open(o);
   REQUIRE_MESSAGE(dev.ok(), dev.status().message());
   oni2::OpenNi2Source& sensor = **dev;
