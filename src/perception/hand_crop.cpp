@@ -5,6 +5,32 @@
 
 namespace gw {
 
+namespace {
+
+// Pixels per chunk of a row span: the neighbourhood minima and maxima of a chunk live on the stack.
+constexpr int kChunk = 256;
+
+// lo[i] / hi[i]: minimum / maximum of the 3x3 block centred on column i + 1 of the middle of the
+// three rows starting at `top` (row stride w), for i < n <= kChunk. Every pixel read is in the
+// image: the caller passes interior chunks only.
+void NeighbourhoodMinMax(const std::uint16_t* top, int w, int n, std::uint16_t* lo,
+                         std::uint16_t* hi) {
+  std::uint16_t col_lo[kChunk + 2], col_hi[kChunk + 2];
+  const std::uint16_t* a = top - 1;
+  const std::uint16_t* b = a + w;
+  const std::uint16_t* c = b + w;
+  for (int i = 0; i < n + 2; ++i) {
+    col_lo[i] = std::min(a[i], std::min(b[i], c[i]));
+    col_hi[i] = std::max(a[i], std::max(b[i], c[i]));
+  }
+  for (int i = 0; i < n; ++i) {
+    lo[i] = std::min(col_lo[i], std::min(col_lo[i + 1], col_lo[i + 2]));
+    hi[i] = std::max(col_hi[i], std::max(col_hi[i + 1], col_hi[i + 2]));
+  }
+}
+
+}  // namespace
+
 Status ValidateCropConfig(const CropConfig& c) {
   if (c.border_px < 0 || c.border_px > 100) return InvalidArgument("crop: border_px %d not in [0,100]", c.border_px);
   if (!(c.veil_abs > 0.0f) || !(c.veil_rel >= 0.0f)) return InvalidArgument("crop: veil thresholds must be > 0");
@@ -67,14 +93,39 @@ Status ExtractHandCrop(std::span<const std::uint16_t> depth, std::span<const std
 
   const float inv_scale = 1.0f / depth_scale;
   const float raw_min = cfg.min_z * depth_scale, raw_max = cfg.max_z * depth_scale;
+  // The reading test in integers: a raw value is an integer, so raw >= raw_min iff
+  // raw >= ceil(raw_min) and raw <= raw_max iff raw <= floor(raw_max) (a NaN bound rejects
+  // nothing, as the float comparisons it replaces).
+  int raw_lo = 1, raw_hi = 65535;
+  if (raw_min > 1.0f) raw_lo = raw_min > 65535.0f ? 65536 : static_cast<int>(std::ceil(raw_min));
+  if (raw_max < 65535.0f) raw_hi = raw_max < 0.0f ? -1 : static_cast<int>(std::floor(raw_max));
+  if (raw_hi < raw_lo) raw_lo = raw_hi = 65536;  // no reading is in range
   const float r2 = r * r;
   const float ifx = 1.0f / k.fx, ify = 1.0f / k.fy;
+  const std::uint16_t* const d0 = depth.data();
+  // Shadow rim and veil test (general form, any pixel): a neighbour without reading, or one whose
+  // depth differs from raw by more than jump. Raw values and their differences are exact in
+  // float, so |n - raw| > jump_raw iff |n - raw| > floor(jump_raw) in integers.
+  auto is_edge = [&](int u, int v, int raw, int jump) {
+    for (int dv = -1; dv <= 1; ++dv) {
+      const int vv = v + dv;
+      if (vv < 0 || vv >= h) continue;
+      const std::uint16_t* nrow = d0 + static_cast<std::size_t>(vv) * w;
+      for (int du = -1; du <= 1; ++du) {
+        const int uu = u + du;
+        if (uu < 0 || uu >= w || (du == 0 && dv == 0)) continue;
+        const int nraw = nrow[uu];
+        if (nraw == 0 || nraw - raw > jump || raw - nraw > jump) return true;
+      }
+    }
+    return false;
+  };
   // Per row, only the pixels whose viewing ray meets the sphere: with d = (x, y_n, 1) and
   // K = |c|² − r² > 0 (camera outside the sphere) the ray meets it iff (d·c)² >= |d|² K, a
   // quadratic A x² + B x + C >= 0 in x = (u − cx)/fx. It skips ~3/4 of the bounding rectangle.
   const float K = c.squaredNorm() - r2;
   for (int v = iv0; v <= iv1; ++v) {
-    const std::uint16_t* row = depth.data() + static_cast<std::size_t>(v) * w;
+    const std::uint16_t* row = d0 + static_cast<std::size_t>(v) * w;
     int ua = iu0, ub = iu1;
     const float yn = (static_cast<float>(v) - k.cy) * ify;
     const float A = c.x() * c.x() - K;
@@ -97,56 +148,60 @@ Status ExtractHandCrop(std::span<const std::uint16_t> depth, std::span<const std
       }
       s.outside += static_cast<std::uint32_t>((ua - iu0) + (iu1 - ub));
     }
-    for (int u = ua; u <= ub; ++u) {
-      const float raw = row[u];
-      if (raw <= 0.0f || raw < raw_min || raw > raw_max) {
-        ++s.no_reading;
-        continue;
-      }
-      const float z = raw * inv_scale;
-      const Eigen::Vector3f p((static_cast<float>(u) - k.cx) * z * ifx,
-                              (static_cast<float>(v) - k.cy) * z * ify, z);
-      if ((p - c).squaredNorm() > r2) {
-        ++s.outside;
-        continue;
-      }
-      if (cut != nullptr && cut->plane.normal.dot(p) + cut->plane.d <= cut->offset) {
-        ++s.below_plane;
-        continue;
-      }
-      // Shadow rim and veil test over the 8-neighbourhood (all inside the image: border >= 1
-      // is not required because the loops stay one pixel inside when border_px == 0).
-      const float jump_raw = std::max(cfg.veil_abs, cfg.veil_rel * z) * depth_scale;
-      bool edge = false;
-      for (int dv = -1; dv <= 1 && !edge; ++dv) {
-        const int vv = v + dv;
-        if (vv < 0 || vv >= h) continue;
-        const std::uint16_t* nrow = depth.data() + static_cast<std::size_t>(vv) * w;
-        for (int du = -1; du <= 1; ++du) {
-          const int uu = u + du;
-          if (uu < 0 || uu >= w || (du == 0 && dv == 0)) continue;
-          const float nraw = nrow[uu];
-          if (nraw <= 0.0f || std::fabs(nraw - raw) > jump_raw) {
-            edge = true;
-            break;
-          }
+    const float vc = static_cast<float>(v) - k.cy;
+    const bool rows_inside = v > 0 && v < h - 1;
+    for (int c0 = ua; c0 <= ub; c0 += kChunk) {
+      const int c1 = std::min(ub, c0 + kChunk - 1);
+      // Interior chunk: the 3x3 minimum and maximum around each pixel, in two passes the
+      // compiler vectorises. A reading is never 0 and never differs from itself, so the centre
+      // may be included: some neighbour is 0 or more than jump away iff lo == 0,
+      // hi - raw > jump or raw - lo > jump.
+      const bool fast = rows_inside && c0 > 0 && c1 < w - 1;
+      std::uint16_t lo3[kChunk], hi3[kChunk];
+      if (fast) NeighbourhoodMinMax(row - w + c0, w, c1 - c0 + 1, lo3, hi3);
+      for (int u = c0; u <= c1; ++u) {
+        const int iraw = row[u];
+        if (static_cast<unsigned>(iraw - raw_lo) > static_cast<unsigned>(raw_hi - raw_lo)) {
+          ++s.no_reading;
+          continue;
         }
+        const float raw = static_cast<float>(iraw);
+        const float z = raw * inv_scale;
+        const Eigen::Vector3f p((static_cast<float>(u) - k.cx) * z * ifx, vc * z * ify, z);
+        if ((p - c).squaredNorm() > r2) {
+          ++s.outside;
+          continue;
+        }
+        if (cut != nullptr && cut->plane.normal.dot(p) + cut->plane.d <= cut->offset) {
+          ++s.below_plane;
+          continue;
+        }
+        // jump_raw >= 0 (veil_abs > 0, depth_scale > 0); no difference of readings exceeds 65535.
+        const float jump_raw = std::max(cfg.veil_abs, cfg.veil_rel * z) * depth_scale;
+        const int jump = jump_raw < 65536.0f ? static_cast<int>(jump_raw) : 65536;
+        bool edge;
+        if (fast) {
+          const int lo = lo3[u - c0], hi = hi3[u - c0];
+          edge = lo == 0 || hi - iraw > jump || iraw - lo > jump;
+        } else {
+          edge = is_edge(u, v, iraw, jump);
+        }
+        if (edge) {
+          ++s.edge;
+          continue;
+        }
+        Point pt;
+        pt.p = p;
+        if (!rgb.empty()) {
+          const std::size_t i = 3 * (static_cast<std::size_t>(v) * w + static_cast<std::size_t>(u));
+          pt.r = rgb[i];
+          pt.g = rgb[i + 1];
+          pt.b = rgb[i + 2];
+        }
+        pt.valid = 1;
+        ++s.kept;
+        if (!out.push_back(pt)) ++s.dropped;
       }
-      if (edge) {
-        ++s.edge;
-        continue;
-      }
-      Point pt;
-      pt.p = p;
-      if (!rgb.empty()) {
-        const std::size_t i = 3 * (static_cast<std::size_t>(v) * w + static_cast<std::size_t>(u));
-        pt.r = rgb[i];
-        pt.g = rgb[i + 1];
-        pt.b = rgb[i + 2];
-      }
-      pt.valid = 1;
-      ++s.kept;
-      if (!out.push_back(pt)) ++s.dropped;
     }
   }
   if (stats != nullptr) *stats = s;

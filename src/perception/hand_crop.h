@@ -9,7 +9,7 @@
 /// is at least border_px from the image edge, none of its 8 neighbours is missing (the rim of a
 /// projector shadow or dropout), and no neighbour differs from it in depth by more than
 /// veil_jump(z) = max(veil_abs, veil_rel·z) (mixed "veil" pixels at depth discontinuities).
-/// Memory: none beyond the caller's output vector.
+/// Memory: none beyond the caller's output vector (2 KiB of stack for the neighbourhood test).
 
 #include <cstdint>
 #include <span>
