@@ -38,9 +38,10 @@ Status RadiusSearch::Init(Arena& arena, std::size_t max_points) {
   return Status::Ok();
 }
 
-Status RadiusSearch::Build(std::span<const Point> points, float cell) {
+Status RadiusSearch::Build(std::span<const Point> points, float cell, std::uint8_t only) {
   points_ = {};
   n_indexed_ = 0;
+  dense_ = false;
   if (!initialized_) return FailedPrecondition("RadiusSearch: Build before Init");
   if (!std::isfinite(cell) || cell <= 0.0f) {
     return InvalidArgument("RadiusSearch: cell must be finite and > 0, got %g",
@@ -52,17 +53,12 @@ Status RadiusSearch::Build(std::span<const Point> points, float cell) {
   }
   inv_cell_ = 1.0 / static_cast<double>(cell);
   cell_ = cell;
+  const double inv_cell = inv_cell_;
+  auto cell_of = [inv_cell](float v) {
+    return static_cast<std::int32_t>(std::floor(static_cast<double>(v) * inv_cell));
+  };
 
-  // The bucket table in use is sized for this cloud (>= 2 buckets per point, power of two),
-  // so Build costs O(points), not O(capacity).
-  std::size_t table = 16;
-  while (table < 2 * points.size()) table <<= 1;
-  table = std::min(table, start_.size() - 1);
-  mask_ = static_cast<std::uint32_t>(table - 1);
-  const std::span<std::uint32_t> start = start_.first(table + 1);
-
-  // Pass 1: cell of every point, bucket counts in start[b + 1], occupied cell box.
-  for (std::uint32_t& s : start) s = 0;
+  // Pass 1: which points are indexed (hash_[i] != kNotIndexed), the occupied cell box.
   std::int32_t cmin[3] = {std::numeric_limits<std::int32_t>::max(),
                           std::numeric_limits<std::int32_t>::max(),
                           std::numeric_limits<std::int32_t>::max()};
@@ -71,47 +67,85 @@ Status RadiusSearch::Build(std::span<const Point> points, float cell) {
                           std::numeric_limits<std::int32_t>::min()};
   std::size_t n = 0;
   for (std::size_t i = 0; i < points.size(); ++i) {
-    if (!Indexable(points[i])) {
+    if (!Indexable(points[i]) || (only != 0 && points[i].valid != only)) {
       hash_[i] = kNotIndexed;
       continue;
     }
-    std::int32_t c[3];
     for (int a = 0; a < 3; ++a) {
-      const double v = std::floor(static_cast<double>(points[i].p(a)) * inv_cell_);
+      const double v = std::floor(static_cast<double>(points[i].p(a)) * inv_cell);
       if (!(std::abs(v) < kMaxCell)) {
         return InvalidArgument("RadiusSearch: point %zu at %g m is beyond 2^30 cells of %g m", i,
                                static_cast<double>(points[i].p(a)), static_cast<double>(cell));
       }
-      c[a] = static_cast<std::int32_t>(v);
-      cmin[a] = c[a] < cmin[a] ? c[a] : cmin[a];
-      cmax[a] = c[a] > cmax[a] ? c[a] : cmax[a];
+      const auto c = static_cast<std::int32_t>(v);
+      cmin[a] = c < cmin[a] ? c : cmin[a];
+      cmax[a] = c > cmax[a] ? c : cmax[a];
     }
-    const std::uint32_t b = Bucket(c[0], c[1], c[2]);
+    hash_[i] = 0;
+    ++n;
+  }
+
+  // Dense numbering when the occupied box is small enough (see the class comment), else the
+  // bucket table in use, sized for this cloud (>= 2 buckets per point, power of two). Either
+  // way Build costs O(points), not O(capacity).
+  const std::size_t capacity = start_.size() - 1;
+  std::size_t table = 0;
+  if (n > 0) {
+    const auto nx = static_cast<std::uint64_t>(static_cast<std::int64_t>(cmax[0]) - cmin[0] + 1);
+    const auto ny = static_cast<std::uint64_t>(static_cast<std::int64_t>(cmax[1]) - cmin[1] + 1);
+    const auto nz = static_cast<std::uint64_t>(static_cast<std::int64_t>(cmax[2]) - cmin[2] + 1);
+    const std::uint64_t limit = std::min<std::uint64_t>(capacity, kDenseCellsPerPoint * n + kDenseMinCells);
+    if (nx <= limit && ny <= limit / nx && nz <= limit / (nx * ny)) {
+      dense_ = true;
+      table = static_cast<std::size_t>(nx * ny * nz);
+      nx_ = static_cast<std::uint32_t>(nx);
+      nxy_ = static_cast<std::uint32_t>(nx * ny);
+    }
+  }
+  if (!dense_) {
+    table = 16;
+    while (table < 2 * n) table <<= 1;
+    table = std::min(table, capacity);
+    mask_ = static_cast<std::uint32_t>(table - 1);
+  }
+  const std::span<std::uint32_t> start = start_.first(table + 1);
+  for (int a = 0; a < 3; ++a) {
+    cmin_[a] = cmin[a];
+    cmax_[a] = cmax[a];
+  }
+
+  // Pass 2: the cell number / bucket of every indexed point, counts in start[b + 1].
+  std::fill(start.begin(), start.end(), 0u);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (hash_[i] == kNotIndexed) continue;
+    const Eigen::Vector3f& p = points[i].p;
+    const std::int32_t cx = cell_of(p.x()), cy = cell_of(p.y()), cz = cell_of(p.z());
+    const std::uint32_t b =
+        dense_ ? static_cast<std::uint32_t>(cz - cmin[2]) * nxy_ +
+                     static_cast<std::uint32_t>(cy - cmin[1]) * nx_ + static_cast<std::uint32_t>(cx - cmin[0])
+               : Bucket(cx, cy, cz);
     hash_[i] = b;
     ++start[b + 1];
-    ++n;
   }
   for (std::size_t b = 1; b < start.size(); ++b) start[b] += start[b - 1];
 
-  // Pass 2: scatter, using start_[b] as the write cursor of bucket b (it ends at the begin of
+  // Pass 3: scatter, using start[b] as the write cursor of bucket b (it ends at the begin of
   // bucket b + 1), then shift the offsets back by one bucket.
   for (std::size_t i = 0; i < points.size(); ++i) {
     const std::uint32_t b = hash_[i];
     if (b == kNotIndexed) continue;
     Slot& s = slots_[start[b]++];
-    s.cx = static_cast<std::int32_t>(std::floor(static_cast<double>(points[i].p.x()) * inv_cell_));
-    s.cy = static_cast<std::int32_t>(std::floor(static_cast<double>(points[i].p.y()) * inv_cell_));
-    s.cz = static_cast<std::int32_t>(std::floor(static_cast<double>(points[i].p.z()) * inv_cell_));
+    if (!dense_) {
+      s.cx = cell_of(points[i].p.x());
+      s.cy = cell_of(points[i].p.y());
+      s.cz = cell_of(points[i].p.z());
+    }
     s.index = static_cast<std::uint32_t>(i);
     s.p = points[i].p;
   }
   for (std::size_t b = start.size() - 1; b > 0; --b) start[b] = start[b - 1];
   start[0] = 0;
 
-  for (int a = 0; a < 3; ++a) {
-    cmin_[a] = cmin[a];
-    cmax_[a] = cmax[a];
-  }
   points_ = points;
   n_indexed_ = n;
   return Status::Ok();

@@ -3,6 +3,8 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <random>
 #include <utility>
 #include <vector>
@@ -109,6 +111,79 @@ TEST_CASE("RadiusSearch with a tiny table: colliding cells are each visited once
     for (float r : {0.005f, 0.02f, 0.04f, 0.2f}) {
       CHECK(Query(idx.search, q, r) == BruteForce(cloud, q, r));
     }
+  }
+}
+
+// Neighbours in the documented order: by cell (z, y, x outer to inner), then by index.
+Hits InCellOrder(const std::vector<gw::Point>& pts, const Eigen::Vector3f& q, float r, float cell) {
+  Hits hits = BruteForce(pts, q, r);
+  auto key = [&](std::uint32_t i) {
+    std::array<std::int64_t, 4> k{};
+    for (int a = 0; a < 3; ++a) {
+      k[2 - a] = static_cast<std::int64_t>(std::floor(static_cast<double>(pts[i].p(a)) / static_cast<double>(cell)));
+    }
+    k[3] = i;
+    return k;
+  };
+  std::sort(hits.begin(), hits.end(), [&](const auto& x, const auto& y) { return key(x.first) < key(y.first); });
+  return hits;
+}
+
+Hits Unsorted(const gw::RadiusSearch& s, const Eigen::Vector3f& q, float r) {
+  Hits hits;
+  s.ForEachNeighbor(q, r, [&](std::uint32_t i, float d2) { hits.push_back({i, d2}); });
+  return hits;
+}
+
+TEST_CASE("RadiusSearch: dense and hashed cell numbering report the same points in the same order") {
+  std::mt19937 rng(21);
+  std::vector<gw::Point> cloud = RandomCloud(rng, 3000, 0.08f);
+  const float cell = 0.006f;
+  Index idx(12000);  // a table of 32768 cells
+  REQUIRE(idx.search.Build(cloud, cell).ok());
+  CHECK(idx.search.dense());  // 28^3 cells for 2700 points
+  // The same cloud plus two far points: the occupied box has ~10^9 cells, so they are hashed.
+  std::vector<gw::Point> wide = cloud;
+  wide.push_back(cloud[0]);
+  wide.back().p = Eigen::Vector3f(-3.0f, -3.0f, 0.5f);
+  wide.push_back(cloud[0]);
+  wide.back().p = Eigen::Vector3f(3.0f, 3.0f, 4.0f);
+  Index hashed(4000);
+  REQUIRE(hashed.search.Build(wide, cell).ok());
+  CHECK(!hashed.search.dense());
+  std::size_t total = 0;
+  for (int k = 0; k < 200; ++k) {
+    const Eigen::Vector3f q = cloud[static_cast<std::size_t>(k * 13) % cloud.size()].p;
+    if (!q.allFinite()) continue;
+    for (float r : {0.003f, 0.006f, 0.011f, 0.025f}) {
+      const Hits want = InCellOrder(cloud, q, r, cell);
+      CHECK(Unsorted(idx.search, q, r) == want);
+      CHECK(Unsorted(hashed.search, q, r) == want);
+      total += want.size();
+    }
+  }
+  CHECK(total > 5000);
+}
+
+TEST_CASE("RadiusSearch: Build(..., only) indexes the points with that valid value only") {
+  std::mt19937 rng(4);
+  std::vector<gw::Point> cloud = RandomCloud(rng, 2000, 0.05f);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (cloud[i].valid != 0 && i % 3 == 0) cloud[i].valid = 2;  // e.g. the hand's points
+  }
+  std::vector<gw::Point> ones = cloud;
+  for (gw::Point& p : ones) {
+    if (p.valid != 1) p.valid = 0;
+  }
+  Index idx(2000);
+  REQUIRE(idx.search.Build(cloud, 0.005f, 1).ok());
+  std::size_t n_ones = 0;
+  for (const gw::Point& p : ones) n_ones += p.valid == 1;
+  CHECK(idx.search.indexed() == n_ones);
+  CHECK(idx.search.size() == cloud.size());
+  for (int k = 0; k < 100; ++k) {
+    const Eigen::Vector3f q = cloud[static_cast<std::size_t>(k * 17)].p;
+    CHECK(Unsorted(idx.search, q, 0.008f) == InCellOrder(ones, q, 0.008f, 0.005f));
   }
 }
 

@@ -36,7 +36,8 @@ Status EuclideanSegmenter::Segment(std::span<const Point> scene, const Segmentat
     return ResourceExhausted("segmenter: %zu points, capacity %zu", scene.size(), label_.size());
   }
   GW_RETURN_IF_ERROR(ValidateSegmenterConfig(cfg_));
-  GW_RETURN_IF_ERROR(index_.Build(scene, cfg_.tolerance));
+  // Only object candidates are ever linked: the hand's points need not be in the index.
+  GW_RETURN_IF_ERROR(index_.Build(scene, cfg_.tolerance, kPointValid));
   const std::size_t n = scene.size();
 
   // 1. Euclidean clusters of the object candidates (hand points excluded).
