@@ -1,6 +1,7 @@
 #include "geometry/voxel_grid.h"
 
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -32,17 +33,39 @@ Status VoxelGrid::Init(Arena& arena, std::size_t max_points) {
   return Status::Ok();
 }
 
-std::span<VoxelGrid::Entry> VoxelGrid::RadixSort(std::size_t n) {
-  // One pass over the data builds all eight byte histograms (8 KiB on the stack).
-  std::array<std::array<std::uint32_t, 256>, 8> hist{};
+namespace {
+
+// Byte histograms of the low `P` bytes of every key, one pass over the entries.
+template <int P>
+void Histograms(const VoxelGrid::Entry* e, std::size_t n, std::array<std::array<std::uint32_t, 256>, 8>& hist) {
   for (std::size_t i = 0; i < n; ++i) {
-    const std::uint64_t k = entries_[i].key;
-    for (int b = 0; b < 8; ++b) ++hist[b][(k >> (8 * b)) & 0xFFu];
+    const std::uint64_t k = e[i].key;
+    for (int b = 0; b < P; ++b) ++hist[static_cast<std::size_t>(b)][(k >> (8 * b)) & 0xFFu];
+  }
+}
+
+}  // namespace
+
+std::span<VoxelGrid::Entry> VoxelGrid::RadixSort(std::size_t n, int key_bits) {
+  // Only the bytes that hold key bits are sorted on; one pass over the data builds their
+  // histograms (8 KiB on the stack).
+  const int passes = (key_bits + 7) / 8;
+  std::array<std::array<std::uint32_t, 256>, 8> hist{};
+  switch (passes) {
+    case 0: break;
+    case 1: Histograms<1>(entries_.data(), n, hist); break;
+    case 2: Histograms<2>(entries_.data(), n, hist); break;
+    case 3: Histograms<3>(entries_.data(), n, hist); break;
+    case 4: Histograms<4>(entries_.data(), n, hist); break;
+    case 5: Histograms<5>(entries_.data(), n, hist); break;
+    case 6: Histograms<6>(entries_.data(), n, hist); break;
+    case 7: Histograms<7>(entries_.data(), n, hist); break;
+    default: Histograms<8>(entries_.data(), n, hist); break;
   }
   Entry* src = entries_.data();
   Entry* dst = scratch_.data();
-  for (int b = 0; b < 8; ++b) {
-    auto& h = hist[b];
+  for (int b = 0; b < passes; ++b) {
+    auto& h = hist[static_cast<std::size_t>(b)];
     // A byte equal for all keys leaves the order unchanged: skip the pass.
     bool trivial = false;
     for (std::uint32_t c : h) trivial = trivial || c == n;
@@ -78,10 +101,9 @@ Status VoxelGrid::Filter(std::span<const Point> in, float leaf, Vector<Point>& o
     return InvalidArgument("VoxelGrid: %zu input points do not fit 32-bit indices", in.size());
   }
 
-  // Bounding box of the first max_points usable points; `used_end` is where they stop in `in`.
+  // Bounding box of the first max_points usable points, whose indices go to entries_.
   std::size_t n = 0;
   std::size_t excess = 0;
-  std::size_t used_end = 0;
   Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::infinity());
   Eigen::Vector3f hi = -lo;
   for (std::size_t i = 0; i < in.size(); ++i) {
@@ -92,8 +114,8 @@ Status VoxelGrid::Filter(std::span<const Point> in, float leaf, Vector<Point>& o
     }
     lo = lo.cwiseMin(in[i].p);
     hi = hi.cwiseMax(in[i].p);
+    entries_[n].index = static_cast<std::uint32_t>(i);
     ++n;
-    used_end = i + 1;
   }
   if (n == 0) {
     dropped_ = excess;
@@ -104,6 +126,7 @@ Status VoxelGrid::Filter(std::span<const Point> in, float leaf, Vector<Point>& o
   }
 
   const double dleaf = static_cast<double>(leaf);
+  int bits[3];
   for (int a = 0; a < 3; ++a) {
     const double cells =
         std::floor((static_cast<double>(hi(a)) - static_cast<double>(lo(a))) / dleaf);
@@ -112,22 +135,24 @@ Status VoxelGrid::Filter(std::span<const Point> in, float leaf, Vector<Point>& o
           "VoxelGrid: extent/leaf > 2^21 on axis %d (extent %g m, leaf %g m): leaf too small", a,
           static_cast<double>(hi(a) - lo(a)), dleaf);
     }
+    // Rounding is monotonic, so no point's voxel index exceeds `cells`: this many bits hold it.
+    bits[a] = static_cast<int>(std::bit_width(static_cast<std::uint64_t>(cells)));
   }
 
+  // Key = ix, iy, iz side by side in just the bits they need: the same order as the 21-bit
+  // fields of the class comment, in fewer radix passes.
+  const int shift_y = bits[2], shift_x = bits[1] + bits[2];
   const double lx = lo.x(), ly = lo.y(), lz = lo.z();
-  std::size_t m = 0;
-  for (std::size_t i = 0; i < used_end; ++i) {
-    const Point& p = in[i];
-    if (!Usable(p)) continue;
+  for (std::size_t m = 0; m < n; ++m) {
+    const Point& p = in[entries_[m].index];
     const auto ix = static_cast<std::uint64_t>(std::floor((double{p.p.x()} - lx) / dleaf));
     const auto iy = static_cast<std::uint64_t>(std::floor((double{p.p.y()} - ly) / dleaf));
     const auto iz = static_cast<std::uint64_t>(std::floor((double{p.p.z()} - lz) / dleaf));
-    entries_[m].key = (ix << (2 * kBitsPerAxis)) | (iy << kBitsPerAxis) | iz;
-    entries_[m].index = static_cast<std::uint32_t>(i);
-    ++m;
+    entries_[m].key = (ix << shift_x) | (iy << shift_y) | iz;
   }
+  const std::size_t m = n;
 
-  const std::span<Entry> sorted = RadixSort(m);
+  const std::span<Entry> sorted = RadixSort(m, shift_x + bits[0]);
   std::size_t lost = 0;  // points in voxels that did not fit `out`
   std::size_t i = 0;
   while (i < m) {

@@ -16,8 +16,9 @@ namespace gw {
 /// Averages points per cubic voxel (centroid and mean colour).
 ///
 /// Voxel of a point: i = floor((x - min_x) / leaf) per axis, computed in double, where min is the
-/// min corner of the bounding box of the points used. Key = ix << 42 | iy << 21 | iz (21 bits per
-/// axis, 64-bit), so output order (ascending key) is lexicographic (ix, iy, iz).
+/// min corner of the bounding box of the points used. Output order is ascending key =
+/// lexicographic (ix, iy, iz): the key packs them side by side, each in as many bits as the
+/// bounding box needs (at most 21 per axis), so the radix sort makes one pass per key byte.
 /// Centroid = float(sum in double / n), summed in input order; colour = round-half-up mean of
 /// each channel. Points with valid == 0 or a non-finite coordinate are ignored.
 /// Memory: Init carves 2 * 16 * max_points bytes (key/index pairs + radix-sort scratch).
@@ -56,8 +57,8 @@ class VoxelGrid {
   };
 
  private:
-  // Sorts entries_[0, n) by key (stable); returns the array holding the result.
-  std::span<Entry> RadixSort(std::size_t n);
+  // Sorts entries_[0, n) by key (stable; keys < 2^key_bits); returns the array holding the result.
+  std::span<Entry> RadixSort(std::size_t n, int key_bits);
 
   std::span<Entry> entries_;
   std::span<Entry> scratch_;

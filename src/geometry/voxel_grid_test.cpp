@@ -177,6 +177,31 @@ TEST_CASE("VoxelGrid matches a std::map reference on random clouds") {
   }
 }
 
+TEST_CASE("VoxelGrid matches the reference when the axes need very different key widths") {
+  // Keys pack ix, iy, iz in as many bits as each axis needs: flat, thin and lopsided clouds give
+  // widths of 0..21 bits per axis and key lengths that do not end on a byte.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  const Eigen::Vector3f extents[] = {{0.3f, 0.3f, 0.0f},   {0.0f, 0.0f, 0.5f},  {1.0f, 0.001f, 0.05f},
+                                     {0.002f, 0.7f, 0.2f}, {1000.0f, 0.0f, 0.0f}, {0.0f, 0.0f, 0.0f}};
+  const float leaves[] = {0.003f, 0.0005f, 0.002f, 0.001f, 0.0005f, 0.01f};
+  for (int c = 0; c < 6; ++c) {
+    CAPTURE(c);
+    std::vector<gw::Point> in(4000);
+    for (gw::Point& p : in) {
+      p.p = Eigen::Vector3f(u(rng) * extents[c].x() - 0.2f, u(rng) * extents[c].y() + 0.1f, u(rng) * extents[c].z() + 1.0f);
+      p.r = static_cast<std::uint8_t>(rng());
+      p.valid = 1;
+    }
+    Grid g(in.size());
+    std::vector<gw::Point> storage(in.size());
+    gw::SpanVector<gw::Point> out(storage);
+    REQUIRE(g.grid.Filter(in, leaves[c], out).ok());
+    const auto ref = Reference(in, leaves[c], in.size());
+    CheckSame(out, ref, ref.size());
+  }
+}
+
 TEST_CASE("VoxelGrid capacity: excess inputs and a full output are reported") {
   std::mt19937 rng(3);
   std::vector<gw::Point> in = RandomCloud(rng, 3000, 0.2f, 0.3f);
