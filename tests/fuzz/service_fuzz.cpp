@@ -16,9 +16,10 @@ void Check(bool ok) {
   if (!ok) __builtin_trap();
 }
 
-gw::Status PersistOk(const gw::PipelineConfig&, void*) { return gw::Status::Ok(); }
+gw::Status PersistOk(const gw::PipelineConfig&, const gw::RunSettings&, void*) { return gw::Status::Ok(); }
 
 gw::PipelineConfig g_config;
+gw::RunSettings g_settings;
 ServiceHandler g_handler;
 ServiceRequest g_request;
 ServiceResponse g_response;
@@ -30,7 +31,8 @@ std::uint8_t g_bytes[kMaxResponseBytes];
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return 0;
   g_config = gw::PipelineConfig{};
-  Check(g_handler.Init(g_config, &PersistOk, nullptr).ok());
+  g_settings = gw::RunSettings{};
+  Check(g_handler.Init(g_config, g_settings, &PersistOk, nullptr).ok());
   g_handler.set_state(static_cast<gw::can::ModuleState>(data[0] % 5));
   const gw::Status s = DecodeRequest(std::span<const std::uint8_t>(data + 1, size - 1), g_request);
   if (!s.ok()) {
@@ -48,6 +50,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     Check(g_handler.state() == gw::can::ModuleState::kMaintenance);
   }
   Check(gw::ValidatePipelineConfig(g_config).ok());
+  Check(gw::ValidateRunSettings(g_settings).ok());
   const gw::Result<std::size_t> n = EncodeResponse(g_response, g_bytes);
   Check(n.ok() && *n <= kMaxResponseBytes);
   Check(DecodeResponse(std::span<const std::uint8_t>(g_bytes, *n), g_decoded).ok());
