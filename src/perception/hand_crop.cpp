@@ -1,7 +1,9 @@
 #include "perception/hand_crop.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstring>
 
 namespace gw {
 
@@ -19,14 +21,85 @@ void NeighbourhoodMinMax(const std::uint16_t* top, int w, int n, std::uint16_t* 
   const std::uint16_t* a = top - 1;
   const std::uint16_t* b = a + w;
   const std::uint16_t* c = b + w;
+  // Values, not std::min's references: GCC would select addresses and not vectorise.
+  auto min = [](std::uint16_t x, std::uint16_t y) { return x < y ? x : y; };
+  auto max = [](std::uint16_t x, std::uint16_t y) { return x < y ? y : x; };
   for (int i = 0; i < n + 2; ++i) {
-    col_lo[i] = std::min(a[i], std::min(b[i], c[i]));
-    col_hi[i] = std::max(a[i], std::max(b[i], c[i]));
+    const std::uint16_t x = a[i], y = b[i], z = c[i];
+    col_lo[i] = min(x, min(y, z));
+    col_hi[i] = max(x, max(y, z));
   }
   for (int i = 0; i < n; ++i) {
-    lo[i] = std::min(col_lo[i], std::min(col_lo[i + 1], col_lo[i + 2]));
-    hi[i] = std::max(col_hi[i], std::max(col_hi[i + 1], col_hi[i + 2]));
+    const std::uint16_t x = col_lo[i], y = col_lo[i + 1], z = col_lo[i + 2];
+    const std::uint16_t xh = col_hi[i], yh = col_hi[i + 1], zh = col_hi[i + 2];
+    lo[i] = min(x, min(y, z));
+    hi[i] = max(xh, max(yh, zh));
   }
+}
+
+// Pixel classes of the first pass over a chunk. kExact: the exact per-pixel test decides (a
+// reading inside the sphere or near its surface, not surely below the cut plane).
+constexpr std::uint8_t kExact = 0, kNoReading = 1, kOutside = 2, kBelow = 3;
+// The scan for kExact pixels reads 8 classes as one little-endian word (lowest address = lowest byte).
+static_assert(std::endian::native == std::endian::little);
+
+// What the first pass needs to know about the frame (see ClassifyChunk).
+struct ChunkTest {
+  int raw_lo, raw_hi;         // readings in [raw_lo, raw_hi]
+  float inv_scale, cx, ifx;   // z = raw * inv_scale, x = (u - cx) * z * ifx
+  float vc_row, ify;          // y = vc_row * z * ify
+  Eigen::Vector3f centre;
+  float outside_d2, inside_d2;  // |p - centre|^2 above: surely outside; below: surely inside
+  bool cut;
+  Eigen::Vector3f normal;
+  float d, offset, norm1, abs_d;  // norm1 = |n_x| + |n_y| + |n_z|
+};
+
+struct ChunkCounts {
+  std::uint32_t no_reading = 0, outside = 0, below = 0;
+};
+
+// Classes of the pixels u = c0 .. c0 + n - 1 of `row` into cls[0, n), in one branch-free pass the
+// compiler vectorises. The reading test is the exact one (integers). The point p is computed as
+// the exact test computes it (products only, so the same bits however the compiler contracts);
+// |p - c|^2 and n.p + d are evaluated here in whatever order the vector code uses, and only
+// decide a pixel when they are on one side of the exact test's threshold with a margin far
+// above any evaluation's rounding error (those are within ~10 ulp of |c|^2 + r^2, resp. of
+// |n|_1 (|x| + |y| + z) + |d|; the margins are 1e-4 of that). The rest are kExact.
+ChunkCounts ClassifyChunk(const std::uint16_t* row, int c0, int n, const ChunkTest& t, std::uint8_t* cls) {
+  // Locals, not loads through `t`: the class stores (bytes) may alias anything.
+  const int raw_lo = t.raw_lo;
+  const auto raw_range = static_cast<unsigned>(t.raw_hi - t.raw_lo);
+  const float inv_scale = t.inv_scale, cx = t.cx, ifx = t.ifx, vy = t.vc_row, ify = t.ify;
+  const float ccx = t.centre.x(), ccy = t.centre.y(), ccz = t.centre.z();
+  const float outside_d2 = t.outside_d2, inside_d2 = t.inside_d2;
+  const float nx = t.normal.x(), ny = t.normal.y(), nz = t.normal.z(), d = t.d;
+  const float offset = t.offset, norm1 = t.norm1, abs_d = t.abs_d;
+  const int cut = t.cut ? 1 : 0;
+  int no_reading = 0, outside = 0, below = 0;
+  for (int i = 0; i < n; ++i) {
+    const int iraw = row[c0 + i];
+    const float z = static_cast<float>(iraw) * inv_scale;
+    const float x = (static_cast<float>(c0 + i) - cx) * z * ifx;
+    const float y = vy * z * ify;
+    const float dx = x - ccx, dy = y - ccy, dz = z - ccz;
+    const float d2 = dx * dx + dy * dy + dz * dz;
+    const float plane = nx * x + ny * y + nz * z + d;
+    const float mag = norm1 * (std::fabs(x) + std::fabs(y) + z) + abs_d;
+    const int r = static_cast<unsigned>(iraw - raw_lo) <= raw_range ? 1 : 0;
+    const int o = r & (d2 > outside_d2 ? 1 : 0);
+    const int b = r & (1 - o) & cut & (d2 < inside_d2 ? 1 : 0) & (plane <= offset - 1e-4f * mag ? 1 : 0);
+    // kNoReading 1, kOutside 2, kBelow 3, else kExact 0.
+    cls[i] = static_cast<std::uint8_t>((1 - r) + 2 * o + 3 * b);
+    no_reading += 1 - r;
+    outside += o;
+    below += b;
+  }
+  ChunkCounts counts;
+  counts.no_reading = static_cast<std::uint32_t>(no_reading);
+  counts.outside = static_cast<std::uint32_t>(outside);
+  counts.below = static_cast<std::uint32_t>(below);
+  return counts;
 }
 
 }  // namespace
@@ -124,6 +197,24 @@ Status ExtractHandCrop(std::span<const std::uint16_t> depth, std::span<const std
   // K = |c|² − r² > 0 (camera outside the sphere) the ray meets it iff (d·c)² >= |d|² K, a
   // quadratic A x² + B x + C >= 0 in x = (u − cx)/fx. It skips ~3/4 of the bounding rectangle.
   const float K = c.squaredNorm() - r2;
+  ChunkTest test;
+  test.raw_lo = raw_lo;
+  test.raw_hi = raw_hi;
+  test.inv_scale = inv_scale;
+  test.cx = k.cx;
+  test.ifx = ifx;
+  test.vc_row = 0.0f;
+  test.ify = ify;
+  test.centre = c;
+  const float band = 1e-4f * (r2 + c.squaredNorm());
+  test.outside_d2 = r2 + band;
+  test.inside_d2 = r2 - band;
+  test.cut = cut != nullptr;
+  test.normal = test.cut ? cut->plane.normal : Eigen::Vector3f::Zero();
+  test.d = test.cut ? cut->plane.d : 0.0f;
+  test.offset = test.cut ? cut->offset : 0.0f;
+  test.norm1 = test.normal.cwiseAbs().sum();
+  test.abs_d = std::fabs(test.d);
   for (int v = iv0; v <= iv1; ++v) {
     const std::uint16_t* row = d0 + static_cast<std::size_t>(v) * w;
     int ua = iu0, ub = iu1;
@@ -149,58 +240,73 @@ Status ExtractHandCrop(std::span<const std::uint16_t> depth, std::span<const std
       s.outside += static_cast<std::uint32_t>((ua - iu0) + (iu1 - ub));
     }
     const float vc = static_cast<float>(v) - k.cy;
+    test.vc_row = vc;
     const bool rows_inside = v > 0 && v < h - 1;
     for (int c0 = ua; c0 <= ub; c0 += kChunk) {
       const int c1 = std::min(ub, c0 + kChunk - 1);
+      const int len = c1 - c0 + 1;
+      // First pass: most pixels (no reading, far outside the sphere, the tracked table) are
+      // decided and counted here; the others go through the exact test below.
+      std::uint8_t cls[kChunk + 8];
+      const ChunkCounts counts = ClassifyChunk(row, c0, len, test, cls);
+      s.no_reading += counts.no_reading;
+      s.outside += counts.outside;
+      s.below_plane += counts.below;
+      std::memset(cls + len, kNoReading, 8);  // a tail the word scan skips
       // Interior chunk: the 3x3 minimum and maximum around each pixel, in two passes the
       // compiler vectorises. A reading is never 0 and never differs from itself, so the centre
       // may be included: some neighbour is 0 or more than jump away iff lo == 0,
       // hi - raw > jump or raw - lo > jump.
       const bool fast = rows_inside && c0 > 0 && c1 < w - 1;
       std::uint16_t lo3[kChunk], hi3[kChunk];
-      if (fast) NeighbourhoodMinMax(row - w + c0, w, c1 - c0 + 1, lo3, hi3);
-      for (int u = c0; u <= c1; ++u) {
-        const int iraw = row[u];
-        if (static_cast<unsigned>(iraw - raw_lo) > static_cast<unsigned>(raw_hi - raw_lo)) {
-          ++s.no_reading;
-          continue;
+      if (fast) NeighbourhoodMinMax(row - w + c0, w, len, lo3, hi3);
+      for (int i0 = 0; i0 < len; i0 += 8) {
+        // The kExact (zero) bytes of the next 8 classes, as the top bit of each byte.
+        std::uint64_t word;
+        std::memcpy(&word, cls + i0, 8);
+        std::uint64_t exact = ~(((word & 0x7F7F7F7F7F7F7F7Full) + 0x7F7F7F7F7F7F7F7Full) | word) & 0x8080808080808080ull;
+        while (exact != 0) {
+          const int i = i0 + std::countr_zero(exact) / 8;
+          exact &= exact - 1;
+          const int u = c0 + i;
+          const int iraw = row[u];
+          const float raw = static_cast<float>(iraw);
+          const float z = raw * inv_scale;
+          const Eigen::Vector3f p((static_cast<float>(u) - k.cx) * z * ifx, vc * z * ify, z);
+          if ((p - c).squaredNorm() > r2) {
+            ++s.outside;
+            continue;
+          }
+          if (cut != nullptr && cut->plane.normal.dot(p) + cut->plane.d <= cut->offset) {
+            ++s.below_plane;
+            continue;
+          }
+          // jump_raw >= 0 (veil_abs > 0, depth_scale > 0); no difference of readings exceeds 65535.
+          const float jump_raw = std::max(cfg.veil_abs, cfg.veil_rel * z) * depth_scale;
+          const int jump = jump_raw < 65536.0f ? static_cast<int>(jump_raw) : 65536;
+          bool edge;
+          if (fast) {
+            const int lo = lo3[i], hi = hi3[i];
+            edge = lo == 0 || hi - iraw > jump || iraw - lo > jump;
+          } else {
+            edge = is_edge(u, v, iraw, jump);
+          }
+          if (edge) {
+            ++s.edge;
+            continue;
+          }
+          Point pt;
+          pt.p = p;
+          if (!rgb.empty()) {
+            const std::size_t j = 3 * (static_cast<std::size_t>(v) * w + static_cast<std::size_t>(u));
+            pt.r = rgb[j];
+            pt.g = rgb[j + 1];
+            pt.b = rgb[j + 2];
+          }
+          pt.valid = 1;
+          ++s.kept;
+          if (!out.push_back(pt)) ++s.dropped;
         }
-        const float raw = static_cast<float>(iraw);
-        const float z = raw * inv_scale;
-        const Eigen::Vector3f p((static_cast<float>(u) - k.cx) * z * ifx, vc * z * ify, z);
-        if ((p - c).squaredNorm() > r2) {
-          ++s.outside;
-          continue;
-        }
-        if (cut != nullptr && cut->plane.normal.dot(p) + cut->plane.d <= cut->offset) {
-          ++s.below_plane;
-          continue;
-        }
-        // jump_raw >= 0 (veil_abs > 0, depth_scale > 0); no difference of readings exceeds 65535.
-        const float jump_raw = std::max(cfg.veil_abs, cfg.veil_rel * z) * depth_scale;
-        const int jump = jump_raw < 65536.0f ? static_cast<int>(jump_raw) : 65536;
-        bool edge;
-        if (fast) {
-          const int lo = lo3[u - c0], hi = hi3[u - c0];
-          edge = lo == 0 || hi - iraw > jump || iraw - lo > jump;
-        } else {
-          edge = is_edge(u, v, iraw, jump);
-        }
-        if (edge) {
-          ++s.edge;
-          continue;
-        }
-        Point pt;
-        pt.p = p;
-        if (!rgb.empty()) {
-          const std::size_t i = 3 * (static_cast<std::size_t>(v) * w + static_cast<std::size_t>(u));
-          pt.r = rgb[i];
-          pt.g = rgb[i + 1];
-          pt.b = rgb[i + 2];
-        }
-        pt.valid = 1;
-        ++s.kept;
-        if (!out.push_back(pt)) ++s.dropped;
       }
     }
   }
