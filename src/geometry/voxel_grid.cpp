@@ -1,5 +1,6 @@
 #include "geometry/voxel_grid.h"
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cmath>
@@ -104,19 +105,30 @@ Status VoxelGrid::Filter(std::span<const Point> in, float leaf, Vector<Point>& o
   // Bounding box of the first max_points usable points, whose indices go to entries_.
   std::size_t n = 0;
   std::size_t excess = 0;
-  Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::infinity());
-  Eigen::Vector3f hi = -lo;
+  // The box in scalars: as Eigen vectors it lived on the stack (one load and store per
+  // coordinate and point). Coordinates are finite, so only a +0/-0 choice could differ, and the
+  // keys and cell counts do not see it.
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  float lo_x = kInf, lo_y = kInf, lo_z = kInf, hi_x = -kInf, hi_y = -kInf, hi_z = -kInf;
+  Entry* const entries = entries_.data();
+  const std::size_t cap = max_points_;
   for (std::size_t i = 0; i < in.size(); ++i) {
     if (!Usable(in[i])) continue;
-    if (n == max_points_) {
+    if (n == cap) {
       ++excess;
       continue;
     }
-    lo = lo.cwiseMin(in[i].p);
-    hi = hi.cwiseMax(in[i].p);
-    entries_[n].index = static_cast<std::uint32_t>(i);
+    const float x = in[i].p.x(), y = in[i].p.y(), z = in[i].p.z();
+    lo_x = x < lo_x ? x : lo_x;
+    lo_y = y < lo_y ? y : lo_y;
+    lo_z = z < lo_z ? z : lo_z;
+    hi_x = x > hi_x ? x : hi_x;
+    hi_y = y > hi_y ? y : hi_y;
+    hi_z = z > hi_z ? z : hi_z;
+    entries[n].index = static_cast<std::uint32_t>(i);
     ++n;
   }
+  const Eigen::Vector3f lo(lo_x, lo_y, lo_z), hi(hi_x, hi_y, hi_z);
   if (n == 0) {
     dropped_ = excess;
     if (excess != 0) {
