@@ -37,10 +37,12 @@ void NeighbourhoodMinMax(const std::uint16_t* top, int w, int n, std::uint16_t* 
   }
 }
 
-// Pixel classes of the first pass over a chunk. kExact: the exact per-pixel test decides (a
-// reading inside the sphere or near its surface, not surely below the cut plane).
-constexpr std::uint8_t kExact = 0, kNoReading = 1, kOutside = 2, kBelow = 3;
-// The scan for kExact pixels reads 8 classes as one little-endian word (lowest address = lowest byte).
+// Pixel classes of the first pass over a chunk. The top bit marks the pixels that go on to the
+// per-pixel tests: kExact (the exact sphere and cut tests decide: near the sphere's surface or
+// the plane) and kInside (surely inside the sphere and surely not below the cut: only the
+// veil test is left).
+constexpr std::uint8_t kNoReading = 1, kOutside = 2, kBelow = 3, kExact = 0x80, kInside = 0x81;
+// The scan for those reads 8 classes as one little-endian word (lowest address = lowest byte).
 static_assert(std::endian::native == std::endian::little);
 
 // What the first pass needs to know about the frame (see ClassifyChunk).
@@ -50,9 +52,9 @@ struct ChunkTest {
   float vc_row, ify;          // y = vc_row * z * ify
   Eigen::Vector3f centre;
   float outside_d2, inside_d2;  // |p - centre|^2 above: surely outside; below: surely inside
-  bool cut;
-  Eigen::Vector3f normal;
-  float d, offset, norm1, abs_d;  // norm1 = |n_x| + |n_y| + |n_z|
+  Eigen::Vector3f normal;   // the cut plane (zero without a cut)
+  float d;
+  float below_max, above_min;  // n.p + d at most: surely cut; above: surely not (surely inside)
 };
 
 struct ChunkCounts {
@@ -65,7 +67,8 @@ struct ChunkCounts {
 // |p - c|^2 and n.p + d are evaluated here in whatever order the vector code uses, and only
 // decide a pixel when they are on one side of the exact test's threshold with a margin far
 // above any evaluation's rounding error (those are within ~10 ulp of |c|^2 + r^2, resp. of
-// |n|_1 (|x| + |y| + z) + |d|; the margins are 1e-4 of that). The rest are kExact.
+// |n|_1 (|x| + |y| + z) + |d| <= |n|_1 sqrt(3) (|c| + r) + |d| inside the sphere; the margins
+// are 1e-4 of that). The plane is only judged for points surely inside the sphere.
 ChunkCounts ClassifyChunk(const std::uint16_t* row, int c0, int n, const ChunkTest& t, std::uint8_t* cls) {
   // Locals, not loads through `t`: the class stores (bytes) may alias anything.
   const int raw_lo = t.raw_lo;
@@ -74,8 +77,7 @@ ChunkCounts ClassifyChunk(const std::uint16_t* row, int c0, int n, const ChunkTe
   const float ccx = t.centre.x(), ccy = t.centre.y(), ccz = t.centre.z();
   const float outside_d2 = t.outside_d2, inside_d2 = t.inside_d2;
   const float nx = t.normal.x(), ny = t.normal.y(), nz = t.normal.z(), d = t.d;
-  const float offset = t.offset, norm1 = t.norm1, abs_d = t.abs_d;
-  const int cut = t.cut ? 1 : 0;
+  const float below_max = t.below_max, above_min = t.above_min;
   int no_reading = 0, outside = 0, below = 0;
   for (int i = 0; i < n; ++i) {
     const int iraw = row[c0 + i];
@@ -85,12 +87,14 @@ ChunkCounts ClassifyChunk(const std::uint16_t* row, int c0, int n, const ChunkTe
     const float dx = x - ccx, dy = y - ccy, dz = z - ccz;
     const float d2 = dx * dx + dy * dy + dz * dz;
     const float plane = nx * x + ny * y + nz * z + d;
-    const float mag = norm1 * (std::fabs(x) + std::fabs(y) + z) + abs_d;
     const int r = static_cast<unsigned>(iraw - raw_lo) <= raw_range ? 1 : 0;
     const int o = r & (d2 > outside_d2 ? 1 : 0);
-    const int b = r & (1 - o) & cut & (d2 < inside_d2 ? 1 : 0) & (plane <= offset - 1e-4f * mag ? 1 : 0);
-    // kNoReading 1, kOutside 2, kBelow 3, else kExact 0.
-    cls[i] = static_cast<std::uint8_t>((1 - r) + 2 * o + 3 * b);
+    const int in = r & (d2 < inside_d2 ? 1 : 0);  // excludes o
+    const int b = in & (plane <= below_max ? 1 : 0);
+    const int a = in & (plane > above_min ? 1 : 0);  // excludes b
+    // Arithmetic, not selects (those kept GCC from vectorising): r, o, b, a are 0 or 1 and o, b,
+    // a exclude each other, so this is kNoReading, kOutside, kBelow, kInside or kExact.
+    cls[i] = static_cast<std::uint8_t>((1 - r) * kNoReading + o * kOutside + b * kBelow + (r - o - b) * kExact + a);
     no_reading += 1 - r;
     outside += o;
     below += b;
@@ -209,12 +213,19 @@ Status ExtractHandCrop(std::span<const std::uint16_t> depth, std::span<const std
   const float band = 1e-4f * (r2 + c.squaredNorm());
   test.outside_d2 = r2 + band;
   test.inside_d2 = r2 - band;
-  test.cut = cut != nullptr;
-  test.normal = test.cut ? cut->plane.normal : Eigen::Vector3f::Zero();
-  test.d = test.cut ? cut->plane.d : 0.0f;
-  test.offset = test.cut ? cut->offset : 0.0f;
-  test.norm1 = test.normal.cwiseAbs().sum();
-  test.abs_d = std::fabs(test.d);
+  if (cut != nullptr) {
+    test.normal = cut->plane.normal;
+    test.d = cut->plane.d;
+    const float inside_l1 = 1.7321f * (c.norm() + r) * 1.001f;  // |x| + |y| + |z| inside the sphere
+    const float margin = 1e-4f * (test.normal.cwiseAbs().sum() * inside_l1 + std::fabs(test.d));
+    test.below_max = cut->offset - margin;
+    test.above_min = cut->offset + margin;
+  } else {  // nothing is cut: n.p + d = 0 is always "above"
+    test.normal = Eigen::Vector3f::Zero();
+    test.d = 0.0f;
+    test.below_max = -INFINITY;
+    test.above_min = -INFINITY;
+  }
   for (int v = iv0; v <= iv1; ++v) {
     const std::uint16_t* row = d0 + static_cast<std::size_t>(v) * w;
     int ua = iu0, ub = iu1;
@@ -261,25 +272,27 @@ Status ExtractHandCrop(std::span<const std::uint16_t> depth, std::span<const std
       std::uint16_t lo3[kChunk], hi3[kChunk];
       if (fast) NeighbourhoodMinMax(row - w + c0, w, len, lo3, hi3);
       for (int i0 = 0; i0 < len; i0 += 8) {
-        // The kExact (zero) bytes of the next 8 classes, as the top bit of each byte.
+        // The kExact / kInside bytes of the next 8 classes (their top bits).
         std::uint64_t word;
         std::memcpy(&word, cls + i0, 8);
-        std::uint64_t exact = ~(((word & 0x7F7F7F7F7F7F7F7Full) + 0x7F7F7F7F7F7F7F7Full) | word) & 0x8080808080808080ull;
-        while (exact != 0) {
-          const int i = i0 + std::countr_zero(exact) / 8;
-          exact &= exact - 1;
+        std::uint64_t todo = word & 0x8080808080808080ull;
+        while (todo != 0) {
+          const int i = i0 + std::countr_zero(todo) / 8;
+          todo &= todo - 1;
           const int u = c0 + i;
           const int iraw = row[u];
           const float raw = static_cast<float>(iraw);
           const float z = raw * inv_scale;
           const Eigen::Vector3f p((static_cast<float>(u) - k.cx) * z * ifx, vc * z * ify, z);
-          if ((p - c).squaredNorm() > r2) {
-            ++s.outside;
-            continue;
-          }
-          if (cut != nullptr && cut->plane.normal.dot(p) + cut->plane.d <= cut->offset) {
-            ++s.below_plane;
-            continue;
+          if (cls[i] == kExact) {
+            if ((p - c).squaredNorm() > r2) {
+              ++s.outside;
+              continue;
+            }
+            if (cut != nullptr && cut->plane.normal.dot(p) + cut->plane.d <= cut->offset) {
+              ++s.below_plane;
+              continue;
+            }
           }
           // jump_raw >= 0 (veil_abs > 0, depth_scale > 0); no difference of readings exceeds 65535.
           const float jump_raw = std::max(cfg.veil_abs, cfg.veil_rel * z) * depth_scale;
