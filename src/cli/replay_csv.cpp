@@ -6,7 +6,8 @@ namespace gw::cli {
 
 std::string ReplayCsvHeader() {
   return "frame,timestamp,H,O,I,O_minus_I,curvature_mean,deformation_level,deformation_threshold,"
-         "deformation_pulse,fsm_state,fsm,event,object_points,truth_deformed,truth_contact,truth_in_hand\n";
+         "deformation_pulse,fsm_state,fsm,event,object_points,truth_deformed,truth_contact,truth_in_hand,"
+         "fingertip_gap,touching,in_contact,indentation,histogram_pulse,shape_level,shape_pulse\n";
 }
 
 std::string ReplayCsvRow(const ReplayFrame& f) {
@@ -20,13 +21,22 @@ std::string ReplayCsvRow(const ReplayFrame& f) {
   const int td = f.has_truth ? f.truth.deformed : -1;
   const int tc = f.has_truth ? f.truth.contact : -1;
   const int th = f.has_truth ? f.truth.in_hand : -1;
-  char line[512];
-  std::snprintf(line, sizeof line, "%zu,%.6f,%.6e,%.6e,%.6e,%.6e,%.6f,%.4f,%.4f,%d,%d,%s,%s,%u,%d,%d,%d\n", f.frame,
+  // The smallest fingertip gap in mm (empty without a hull); the histogram's own pulse.
+  char gap[32] = "";
+  if (o.fingertip_gap < FingertipContact::kNoGap) {
+    std::snprintf(gap, sizeof gap, "%.2f", 1000.0 * static_cast<double>(o.fingertip_gap));
+  }
+  const bool histogram = o.detector.calibrated && o.detector.level > o.detector.threshold;
+  char line[640];
+  std::snprintf(line, sizeof line,
+                "%zu,%.6f,%.6e,%.6e,%.6e,%.6e,%.6f,%.4f,%.4f,%d,%d,%s,%s,%u,%d,%d,%d,%s,%d,%d,%.2f,%d,%.2f,%d\n", f.frame,
                 f.timestamp, m.hand_volume, m.object_volume, m.intersection_volume,
                 m.object_volume - m.intersection_volume, static_cast<double>(o.curvature_mean),
                 static_cast<double>(o.detector.level), static_cast<double>(o.detector.threshold),
                 o.detector.pulse ? 1 : 0, static_cast<int>(m.fsm), FsmStateName(m.fsm), events.c_str(),
-                o.counts.object, td, tc, th);
+                o.counts.object, td, tc, th, gap, o.touching ? 1 : 0, o.in_contact ? 1 : 0,
+                1000.0 * static_cast<double>(o.indentation), histogram ? 1 : 0,
+                static_cast<double>(o.detector.shape_level), o.detector.shape_pulse ? 1 : 0);
   return line;
 }
 
