@@ -54,7 +54,7 @@ Status Pipeline::Init(const PipelineConfig& cfg, const HandModel& model, Arena& 
   GW_RETURN_IF_ERROR(intersection_.Init(arena, c.max_object_points));
   GW_RETURN_IF_ERROR(detector_.Configure(cfg.detector, cfg.delta));
   GW_RETURN_IF_ERROR(fsm_.Configure(cfg.fsm));
-  GW_RETURN_IF_ERROR(contact_.Configure(cfg.contact));
+  GW_RETURN_IF_ERROR(contact_.Configure(cfg.contact, cfg.hand_filter.margin));
   GW_RETURN_IF_ERROR(evaluation_.Configure(cfg.evaluation));
   return Reset();
 }

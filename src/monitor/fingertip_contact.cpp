@@ -25,9 +25,14 @@ Status ValidateFingertipContactConfig(const FingertipContactConfig& c) {
   return Status::Ok();
 }
 
-Status FingertipContact::Configure(const FingertipContactConfig& config) {
+Status FingertipContact::Configure(const FingertipContactConfig& config, float hand_margin) {
   GW_RETURN_IF_ERROR(ValidateFingertipContactConfig(config));
+  if (!(hand_margin >= 0.0f && hand_margin <= 0.1f)) {
+    return InvalidArgument("contact: hand margin must be in [0, 0.1] m, got %g",
+                           static_cast<double>(hand_margin));
+  }
   config_ = config;
+  hand_margin_ = hand_margin;
   Reset();
   return Status::Ok();
 }
@@ -78,6 +83,7 @@ void FingertipContact::Update(const HandPose& pose, const ObjectHull& object,
   nearest_ = -1;
   touching_ = false;
   const std::span<const HullFacet> facets = object.hull().facets();
+  const std::span<const Eigen::Vector3f> vertices = object.hull().points();
   const bool hull = !object.degenerate() && !facets.empty();
   const Eigen::Vector3d eye = viewpoint.cast<double>();
   float depth = 0.0f;
@@ -91,20 +97,34 @@ void FingertipContact::Update(const HandPose& pose, const ObjectHull& object,
       }
     }
     float gap = kNoGap;
+    float contact_gap = kNoGap;
     bool seen = false;
     bias_[t] = 0.0f;
     if (hull) {
       const Eigen::Vector3d p = tip.cast<double>();
       double d = -1e30;
+      double d_open = -1e30;  // over the facets that are not the edge of this tip's hole
       const HullFacet* nearest = nullptr;
+      const double hole2 = hand_margin_ > 0.0f
+          ? static_cast<double>(radius + hand_margin_ + kHoleTolerance) *
+                static_cast<double>(radius + hand_margin_ + kHoleTolerance)
+          : -1.0;
       for (const HullFacet& f : facets) {
         const double e = f.normal.dot(p) + f.offset;
         if (e > d) {
           d = e;
           nearest = &f;
         }
+        if (e > d_open) {
+          bool cut = hole2 > 0.0;
+          for (int k = 0; k < 3 && cut; ++k) {
+            cut = (vertices[f.v[k]] - tip).squaredNorm() <= static_cast<float>(hole2);
+          }
+          if (!cut) d_open = e;
+        }
       }
       gap = static_cast<float>(d) - radius;
+      contact_gap = d_open > -1e29 ? static_cast<float>(d_open) - radius : gap;
       seen = nearest != nullptr && nearest->normal.dot(eye - p) > 0.0;
       if (seen && gap < 0.0f && !points.empty()) {
         // The facet is a supporting plane on the outermost noisy points: measure the depth
@@ -127,11 +147,11 @@ void FingertipContact::Update(const HandPose& pose, const ObjectHull& object,
         }
       }
     }
-    gaps_[t] = gap;
+    gaps_[t] = contact_gap;
     seen_[t] = seen;
     if (seen && gap < 0.0f) depth = std::max(depth, -gap - bias_[t]);
-    if (gap < min_gap_) {
-      min_gap_ = gap;
+    if (contact_gap < min_gap_) {
+      min_gap_ = contact_gap;
       nearest_ = static_cast<int>(t);
     }
   }

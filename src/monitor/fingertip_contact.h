@@ -14,7 +14,18 @@
 /// distance is a lower bound of the Euclidean distance, equal to it where the nearest hull
 /// feature is a facet; inside, it is minus the depth (so a fingertip pressing in reads < 0).
 /// r_t is the radius of the model's sphere centred on the tip origin (within 1 mm), else
-/// `fallback_radius`. touching = min_t gap_t <= touch_gap (this frame); in_contact() latches
+/// `fallback_radius`.
+/// The hand filter's hole (Configure's hand_margin m > 0, the pipeline passes
+/// hand_filter.margin): every point within r_t + m of a tip centre is marked as the hand's, so
+/// P^O has a hole there. Where the surface beyond the hole is seen (the middle of a face, an
+/// edge continuing past it) the hull spans it; at a corner, or near a silhouette where the face
+/// beyond is not seen, the hull bevels across it with facets whose three vertices all lie on
+/// the hole's rim (within r_t + m + kHoleTolerance of the tip), and such a bevel read a
+/// touching finger's gap as ~6 mm (dev sessions: the sponge latch ~8 frames after the true
+/// contact). Those rim facets are the edge of the hole, not the object's surface: the gap is
+/// the max over the other facets (their planes extended under the finger); if every facet is
+/// on the rim, over all. The indentation below keeps the all-facet distance.
+/// touching = min_t gap_t <= touch_gap (this frame); in_contact() latches
 /// after `touch_frames` consecutive touching frames and holds until Reset (one grasp): it marks
 /// the paper's t0, the moment the hand starts acting on the object.
 ///
@@ -66,6 +77,10 @@ struct FingertipContactConfig {
   float indent_depth = 0.002f;
 };
 
+/// m: a hull vertex within (tip radius + hand margin + this) of a tip centre lies on the rim of
+/// the hole the hand filter cut around that tip (the rim's points are voxel centroids, ~2 mm
+/// apart, just outside r + margin).
+inline constexpr float kHoleTolerance = 0.003f;
 /// Frames of the indentation median (FingertipContact).
 inline constexpr int kIndentWindow = 3;
 /// m: points within this of a tip centre give its face's mean surface (a 12 mm fingertip, the
@@ -82,8 +97,9 @@ inline constexpr std::size_t kMinIndentPoints = 8;
 
 class FingertipContact {
  public:
-  /// Validates and stores the config, then Resets. On error the previous config is kept.
-  [[nodiscard]] Status Configure(const FingertipContactConfig& config);
+  /// Validates and stores the config and the hand filter's margin (m, in [0, 0.1]; 0 = no
+  /// hole rule, see the file comment), then Resets. On error the previous config is kept.
+  [[nodiscard]] Status Configure(const FingertipContactConfig& config, float hand_margin = 0.0f);
   /// A new grasp: no contact latched.
   void Reset();
   /// Measures the gaps of `pose`'s fingertips to `object`, and the indentation of the tips
@@ -128,6 +144,7 @@ class FingertipContact {
 
  private:
   FingertipContactConfig config_;
+  float hand_margin_ = 0.0f;
   void PushIndentation(float depth);
   std::array<float, kMaxTips> gaps_{};
   std::array<bool, kMaxTips> seen_{};

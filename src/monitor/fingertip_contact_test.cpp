@@ -167,6 +167,80 @@ TEST_CASE("in_contact latches after touch_frames consecutive touching frames, un
   CHECK_FALSE(c.in_contact());
 }
 
+// The surface of an axis-aligned cube of half extent h at the origin on a 2 mm grid, without
+// the points the hand filter marks (within r + margin of the tip centre).
+struct HoledCube {
+  std::vector<std::byte> mem;
+  ObjectHull hull;
+  std::vector<Point> pts;
+  HoledCube(float h, const Eigen::Vector3f& tip, float hole) {
+    const int n = static_cast<int>(std::lround(2.0f * h / 0.002f));
+    for (int axis = 0; axis < 3; ++axis) {
+      for (float sign : {-1.0f, 1.0f}) {
+        for (int i = 0; i <= n; ++i) {
+          for (int j = 0; j <= n; ++j) {
+            Eigen::Vector3f q;
+            q[axis] = sign * h;
+            q[(axis + 1) % 3] = -h + 0.002f * static_cast<float>(i);
+            q[(axis + 2) % 3] = -h + 0.002f * static_cast<float>(j);
+            if ((q - tip).norm() <= hole) continue;
+            Point p;
+            p.p = q;
+            p.valid = 1;
+            pts.push_back(p);
+          }
+        }
+      }
+    }
+    testing::InitInArena(mem, [&](Arena& a) { return hull.Init(a, pts.size()); });
+    REQUIRE(hull.Update(pts).ok());
+    REQUIRE(!hull.degenerate());
+  }
+};
+
+TEST_CASE("hand margin: facets on the rim of the hole the hand filter cut do not count") {
+  // A 12 mm fingertip 1 mm off the +x face of a 8 cm cube, 4 mm from its +z and -y edges;
+  // the hand filter (margin 8 mm) removed every point within 20 mm of the tip centre, so the
+  // hull bevels the cube's corner there (the rest of an edge spans a hole in its middle; at a
+  // corner, or where the face beyond a silhouette is not seen, nothing does) and the bevel
+  // reads the gap several mm too large. The planes of the other facets (the +x face beyond
+  // the hole) give the true 1 mm.
+  const float h = 0.04f, r = 0.012f, margin = 0.008f, g = 0.001f;
+  const Eigen::Vector3f tip(h + r + g, -h + 0.004f, h - 0.004f);
+  HoledCube cube(h, tip, r + margin);
+  const HandPose pose = Tips({tip}, r);
+  FingertipContact plain, holed;
+  REQUIRE(plain.Configure(FingertipContactConfig{}).ok());
+  REQUIRE(holed.Configure(FingertipContactConfig{}, margin).ok());
+  plain.Update(pose, cube.hull);
+  holed.Update(pose, cube.hull);
+  MESSAGE("gap without / with the hand margin: " << plain.gap(0) << " / " << holed.gap(0));
+  CHECK(plain.gap(0) > g + 0.002f);  // the bevel (3.5 mm)
+  CHECK_FALSE(plain.touching());
+  CHECK(holed.gap(0) == doctest::Approx(g).epsilon(0.05));
+  CHECK(holed.touching());
+  // In the middle of the face the rim facets are coplanar with it: the same gap either way.
+  const Eigen::Vector3f mid(h + r + g, 0.0f, 0.0f);
+  HoledCube flat(h, mid, r + margin);
+  const HandPose pose_mid = Tips({mid}, r);
+  plain.Update(pose_mid, flat.hull);
+  holed.Update(pose_mid, flat.hull);
+  CHECK(plain.gap(0) == doctest::Approx(g).epsilon(0.05));
+  CHECK(holed.gap(0) == doctest::Approx(g).epsilon(0.05));
+  // Far from the object no facet is on the tip's rim: the gap is the plain one.
+  const HandPose far = Tips({Eigen::Vector3f(h + r + 0.03f, -h + 0.004f, h - 0.004f)}, r);
+  plain.Update(far, cube.hull);
+  holed.Update(far, cube.hull);
+  CHECK(holed.gap(0) == plain.gap(0));
+  // Steady state allocates nothing.
+  Eigen::internal::set_is_malloc_allowed(false);
+  gw::alloc::Scope s;
+  for (int i = 0; i < 5; ++i) holed.Update(pose, cube.hull);
+  CHECK(s.allocations() == 0);
+  Eigen::internal::set_is_malloc_allowed(true);
+  CHECK(holed.Configure(FingertipContactConfig{}, -0.001f).code() == StatusCode::kInvalidArgument);
+}
+
 TEST_CASE("steady-state Update allocates nothing") {
   Box box(Eigen::Vector3f(0.05f, 0.05f, 0.05f));
   FingertipContact c;
