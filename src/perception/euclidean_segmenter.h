@@ -9,8 +9,9 @@
 /// occluding it); the finger across two strips joins them. Points marked kPointHand take no part.
 ///
 /// Complexity: O(points × neighbours) for the clusters plus O(points × hand links) for the
-/// touch sets. Memory (from Init): an index grid, 8 bytes per point, 24 bytes per cluster
-/// (kMaxClusters; further clusters are counted in `dropped_clusters()` and never merged).
+/// touch sets (most point-link pairs culled by the link's box seen from the camera). Memory (from
+/// Init): an index grid (RadiusSearch), 8 bytes per point, 24 bytes per cluster (kMaxClusters;
+/// further clusters are counted in `dropped_clusters()` and never merged); 1.3 KiB of stack.
 
 #include <cstdint>
 

@@ -9,7 +9,8 @@
 /// is at least border_px from the image edge, none of its 8 neighbours is missing (the rim of a
 /// projector shadow or dropout), and no neighbour differs from it in depth by more than
 /// veil_jump(z) = max(veil_abs, veil_rel·z) (mixed "veil" pixels at depth discontinuities).
-/// Memory: none beyond the caller's output vector (2 KiB of stack for the neighbourhood test).
+/// Memory: none beyond the caller's output vector (2.5 KiB of stack per row chunk of 256 pixels:
+/// pixel classes and neighbourhood minima/maxima).
 
 #include <cstdint>
 #include <span>

@@ -7,7 +7,8 @@
 /// bones and spheres of the same radius at the fingertips.
 ///
 /// Points are marked (valid = kPointHand), not removed, so that segmentation still knows where
-/// the fingers are. In place. O(points × shapes), with a bounding-box cull; no allocation.
+/// the fingers are. In place. O(points × shapes) at worst; per-axis slab masks over the solids'
+/// bounding boxes (1.5 KiB of stack) leave each point only the few solids near it. No allocation.
 
 #include <cstddef>
 
