@@ -51,6 +51,11 @@ if [ "$arch" != "$(dpkg --print-architecture)" ] &&
   apt-get update -qq
 fi
 
+# build/cache/<arch>/debs points at the .deb cache: cmake/packaging.cmake reads the target
+# libraries' shlibs files there (the .deb Depends of a cross build).
+mkdir -p "$cache" "$debs"
+if [ ! -e "$cache/debs" ] || [ -L "$cache/debs" ]; then ln -sfn "$debs" "$cache/debs"; fi
+
 # Fast path: the stamp is newer than this script (the package list) and than apt's package
 # lists (the versions), so nothing can have changed.
 if [ -f "$stamp" ] && [ -d "$sysroot" ] && [ "$stamp" -nt "$self" ] &&
