@@ -42,6 +42,7 @@ void NeighbourhoodMinMax(const std::uint16_t* top, int w, int n, std::uint16_t* 
 // the plane) and kInside (surely inside the sphere and surely not below the cut: only the
 // veil test is left).
 constexpr std::uint8_t kNoReading = 1, kOutside = 2, kBelow = 3, kExact = 0x80, kInside = 0x81;
+static_assert(kInside == kExact + 1, "the first pass adds the surely-inside bit to kExact");
 // The scan for those reads 8 classes as one little-endian word (lowest address = lowest byte).
 static_assert(std::endian::native == std::endian::little);
 
