@@ -89,7 +89,6 @@ if [ -f "$stamp" ] && [ -d "$sysroot" ] && [ "$(cat "$stamp")" = "${list%$'\n'}"
 fi
 
 echo "cross-sysroot: building $sysroot" >&2
-mkdir -p "$debs"
 files=()
 fetch=()
 while IFS= read -r line; do
