@@ -62,7 +62,7 @@ struct FrameOutput {
   float fingertip_gap = FingertipContact::kNoGap;  ///< m, smallest fingertip–O gap (+inf: none)
   bool touching = false;    ///< a fingertip within contact.touch_gap of O this frame
   bool in_contact = false;  ///< latched fingertip contact (the detector's t0 has passed)
-  float indentation = 0.0f; ///< m, FingertipContact::indentation() (a seen tip inside O)
+  float indentation = 0.0f; ///< m, FingertipContact::indentation() (a tip past the remembered surface)
   bool indenting = false;   ///< indentation > contact.indent_depth: a deformation pulse
   float curvature_mean = 0.0f;
   Status stage_status;  ///< first non-fatal stage problem of this frame (OK if none)

@@ -44,9 +44,9 @@ void FingertipContact::Reset() {
   min_gap_ = kNoGap;
   nearest_ = -1;
   tips_ = 0;
-  indent_head_ = 0;
-  indent_count_ = 0;
   indentation_ = 0.0f;
+  for (SurfaceMemory& m : memory_) m.Clear();
+  depths_.fill(0.0f);
 }
 
 void FingertipContact::NoObject() {
@@ -55,20 +55,8 @@ void FingertipContact::NoObject() {
   min_gap_ = kNoGap;
   nearest_ = -1;
   tips_ = 0;
-  PushIndentation(0.0f);
-}
-
-void FingertipContact::PushIndentation(float depth) {
-  indent_window_[static_cast<std::size_t>(indent_head_)] = depth;
-  indent_head_ = (indent_head_ + 1) % kIndentWindow;
-  if (indent_count_ < kIndentWindow) ++indent_count_;
-  float v[kIndentWindow];
-  for (int i = 0; i < indent_count_; ++i) v[i] = indent_window_[static_cast<std::size_t>(i)];
-  for (int i = 1; i < indent_count_; ++i) {  // insertion sort of <= kIndentWindow values
-    for (int j = i; j > 0 && v[j - 1] > v[j]; --j) std::swap(v[j - 1], v[j]);
-  }
-  const int mid = indent_count_ / 2;
-  indentation_ = (indent_count_ % 2 == 1) ? v[mid] : 0.5f * (v[mid - 1] + v[mid]);
+  indentation_ = 0.0f;
+  depths_.fill(0.0f);
 }
 
 void FingertipContact::Update(const HandPose& pose, const ObjectHull& object,
@@ -86,6 +74,8 @@ void FingertipContact::Update(const HandPose& pose, const ObjectHull& object,
   const std::span<const Eigen::Vector3f> vertices = object.hull().points();
   const bool hull = !object.degenerate() && !facets.empty();
   const Eigen::Vector3d eye = viewpoint.cast<double>();
+  // Faces are remembered until the latch (the frame that latches still measures; file comment).
+  const bool remember = !in_contact_;
   float depth = 0.0f;
   for (std::size_t t = 0; t < tips_; ++t) {
     const Eigen::Vector3f& tip = pose.fingertips[t];
@@ -99,7 +89,7 @@ void FingertipContact::Update(const HandPose& pose, const ObjectHull& object,
     float gap = kNoGap;
     float contact_gap = kNoGap;
     bool seen = false;
-    bias_[t] = 0.0f;
+    depths_[t] = 0.0f;
     if (hull) {
       const Eigen::Vector3d p = tip.cast<double>();
       double d = -1e30;
@@ -126,30 +116,17 @@ void FingertipContact::Update(const HandPose& pose, const ObjectHull& object,
       gap = static_cast<float>(d) - radius;
       contact_gap = d_open > -1e29 ? static_cast<float>(d_open) - radius : gap;
       seen = nearest != nullptr && nearest->normal.dot(eye - p) > 0.0;
-      if (seen && gap < 0.0f && !points.empty()) {
-        // The facet is a supporting plane on the outermost noisy points: measure the depth
-        // from the mean of the face's points around the tip instead (file comment).
-        double sum = 0.0;
-        std::size_t n = 0;
-        const double r2 = static_cast<double>(kIndentRadius) * kIndentRadius;
-        for (const Point& q : points) {
-          if (q.valid == 0) continue;
-          const Eigen::Vector3d x = q.p.cast<double>();
-          const double e = nearest->normal.dot(x) + nearest->offset;
-          if (e < -static_cast<double>(kIndentFaceBand) || (x - p).squaredNorm() > r2) continue;
-          sum += e;
-          ++n;
-        }
-        if (n >= kMinIndentPoints) {
-          bias_[t] = static_cast<float>(-sum / static_cast<double>(n));
-        } else {
-          seen = false;  // no surface seen around the tip
-        }
-      }
+      if (remember && contact_gap <= kSurfaceRange) memory_[t].Add(points, tip, kRememberRadius);
     }
     gaps_[t] = contact_gap;
     seen_[t] = seen;
-    if (seen && gap < 0.0f) depth = std::max(depth, -gap - bias_[t]);
+    if (in_contact_ && hull && std::min(gap, contact_gap) <= kNearSurface) {
+      const float surface = memory_[t].SurfaceDistance(tip, viewpoint);
+      if (surface < radius) {
+        depths_[t] = radius - surface;
+        depth = std::max(depth, depths_[t]);
+      }
+    }
     if (contact_gap < min_gap_) {
       min_gap_ = contact_gap;
       nearest_ = static_cast<int>(t);
@@ -158,7 +135,7 @@ void FingertipContact::Update(const HandPose& pose, const ObjectHull& object,
   touching_ = hull && min_gap_ <= config_.touch_gap;
   run_ = touching_ ? std::min(run_ + 1, config_.touch_frames) : 0;
   if (run_ >= config_.touch_frames) in_contact_ = true;
-  PushIndentation(depth);
+  indentation_ = depth;
 }
 
 }  // namespace gw

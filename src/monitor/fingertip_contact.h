@@ -29,21 +29,26 @@
 /// after `touch_frames` consecutive touching frames and holds until Reset (one grasp): it marks
 /// the paper's t0, the moment the hand starts acting on the object.
 ///
-/// Indentation (a deformation signal next to the detector's): a fingertip sphere cannot be
-/// inside a surface that has not moved, so a tip reading gap_t = −d < 0 says the object's
-/// surface under it has given way by about d. The hull O spans the hole the finger's own
-/// points leave in P^O (they are hand points), so near the tip it is where the surface was
-/// around the finger; a dent hidden under the fingertip is measured even though no point of it
-/// is seen. Only tips whose nearest facet faces `viewpoint` (the camera) count: a facet facing
-/// away closes the hull over the unseen back of the object (a thumb behind a thin plate reads
-/// several mm "inside" it). indentation() = the per-frame largest such depth (0 if none),
-/// median of the last kIndentWindow frames (one frame of delay; a single noisy hull is
-/// rejected). indenting() = indent_depth > 0 and indentation() > indent_depth. The hull's facets
-/// lie on the outermost noisy points, ~2–3 σ_z outside the mean surface of a large seen face
-/// (a 1.5 mm pinch of a plate read 3.5–4 mm); given the points, Update measures the depth from
-/// the mean of the facet's face points around the tip instead (the facet's normal, the face's
-/// mean offset), which the noise does not bias.
-/// Memory: inline (kMaxTips floats). Complexity O(tips × hull facets). Never allocates.
+/// Indentation (a deformation signal next to the detector's): a rigid fingertip cannot reach
+/// past a surface that has not moved, so a tip whose sphere reaches d past where the object's
+/// surface WAS says that surface has given way by about d — also where the dent is hidden under
+/// the finger and no point of it is seen. "Where it was" is remembered per tip before contact
+/// (the object is motionless until the hand acts on it, the paper's t0): while in_contact() is
+/// not latched, every frame in which a tip is within kSurfaceRange of O(t), the object points
+/// within kRememberRadius of its centre go into the tip's SurfaceMemory (surface_memory.h:
+/// 3 mm cells, each the mean of its points over the frames, which averages the depth noise
+/// down). From the latch on the memories are frozen, and a tip's depth is r_t − (distance from
+/// its centre to the nearest remembered cell), counted while the tip is on the object now (its
+/// gap to O(t) at most kNearSurface: a tip that has left the object says nothing). After the
+/// latch the depth uses no current depth pixels, only the joint angles (forward kinematics)
+/// and the averaged memory, so it has little noise: no temporal filter is needed. A tip on the
+/// unseen back of the object has no memory there and reads nothing. indentation() = the
+/// largest such depth over the tips (0 if none, or before the latch); indenting() =
+/// indent_depth > 0 and indentation() > indent_depth. Only the Update with the object's points
+/// remembers. What it cannot tell: an object pushed or slid rigidly by a tip reads as a dent of
+/// the distance it moved (the pipeline ends deformation at contact loss).
+/// Memory: inline, a SurfaceMemory per tip (kMaxTips × 10 KB). Complexity O(tips × (hull
+/// facets + points + kSurfaceCells)). Never allocates.
 
 #include <array>
 #include <cstddef>
@@ -53,6 +58,7 @@
 #include "geometry/point.h"
 #include "kinematics/forward_kinematics.h"
 #include "monitor/object_hull.h"
+#include "monitor/surface_memory.h"
 
 namespace gw {
 
@@ -66,14 +72,13 @@ struct FingertipContactConfig {
   float touch_gap = 0.003f;
   float fallback_radius = 0.012f;  ///< m: tip radius when the model has no tip sphere
   int touch_frames = 2;  ///< consecutive touching frames that latch in_contact(), 1..100
-  /// m: indenting() when a seen fingertip is this far below its face's mean surface (median
-  /// of kIndentWindow frames); 0 = off. 2 mm: about 2 σ_z at 0.8 m, below the 3 mm the truth
-  /// calls deformed because the face points around the tip are partly dented too (sponge,
-  /// brick dents are 1.2–1.8 cm wide), so the measure under-reads. Simulated dev sessions
-  /// (seeds 1–9): a brick dent hidden under the fingertip gave brick sensitivity 0.940 ->
-  /// 0.961 with no change of any specificity; 3 mm gave 0.958, the facet-only depth (no
-  /// points) at 3.5 mm 0.972 but insole specificity 0.974 -> 0.946 (a 1.5 mm pinch read
-  /// 3.5–4 mm).
+  /// m: indenting() when a fingertip reaches this far past the object's remembered surface
+  /// (file comment); 0 = off. 2 mm: below the 3 mm the simulator's truth calls deformed, as a
+  /// pulse is one frame old when the FSM confirms it. Simulated dev sessions (seeds 1–9),
+  /// sensitivity sponge / brick / insole: 1.5 mm 0.990 / 0.990 / 1.000 (insole specificity
+  /// 0.927 -> 0.924), 2 mm 0.986 / 0.988 / 0.997, 3 mm 0.978 / 0.962 / 0.991; the face-mean
+  /// depth this replaced (the current frame's face around the tip, which the sponge's wide
+  /// dent moves too) gave 0.951 / 0.959 / 0.989.
   float indent_depth = 0.002f;
 };
 
@@ -81,15 +86,14 @@ struct FingertipContactConfig {
 /// the hole the hand filter cut around that tip (the rim's points are voxel centroids, ~2 mm
 /// apart, just outside r + margin).
 inline constexpr float kHoleTolerance = 0.003f;
-/// Frames of the indentation median (FingertipContact).
-inline constexpr int kIndentWindow = 3;
-/// m: points within this of a tip centre give its face's mean surface (a 12 mm fingertip, the
-/// hand filter's 8 mm margin, and a ring of surface beyond them).
-inline constexpr float kIndentRadius = 0.035f;
-/// m: points within this behind the tip's facet plane belong to its face.
-inline constexpr float kIndentFaceBand = 0.008f;
-/// Fewest face points around a tip for its depth to count.
-inline constexpr std::size_t kMinIndentPoints = 8;
+/// m: before contact a tip within this of O(t) (its gap) remembers the surface around it.
+inline constexpr float kSurfaceRange = 0.03f;
+/// m: the points within this of a tip centre are remembered (its 12 mm sphere plus the surface
+/// it will touch, seen from up to kSurfaceRange away).
+inline constexpr float kRememberRadius = 0.04f;
+/// m: after contact a tip counts while its gap to O(t) is at most this (a pressing tip reads a
+/// few mm outside the hull where a facet bevels across the hole around it, ~6 mm at most).
+inline constexpr float kNearSurface = 0.012f;
 
 /// kInvalidArgument naming the bad field (touch_gap in [-0.05, 0.05] m, fallback_radius in
 /// [0, 0.1] m, touch_frames in [1, 100], indent_depth in [0, 0.05] m).
@@ -100,23 +104,20 @@ class FingertipContact {
   /// Validates and stores the config and the hand filter's margin (m, in [0, 0.1]; 0 = no
   /// hole rule, see the file comment), then Resets. On error the previous config is kept.
   [[nodiscard]] Status Configure(const FingertipContactConfig& config, float hand_margin = 0.0f);
-  /// A new grasp: no contact latched.
+  /// A new grasp: no contact latched, no face remembered.
   void Reset();
-  /// Measures the gaps of `pose`'s fingertips to `object`, and the indentation of the tips
-  /// whose nearest facet faces `viewpoint` (same frame as the pose; the pipeline's camera is
-  /// the origin). A degenerate or empty hull gives no contact (every gap +inf, indentation 0
-  /// this frame). Always succeeds.
+  /// Measures the gaps of `pose`'s fingertips to `object`, and after the latch the tips'
+  /// depths past their remembered surfaces (file comment). `viewpoint` (same frame as the pose;
+  /// the pipeline's camera is the origin) decides seen(). A degenerate or empty hull gives no
+  /// contact (every gap +inf, indentation 0 this frame). Always succeeds.
   void Update(const HandPose& pose, const ObjectHull& object,
               const Eigen::Vector3f& viewpoint = Eigen::Vector3f::Zero());
-  /// The same with the object's points (P^O, whose hull `object` is): a tip's depth is then
-  /// measured from the mean of the points of its facet's face around it (within kIndentRadius
-  /// of the tip centre and kIndentFaceBand of the facet plane), not from the facet itself; a
-  /// tip with fewer than kMinIndentPoints such points does not count. O(tips × (facets +
-  /// points)).
+  /// The same with the object's points (P^O, whose hull `object` is): before the latch they are
+  /// remembered around the tips near the object. O(tips × (facets + points + kSurfaceCells)).
   void Update(const HandPose& pose, const ObjectHull& object, std::span<const Point> points,
               const Eigen::Vector3f& viewpoint);
   /// A frame without an object: no gaps, not touching, the touching run restarts (the latch
-  /// is kept), indentation 0 this frame.
+  /// and the remembered surfaces are kept), indentation 0 this frame.
   void NoObject();
 
   [[nodiscard]] bool touching() const { return touching_; }
@@ -131,8 +132,13 @@ class FingertipContact {
   [[nodiscard]] std::size_t tips() const { return tips_; }
   /// Whether tip's nearest facet faces the viewpoint (false without a hull).
   [[nodiscard]] bool seen(std::size_t tip) const { return tip < tips_ && seen_[tip]; }
-  /// m, >= 0: median over the last kIndentWindow frames of the largest seen-tip depth inside
-  /// O(t) (frames since Reset when fewer).
+  /// The surface remembered around tip (empty for tip >= kMaxTips), and the tip's depth past
+  /// it this frame (m; 0 while it does not count, see the file comment).
+  [[nodiscard]] const SurfaceMemory& memory(std::size_t tip) const {
+    return memory_[tip < kMaxTips ? tip : 0];
+  }
+  [[nodiscard]] float depth(std::size_t tip) const { return tip < tips_ ? depths_[tip] : 0.0f; }
+  /// m, >= 0: the largest tip depth past its remembered surface this frame (0 before the latch).
   [[nodiscard]] float indentation() const { return indentation_; }
   /// indent_depth > 0 and indentation() > indent_depth.
   [[nodiscard]] bool indenting() const {
@@ -145,13 +151,10 @@ class FingertipContact {
  private:
   FingertipContactConfig config_;
   float hand_margin_ = 0.0f;
-  void PushIndentation(float depth);
   std::array<float, kMaxTips> gaps_{};
   std::array<bool, kMaxTips> seen_{};
-  std::array<float, kMaxTips> bias_{};  // facet offset above the face's mean surface
-  std::array<float, kIndentWindow> indent_window_{};
-  int indent_head_ = 0;
-  int indent_count_ = 0;
+  std::array<float, kMaxTips> depths_{};
+  std::array<SurfaceMemory, kMaxTips> memory_{};
   float indentation_ = 0.0f;
   std::size_t tips_ = 0;
   float min_gap_ = kNoGap;

@@ -1,0 +1,121 @@
+#include "monitor/surface_memory.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "geometry/sym_eigen3.h"
+
+namespace gw {
+
+void SurfaceMemory::Clear() {
+  for (Cell& c : cells_) c.samples = 0;
+  used_ = 0;
+  dropped_ = 0;
+}
+
+void SurfaceMemory::Add(std::span<const Point> points, const Eigen::Vector3f& centre,
+                        float radius) {
+  const float r2 = radius * radius;
+  constexpr float kLimit = static_cast<float>(std::numeric_limits<std::int16_t>::max());
+  for (const Point& q : points) {
+    if (q.valid == 0 || (q.p - centre).squaredNorm() > r2) continue;
+    std::array<std::int16_t, 3> key{};
+    bool in_range = true;
+    for (int a = 0; a < 3; ++a) {
+      const float i = std::floor(q.p[a] / kSurfaceCellSize);
+      if (!(i >= -kLimit && i <= kLimit)) {
+        in_range = false;
+        break;
+      }
+      key[static_cast<std::size_t>(a)] = static_cast<std::int16_t>(i);
+    }
+    if (!in_range) {
+      ++dropped_;
+      continue;
+    }
+    const std::uint32_t h = (static_cast<std::uint32_t>(static_cast<std::uint16_t>(key[0])) * 73856093u) ^
+                            (static_cast<std::uint32_t>(static_cast<std::uint16_t>(key[1])) * 19349663u) ^
+                            (static_cast<std::uint32_t>(static_cast<std::uint16_t>(key[2])) * 83492791u);
+    std::size_t slot = h & (kSurfaceCells - 1);
+    bool stored = false;
+    for (std::size_t probe = 0; probe < kSurfaceCells; ++probe) {
+      Cell& c = cells_[slot];
+      if (c.samples == 0) {
+        c.key = key;
+        c.samples = 1;
+        c.sum = q.p;
+        ++used_;
+        stored = true;
+        break;
+      }
+      if (c.key == key) {
+        if (c.samples < std::numeric_limits<std::uint16_t>::max()) {
+          ++c.samples;
+          c.sum += q.p;
+        }
+        stored = true;  // a full cell's mean is settled: further samples change nothing
+        break;
+      }
+      slot = (slot + 1) & (kSurfaceCells - 1);
+    }
+    if (!stored) ++dropped_;
+  }
+}
+
+float SurfaceMemory::NearestDistance(const Eigen::Vector3f& p) const {
+  float best = std::numeric_limits<float>::max();
+  bool any = false;
+  for (const Cell& c : cells_) {
+    if (c.samples < kMinCellSamples) continue;
+    const float d2 = (c.sum / static_cast<float>(c.samples) - p).squaredNorm();
+    if (d2 < best) best = d2;
+    any = true;
+  }
+  return any ? std::sqrt(best) : kNone;
+}
+
+float SurfaceMemory::SurfaceDistance(const Eigen::Vector3f& p,
+                                     const Eigen::Vector3f& viewpoint) const {
+  const Cell* nearest = nullptr;
+  float best = std::numeric_limits<float>::max();
+  for (const Cell& c : cells_) {
+    if (c.samples < kMinCellSamples) continue;
+    const float d2 = (c.sum / static_cast<float>(c.samples) - p).squaredNorm();
+    if (d2 < best) {
+      best = d2;
+      nearest = &c;
+    }
+  }
+  if (nearest == nullptr) return kNone;
+  const Eigen::Vector3d centre = (nearest->sum / static_cast<float>(nearest->samples)).cast<double>();
+  const double r2 = static_cast<double>(kPlaneRadius) * kPlaneRadius;
+  // Weighted by samples: where noise spreads a surface over two layers of cells, each
+  // layer's mean is biased (a conditional mean), the samples' mean is not.
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
+  double weight = 0.0;
+  int n = 0;
+  for (const Cell& c : cells_) {
+    if (c.samples < kMinCellSamples) continue;
+    // Relative to the nearest cell: the second moments of small offsets keep their precision.
+    const Eigen::Vector3d q = (c.sum / static_cast<float>(c.samples)).cast<double>() - centre;
+    if (q.squaredNorm() > r2) continue;
+    const double w = c.samples;
+    sum += w * q;
+    outer += w * q * q.transpose();
+    weight += w;
+    ++n;
+  }
+  if (n < kMinPlaneCells) return kNone;
+  const Eigen::Vector3d mean = sum / weight;
+  const Eigen::Matrix3d cov = outer / weight - mean * mean.transpose();
+  Eigen::Vector3d normal = SymmetricEigen3(cov).vectors.col(0);
+  const Eigen::Vector3d m = centre + mean;
+  if (normal.dot(viewpoint.cast<double>() - m) < 0.0) normal = -normal;
+  // Never nearer than the nearest cell: beside the patch's edge p is not under the extension of
+  // its plane.
+  return std::max(static_cast<float>(normal.dot(p.cast<double>() - m)), std::sqrt(best));
+}
+
+}  // namespace gw
