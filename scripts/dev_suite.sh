@@ -27,13 +27,8 @@ for object in sponge brick glass insole; do
   done
 done
 specs+=("sponge slip 0 1" "brick slip 1 2" "sponge no_contact 0 3" "glass no_contact 1 4")
-jobs="${GW_SUITE_JOBS:-$(nproc)}"
-printf '%s\n' "${specs[@]}" | xargs -P "$jobs" -L 1 bash -c '
-  gw="$0"; out="$1"; object="$2"; kind="$3"; grasp="$4"; seed="$5"
-  dir="$out/${object}_${kind}_g${grasp}_s${seed}"
-  [[ -f "$dir/truth.csv" ]] && exit 0
-  "$gw" sim --quiet --out "$dir" --object "$object" --kind "$kind" --grasp "$grasp" --seed "$seed"' \
-  "$gw" "$out"
+source "$root/scripts/render_sessions.sh"
+render_sessions "$gw" "$out" "${specs[@]}"
 sessions=("$out"/*_s*)
 echo "dev suite: ${#sessions[@]} sessions in $out"
 "$gw" evaluate --rule truth --json-file "$out/evaluation.json" "${extra[@]}" "${sessions[@]}" \

@@ -20,11 +20,8 @@ for object in sponge brick glass insole; do
   done
 done
 specs+=("sponge slip 0 113" "brick slip 1 114" "sponge no_contact 0 115" "glass no_contact 1 116")
-jobs="${GW_SUITE_JOBS:-$(nproc)}"
-printf '%s\n' "${specs[@]}" | xargs -P "$jobs" -L 1 bash -c '
-  gw="$0"; out="$1"; object="$2"; kind="$3"; grasp="$4"; seed="$5"
-  "$gw" sim --quiet --out "$out/${object}_${kind}_g${grasp}_s${seed}" --object "$object" --kind "$kind" \
-      --grasp "$grasp" --seed "$seed"' "$gw" "$out"
+source "$root/scripts/render_sessions.sh"
+render_sessions "$gw" "$out" "${specs[@]}"
 sessions=("$out"/*_s*)
 echo "suite: ${#sessions[@]} sessions in $out ($(du -sh "$out" | cut -f1))"
 "$gw" evaluate --rule both --json-file "$out/evaluation.json" "${sessions[@]}" 2>"$out/evaluate.log" |
@@ -33,14 +30,14 @@ echo "suite: ${#sessions[@]} sessions in $out ($(du -sh "$out" | cut -f1))"
 # the README's table says how far each object is). Every session scored; no event at all in the
 # no-contact sessions; every release detected, at most 2 frames after I -> 0; per object, no more
 # false alarms (deformed before any contact) and no lower sensitivity, specificity and accuracy
-# than measured when the floor was last raised (2026-12-13, the fingertip indentation channel:
-# sponge 0.941/1.000/0.975, brick 0.966/0.992/0.981, glass 1.000/0.992/0.995, insole
-# 0.987/0.933/0.955).
+# than measured when the floor was last raised (2026-12-13, the fingertip indentation against
+# the surface remembered before contact: sponge 0.983/1.000/0.993, brick 0.988/0.990/0.989,
+# glass 1.000/0.992/0.995, insole 0.987/0.933/0.955).
 /usr/bin/python3 - "$out/evaluation.json" "${#sessions[@]}" <<'PY'
 import json, sys
 e = json.load(open(sys.argv[1]))
 floor = {  # object: (max false alarms, min sensitivity, min specificity, min accuracy)
-    "sponge": (0, 0.94, 0.999, 0.97), "brick": (0, 0.96, 0.99, 0.98), "glass": (0, 0.99, 0.99, 0.99),
+    "sponge": (0, 0.98, 0.999, 0.99), "brick": (0, 0.98, 0.99, 0.98), "glass": (0, 0.99, 0.99, 0.99),
     "insole": (0, 0.98, 0.93, 0.95)}
 problems = []
 if len(e["sessions"]) != int(sys.argv[2]):
