@@ -9,7 +9,7 @@
 #   build    the `board` preset (cmake --build --preset board: graspwatch only)
 #   host     build/host/bin/graspwatch (built with the host preset if missing; GW_HOST_GRASPWATCH)
 #   image    board/emu/image.sh: kernel + initramfs from Debian arm64 packages (cached)
-#   session  a simulated slip of the sponge (graspwatch sim), frames 100..159 (deformation,
+#   session  a simulated slip of the sponge (graspwatch sim), frames 90..159 (deformation,
 #            contact lost, object fell), as a .gwrec; cached by the simulator's sources. The host's
 #            `graspwatch replay` of it gives the expected events.
 #   boot     one boot runs every case (board/emu/board-test.sh): main, stale, link, flood
@@ -108,8 +108,12 @@ EOF
   echo "board: 0 passed, 1 failed"; exit 1
 fi
 
-# session: frames 100..159 of a simulated sponge slip, cached by what renders it.
-key=$( { echo "sponge slip 170 100 60 v1"; find tests/sim board/hands board/graspwatch.yaml src/cli/sim_command.cpp \
+# session: frames 90..159 of a simulated sponge slip, cached by what renders it. The first 20
+# frames (the detector's calibration, R = 20) come before the first contact (frame 113 of the
+# slip): from 100 the fingertip indentation's deformed event came on the board's last
+# calibration frame (its first frame is stale: no joints yet) but the host's first detection
+# frame, and the events' histogram levels differed (0 vs 0.09).
+key=$( { echo "sponge slip 170 90 70 v1"; find tests/sim board/hands board/graspwatch.yaml src/cli/sim_command.cpp \
           src/cli/sim_source.cpp drivers/recording -type f \( -name '*.cpp' -o -name '*.h' -o -name '*.urdf' \
           -o -name '*.yaml' \) -print0 | LC_ALL=C sort -z | xargs -0 sha256sum; } | sha256sum | cut -c1-16)
 sess=$GW_BOARD_CACHE/session-$key
@@ -117,7 +121,7 @@ if [ ! -s "$sess/session.gwrec" ]; then
   rm -rf "$sess.new"
   mkdir -p "$sess.new"
   "$host_gw" sim --out "$sess.new/full" --object sponge --kind slip --frames 170 --no-rgb -q || die "sim failed"
-  board/emu/trim-session.sh "$sess.new/full" "$sess.new/slice" 100 60 || die "trim failed"
+  board/emu/trim-session.sh "$sess.new/full" "$sess.new/slice" 90 70 || die "trim failed"
   "$host_gw" convert -q "$sess.new/slice" "$sess.new/session.gwrec" || die "convert failed"
   rm -rf "$sess.new/full" "$sess"
   mv "$sess.new" "$sess"
