@@ -24,7 +24,7 @@
 /// touching finger's gap as ~6 mm (dev sessions: the sponge latch ~8 frames after the true
 /// contact). Those rim facets are the edge of the hole, not the object's surface: the gap is
 /// the max over the other facets (their planes extended under the finger); if every facet is
-/// on the rim, over all. The indentation below keeps the all-facet distance.
+/// on the rim, over all.
 /// touching = min_t gap_t <= touch_gap (this frame); in_contact() latches
 /// after `touch_frames` consecutive touching frames and holds until Reset (one grasp): it marks
 /// the paper's t0, the moment the hand starts acting on the object.
@@ -37,9 +37,11 @@
 /// not latched, every frame in which a tip is within kSurfaceRange of O(t), the object points
 /// within kRememberRadius of its centre go into the tip's SurfaceMemory (surface_memory.h:
 /// 3 mm cells, each the mean of its points over the frames, which averages the depth noise
-/// down). From the latch on the memories are frozen, and a tip's depth is r_t − (distance from
-/// its centre to the nearest remembered cell), counted while the tip is on the object now (its
-/// gap to O(t) at most kNearSurface: a tip that has left the object says nothing). After the
+/// down). From the latch on the memories are frozen, and a tip's depth is r_t − the distance
+/// from its centre to the remembered surface (SurfaceMemory::SurfaceDistance: the plane of the
+/// cells under it, not the nearest cell, which noise biases towards the tip), counted while the
+/// tip is on the object now (its gap to O(t), all facets or the hole rule's, at most
+/// kNearSurface: a tip that has left the object says nothing). After the
 /// latch the depth uses no current depth pixels, only the joint angles (forward kinematics)
 /// and the averaged memory, so it has little noise: no temporal filter is needed. A tip on the
 /// unseen back of the object has no memory there and reads nothing. indentation() = the

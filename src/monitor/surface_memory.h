@@ -6,7 +6,7 @@
 /// contact (the paper's t0), so averaging over frames brings a cell's depth noise (σ_z ≈ 1 mm
 /// at 0.8 m for one point) down by √samples; a cell counts once it has kMinCellSamples samples.
 /// FingertipContact remembers one per fingertip and asks, after contact, how far the fingertip
-/// sphere reaches past the remembered surface (NearestDistance < radius): a rigid fingertip
+/// sphere reaches past the remembered surface (SurfaceDistance < radius): a rigid fingertip
 /// there means the surface has given way.
 /// Errors: none; a point whose cell finds no free slot (the table full) or whose coordinates
 /// are outside the cell index range (±32767 cells, ±98 m) is not stored and is counted in
