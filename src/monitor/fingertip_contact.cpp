@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <utility>
 
 namespace gw {
 
@@ -73,8 +72,7 @@ void FingertipContact::Update(const HandPose& pose, const ObjectHull& object,
   const std::span<const HullFacet> facets = object.hull().facets();
   const std::span<const Eigen::Vector3f> vertices = object.hull().points();
   const bool hull = !object.degenerate() && !facets.empty();
-  const Eigen::Vector3d eye = viewpoint.cast<double>();
-  // Faces are remembered until the latch (the frame that latches still measures; file comment).
+  // Surfaces are remembered until the latch (the frame that latches still adds; file comment).
   const bool remember = !in_contact_;
   float depth = 0.0f;
   for (std::size_t t = 0; t < tips_; ++t) {
@@ -88,23 +86,18 @@ void FingertipContact::Update(const HandPose& pose, const ObjectHull& object,
     }
     float gap = kNoGap;
     float contact_gap = kNoGap;
-    bool seen = false;
     depths_[t] = 0.0f;
     if (hull) {
       const Eigen::Vector3d p = tip.cast<double>();
       double d = -1e30;
       double d_open = -1e30;  // over the facets that are not the edge of this tip's hole
-      const HullFacet* nearest = nullptr;
       const double hole2 = hand_margin_ > 0.0f
           ? static_cast<double>(radius + hand_margin_ + kHoleTolerance) *
                 static_cast<double>(radius + hand_margin_ + kHoleTolerance)
           : -1.0;
       for (const HullFacet& f : facets) {
         const double e = f.normal.dot(p) + f.offset;
-        if (e > d) {
-          d = e;
-          nearest = &f;
-        }
+        if (e > d) d = e;
         if (e > d_open) {
           bool cut = hole2 > 0.0;
           for (int k = 0; k < 3 && cut; ++k) {
@@ -115,11 +108,9 @@ void FingertipContact::Update(const HandPose& pose, const ObjectHull& object,
       }
       gap = static_cast<float>(d) - radius;
       contact_gap = d_open > -1e29 ? static_cast<float>(d_open) - radius : gap;
-      seen = nearest != nullptr && nearest->normal.dot(eye - p) > 0.0;
       if (remember && contact_gap <= kSurfaceRange) memory_[t].Add(points, tip, kRememberRadius);
     }
     gaps_[t] = contact_gap;
-    seen_[t] = seen;
     if (in_contact_ && hull && std::min(gap, contact_gap) <= kNearSurface) {
       const float surface = memory_[t].SurfaceDistance(tip, viewpoint);
       if (surface < radius) {

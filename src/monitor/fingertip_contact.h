@@ -106,12 +106,12 @@ class FingertipContact {
   /// Validates and stores the config and the hand filter's margin (m, in [0, 0.1]; 0 = no
   /// hole rule, see the file comment), then Resets. On error the previous config is kept.
   [[nodiscard]] Status Configure(const FingertipContactConfig& config, float hand_margin = 0.0f);
-  /// A new grasp: no contact latched, no face remembered.
+  /// A new grasp: no contact latched, no surface remembered.
   void Reset();
   /// Measures the gaps of `pose`'s fingertips to `object`, and after the latch the tips'
   /// depths past their remembered surfaces (file comment). `viewpoint` (same frame as the pose;
-  /// the pipeline's camera is the origin) decides seen(). A degenerate or empty hull gives no
-  /// contact (every gap +inf, indentation 0 this frame). Always succeeds.
+  /// the pipeline's camera is the origin) orients the remembered planes. A degenerate or empty
+  /// hull gives no contact (every gap +inf, indentation 0 this frame). Always succeeds.
   void Update(const HandPose& pose, const ObjectHull& object,
               const Eigen::Vector3f& viewpoint = Eigen::Vector3f::Zero());
   /// The same with the object's points (P^O, whose hull `object` is): before the latch they are
@@ -132,8 +132,6 @@ class FingertipContact {
     return tip < tips_ ? gaps_[tip] : kNoGap;
   }
   [[nodiscard]] std::size_t tips() const { return tips_; }
-  /// Whether tip's nearest facet faces the viewpoint (false without a hull).
-  [[nodiscard]] bool seen(std::size_t tip) const { return tip < tips_ && seen_[tip]; }
   /// The surface remembered around tip (empty for tip >= kMaxTips), and the tip's depth past
   /// it this frame (m; 0 while it does not count, see the file comment).
   [[nodiscard]] const SurfaceMemory& memory(std::size_t tip) const {
@@ -154,7 +152,6 @@ class FingertipContact {
   FingertipContactConfig config_;
   float hand_margin_ = 0.0f;
   std::array<float, kMaxTips> gaps_{};
-  std::array<bool, kMaxTips> seen_{};
   std::array<float, kMaxTips> depths_{};
   std::array<SurfaceMemory, kMaxTips> memory_{};
   float indentation_ = 0.0f;

@@ -63,30 +63,29 @@ void SurfaceMemory::Add(std::span<const Point> points, const Eigen::Vector3f& ce
   }
 }
 
-float SurfaceMemory::NearestDistance(const Eigen::Vector3f& p) const {
-  float best = std::numeric_limits<float>::max();
-  bool any = false;
+const SurfaceMemory::Cell* SurfaceMemory::Nearest(const Eigen::Vector3f& p, float& d2) const {
+  const Cell* nearest = nullptr;
+  d2 = std::numeric_limits<float>::max();
   for (const Cell& c : cells_) {
     if (c.samples < kMinCellSamples) continue;
-    const float d2 = (c.sum / static_cast<float>(c.samples) - p).squaredNorm();
-    if (d2 < best) best = d2;
-    any = true;
+    const float e2 = (c.sum / static_cast<float>(c.samples) - p).squaredNorm();
+    if (e2 < d2) {
+      d2 = e2;
+      nearest = &c;
+    }
   }
-  return any ? std::sqrt(best) : kNone;
+  return nearest;
+}
+
+float SurfaceMemory::NearestDistance(const Eigen::Vector3f& p) const {
+  float d2 = 0.0f;
+  return Nearest(p, d2) != nullptr ? std::sqrt(d2) : kNone;
 }
 
 float SurfaceMemory::SurfaceDistance(const Eigen::Vector3f& p,
                                      const Eigen::Vector3f& viewpoint) const {
-  const Cell* nearest = nullptr;
-  float best = std::numeric_limits<float>::max();
-  for (const Cell& c : cells_) {
-    if (c.samples < kMinCellSamples) continue;
-    const float d2 = (c.sum / static_cast<float>(c.samples) - p).squaredNorm();
-    if (d2 < best) {
-      best = d2;
-      nearest = &c;
-    }
-  }
+  float best = 0.0f;
+  const Cell* nearest = Nearest(p, best);
   if (nearest == nullptr) return kNone;
   const Eigen::Vector3d centre = (nearest->sum / static_cast<float>(nearest->samples)).cast<double>();
   const double r2 = static_cast<double>(kPlaneRadius) * kPlaneRadius;

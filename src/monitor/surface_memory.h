@@ -70,6 +70,8 @@ class SurfaceMemory {
     std::uint16_t samples;  // 0 = free slot
     Eigen::Vector3f sum;
   };
+  // The counted cell nearest to p (nullptr if none) and its squared distance.
+  [[nodiscard]] const Cell* Nearest(const Eigen::Vector3f& p, float& d2) const;
   std::array<Cell, kSurfaceCells> cells_{};
   std::size_t used_ = 0;
   std::size_t dropped_ = 0;
