@@ -79,6 +79,8 @@ contact:
   fallback_radius: 0.012  # m, fingertip radius if the URDF has no tip sphere
   touch_frames: 2  # consecutive touching frames that latch contact
   indent_depth: 0.002  # m, a fingertip this far past the object's surface remembered before contact is a deformation pulse (0 = off)
+plate:
+  bend: 0.003  # m, a plate-like object bent this far at its ends since contact is a deformation pulse; replaces the shape channel for plates (0 = off)
 evaluation:
   contact_on: 0.02  # I/O above this: in contact
   contact_off: 0.005  # I/O below this after contact: lost

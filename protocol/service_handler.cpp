@@ -97,6 +97,7 @@ constexpr ConfigFieldInfo kFields[] = {
     GW_FIELD(111, "contact.fallback_radius", contact.fallback_radius),
     GW_FIELD(112, "contact.touch_frames", contact.touch_frames),
     GW_FIELD(113, "contact.indent_depth", contact.indent_depth),
+    GW_FIELD(114, "plate.bend", plate.threshold),
     GW_FIELD(120, "evaluation.contact_on", evaluation.contact_on),
     GW_FIELD(121, "evaluation.contact_off", evaluation.contact_off),
     GW_FIELD(122, "evaluation.lost_frames", evaluation.lost_frames),

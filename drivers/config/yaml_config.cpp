@@ -84,6 +84,7 @@ std::vector<Field> Fields(DeploymentConfig& d) {
       {"contact.fallback_radius", Kind::kFloat, &c.contact.fallback_radius, "m, fingertip radius if the URDF has no tip sphere"},
       {"contact.touch_frames", Kind::kInt, &c.contact.touch_frames, "consecutive touching frames that latch contact"},
       {"contact.indent_depth", Kind::kFloat, &c.contact.indent_depth, "m, a fingertip this far past the object's surface remembered before contact is a deformation pulse (0 = off)"},
+      {"plate.bend", Kind::kFloat, &c.plate.threshold, "m, a plate-like object bent this far at its ends since contact is a deformation pulse; replaces the shape channel for plates (0 = off)"},
       {"evaluation.contact_on", Kind::kFloat, &c.evaluation.contact_on, "I/O above this: in contact"},
       {"evaluation.contact_off", Kind::kFloat, &c.evaluation.contact_off, "I/O below this after contact: lost"},
       {"evaluation.lost_frames", Kind::kInt, &c.evaluation.lost_frames, "frames below contact_off to report loss"},

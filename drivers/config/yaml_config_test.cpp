@@ -39,6 +39,12 @@ TEST_CASE("values override, relative paths resolve against the config folder") {
   CHECK(d->pipeline.contact.indent_depth == doctest::Approx(0.004f));
   CHECK(Base().pipeline.contact.indent_depth == doctest::Approx(0.002f));
   CHECK(DumpConfig(*d).find("indent_depth: 0.004") != std::string::npos);
+  // The plate bend threshold (plate.bend, 0 = off).
+  Result<DeploymentConfig> e = ParseConfig("plate: {bend: 0.005}\n", "", Base());
+  REQUIRE_MESSAGE(e.ok(), e.status().message());
+  CHECK(e->pipeline.plate.threshold == doctest::Approx(0.005f));
+  CHECK(Base().pipeline.plate.threshold == doctest::Approx(0.003f));
+  CHECK(DumpConfig(*e).find("bend: 0.005") != std::string::npos);
 }
 
 TEST_CASE("sensor.stall_ms: default 200, parsed, dumped, range 20..10000") {
@@ -90,6 +96,8 @@ TEST_CASE("bad files give errors that name the key and the line") {
   CHECK(err("curvature: {radius: 5}\n").find("curvature.radius") != std::string::npos);
   CHECK(err("contact: {indent_depth: -0.001}\n").find("contact.indent_depth") != std::string::npos);
   CHECK(err("contact: {indent_depth: 0.2}\n").find("contact.indent_depth") != std::string::npos);
+  CHECK(err("plate: {bend: -0.001}\n").find("plate.bend") != std::string::npos);
+  CHECK(err("plate: {bend: 0.2}\n").find("plate.bend") != std::string::npos);
   CHECK(err("hand: {camera_T_base: [1,2,3]}\n").find("16 numbers") != std::string::npos);
   CHECK(err("hand: {camera_T_base: [2,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1]}\n").find("rigid") != std::string::npos);
   CHECK(err("camera: {fx: 1\n").find("line") != std::string::npos);  // YAML syntax error

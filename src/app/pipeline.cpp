@@ -65,6 +65,7 @@ Status Pipeline::Reset() {
   GW_RETURN_IF_ERROR(detector_.Reset());
   fsm_.Reset();
   contact_.Reset();
+  plate_.Reset();
   GW_RETURN_IF_ERROR(evaluation_.Reset());
   return Status::Ok();
 }
@@ -90,6 +91,8 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
   out.in_contact = false;
   out.indentation = 0.0f;
   out.indenting = false;
+  out.plate_bend = 0.0f;
+  out.bending = false;
   curvature_points_ = {};
   std::fill(std::begin(out.stage_ns), std::end(out.stage_ns), 0);
   curvature_n_ = 0;
@@ -190,6 +193,8 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
     m.object_centroid = object_hull_.centroid();
     // Seen from the camera (the origin of the camera frame); a failed hull is degenerate: no contact.
     contact_.Update(pose_, object_hull_, object_.span(), Eigen::Vector3f::Zero());
+    // A plate's bend since the latch (plate_bend.h), seen from the camera.
+    plate_.Update(object_.span(), pose_.fingertips.span(), Eigen::Vector3f::Zero(), contact_.in_contact());
   } else {
     contact_.NoObject();
   }
@@ -198,6 +203,9 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
   out.in_contact = contact_.in_contact();
   out.indentation = contact_.indentation();
   out.indenting = have_object && contact_.indenting();
+  const bool plate = cfg_.plate.threshold > 0.0f && plate_.plate();
+  out.plate_bend = plate ? plate_.displacement() : 0.0f;
+  out.bending = have_object && plate && plate_.displacement() >= cfg_.plate.threshold;
   lap(Stage::kHulls);
 
   // Curvature (Eq. 9–11) on P^O, at every point or at a coarser subset of query points.
@@ -234,7 +242,9 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
       // The whole-object shape channel (shape_term.h) next to the histogram, seen from the
       // camera (the origin of the camera frame).
       ShapeFeatures shape;
-      const bool have_shape = cfg_.detector.shape &&
+      // For a plate the bend (plate_bend.h) measures in metres what the thickness measures in
+      // units of its noise: the shape channel is not used.
+      const bool have_shape = cfg_.detector.shape && !plate &&
           ComputeShapeFeatures(object_.span(), Eigen::Vector3f::Zero(), shape).ok();
       Result<DetectorOutput> d = detector_.Update(signature_, have_shape ? &shape : nullptr);
       note(d.status());
@@ -247,6 +257,8 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
   // A fingertip inside the object's hull: the surface under it has given way (fingertip_contact.h),
   // also where the histogram cannot see the dent (hidden under the finger).
   if (out.indenting) pulse = true;
+  // A plate bent by plate.bend or more since the latch.
+  if (out.bending) pulse = true;
   // A deformation needs a hand on the object: without contact a change of the signature is the
   // view changing (the moving hand occluding other parts), not the object being squeezed.
   if (cfg_.deformation_requires_contact && pulse) pulse = contact_.in_contact();

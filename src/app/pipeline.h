@@ -26,6 +26,7 @@
 #include "kinematics/forward_kinematics.h"
 #include "kinematics/hand_model.h"
 #include "monitor/fingertip_contact.h"
+#include "monitor/plate_bend.h"
 #include "monitor/object_hull.h"
 
 namespace gw {
@@ -64,6 +65,8 @@ struct FrameOutput {
   bool in_contact = false;  ///< latched fingertip contact (the detector's t0 has passed)
   float indentation = 0.0f; ///< m, FingertipContact::indentation() (a tip past the remembered surface)
   bool indenting = false;   ///< indentation > contact.indent_depth: a deformation pulse
+  float plate_bend = 0.0f;  ///< m, PlateBend::displacement() of a plate-like object (0: none)
+  bool bending = false;     ///< plate_bend >= plate.bend: a deformation pulse
   float curvature_mean = 0.0f;
   Status stage_status;  ///< first non-fatal stage problem of this frame (OK if none)
   std::uint64_t stage_ns[kStageCount] = {};
@@ -129,6 +132,7 @@ class Pipeline {
   ObjectHull object_hull_;
   Intersection intersection_;
   FingertipContact contact_;
+  PlateBend plate_;
   Signature signature_;
   DeformationDetector detector_;
   DeformationFsm fsm_;

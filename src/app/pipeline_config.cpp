@@ -38,6 +38,7 @@ Status ValidatePipelineConfig(const PipelineConfig& c) {
   GW_RETURN_IF_ERROR(Prefixed("detector", ValidateDetectorConfig(c.detector, c.delta)));
   GW_RETURN_IF_ERROR(Prefixed("fsm", ValidateFsmConfig(c.fsm)));
   GW_RETURN_IF_ERROR(ValidateFingertipContactConfig(c.contact));
+  GW_RETURN_IF_ERROR(ValidatePlateBendConfig(c.plate));
   GW_RETURN_IF_ERROR(Prefixed("evaluation", ValidateGraspEvaluationConfig(c.evaluation)));
   const CapacityConfig& cap = c.capacity;
   if (cap.max_crop_points < 16 || cap.max_crop_points > 4096u * 4096u) return InvalidArgument("capacity.max_crop_points must be in [16, image size]");

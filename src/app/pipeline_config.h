@@ -14,6 +14,7 @@
 #include "monitor/fingertip_contact.h"
 #include "monitor/delta_modulator.h"
 #include "monitor/grasp_evaluation.h"
+#include "monitor/plate_bend.h"
 #include "monitor/signature.h"
 #include "perception/euclidean_segmenter.h"
 #include "perception/hand_crop.h"
@@ -71,6 +72,8 @@ struct PipelineConfig {
   bool deformation_ends_at_contact_loss = true;
   /// The fingertip–object contact test (gates deformation, ends reference tracking).
   FingertipContactConfig contact;
+  /// The bend of a plate-like object (monitor/plate_bend.h): replaces the shape channel for plates.
+  PlateBendConfig plate;
   /// Until fingertip contact the detector's reference follows the signature (the mean of the
   /// last detector.reference_frames frames; DeformationDetector step 6), so t0 is the moment
   /// of contact and the view changing as the hand approaches is not a deformation.

@@ -3,6 +3,7 @@
 // facts that hold for any sound detector.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -19,14 +20,17 @@ namespace {
 struct Run {
   std::vector<GraspEvent> events;
   int first_contact = -1, contact_end = -1, deformed = -1;
+  int first_bending = -1;  // first frame with FrameOutput::bending
+  float largest_bend_before_truth = 0.0f;  // m: plate_bend before the truth's deformed onset
   std::uint64_t allocations = 0;
 };
 
-Run Simulate(sim::ObjectKind object, sim::SequenceKind kind) {
+Run Simulate(sim::ObjectKind object, sim::SequenceKind kind, int grasp = 0) {
   Run run;
   sim::SequenceSpec spec;
   spec.object = object;
   spec.kind = kind;
+  spec.grasp = grasp;
   sim::SequenceGenerator gen;
   REQUIRE(gen.Init(spec).ok());
   PipelineConfig cfg;
@@ -53,6 +57,8 @@ Run Simulate(sim::ObjectKind object, sim::SequenceKind kind) {
     if (t.in_contact && run.first_contact < 0) run.first_contact = i;
     if (was_contact && !t.in_contact && run.contact_end < 0) run.contact_end = i;
     if (t.deformed && run.deformed < 0) run.deformed = i;
+    if (out->bending && run.first_bending < 0) run.first_bending = i;
+    if (run.deformed < 0) run.largest_bend_before_truth = std::max(run.largest_bend_before_truth, out->plate_bend);
     was_contact = t.in_contact;
   }
   for (const GraspEvent& e : run.events) {
@@ -116,6 +122,29 @@ TEST_CASE("the sponge slipping out: contact lost when the fingers let go") {
 
 // Sliding out of the hand changes the brick's view (fingers leave, the carton tilts): after the
 // grasp has lost contact that change must not read as a deformation (fsm.ends_at_contact_loss).
+// The insole: a plate pinched near one end bends as a whole, most at its far end (PlateBend).
+// Grasp variant 0's first pinch bends it 3.15 mm there (deformed: >= 3 mm), variant 2's 2.84 mm
+// (not deformed until the other fingers close, frame ~176): the deformation event must follow
+// the truth's onset, in both, within the median's and the FSM's latency.
+TEST_CASE("the insole: deformed when its bend reaches 3 mm, not at 2.84 mm") {
+  for (const int grasp : {0, 2}) {
+    CAPTURE(grasp);
+    const Run r = Simulate(sim::ObjectKind::kInsole, sim::SequenceKind::kGrasp, grasp);
+    REQUIRE(r.deformed > 0);
+    REQUIRE(Count(r, EventKind::kDeformed) == 1);
+    const GraspEvent& e = r.events.front();
+    CHECK(e.kind == EventKind::kDeformed);
+    CHECK(static_cast<int>(e.frame) >= r.deformed);
+    CHECK(static_cast<int>(e.frame) <= r.deformed + 4);
+    CHECK(r.first_bending >= r.deformed);
+    CHECK(r.first_bending <= r.deformed + 3);
+    MESSAGE("largest bend before the truth's onset " << 1000.0f * r.largest_bend_before_truth << " mm");
+    CHECK(r.largest_bend_before_truth < 0.003f);
+    if (grasp == 2) CHECK(r.largest_bend_before_truth > 0.0025f);  // the 2.84 mm pinch is measured
+    CHECK(r.allocations == 0);
+  }
+}
+
 TEST_CASE("the brick slipping out: no deformation event after contact is lost") {
   const Run r = Simulate(sim::ObjectKind::kBrick, sim::SequenceKind::kSlip);
   int lost = -1;
