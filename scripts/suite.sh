@@ -26,19 +26,19 @@ sessions=("$out"/*_s*)
 echo "suite: ${#sessions[@]} sessions in $out ($(du -sh "$out" | cut -f1))"
 "$gw" evaluate --rule both --json-file "$out/evaluation.json" "${sessions[@]}" 2>"$out/evaluate.log" |
   tee "$out/table.txt"
-# Regression floor (not the goal: the goal is >= 0.95 on all three metrics for every object, and
-# the README's table says how far each object is). Every session scored; no event at all in the
+# Regression floor (the goal, >= 0.95 on all three metrics for every object, is met since
+# 2026-12-14; the floor holds what was measured). Every session scored; no event at all in the
 # no-contact sessions; every release detected, at most 2 frames after I -> 0; per object, no more
 # false alarms (deformed before any contact) and no lower sensitivity, specificity and accuracy
-# than measured when the floor was last raised (2026-12-13, the fingertip indentation against
-# the surface remembered before contact: sponge 0.983/1.000/0.993, brick 0.988/0.990/0.989,
-# glass 1.000/0.992/0.995, insole 0.987/0.933/0.955).
+# than measured when the floor was last raised (2026-12-14, the insole's bend measured by
+# PlateBend: sponge 0.983/1.000/0.993, brick 0.988/0.990/0.989, glass 1.000/0.992/0.995,
+# insole 0.980/1.000/0.992).
 /usr/bin/python3 - "$out/evaluation.json" "${#sessions[@]}" <<'PY'
 import json, sys
 e = json.load(open(sys.argv[1]))
 floor = {  # object: (max false alarms, min sensitivity, min specificity, min accuracy)
     "sponge": (0, 0.98, 0.999, 0.99), "brick": (0, 0.98, 0.99, 0.98), "glass": (0, 0.99, 0.99, 0.99),
-    "insole": (0, 0.98, 0.93, 0.95)}
+    "insole": (0, 0.975, 0.999, 0.99)}
 problems = []
 if len(e["sessions"]) != int(sys.argv[2]):
     problems.append(f"{len(e['sessions'])} of {sys.argv[2]} sessions scored")
