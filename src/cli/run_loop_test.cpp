@@ -176,15 +176,8 @@ ScheduledFrames SimHand(const World& w, std::span<const float> q_fixed, int n, s
   return hand;
 }
 
-}  // namespace
-
-TEST_CASE("run_loop: simulated grasp -> GW_EVENT frames decodable and equal to the pipeline's events") {
-  World w(140, "sponge", 7);
-  Bus bus;
-  ManualLoopClock clock;
-  clock.Set(5'000'000);
-  const std::int64_t t0 = clock.now();
-  SimFrameSource source(w.gen, t0);
+// The grasp's joints, each frame's at that frame's time.
+ScheduledFrames GraspHand(const World& w, const SimFrameSource& source) {
   ScheduledFrames hand;
   for (int i = 0; i < source.frames(); ++i) {
     REQUIRE(ScheduleJointSample(w.gen.joints(i), static_cast<std::uint8_t>(i), source.DueUs(i), JointInput::kGeneric,
@@ -192,9 +185,43 @@ TEST_CASE("run_loop: simulated grasp -> GW_EVENT frames decodable and equal to t
                 .ok());
   }
   hand.Finish();
+  return hand;
+}
+
+// What every case runs the loop in: the simulated world, the bus, a simulated clock set to t0,
+// the TX queue's entries. A case binds the parts by name (auto& [w, bus, clock, t0, tx] = rig),
+// picks its frame source and declares its loop after it (the loop's parts must outlive it).
+struct Rig {
+  World w;
+  Bus bus;
+  ManualLoopClock clock;
+  const std::int64_t t0;
+  std::vector<can::TxQueue::Entry> tx;
+  explicit Rig(std::size_t tx_entries, std::int64_t t0_us = 1'000'000, int frames = 40,
+               const char* object = "sponge", std::uint32_t seed = 3)
+      : w(frames, object, seed), t0(t0_us), tx(tx_entries) {
+    clock.Set(t0);
+  }
+  // Frame 0 repeated at 30 Hz from t0, `frames` times.
+  RepeatSource Repeat(int frames) const { return RepeatSource(w.frame0.image.depth, t0, frames); }
+  // n joint samples of frame 0's pose, with the frames' times from t0.
+  ScheduledFrames Hand(int n) const { return SimHand(w, w.gen.joints(0), n, t0); }
+  // `loop` on this rig's pipeline, bus (or `on`), clock and TX entries.
+  [[nodiscard]] Status Init(RunLoop& loop, FrameSource& source, const RunLoopConfig& cfg = RunLoopConfig{},
+                            can::CanBus* on = nullptr) {
+    return loop.Init(cfg, w.host->pipeline(), w.model(), on != nullptr ? *on : bus.loop(), source, clock, tx);
+  }
+};
+
+}  // namespace
+
+TEST_CASE("run_loop: simulated grasp -> GW_EVENT frames decodable and equal to the pipeline's events") {
+  Rig rig(32, 5'000'000, 140, "sponge", 7);
+  auto& [w, bus, clock, t0, tx] = rig;
+  SimFrameSource source(w.gen, t0);
+  ScheduledFrames hand = GraspHand(w, source);
   RunLoop loop;
-  std::vector<can::TxQueue::Entry> tx(32);
-  REQUIRE(loop.Init(RunLoopConfig{}, w.host->pipeline(), w.model(), bus.loop(), source, clock, tx).ok());
+  REQUIRE(rig.Init(loop, source).ok());
   Recorder rec;
   loop.set_observer(&rec);
   std::vector<can::BusFrame> out;
@@ -234,17 +261,13 @@ TEST_CASE("run_loop: simulated grasp -> GW_EVENT frames decodable and equal to t
 }
 
 TEST_CASE("run_loop: joints stop -> stale flag in the status, frames not processed, no frames out of them") {
-  World w;
-  Bus bus;
-  ManualLoopClock clock;
-  const std::int64_t t0 = 1'000'000;
-  clock.Set(t0);
-  RepeatSource source(w.frame0.image.depth, t0, 45);
-  ScheduledFrames hand = SimHand(w, w.gen.joints(0), 15, t0);  // samples with frames 0..14
+  Rig rig(32);
+  auto& [w, bus, clock, t0, tx] = rig;
+  RepeatSource source = rig.Repeat(45);
+  ScheduledFrames hand = rig.Hand(15);  // samples with frames 0..14
   RunLoop loop;
-  std::vector<can::TxQueue::Entry> tx(32);
   RunLoopConfig cfg;
-  REQUIRE(loop.Init(cfg, w.host->pipeline(), w.model(), bus.loop(), source, clock, tx).ok());
+  REQUIRE(rig.Init(loop, source, cfg).ok());
   Recorder rec;
   loop.set_observer(&rec);
   std::vector<can::BusFrame> out;
@@ -281,18 +304,14 @@ TEST_CASE("run_loop: joints stop -> stale flag in the status, frames not process
 }
 
 TEST_CASE("run_loop: a bus that takes nothing -> refusals, bounded queue, drops counted by class, status first") {
-  World w;
-  Bus hand_bus;   // the hand's frames in
+  Rig rig(6);
+  auto& [w, hand_bus, clock, t0, tx] = rig;  // hand_bus: the hand's frames in
   Bus listen(4);  // the loop's frames out: the listener's queue holds 4; it stops reading a while
   SplitBus split(hand_bus.loop(), listen.loop());
-  ManualLoopClock clock;
-  const std::int64_t t0 = 1'000'000;
-  clock.Set(t0);
-  RepeatSource source(w.frame0.image.depth, t0, 90);
-  ScheduledFrames hand = SimHand(w, w.gen.joints(0), 90, t0);
+  RepeatSource source = rig.Repeat(90);
+  ScheduledFrames hand = rig.Hand(90);
   RunLoop loop;
-  std::vector<can::TxQueue::Entry> tx(6);
-  REQUIRE(loop.Init(RunLoopConfig{}, w.host->pipeline(), w.model(), split, source, clock, tx).ok());
+  REQUIRE(rig.Init(loop, source, RunLoopConfig{}, &split).ok());
   std::vector<can::BusFrame> out;
   // 0.0 - 1.0 s: the listener reads; 1.0 - 2.0 s: it does not; then it reads again.
   while (!loop.done()) {
@@ -338,20 +357,16 @@ TEST_CASE("run_loop: a bus that takes nothing -> refusals, bounded queue, drops 
 }
 
 TEST_CASE("run_loop: heartbeat >= 10 Hz at any tick rate; sensor stall after stall_us (200 ms); uptime") {
-  World w;
-  Bus bus;
-  ManualLoopClock clock;
-  const std::int64_t t0 = 2'000'000;
-  clock.Set(t0);
+  Rig rig(16, 2'000'000);
+  auto& [w, bus, clock, t0, tx] = rig;
   // 12 frames, then the sensor stops: the stall begins mid-period (at ~574 ms; the periodic
   // statuses are due at 500 and 600 ms), so only the onset status gets it out in time.
-  RepeatSource source(w.frame0.image.depth, t0, 12);
-  ScheduledFrames hand = SimHand(w, w.gen.joints(0), 200, t0);
+  RepeatSource source = rig.Repeat(12);
+  ScheduledFrames hand = rig.Hand(200);
   RunLoop loop;
-  std::vector<can::TxQueue::Entry> tx(16);
   const RunLoopConfig cfg;
   REQUIRE(cfg.stall_us == 200'000);  // sensor.stall_ms's default
-  REQUIRE(loop.Init(cfg, w.host->pipeline(), w.model(), bus.loop(), source, clock, tx).ok());
+  REQUIRE(rig.Init(loop, source, cfg).ok());
   std::vector<can::BusFrame> out;
   for (int i = 0; i < 3000 / 7; ++i) {
     clock.Advance(7'000);
@@ -386,16 +401,12 @@ TEST_CASE("run_loop: heartbeat >= 10 Hz at any tick rate; sensor stall after sta
 }
 
 TEST_CASE("run_loop: processing slower than the frame period -> overload") {
-  World w;
-  Bus bus;
-  ManualLoopClock clock;
-  const std::int64_t t0 = 1'000'000;
-  clock.Set(t0);
-  RepeatSource source(w.frame0.image.depth, t0, 1000);
-  ScheduledFrames hand = SimHand(w, w.gen.joints(0), 1000, t0);
+  Rig rig(16);
+  auto& [w, bus, clock, t0, tx] = rig;
+  RepeatSource source = rig.Repeat(1000);
+  ScheduledFrames hand = rig.Hand(1000);
   RunLoop loop;
-  std::vector<can::TxQueue::Entry> tx(16);
-  REQUIRE(loop.Init(RunLoopConfig{}, w.host->pipeline(), w.model(), bus.loop(), source, clock, tx).ok());
+  REQUIRE(rig.Init(loop, source).ok());
   for (int i = 0; i < 20; ++i) Step(loop, clock, &hand, bus.peer());
   CHECK(loop.counters().overload_frames == 0);
   CHECK((loop.ErrorBits(clock.now()) & can::kErrorOverload) == 0);
@@ -456,15 +467,12 @@ class EchoPort final : public ServicePort {
 }  // namespace
 
 TEST_CASE("run_loop: bus error counters -> kErrorCan for one status window") {
-  World w;
-  Bus bus;
+  Rig rig(8);
+  auto& [w, bus, clock, t0, tx] = rig;
   ErrorBus ebus(bus.loop());
-  ManualLoopClock clock;
-  clock.Set(1'000'000);
-  RepeatSource source(w.frame0.image.depth, clock.now(), 0);
+  RepeatSource source = rig.Repeat(0);
   RunLoop loop;
-  std::vector<can::TxQueue::Entry> tx(8);
-  REQUIRE(loop.Init(RunLoopConfig{}, w.host->pipeline(), w.model(), ebus, source, clock, tx).ok());
+  REQUIRE(rig.Init(loop, source, RunLoopConfig{}, &ebus).ok());
   for (int i = 0; i < 3; ++i) Step(loop, clock, nullptr, bus.peer());
   CHECK((loop.ErrorBits(clock.now()) & can::kErrorCan) == 0);
   ebus.extra_errors = 3;
@@ -483,14 +491,11 @@ TEST_CASE("run_loop: bus error counters -> kErrorCan for one status window") {
 }
 
 TEST_CASE("run_loop: service requests reach the port, its responses go out through the TX queue") {
-  World w;
-  Bus bus;
-  ManualLoopClock clock;
-  clock.Set(1'000'000);
-  RepeatSource source(w.frame0.image.depth, clock.now(), 0);
+  Rig rig(8);
+  auto& [w, bus, clock, t0, tx] = rig;
+  RepeatSource source = rig.Repeat(0);
   RunLoop loop;
-  std::vector<can::TxQueue::Entry> tx(8);
-  REQUIRE(loop.Init(RunLoopConfig{}, w.host->pipeline(), w.model(), bus.loop(), source, clock, tx).ok());
+  REQUIRE(rig.Init(loop, source).ok());
   can::CanFrame req;
   req.id = 0x7A0;
   req.len = 3;
@@ -527,16 +532,12 @@ TEST_CASE("run_loop: service requests reach the port, its responses go out throu
 }
 
 TEST_CASE("run_loop: steady state allocates nothing per frame") {
-  World w;
-  Bus bus;
-  ManualLoopClock clock;
-  const std::int64_t t0 = 1'000'000;
-  clock.Set(t0);
-  RepeatSource source(w.frame0.image.depth, t0, 1000);
-  ScheduledFrames hand = SimHand(w, w.gen.joints(0), 1000, t0);
+  Rig rig(16);
+  auto& [w, bus, clock, t0, tx] = rig;
+  RepeatSource source = rig.Repeat(1000);
+  ScheduledFrames hand = rig.Hand(1000);
   RunLoop loop;
-  std::vector<can::TxQueue::Entry> tx(16);
-  REQUIRE(loop.Init(RunLoopConfig{}, w.host->pipeline(), w.model(), bus.loop(), source, clock, tx).ok());
+  REQUIRE(rig.Init(loop, source).ok());
   auto drain = [&bus] {
     can::BusFrame f;
     bool got = true;
@@ -631,23 +632,19 @@ TEST_CASE("joint_track: GW_JOINTS and Allegro FINGER_POSE onto the URDF's joints
 }
 
 TEST_CASE("run_loop: Init errors") {
-  World w;
-  Bus bus;
-  ManualLoopClock clock;
-  RepeatSource source(w.frame0.image.depth, 0, 0);
+  Rig rig(4, 0);
+  auto& [w, bus, clock, t0, tx] = rig;
+  RepeatSource source = rig.Repeat(0);
   RunLoop loop;
   CHECK(loop.Tick().code() == StatusCode::kFailedPrecondition);
-  std::vector<can::TxQueue::Entry> tx(4);
   RunLoopConfig cfg;
   cfg.stale_us = 0;
-  CHECK(loop.Init(cfg, w.host->pipeline(), w.model(), bus.loop(), source, clock, tx).code() ==
-        StatusCode::kInvalidArgument);
+  CHECK(rig.Init(loop, source, cfg).code() == StatusCode::kInvalidArgument);
   CHECK(loop.Init(RunLoopConfig{}, w.host->pipeline(), w.model(), bus.loop(), source, clock, {}).code() ==
-        StatusCode::kInvalidArgument);
+        StatusCode::kInvalidArgument);  // no TX entries
   cfg = RunLoopConfig{};
   cfg.plan.status = cfg.plan.event;
-  CHECK(loop.Init(cfg, w.host->pipeline(), w.model(), bus.loop(), source, clock, tx).code() ==
-        StatusCode::kInvalidArgument);
+  CHECK(rig.Init(loop, source, cfg).code() == StatusCode::kInvalidArgument);
 }
 
 #if GW_HAVE_SERVICE
@@ -688,14 +685,11 @@ static bool ServiceExchange(RunLoop& loop, ManualLoopClock& clock, Bus& bus, con
 }
 
 TEST_CASE("run_loop + ServiceChannel: GetConfig answered over the bus, writes refused outside maintenance") {
-  World w;
-  Bus bus;
-  ManualLoopClock clock;
-  clock.Set(1'000'000);
-  RepeatSource source(w.frame0.image.depth, clock.now(), 0);
+  Rig rig(32);
+  auto& [w, bus, clock, t0, tx] = rig;
+  RepeatSource source = rig.Repeat(0);
   RunLoop loop;
-  std::vector<can::TxQueue::Entry> tx(32);
-  REQUIRE(loop.Init(RunLoopConfig{}, w.host->pipeline(), w.model(), bus.loop(), source, clock, tx).ok());
+  REQUIRE(rig.Init(loop, source).ok());
   PipelineConfig live = w.host->pipeline().config();
   Result<std::unique_ptr<ServiceChannel>> ch = ServiceChannel::Create(live);
   REQUIRE(ch.ok());
@@ -740,21 +734,12 @@ service::ServiceRequest SetOne(std::uint32_t seq, service::FieldValue v) {
 }  // namespace
 
 TEST_CASE("run_loop + ServiceChannel: maintenance is refused while a grasp is supervised") {
-  World w(140, "sponge", 7);
-  Bus bus;
-  ManualLoopClock clock;
-  clock.Set(5'000'000);
-  SimFrameSource source(w.gen, clock.now());
-  ScheduledFrames hand;
-  for (int i = 0; i < source.frames(); ++i) {
-    REQUIRE(ScheduleJointSample(w.gen.joints(i), static_cast<std::uint8_t>(i), source.DueUs(i), JointInput::kGeneric,
-                                can::CanIdPlan{}, w.model(), hand)
-                .ok());
-  }
-  hand.Finish();
+  Rig rig(32, 5'000'000, 140, "sponge", 7);
+  auto& [w, bus, clock, t0, tx] = rig;
+  SimFrameSource source(w.gen, t0);
+  ScheduledFrames hand = GraspHand(w, source);
   RunLoop loop;
-  std::vector<can::TxQueue::Entry> tx(32);
-  REQUIRE(loop.Init(RunLoopConfig{}, w.host->pipeline(), w.model(), bus.loop(), source, clock, tx).ok());
+  REQUIRE(rig.Init(loop, source).ok());
   PipelineConfig live = w.host->pipeline().config();
   Result<std::unique_ptr<ServiceChannel>> ch = ServiceChannel::Create(live);
   REQUIRE(ch.ok());
@@ -782,17 +767,13 @@ TEST_CASE("run_loop + ServiceChannel: maintenance is refused while a grasp is su
 }
 
 TEST_CASE("run_loop + ServiceChannel: maintenance from IDLE, a write persisted and in force on leaving; diagnostics") {
-  World w;
-  Bus bus;
-  ManualLoopClock clock;
-  const std::int64_t t0 = 1'000'000;
-  clock.Set(t0);
-  RepeatSource source(w.frame0.image.depth, t0, 100000);
-  ScheduledFrames hand = SimHand(w, w.gen.joints(0), 100000, t0);
+  Rig rig(32);
+  auto& [w, bus, clock, t0, tx] = rig;
+  RepeatSource source = rig.Repeat(100000);
+  ScheduledFrames hand = rig.Hand(100000);
   RunLoop loop;
-  std::vector<can::TxQueue::Entry> tx(32);
   Pipeline& pipeline = w.host->pipeline();
-  REQUIRE(loop.Init(RunLoopConfig{}, pipeline, w.model(), bus.loop(), source, clock, tx).ok());
+  REQUIRE(rig.Init(loop, source).ok());
 
   // The configuration file the writes go to (a temp folder), holding the running configuration.
   const std::filesystem::path dir =
@@ -1042,18 +1023,14 @@ struct LoggedActions final : usb::SensorActions {
 
 TEST_CASE("run_loop + frame watchdog: stalled bit within stall_us + one Tick, stop -> reset -> start with doubling "
           "back-off, frames back -> bit clears; counted, 0 allocations") {
-  World w;
-  Bus bus;
-  ManualLoopClock clock;
-  const std::int64_t t0 = 1'000'000;
+  Rig rig(32);
+  auto& [w, bus, clock, t0, tx] = rig;
   const std::int64_t tick = 1'000;  // the loop's Tick period in this test
-  clock.Set(t0);
   GatedSource source(w.frame0.image.depth, t0);
-  ScheduledFrames hand = SimHand(w, w.gen.joints(0), 200, t0);
+  ScheduledFrames hand = rig.Hand(200);
   RunLoop loop;
-  std::vector<can::TxQueue::Entry> tx(32);
   RunLoopConfig cfg;  // stall 200 ms, back-off 250 ms doubling up to 8 s
-  REQUIRE(loop.Init(cfg, w.host->pipeline(), w.model(), bus.loop(), source, clock, tx).ok());
+  REQUIRE(rig.Init(loop, source, cfg).ok());
   LoggedActions actions(clock, source, /*revive_at=*/3);
   REQUIRE(loop.AttachRecovery(&actions).ok());
   REQUIRE(loop.watchdog() != nullptr);
@@ -1172,25 +1149,22 @@ struct FailingActions final : usb::SensorActions {
 }  // namespace
 
 TEST_CASE("run_loop + frame watchdog: failures counted, back-off bounded, nothing before the first stall, detach") {
-  World w;
-  Bus bus;
-  ManualLoopClock clock;
-  clock.Set(1'000'000);
-  GatedSource source(w.frame0.image.depth, clock.now());
+  Rig rig(16);
+  auto& [w, bus, clock, t0, tx] = rig;
+  GatedSource source(w.frame0.image.depth, t0);
   source.alive = false;  // no frame ever: the stall counts from AttachRecovery
   RunLoop loop;
-  std::vector<can::TxQueue::Entry> tx(16);
   RunLoopConfig cfg;
   cfg.stall_us = 100'000;
   cfg.recovery_backoff_us = 100'000;
   cfg.recovery_backoff_max_us = 400'000;
   FailingActions actions;
   CHECK(loop.AttachRecovery(&actions).code() == StatusCode::kFailedPrecondition);  // before Init
-  REQUIRE(loop.Init(cfg, w.host->pipeline(), w.model(), bus.loop(), source, clock, tx).ok());
+  REQUIRE(rig.Init(loop, source, cfg).ok());
   RunLoopConfig bad = cfg;
   bad.recovery_backoff_max_us = 1;
   RunLoop other;
-  REQUIRE(other.Init(bad, w.host->pipeline(), w.model(), bus.loop(), source, clock, tx).ok());
+  REQUIRE(rig.Init(other, source, bad).ok());
   CHECK(other.AttachRecovery(&actions).code() == StatusCode::kInvalidArgument);
   CHECK(other.watchdog() == nullptr);
   REQUIRE(loop.AttachRecovery(&actions).ok());
@@ -1229,16 +1203,12 @@ TEST_CASE("run_loop + frame watchdog: failures counted, back-off bounded, nothin
 
 #if GW_HAVE_SERVICE
 TEST_CASE("run_loop + ServiceChannel: sensor.stall_ms written in maintenance is in force on leaving (heartbeat, watchdog)") {
-  World w;
-  Bus bus;
-  ManualLoopClock clock;
-  const std::int64_t t0 = 1'000'000;
-  clock.Set(t0);
+  Rig rig(32);
+  auto& [w, bus, clock, t0, tx] = rig;
   GatedSource source(w.frame0.image.depth, t0);
-  ScheduledFrames hand = SimHand(w, w.gen.joints(0), 1000, t0);
+  ScheduledFrames hand = rig.Hand(1000);
   RunLoop loop;
-  std::vector<can::TxQueue::Entry> tx(32);
-  REQUIRE(loop.Init(RunLoopConfig{}, w.host->pipeline(), w.model(), bus.loop(), source, clock, tx).ok());
+  REQUIRE(rig.Init(loop, source).ok());
   LoggedActions actions(clock, source, /*revive_at=*/1);
   REQUIRE(loop.AttachRecovery(&actions).ok());
   PipelineConfig live = w.host->pipeline().config();

@@ -27,6 +27,13 @@ struct Plate {
   Eigen::Vector3f tip = Eigen::Vector3f(0.0f, 0.0f, kDepth - 0.012f);
 };
 
+// The plate bent by `amplitude` (A) about its centre (x0 = 0).
+Plate Bent(float amplitude) {
+  Plate s;
+  s.amplitude = amplitude;
+  return s;
+}
+
 std::vector<Point> Render(const Plate& s, float sigma, std::mt19937& rng) {
   std::normal_distribution<float> noise(0.0f, 1.0f);
   std::vector<Point> pts;
@@ -70,8 +77,7 @@ TEST_CASE("noise-free: the far end's bend, exactly, with the dent under the tip 
   CHECK(b.reference_frames() == 3);
   CHECK(b.displacement() == 0.0f);  // nothing before the latch
   CHECK(b.extent_max() - b.extent_min() == doctest::Approx(2.0f * kHalf).epsilon(1e-4));
-  Plate s;
-  s.amplitude = 0.0015f;
+  Plate s = Bent(0.0015f);
   s.x0 = 0.05f;
   s.dent = 0.005f;
   s.tip = Eigen::Vector3f(s.x0, 0.0f, kDepth - 0.012f);
@@ -94,8 +100,7 @@ TEST_CASE("noisy: the bend resolved to ~0.1 mm either side of a 3 mm threshold")
     std::mt19937 rng(7);
     PlateBend b;
     Calibrate(b, 0.001f, rng);
-    Plate s;
-    s.amplitude = 0.0015f;
+    Plate s = Bent(0.0015f);
     s.x0 = x0;
     s.dent = 0.0015f;
     s.tip = Eigen::Vector3f(x0, 0.0f, kDepth - 0.012f);
@@ -125,13 +130,11 @@ TEST_CASE("one frame's fit does not decide: the median of 3") {
   std::mt19937 rng(5);
   PlateBend b;
   Calibrate(b, 0.0f, rng, 2);
-  Plate s;
-  s.amplitude = 0.001f;
+  Plate s = Bent(0.001f);
   for (int f = 0; f < 3; ++f) b.Update(Render(s, 0.0f, rng), {}, kEye, true);
   const float steady = b.displacement();
   CHECK(steady == doctest::Approx(FarEnd(s)).epsilon(1e-3));
-  Plate spike;
-  spike.amplitude = 0.01f;
+  Plate spike = Bent(0.01f);
   b.Update(Render(spike, 0.0f, rng), {}, kEye, true);
   CHECK(b.displacement() == doctest::Approx(steady));
   b.Update(Render(spike, 0.0f, rng), {}, kEye, true);
@@ -184,8 +187,7 @@ TEST_CASE("not a plate: a box's three seen faces; too few points; frozen before 
   CHECK_FALSE(c.plate());
 
   PlateBend late;  // the frame and reference come only from before the latch
-  Plate bent;
-  bent.amplitude = 0.005f;
+  Plate bent = Bent(0.005f);
   late.Update(Render(bent, 0.0f, rng), {}, kEye, true);
   CHECK_FALSE(late.plate());
   CHECK(late.displacement() == 0.0f);
@@ -195,8 +197,7 @@ TEST_CASE("Reset forgets the frame and reference; the config's range") {
   std::mt19937 rng(4);
   PlateBend b;
   Calibrate(b, 0.0f, rng, 2);
-  Plate s;
-  s.amplitude = 0.002f;
+  Plate s = Bent(0.002f);
   b.Update(Render(s, 0.0f, rng), {}, kEye, true);
   CHECK(b.displacement() > 0.001f);
   b.Reset();
@@ -215,8 +216,7 @@ TEST_CASE("Reset forgets the frame and reference; the config's range") {
 
 TEST_CASE("allocation-free") {
   std::mt19937 rng(6);
-  Plate s;
-  s.amplitude = 0.002f;
+  Plate s = Bent(0.002f);
   const std::vector<Point> flat = Render(Plate{}, 0.001f, rng), bent = Render(s, 0.001f, rng);
   const std::array<Eigen::Vector3f, 2> tips = {Eigen::Vector3f(0.0f, 0.0f, 0.79f),
                                                Eigen::Vector3f(0.1f, 0.0f, 0.79f)};
