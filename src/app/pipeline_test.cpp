@@ -177,6 +177,11 @@ TEST_CASE("pipeline: a too-small arena or a bad config fails cleanly") {
   const Status s = ValidatePipelineConfig(bad_indent);
   CHECK(s.code() == StatusCode::kInvalidArgument);
   CHECK(std::string(s.message()).find("contact.indent_depth") != std::string::npos);
+  PipelineConfig bad_plate = f.cfg;
+  bad_plate.plate.threshold = 0.1f;
+  const Status sp = ValidatePipelineConfig(bad_plate);
+  CHECK(sp.code() == StatusCode::kInvalidArgument);
+  CHECK(std::string(sp.message()).find("plate.bend") != std::string::npos);
 }
 
 }  // namespace
