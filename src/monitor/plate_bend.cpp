@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "geometry/solve_augmented.h"
 #include "geometry/sym_eigen3.h"
 
 namespace gw {
@@ -42,26 +43,12 @@ bool PlateBend::Fit(std::span<const Point> points, std::span<const Eigen::Vector
     for (int k = 0; k < 3; ++k) a[i][k] = sx[static_cast<std::size_t>(i + k)];
     a[i][3] = sz[static_cast<std::size_t>(i)];
   }
-  for (int col = 0; col < 3; ++col) {
-    int piv = col;
-    for (int i = col + 1; i < 3; ++i) {
-      if (std::fabs(a[i][col]) > std::fabs(a[piv][col])) piv = i;
-    }
-    // Singular: every point at (nearly) one or two x (a plate seen edge-on, a sliver).
-    if (!(std::fabs(a[piv][col]) > 1e-14 * static_cast<double>(n))) return false;
-    if (piv != col) {
-      for (int k = 0; k < 4; ++k) std::swap(a[col][k], a[piv][k]);
-    }
-    for (int i = col + 1; i < 3; ++i) {
-      const double f = a[i][col] / a[col][col];
-      for (int k = col; k < 4; ++k) a[i][k] -= f * a[col][k];
-    }
-  }
-  for (int i = 2; i >= 0; --i) {
-    double s = a[i][3];
-    for (int k = i + 1; k < 3; ++k) s -= a[i][k] * q[static_cast<std::size_t>(k)];
-    q[static_cast<std::size_t>(i)] = s / a[i][i];
-    if (!std::isfinite(q[static_cast<std::size_t>(i)])) return false;
+  // Singular: every point at (nearly) one or two x (a plate seen edge-on, a sliver).
+  double x[3] = {};
+  if (!SolveAugmented<3>(a, 3, 1e-14 * static_cast<double>(n), x)) return false;
+  for (std::size_t k = 0; k < 3; ++k) {
+    if (!std::isfinite(x[k])) return false;
+    q[k] = x[k];
   }
   return true;
 }

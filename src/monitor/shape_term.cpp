@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "geometry/solve_augmented.h"
 #include "geometry/sym_eigen3.h"
 
 namespace gw {
@@ -53,32 +54,10 @@ Status ComputeShapeFeatures(std::span<const Point> points, const Eigen::Vector3f
   for (int r = 0; r < kM; ++r) {
     for (int k = 0; k < r; ++k) a[r][k] = a[k][r];
   }
-  for (int col = 0; col < kM; ++col) {
-    int piv = col;
-    for (int r = col + 1; r < kM; ++r) {
-      if (std::fabs(a[r][col]) > std::fabs(a[piv][col])) piv = r;
-    }
-    // x, y are ~0.01–0.1 m, so the x²-terms' diagonal is ~1e-8–1e-4 of n: a relative test.
-    if (!(std::fabs(a[piv][col]) > 1e-14 * static_cast<double>(n))) {
-      return Unavailable("shape term: singular quadric fit");
-    }
-    if (piv != col) {
-      for (int k = 0; k <= kM; ++k) {
-        const double t = a[col][k];
-        a[col][k] = a[piv][k];
-        a[piv][k] = t;
-      }
-    }
-    for (int r = col + 1; r < kM; ++r) {
-      const double f = a[r][col] / a[col][col];
-      for (int k = col; k <= kM; ++k) a[r][k] -= f * a[col][k];
-    }
-  }
+  // x, y are ~0.01–0.1 m, so the x²-terms' diagonal is ~1e-8–1e-4 of n: a relative test.
   double coef[kM] = {};
-  for (int r = kM - 1; r >= 0; --r) {
-    double s = a[r][kM];
-    for (int k = r + 1; k < kM; ++k) s -= a[r][k] * coef[k];
-    coef[r] = s / a[r][r];
+  if (!SolveAugmented<kM>(a, kM, 1e-14 * static_cast<double>(n), coef)) {
+    return Unavailable("shape term: singular quadric fit");
   }
   const double bend = coef[3] + coef[5];
   const double twist = std::sqrt((coef[3] - coef[5]) * (coef[3] - coef[5]) + coef[4] * coef[4]);

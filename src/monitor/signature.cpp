@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "geometry/solve_augmented.h"
+
 namespace gw {
 
 Status ValidateSignatureConfig(const SignatureConfig& config) {
@@ -53,31 +55,8 @@ Status FitPolynomial(std::span<const float> y, int degree, std::span<float> out)
       a[r][m] += pw[r] * static_cast<double>(y[i]);
     }
   }
-  // Gaussian elimination with partial pivoting.
-  for (int col = 0; col < m; ++col) {
-    int piv = col;
-    for (int r = col + 1; r < m; ++r) {
-      if (std::fabs(a[r][col]) > std::fabs(a[piv][col])) piv = r;
-    }
-    if (!(std::fabs(a[piv][col]) > 1e-300)) return Internal("polynomial normal equations singular");
-    if (piv != col) {
-      for (int c = 0; c <= m; ++c) {
-        const double t = a[col][c];
-        a[col][c] = a[piv][c];
-        a[piv][c] = t;
-      }
-    }
-    for (int r = col + 1; r < m; ++r) {
-      const double f = a[r][col] / a[col][col];
-      for (int c = col; c <= m; ++c) a[r][c] -= f * a[col][c];
-    }
-  }
   double coef[kM] = {};
-  for (int r = m - 1; r >= 0; --r) {
-    double s = a[r][m];
-    for (int c = r + 1; c < m; ++c) s -= a[r][c] * coef[c];
-    coef[r] = s / a[r][r];
-  }
+  if (!SolveAugmented<kM>(a, m, 1e-300, coef)) return Internal("polynomial normal equations singular");
   for (std::size_t i = 0; i < n; ++i) {
     const double x = (2.0 * static_cast<double>(i) + 1.0) / static_cast<double>(n) - 1.0;
     double v = 0.0;
