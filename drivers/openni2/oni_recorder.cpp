@@ -109,6 +109,7 @@ Status RecordOni(const RecordOniOptions& o, int* recorded) {
   rec.destroy();
   depth.stop();
   if (use_color) color.stop();
+  if (dev.isFile()) dev.close();  // before the streams' destroy: see ~OpenNi2Source (libOniFile's player thread)
   depth.destroy();
   color.destroy();
   dev.close();
