@@ -171,18 +171,13 @@ OpenNi2Source::OpenNi2Source() : impl_(std::make_unique<Impl>()) {}
 
 OpenNi2Source::~OpenNi2Source() {
   Stop();
-  if (impl_->is_file) {
-    // OpenNI2's file player (libOniFile) walks its stream list on its own thread without a lock
-    // while a stream's destroy unlinks and deletes it from that list: destroying a stream of an
-    // open file device races the thread (SIGSEGV in libOniFile, ~1 in 40 runs of `graspwatch
-    // run --sensor FILE.oni` on a loaded machine). Closing the device first stops and joins the
-    // player thread; the streams' destroy then leaves the driver alone (OpenNI2's core calls the
-    // driver's destroyStream only while the device is open).
-    impl_->device.close();
-    impl_->depth.destroy();
-    impl_->color.destroy();
-    return;
-  }
+  // OpenNI2's file player (libOniFile) walks its stream list on its own thread without a lock
+  // while a stream's destroy unlinks and deletes it from that list: destroying a stream of an
+  // open file device races the thread (SIGSEGV in libOniFile, ~1 in 40 runs of `graspwatch
+  // run --sensor FILE.oni` on a loaded machine). Closing the device first stops and joins the
+  // player thread; the streams' destroy then leaves the driver alone (OpenNI2's core calls the
+  // driver's destroyStream only while the device is open). Device::close is idempotent.
+  if (impl_->is_file) impl_->device.close();
   impl_->depth.destroy();
   impl_->color.destroy();
   impl_->device.close();

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/small_median.h"
+
 namespace gw {
 
 Status ValidateDetectorConfig(const DetectorConfig& config, const DeltaConfig& dm) {
@@ -130,21 +132,6 @@ Status CheckBits(std::size_t bins, const DeltaConfig& dm) {
   return Status::Ok();
 }
 
-// Median of v[0..n) (n <= kMaxSmoothing; insertion sort in place; mean of the middle two for
-// an even n).
-float SmallMedian(float* v, int n) {
-  for (int i = 1; i < n; ++i) {
-    const float x = v[i];
-    int j = i - 1;
-    while (j >= 0 && v[j] > x) {
-      v[j + 1] = v[j];
-      --j;
-    }
-    v[j + 1] = x;
-  }
-  return (n % 2 == 1) ? v[n / 2] : 0.5f * (v[n / 2 - 1] + v[n / 2]);
-}
-
 }  // namespace
 
 Status DeformationDetector::SetReference(std::span<const float> reference, float threshold) {
@@ -175,20 +162,9 @@ void DeformationDetector::PushWindow(std::span<const float> s) {
 
 void DeformationDetector::MedianOf(const Row* const* rows, int count, Row& out) const {
   float v[kMaxSmoothing];
-  const int mid = count / 2;
   for (std::size_t b = 0; b < bins_; ++b) {
     for (int i = 0; i < count; ++i) v[i] = (*rows[i])[b];
-    // Insertion sort: count <= 15.
-    for (int i = 1; i < count; ++i) {
-      const float x = v[i];
-      int j = i - 1;
-      while (j >= 0 && v[j] > x) {
-        v[j + 1] = v[j];
-        --j;
-      }
-      v[j + 1] = x;
-    }
-    out[b] = (count % 2 == 1) ? v[mid] : 0.5f * (v[mid - 1] + v[mid]);
+    out[b] = SmallMedian(v, count);  // count <= kMaxSmoothing (15)
   }
 }
 

@@ -3,8 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/small_median.h"
 #include "geometry/solve_augmented.h"
-#include "geometry/sym_eigen3.h"
+#include "monitor/shape_term.h"
 
 namespace gw {
 
@@ -54,29 +55,13 @@ bool PlateBend::Fit(std::span<const Point> points, std::span<const Eigen::Vector
 }
 
 void PlateBend::FixFrame(std::span<const Point> points, const Eigen::Vector3f& viewpoint) {
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  std::size_t n = 0;
-  for (const Point& pt : points) {
-    if (pt.valid == 0 || !pt.p.allFinite()) continue;
-    sum += pt.p.cast<double>();
-    ++n;
-  }
-  if (n < kMinPlatePoints) return;
-  const Eigen::Vector3d c = sum / static_cast<double>(n);
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (const Point& pt : points) {
-    if (pt.valid == 0 || !pt.p.allFinite()) continue;
-    const Eigen::Vector3d r = pt.p.cast<double>() - c;
-    cov.noalias() += r * r.transpose();
-  }
-  cov /= static_cast<double>(n);
-  const SymEigen3 eig = SymmetricEigen3(cov);
-  if (!(eig.values(1) > 1e-12)) return;  // collinear: no plane yet
-  centre_ = c;
-  e0_ = eig.vectors.col(0);
-  if (e0_.dot(viewpoint.cast<double>() - c) < 0.0) e0_ = -e0_;
-  e2_ = eig.vectors.col(2);
-  plate_ = std::sqrt(std::max(0.0, eig.values(0))) < kPlateRatio * std::sqrt(eig.values(1));
+  ObjectFrame f;
+  // Too few points, collinear ones or a non-finite one: no frame from this frame.
+  if (!ComputeObjectFrame(points, viewpoint, kMinPlatePoints, f).ok()) return;
+  centre_ = f.centroid;
+  e0_ = f.e0;
+  e2_ = f.e2;
+  plate_ = std::sqrt(std::max(0.0, f.eigenvalues(0))) < kPlateRatio * std::sqrt(f.eigenvalues(1));
   x_min_ = 0.0;
   x_max_ = 0.0;
   have_frame_ = true;
@@ -86,15 +71,8 @@ void PlateBend::Push(float d) {
   window_[static_cast<std::size_t>(window_head_)] = d;
   window_head_ = (window_head_ + 1) % 3;
   if (window_count_ < 3) ++window_count_;
-  if (window_count_ == 1) {
-    displacement_ = d;
-  } else if (window_count_ == 2) {
-    displacement_ = 0.5f * (window_[0] + window_[1]);
-  } else {
-    std::array<float, 3> v = window_;
-    std::sort(v.begin(), v.end());
-    displacement_ = v[1];
-  }
+  std::array<float, 3> v = window_;  // the first window_count_ entries are the frames seen
+  displacement_ = SmallMedian(v.data(), window_count_);
 }
 
 void PlateBend::Update(std::span<const Point> points, std::span<const Eigen::Vector3f> tips,

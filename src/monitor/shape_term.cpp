@@ -8,8 +8,8 @@
 
 namespace gw {
 
-Status ComputeShapeFeatures(std::span<const Point> points, const Eigen::Vector3f& viewpoint,
-                            ShapeFeatures& out) {
+Status ComputeObjectFrame(std::span<const Point> points, const Eigen::Vector3f& viewpoint,
+                          std::size_t min_points, ObjectFrame& out) {
   // Pass 1: centroid (double: object coordinates are ~1 m from the camera, extents ~1 cm).
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   std::size_t n = 0;
@@ -19,8 +19,8 @@ Status ComputeShapeFeatures(std::span<const Point> points, const Eigen::Vector3f
     sum += pt.p.cast<double>();
     ++n;
   }
-  if (n < kMinShapePoints) {
-    return Unavailable("shape term: %zu points, need %zu", n, kMinShapePoints);
+  if (n < min_points) {
+    return Unavailable("shape term: %zu points, need %zu", n, min_points);
   }
   const Eigen::Vector3d c = sum / static_cast<double>(n);
   // Pass 2: covariance.
@@ -33,10 +33,23 @@ Status ComputeShapeFeatures(std::span<const Point> points, const Eigen::Vector3f
   cov /= static_cast<double>(n);
   const SymEigen3 eig = SymmetricEigen3(cov);
   if (!(eig.values(1) > 1e-12)) return Unavailable("shape term: degenerate (collinear) points");
-  Eigen::Vector3d e0 = eig.vectors.col(0);
-  const Eigen::Vector3d e2 = eig.vectors.col(2);
-  if (e0.dot(viewpoint.cast<double>() - c) < 0.0) e0 = -e0;
-  const Eigen::Vector3d e1 = e0.cross(e2);
+  out.centroid = c;
+  out.eigenvalues = eig.values;
+  out.e0 = eig.vectors.col(0);
+  out.e2 = eig.vectors.col(2);
+  if (out.e0.dot(viewpoint.cast<double>() - c) < 0.0) out.e0 = -out.e0;
+  out.e1 = out.e0.cross(out.e2);
+  out.points = n;
+  return Status::Ok();
+}
+
+Status ComputeShapeFeatures(std::span<const Point> points, const Eigen::Vector3f& viewpoint,
+                            ShapeFeatures& out) {
+  ObjectFrame f;
+  GW_RETURN_IF_ERROR(ComputeObjectFrame(points, viewpoint, kMinShapePoints, f));
+  const Eigen::Vector3d& c = f.centroid;
+  const Eigen::Vector3d &e0 = f.e0, &e1 = f.e1, &e2 = f.e2;
+  const std::size_t n = f.points;
 
   // Pass 3: normal equations of the quadric (Vandermonde rows [1 x y x² xy y²]).
   constexpr int kM = 6;
@@ -61,7 +74,7 @@ Status ComputeShapeFeatures(std::span<const Point> points, const Eigen::Vector3f
   }
   const double bend = coef[3] + coef[5];
   const double twist = std::sqrt((coef[3] - coef[5]) * (coef[3] - coef[5]) + coef[4] * coef[4]);
-  const double thickness = std::sqrt(std::max(0.0, eig.values(0)));
+  const double thickness = std::sqrt(std::max(0.0, f.eigenvalues(0)));
   if (!std::isfinite(bend) || !std::isfinite(twist)) {
     return Unavailable("shape term: singular quadric fit");
   }

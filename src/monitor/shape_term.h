@@ -42,6 +42,22 @@ struct ShapeFeatures {
 /// Minimum number of points for a quadric fit (6 unknowns, with margin).
 inline constexpr std::size_t kMinShapePoints = 24;
 
+/// The object frame above: centroid c, covariance eigenvalues λ0 <= λ1 <= λ2 and axes (e0
+/// turned towards the viewpoint, e2 the major axis, e1 = e0 × e2), in double.
+struct ObjectFrame {
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  Eigen::Vector3d eigenvalues = Eigen::Vector3d::Zero();
+  Eigen::Vector3d e0 = Eigen::Vector3d::Zero(), e1 = Eigen::Vector3d::Zero(), e2 = Eigen::Vector3d::Zero();
+  std::size_t points = 0;  ///< valid points used
+};
+
+/// The object frame of `points` (valid == 0 skipped) seen from `viewpoint`. Errors:
+/// kInvalidArgument for a non-finite valid point; kUnavailable for fewer than `min_points`
+/// valid points or collinear ones (λ1 <= 1e-12). `out` is written only on success. Two passes,
+/// O(n); allocation-free. Shared by ComputeShapeFeatures and PlateBend.
+[[nodiscard]] Status ComputeObjectFrame(std::span<const Point> points, const Eigen::Vector3f& viewpoint,
+                                        std::size_t min_points, ObjectFrame& out);
+
 /// Computes the features of `points` (entries with valid == 0 are skipped) seen from
 /// `viewpoint` (same frame as the points). Errors: kUnavailable for fewer than kMinShapePoints
 /// valid points or a degenerate set (collinear: no plane, or a singular quadric system);
