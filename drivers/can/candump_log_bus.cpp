@@ -45,7 +45,7 @@ Status CandumpLogBus::Open(const CandumpLogOptions& options) {
     in_ = std::fopen(options.read_path.c_str(), "rb");
     if (in_ == nullptr) {
       const int e = errno;
-      return Unavailable("cannot read %.60s: %s (errno %d)", options.read_path.c_str(), std::strerror(e), e);
+      return Unavailable("cannot read %s: %s (errno %d)", options.read_path.c_str(), std::strerror(e), e);
     }
   }
   if (!options.write_path.empty()) {
@@ -53,7 +53,7 @@ Status CandumpLogBus::Open(const CandumpLogOptions& options) {
     if (out_ == nullptr) {
       const int e = errno;
       Close();
-      return Unavailable("cannot write %.60s: %s (errno %d)", options.write_path.c_str(), std::strerror(e), e);
+      return Unavailable("cannot write %s: %s (errno %d)", options.write_path.c_str(), std::strerror(e), e);
     }
   }
   at_end_ = false;
@@ -72,7 +72,7 @@ void CandumpLogBus::Close() {
 Status CandumpLogBus::Flush() {
   if (out_ != nullptr && (std::fflush(out_) != 0 || std::ferror(out_) != 0)) {
     const int e = errno;
-    return Unavailable("write error on %.60s: %s (errno %d)", options_.write_path.c_str(), std::strerror(e), e);
+    return Unavailable("write error on %s: %s (errno %d)", options_.write_path.c_str(), std::strerror(e), e);
   }
   return Status::Ok();
 }
@@ -103,7 +103,7 @@ Status CandumpLogBus::Receive(BusFrame& out, bool& got) {
       if (std::ferror(in_) != 0) {
         const int e = errno;
         at_end_ = true;
-        return Unavailable("read error on %.60s: %s (errno %d)", options_.read_path.c_str(), std::strerror(e), e);
+        return Unavailable("read error on %s: %s (errno %d)", options_.read_path.c_str(), std::strerror(e), e);
       }
       at_end_ = true;
       return Status::Ok();
@@ -141,7 +141,7 @@ Status CandumpLogBus::Send(const BusFrame& frame) {
   if (std::fwrite(out_buf_, 1, *n, out_) != *n) {
     const int e = errno;
     ++counters_.tx_dropped;
-    return Unavailable("write error on %.60s: %s (errno %d)", options_.write_path.c_str(), std::strerror(e), e);
+    return Unavailable("write error on %s: %s (errno %d)", options_.write_path.c_str(), std::strerror(e), e);
   }
   ++counters_.tx_frames;
   return Status::Ok();

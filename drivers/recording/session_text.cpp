@@ -363,7 +363,7 @@ Result<T> Guarded(std::string_view file, F&& parse) {
     return Fail(file, e.mark.line >= 0 ? static_cast<std::size_t>(e.mark.line) + 1 : 0, "YAML: %s",
                 e.msg.c_str());
   } catch (const std::bad_alloc&) {
-    return ResourceExhausted("%.40s: out of memory", std::string(file).c_str());
+    return ResourceExhausted("%s: out of memory", std::string(file).c_str());
   } catch (const std::exception& e) {
     return Fail(file, 0, "%s", e.what());
   }

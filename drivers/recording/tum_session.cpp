@@ -36,34 +36,34 @@ auto NoThrow(F&& f) -> decltype(f()) {
   } catch (const std::bad_alloc&) {
     return ResourceExhausted("tum session: out of memory");
   } catch (const std::exception& e) {
-    return Internal("tum session: %.90s", e.what());
+    return Internal("tum session: %s", e.what());
   }
 }
 
 // A status with `name: ` in front of its message (same code).
 Status Prefixed(const Status& s, const std::string& name) {
-  return Status(s.code(), "%.48s: %s", name.c_str(), s.message());
+  return Status(s.code(), "%s: %s", name.c_str(), s.message());
 }
 
 // Reads a whole file into `buf` (resized; no allocation when its capacity suffices).
 Status ReadFile(const std::string& path, const std::string& name, std::vector<std::uint8_t>& buf) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return Unavailable("cannot open %.60s: %s", name.c_str(), std::strerror(errno));
+  if (fd < 0) return Unavailable("cannot open %s: %s", name.c_str(), std::strerror(errno));
   struct stat st = {};
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
     ::close(fd);
-    return Unavailable("cannot read %.60s: not a regular file", name.c_str());
+    return Unavailable("cannot read %s: not a regular file", name.c_str());
   }
   if (st.st_size > kMaxFileBytes) {
     ::close(fd);
-    return InvalidArgument("%.60s: %lld bytes, more than a session file may have (1 GiB)", name.c_str(),
+    return InvalidArgument("%s: %lld bytes, more than a session file may have (1 GiB)", name.c_str(),
                            static_cast<long long>(st.st_size));
   }
   try {
     buf.resize(static_cast<std::size_t>(st.st_size));
   } catch (const std::bad_alloc&) {
     ::close(fd);
-    return ResourceExhausted("%.60s: out of memory", name.c_str());
+    return ResourceExhausted("%s: out of memory", name.c_str());
   }
   std::size_t got = 0;
   while (got < buf.size()) {
@@ -72,7 +72,7 @@ Status ReadFile(const std::string& path, const std::string& name, std::vector<st
     if (r <= 0) {
       const int err = r < 0 ? errno : 0;
       ::close(fd);
-      return Unavailable("cannot read %.60s: %s", name.c_str(), err ? std::strerror(err) : "file shrank");
+      return Unavailable("cannot read %s: %s", name.c_str(), err ? std::strerror(err) : "file shrank");
     }
     got += static_cast<std::size_t>(r);
   }
@@ -99,13 +99,13 @@ class OutFile {
   Status Open(const std::string& path, const std::string& name) {
     name_ = name;
     f_ = std::fopen(path.c_str(), "wbx");  // x: never overwrite
-    if (f_ == nullptr) return Unavailable("cannot create %.60s: %s", name_.c_str(), std::strerror(errno));
+    if (f_ == nullptr) return Unavailable("cannot create %s: %s", name_.c_str(), std::strerror(errno));
     return Status::Ok();
   }
   bool is_open() const { return f_ != nullptr; }
   Status Write(const void* data, std::size_t n) {
     if (n > 0 && std::fwrite(data, 1, n, f_) != n) {
-      return Unavailable("cannot write %.60s: %s", name_.c_str(), std::strerror(errno));
+      return Unavailable("cannot write %s: %s", name_.c_str(), std::strerror(errno));
     }
     return Status::Ok();
   }
@@ -117,7 +117,7 @@ class OutFile {
     const bool close_failed = std::fclose(f_) != 0;
     f_ = nullptr;
     if (bad || close_failed) {
-      return Unavailable("cannot write %.60s: %s", name_.c_str(), std::strerror(bad ? err : errno));
+      return Unavailable("cannot write %s: %s", name_.c_str(), std::strerror(bad ? err : errno));
     }
     return Status::Ok();
   }
@@ -249,7 +249,7 @@ struct RequiredFile {
 
 Result<std::string> ReadRequired(const std::string& dir, const RequiredFile& f) {
   const std::string path = dir + "/" + f.name;
-  if (!IsFile(path)) return Unavailable("%s missing (%s) in %.60s", f.name, f.holds, dir.c_str());
+  if (!IsFile(path)) return Unavailable("%s missing (%s) in %s", f.name, f.holds, dir.c_str());
   return ReadText(path, f.name);
 }
 
@@ -423,7 +423,7 @@ class TumSessionWriter final : public SessionWriter {
   Status WriteHeader(const SessionInfo& info) {
     std::error_code ec;
     fs::create_directory(dir_ + "/depth", ec);
-    if (ec) return Unavailable("cannot create %.60s/depth: %s", dir_.c_str(), ec.message().c_str());
+    if (ec) return Unavailable("cannot create %s/depth: %s", dir_.c_str(), ec.message().c_str());
     const std::string camera = FormatCameraYaml(CameraOf(info));
     GW_RETURN_IF_ERROR(WriteWholeFile(dir_, "camera.yaml", camera.data(), camera.size()));
     GW_RETURN_IF_ERROR(WriteWholeFile(dir_, "hand.urdf", info.urdf.data(), info.urdf.size()));
@@ -452,7 +452,7 @@ class TumSessionWriter final : public SessionWriter {
       if (!rgb_txt_.is_open()) {
         std::error_code ec;
         fs::create_directory(dir_ + "/rgb", ec);
-        if (ec) return Unavailable("cannot create %.60s/rgb: %s", dir_.c_str(), ec.message().c_str());
+        if (ec) return Unavailable("cannot create %s/rgb: %s", dir_.c_str(), ec.message().c_str());
         GW_RETURN_IF_ERROR(rgb_txt_.Open(dir_ + "/rgb.txt", "rgb.txt"));
         GW_RETURN_IF_ERROR(rgb_txt_.Write(FormatTumListHeader("color images")));
       }
@@ -484,8 +484,8 @@ class TumSessionWriter final : public SessionWriter {
 
 Result<std::unique_ptr<SessionReader>> OpenTumSessionImpl(const std::string& dir) {
   std::error_code ec;
-  if (!fs::exists(dir, ec)) return Unavailable("session folder %.80s does not exist", dir.c_str());
-  if (!fs::is_directory(dir, ec)) return Unavailable("%.80s is not a session folder", dir.c_str());
+  if (!fs::exists(dir, ec)) return Unavailable("session folder %s does not exist", dir.c_str());
+  if (!fs::is_directory(dir, ec)) return Unavailable("%s is not a session folder", dir.c_str());
 
   static constexpr RequiredFile kCamera{"camera.yaml", "camera intrinsics, depth scale"};
   static constexpr RequiredFile kUrdf{"hand.urdf", "the hand's URDF"};
@@ -595,7 +595,7 @@ Result<std::unique_ptr<SessionReader>> OpenTumSessionImpl(const std::string& dir
     f.depth_name = d.file;
     f.depth_path = dir + "/" + d.file;
     if (!IsFile(f.depth_path)) {
-      return Unavailable("depth.txt line %zu: %.60s does not exist", d.line, d.file.c_str());
+      return Unavailable("depth.txt line %zu: %s does not exist", d.line, d.file.c_str());
     }
     const std::ptrdiff_t r = Nearest(rgb, [](const TumEntry& e) { return e.timestamp; }, d.timestamp, kRgbMaxDt);
     if (r >= 0) {
@@ -603,7 +603,7 @@ Result<std::unique_ptr<SessionReader>> OpenTumSessionImpl(const std::string& dir
       f.rgb_name = e.file;
       f.rgb_path = dir + "/" + e.file;
       if (!IsFile(f.rgb_path)) {
-        return Unavailable("rgb.txt line %zu: %.60s does not exist", e.line, e.file.c_str());
+        return Unavailable("rgb.txt line %zu: %s does not exist", e.line, e.file.c_str());
       }
     } else if (!rgb.empty()) {
       ++no_rgb;
@@ -644,14 +644,14 @@ Result<std::unique_ptr<SessionWriter>> CreateTumSessionImpl(const std::string& d
   std::error_code ec;
   if (fs::exists(dir, ec)) {
     if (!fs::is_directory(dir, ec)) {
-      return FailedPrecondition("%.80s exists and is not a folder", dir.c_str());
+      return FailedPrecondition("%s exists and is not a folder", dir.c_str());
     }
     if (!fs::is_empty(dir, ec) || ec) {
-      return FailedPrecondition("%.80s is not empty (a session is never overwritten)", dir.c_str());
+      return FailedPrecondition("%s is not empty (a session is never overwritten)", dir.c_str());
     }
   } else {
     fs::create_directories(dir, ec);
-    if (ec) return Unavailable("cannot create %.80s: %s", dir.c_str(), ec.message().c_str());
+    if (ec) return Unavailable("cannot create %s: %s", dir.c_str(), ec.message().c_str());
   }
   return std::unique_ptr<SessionWriter>(std::make_unique<TumSessionWriter>(dir));
 }

@@ -2,9 +2,9 @@
 /// \file
 /// Status and Result<T>: the error vocabulary of the graspwatch core (no exceptions).
 ///
-/// A Status is a code plus a short human-readable message held inline (no heap), so it can be
-/// returned from the frame path. Messages longer than kMaxMessage-1 characters are truncated.
-/// Memory: sizeof(Status) == 1 + kMaxMessage bytes. All operations are O(message length).
+/// A code plus a message held inline (no heap). Over kMaxMessage-1 chars, the longest plain %s
+/// arguments lose their middle ("...": a path keeps its end), then the end is cut. Memory: 1 +
+/// kMaxMessage bytes; ~1.3 KB of stack while formatting. All operations O(message length).
 
 #include <cstddef>
 #include <cstdint>
@@ -33,7 +33,7 @@ class [[nodiscard]] Status {
   static constexpr std::size_t kMaxMessage = 119;
 
   constexpr Status() = default;
-  /// Builds a status with a printf-style message (truncated to kMaxMessage-1 chars).
+  /// Builds a status with a printf-style message (shortened to kMaxMessage-1 chars as above).
   Status(StatusCode code, const char* fmt, ...) __attribute__((format(printf, 3, 4)));
 
   static constexpr Status Ok() { return Status(); }

@@ -85,6 +85,11 @@ PY
 # Bad input: a clear message and a non-zero exit, never a crash.
 if "$gw" replay "$work/nowhere" 2> "$work/err1"; then fail "replay of a missing folder succeeded"; fi
 grep -q "nowhere" "$work/err1" || fail "missing-folder message should name it: $(cat "$work/err1")"
+# A path longer than a status message: the message keeps the path's end, which names the folder.
+deep="$work/$(printf 'deep-folder-%02d/' $(seq 1 12))nowhere"
+if "$gw" replay "$deep" 2> "$work/err1b"; then fail "replay of a missing deep folder succeeded"; fi
+grep -q "deep-folder-12/nowhere does not exist" "$work/err1b" ||
+  fail "a long missing path's message should keep its end: $(cat "$work/err1b")"
 head -c 5000 "$work/s.gwrec" > "$work/t.gwrec"
 if "$gw" replay "$work/t.gwrec" 2> "$work/err2"; then fail "truncated .gwrec replayed"; fi
 [ -s "$work/err2" ] || fail "no message for a truncated .gwrec"
