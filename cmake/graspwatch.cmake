@@ -4,12 +4,34 @@
 set(GW_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Werror)
 set(GW_CORE_FLAGS -fno-exceptions -fno-rtti)
 
-# gw_add_library(NAME [CORE] SOURCES ... [DEPS ...] [PUBLIC_DEPS ...])
+# gw_add_library(NAME [CORE] [SHARED|OBJECT|INTERFACE] [GENERATED] SOURCES ... [INCLUDES dir...]
+#                [SYSTEM_INCLUDES dir...] [DEPS ...] [PUBLIC_DEPS ...]): every library of the
+# project. CORE adds the core's flags; GENERATED (code a generator wrote) drops the warning
+# flags; INCLUDES are include roots the library exports besides src/ (drivers/, the project
+# root for protocol/, a generated folder).
 function(gw_add_library name)
-  cmake_parse_arguments(A "CORE" "" "SOURCES;DEPS;PUBLIC_DEPS" ${ARGN})
-  add_library(${name} STATIC ${A_SOURCES})
-  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
-  target_compile_options(${name} PRIVATE ${GW_WARNINGS})
+  cmake_parse_arguments(A "CORE;SHARED;OBJECT;INTERFACE;GENERATED" ""
+                        "SOURCES;INCLUDES;SYSTEM_INCLUDES;DEPS;PUBLIC_DEPS" ${ARGN})
+  if(A_INTERFACE)
+    add_library(${name} INTERFACE)
+    target_include_directories(${name} INTERFACE ${A_INCLUDES})
+    target_link_libraries(${name} INTERFACE ${A_PUBLIC_DEPS})
+    return()
+  endif()
+  set(kind STATIC)
+  if(A_SHARED)
+    set(kind SHARED)
+  elseif(A_OBJECT)
+    set(kind OBJECT)
+  endif()
+  add_library(${name} ${kind} ${A_SOURCES})
+  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR}/src ${A_INCLUDES})
+  if(A_SYSTEM_INCLUDES)
+    target_include_directories(${name} SYSTEM PUBLIC ${A_SYSTEM_INCLUDES})
+  endif()
+  if(NOT A_GENERATED)
+    target_compile_options(${name} PRIVATE ${GW_WARNINGS})
+  endif()
   if(A_CORE)
     target_compile_options(${name} PRIVATE ${GW_CORE_FLAGS})
   endif()
@@ -61,10 +83,24 @@ function(gw_add_test name)
   set_tests_properties(${name} PROPERTIES TIMEOUT ${A_TIMEOUT})
 endfunction()
 
+# The layers of the pure code, lowest first: what each folder's non-test files may include
+# ("module/header.h"). A folder not listed may not be included by these. protocol/ is the wire
+# contract: it knows core/ only, so firmware_link/ and any tool can share it.
+set(GW_LAYER_core core)
+set(GW_LAYER_protocol core protocol)
+set(GW_LAYER_geometry core geometry)
+set(GW_LAYER_kinematics core kinematics)
+set(GW_LAYER_perception core geometry kinematics perception)
+set(GW_LAYER_monitor core geometry kinematics monitor)
+set(GW_LAYER_app core geometry kinematics perception monitor app)
+set(GW_LAYER_service core geometry kinematics perception monitor app protocol service)
+set(GW_LAYER_runtime core geometry kinematics perception monitor app protocol service runtime)
+
 # Configure-time purity check (non-negotiable 2 and 1): the core (src/ but src/cli/) and
-# protocol/ include no OS/vendor headers, and use no new/malloc/std::vector/throw. Tests
-# (*_test.cpp) and the allocation counter (the allocator's witness) are exempt. Comments and
-# string literals are stripped before matching.
+# protocol/ include no OS/vendor headers, and use no new/malloc/std::vector/throw; each folder
+# includes only the layers GW_LAYER_<folder> names. Tests (*_test.cpp) and the allocation
+# counter (the allocator's witness) are exempt. Comments and string literals are stripped
+# before matching.
 function(gw_check_purity)
   file(GLOB_RECURSE files
        ${PROJECT_SOURCE_DIR}/src/*.h ${PROJECT_SOURCE_DIR}/src/*.cpp
@@ -76,10 +112,24 @@ function(gw_check_purity)
     if(rel MATCHES "^src/cli/" OR rel MATCHES "_test\\.cpp$" OR rel MATCHES "alloc_counter\\.cpp$")
       continue()
     endif()
+    if(rel MATCHES "^src/([a-z_0-9]+)/")
+      set(layer ${CMAKE_MATCH_1})
+    else()
+      set(layer protocol)
+    endif()
+    if(NOT DEFINED GW_LAYER_${layer})
+      string(APPEND problems "  ${rel}: folder ${layer} has no GW_LAYER_${layer} in cmake/graspwatch.cmake\n")
+      continue()
+    endif()
     file(STRINGS ${f} lines)
     set(n 0)
     foreach(line IN LISTS lines)
       math(EXPR n "${n}+1")
+      if(line MATCHES "^[ \t]*#[ \t]*include[ \t]*\"([a-z_0-9]+)/")
+        if(NOT CMAKE_MATCH_1 IN_LIST GW_LAYER_${layer})
+          string(APPEND problems "  ${rel}:${n}: ${layer}/ may not include ${CMAKE_MATCH_1}/ (layers: GW_LAYER_${layer}): ${line}\n")
+        endif()
+      endif()
       if(line MATCHES "^[ \t]*#[ \t]*include[ \t]*[<\"](linux/|sys/|net/|netinet/|arpa/|unistd|fcntl|OpenNI|Driver/Oni|libusb|pthread|thread|fstream|iostream|filesystem)")
         string(APPEND problems "  ${rel}:${n}: OS/vendor/I-O header: ${line}\n")
         continue()

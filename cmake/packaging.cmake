@@ -15,9 +15,7 @@ include(GNUInstallDirs)
 set(GW_PKG_SHARE ${CMAKE_INSTALL_DATADIR}/graspwatch)  # usr/share/graspwatch
 set(GW_PKG_ETC /etc/graspwatch)
 
-if(TARGET graspwatch)
-  install(TARGETS graspwatch RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT graspwatch)
-endif()
+install(TARGETS graspwatch RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT graspwatch)
 
 # The board default configuration: its URDF path is relative to the file's folder, which is
 # /etc/graspwatch once installed, so the installed copy names the URDF under /usr/share.

@@ -1,15 +1,32 @@
-# The wire contract: schemas (FlatBuffers .fbs, later .proto/.dbc) and pure codecs.
-include(${CMAKE_CURRENT_SOURCE_DIR}/gwrec.cmake OPTIONAL)
+# The wire contract: schemas (the recording's gwrec.fbs, the service channel's service.proto, the
+# bus's graspwatch.dbc) and the pure codecs of the CAN frames.
+
+# The native recording schema: gwrec.fbs -> gwrec_generated.h (FlatBuffers C++), generated at
+# build time by the system flatc (Debian flatbuffers-compiler); nothing is downloaded.
+# Consumers link gw_protocol_gwrec and `#include "gwrec_generated.h"`.
+find_program(FLATC flatc REQUIRED)
+find_package(FlatBuffers CONFIG REQUIRED)
+set(GW_GWREC_HEADER ${CMAKE_CURRENT_BINARY_DIR}/gwrec_generated.h)
+add_custom_command(
+  OUTPUT ${GW_GWREC_HEADER}
+  COMMAND ${FLATC} --cpp --scoped-enums -o ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/gwrec.fbs
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gwrec.fbs
+  COMMENT "flatc: gwrec.fbs -> gwrec_generated.h"
+  VERBATIM)
+add_custom_target(gw_protocol_gwrec_header DEPENDS ${GW_GWREC_HEADER})
+gw_add_library(gw_protocol_gwrec INTERFACE INCLUDES ${CMAKE_CURRENT_BINARY_DIR} PUBLIC_DEPS flatbuffers::flatbuffers)
+# Consumers (in other directories) are built only after the header exists.
+add_dependencies(gw_protocol_gwrec gw_protocol_gwrec_header)
 
 # The CAN wire contract (issue #4): graspwatch.dbc and its pure, allocation-free codecs.
-# Uses monitor's vocabulary (EventKind, FsmState, GraspEvent: header-only types, no link).
+# The wire has its own vocabulary (WireEventKind, WireFsmState): no header of the pipeline.
 set(GW_PROTOCOL_SOURCES can_id_plan.cpp crc8.cpp e2e.cpp allegro_frames.cpp joint_frames.cpp
     arm_pose_frames.cpp event_frame.cpp status_frame.cpp measurement_frame.cpp frame_receiver.cpp tx_queue.cpp)
 set(GW_PROTOCOL_TESTS crc8_test.cpp e2e_test.cpp can_id_plan_test.cpp allegro_frames_test.cpp
     joint_frames_test.cpp arm_pose_frames_test.cpp event_frame_test.cpp status_frame_test.cpp
     measurement_frame_test.cpp frame_receiver_test.cpp tx_queue_test.cpp)
 gw_add_module(protocol SOURCES ${GW_PROTOCOL_SOURCES} TESTS ${GW_PROTOCOL_TESTS} DEPS gw_core)
-target_include_directories(gw_protocol PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(gw_protocol PUBLIC ${PROJECT_SOURCE_DIR})  # "protocol/...h"
 target_compile_definitions(gw_protocol PUBLIC EIGEN_RUNTIME_NO_MALLOC)
 
 # Independent cross-check against the DBC: protocol_golden prints frames the codecs encoded (as
@@ -25,7 +42,45 @@ if(GW_BUILD_TESTS)
   set_tests_properties(protocol_dbc_crosscheck PROPERTIES TIMEOUT 120)
 endif()
 
-# The service channel (issue #4): ISO-TP state machine and nanopb messages, own targets.
-include(${CMAKE_CURRENT_SOURCE_DIR}/service.cmake OPTIONAL)
-# Golden CAN vectors shared with firmware_link/ (both sides decode the same file).
-include(${CMAKE_CURRENT_SOURCE_DIR}/golden.cmake OPTIONAL)
+# The service channel's transport and messages: ISO-TP (no dependency on nanopb) and the nanopb
+# tables of service.proto, generated at build time into the build folder (never committed). The
+# codec, handler and endpoint that give them meaning are src/service/.
+gw_add_library(gw_protocol_isotp CORE SOURCES isotp.cpp INCLUDES ${PROJECT_SOURCE_DIR} PUBLIC_DEPS gw_core)
+gw_add_test(protocol_isotp_test SOURCES isotp_test.cpp DEPS gw_protocol_isotp)
+find_package(nanopb CONFIG REQUIRED)
+find_program(GW_NANOPB_GENERATOR nanopb_generator.py PATHS /usr/bin REQUIRED)
+set(GW_SERVICE_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_custom_command(
+  OUTPUT ${GW_SERVICE_GEN_DIR}/service.pb.c ${GW_SERVICE_GEN_DIR}/service.pb.h
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${GW_SERVICE_GEN_DIR}
+  COMMAND /usr/bin/python3 ${GW_NANOPB_GENERATOR} -q -I ${CMAKE_CURRENT_SOURCE_DIR}
+          -f ${CMAKE_CURRENT_SOURCE_DIR}/service.options -D ${GW_SERVICE_GEN_DIR} service.proto
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/service.proto ${CMAKE_CURRENT_SOURCE_DIR}/service.options
+  COMMENT "nanopb: service.proto -> service.pb.{c,h}"
+  VERBATIM)
+# The generated C tables, compiled as nanopb emits them (GENERATED: no -Werror; the header is a
+# SYSTEM include so its declarations do not trip the C++ warning flags).
+gw_add_library(gw_protocol_service_pb GENERATED SOURCES ${GW_SERVICE_GEN_DIR}/service.pb.c
+               SYSTEM_INCLUDES ${GW_SERVICE_GEN_DIR} PUBLIC_DEPS nanopb::protobuf-nanopb-static)
+
+# Golden CAN vectors shared by the C++ codecs and firmware_link/, and the Wireshark dissector:
+#  - protocol_golden_vectors_test: protocol/golden/can_vectors.txt is exactly what the C++
+#    codecs produce, and every vector re-encodes / decodes as the file says (the C side's twin
+#    is firmware_link_golden, defined in firmware_link/CMakeLists.txt).
+#  - protocol_golden_vectors_update (a build target, not a test): regenerates the file.
+#  - protocol_dissector: tshark with protocol/graspwatch.lua decodes the file's frames to the
+#    values the C++ codecs put in (skipped, exit 77, when tshark is not installed).
+if(GW_BUILD_TESTS)
+  gw_add_test(protocol_golden_vectors_test SOURCES golden_vectors_test.cpp DEPS gw_protocol TIMEOUT 60)
+  add_custom_target(protocol_golden_vectors_update
+                    COMMAND ${CMAKE_COMMAND} -E env GW_GOLDEN_REGENERATE=1
+                            $<TARGET_FILE:protocol_golden_vectors_test> --test-case=*checked-in*
+                    DEPENDS protocol_golden_vectors_test
+                    COMMENT "Regenerating protocol/golden/can_vectors.txt from the C++ codecs"
+                    VERBATIM)
+  add_test(NAME protocol_dissector
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dissector_test.sh ${CMAKE_CURRENT_SOURCE_DIR}/graspwatch.lua
+                   ${CMAKE_CURRENT_SOURCE_DIR}/golden/can_vectors.txt)
+  set_tests_properties(protocol_dissector PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
+endif()

@@ -13,7 +13,17 @@ bool LevelCounts(float level, std::uint32_t& counts) {
 
 }  // namespace
 
-Status EncodeEvent(const GraspEvent& event, std::uint8_t counter, std::uint32_t id, CanFrame& out) {
+const char* WireEventKindName(WireEventKind kind) {
+  switch (kind) {
+    case WireEventKind::kDeformed: return "deformed";
+    case WireEventKind::kContactLost: return "contact-lost";
+    case WireEventKind::kObjectFell: return "object-fell";
+    case WireEventKind::kTrackingLost: return "tracking-lost";
+  }
+  return "invalid";
+}
+
+Status EncodeEvent(const WireEvent& event, std::uint8_t counter, std::uint32_t id, CanFrame& out) {
   const auto kind = static_cast<unsigned>(event.kind);
   if (kind < 1 || kind > 4) return InvalidArgument("GW_EVENT: kind %u, must be 1..4", kind);
   if (id > kMaxStandardId) return InvalidArgument("GW_EVENT: id 0x%X is not an 11-bit id", id);
@@ -56,7 +66,7 @@ Status DecodeEvent(const CanFrame& frame, std::uint32_t id, E2eReceiver& rx, Eve
   }
   E2eInfo info;
   GW_RETURN_IF_ERROR(rx.Check(kDataIdEvent, frame, info));
-  out.event.kind = static_cast<EventKind>(kind);
+  out.event.kind = static_cast<WireEventKind>(kind);
   out.event.deformation_level = static_cast<float>(d * kLevelUnit);
   out.event.intersection_level = static_cast<float>(io * kLevelUnit);
   out.event.frame = GetBits(w, 40, 24);

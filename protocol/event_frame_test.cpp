@@ -10,8 +10,8 @@ namespace {
 
 bool Says(const Status& s, const char* word) { return std::string(s.message()).find(word) != std::string::npos; }
 
-GraspEvent Event(EventKind kind, float d, float io, std::uint32_t frame) {
-  GraspEvent e;
+WireEvent Event(WireEventKind kind, float d, float io, std::uint32_t frame) {
+  WireEvent e;
   e.kind = kind;
   e.deformation_level = d;
   e.intersection_level = io;
@@ -26,14 +26,14 @@ const CanFrame kGolden{0x040, 8, false, {0x7F, 0x23, 0xD0, 0x87, 0x3E, 0x56, 0x3
 
 TEST_CASE("golden event frame") {
   CanFrame f;
-  REQUIRE(EncodeEvent(Event(EventKind::kContactLost, 0.5f, 0.25f, 0x123456), 3, 0x040, f).ok());
+  REQUIRE(EncodeEvent(Event(WireEventKind::kContactLost, 0.5f, 0.25f, 0x123456), 3, 0x040, f).ok());
   CHECK(f.id == 0x040);
   CHECK(f.len == 8);
   for (int i = 0; i < 8; ++i) CHECK(f.data[i] == kGolden.data[i]);
   E2eReceiver rx;
   EventMessage m;
   REQUIRE(DecodeEvent(kGolden, 0x040, rx, m).ok());
-  CHECK(m.event.kind == EventKind::kContactLost);
+  CHECK(m.event.kind == WireEventKind::kContactLost);
   CHECK(m.event.deformation_level == doctest::Approx(0.5f));
   CHECK(m.event.intersection_level == doctest::Approx(0.25f));
   CHECK(m.event.frame == 0x123456);
@@ -43,10 +43,10 @@ TEST_CASE("golden event frame") {
 TEST_CASE("round trip of every kind and level grid; frame index mod 2^24") {
   E2eSender tx;
   E2eReceiver rx;
-  const EventKind kinds[] = {EventKind::kDeformed, EventKind::kContactLost, EventKind::kObjectFell,
-                             EventKind::kTrackingLost};
+  const WireEventKind kinds[] = {WireEventKind::kDeformed, WireEventKind::kContactLost, WireEventKind::kObjectFell,
+                             WireEventKind::kTrackingLost};
   int n = 0;
-  for (EventKind k : kinds) {
+  for (WireEventKind k : kinds) {
     for (int i = 0; i <= 40; ++i) {
       const float d = i / 40.0f;
       const float io = 1.0f - d * 0.999f;
@@ -84,7 +84,7 @@ TEST_CASE("wrong len, bad CRC, counter jump, repeat, ranges: each reported") {
   REQUIRE(DecodeEvent(kGolden, 0x040, rx, m).ok());  // counter 3
   CHECK(Says(DecodeEvent(kGolden, 0x040, rx, m), "repeated"));
   CanFrame j;
-  REQUIRE(EncodeEvent(Event(EventKind::kDeformed, 0.1f, 0.2f, 9), 6, 0x040, j).ok());
+  REQUIRE(EncodeEvent(Event(WireEventKind::kDeformed, 0.1f, 0.2f, 9), 6, 0x040, j).ok());
   REQUIRE(DecodeEvent(j, 0x040, rx, m).ok());
   CHECK(m.e2e.lost_before == 2);  // 4 and 5 lost
   CHECK(rx.counters().lost_frames == 2);
@@ -100,9 +100,9 @@ TEST_CASE("wrong len, bad CRC, counter jump, repeat, ranges: each reported") {
   CHECK(Says(DecodeEvent(r, 0x040, rx, m), "deformation level 4095"));
   CHECK(rx.counters().accepted == 2);  // rejected frames left the sequence state alone
   // Encoder ranges.
-  CHECK(EncodeEvent(Event(EventKind::kDeformed, 1.01f, 0, 0), 0, 0x040, f).code() == StatusCode::kInvalidArgument);
-  CHECK(EncodeEvent(Event(EventKind::kDeformed, 0, NAN, 0), 0, 0x040, f).code() == StatusCode::kInvalidArgument);
-  CHECK(EncodeEvent(Event(static_cast<EventKind>(0), 0, 0, 0), 0, 0x040, f).code() == StatusCode::kInvalidArgument);
+  CHECK(EncodeEvent(Event(WireEventKind::kDeformed, 1.01f, 0, 0), 0, 0x040, f).code() == StatusCode::kInvalidArgument);
+  CHECK(EncodeEvent(Event(WireEventKind::kDeformed, 0, NAN, 0), 0, 0x040, f).code() == StatusCode::kInvalidArgument);
+  CHECK(EncodeEvent(Event(static_cast<WireEventKind>(0), 0, 0, 0), 0, 0x040, f).code() == StatusCode::kInvalidArgument);
 }
 
 }  // namespace

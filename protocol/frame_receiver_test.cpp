@@ -11,8 +11,8 @@ namespace gw::can {
 namespace {
 
 CanFrame EventFrame(std::uint8_t counter) {
-  GraspEvent e;
-  e.kind = EventKind::kDeformed;
+  WireEvent e;
+  e.kind = WireEventKind::kDeformed;
   e.deformation_level = 0.3f;
   e.frame = 10;
   CanFrame f;
@@ -123,7 +123,7 @@ TEST_CASE("steady-state encode and decode of every frame kind make 0 allocations
       decoded += rx.Receive(f, r).ok() ? 1 : 0;
       decoded += rx.Receive(g, r).ok() ? 1 : 0;
     }
-    GraspEvent e;
+    WireEvent e;
     if (EncodeEvent(e, ev_tx.Next(), 0x040, f).ok()) decoded += rx.Receive(f, r).ok() ? 1 : 0;
     if (EncodeStatus(StatusMessage{}, st_tx.Next(), 0x041, f).ok()) decoded += rx.Receive(f, r).ok() ? 1 : 0;
     if (EncodeMeasurement(MeasurementMessage{}, me_tx.Next(), 0x400, f).ok()) decoded += rx.Receive(f, r).ok() ? 1 : 0;

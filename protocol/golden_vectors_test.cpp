@@ -202,8 +202,8 @@ std::vector<CanFrame> Encode(const Directive& d) {
     out.resize(2);
     REQUIRE(EncodeArmPose(p, 0x04C, 0x04D, out[0], out[1]).ok());
   } else if (d.kind == "event") {
-    GraspEvent e;
-    e.kind = static_cast<EventKind>(std::stoul(d.Get("kind")));
+    WireEvent e;
+    e.kind = static_cast<WireEventKind>(std::stoul(d.Get("kind")));
     e.deformation_level = std::strtof(d.Get("deformation").c_str(), nullptr);
     e.intersection_level = std::strtof(d.Get("intersection").c_str(), nullptr);
     e.frame = static_cast<std::uint32_t>(std::stoul(d.Get("frame")));
@@ -219,7 +219,7 @@ std::vector<CanFrame> Encode(const Directive& d) {
     REQUIRE(EncodeStatus(s, counter, 0x041, out[0]).ok());
   } else if (d.kind == "measurement") {
     MeasurementMessage m;
-    m.fsm = static_cast<FsmState>(std::stoul(d.Get("fsm")));
+    m.fsm = static_cast<WireFsmState>(std::stoul(d.Get("fsm")));
     m.deformation_level = std::strtof(d.Get("deformation").c_str(), nullptr);
     m.object_found = d.Get("found") == "1";
     m.hand_volume = std::strtod(d.Get("hand").c_str(), nullptr);

@@ -14,15 +14,13 @@ bool VolumeCounts(double v, std::uint32_t& counts) {
 
 }  // namespace
 
-MeasurementMessage ToMeasurementMessage(const FrameMeasurements& m) {
-  MeasurementMessage msg;
-  msg.fsm = m.fsm;
-  msg.deformation_level = m.deformation_level;
-  msg.object_found = m.object_found;
-  msg.hand_volume = m.hand_volume;
-  msg.object_volume = m.object_found ? m.object_volume : 0.0;
-  msg.intersection_volume = m.object_found ? m.intersection_volume : 0.0;
-  return msg;
+const char* WireFsmStateName(WireFsmState state) {
+  switch (state) {
+    case WireFsmState::kUndeformed: return "undeformed";
+    case WireFsmState::kOnHold: return "on-hold";
+    case WireFsmState::kDeformed: return "deformed";
+  }
+  return "invalid";
 }
 
 Status EncodeMeasurement(const MeasurementMessage& msg, std::uint8_t counter, std::uint32_t id, CanFrame& out) {
@@ -83,7 +81,7 @@ Status DecodeMeasurement(const CanFrame& frame, std::uint32_t id, E2eReceiver& r
   }
   E2eInfo info;
   GW_RETURN_IF_ERROR(rx.Check(kDataIdMeasurement, frame, info));
-  out.fsm = static_cast<FsmState>(fsm);
+  out.fsm = static_cast<WireFsmState>(fsm);
   out.deformation_level = static_cast<float>(d * kDeformationUnit);
   out.hand_volume = h * kVolumeUnit;
   out.object_found = o != kVolumeNotAvailable;

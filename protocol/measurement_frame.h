@@ -14,7 +14,6 @@
 #include <cstdint>
 
 #include "core/status.h"
-#include "monitor/grasp_evaluation.h"
 #include "protocol/can_frame.h"
 #include "protocol/e2e.h"
 
@@ -26,8 +25,16 @@ inline constexpr std::uint32_t kVolumeNotAvailable = 16383;
 inline constexpr double kDeformationUnit = 0.004;
 inline constexpr std::uint32_t kDeformationMaxCount = 250;
 
+/// GW_MEASUREMENT's FSM state field (the paper's Fig. 10 states; the DBC's value table).
+enum class WireFsmState : std::uint8_t { kUndeformed = 0, kOnHold = 1, kDeformed = 2 };
+
+/// "undeformed", "on-hold", "deformed"; "invalid" for any other value. Never null.
+const char* WireFsmStateName(WireFsmState state);
+
+/// One frame's measurements as the wire carries them (runtime/bus_output.h maps the pipeline's
+/// FrameMeasurements onto it).
 struct MeasurementMessage {
-  FsmState fsm = FsmState::kUndeformed;
+  WireFsmState fsm = WireFsmState::kUndeformed;
   float deformation_level = 0.0f;   ///< 0..1
   bool object_found = false;        ///< false: O and I not available (sent as 16383)
   double hand_volume = 0.0;         ///< m^3
@@ -35,9 +42,6 @@ struct MeasurementMessage {
   double intersection_volume = 0.0; ///< m^3 (0 when !object_found)
   E2eInfo e2e;                      ///< filled by the decoder
 };
-
-/// The wire subset of the pipeline's per-frame measurements.
-MeasurementMessage ToMeasurementMessage(const FrameMeasurements& m);
 
 /// kInvalidArgument: FSM state > 2, deformation level non-finite or outside [0, 1], a volume
 /// negative or non-finite (of O and I only when object_found), id > 0x7FF. Volumes above

@@ -13,7 +13,7 @@ bool Says(const Status& s, const char* word) { return std::string(s.message()).f
 
 constexpr double kCm3 = 1e-6;
 
-MeasurementMessage Msg(FsmState fsm, float d, bool found, double h, double o, double i) {
+MeasurementMessage Msg(WireFsmState fsm, float d, bool found, double h, double o, double i) {
   MeasurementMessage m;
   m.fsm = fsm;
   m.deformation_level = d;
@@ -32,14 +32,14 @@ const CanFrame kGoldenNotFound{0x400, 8, false, {0xF8, 0x00, 0x00, 0xE8, 0xF3, 0
 
 TEST_CASE("golden measurement frames") {
   CanFrame f;
-  REQUIRE(EncodeMeasurement(Msg(FsmState::kDeformed, 0.2f, true, 1000 * kCm3, 65 * kCm3, 1.5 * kCm3), 15, 0x400, f).ok());
+  REQUIRE(EncodeMeasurement(Msg(WireFsmState::kDeformed, 0.2f, true, 1000 * kCm3, 65 * kCm3, 1.5 * kCm3), 15, 0x400, f).ok());
   for (int i = 0; i < 8; ++i) CHECK(f.data[i] == kGolden.data[i]);
-  REQUIRE(EncodeMeasurement(Msg(FsmState::kUndeformed, 0, false, 1000 * kCm3, 7, 7), 0, 0x400, f).ok());
+  REQUIRE(EncodeMeasurement(Msg(WireFsmState::kUndeformed, 0, false, 1000 * kCm3, 7, 7), 0, 0x400, f).ok());
   for (int i = 0; i < 8; ++i) CHECK(f.data[i] == kGoldenNotFound.data[i]);
   E2eReceiver rx;
   MeasurementMessage m;
   REQUIRE(DecodeMeasurement(kGolden, 0x400, rx, m).ok());
-  CHECK(m.fsm == FsmState::kDeformed);
+  CHECK(m.fsm == WireFsmState::kDeformed);
   CHECK(m.deformation_level == doctest::Approx(0.2f));
   CHECK(m.object_found);
   CHECK(m.hand_volume == doctest::Approx(1000 * kCm3));
@@ -51,13 +51,13 @@ TEST_CASE("golden measurement frames") {
   CHECK(m.e2e.counter == 0);
 }
 
-TEST_CASE("round trip (quantization 0.125 cm^3), saturation, FrameMeasurements subset") {
+TEST_CASE("round trip (quantization 0.125 cm^3), saturation") {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> vol(0.0, 4000 * kCm3);
   E2eSender tx;
   E2eReceiver rx;
   for (int k = 0; k < 500; ++k) {
-    const auto fsm = static_cast<FsmState>(k % 3);
+    const auto fsm = static_cast<WireFsmState>(k % 3);
     const float d = static_cast<float>(k % 251) / 250.0f;
     const MeasurementMessage in = Msg(fsm, d, k % 5 != 0, vol(rng), vol(rng), vol(rng));
     CanFrame f;
@@ -74,21 +74,12 @@ TEST_CASE("round trip (quantization 0.125 cm^3), saturation, FrameMeasurements s
     }
   }
   CanFrame f;
-  REQUIRE(EncodeMeasurement(Msg(FsmState::kOnHold, 1, true, 1.0, 5000 * kCm3, 0), 0, 0x400, f).ok());
+  REQUIRE(EncodeMeasurement(Msg(WireFsmState::kOnHold, 1, true, 1.0, 5000 * kCm3, 0), 0, 0x400, f).ok());
   MeasurementMessage m;
   E2eReceiver rx2;
   REQUIRE(DecodeMeasurement(f, 0x400, rx2, m).ok());
   CHECK(m.hand_volume == doctest::Approx(4095.5 * kCm3));  // saturated
   CHECK(m.object_volume == doctest::Approx(4095.5 * kCm3));
-  FrameMeasurements fm;
-  fm.object_found = false;
-  fm.hand_volume = 0.001;
-  fm.object_volume = 0.5;
-  fm.fsm = FsmState::kOnHold;
-  const MeasurementMessage sub = ToMeasurementMessage(fm);
-  CHECK_FALSE(sub.object_found);
-  CHECK(sub.object_volume == 0.0);
-  CHECK(sub.fsm == FsmState::kOnHold);
 }
 
 TEST_CASE("measurement errors are reported") {
@@ -108,10 +99,10 @@ TEST_CASE("measurement errors are reported") {
   f.data[7] = 0x7F;  // I available, O not
   E2eProtect(kDataIdMeasurement, 0, f);
   CHECK(Says(DecodeMeasurement(f, 0x400, rx, m), "only one of O and I"));
-  CHECK(EncodeMeasurement(Msg(FsmState::kDeformed, 0, true, -1, 0, 0), 0, 0x400, f).code() == StatusCode::kInvalidArgument);
-  CHECK(EncodeMeasurement(Msg(FsmState::kDeformed, 0, true, 0, NAN, 0), 0, 0x400, f).code() == StatusCode::kInvalidArgument);
-  CHECK(EncodeMeasurement(Msg(FsmState::kDeformed, 2, true, 0, 0, 0), 0, 0x400, f).code() == StatusCode::kInvalidArgument);
-  CHECK(EncodeMeasurement(Msg(static_cast<FsmState>(3), 0, true, 0, 0, 0), 0, 0x400, f).code() ==
+  CHECK(EncodeMeasurement(Msg(WireFsmState::kDeformed, 0, true, -1, 0, 0), 0, 0x400, f).code() == StatusCode::kInvalidArgument);
+  CHECK(EncodeMeasurement(Msg(WireFsmState::kDeformed, 0, true, 0, NAN, 0), 0, 0x400, f).code() == StatusCode::kInvalidArgument);
+  CHECK(EncodeMeasurement(Msg(WireFsmState::kDeformed, 2, true, 0, 0, 0), 0, 0x400, f).code() == StatusCode::kInvalidArgument);
+  CHECK(EncodeMeasurement(Msg(static_cast<WireFsmState>(3), 0, true, 0, 0, 0), 0, 0x400, f).code() ==
         StatusCode::kInvalidArgument);
 }
 

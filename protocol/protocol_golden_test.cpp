@@ -20,8 +20,8 @@
 namespace {
 
 using namespace gw::can;
-using gw::EventKind;
-using gw::GraspEvent;
+using gw::can::WireEventKind;
+using gw::can::WireEvent;
 using Fields = std::vector<std::pair<std::string, double>>;
 
 constexpr double kPi = 3.14159265358979323846;
@@ -56,13 +56,13 @@ bool Ok(const gw::Status& s, const char* what) {
 }
 
 void Events() {
-  struct In { EventKind kind; float d, io; std::uint32_t frame; };
-  const In ins[] = {{EventKind::kContactLost, 0.5f, 0.25f, 0x123456}, {EventKind::kDeformed, 0.0f, 1.0f, 0},
-                    {EventKind::kObjectFell, 0.12345f, 0.0061f, 0xFFFFFF}, {EventKind::kTrackingLost, 1.0f, 0.0f, 77}};
+  struct In { WireEventKind kind; float d, io; std::uint32_t frame; };
+  const In ins[] = {{WireEventKind::kContactLost, 0.5f, 0.25f, 0x123456}, {WireEventKind::kDeformed, 0.0f, 1.0f, 0},
+                    {WireEventKind::kObjectFell, 0.12345f, 0.0061f, 0xFFFFFF}, {WireEventKind::kTrackingLost, 1.0f, 0.0f, 77}};
   E2eSender tx;
   E2eReceiver rx;
   for (const In& in : ins) {
-    GraspEvent e;
+    WireEvent e;
     e.kind = in.kind;
     e.deformation_level = in.d;
     e.intersection_level = in.io;
@@ -109,10 +109,10 @@ void Statuses() {
 }
 
 void Measurements() {
-  struct In { gw::FsmState fsm; float d; bool found; double h, o, i; };  // volumes in cm^3
-  const In ins[] = {{gw::FsmState::kDeformed, 0.2f, true, 1000, 65, 1.5},
-                    {gw::FsmState::kUndeformed, 0.0f, false, 1000, 0, 0},
-                    {gw::FsmState::kOnHold, 0.996f, true, 4095.5, 123.37, 0.13}};
+  struct In { gw::can::WireFsmState fsm; float d; bool found; double h, o, i; };  // volumes in cm^3
+  const In ins[] = {{gw::can::WireFsmState::kDeformed, 0.2f, true, 1000, 65, 1.5},
+                    {gw::can::WireFsmState::kUndeformed, 0.0f, false, 1000, 0, 0},
+                    {gw::can::WireFsmState::kOnHold, 0.996f, true, 4095.5, 123.37, 0.13}};
   E2eSender tx;
   E2eReceiver rx;
   for (const In& in : ins) {

@@ -3,7 +3,7 @@
 /// RunSettings: the settings of the running module that are not the per-frame pipeline's
 /// (PipelineConfig, src/app/pipeline_config.h) but are configured the same way: keys of the
 /// configuration file (drivers/config/yaml_config.cpp, section `sensor`) and fields of the
-/// service channel (protocol/service_handler.h; SENSOR_* in service.proto). `graspwatch run`
+/// service channel (service/service_handler.h; SENSOR_* in service.proto). `graspwatch run`
 /// gives them to its RunLoop (src/cli/run_loop.h) at start-up and, after a service write, when
 /// the module leaves maintenance.
 /// Pure data. ValidateRunSettings names the first out-of-range key

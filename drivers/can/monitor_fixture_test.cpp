@@ -55,7 +55,7 @@ std::string BuildMonitorLog() {
   REQUIRE(EncodeStatus(st, 0, plan.status, f).ok());
   log.Add(f);
   MeasurementMessage m;
-  m.fsm = FsmState::kUndeformed;
+  m.fsm = WireFsmState::kUndeformed;
   m.deformation_level = 0.1f;
   m.object_found = true;
   m.hand_volume = 120.0e-6;
@@ -70,12 +70,12 @@ std::string BuildMonitorLog() {
     REQUIRE(EncodeAllegroFingerPose(p, plan.allegro_hand_id, f).ok());
     log.Add(f);
   }
-  m.fsm = FsmState::kOnHold;
+  m.fsm = WireFsmState::kOnHold;
   m.deformation_level = 0.5f;
   REQUIRE(EncodeMeasurement(m, 1, plan.measurement, f).ok());
   log.Add(f);
-  GraspEvent e;
-  e.kind = EventKind::kDeformed;
+  WireEvent e;
+  e.kind = WireEventKind::kDeformed;
   e.frame = 42;
   e.deformation_level = 0.5f;
   e.intersection_level = 0.25f;

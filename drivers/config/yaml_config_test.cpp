@@ -168,11 +168,10 @@ TEST_CASE("mutated configuration files: a configuration or an error with a messa
 }  // namespace
 }  // namespace gw
 
-#if GW_HAVE_SERVICE_TABLE
 #include <cstdlib>
 #include <map>
 
-#include "protocol/service_handler.h"
+#include "service/service_handler.h"
 
 // The configuration file and the service channel describe the same pipeline settings: every
 // key of the file but the hand's (URDF, links, rig: not settable at run time) is a service
@@ -241,4 +240,3 @@ TEST_CASE("config: the service table reads what the file says, and a field writt
   REQUIRE_MESSAGE(back.ok(), back.status().message());
   CHECK(gw::service::ReadField(*stall, back->pipeline, back->run).integer == 1234);
 }
-#endif

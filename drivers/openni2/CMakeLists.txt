@@ -1,6 +1,5 @@
 # OpenNI2 (issue #6): the graspwatch driver plugin (a recorded session as an OpenNI2 device), the
 # OpenNi2Source (devices and .oni files into a ring of preallocated frame buffers), their tests.
-# Added from drivers/CMakeLists.txt only when pkg-config finds libopenni2.
 
 # The runtime folder OpenNI2 is loaded from in the build tree (graspwatch_device.h): Debian's
 # libOpenNI2 looks for its drivers in OpenNI2/Drivers next to the library file it was loaded
@@ -12,34 +11,29 @@ get_filename_component(gw_oni_real ${GW_OPENNI2_LIBRARY} REALPATH)
 get_filename_component(gw_oni_dir ${gw_oni_real} DIRECTORY)
 file(MAKE_DIRECTORY ${GW_OPENNI2_RUNTIME_DIR}/OpenNI2/Drivers)
 file(CREATE_LINK ${gw_oni_real} ${GW_OPENNI2_RUNTIME_DIR}/libOpenNI2.so.0 SYMBOLIC)
-if(EXISTS ${gw_oni_dir}/OpenNI2/Drivers/libOniFile.so.0)
-  file(CREATE_LINK ${gw_oni_dir}/OpenNI2/Drivers/libOniFile.so.0
-       ${GW_OPENNI2_RUNTIME_DIR}/OpenNI2/Drivers/libOniFile.so.0 SYMBOLIC)
+if(NOT EXISTS ${gw_oni_dir}/OpenNI2/Drivers/libOniFile.so.0)
+  message(FATAL_ERROR "OpenNI2's file device ${gw_oni_dir}/OpenNI2/Drivers/libOniFile.so.0 is missing (Debian libopenni2-0)")
 endif()
+file(CREATE_LINK ${gw_oni_dir}/OpenNI2/Drivers/libOniFile.so.0
+     ${GW_OPENNI2_RUNTIME_DIR}/OpenNI2/Drivers/libOniFile.so.0 SYMBOLIC)
 
 # The plugin: a shared object, so the static graspwatch libraries it links are built as
 # position-independent code (Debian's GCC defaults to PIE, whose thread-locals a shared object
 # cannot use). Only the oniDriver* entry points are exported (version script): the plugin's own
 # copy of gw_recording never interposes the host program's.
-foreach(t gw_recording gw_recording_tum gw_recording_gwrec gw_candump_line gw_core)
-  if(TARGET ${t})
-    set_target_properties(${t} PROPERTIES POSITION_INDEPENDENT_CODE ON)
-  endif()
-endforeach()
-add_library(gw_openni2_plugin SHARED graspwatch_device.cpp)
+set_target_properties(gw_recording gw_recording_tum gw_recording_gwrec gw_candump_line gw_core
+                      PROPERTIES POSITION_INDEPENDENT_CODE ON)
+gw_add_library(gw_openni2_plugin SHARED SOURCES graspwatch_device.cpp INCLUDES ${PROJECT_SOURCE_DIR}/drivers
+               DEPS gw_recording PkgConfig::OPENNI2)
 set_target_properties(gw_openni2_plugin PROPERTIES OUTPUT_NAME GraspwatchDevice SOVERSION 0
                       LIBRARY_OUTPUT_DIRECTORY ${GW_OPENNI2_RUNTIME_DIR}/OpenNI2/Drivers
                       LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/plugin.map)
-target_include_directories(gw_openni2_plugin PRIVATE ${PROJECT_SOURCE_DIR}/drivers)
-target_compile_options(gw_openni2_plugin PRIVATE ${GW_WARNINGS} -fvisibility=hidden)
+target_compile_options(gw_openni2_plugin PRIVATE -fvisibility=hidden)
 target_link_options(gw_openni2_plugin PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/plugin.map -Wl,--no-undefined)
-target_link_libraries(gw_openni2_plugin PRIVATE gw_recording PkgConfig::OPENNI2)
 
 # OpenNi2Source + the FrameRing it acquires into.
-add_library(gw_openni2 STATIC openni2_source.cpp oni_recorder.cpp)
-target_include_directories(gw_openni2 PUBLIC ${PROJECT_SOURCE_DIR}/drivers ${PROJECT_SOURCE_DIR}/src)
-target_compile_options(gw_openni2 PRIVATE ${GW_WARNINGS})
-target_link_libraries(gw_openni2 PUBLIC gw_core PRIVATE PkgConfig::OPENNI2)
+gw_add_library(gw_openni2 SOURCES openni2_source.cpp oni_recorder.cpp INCLUDES ${PROJECT_SOURCE_DIR}/drivers
+               PUBLIC_DEPS gw_core DEPS PkgConfig::OPENNI2)
 add_dependencies(gw_openni2 gw_openni2_plugin)
 
 # gw_use_openni2_runtime(target): `target` loads libOpenNI2 from the build tree's runtime folder.
@@ -48,23 +42,19 @@ function(gw_use_openni2_runtime tgt)
   add_dependencies(${tgt} gw_openni2_plugin)
 endfunction()
 
-gw_add_test(openni2_test SOURCES graspwatch_device_test.cpp openni2_source_test.cpp
-            DEPS gw_openni2 gw_recording PkgConfig::OPENNI2)
+gw_add_test(openni2_test SOURCES graspwatch_device_test.cpp openni2_source_test.cpp openni2_watchdog_test.cpp
+            DEPS gw_openni2 gw_recording gw_frame_watchdog PkgConfig::OPENNI2)
 # OpenNI2 shuts its drivers down and unloads them with allocations of theirs still live; LSan
 # cannot attribute those (frames in unloaded modules), so leak checking is off for these suites
 # (ASan's other checks stay on).
-if(TARGET openni2_test)
+if(GW_BUILD_TESTS)
   gw_use_openni2_runtime(openni2_test)
   set_tests_properties(openni2_test PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
-  if(TARGET gw_frame_watchdog)  # drivers/usb (libusb found)
-    target_sources(openni2_test PRIVATE openni2_watchdog_test.cpp)
-    target_link_libraries(openni2_test PRIVATE gw_frame_watchdog)
-  endif()
 endif()
 
 # End to end (simulated session -> plugin -> openni::Recorder -> .oni -> OpenNi2Source -> the
 # pipeline): needs the simulator and the CLI's replay helpers, compiled in as run_loop_test does.
-if(GW_BUILD_TESTS AND TARGET gw_sim AND TARGET gw_can_drivers)
+if(GW_BUILD_TESTS)
   set(cli ${PROJECT_SOURCE_DIR}/src/cli)
   gw_add_test(openni2_e2e_test ARGS "--test-case-exclude=OpenNi2FrameSource*" SOURCES openni2_e2e_test.cpp openni2_frame_source_test.cpp
               ${cli}/openni2_frame_source.cpp ${cli}/sim_command.cpp ${cli}/sim_source.cpp

@@ -1,105 +1,70 @@
 # The composition root: the graspwatch executable (exceptions allowed here: CLI11 uses them).
-set(GW_CLI_SOURCES main.cpp pipeline_host.cpp sim_source.cpp config_command.cpp bench_command.cpp demo_command.cpp)
-set(GW_CLI_LIBS gw_app gw_config_yaml gw_sim gw_alloc_counter CLI11::CLI11)
-if(TARGET gw_recording)
-  list(APPEND GW_CLI_SOURCES session_replay.cpp replay_csv.cpp evaluation_report.cpp sim_command.cpp
-       replay_command.cpp evaluate_command.cpp report_command.cpp convert_command.cpp)
-  list(APPEND GW_CLI_LIBS gw_recording gw_protocol)
-  list(APPEND GW_CLI_SOURCES monitor_command.cpp)
-  list(APPEND GW_CLI_LIBS gw_can_drivers)
-  list(APPEND GW_CLI_SOURCES run_command.cpp run_loop.cpp joint_track.cpp frame_sources.cpp)  # graspwatch run
-  list(APPEND GW_CLI_LIBS gw_frame_watchdog)  # the run loop's sensor recovery (drivers/usb)
-  list(APPEND GW_CLI_SOURCES handsim_command.cpp)  # graspwatch handsim (the emulated board's hand)
-  set(GW_HAVE_RECORDING 1)
-else()
-  set(GW_HAVE_RECORDING 0)
-endif()
-add_executable(graspwatch ${GW_CLI_SOURCES})
+add_executable(graspwatch
+  main.cpp pipeline_host.cpp sim_source.cpp config_command.cpp bench_command.cpp demo_command.cpp
+  session_replay.cpp replay_csv.cpp evaluation_report.cpp sim_command.cpp replay_command.cpp
+  evaluate_command.cpp report_command.cpp convert_command.cpp monitor_command.cpp
+  run_command.cpp run_loop.cpp joint_track.cpp frame_sources.cpp handsim_command.cpp
+  sensors_command.cpp record_command.cpp openni2_frame_source.cpp
+  service_channel.cpp service_client.cpp service_command.cpp)
 target_compile_options(graspwatch PRIVATE ${GW_WARNINGS})
-target_compile_definitions(graspwatch PRIVATE GW_VERSION="${PROJECT_VERSION}" GW_HAVE_RECORDING=${GW_HAVE_RECORDING})
+target_compile_definitions(graspwatch PRIVATE GW_VERSION="${PROJECT_VERSION}")
 # The share folder's path only where it is used (an absolute path in every file's flags would
 # keep the compiler cache from sharing objects between clones).
 set_property(SOURCE pipeline_host.cpp APPEND PROPERTY COMPILE_DEFINITIONS
              GW_DEFAULT_SHARE_DIR="${PROJECT_SOURCE_DIR}/board")
-target_link_libraries(graspwatch PRIVATE ${GW_CLI_LIBS})
+target_link_libraries(graspwatch PRIVATE
+  gw_app gw_config_yaml gw_config_store gw_sim gw_alloc_counter CLI11::CLI11 gw_recording gw_protocol
+  gw_can_drivers gw_frame_watchdog gw_openni2 gw_usb gw_sd_notify gw_service gw_runtime)
+gw_use_openni2_runtime(graspwatch)
 # CLI11 2.1 (Debian) is header-only and defines its validators as globals in every translation
 # unit that includes it: ~8 s of code generation per command file at -O2 -g, half the cost of
 # building graspwatch. The files compile as unity batches, so CLI11 is compiled a few times, not
 # twenty. (Each file still compiles alone: anonymous-namespace names must not clash across files.)
 set_target_properties(graspwatch PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
-# graspwatch sensors / record, and the OpenNI2 FrameSource (drivers/openni2, drivers/usb).
-if(TARGET gw_openni2 AND TARGET gw_recording)
-  target_sources(graspwatch PRIVATE sensors_command.cpp record_command.cpp openni2_frame_source.cpp)
-  target_link_libraries(graspwatch PRIVATE gw_openni2)
-  target_compile_definitions(graspwatch PRIVATE GW_HAVE_OPENNI2=1)
-  gw_use_openni2_runtime(graspwatch)
-  if(GW_BUILD_TESTS)
-    add_test(NAME run_sensor_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/run_sensor_test.sh
-             $<TARGET_FILE:graspwatch> ${CMAKE_BINARY_DIR}/run_sensor_test)
-    set_tests_properties(run_sensor_test PROPERTIES TIMEOUT 180 LABELS slow ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
-    # The run loop and its frame watchdog on the plugin for real (a commanded stall, an injected
-    # reset): renders a 140-frame session first (~5 s; minutes under ASan), so labelled slow.
-    if(TARGET gw_sim AND TARGET gw_can_drivers)
-      gw_add_test(run_loop_openni2_test SOURCES run_loop_openni2_test.cpp run_loop.cpp joint_track.cpp frame_sources.cpp
-                  openni2_frame_source.cpp pipeline_host.cpp sim_source.cpp sim_command.cpp session_replay.cpp
-                  DEPS gw_openni2 gw_app gw_config_yaml gw_sim gw_recording gw_protocol gw_can_drivers gw_frame_watchdog
-                       CLI11::CLI11 PkgConfig::OPENNI2)
-      target_compile_definitions(run_loop_openni2_test PRIVATE GW_DEFAULT_SHARE_DIR="${PROJECT_SOURCE_DIR}/board")
-      gw_use_openni2_runtime(run_loop_openni2_test)
-      set_tests_properties(run_loop_openni2_test PROPERTIES TIMEOUT 300 LABELS slow ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
-    endif()
-  endif()
-  if(TARGET gw_usb)
-    target_link_libraries(graspwatch PRIVATE gw_usb)
-    target_compile_definitions(graspwatch PRIVATE GW_HAVE_USB=1)
-  endif()
-endif()
-# graspwatch run as a systemd Type=notify service with a watchdog (drivers/systemd).
-if(TARGET gw_sd_notify)
-  target_link_libraries(graspwatch PRIVATE gw_sd_notify)
-  target_compile_definitions(graspwatch PRIVATE GW_HAVE_SD_NOTIFY=1)
-endif()
-# graspwatch run answers the service channel when it is built (nanopb present).
-if(TARGET gw_protocol_service AND TARGET gw_can_drivers)
-  target_sources(graspwatch PRIVATE service_channel.cpp service_client.cpp service_command.cpp)  # + graspwatch service
-  target_link_libraries(graspwatch PRIVATE gw_protocol_service gw_config_store)
-  target_compile_definitions(graspwatch PRIVATE GW_HAVE_SERVICE=1)
+if(GW_BUILD_TESTS)
+  add_test(NAME run_sensor_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/run_sensor_test.sh
+           $<TARGET_FILE:graspwatch> ${CMAKE_BINARY_DIR}/run_sensor_test)
+  set_tests_properties(run_sensor_test PROPERTIES TIMEOUT 180 LABELS slow ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+  # The run loop and its frame watchdog on the plugin for real (a commanded stall, an injected
+  # reset): renders a 140-frame session first (~5 s; minutes under ASan), so labelled slow.
+  gw_add_test(run_loop_openni2_test SOURCES run_loop_openni2_test.cpp run_loop.cpp joint_track.cpp frame_sources.cpp
+              openni2_frame_source.cpp pipeline_host.cpp sim_source.cpp sim_command.cpp session_replay.cpp
+              DEPS gw_openni2 gw_app gw_config_yaml gw_sim gw_recording gw_protocol gw_can_drivers gw_frame_watchdog
+                   gw_runtime CLI11::CLI11 PkgConfig::OPENNI2)
+  target_compile_definitions(run_loop_openni2_test PRIVATE GW_DEFAULT_SHARE_DIR="${PROJECT_SOURCE_DIR}/board")
+  gw_use_openni2_runtime(run_loop_openni2_test)
+  set_tests_properties(run_loop_openni2_test PROPERTIES TIMEOUT 300 LABELS slow ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()
 
 # The run loop (issue #4): simulated hand and sensor on a loopback bus, as a doctest suite.
-if(GW_BUILD_TESTS AND TARGET gw_recording AND TARGET gw_can_drivers)
+if(GW_BUILD_TESTS)
   # Two cases replay a whole rendered grasp (~2 min under ASan, the renderer): they run as
   # run_loop_sim_test, labelled slow (host preset only); run_loop_test runs the rest.
   set(run_loop_sim_cases "run_loop: simulated grasp*,run_loop + ServiceChannel: maintenance is refused*")
   gw_add_test(run_loop_test SOURCES run_loop_test.cpp run_loop.cpp joint_track.cpp frame_sources.cpp
               pipeline_host.cpp sim_source.cpp
-              DEPS gw_app gw_config_yaml gw_sim gw_recording gw_protocol gw_can_drivers gw_frame_watchdog
+              DEPS gw_app gw_config_yaml gw_sim gw_recording gw_protocol gw_can_drivers gw_frame_watchdog gw_runtime
               ARGS "--test-case-exclude=${run_loop_sim_cases}")
   add_test(NAME run_loop_sim_test COMMAND run_loop_test "--test-case=${run_loop_sim_cases}")
   set_tests_properties(run_loop_sim_test PROPERTIES TIMEOUT 300 LABELS slow)
-  if(TARGET gw_protocol_service)
-    target_sources(run_loop_test PRIVATE service_channel.cpp)
-    target_link_libraries(run_loop_test PRIVATE gw_protocol_service gw_config_store)
-    target_compile_definitions(run_loop_test PRIVATE GW_HAVE_SERVICE=1)
-    # graspwatch service's client against the module's service channel, in process.
-    gw_add_test(service_client_test SOURCES service_client_test.cpp service_client.cpp service_channel.cpp
-                DEPS gw_app gw_protocol_service gw_config_store gw_protocol gw_can_drivers)
-  endif()
+  target_sources(run_loop_test PRIVATE service_channel.cpp)
+  target_link_libraries(run_loop_test PRIVATE gw_service gw_config_store)
+  # graspwatch service's client against the module's service channel, in process.
+  gw_add_test(service_client_test SOURCES service_client_test.cpp service_client.cpp service_channel.cpp
+              DEPS gw_app gw_service gw_config_store gw_protocol gw_can_drivers)
   # graspwatch run / replay --joints can through the CLI, the bus output decoded by canmatrix.
   add_test(NAME run_cli_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/run_cli_test.sh
            $<TARGET_FILE:graspwatch> ${CMAKE_BINARY_DIR}/run_cli_test)
   set_tests_properties(run_cli_test PROPERTIES TIMEOUT 300 LABELS slow)
-  if(TARGET gw_protocol_service)
-    add_test(NAME service_cli_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/service_cli_test.sh
-             $<TARGET_FILE:graspwatch>)
-    set_tests_properties(service_cli_test PROPERTIES TIMEOUT 60)
-  endif()
+  add_test(NAME service_cli_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/service_cli_test.sh
+           $<TARGET_FILE:graspwatch>)
+  set_tests_properties(service_cli_test PROPERTIES TIMEOUT 60)
 endif()
 
 # The session tools end to end through the CLI (sim, replay, convert, evaluate, report), and the
 # evaluation suite (issue #3): 16 simulated sessions scored like the paper's Table 1. Defined
 # here, after drivers/, because they need the graspwatch executable with gw_recording.
-if(GW_BUILD_TESTS AND TARGET gw_recording)
+if(GW_BUILD_TESTS)
   add_test(NAME session_cli_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/session_cli_test.sh
            $<TARGET_FILE:graspwatch> ${CMAKE_BINARY_DIR}/session_cli_test)
   # slow: the simulator renders 140 frames (minutes under ASan; the readers have their own ASan suites)

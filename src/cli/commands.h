@@ -16,9 +16,9 @@ void AddReportCommand(CLI::App& app, int& exit_code);
 void AddConvertCommand(CLI::App& app, int& exit_code);
 void AddRunCommand(CLI::App& app, int& exit_code);
 void AddMonitorCommand(CLI::App& app, int& exit_code);
-void AddServiceCommand(CLI::App& app, int& exit_code);  // with the service channel (GW_HAVE_SERVICE)
+void AddServiceCommand(CLI::App& app, int& exit_code);
 void AddHandsimCommand(CLI::App& app, int& exit_code);
-void AddSensorsCommand(CLI::App& app, int& exit_code);  // GW_HAVE_OPENNI2
-void AddRecordCommand(CLI::App& app, int& exit_code);   // GW_HAVE_OPENNI2
+void AddSensorsCommand(CLI::App& app, int& exit_code);
+void AddRecordCommand(CLI::App& app, int& exit_code); 
 
 }  // namespace gw::cli

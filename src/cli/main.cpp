@@ -11,7 +11,6 @@ int main(int argc, char** argv) {
   gw::cli::AddDemoCommand(app, exit_code);
   gw::cli::AddBenchCommand(app, exit_code);
   gw::cli::AddConfigCommand(app, exit_code);
-#if GW_HAVE_RECORDING
   gw::cli::AddSimCommand(app, exit_code);
   gw::cli::AddReplayCommand(app, exit_code);
   gw::cli::AddEvaluateCommand(app, exit_code);
@@ -19,15 +18,10 @@ int main(int argc, char** argv) {
   gw::cli::AddConvertCommand(app, exit_code);
   gw::cli::AddRunCommand(app, exit_code);
   gw::cli::AddMonitorCommand(app, exit_code);
-#if GW_HAVE_SERVICE
   gw::cli::AddServiceCommand(app, exit_code);
-#endif
   gw::cli::AddHandsimCommand(app, exit_code);
-#if GW_HAVE_OPENNI2
   gw::cli::AddSensorsCommand(app, exit_code);
   gw::cli::AddRecordCommand(app, exit_code);
-#endif
-#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -18,8 +18,6 @@
 #include "can/error_frame.h"
 #include "can/socketcan_bus.h"
 #include "cli/commands.h"
-#include "monitor/deformation_fsm.h"
-#include "monitor/grasp_evaluation.h"
 #include "protocol/frame_receiver.h"
 
 namespace gw::cli {
@@ -211,8 +209,8 @@ class Monitor {
     auto ctr = [](const can::E2eInfo& e) { return Printf(" ctr=%u crc ok", e.counter); };
     switch (r.kind) {
       case can::FrameKind::kEvent: {
-        const GraspEvent& e = r.event.event;
-        return Printf(" kind=%s level=%.4f I/O=%.4f frame=%u", EventKindName(e.kind), static_cast<double>(e.deformation_level),
+        const can::WireEvent& e = r.event.event;
+        return Printf(" kind=%s level=%.4f I/O=%.4f frame=%u", can::WireEventKindName(e.kind), static_cast<double>(e.deformation_level),
                       static_cast<double>(e.intersection_level), e.frame) +
                ctr(r.event.e2e);
       }
@@ -231,7 +229,7 @@ class Monitor {
         const can::MeasurementMessage& m = r.measurement;
         const std::string o = m.object_found ? Printf("%.2f", m.object_volume * 1e6) : std::string("n/a");
         const std::string i = m.object_found ? Printf("%.2f", m.intersection_volume * 1e6) : std::string("n/a");
-        return Printf(" fsm=%s d=%.3f H=%.2f O=%s I=%s cm3", FsmStateName(m.fsm), static_cast<double>(m.deformation_level),
+        return Printf(" fsm=%s d=%.3f H=%.2f O=%s I=%s cm3", can::WireFsmStateName(m.fsm), static_cast<double>(m.deformation_level),
                       m.hand_volume * 1e6, o.c_str(), i.c_str()) +
                ctr(m.e2e);
       }

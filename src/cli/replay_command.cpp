@@ -10,7 +10,7 @@
 #include "cli/session_replay.h"
 #include "protocol/can_id_plan.h"
 #include "protocol/event_frame.h"
-#include "protocol/measurement_frame.h"
+#include "runtime/bus_output.h"
 #include "recording/session_text.h"
 
 namespace gw::cli {
@@ -39,21 +39,9 @@ class BusLog {
   }
   bool is_open() const { return out_.is_open(); }
   Status Frame(const ReplayFrame& f) {
-    const FrameMeasurements& m = f.out->measurements;
-    can::MeasurementMessage msg;
-    msg.fsm = m.fsm;
-    msg.deformation_level = std::clamp(f.out->detector.level, 0.0f, 1.0f);
-    msg.object_found = m.object_found;
-    msg.hand_volume = m.hand_volume;
-    msg.object_volume = m.object_found ? m.object_volume : 0.0;
-    msg.intersection_volume = m.object_found ? m.intersection_volume : 0.0;
-    can::CanFrame frame;
-    GW_RETURN_IF_ERROR(can::EncodeMeasurement(msg, measurement_.Next(), plan_.measurement, frame));
-    Write(f.timestamp, frame);
-    for (const GraspEvent& e : f.out->events) {
-      GW_RETURN_IF_ERROR(can::EncodeEvent(e, event_.Next(), plan_.event, frame));
-      Write(f.timestamp, frame);
-    }
+    const runtime::BusOutputResult r = encoder_.Encode(
+        f.out->measurements, f.out->events, [&](const can::CanFrame& frame, runtime::BusFrameKind) { Write(f.timestamp, frame); });
+    GW_RETURN_IF_ERROR(r.first_error);
     return out_ ? Status::Ok() : Unavailable("write error on the candump log");
   }
   bool Flush() { return static_cast<bool>(out_.flush()); }
@@ -70,8 +58,7 @@ class BusLog {
     out_ << rec::FormatCandumpLine(r);
   }
   std::ofstream out_;
-  can::CanIdPlan plan_;
-  can::E2eSender event_, measurement_;
+  runtime::BusOutput encoder_{can::CanIdPlan{}};
 };
 
 int Run(const ReplayOptions& o) {

@@ -44,22 +44,15 @@
 #include "cli/sim_command.h"
 #include "cli/sim_source.h"
 #include "protocol/frame_receiver.h"
+#include "runtime/bus_output.h"
 #include "recording/session_text.h"
-#if GW_HAVE_SD_NOTIFY
 #include "systemd/sd_notify.h"
-#endif
-#if GW_HAVE_OPENNI2
 #include "cli/openni2_frame_source.h"
-#endif
-#if GW_HAVE_OPENNI2 && GW_HAVE_USB
 #include "usb/usb_sensors.h"
-#endif
-#if GW_HAVE_SERVICE
 #include <cstring>
 
 #include "cli/service_channel.h"
 #include "config/config_store.h"
-#endif
 
 namespace gw::cli {
 namespace {
@@ -194,7 +187,7 @@ class OutputSink {
     }
     if (r.kind == can::FrameKind::kEvent) {
       ++events_;
-      if (!quiet_) std::printf("%s\n", EventLine(static_cast<double>(t_us) * 1e-6, r.event.event).c_str());
+      if (!quiet_) std::printf("%s\n", EventLine(static_cast<double>(t_us) * 1e-6, runtime::FromWire(r.event.event)).c_str());
     } else if (r.kind == can::FrameKind::kStatus) {
       ++status_;
       errors_ = static_cast<std::uint8_t>(errors_ | r.status.errors);
@@ -232,7 +225,6 @@ std::string ErrorNames(std::uint8_t bits) {
   return s.empty() ? "none" : s;
 }
 
-#if GW_HAVE_SERVICE
 // The persistence behind `--config FILE`: the file's deployment, rewritten with only the
 // fields a write changed relative to the running configuration.
 struct RunConfigStore {
@@ -264,14 +256,12 @@ Status PersistChangedFields(const PipelineConfig& candidate, const RunSettings& 
   if (!valid.ok()) return Status(valid.code(), "%s: the merged file would be invalid: %s", s->store.path.c_str(), valid.message());
   return PersistToConfigStore(merged, merged_settings, &s->store);
 }
-#endif
 
 int Fail(const char* what, const Status& s, int code = 2) {
   std::fprintf(stderr, "graspwatch run: %s%s%s\n", what, *what ? ": " : "", s.message());
   return code;
 }
 
-#if GW_HAVE_OPENNI2
 // The watchdog's actions on the opened sensor. The reset: libusb's, on the USB device that
 // matches the opened one (VID:PID, bus/address from OpenNI2's URI; then the port path, which a
 // re-enumeration keeps), looked up again at every reset. No USB ids (the graspwatch plugin's
@@ -282,7 +272,6 @@ std::unique_ptr<OpenNi2Recovery> MakeRecovery(oni2::OpenNi2Source& sensor, bool 
     const std::string what = info.is_file ? "a file" : "vendor '" + info.vendor + "'";
     return std::make_unique<OpenNi2Recovery>(sensor, nullptr, "no-op (no USB device: " + what + ")");
   }
-#if GW_HAVE_USB
   usb::SensorLocation where = usb::LocationFromUri(info.usb_vendor_id, info.usb_product_id, info.uri);
   char ids[16];
   std::snprintf(ids, sizeof ids, "%04x:%04x", info.usb_vendor_id, info.usb_product_id);
@@ -311,12 +300,7 @@ std::unique_ptr<OpenNi2Recovery> MakeRecovery(oni2::OpenNi2Source& sensor, bool 
     return bus->Reset(*s);
   };
   return std::make_unique<OpenNi2Recovery>(sensor, reset, name);
-#else
-  (void)quiet;
-  return std::make_unique<OpenNi2Recovery>(sensor, nullptr, "no-op (built without libusb)");
-#endif
 }
-#endif
 
 int Run(const RunOptions& o) {
   if (!o.can.empty() && !o.can_log.empty()) return Fail("", InvalidArgument("--can and --can-log exclude each other"));
@@ -357,10 +341,8 @@ int Run(const RunOptions& o) {
   std::unique_ptr<SessionReplay> replay;
   std::unique_ptr<PipelineHost> host;
   sim::SequenceGenerator gen;
-#if GW_HAVE_OPENNI2
   std::unique_ptr<oni2::OpenNi2Source> sensor;  // declared before `source`, which reads it
   std::unique_ptr<OpenNi2Recovery> recovery;    // acts on `sensor`
-#endif
   std::unique_ptr<FrameSource> source;
   Pipeline* pipeline = nullptr;
   const HandModel* model = nullptr;
@@ -394,7 +376,6 @@ int Run(const RunOptions& o) {
       }
     }
   }
-#if GW_HAVE_OPENNI2
   else if (!o.sensor.empty()) {
     // A live sensor (or an .oni file) through OpenNI2: its intrinsics (from the field of view)
     // and depth unit replace the configuration's; the joints come from the bus.
@@ -421,7 +402,6 @@ int Run(const RunOptions& o) {
     model = &host->model();
     log_to_loop = [t0](std::int64_t log_us) { return t0 + log_us; };
   }
-#endif
   else {
     Result<DeploymentConfig> base = LoadDeployment(o.config);
     if (!base.ok()) return Fail("config", base.status());
@@ -480,7 +460,6 @@ int Run(const RunOptions& o) {
   const bool loopback = bus == &pair.a();
 
   std::vector<can::TxQueue::Entry> tx(static_cast<std::size_t>(std::max(1, o.tx_capacity)));
-#if GW_HAVE_SERVICE
   // The service channel on 0x7A0 / 0x7A8: reads of the running configuration and diagnostics.
   PipelineConfig live_config = pipeline->config();
   std::unique_ptr<ServiceChannel> service;
@@ -504,7 +483,6 @@ int Run(const RunOptions& o) {
     service = std::move(*ch);
     config_store.live_settings = &service->handler().settings();
   }
-#endif
   // Live: the session's frame 0 is due when the loop starts, not when the process did (opening
   // the session, the bus and the service channel takes a while on a small board, and the
   // frames would start late). The first heartbeat goes out in the first Tick, at that time:
@@ -519,15 +497,11 @@ int Run(const RunOptions& o) {
   st = loop.Init(cfg, *pipeline, *model, *bus, *source, clock, tx);
   if (!st.ok()) return Fail("", st);
   if (!loopback) loop.set_observer(&sent);  // a log input has no listener: what was sent is the output
-#if GW_HAVE_OPENNI2
   if (recovery) {
     st = loop.AttachRecovery(recovery.get());
     if (!st.ok()) return Fail("", st);
   }
-#endif
-#if GW_HAVE_SERVICE
   if (service) loop.set_service(service.get());
-#endif
 
   if (!o.quiet)
     std::fprintf(stderr, "graspwatch run: %s joints (%s) on %s, %s source, stale after %.0f ms, %s clock, sensor stalled "
@@ -536,7 +510,6 @@ int Run(const RunOptions& o) {
                  live ? o.can.c_str() : (o.can_log.empty() ? "loopback" : "log"),
                  !o.sensor.empty() ? o.sensor.c_str() : o.session.empty() ? "simulated" : o.session.c_str(), o.stale_ms,
                  real_time ? "real" : "simulated", static_cast<double>(cfg.stall_us) * 1e-3);
-#if GW_HAVE_SD_NOTIFY
   // Under systemd (Type=notify, WatchdogSec; board/systemd/graspwatch.service): ready now, a
   // keep-alive from the loop (rate-limited to a quarter of the interval), stopping at the end.
   // Not under systemd ($NOTIFY_SOCKET unset) every call is a no-op.
@@ -547,15 +520,12 @@ int Run(const RunOptions& o) {
   }
   if (Status ns = notify->Ready("supervising on the bus"); !ns.ok())
     std::fprintf(stderr, "graspwatch run: READY=1 not sent: %s\n", ns.message());
-#endif
   const std::int64_t wall_start = steady.NowUs();
   std::int64_t end_at = kNeverUs;
   std::signal(SIGINT, OnRunStopSignal);
   std::signal(SIGTERM, OnRunStopSignal);
   while (!g_run_stop) {
-#if GW_HAVE_SD_NOTIFY
     notify->MaybeWatchdog(steady.NowUs()).IgnoreError();  // a lost keep-alive shows as a watchdog restart
-#endif
     std::int64_t due = std::min(loop.NextDueUs(), hand.NextDueUs());
     if (paced) due = std::min(due, paced->NextDueUs());
     if (real_time) {
@@ -579,9 +549,7 @@ int Run(const RunOptions& o) {
     if (source->AtEnd() && end_at == kNeverUs) end_at = clock.NowUs() + cfg.status_period_us;
     if (loop.done() || clock.NowUs() >= end_at) break;
   }
-#if GW_HAVE_SD_NOTIFY
   notify->Stopping().IgnoreError();  // best effort: systemd also sees the exit
-#endif
   if (!sink.Close()) return Fail("", Unavailable("write error on %s", o.tx_log.c_str()), 1);
 
   const RunCounters& c = loop.counters();
@@ -635,12 +603,10 @@ int Run(const RunOptions& o) {
                   static_cast<unsigned long long>(w.reset_failures), static_cast<unsigned long long>(w.stream_starts),
                   static_cast<unsigned long long>(w.stream_start_failures), static_cast<unsigned long long>(w.recoveries),
                   static_cast<long long>(w.last_backoff_us / 1000), static_cast<double>(loop.longest_recovery_us()) * 1e-3);
-#if GW_HAVE_OPENNI2
       if (recovery) {
         std::printf("; reset: %s", recovery->reset_name().c_str());
         if (!recovery->last_error().empty()) std::printf("; last failure: %s", recovery->last_error().c_str());
       }
-#endif
     }
     std::printf("\n");
   }
@@ -657,10 +623,8 @@ void AddRunCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--tx-log", o->tx_log, "write the module's output frames as a candump -l log");
   cmd->add_option("--session", o->session, "frames from a recorded session (folder or .gwrec)");
   cmd->add_flag("--sim", o->sim, "frames from the simulator (the default)");
-#if GW_HAVE_OPENNI2
   cmd->add_option("--sensor", o->sensor, "frames from an OpenNI2 sensor: device URI (graspwatch sensors lists them), "
                                          "FILE.oni, or 'first' (the first device)");
-#endif
   AddSimOptions(cmd, o->sim_opt);
   cmd->add_option("--config,-c", o->config, "YAML configuration (default: built-in)");
   cmd->add_option("--joint-frames", o->joints, "joint input: generic (GW_JOINTS) or allegro (FINGER_POSE)")

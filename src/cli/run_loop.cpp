@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <chrono>
 
-#include "protocol/event_frame.h"
-#include "protocol/measurement_frame.h"
 
 namespace gw::cli {
 
@@ -31,9 +29,8 @@ Status RunLoop::Init(const RunLoopConfig& cfg, Pipeline& pipeline, const HandMod
   bus_ = &bus;
   source_ = &source;
   clock_ = &clock;
-  event_seq_ = can::E2eSender();
+  bus_output_ = runtime::BusOutput(cfg.plan);
   status_seq_ = can::E2eSender();
-  measurement_seq_ = can::E2eSender();
   state_ = can::ModuleState::kStarting;
   counters_ = RunCounters{};
   start_us_ = clock.NowUs();
@@ -271,23 +268,12 @@ Status RunLoop::HandleFrame(const SensorFrame& f, std::int64_t now_us) {
   }
   state_ = out_.in_contact ? can::ModuleState::kSupervising : can::ModuleState::kIdle;
 
-  can::MeasurementMessage m = can::ToMeasurementMessage(out_.measurements);
-  m.deformation_level = std::clamp(m.deformation_level, 0.0f, 1.0f);
-  can::CanFrame cf;
-  if (can::EncodeMeasurement(m, measurement_seq_.Next(), cfg_.plan.measurement, cf).ok()) {
-    ++counters_.measurements;
-    Queue(cf, now_us);
-  } else {
-    ++counters_.encode_errors;
-  }
-  for (const GraspEvent& e : out_.events) {
-    if (can::EncodeEvent(e, event_seq_.Next(), cfg_.plan.event, cf).ok()) {
-      ++counters_.events;
-      Queue(cf, now_us);
-    } else {
-      ++counters_.encode_errors;
-    }
-  }
+  const runtime::BusOutputResult sent =
+      bus_output_.Encode(out_.measurements, out_.events, [&](const can::CanFrame& cf, runtime::BusFrameKind kind) {
+        ++(kind == runtime::BusFrameKind::kMeasurement ? counters_.measurements : counters_.events);
+        Queue(cf, now_us);
+      });
+  counters_.encode_errors += sent.errors;
   rf.processed = true;
   rf.out = &out_;
   if (observer_ != nullptr) observer_->OnFrame(rf);

@@ -62,6 +62,7 @@
 #include "protocol/run_settings.h"
 #include "protocol/status_frame.h"
 #include "protocol/tx_queue.h"
+#include "runtime/bus_output.h"
 #include "usb/frame_watchdog.h"
 
 namespace gw::cli {
@@ -136,7 +137,7 @@ struct LoopDiagnostics {
   const usb::WatchdogCounters* watchdog = nullptr;  ///< the sensor recovery's (null: none attached)
 };
 
-/// The seam for the service channel (cli/service_channel.h wraps protocol/service_endpoint.h):
+/// The seam for the service channel (cli/service_channel.h wraps service/service_endpoint.h):
 /// request frames go to OnFrame, responses come back through PopTx into the TX queue.
 /// Implementations must not allocate per frame.
 class ServicePort {
@@ -300,7 +301,8 @@ class RunLoop {
   RunObserver* observer_ = nullptr;
   JointTrack joints_;
   can::TxQueue tx_;
-  can::E2eSender event_seq_, status_seq_, measurement_seq_;
+  runtime::BusOutput bus_output_{can::CanIdPlan{}};
+  can::E2eSender status_seq_;
   FrameOutput out_;
   can::ModuleState state_ = can::ModuleState::kStarting;
   RunCounters counters_;

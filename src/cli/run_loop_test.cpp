@@ -21,7 +21,6 @@
 #include "core/alloc_counter.h"
 #include "protocol/event_frame.h"
 #include "protocol/joint_frames.h"
-#if GW_HAVE_SERVICE
 #include <unistd.h>
 
 #include <cstring>
@@ -30,7 +29,6 @@
 #include "cli/service_channel.h"
 #include "config/config_store.h"
 #include "protocol/isotp.h"
-#endif
 
 namespace gw::cli {
 namespace {
@@ -238,7 +236,7 @@ TEST_CASE("run_loop: simulated grasp -> GW_EVENT frames decodable and equal to t
   bool deformed = false;
   REQUIRE(d.events.size() == rec.events.size());
   for (std::size_t i = 0; i < d.events.size(); ++i) {
-    const GraspEvent& a = d.events[i].event;
+    const GraspEvent a = runtime::FromWire(d.events[i].event);
     const GraspEvent& b = rec.events[i];
     CHECK(a.kind == b.kind);
     CHECK(a.frame == (b.frame & can::kEventFrameMask));
@@ -647,7 +645,6 @@ TEST_CASE("run_loop: Init errors") {
   CHECK(rig.Init(loop, source, cfg).code() == StatusCode::kInvalidArgument);
 }
 
-#if GW_HAVE_SERVICE
 // A tester on the other end of the bus (ISO-TP on 0x7A0, responses on 0x7A8), through the loop:
 // requests reach the real ServiceEndpoint, responses leave through the TX queue.
 static bool ServiceExchange(RunLoop& loop, ManualLoopClock& clock, Bus& bus, const service::ServiceRequest& req,
@@ -957,7 +954,6 @@ TEST_CASE("ServiceChannel without a persist hook: writes applied in memory, the 
   CHECK(live.detector.sigma_k == 6.25f);
   CHECK((*ch)->config_generation() == 1);
 }
-#endif
 
 namespace {
 // 30 Hz frames from t0 while `alive`; while not, the frames that come due are lost (a stalled
@@ -1034,12 +1030,10 @@ TEST_CASE("run_loop + frame watchdog: stalled bit within stall_us + one Tick, st
   LoggedActions actions(clock, source, /*revive_at=*/3);
   REQUIRE(loop.AttachRecovery(&actions).ok());
   REQUIRE(loop.watchdog() != nullptr);
-#if GW_HAVE_SERVICE
   PipelineConfig live = w.host->pipeline().config();
   Result<std::unique_ptr<ServiceChannel>> ch = ServiceChannel::Create(live);
   REQUIRE(ch.ok());
   loop.set_service(ch->get());
-#endif
   auto run_until = [&](std::int64_t t_end) {
     while (clock.now() < t_end) {
       clock.Advance(tick);
@@ -1116,7 +1110,6 @@ TEST_CASE("run_loop + frame watchdog: stalled bit within stall_us + one Tick, st
   CHECK((loop.ErrorBits(clock.now()) & can::kErrorSensorStalled) == 0);
   CHECK(loop.counters().processed > 30);
 
-#if GW_HAVE_SERVICE
   // The same counts in the service channel's diagnostics.
   static service::ServiceResponse resp;
   service::ServiceRequest diag;
@@ -1135,7 +1128,6 @@ TEST_CASE("run_loop + frame watchdog: stalled bit within stall_us + one Tick, st
   CHECK(c["sensor_recoveries"] == 1);
   CHECK(c["sensor_backoff_ms"] == 1000);
   CHECK(c["frames"] == loop.counters().frames);
-#endif
 }
 
 namespace {
@@ -1201,7 +1193,6 @@ TEST_CASE("run_loop + frame watchdog: failures counted, back-off bounded, nothin
   CHECK(actions.calls == calls);
 }
 
-#if GW_HAVE_SERVICE
 TEST_CASE("run_loop + ServiceChannel: sensor.stall_ms written in maintenance is in force on leaving (heartbeat, watchdog)") {
   Rig rig(32);
   auto& [w, bus, clock, t0, tx] = rig;
@@ -1264,6 +1255,5 @@ TEST_CASE("run_loop + ServiceChannel: sensor.stall_ms written in maintenance is 
   CHECK(actions.log[0].t_us >= last + 600'000);
   CHECK(actions.log[0].t_us < last + 600'000 + 1'000);  // the first 1 ms tick at or after it
 }
-#endif
 
 }  // namespace gw::cli

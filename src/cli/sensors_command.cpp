@@ -6,9 +6,7 @@
 
 #include "cli/commands.h"
 #include "openni2/openni2_source.h"
-#if GW_HAVE_USB
 #include "usb/usb_sensors.h"
-#endif
 
 namespace gw::cli {
 namespace {
@@ -27,7 +25,6 @@ int ListSensors() {
       for (const std::string& m : l.modes) std::printf("    %s\n", m.c_str());
     }
   }
-#if GW_HAVE_USB
   auto usb = usb::UsbSensors::Open();
   if (!usb.ok()) {
     std::fprintf(stderr, "graspwatch sensors: %s\n", usb.status().message());
@@ -45,7 +42,6 @@ int ListSensors() {
     std::printf("  %s: %s\n", s.Describe().c_str(), access.ok() ? "ok" : access.message());
     problems += !access.ok();
   }
-#endif
   return problems == 0 ? 0 : 1;
 }
 

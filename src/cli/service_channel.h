@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// ServiceChannel: the service endpoint (protocol/service_endpoint.h: ISO-TP on the request /
+/// ServiceChannel: the service endpoint (service/service_endpoint.h: ISO-TP on the request /
 /// response ids, nanopb messages, ServiceHandler) behind the run loop's ServicePort seam. The
 /// loop feeds it the request frames, ticks it, reports the module state to its handler, shows
 /// it the diagnostics (Observe), and sends its response frames through the TX queue.
@@ -29,8 +29,8 @@
 
 #include "cli/run_loop.h"
 #include "kinematics/hand_model.h"
-#include "protocol/service_endpoint.h"
-#include "protocol/service_handler.h"
+#include "service/service_endpoint.h"
+#include "service/service_handler.h"
 
 namespace gw::cli {
 

@@ -3,7 +3,7 @@
 /// ServiceClient: the tester's side of the service channel (what `graspwatch service` runs):
 /// one request at a time to a module over a CanBus — the request as an ISO-TP message on the
 /// request id, the module's flow control and its response on the response id (ids from the
-/// CanIdPlan: 0x7A0 / 0x7A8 by default), protobuf through protocol/service_codec.
+/// CanIdPlan: 0x7A0 / 0x7A8 by default), protobuf through service/service_codec.
 ///
 /// Call() blocks until the response with the request's sequence number has arrived, or the
 /// timeout: it drives the ISO-TP sender and receiver itself and, when nothing is pending, calls
@@ -26,7 +26,7 @@
 #include "core/status.h"
 #include "drivers/can/can_bus.h"
 #include "protocol/isotp.h"
-#include "protocol/service_codec.h"
+#include "service/service_codec.h"
 
 namespace gw::cli {
 

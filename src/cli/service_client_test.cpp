@@ -13,7 +13,7 @@
 #include "cli/service_channel.h"
 #include "cli/service_client.h"
 #include "core/alloc_counter.h"
-#include "protocol/service_handler.h"
+#include "service/service_handler.h"
 
 namespace gw::cli {
 namespace {

@@ -22,7 +22,7 @@
 #include "can/socketcan_bus.h"
 #include "cli/commands.h"
 #include "cli/service_client.h"
-#include "protocol/service_handler.h"
+#include "service/service_handler.h"
 #include "protocol/status_frame.h"
 
 namespace gw::cli {

@@ -1,7 +1,5 @@
 gw_add_library(gw_core CORE SOURCES status.cpp frame_ring.cpp PUBLIC_DEPS Eigen3::Eigen)
 # The allocator's witness: linked into tests, the benchmark and the executable only.
-add_library(gw_alloc_counter OBJECT alloc_counter.cpp)
-target_include_directories(gw_alloc_counter PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_compile_options(gw_alloc_counter PRIVATE ${GW_WARNINGS})
+gw_add_library(gw_alloc_counter OBJECT SOURCES alloc_counter.cpp)
 gw_add_test(core_test SOURCES status_test.cpp fixed_vector_test.cpp arena_test.cpp
             alloc_counter_test.cpp frame_ring_test.cpp small_median_test.cpp DEPS gw_core)

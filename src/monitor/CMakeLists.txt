@@ -1,8 +1,10 @@
-set(GW_MONITOR_SOURCES signature.cpp delta_modulator.cpp deformation_detector.cpp deformation_fsm.cpp grasp_evaluation.cpp
-    shape_term.cpp surface_memory.cpp plate_bend.cpp)
-set(GW_MONITOR_TESTS signature_test.cpp delta_modulator_test.cpp deformation_detector_test.cpp deformation_fsm_test.cpp grasp_evaluation_test.cpp
-    shape_term_test.cpp surface_memory_test.cpp plate_bend_test.cpp)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/hulls.cmake)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/hulls.cmake)   # appends to the two lists (lead's)
-endif()
-gw_add_module(monitor SOURCES ${GW_MONITOR_SOURCES} TESTS ${GW_MONITOR_TESTS} DEPS gw_core gw_geometry ${GW_MONITOR_DEPS})
+# The paper's monitoring stages: signature, Δ-modulation, detector channels, FSM, the volumes O,
+# H, I (Eq. 12-14: thin wrappers over geometry's Quickhull) and the fingertip-to-O gaps (the
+# contact test that gates deformation pulses).
+gw_add_module(monitor
+  SOURCES signature.cpp delta_modulator.cpp deformation_detector.cpp deformation_fsm.cpp grasp_evaluation.cpp
+          shape_term.cpp surface_memory.cpp plate_bend.cpp object_hull.cpp fingertip_contact.cpp
+  TESTS signature_test.cpp delta_modulator_test.cpp deformation_detector_test.cpp deformation_fsm_test.cpp
+        grasp_evaluation_test.cpp shape_term_test.cpp surface_memory_test.cpp plate_bend_test.cpp
+        object_hull_test.cpp fingertip_contact_test.cpp
+  DEPS gw_core gw_geometry gw_hull gw_kinematics)

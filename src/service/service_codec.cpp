@@ -1,4 +1,4 @@
-#include "protocol/service_codec.h"
+#include "service/service_codec.h"
 
 #include <pb_decode.h>
 #include <pb_encode.h>

@@ -2,7 +2,7 @@
 /// \file
 /// ServiceEndpoint: the service channel on the bus. Frames on the service_request id (tester ->
 /// graspwatch, protocol/can_id_plan.h) go through an ISO-TP Receiver (protocol/isotp.h); each
-/// complete message is decoded (protocol/service_codec.h), served by the ServiceHandler, encoded
+/// complete message is decoded (service/service_codec.h), served by the ServiceHandler, encoded
 /// and sent back by an ISO-TP Sender on the service_response id. Flow-control frames from the
 /// tester (on the request id) drive the Sender.
 ///
@@ -24,8 +24,8 @@
 #include "core/status.h"
 #include "protocol/can_frame.h"
 #include "protocol/isotp.h"
-#include "protocol/service_codec.h"
-#include "protocol/service_handler.h"
+#include "service/service_codec.h"
+#include "service/service_handler.h"
 
 namespace gw::service {
 

@@ -1,4 +1,4 @@
-#include "protocol/service_endpoint.h"
+#include "service/service_endpoint.h"
 
 #include <doctest/doctest.h>
 

@@ -1,4 +1,4 @@
-#include "protocol/service_handler.h"
+#include "service/service_handler.h"
 
 #include <cmath>
 #include <cstdio>

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// ServiceHandler: serves decoded service requests (protocol/service_codec.h) against the live
+/// ServiceHandler: serves decoded service requests (service/service_codec.h) against the live
 /// PipelineConfig and RunSettings (protocol/run_settings.h) of the composition root.
 ///
 ///   GetConfig       every field of the table below, any module state
@@ -41,7 +41,7 @@
 #include "app/pipeline_config.h"
 #include "core/status.h"
 #include "protocol/run_settings.h"
-#include "protocol/service_codec.h"
+#include "service/service_codec.h"
 #include "protocol/status_frame.h"
 
 namespace gw::service {

@@ -1,12 +1,12 @@
-// Fuzz target: the nanopb request decoder and the handler behind it (protocol/service_codec.h,
-// protocol/service_handler.h). Input: byte 0 selects the module state (mod 5), the rest is one
+// Fuzz target: the nanopb request decoder and the handler behind it (service/service_codec.h,
+// service/service_handler.h). Input: byte 0 selects the module state (mod 5), the rest is one
 // request as it would arrive over ISO-TP. Invariants: a decode error says why; a decoded request
 // is served, and the response always encodes within one ISO-TP message and decodes back to the
 // same reason; the live configuration stays valid; a rejected write changes nothing.
 #include <cstdint>
 #include <cstring>
 
-#include "protocol/service_handler.h"
+#include "service/service_handler.h"
 
 namespace {
 
