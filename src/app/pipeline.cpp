@@ -231,7 +231,6 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
   lap(Stage::kCurvature);
 
   // Signature -> Δ-modulation -> XOR -> pulse -> FSM -> events (Sec. 4.2–4.3).
-  bool pulse = false;
   if (have_object && curvature_n_ > 0) {
     Status s = signature_.Compute(curvature(), cfg_.signature);
     note(s);
@@ -248,25 +247,16 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
           ComputeShapeFeatures(object_.span(), Eigen::Vector3f::Zero(), shape).ok();
       Result<DetectorOutput> d = detector_.Update(signature_, have_shape ? &shape : nullptr);
       note(d.status());
-      if (d.ok()) {
-        out.detector = *d;
-        pulse = d->pulse;
-      }
+      if (d.ok()) out.detector = *d;
     }
   }
-  // A fingertip inside the object's hull: the surface under it has given way (fingertip_contact.h),
-  // also where the histogram cannot see the dent (hidden under the finger).
-  if (out.indenting) pulse = true;
-  // A plate bent by plate.bend or more since the latch.
-  if (out.bending) pulse = true;
-  // A deformation needs a hand on the object: without contact a change of the signature is the
-  // view changing (the moving hand occluding other parts), not the object being squeezed.
-  if (cfg_.deformation_requires_contact && pulse) pulse = contact_.in_contact();
-  // After the grasp has lost contact (GraspEvaluation's kContactLost, up to the previous frame)
-  // the object is sliding out of or has left the hand: a changing signature is the view, not a
-  // squeeze.
-  if (cfg_.deformation_ends_at_contact_loss && pulse) pulse = !evaluation_.contact_lost();
-  m.fsm = fsm_.Update(pulse);
+  // The channels' pulses, gated by the grasp's contact (monitor/deformation_decision.h). The
+  // indentation channel sees a dent hidden under the finger, where the histogram cannot.
+  out.decision = DecideDeformation(
+      ChannelPulses{out.detector.pulse, out.detector.shape_pulse, out.indenting, out.bending},
+      ContactState{contact_.in_contact(), evaluation_.contact_lost()},
+      DecisionGates{cfg_.deformation_requires_contact, cfg_.deformation_ends_at_contact_loss});
+  m.fsm = fsm_.Update(out.decision.pulse);
   m.deformation_level = out.detector.level;
   evaluation_.Update(m, out.events);
   lap(Stage::kMonitor);

@@ -25,6 +25,7 @@
 #include "geometry/voxel_grid.h"
 #include "kinematics/forward_kinematics.h"
 #include "kinematics/hand_model.h"
+#include "monitor/deformation_decision.h"
 #include "monitor/fingertip_contact.h"
 #include "monitor/plate_bend.h"
 #include "monitor/object_hull.h"
@@ -57,6 +58,7 @@ struct FrameOutput {
   FrameMeasurements measurements;
   FixedVector<GraspEvent, 4> events;
   DetectorOutput detector;
+  DeformationDecision decision;  ///< the pulse the FSM received, the channels raised, the gate
   FrameCounts counts;
   Workspace workspace;
   bool table_found = false;

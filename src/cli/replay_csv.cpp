@@ -7,7 +7,8 @@ namespace gw::cli {
 std::string ReplayCsvHeader() {
   return "frame,timestamp,H,O,I,O_minus_I,curvature_mean,deformation_level,deformation_threshold,"
          "deformation_pulse,fsm_state,fsm,event,object_points,truth_deformed,truth_contact,truth_in_hand,"
-         "fingertip_gap,touching,in_contact,indentation,histogram_pulse,shape_level,shape_pulse,plate_bend\n";
+         "fingertip_gap,touching,in_contact,indentation,histogram_pulse,shape_level,shape_pulse,plate_bend,"
+         "raised_channels,pulse_gate\n";
 }
 
 std::string ReplayCsvRow(const ReplayFrame& f) {
@@ -27,17 +28,20 @@ std::string ReplayCsvRow(const ReplayFrame& f) {
     std::snprintf(gap, sizeof gap, "%.2f", 1000.0 * static_cast<double>(o.fingertip_gap));
   }
   const bool histogram = o.detector.calibrated && o.detector.level > o.detector.threshold;
-  char line[640];
+  char raised[48];
+  FormatChannels(o.decision.raised, raised, sizeof raised);
+  char line[704];
   std::snprintf(line, sizeof line,
-                "%zu,%.6f,%.6e,%.6e,%.6e,%.6e,%.6f,%.4f,%.4f,%d,%d,%s,%s,%u,%d,%d,%d,%s,%d,%d,%.2f,%d,%.2f,%d,%.2f\n", f.frame,
+                "%zu,%.6f,%.6e,%.6e,%.6e,%.6e,%.6f,%.4f,%.4f,%d,%d,%s,%s,%u,%d,%d,%d,%s,%d,%d,%.2f,%d,%.2f,%d,%.2f,%s,%s\n",
+                f.frame,
                 f.timestamp, m.hand_volume, m.object_volume, m.intersection_volume,
                 m.object_volume - m.intersection_volume, static_cast<double>(o.curvature_mean),
                 static_cast<double>(o.detector.level), static_cast<double>(o.detector.threshold),
-                o.detector.pulse ? 1 : 0, static_cast<int>(m.fsm), FsmStateName(m.fsm), events.c_str(),
+                o.decision.pulse ? 1 : 0, static_cast<int>(m.fsm), FsmStateName(m.fsm), events.c_str(),
                 o.counts.object, td, tc, th, gap, o.touching ? 1 : 0, o.in_contact ? 1 : 0,
                 1000.0 * static_cast<double>(o.indentation), histogram ? 1 : 0,
                 static_cast<double>(o.detector.shape_level), o.detector.shape_pulse ? 1 : 0,
-                1000.0 * static_cast<double>(o.plate_bend));
+                1000.0 * static_cast<double>(o.plate_bend), raised, DecisionGateName(o.decision.gate));
   return line;
 }
 

@@ -346,7 +346,6 @@ Result<DetectorOutput> DeformationDetector::Update(std::span<const float> signat
     out.shape_level = z;
     out.shape_threshold = config_.shape_sigma_k;
     out.shape_pulse = z > config_.shape_sigma_k;
-    out.pulse = out.pulse || out.shape_pulse;
   }
   if (tracking_) {
     std::copy(signature.begin(), signature.end(),

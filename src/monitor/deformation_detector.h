@@ -50,8 +50,8 @@
 ///     noise σ_f = RMS of the leave-window-out differences of step 4 (floored at
 ///     shape_min_sigma[f]: twenty quiet frames can underestimate it). Its level is
 ///     z(t) = max over the used features (shape_use) of |smoothed_f − reference_f| / σ_f, the Δ of each feature against t0 in units
-///     of its calibrated noise, and shape pulse = z(t) > shape_sigma_k. The combined pulse is
-///     the histogram's OR the shape's. Why a separate channel: a deformation of the whole object
+///     of its calibrated noise, and shape pulse = z(t) > shape_sigma_k. The two pulses are
+///     combined with the others in monitor/deformation_decision.h. Why a separate channel: a deformation of the whole object
 ///     (a plate bending by a few mm over 25 cm) changes no local curvature measurably (radius
 ///     ~3 m) but moves the quadric's bend by ~10 σ; appended to the histogram as one more bin it
 ///     would sit far off the DM staircase's level grid and its bits would not follow it.
@@ -117,7 +117,7 @@ struct DetectorConfig {
 
 struct DetectorOutput {
   bool calibrated = false;  ///< false during the R calibration frames
-  bool pulse = false;       ///< level > threshold
+  bool pulse = false;       ///< the histogram channel: level > threshold (shape: shape_pulse)
   float level = 0.0f;       ///< d(t): fraction of differing DM bits, 0..1
   float threshold = 0.0f;   ///< the calibrated (or set) threshold
   int differing_bits = 0;

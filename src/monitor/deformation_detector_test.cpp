@@ -490,7 +490,7 @@ TEST_CASE("shape channel: reference = mean of R, sigma = RMS of leave-window-out
   REQUIRE(r.ok());
   CHECK(r->shape_level == doctest::Approx(10.0f).epsilon(1e-3));
   CHECK(r->shape_pulse);
-  CHECK(r->pulse);  // the histogram did not change: the pulse is the shape channel's
+  CHECK_FALSE(r->pulse);  // the histogram did not change: the pulse is the shape channel's
   CHECK(r->level < r->threshold);
   // Without features: no shape measurement.
   r = d.Update(base, nullptr);
@@ -515,7 +515,8 @@ TEST_CASE("shape channel: a thickness step at frame 50 pulses from 50 + (w-1)/2;
                   (t >= 50 ? 0.0011f : 0.0008f) + 0.00001f * n(rng)};
       const Result<DetectorOutput> r = d.Update(Noisy(base, 0.0005f, rng), &f);
       REQUIRE(r.ok());
-      if (r->pulse && first < 0) first = t;
+      if (r->shape_pulse && first < 0) first = t;
+      CHECK_FALSE(r->pulse);  // the histogram's own pulse: its signature did not change
       if (t >= 50 + (w - 1) / 2) CHECK(r->shape_pulse);
     }
     CHECK(first == 50 + (w - 1) / 2);
