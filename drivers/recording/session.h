@@ -25,6 +25,7 @@
 
 #include "core/status.h"
 #include "geometry/point.h"
+#include "protocol/can_frame.h"
 
 namespace gw::rec {
 
@@ -46,6 +47,31 @@ struct CanRecord {
   std::uint8_t data[64] = {};
   std::string interface;    ///< e.g. "can0"
 };
+
+/// The record of a classic frame seen at `timestamp` (s) on `interface`. The one conversion
+/// of a frame into a record (sim's can.log, run's --can-log, replay's --candump).
+inline CanRecord ToCanRecord(const can::CanFrame& frame, double timestamp, const char* interface = "can0") {
+  CanRecord r;
+  r.timestamp = timestamp;
+  r.id = frame.id;
+  r.extended = frame.extended;
+  r.len = frame.len;
+  for (std::uint8_t i = 0; i < frame.len && i < sizeof(frame.data); ++i) r.data[i] = frame.data[i];
+  r.interface = interface;
+  return r;
+}
+
+/// The classic frame a record holds. false (`out` untouched) for an FD record or one longer
+/// than 8 bytes: not a frame of ours. The one conversion of a record into a frame.
+inline bool ToCanFrame(const CanRecord& record, can::CanFrame& out) {
+  if (record.fd || record.len > sizeof(out.data)) return false;
+  out = can::CanFrame{};
+  out.id = record.id;
+  out.extended = record.extended;
+  out.len = record.len;
+  for (std::uint8_t i = 0; i < record.len; ++i) out.data[i] = record.data[i];
+  return true;
+}
 
 struct SessionInfo {
   /// What the session shows, for grouping results ("sponge"); "" if unknown. Optional

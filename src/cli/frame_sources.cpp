@@ -130,15 +130,11 @@ void ScheduleSessionCan(const rec::SessionInfo& info, const SessionFrameSource& 
                         std::size_t* skipped) {
   std::size_t n = 0;
   for (const rec::CanRecord& r : info.can) {
-    if (r.fd || r.len > 8) {
+    can::CanFrame f;
+    if (!rec::ToCanFrame(r, f)) {
       ++n;
       continue;
     }
-    can::CanFrame f;
-    f.id = r.id;
-    f.extended = r.extended;
-    f.len = r.len;
-    std::copy(r.data, r.data + r.len, f.data);
     out.Add(source.ToLoopUs(r.timestamp), f);
   }
   out.Finish();

@@ -57,6 +57,9 @@ class JointTrack {
   [[nodiscard]] std::int64_t Age(std::int64_t now_us) const {
     return has_sample() ? now_us - sample_us_ : kNever;
   }
+  /// The stale-joint rule, written once (the run loop and replay --joints can): no sample yet,
+  /// or the latest one older than `stale_us` at `now_us`. No frame is processed with stale joints.
+  [[nodiscard]] bool Stale(std::int64_t now_us, std::int64_t stale_us) const { return Age(now_us) > stale_us; }
   /// The latest sample, the model's actuated order (rad / m).
   [[nodiscard]] std::span<const float> joints() const { return {joints_, count_}; }
   [[nodiscard]] JointInput input() const { return input_; }

@@ -47,16 +47,7 @@ class BusLog {
   bool Flush() { return static_cast<bool>(out_.flush()); }
 
  private:
-  void Write(double t, const can::CanFrame& frame) {
-    rec::CanRecord r;
-    r.timestamp = t;
-    r.id = frame.id;
-    r.extended = frame.extended;
-    r.len = frame.len;
-    std::copy(frame.data, frame.data + frame.len, r.data);
-    r.interface = "can0";
-    out_ << rec::FormatCandumpLine(r);
-  }
+  void Write(double t, const can::CanFrame& frame) { out_ << rec::FormatCandumpLine(rec::ToCanRecord(frame, t)); }
   std::ofstream out_;
   runtime::BusOutput encoder_{can::CanIdPlan{}};
 };

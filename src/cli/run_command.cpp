@@ -169,14 +169,7 @@ class OutputSink {
   void Frame(const can::CanFrame& f, std::int64_t t_us) {
     ++frames_;
     if (log_.is_open() || print_) {
-      rec::CanRecord r;
-      r.timestamp = static_cast<double>(t_us) * 1e-6;
-      r.id = f.id;
-      r.extended = f.extended;
-      r.len = f.len;
-      std::copy(f.data, f.data + f.len, r.data);
-      r.interface = "can0";
-      const std::string line = rec::FormatCandumpLine(r);
+      const std::string line = rec::FormatCandumpLine(rec::ToCanRecord(f, static_cast<double>(t_us) * 1e-6));
       if (log_.is_open()) log_ << line;
       if (print_) std::fputs(line.c_str(), stdout);
     }
@@ -316,11 +309,11 @@ int Run(const RunOptions& o) {
   if (!input.ok()) return Fail("--joint-frames", input.status());
   const bool live = !o.can.empty();
 
-  // The run settings (sensor.stall_ms) are the file's whatever the source: a session overrides
-  // the camera and the hand, not these.
-  Result<DeploymentConfig> settings_file = LoadDeployment(o.config);
-  if (!settings_file.ok()) return Fail("config", settings_file.status());
-  const RunSettings run_settings = settings_file->run;
+  // The configuration, loaded once. The run settings (sensor.stall_ms) are the file's whatever
+  // the source: a session overrides the camera and the hand, not these.
+  Result<DeploymentConfig> deployment = LoadDeployment(o.config);
+  if (!deployment.ok()) return Fail("config", deployment.status());
+  const RunSettings run_settings = deployment->run;
 
   RunLoopConfig cfg;
   cfg.joints = *input;
@@ -350,7 +343,7 @@ int Run(const RunOptions& o) {
   std::function<std::int64_t(std::int64_t)> log_to_loop;
   Status joint_error;  // a joints.csv sample the wire cannot carry
   if (!o.session.empty()) {
-    Result<std::unique_ptr<SessionReplay>> r = SessionReplay::Open(o.session, o.config);
+    Result<std::unique_ptr<SessionReplay>> r = SessionReplay::Open(o.session, *deployment);
     if (!r.ok()) return Fail(o.session.c_str(), r.status());
     replay = std::move(*r);
     for (const std::string& w : replay->info().warnings) std::fprintf(stderr, "graspwatch run: warning: %s\n", w.c_str());
@@ -387,9 +380,7 @@ int Run(const RunOptions& o) {
     Result<std::unique_ptr<oni2::OpenNi2Source>> dev = oni2::OpenNi2Source::Open(so);
     if (!dev.ok()) return Fail(o.sensor.c_str(), dev.status());
     sensor = std::move(*dev);
-    Result<DeploymentConfig> base = LoadDeployment(o.config);
-    if (!base.ok()) return Fail("config", base.status());
-    DeploymentConfig dc = *base;
+    DeploymentConfig dc = *deployment;
     dc.pipeline.intrinsics = sensor->intrinsics();
     dc.pipeline.depth_scale = static_cast<float>(sensor->depth_units_per_metre());
     Result<std::unique_ptr<PipelineHost>> h = PipelineHost::Create(dc);
@@ -403,13 +394,11 @@ int Run(const RunOptions& o) {
     log_to_loop = [t0](std::int64_t log_us) { return t0 + log_us; };
   }
   else {
-    Result<DeploymentConfig> base = LoadDeployment(o.config);
-    if (!base.ok()) return Fail("config", base.status());
     SimOptions so = o.sim_opt;
     // --frames limits the source; the sequence needs room for its motion onset (frame 30).
     if (o.frames > 0) so.frames = std::max(o.frames, 60);
     DeploymentConfig dc;
-    Status st = MakeSimulation(so, *base, gen, dc);
+    Status st = MakeSimulation(so, *deployment, gen, dc);
     if (!st.ok()) return Fail("simulation", st);
     Result<std::unique_ptr<PipelineHost>> h = PipelineHost::Create(dc);
     if (!h.ok()) return Fail("", h.status());
@@ -470,10 +459,8 @@ int Run(const RunOptions& o) {
     so.arena_bytes = pipeline->arena_region().size();
     so.settings = run_settings;
     if (!o.config.empty()) {
-      Result<DeploymentConfig> file = LoadDeployment(o.config);
-      if (!file.ok()) return Fail("config", file.status());
       config_store.store.path = o.config;
-      config_store.store.deployment = std::move(*file);
+      config_store.store.deployment = *deployment;
       config_store.live = &live_config;
       so.persist = &PersistChangedFields;
       so.persist_ctx = &config_store;

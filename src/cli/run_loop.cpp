@@ -250,7 +250,7 @@ Status RunLoop::HandleFrame(const SensorFrame& f, std::int64_t now_us) {
     if (observer_ != nullptr) observer_->OnFrame(rf);
     return Status::Ok();
   }
-  if (rf.joint_age_us > cfg_.stale_us) {
+  if (joints_.Stale(now_us, cfg_.stale_us)) {
     // No events from stale kinematics: the frame is not shown to the monitor at all.
     ++counters_.stale_frames;
     window_stale_ = true;
@@ -288,7 +288,7 @@ void RunLoop::Queue(const can::CanFrame& f, std::int64_t now_us) {
 std::uint8_t RunLoop::ErrorBits(std::int64_t now_us) const {
   std::uint8_t bits = 0;
   if (now_us - last_frame_us_ >= cfg_.stall_us) bits |= can::kErrorSensorStalled;
-  if (window_stale_ || joints_.Age(now_us) > cfg_.stale_us) bits |= can::kErrorJointsStale;
+  if (window_stale_ || joints_.Stale(now_us, cfg_.stale_us)) bits |= can::kErrorJointsStale;
   const BusErrorSnapshot c = CanErrorSnapshot();
   if (c.bus != can_at_status_.bus || c.tx != can_at_status_.tx || c.rx != can_at_status_.rx) bits |= can::kErrorCan;
   if (window_overload_ || source_->skipped() != skipped_at_status_) bits |= can::kErrorOverload;

@@ -8,6 +8,13 @@ namespace gw::cli {
 
 Result<std::unique_ptr<SessionReplay>> SessionReplay::Open(const std::string& session_path,
                                                            const std::string& config_path) {
+  Result<DeploymentConfig> base = LoadDeployment(config_path);
+  if (!base.ok()) return base.status();
+  return Open(session_path, *base);
+}
+
+Result<std::unique_ptr<SessionReplay>> SessionReplay::Open(const std::string& session_path,
+                                                           const DeploymentConfig& base) {
   auto r = std::unique_ptr<SessionReplay>(new SessionReplay());
   r->path_ = session_path;
   Result<std::unique_ptr<rec::SessionReader>> reader = rec::OpenSession(session_path);
@@ -15,9 +22,7 @@ Result<std::unique_ptr<SessionReplay>> SessionReplay::Open(const std::string& se
   r->reader_ = std::move(*reader);
   const rec::SessionInfo& info = r->reader_->info();
 
-  Result<DeploymentConfig> base = LoadDeployment(config_path);
-  if (!base.ok()) return base.status();
-  DeploymentConfig cfg = *base;
+  DeploymentConfig cfg = base;
   cfg.pipeline.intrinsics = info.intrinsics;
   cfg.pipeline.depth_scale = info.depth_scale;
   Eigen::Matrix4f m = info.camera_T_base.cast<float>();
@@ -87,16 +92,12 @@ Status SessionReplay::Run(const std::function<void(const ReplayFrame&)>& on_fram
       const std::int64_t frame_us = to_us(view.timestamp);
       for (; next_record < info.can.size() && to_us(info.can[next_record].timestamp) <= frame_us; ++next_record) {
         const rec::CanRecord& r = info.can[next_record];
-        if (r.fd || r.len > 8) continue;  // not a classic frame: not ours
         can::CanFrame f;
-        f.id = r.id;
-        f.extended = r.extended;
-        f.len = r.len;
-        std::copy(r.data, r.data + r.len, f.data);
+        if (!rec::ToCanFrame(r, f)) continue;  // not a classic frame: not ours
         can::Received rx;
         (void)track->Receive(f, to_us(r.timestamp), rx);  // rejections are counted by the track
       }
-      if (track->Age(frame_us) > stale_us_) {
+      if (track->Stale(frame_us, stale_us_)) {
         ++stale_frames_;
         continue;
       }

@@ -33,6 +33,9 @@ class SessionReplay {
   /// missing from the session's joint names (named).
   static Result<std::unique_ptr<SessionReplay>> Open(const std::string& session_path,
                                                      const std::string& config_path);
+  /// The same with the configuration already loaded (`base`: LoadDeployment's result).
+  static Result<std::unique_ptr<SessionReplay>> Open(const std::string& session_path,
+                                                     const DeploymentConfig& base);
   const rec::SessionInfo& info() const { return reader_->info(); }
   Pipeline& pipeline() { return host_->pipeline(); }
   const std::string& path() const { return path_; }

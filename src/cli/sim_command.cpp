@@ -82,13 +82,7 @@ Status SimulateSession(const SimOptions& opt, const std::string& out, bool rgb, 
     Result<std::size_t> n = can::EncodeJointSample(gen.joints(i), static_cast<std::uint8_t>(i), plan.joints, frames);
     if (!n.ok()) return Status(n.status().code(), "can.log, frame %d: %s", i, n.status().message());
     for (std::size_t k = 0; k < *n; ++k) {
-      rec::CanRecord r;
-      r.timestamp = i / static_cast<double>(gen.spec().fps);
-      r.id = frames[k].id;
-      r.len = frames[k].len;
-      std::copy(frames[k].data, frames[k].data + frames[k].len, r.data);
-      r.interface = "can0";
-      info.can.push_back(std::move(r));
+      info.can.push_back(rec::ToCanRecord(frames[k], i / static_cast<double>(gen.spec().fps)));
     }
   }
 
