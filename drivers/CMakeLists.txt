@@ -27,3 +27,7 @@ pkg_check_modules(OPENNI2 REQUIRED IMPORTED_TARGET GLOBAL libopenni2)
 pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET GLOBAL libusb-1.0)
 add_subdirectory(usb)
 add_subdirectory(openni2)
+
+# The run loop's clock on the OS's monotonic clock.
+gw_add_library(gw_steady_clock SOURCES clock/steady_loop_clock.cpp INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}
+               PUBLIC_DEPS gw_runtime)

@@ -5,7 +5,7 @@
 
 #include <cstdint>
 
-#include "can/can_bus.h"
+#include "protocol/can_bus.h"
 #include "core/status.h"
 
 namespace gw::can {

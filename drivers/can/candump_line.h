@@ -25,7 +25,7 @@
 #include <span>
 #include <string_view>
 
-#include "can/can_bus.h"
+#include "protocol/can_bus.h"
 #include "core/status.h"
 
 namespace gw::can {

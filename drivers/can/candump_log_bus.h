@@ -18,7 +18,7 @@
 #include <functional>
 #include <string>
 
-#include "can/can_bus.h"
+#include "protocol/can_bus.h"
 #include "can/candump_line.h"
 
 namespace gw::can {

@@ -16,7 +16,7 @@
 #include <cstddef>
 #include <span>
 
-#include "can/can_bus.h"
+#include "protocol/can_bus.h"
 
 namespace gw::can {
 

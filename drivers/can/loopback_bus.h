@@ -12,7 +12,7 @@
 #include <functional>
 #include <memory>
 
-#include "can/can_bus.h"
+#include "protocol/can_bus.h"
 
 namespace gw::can {
 

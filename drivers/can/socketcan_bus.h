@@ -23,7 +23,7 @@
 #include <cstdint>
 #include <string>
 
-#include "can/can_bus.h"
+#include "protocol/can_bus.h"
 
 namespace gw::can {
 

@@ -43,7 +43,7 @@ function(gw_use_openni2_runtime tgt)
 endfunction()
 
 gw_add_test(openni2_test SOURCES graspwatch_device_test.cpp openni2_source_test.cpp openni2_watchdog_test.cpp
-            DEPS gw_openni2 gw_recording gw_frame_watchdog PkgConfig::OPENNI2)
+            DEPS gw_openni2 gw_recording gw_runtime PkgConfig::OPENNI2)
 # OpenNI2 shuts its drivers down and unloads them with allocations of theirs still live; LSan
 # cannot attribute those (frames in unloaded modules), so leak checking is off for these suites
 # (ASan's other checks stay on).
@@ -58,8 +58,8 @@ if(GW_BUILD_TESTS)
   set(cli ${PROJECT_SOURCE_DIR}/src/cli)
   gw_add_test(openni2_e2e_test ARGS "--test-case-exclude=OpenNi2FrameSource*" SOURCES openni2_e2e_test.cpp openni2_frame_source_test.cpp
               ${cli}/openni2_frame_source.cpp ${cli}/sim_command.cpp ${cli}/sim_source.cpp
-              ${cli}/session_replay.cpp ${cli}/pipeline_host.cpp ${cli}/joint_track.cpp
-              DEPS gw_openni2 gw_app gw_config_yaml gw_sim gw_recording gw_protocol gw_can_drivers CLI11::CLI11
+              ${cli}/session_replay.cpp ${cli}/pipeline_host.cpp
+              DEPS gw_openni2 gw_app gw_config_yaml gw_sim gw_recording gw_protocol gw_can_drivers gw_runtime CLI11::CLI11
                    PkgConfig::OPENNI2)
   target_compile_definitions(openni2_e2e_test PRIVATE GW_DEFAULT_SHARE_DIR="${PROJECT_SOURCE_DIR}/board")
   gw_use_openni2_runtime(openni2_e2e_test)

@@ -34,7 +34,7 @@ TEST_CASE("OpenNi2FrameSource: newest frame, loop-clock stamp, skipped counted, 
   for (int i = 0; i < 1000 && (*src)->counters().acquired < 4; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   const auto before = (*src)->counters();
   REQUIRE(before.acquired >= 4);
-  gw::cli::SensorFrame f;
+  gw::SensorFrame f;
   bool got = false;
   REQUIRE(fs.Next(12345, f, got).ok());
   REQUIRE(got);

@@ -11,15 +11,16 @@
 #include "openni2/graspwatch_device.h"
 #include "openni2/oni_test_util.h"
 #include "openni2/openni2_source.h"
-#include "usb/frame_watchdog.h"
+#include "runtime/frame_watchdog.h"
 
+namespace gw {
 namespace {
 
 std::int64_t NowUs() {
   return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-struct SourceActions final : gw::usb::SensorActions {
+struct SourceActions final : SensorActions {
   gw::oni2::OpenNi2Source& source;
   int resets = 0;
   explicit SourceActions(gw::oni2::OpenNi2Source& s) : source(s) {}
@@ -53,8 +54,8 @@ TEST_CASE("openni2 + watchdog: plugin stalls on command, stalled -> stop, reset,
   REQUIRE(s.Start().ok());
 
   SourceActions actions(s);
-  gw::usb::FrameWatchdog wd;
-  gw::usb::WatchdogConfig cfg;  // 200 ms stall, 250 ms first back-off
+  FrameWatchdog wd;
+  WatchdogConfig cfg;  // 200 ms stall, 250 ms first back-off
   REQUIRE(wd.Init(cfg, actions, NowUs()).ok());
 
   std::vector<std::uint16_t> depth(32 * 24);
@@ -95,3 +96,5 @@ TEST_CASE("openni2 + watchdog: plugin stalls on command, stalled -> stop, reset,
   CHECK(actions.resets == 1);
   s.Stop();
 }
+
+}  // namespace gw

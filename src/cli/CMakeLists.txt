@@ -3,7 +3,7 @@ add_executable(graspwatch
   main.cpp pipeline_host.cpp sim_source.cpp config_command.cpp bench_command.cpp demo_command.cpp
   session_replay.cpp replay_csv.cpp evaluation_report.cpp sim_command.cpp replay_command.cpp
   evaluate_command.cpp report_command.cpp convert_command.cpp monitor_command.cpp
-  run_command.cpp run_loop.cpp joint_track.cpp frame_sources.cpp handsim_command.cpp
+  run_command.cpp frame_sources.cpp handsim_command.cpp
   sensors_command.cpp record_command.cpp openni2_frame_source.cpp
   service_channel.cpp service_client.cpp service_command.cpp)
 target_compile_options(graspwatch PRIVATE ${GW_WARNINGS})
@@ -14,7 +14,7 @@ set_property(SOURCE pipeline_host.cpp APPEND PROPERTY COMPILE_DEFINITIONS
              GW_DEFAULT_SHARE_DIR="${PROJECT_SOURCE_DIR}/board")
 target_link_libraries(graspwatch PRIVATE
   gw_app gw_config_yaml gw_config_store gw_sim gw_alloc_counter CLI11::CLI11 gw_recording gw_protocol
-  gw_can_drivers gw_frame_watchdog gw_openni2 gw_usb gw_sd_notify gw_service gw_runtime)
+  gw_can_drivers gw_openni2 gw_usb gw_sd_notify gw_service gw_runtime gw_steady_clock)
 gw_use_openni2_runtime(graspwatch)
 # CLI11 2.1 (Debian) is header-only and defines its validators as globals in every translation
 # unit that includes it: ~8 s of code generation per command file at -O2 -g, half the cost of
@@ -27,10 +27,10 @@ if(GW_BUILD_TESTS)
   set_tests_properties(run_sensor_test PROPERTIES TIMEOUT 180 LABELS slow ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
   # The run loop and its frame watchdog on the plugin for real (a commanded stall, an injected
   # reset): renders a 140-frame session first (~5 s; minutes under ASan), so labelled slow.
-  gw_add_test(run_loop_openni2_test SOURCES run_loop_openni2_test.cpp run_loop.cpp joint_track.cpp frame_sources.cpp
+  gw_add_test(run_loop_openni2_test SOURCES run_loop_openni2_test.cpp frame_sources.cpp
               openni2_frame_source.cpp pipeline_host.cpp sim_source.cpp sim_command.cpp session_replay.cpp
-              DEPS gw_openni2 gw_app gw_config_yaml gw_sim gw_recording gw_protocol gw_can_drivers gw_frame_watchdog
-                   gw_runtime CLI11::CLI11 PkgConfig::OPENNI2)
+              DEPS gw_openni2 gw_app gw_config_yaml gw_sim gw_recording gw_protocol gw_can_drivers
+                   gw_runtime gw_steady_clock CLI11::CLI11 PkgConfig::OPENNI2)
   target_compile_definitions(run_loop_openni2_test PRIVATE GW_DEFAULT_SHARE_DIR="${PROJECT_SOURCE_DIR}/board")
   gw_use_openni2_runtime(run_loop_openni2_test)
   set_tests_properties(run_loop_openni2_test PROPERTIES TIMEOUT 300 LABELS slow ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
@@ -41,9 +41,9 @@ if(GW_BUILD_TESTS)
   # Two cases replay a whole rendered grasp (~2 min under ASan, the renderer): they run as
   # run_loop_sim_test, labelled slow (host preset only); run_loop_test runs the rest.
   set(run_loop_sim_cases "run_loop: simulated grasp*,run_loop + ServiceChannel: maintenance is refused*")
-  gw_add_test(run_loop_test SOURCES run_loop_test.cpp run_loop.cpp joint_track.cpp frame_sources.cpp
+  gw_add_test(run_loop_test SOURCES run_loop_test.cpp frame_sources.cpp
               pipeline_host.cpp sim_source.cpp
-              DEPS gw_app gw_config_yaml gw_sim gw_recording gw_protocol gw_can_drivers gw_frame_watchdog gw_runtime
+              DEPS gw_app gw_config_yaml gw_sim gw_recording gw_protocol gw_can_drivers gw_runtime
               ARGS "--test-case-exclude=${run_loop_sim_cases}")
   add_test(NAME run_loop_sim_test COMMAND run_loop_test "--test-case=${run_loop_sim_cases}")
   set_tests_properties(run_loop_sim_test PROPERTIES TIMEOUT 300 LABELS slow)

@@ -14,8 +14,8 @@
 #include <memory>
 #include <vector>
 
-#include "cli/joint_track.h"
-#include "cli/run_loop.h"
+#include "runtime/joint_track.h"
+#include "runtime/run_loop.h"
 #include "recording/session.h"
 #include "sim/sequence.h"
 

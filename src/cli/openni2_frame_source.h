@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
-#include "cli/run_loop.h"
+#include "runtime/run_loop.h"
 #include "openni2/openni2_source.h"
-#include "usb/frame_watchdog.h"
+#include "runtime/frame_watchdog.h"
 
 namespace gw::cli {
 
@@ -51,7 +51,7 @@ class OpenNi2FrameSource final : public FrameSource {
 /// The actions run on the run loop's thread, between frames (the owner thread of the source);
 /// they block it for as long as OpenNI2 / libusb take. Counts every call and keeps the last
 /// failure's message (last_error()). Memory: the message string; nothing per call otherwise.
-class OpenNi2Recovery final : public usb::SensorActions {
+class OpenNi2Recovery final : public SensorActions {
  public:
   using ResetFn = std::function<Status()>;
   /// `source` outlives this; `reset` empty: the counted no-op; `reset_name` says what the

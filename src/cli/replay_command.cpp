@@ -39,8 +39,8 @@ class BusLog {
   }
   bool is_open() const { return out_.is_open(); }
   Status Frame(const ReplayFrame& f) {
-    const runtime::BusOutputResult r = encoder_.Encode(
-        f.out->measurements, f.out->events, [&](const can::CanFrame& frame, runtime::BusFrameKind) { Write(f.timestamp, frame); });
+    const BusOutputResult r = encoder_.Encode(
+        f.out->measurements, f.out->events, [&](const can::CanFrame& frame, BusFrameKind) { Write(f.timestamp, frame); });
     GW_RETURN_IF_ERROR(r.first_error);
     return out_ ? Status::Ok() : Unavailable("write error on the candump log");
   }
@@ -49,7 +49,7 @@ class BusLog {
  private:
   void Write(double t, const can::CanFrame& frame) { out_ << rec::FormatCandumpLine(rec::ToCanRecord(frame, t)); }
   std::ofstream out_;
-  runtime::BusOutput encoder_{can::CanIdPlan{}};
+  BusOutput encoder_{can::CanIdPlan{}};
 };
 
 int Run(const ReplayOptions& o) {

@@ -39,7 +39,8 @@
 #include "can/socketcan_bus.h"
 #include "cli/commands.h"
 #include "cli/frame_sources.h"
-#include "cli/run_loop.h"
+#include "clock/steady_loop_clock.h"
+#include "runtime/run_loop.h"
 #include "cli/session_replay.h"
 #include "cli/sim_command.h"
 #include "cli/sim_source.h"
@@ -180,7 +181,7 @@ class OutputSink {
     }
     if (r.kind == can::FrameKind::kEvent) {
       ++events_;
-      if (!quiet_) std::printf("%s\n", EventLine(static_cast<double>(t_us) * 1e-6, runtime::FromWire(r.event.event)).c_str());
+      if (!quiet_) std::printf("%s\n", EventLine(static_cast<double>(t_us) * 1e-6, FromWire(r.event.event)).c_str());
     } else if (r.kind == can::FrameKind::kStatus) {
       ++status_;
       errors_ = static_cast<std::uint8_t>(errors_ | r.status.errors);
@@ -581,8 +582,8 @@ int Run(const RunOptions& o) {
                 static_cast<unsigned long long>(live ? socket.reopened() : 0), cpu_s, wall_s);
     std::printf("  sensor: %llu stalls (no frame for %.0f ms)", static_cast<unsigned long long>(c.stalls),
                 static_cast<double>(loop.stall_us()) * 1e-3);
-    if (const usb::FrameWatchdog* wd = loop.watchdog()) {
-      const usb::WatchdogCounters& w = wd->counters();
+    if (const FrameWatchdog* wd = loop.watchdog()) {
+      const WatchdogCounters& w = wd->counters();
       std::printf("; watchdog: %llu attempts, %llu stream stops (%llu failed), %llu resets (%llu failed), %llu stream "
                   "starts (%llu failed), %llu recoveries, last back-off %lld ms, longest attempt %.1f ms",
                   static_cast<unsigned long long>(w.recovery_attempts), static_cast<unsigned long long>(w.stream_stops),

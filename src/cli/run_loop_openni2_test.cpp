@@ -19,7 +19,8 @@
 #include "cli/frame_sources.h"
 #include "cli/openni2_frame_source.h"
 #include "cli/pipeline_host.h"
-#include "cli/run_loop.h"
+#include "clock/steady_loop_clock.h"
+#include "runtime/run_loop.h"
 #include "cli/session_replay.h"
 #include "cli/sim_command.h"
 #include "openni2/graspwatch_device.h"
@@ -201,7 +202,7 @@ TEST_CASE("run_loop + OpenNI2 plugin: commanded stall -> stalled heartbeat, stop
   REQUIRE(first_flag > last_before_stall);
   CHECK(first_flag < resumed_at);
   // The watchdog: one stall, two attempts of stop + reset + start, one recovery.
-  const usb::WatchdogCounters& k = loop.watchdog()->counters();
+  const WatchdogCounters& k = loop.watchdog()->counters();
   CHECK(k.stalls == 1);
   CHECK(k.recovery_attempts == 2);
   CHECK(k.stream_stops == 2);

@@ -2,7 +2,7 @@
 // refused: events out decodable by FrameReceiver and equal to the pipeline's, stale joints ->
 // status flag and no events, a full bus -> drop counts, the heartbeat rate, sensor stall,
 // overload, CAN errors, the service seam, and no allocation per frame.
-#include "cli/run_loop.h"
+#include "runtime/run_loop.h"
 
 #include <doctest/doctest.h>
 
@@ -236,7 +236,7 @@ TEST_CASE("run_loop: simulated grasp -> GW_EVENT frames decodable and equal to t
   bool deformed = false;
   REQUIRE(d.events.size() == rec.events.size());
   for (std::size_t i = 0; i < d.events.size(); ++i) {
-    const GraspEvent a = runtime::FromWire(d.events[i].event);
+    const GraspEvent a = FromWire(d.events[i].event);
     const GraspEvent& b = rec.events[i];
     CHECK(a.kind == b.kind);
     CHECK(a.frame == (b.frame & can::kEventFrameMask));
@@ -991,7 +991,7 @@ class GatedSource final : public FrameSource {
 
 // The watchdog's actions, logged with the loop time; the `revive_at`-th reset brings the
 // source back (as a USB reset would revive a sensor). No allocation once `log` is reserved.
-struct LoggedActions final : usb::SensorActions {
+struct LoggedActions final : SensorActions {
   struct Step {
     char what;  // 'S'top, 'R'eset, 's'tart
     std::int64_t t_us;
@@ -1096,7 +1096,7 @@ TEST_CASE("run_loop + frame watchdog: stalled bit within stall_us + one Tick, st
   CHECK(a3 - a2 == 2 * cfg.recovery_backoff_us);
   CHECK(resumed > a3);
   CHECK(resumed - a3 <= 33'334 + tick);  // the next frame after the reviving reset
-  const usb::WatchdogCounters& k = loop.watchdog()->counters();
+  const WatchdogCounters& k = loop.watchdog()->counters();
   CHECK(k.stalls == 1);
   CHECK(k.recovery_attempts == 3);
   CHECK(k.stream_stops == 3);
@@ -1132,7 +1132,7 @@ TEST_CASE("run_loop + frame watchdog: stalled bit within stall_us + one Tick, st
 
 namespace {
 // A reset that fails (counted), and a source that never comes back.
-struct FailingActions final : usb::SensorActions {
+struct FailingActions final : SensorActions {
   int calls = 0;
   Status StopStreams() override { return ++calls, Status::Ok(); }
   Status ResetDevice() override { return ++calls, Unavailable("no USB device"); }
@@ -1175,7 +1175,7 @@ TEST_CASE("run_loop + frame watchdog: failures counted, back-off bounded, nothin
   for (std::int64_t t = 1'100'000, gap = 100'000; t <= clock.now(); t += gap, gap = std::min<std::int64_t>(2 * gap, 400'000))
     want.push_back(t);
   CHECK(attempts == want);
-  const usb::WatchdogCounters& k = loop.watchdog()->counters();
+  const WatchdogCounters& k = loop.watchdog()->counters();
   CHECK(k.reset_failures == want.size());
   CHECK(k.stream_start_failures == want.size());
   CHECK(k.stream_stop_failures == 0);

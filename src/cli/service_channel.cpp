@@ -71,7 +71,7 @@ void ServiceChannel::Observe(const LoopDiagnostics& d) {
   diagnostics_.signature = d.signature;
   if (d.counters == nullptr) return;
   const RunCounters& c = *d.counters;
-  const usb::WatchdogCounters w = d.watchdog != nullptr ? *d.watchdog : usb::WatchdogCounters{};
+  const WatchdogCounters w = d.watchdog != nullptr ? *d.watchdog : WatchdogCounters{};
   const std::uint64_t values[kCounters] = {
       c.frames,        c.processed,  c.maintenance_frames, c.stale_frames,
       d.source_skipped, c.overload_frames, c.events,        c.measurements,

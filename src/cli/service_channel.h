@@ -27,7 +27,7 @@
 #include <cstddef>
 #include <memory>
 
-#include "cli/run_loop.h"
+#include "runtime/run_loop.h"
 #include "kinematics/hand_model.h"
 #include "service/service_endpoint.h"
 #include "service/service_handler.h"

@@ -24,7 +24,7 @@
 #include <span>
 
 #include "core/status.h"
-#include "drivers/can/can_bus.h"
+#include "protocol/can_bus.h"
 #include "protocol/isotp.h"
 #include "service/service_codec.h"
 

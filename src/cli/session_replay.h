@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "app/session_score.h"
-#include "cli/joint_track.h"
+#include "runtime/joint_track.h"
 #include "cli/pipeline_host.h"
 #include "recording/session.h"
 

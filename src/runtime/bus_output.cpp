@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-namespace gw::runtime {
+namespace gw {
 
 static_assert(static_cast<int>(FsmState::kUndeformed) == static_cast<int>(can::WireFsmState::kUndeformed));
 static_assert(static_cast<int>(FsmState::kOnHold) == static_cast<int>(can::WireFsmState::kOnHold));
@@ -45,4 +45,4 @@ can::MeasurementMessage ToWire(const FrameMeasurements& m) {
   return msg;
 }
 
-}  // namespace gw::runtime
+}  // namespace gw

@@ -24,7 +24,7 @@
 #include "protocol/event_frame.h"
 #include "protocol/measurement_frame.h"
 
-namespace gw::runtime {
+namespace gw {
 
 /// The wire values are the pipeline's (static_asserts in bus_output.cpp).
 can::WireFsmState ToWire(FsmState state);
@@ -80,4 +80,4 @@ class BusOutput {
   can::E2eSender event_seq_;
 };
 
-}  // namespace gw::runtime
+}  // namespace gw

@@ -8,7 +8,7 @@
 
 #include "core/alloc_counter.h"
 
-namespace gw::runtime {
+namespace gw {
 namespace {
 
 FrameMeasurements Measurements(FsmState fsm, float level, bool found) {
@@ -121,4 +121,4 @@ TEST_CASE("encoding allocates nothing") {
 }
 
 }  // namespace
-}  // namespace gw::runtime
+}  // namespace gw

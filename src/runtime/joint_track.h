@@ -21,7 +21,7 @@
 #include "kinematics/hand_model.h"
 #include "protocol/frame_receiver.h"
 
-namespace gw::cli {
+namespace gw {
 
 enum class JointInput : std::uint8_t { kGeneric = 0, kAllegro = 1 };
 /// "generic" / "allegro".
@@ -77,4 +77,4 @@ class JointTrack {
   bool configured_ = false;
 };
 
-}  // namespace gw::cli
+}  // namespace gw

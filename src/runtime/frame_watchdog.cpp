@@ -1,6 +1,6 @@
-#include "usb/frame_watchdog.h"
+#include "runtime/frame_watchdog.h"
 
-namespace gw::usb {
+namespace gw {
 
 namespace {
 
@@ -69,4 +69,4 @@ void FrameWatchdog::Attempt(std::int64_t now_us) {
   backoff_us_ = backoff_us_ > config_.backoff_max_us / 2 ? config_.backoff_max_us : backoff_us_ * 2;
 }
 
-}  // namespace gw::usb
+}  // namespace gw

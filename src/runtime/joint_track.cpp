@@ -1,8 +1,8 @@
-#include "cli/joint_track.h"
+#include "runtime/joint_track.h"
 
 #include <cstdio>
 
-namespace gw::cli {
+namespace gw {
 
 const char* JointInputName(JointInput input) {
   return input == JointInput::kAllegro ? "allegro" : "generic";
@@ -80,4 +80,4 @@ Status JointTrack::Receive(const can::CanFrame& frame, std::int64_t t_us, can::R
   return Status::Ok();
 }
 
-}  // namespace gw::cli
+}  // namespace gw

@@ -35,7 +35,7 @@
 /// is then kIdle until the next processed frame.
 /// Run settings (protocol/run_settings.h) written meanwhile come into force at the same moment
 /// (written_settings(): stall_us = sensor.stall_ms x stall_scale, also the watchdog's).
-/// Sensor recovery (issue #6, optional: AttachRecovery): a usb::FrameWatchdog over the caller's
+/// Sensor recovery (issue #6, optional: AttachRecovery): a FrameWatchdog over the caller's
 /// SensorActions (cli/openni2_frame_source.h: an OpenNI2 sensor's stream stop / USB reset /
 /// stream start), told of every frame taken and ticked at the end of every Tick, after the TX
 /// flush, on the loop's thread: the heartbeat with the stalled bit is on the bus before an
@@ -57,15 +57,15 @@
 #include <span>
 
 #include "app/pipeline.h"
-#include "cli/joint_track.h"
-#include "can/can_bus.h"
+#include "runtime/joint_track.h"
+#include "protocol/can_bus.h"
 #include "protocol/run_settings.h"
 #include "protocol/status_frame.h"
 #include "protocol/tx_queue.h"
 #include "runtime/bus_output.h"
-#include "usb/frame_watchdog.h"
+#include "runtime/frame_watchdog.h"
 
-namespace gw::cli {
+namespace gw {
 
 inline constexpr std::int64_t kNeverUs = std::numeric_limits<std::int64_t>::max();
 
@@ -74,12 +74,6 @@ class LoopClock {
  public:
   virtual ~LoopClock() = default;
   [[nodiscard]] virtual std::int64_t NowUs() = 0;
-};
-
-/// std::chrono::steady_clock.
-class SteadyLoopClock final : public LoopClock {
- public:
-  [[nodiscard]] std::int64_t NowUs() override;
 };
 
 /// A clock the caller sets; optionally it moves on by `advance_per_read` at every read (a
@@ -134,7 +128,7 @@ struct LoopDiagnostics {
   std::uint64_t tx_dropped = 0;      ///< TX queue drops (evicted + rejected)
   std::uint64_t bus_errors = 0;      ///< the bus's error counters, summed
   std::uint64_t source_skipped = 0;  ///< frames the source passed over
-  const usb::WatchdogCounters* watchdog = nullptr;  ///< the sensor recovery's (null: none attached)
+  const WatchdogCounters* watchdog = nullptr;  ///< the sensor recovery's (null: none attached)
 };
 
 /// The seam for the service channel (cli/service_channel.h wraps service/service_endpoint.h):
@@ -244,7 +238,7 @@ class RunLoop {
   /// driving `actions` (outlives the loop), armed now (the first frame is due within stall_us);
   /// nullptr detaches. Call after Init. Errors: kFailedPrecondition before Init, the
   /// watchdog's kInvalidArgument (back-off times).
-  [[nodiscard]] Status AttachRecovery(usb::SensorActions* actions);
+  [[nodiscard]] Status AttachRecovery(SensorActions* actions);
 
   /// One iteration: drain the bus, take at most one due frame (process it if the joints are
   /// fresh), service channel, status if due, send what the bus takes. Errors (fatal): the
@@ -270,7 +264,7 @@ class RunLoop {
   /// The stall threshold in force (RunLoopConfig::stall_us, or the last written sensor.stall_ms).
   [[nodiscard]] std::int64_t stall_us() const { return cfg_.stall_us; }
   /// The sensor recovery's watchdog, null when none is attached.
-  [[nodiscard]] const usb::FrameWatchdog* watchdog() const { return actions_ != nullptr ? &watchdog_ : nullptr; }
+  [[nodiscard]] const FrameWatchdog* watchdog() const { return actions_ != nullptr ? &watchdog_ : nullptr; }
   /// The longest recovery attempt (stop + reset + start), loop-clock microseconds.
   [[nodiscard]] std::int64_t longest_recovery_us() const { return longest_recovery_us_; }
 
@@ -281,7 +275,7 @@ class RunLoop {
   void DrainRx(std::int64_t now_us);
   Status FollowMaintenance();
   void ApplySettings(const RunSettings& settings);
-  usb::WatchdogConfig WatchdogSettings() const;
+  WatchdogConfig WatchdogSettings() const;
   void TickRecovery(std::int64_t now_us);
   void ShowDiagnostics();
   Status HandleFrame(const SensorFrame& f, std::int64_t now_us);
@@ -301,7 +295,7 @@ class RunLoop {
   RunObserver* observer_ = nullptr;
   JointTrack joints_;
   can::TxQueue tx_;
-  runtime::BusOutput bus_output_{can::CanIdPlan{}};
+  BusOutput bus_output_{can::CanIdPlan{}};
   can::E2eSender status_seq_;
   FrameOutput out_;
   can::ModuleState state_ = can::ModuleState::kStarting;
@@ -321,10 +315,10 @@ class RunLoop {
   bool initialized_ = false;
   bool in_maintenance_ = false;
   bool stalled_ = false;  // as of the latest Tick (onsets send a status at once)
-  usb::SensorActions* actions_ = nullptr;
-  usb::FrameWatchdog watchdog_;
+  SensorActions* actions_ = nullptr;
+  FrameWatchdog watchdog_;
   std::int64_t longest_recovery_us_ = 0;
   std::uint32_t applied_generation_ = 0;
 };
 
-}  // namespace gw::cli
+}  // namespace gw

@@ -1,15 +1,8 @@
-#include "cli/run_loop.h"
+#include "runtime/run_loop.h"
 
 #include <algorithm>
-#include <chrono>
 
-
-namespace gw::cli {
-
-std::int64_t SteadyLoopClock::NowUs() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
+namespace gw {
 
 Status RunLoop::Init(const RunLoopConfig& cfg, Pipeline& pipeline, const HandModel& model, can::CanBus& bus,
                      FrameSource& source, LoopClock& clock, std::span<can::TxQueue::Entry> tx_storage) {
@@ -29,7 +22,7 @@ Status RunLoop::Init(const RunLoopConfig& cfg, Pipeline& pipeline, const HandMod
   bus_ = &bus;
   source_ = &source;
   clock_ = &clock;
-  bus_output_ = runtime::BusOutput(cfg.plan);
+  bus_output_ = BusOutput(cfg.plan);
   status_seq_ = can::E2eSender();
   state_ = can::ModuleState::kStarting;
   counters_ = RunCounters{};
@@ -54,15 +47,15 @@ Status RunLoop::Init(const RunLoopConfig& cfg, Pipeline& pipeline, const HandMod
   return Status::Ok();
 }
 
-usb::WatchdogConfig RunLoop::WatchdogSettings() const {
-  usb::WatchdogConfig w;
+WatchdogConfig RunLoop::WatchdogSettings() const {
+  WatchdogConfig w;
   w.stall_us = cfg_.stall_us;
   w.backoff_initial_us = cfg_.recovery_backoff_us;
   w.backoff_max_us = cfg_.recovery_backoff_max_us;
   return w;
 }
 
-Status RunLoop::AttachRecovery(usb::SensorActions* actions) {
+Status RunLoop::AttachRecovery(SensorActions* actions) {
   if (!initialized_) return FailedPrecondition("run loop: Init before AttachRecovery");
   actions_ = nullptr;
   if (actions == nullptr) return Status::Ok();
@@ -268,9 +261,9 @@ Status RunLoop::HandleFrame(const SensorFrame& f, std::int64_t now_us) {
   }
   state_ = out_.in_contact ? can::ModuleState::kSupervising : can::ModuleState::kIdle;
 
-  const runtime::BusOutputResult sent =
-      bus_output_.Encode(out_.measurements, out_.events, [&](const can::CanFrame& cf, runtime::BusFrameKind kind) {
-        ++(kind == runtime::BusFrameKind::kMeasurement ? counters_.measurements : counters_.events);
+  const BusOutputResult sent =
+      bus_output_.Encode(out_.measurements, out_.events, [&](const can::CanFrame& cf, BusFrameKind kind) {
+        ++(kind == BusFrameKind::kMeasurement ? counters_.measurements : counters_.events);
         Queue(cf, now_us);
       });
   counters_.encode_errors += sent.errors;
@@ -346,4 +339,4 @@ std::int64_t RunLoop::NextDueUs() const {
   return std::min(source_->NextDueUs(), next_status_us_);
 }
 
-}  // namespace gw::cli
+}  // namespace gw

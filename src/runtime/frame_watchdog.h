@@ -18,7 +18,7 @@
 
 #include "core/status.h"
 
-namespace gw::usb {
+namespace gw {
 
 struct WatchdogConfig {
   std::int64_t stall_us = 200'000;          ///< sensor.stall_ms (default 200 ms)
@@ -74,4 +74,4 @@ class FrameWatchdog {
   WatchdogCounters counters_;
 };
 
-}  // namespace gw::usb
+}  // namespace gw

@@ -1,4 +1,4 @@
-#include "usb/frame_watchdog.h"
+#include "runtime/frame_watchdog.h"
 
 #include <doctest/doctest.h>
 
@@ -7,10 +7,11 @@
 
 #include "core/alloc_counter.h"
 
+namespace gw {
 namespace {
 
 // Records the actions in order; the reset can be made to fail.
-struct FakeActions final : gw::usb::SensorActions {
+struct FakeActions final : SensorActions {
   std::vector<std::string> log;
   bool reset_fails = false;
   gw::Status StopStreams() override {
@@ -31,8 +32,8 @@ struct FakeActions final : gw::usb::SensorActions {
 
 TEST_CASE("frame_watchdog: Init rejects bad times") {
   FakeActions a;
-  gw::usb::FrameWatchdog w;
-  gw::usb::WatchdogConfig c;
+  FrameWatchdog w;
+  WatchdogConfig c;
   c.stall_us = 0;
   CHECK(w.Init(c, a, 0).code() == gw::StatusCode::kInvalidArgument);
   c = {};
@@ -42,8 +43,8 @@ TEST_CASE("frame_watchdog: Init rejects bad times") {
 
 TEST_CASE("frame_watchdog: stall within stall_us, stop-reset-start, recovery on the next frame") {
   FakeActions a;
-  gw::usb::FrameWatchdog w;
-  gw::usb::WatchdogConfig c;  // 200 ms
+  FrameWatchdog w;
+  WatchdogConfig c;  // 200 ms
   REQUIRE(w.Init(c, a, 1'000'000).ok());
   // Frames every 33 ms, ticks every 10 ms: never stalled.
   std::int64_t t = 1'000'000;
@@ -74,8 +75,8 @@ TEST_CASE("frame_watchdog: bounded exponential back-off while no frame comes; co
   FakeActions a;
   a.reset_fails = true;
   a.log.reserve(1000);
-  gw::usb::FrameWatchdog w;
-  gw::usb::WatchdogConfig c;
+  FrameWatchdog w;
+  WatchdogConfig c;
   c.stall_us = 200'000;
   c.backoff_initial_us = 100'000;
   c.backoff_max_us = 1'000'000;
@@ -124,8 +125,8 @@ TEST_CASE("frame_watchdog: bounded exponential back-off while no frame comes; co
 
 TEST_CASE("frame_watchdog: Reconfigure (a written sensor.stall_ms) keeps counts and a stall in progress") {
   FakeActions a;
-  gw::usb::FrameWatchdog w;
-  gw::usb::WatchdogConfig c;  // 200 ms, back-off 250 ms
+  FrameWatchdog w;
+  WatchdogConfig c;  // 200 ms, back-off 250 ms
   REQUIRE(w.Init(c, a, 0).ok());
   w.OnFrame(10'000);
   w.Tick(10'000 + 200'000);  // stalled, first attempt, next due 250 ms later
@@ -133,10 +134,10 @@ TEST_CASE("frame_watchdog: Reconfigure (a written sensor.stall_ms) keeps counts 
   REQUIRE(w.counters().recovery_attempts == 1);
   const std::int64_t due = w.next_attempt_us();
   CHECK(due == 10'000 + 200'000 + 250'000);
-  gw::usb::WatchdogConfig bad = c;
+  WatchdogConfig bad = c;
   bad.backoff_max_us = 1;
   CHECK(w.Reconfigure(bad).code() == gw::StatusCode::kInvalidArgument);
-  gw::usb::WatchdogConfig longer = c;
+  WatchdogConfig longer = c;
   longer.stall_us = 1'000'000;
   longer.backoff_initial_us = 50'000;
   REQUIRE(w.Reconfigure(longer).ok());
@@ -156,3 +157,5 @@ TEST_CASE("frame_watchdog: Reconfigure (a written sensor.stall_ms) keeps counts 
   CHECK(w.stalled());
   CHECK(w.counters().stalls == 2);
 }
+
+}  // namespace gw
