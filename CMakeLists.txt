@@ -37,6 +37,7 @@ if(GW_BUILD_TESTS)
 endif()
 
 add_subdirectory(src)
+add_subdirectory(sim)
 add_subdirectory(tests)
 add_subdirectory(protocol)
 add_subdirectory(drivers)

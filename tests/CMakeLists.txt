@@ -1,4 +1,3 @@
-add_subdirectory(sim)
 add_subdirectory(fuzz)
 # Cross-module: the pipeline on simulated sequences (renders ~3 x 250 frames).
 # Labelled slow: ~20 s on the host preset, but > 10 min under ASan (the renderer), so the asan

@@ -17,7 +17,7 @@
     13: -0.105..1.163, 14: -0.189..1.644, 15: -0.162..1.719). Effort 15, velocity 7 everywhere.
 
   Collision (the hand's body, used to remove the hand's own points from the depth cloud and
-  rendered by the test scene simulator, tests/sim/hand_animator.cpp): NOT the original's meshes
+  rendered by the test scene simulator, sim/hand_animator.cpp): NOT the original's meshes
   but the simulator's simple body model, sized to approximate the real hand: per link a cylinder
   of radius 9.5 mm along its bone (link origin -> child link origin; the palm carries the bones
   to the finger bases), a 12 mm sphere at each *_tip link, and on the palm three r 17 mm

@@ -22,7 +22,7 @@
     THJ2/THJ1 (1,0,0).
 
   Collision (the hand's body, used to remove the hand's own points from the depth cloud and
-  rendered by the test scene simulator, tests/sim/hand_animator.cpp): NOT the original's meshes
+  rendered by the test scene simulator, sim/hand_animator.cpp): NOT the original's meshes
   but the simulator's simple body model, sized to approximate the real hand: per link a cylinder
   of radius 9 mm along its bone (link origin -> child link origin, zero-length bones omitted;
   forearm and wrist included, the palm carries the bones to the finger bases), a 10 mm sphere at

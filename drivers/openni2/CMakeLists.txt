@@ -31,9 +31,10 @@ set_target_properties(gw_openni2_plugin PROPERTIES OUTPUT_NAME GraspwatchDevice 
 target_compile_options(gw_openni2_plugin PRIVATE -fvisibility=hidden)
 target_link_options(gw_openni2_plugin PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/plugin.map -Wl,--no-undefined)
 
-# OpenNi2Source + the FrameRing it acquires into.
-gw_add_library(gw_openni2 SOURCES openni2_source.cpp oni_recorder.cpp INCLUDES ${PROJECT_SOURCE_DIR}/drivers
-               PUBLIC_DEPS gw_core DEPS PkgConfig::OPENNI2)
+# OpenNi2Source + the FrameRing it acquires into; OpenNi2FrameSource and OpenNi2Recovery adapt it
+# to the run loop's FrameSource and SensorActions seams (runtime/).
+gw_add_library(gw_openni2 SOURCES openni2_source.cpp oni_recorder.cpp openni2_frame_source.cpp
+               INCLUDES ${PROJECT_SOURCE_DIR}/drivers PUBLIC_DEPS gw_core gw_runtime DEPS PkgConfig::OPENNI2)
 add_dependencies(gw_openni2 gw_openni2_plugin)
 
 # gw_use_openni2_runtime(target): `target` loads libOpenNI2 from the build tree's runtime folder.
@@ -57,7 +58,7 @@ endif()
 if(GW_BUILD_TESTS)
   set(cli ${PROJECT_SOURCE_DIR}/src/cli)
   gw_add_test(openni2_e2e_test ARGS "--test-case-exclude=OpenNi2FrameSource*" SOURCES openni2_e2e_test.cpp openni2_frame_source_test.cpp
-              ${cli}/openni2_frame_source.cpp ${cli}/sim_command.cpp ${cli}/sim_source.cpp
+              ${cli}/sim_command.cpp ${cli}/sim_source.cpp
               ${cli}/session_replay.cpp ${cli}/pipeline_host.cpp
               DEPS gw_openni2 gw_app gw_config_yaml gw_sim gw_recording gw_protocol gw_can_drivers gw_runtime CLI11::CLI11
                    PkgConfig::OPENNI2)

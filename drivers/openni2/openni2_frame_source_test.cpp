@@ -1,6 +1,6 @@
-// cli/openni2_frame_source.h: the run loop's FrameSource over OpenNi2Source (the plugin):
+// openni2/openni2_frame_source.h: the run loop's FrameSource over OpenNi2Source (the plugin):
 // newest frame per Next stamped with the loop time, skipped frames counted, 0 allocations.
-#include "cli/openni2_frame_source.h"
+#include "openni2/openni2_frame_source.h"
 
 #include <doctest/doctest.h>
 
@@ -29,7 +29,7 @@ TEST_CASE("OpenNi2FrameSource: newest frame, loop-clock stamp, skipped counted, 
   const int repeat = 1;  // at full speed the 20 frames would be over in a burst
   REQUIRE((*src)->SetDeviceProperty(gw::oni2::kPropertyRepeat, &repeat, sizeof repeat).ok());
   REQUIRE((*src)->Start().ok());
-  gw::cli::OpenNi2FrameSource fs(**src);
+  gw::oni2::OpenNi2FrameSource fs(**src);
   // Let several frames queue up: one Next takes the newest, the rest are skipped.
   for (int i = 0; i < 1000 && (*src)->counters().acquired < 4; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   const auto before = (*src)->counters();

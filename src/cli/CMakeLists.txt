@@ -4,7 +4,7 @@ add_executable(graspwatch
   session_replay.cpp replay_csv.cpp evaluation_report.cpp sim_command.cpp replay_command.cpp
   evaluate_command.cpp report_command.cpp convert_command.cpp monitor_command.cpp
   run_command.cpp frame_sources.cpp handsim_command.cpp
-  sensors_command.cpp record_command.cpp openni2_frame_source.cpp
+  sensors_command.cpp record_command.cpp
   service_channel.cpp service_client.cpp service_command.cpp)
 target_compile_options(graspwatch PRIVATE ${GW_WARNINGS})
 target_compile_definitions(graspwatch PRIVATE GW_VERSION="${PROJECT_VERSION}")
@@ -28,7 +28,7 @@ if(GW_BUILD_TESTS)
   # The run loop and its frame watchdog on the plugin for real (a commanded stall, an injected
   # reset): renders a 140-frame session first (~5 s; minutes under ASan), so labelled slow.
   gw_add_test(run_loop_openni2_test SOURCES run_loop_openni2_test.cpp frame_sources.cpp
-              openni2_frame_source.cpp pipeline_host.cpp sim_source.cpp sim_command.cpp session_replay.cpp
+              pipeline_host.cpp sim_source.cpp sim_command.cpp session_replay.cpp
               DEPS gw_openni2 gw_app gw_config_yaml gw_sim gw_recording gw_protocol gw_can_drivers
                    gw_runtime gw_steady_clock CLI11::CLI11 PkgConfig::OPENNI2)
   target_compile_definitions(run_loop_openni2_test PRIVATE GW_DEFAULT_SHARE_DIR="${PROJECT_SOURCE_DIR}/board")

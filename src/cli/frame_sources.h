@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// The run loop's frame sources and the joint publishers that go with them:
-///  - SimFrameSource: the simulator (tests/sim) renders frame i, due at t0 + i / fps;
+///  - SimFrameSource: the simulator (sim/) renders frame i, due at t0 + i / fps;
 ///  - SessionFrameSource: a recorded session's depth frames at their own timestamps (shifted
 ///    so that the first is due at t0);
 ///  - ScheduledFrames: CAN frames with due times, sent onto a bus when due (the simulated hand

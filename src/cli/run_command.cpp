@@ -48,7 +48,7 @@
 #include "runtime/bus_output.h"
 #include "recording/session_text.h"
 #include "systemd/sd_notify.h"
-#include "cli/openni2_frame_source.h"
+#include "openni2/openni2_frame_source.h"
 #include "usb/usb_sensors.h"
 #include <cstring>
 
@@ -260,11 +260,11 @@ int Fail(const char* what, const Status& s, int code = 2) {
 // matches the opened one (VID:PID, bus/address from OpenNI2's URI; then the port path, which a
 // re-enumeration keeps), looked up again at every reset. No USB ids (the graspwatch plugin's
 // sessions, .oni files) or no libusb in this build: a counted no-op.
-std::unique_ptr<OpenNi2Recovery> MakeRecovery(oni2::OpenNi2Source& sensor, bool quiet) {
+std::unique_ptr<oni2::OpenNi2Recovery> MakeRecovery(oni2::OpenNi2Source& sensor, bool quiet) {
   const oni2::OpenNi2DeviceInfo& info = sensor.info();
   if (info.is_file || (info.usb_vendor_id == 0 && info.usb_product_id == 0)) {
     const std::string what = info.is_file ? "a file" : "vendor '" + info.vendor + "'";
-    return std::make_unique<OpenNi2Recovery>(sensor, nullptr, "no-op (no USB device: " + what + ")");
+    return std::make_unique<oni2::OpenNi2Recovery>(sensor, nullptr, "no-op (no USB device: " + what + ")");
   }
   usb::SensorLocation where = usb::LocationFromUri(info.usb_vendor_id, info.usb_product_id, info.uri);
   char ids[16];
@@ -274,7 +274,7 @@ std::unique_ptr<OpenNi2Recovery> MakeRecovery(oni2::OpenNi2Source& sensor, bool 
   if (!opened.ok()) {
     if (!quiet) std::fprintf(stderr, "graspwatch run: warning: USB reset unavailable: %s\n", opened.status().message());
     const Status why = opened.status();
-    return std::make_unique<OpenNi2Recovery>(sensor, [why] { return why; }, name + " (unavailable)");
+    return std::make_unique<oni2::OpenNi2Recovery>(sensor, [why] { return why; }, name + " (unavailable)");
   }
   std::shared_ptr<usb::UsbSensors> bus(std::move(*opened));
   Result<std::vector<usb::AttachedSensor>> attached = bus->List();
@@ -293,7 +293,7 @@ std::unique_ptr<OpenNi2Recovery> MakeRecovery(oni2::OpenNi2Source& sensor, bool 
     if (!s.ok()) return s.status();
     return bus->Reset(*s);
   };
-  return std::make_unique<OpenNi2Recovery>(sensor, reset, name);
+  return std::make_unique<oni2::OpenNi2Recovery>(sensor, reset, name);
 }
 
 int Run(const RunOptions& o) {
@@ -336,7 +336,7 @@ int Run(const RunOptions& o) {
   std::unique_ptr<PipelineHost> host;
   sim::SequenceGenerator gen;
   std::unique_ptr<oni2::OpenNi2Source> sensor;  // declared before `source`, which reads it
-  std::unique_ptr<OpenNi2Recovery> recovery;    // acts on `sensor`
+  std::unique_ptr<oni2::OpenNi2Recovery> recovery;    // acts on `sensor`
   std::unique_ptr<FrameSource> source;
   Pipeline* pipeline = nullptr;
   const HandModel* model = nullptr;
@@ -388,7 +388,7 @@ int Run(const RunOptions& o) {
     if (!h.ok()) return Fail("", h.status());
     host = std::move(*h);
     if (Status st = sensor->Start(); !st.ok()) return Fail(o.sensor.c_str(), st);
-    source = std::make_unique<OpenNi2FrameSource>(*sensor);
+    source = std::make_unique<oni2::OpenNi2FrameSource>(*sensor);
     recovery = MakeRecovery(*sensor, o.quiet);
     pipeline = &host->pipeline();
     model = &host->model();

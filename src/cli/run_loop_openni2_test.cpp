@@ -17,7 +17,7 @@
 
 #include "can/loopback_bus.h"
 #include "cli/frame_sources.h"
-#include "cli/openni2_frame_source.h"
+#include "openni2/openni2_frame_source.h"
 #include "cli/pipeline_host.h"
 #include "clock/steady_loop_clock.h"
 #include "runtime/run_loop.h"
@@ -107,10 +107,10 @@ TEST_CASE("run_loop + OpenNI2 plugin: commanded stall -> stalled heartbeat, stop
   REQUIRE_MESSAGE(host.ok(), host.status().message());
   const HandModel& model = (*host)->model();
 
-  OpenNi2FrameSource source(sensor);
+  oni2::OpenNi2FrameSource source(sensor);
   int resets = 0;
   bool device_back = true;
-  OpenNi2Recovery recovery(
+  oni2::OpenNi2Recovery recovery(
       sensor,
       [&] {
         if (++resets == 2) device_back = true;

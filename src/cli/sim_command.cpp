@@ -1,4 +1,4 @@
-// graspwatch sim: renders a simulated grasp session (tests/sim) and writes it as a TUM-style
+// graspwatch sim: renders a simulated grasp session (sim/) and writes it as a TUM-style
 // folder, or as a .gwrec recording when --out ends in .gwrec.
 #include <unistd.h>
 

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The embedded default world: a simulated sensor and hand (tests/sim) wired to a deployment
+/// The embedded default world: a simulated sensor and hand (sim/) wired to a deployment
 /// configuration, for `graspwatch demo` and `graspwatch bench`.
 
 #include <memory>

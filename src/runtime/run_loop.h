@@ -36,7 +36,7 @@
 /// Run settings (protocol/run_settings.h) written meanwhile come into force at the same moment
 /// (written_settings(): stall_us = sensor.stall_ms x stall_scale, also the watchdog's).
 /// Sensor recovery (issue #6, optional: AttachRecovery): a FrameWatchdog over the caller's
-/// SensorActions (cli/openni2_frame_source.h: an OpenNI2 sensor's stream stop / USB reset /
+/// SensorActions (openni2/openni2_frame_source.h: an OpenNI2 sensor's stream stop / USB reset /
 /// stream start), told of every frame taken and ticked at the end of every Tick, after the TX
 /// flush, on the loop's thread: the heartbeat with the stalled bit is on the bus before an
 /// attempt runs, and no attempt runs while a frame is being processed (attempts run only when

@@ -1,4 +1,4 @@
-// The whole pipeline on simulated sequences with ground truth (tests/sim): the events it must
+// The whole pipeline on simulated sequences with ground truth (sim/): the events it must
 // and must not raise. Scores (sensitivity etc.) are the evaluate command's business; here only
 // facts that hold for any sound detector.
 #include <doctest/doctest.h>

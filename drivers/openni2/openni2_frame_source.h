@@ -17,7 +17,7 @@
 #include "openni2/openni2_source.h"
 #include "runtime/frame_watchdog.h"
 
-namespace gw::cli {
+namespace gw::oni2 {
 
 class OpenNi2FrameSource final : public FrameSource {
  public:
@@ -75,4 +75,4 @@ class OpenNi2Recovery final : public SensorActions {
   std::uint64_t resets_skipped_ = 0;
 };
 
-}  // namespace gw::cli
+}  // namespace gw::oni2

@@ -1,8 +1,8 @@
-#include "cli/openni2_frame_source.h"
+#include "openni2/openni2_frame_source.h"
 
 #include <utility>
 
-namespace gw::cli {
+namespace gw::oni2 {
 
 OpenNi2FrameSource::OpenNi2FrameSource(oni2::OpenNi2Source& source)
     : source_(source),
@@ -49,4 +49,4 @@ Status OpenNi2Recovery::ResetDevice() {
 
 Status OpenNi2Recovery::StartStreams() { return Note(source_.Start()); }
 
-}  // namespace gw::cli
+}  // namespace gw::oni2
