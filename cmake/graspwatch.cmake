@@ -93,8 +93,8 @@ set(GW_LAYER_kinematics core kinematics)
 set(GW_LAYER_perception core geometry kinematics perception)
 set(GW_LAYER_monitor core geometry kinematics monitor)
 set(GW_LAYER_app core geometry kinematics perception monitor app)
-set(GW_LAYER_service core geometry kinematics perception monitor app protocol service)
-set(GW_LAYER_runtime core geometry kinematics perception monitor app protocol service runtime)
+set(GW_LAYER_runtime core geometry kinematics perception monitor app protocol runtime)
+set(GW_LAYER_service core geometry kinematics perception monitor app protocol runtime service)
 
 # Configure-time purity check (non-negotiable 2 and 1): the core (src/ but src/cli/) and
 # protocol/ include no OS/vendor headers, and use no new/malloc/std::vector/throw; each folder

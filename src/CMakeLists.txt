@@ -1,6 +1,7 @@
-# The pure core. Dependencies point one way: service -> app -> monitor, perception -> geometry,
-# kinematics -> core. Nothing here links drivers/ or an OS library; only service/ links
-# protocol/ (the wire contract below every layer but core/).
+# The pure core. Dependencies point one way: service -> runtime -> app -> monitor, perception ->
+# geometry, kinematics -> core (cmake/graspwatch.cmake's GW_LAYER_ lists). Nothing here links
+# drivers/ or an OS library; runtime/ and service/ link protocol/ (the wire contract, which
+# knows core/ only).
 add_compile_definitions(EIGEN_RUNTIME_NO_MALLOC)
 add_subdirectory(core)
 add_subdirectory(geometry)
@@ -8,6 +9,6 @@ add_subdirectory(kinematics)
 add_subdirectory(perception)
 add_subdirectory(monitor)
 add_subdirectory(app)
-add_subdirectory(service)
 add_subdirectory(runtime)
+add_subdirectory(service)
 

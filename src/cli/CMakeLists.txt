@@ -5,7 +5,7 @@ add_executable(graspwatch
   evaluate_command.cpp report_command.cpp convert_command.cpp monitor_command.cpp
   run_command.cpp frame_sources.cpp handsim_command.cpp
   sensors_command.cpp record_command.cpp
-  service_channel.cpp service_client.cpp service_command.cpp)
+  service_client.cpp service_command.cpp)
 target_compile_options(graspwatch PRIVATE ${GW_WARNINGS})
 target_compile_definitions(graspwatch PRIVATE GW_VERSION="${PROJECT_VERSION}")
 # The share folder's path only where it is used (an absolute path in every file's flags would
@@ -47,10 +47,9 @@ if(GW_BUILD_TESTS)
               ARGS "--test-case-exclude=${run_loop_sim_cases}")
   add_test(NAME run_loop_sim_test COMMAND run_loop_test "--test-case=${run_loop_sim_cases}")
   set_tests_properties(run_loop_sim_test PROPERTIES TIMEOUT 300 LABELS slow)
-  target_sources(run_loop_test PRIVATE service_channel.cpp)
   target_link_libraries(run_loop_test PRIVATE gw_service gw_config_store)
   # graspwatch service's client against the module's service channel, in process.
-  gw_add_test(service_client_test SOURCES service_client_test.cpp service_client.cpp service_channel.cpp
+  gw_add_test(service_client_test SOURCES service_client_test.cpp service_client.cpp
               DEPS gw_app gw_service gw_config_store gw_protocol gw_can_drivers)
   # graspwatch run / replay --joints can through the CLI, the bus output decoded by canmatrix.
   add_test(NAME run_cli_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/run_cli_test.sh

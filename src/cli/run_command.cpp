@@ -52,7 +52,7 @@
 #include "usb/usb_sensors.h"
 #include <cstring>
 
-#include "cli/service_channel.h"
+#include "service/service_channel.h"
 #include "config/config_store.h"
 
 namespace gw::cli {
@@ -466,9 +466,8 @@ int Run(const RunOptions& o) {
       so.persist = &PersistChangedFields;
       so.persist_ctx = &config_store;
     }
-    Result<std::unique_ptr<ServiceChannel>> ch = ServiceChannel::Create(live_config, so);
-    if (!ch.ok()) return Fail("service channel", ch.status());
-    service = std::move(*ch);
+    service = std::make_unique<ServiceChannel>();
+    if (Status ch = service->Init(live_config, so); !ch.ok()) return Fail("service channel", ch);
     config_store.live_settings = &service->handler().settings();
   }
   // Live: the session's frame 0 is due when the loop starts, not when the process did (opening

@@ -26,7 +26,8 @@
 #include <cstring>
 #include <filesystem>
 
-#include "cli/service_channel.h"
+#include "service/service_channel.h"
+#include "testing/make_service_channel.h"
 #include "config/config_store.h"
 #include "protocol/isotp.h"
 
@@ -688,7 +689,7 @@ TEST_CASE("run_loop + ServiceChannel: GetConfig answered over the bus, writes re
   RunLoop loop;
   REQUIRE(rig.Init(loop, source).ok());
   PipelineConfig live = w.host->pipeline().config();
-  Result<std::unique_ptr<ServiceChannel>> ch = ServiceChannel::Create(live);
+  Result<std::unique_ptr<ServiceChannel>> ch = testing::MakeServiceChannel(live);
   REQUIRE(ch.ok());
   loop.set_service(ch->get());
   static service::ServiceResponse resp;
@@ -738,7 +739,7 @@ TEST_CASE("run_loop + ServiceChannel: maintenance is refused while a grasp is su
   RunLoop loop;
   REQUIRE(rig.Init(loop, source).ok());
   PipelineConfig live = w.host->pipeline().config();
-  Result<std::unique_ptr<ServiceChannel>> ch = ServiceChannel::Create(live);
+  Result<std::unique_ptr<ServiceChannel>> ch = testing::MakeServiceChannel(live);
   REQUIRE(ch.ok());
   loop.set_service(ch->get());
   while (!loop.done() && loop.state() != can::ModuleState::kSupervising) {
@@ -788,7 +789,7 @@ TEST_CASE("run_loop + ServiceChannel: maintenance from IDLE, a write persisted a
   opt.model = &w.model();
   opt.arena_bytes = pipeline.arena_region().size();
   REQUIRE(opt.arena_bytes == w.host->arena_bytes());
-  Result<std::unique_ptr<ServiceChannel>> ch = ServiceChannel::Create(live, opt);
+  Result<std::unique_ptr<ServiceChannel>> ch = testing::MakeServiceChannel(live, opt);
   REQUIRE(ch.ok());
   loop.set_service(ch->get());
   for (int i = 0; i < 12; ++i) {
@@ -940,7 +941,7 @@ TEST_CASE("run_loop + ServiceChannel: maintenance from IDLE, a write persisted a
 
 TEST_CASE("ServiceChannel without a persist hook: writes applied in memory, the reply says not persisted") {
   PipelineConfig live;
-  Result<std::unique_ptr<ServiceChannel>> ch = ServiceChannel::Create(live);
+  Result<std::unique_ptr<ServiceChannel>> ch = testing::MakeServiceChannel(live);
   REQUIRE(ch.ok());
   service::ServiceHandler& h = const_cast<service::ServiceHandler&>((*ch)->handler());
   static service::ServiceResponse resp;
@@ -1031,7 +1032,7 @@ TEST_CASE("run_loop + frame watchdog: stalled bit within stall_us + one Tick, st
   REQUIRE(loop.AttachRecovery(&actions).ok());
   REQUIRE(loop.watchdog() != nullptr);
   PipelineConfig live = w.host->pipeline().config();
-  Result<std::unique_ptr<ServiceChannel>> ch = ServiceChannel::Create(live);
+  Result<std::unique_ptr<ServiceChannel>> ch = testing::MakeServiceChannel(live);
   REQUIRE(ch.ok());
   loop.set_service(ch->get());
   auto run_until = [&](std::int64_t t_end) {
@@ -1205,7 +1206,7 @@ TEST_CASE("run_loop + ServiceChannel: sensor.stall_ms written in maintenance is 
   PipelineConfig live = w.host->pipeline().config();
   ServiceChannelOptions opt;
   opt.settings.sensor.stall_ms = 200;
-  Result<std::unique_ptr<ServiceChannel>> ch = ServiceChannel::Create(live, opt);
+  Result<std::unique_ptr<ServiceChannel>> ch = testing::MakeServiceChannel(live, opt);
   REQUIRE(ch.ok());
   loop.set_service(ch->get());
   for (int i = 0; i < 12; ++i) {

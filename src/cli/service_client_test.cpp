@@ -10,7 +10,8 @@
 #include <memory>
 #include <string>
 
-#include "cli/service_channel.h"
+#include "service/service_channel.h"
+#include "testing/make_service_channel.h"
 #include "cli/service_client.h"
 #include "core/alloc_counter.h"
 #include "service/service_handler.h"
@@ -78,7 +79,7 @@ struct Fixture {
   static inline service::ServiceRequest req;
 
   explicit Fixture(std::int64_t timeout_us = 200'000) {
-    Result<std::unique_ptr<ServiceChannel>> c = ServiceChannel::Create(live);
+    Result<std::unique_ptr<ServiceChannel>> c = testing::MakeServiceChannel(live);
     REQUIRE(c.ok());
     ch = std::move(*c);
     bus = std::make_unique<ModuleBus>(*ch);
@@ -226,7 +227,7 @@ TEST_CASE("service client: stale responses and foreign frames are skipped and co
 
 TEST_CASE("service client: Init errors") {
   PipelineConfig live;
-  Result<std::unique_ptr<ServiceChannel>> c = ServiceChannel::Create(live);
+  Result<std::unique_ptr<ServiceChannel>> c = testing::MakeServiceChannel(live);
   REQUIRE(c.ok());
   ModuleBus bus(**c);
   ServiceClient client;

@@ -131,7 +131,7 @@ struct LoopDiagnostics {
   const WatchdogCounters* watchdog = nullptr;  ///< the sensor recovery's (null: none attached)
 };
 
-/// The seam for the service channel (cli/service_channel.h wraps service/service_endpoint.h):
+/// The seam for the service channel (service/service_channel.h wraps service/service_endpoint.h):
 /// request frames go to OnFrame, responses come back through PopTx into the TX queue.
 /// Implementations must not allocate per frame.
 class ServicePort {

@@ -1,6 +1,8 @@
-#include "cli/service_channel.h"
+#include "service/service_channel.h"
 
-namespace gw::cli {
+#include <iterator>
+
+namespace gw {
 namespace {
 
 // No file to persist to: the write is applied in memory (the reply's message says so).
@@ -12,39 +14,31 @@ constexpr const char* kCounterNames[] = {
     "skipped_source", "overload",    "events",              "measurements",
     "tx_sent",        "tx_dropped",  "tx_errors",           "bus_errors",
     "rx_error_frames", "service_errors", "rebuilds",        "rebuild_failures",
-    // The sensor: stalls (the loop's), then the frame watchdog's steps (drivers/usb).
+    // The sensor: stalls (the loop's), then the frame watchdog's steps (runtime/frame_watchdog.h).
     "sensor_stalls",  "sensor_stream_stops", "sensor_resets", "sensor_stream_starts",
     "sensor_stream_failures", "sensor_reset_failures", "sensor_recoveries", "sensor_backoff_ms",
 };
 
 }  // namespace
 
-Result<std::unique_ptr<ServiceChannel>> ServiceChannel::Create(PipelineConfig& live_config,
-                                                               const ServiceChannelOptions& options) {
+Status ServiceChannel::Init(PipelineConfig& live_config, const ServiceChannelOptions& options) {
   static_assert(std::size(kCounterNames) == kCounters);
   static_assert(kCounters <= service::kMaxCounters, "every counter must fit the response");
-  auto ch = std::make_unique<ServiceChannel>();
   const bool persisted = options.persist != nullptr;
-  ch->settings_ = options.settings;
-  GW_RETURN_IF_ERROR(ch->handler_.Init(live_config, ch->settings_, persisted ? options.persist : &InMemoryOnly,
+  settings_ = options.settings;
+  GW_RETURN_IF_ERROR(handler_.Init(live_config, settings_, persisted ? options.persist : &InMemoryOnly,
                                        persisted ? options.persist_ctx : nullptr));
-  if (!persisted) ch->handler_.set_write_note(kNotPersisted);
-  ch->model_ = options.model;
-  ch->arena_bytes_ = options.arena_bytes;
-  ch->width_ = live_config.intrinsics.width;
-  ch->height_ = live_config.intrinsics.height;
-  ch->handler_.set_check(&ServiceChannel::Check, ch.get());
-  for (std::size_t i = 0; i < kCounters; ++i) ch->counters_[i].name = kCounterNames[i];
-  ch->diagnostics_.counters = ch->counters_;
-  ch->handler_.set_diagnostics(&ch->diagnostics_);
-  Arena sizing;
-  service::ServiceEndpoint probe;
-  GW_RETURN_IF_ERROR(probe.Init(sizing, ch->handler_, options.endpoint));
-  const std::size_t bytes = sizing.used() + Arena::kSlack;
-  ch->memory_ = std::make_unique<std::byte[]>(bytes);
-  Arena arena(std::span<std::byte>(ch->memory_.get(), bytes));
-  GW_RETURN_IF_ERROR(ch->endpoint_.Init(arena, ch->handler_, options.endpoint));
-  return ch;
+  if (!persisted) handler_.set_write_note(kNotPersisted);
+  model_ = options.model;
+  arena_bytes_ = options.arena_bytes;
+  width_ = live_config.intrinsics.width;
+  height_ = live_config.intrinsics.height;
+  handler_.set_check(&ServiceChannel::Check, this);
+  for (std::size_t i = 0; i < kCounters; ++i) counters_[i].name = kCounterNames[i];
+  diagnostics_.counters = counters_;
+  handler_.set_diagnostics(&diagnostics_);
+  Arena arena(std::span<std::byte>(memory_, kMemoryBytes));
+  return endpoint_.Init(arena, handler_, options.endpoint);
 }
 
 Status ServiceChannel::Check(const PipelineConfig& c, void* ctx) {
@@ -84,4 +78,4 @@ void ServiceChannel::Observe(const LoopDiagnostics& d) {
   for (std::size_t i = 0; i < kCounters; ++i) counters_[i].value = values[i];
 }
 
-}  // namespace gw::cli
+}  // namespace gw

@@ -20,19 +20,20 @@
 /// current signature histogram and 24 counters: the loop's, then the sensor's (stalls and the
 /// frame watchdog's steps: stream stops, resets, stream starts, their failures, recoveries, the
 /// latest back-off in ms; zeros when no watchdog is attached). Names in service_channel.cpp.
-/// Memory: the endpoint's buffers in one start-up allocation (~14 KB) plus the probe pipeline
-/// object (its sizing passes carve nothing); allocation-free per frame (a write's sizing pass is
-/// allocation-free too).
+/// Memory: the endpoint's buffers inside the object (kMemoryBytes, ~14 KB) plus the probe
+/// pipeline object (its sizing passes carve nothing): the caller places the channel (it does
+/// not move after Init); allocation-free, per frame and at Init (a write's sizing pass too).
 
 #include <cstddef>
-#include <memory>
 
-#include "runtime/run_loop.h"
+#include "core/arena.h"
 #include "kinematics/hand_model.h"
+#include "runtime/run_loop.h"
+#include "service/service_codec.h"
 #include "service/service_endpoint.h"
 #include "service/service_handler.h"
 
-namespace gw::cli {
+namespace gw {
 
 struct ServiceChannelOptions {
   service::ServiceEndpointConfig endpoint;
@@ -50,11 +51,20 @@ class ServiceChannel final : public ServicePort {
   /// The note of accepted writes without a persist hook.
   static constexpr const char* kNotPersisted = "applied, not persisted: graspwatch run has no --config file";
 
+  /// The endpoint's buffers (ISO-TP reassembly, response encoding, one request and one
+  /// response), with the arena's alignment slack.
+  static constexpr std::size_t kMemoryBytes = can::isotp::kMaxPayload + service::kMaxResponseBytes +
+                                              sizeof(service::ServiceRequest) + sizeof(service::ServiceResponse) +
+                                              4 * alignof(std::max_align_t) + Arena::kSlack;
+
+  ServiceChannel() = default;
+  ServiceChannel(const ServiceChannel&) = delete;  // the handler holds `this` (Check)
+  ServiceChannel& operator=(const ServiceChannel&) = delete;
+
   /// `live_config` (the running pipeline's configuration) must outlive the channel, as the
-  /// options' model and persist context. Errors: the handler's and the endpoint's Init (ids,
-  /// timeouts, arena).
-  static Result<std::unique_ptr<ServiceChannel>> Create(PipelineConfig& live_config,
-                                                        const ServiceChannelOptions& options = {});
+  /// options' model and persist context. Once only. Errors: the handler's and the endpoint's
+  /// Init (ids, timeouts; kResourceExhausted should the endpoint outgrow kMemoryBytes).
+  [[nodiscard]] Status Init(PipelineConfig& live_config, const ServiceChannelOptions& options = {});
 
   [[nodiscard]] Status OnFrame(const can::CanFrame& f, std::int64_t now_us) override {
     return endpoint_.OnFrame(f, now_us);
@@ -80,7 +90,7 @@ class ServiceChannel final : public ServicePort {
   RunSettings settings_;  // live; the handler writes it
   service::ServiceHandler handler_;
   service::ServiceEndpoint endpoint_;
-  std::unique_ptr<std::byte[]> memory_;
+  alignas(std::max_align_t) std::byte memory_[kMemoryBytes];
   service::Diagnostics diagnostics_;
   service::DiagnosticCounter counters_[kCounters] = {};
   const HandModel* model_ = nullptr;
@@ -89,4 +99,4 @@ class ServiceChannel final : public ServicePort {
   Pipeline probe_;  // sizing passes only (Check)
 };
 
-}  // namespace gw::cli
+}  // namespace gw
