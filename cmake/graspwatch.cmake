@@ -91,10 +91,10 @@ set(GW_LAYER_protocol core protocol)
 set(GW_LAYER_geometry core geometry)
 set(GW_LAYER_kinematics core kinematics)
 set(GW_LAYER_perception core geometry kinematics perception)
-set(GW_LAYER_monitor core geometry kinematics monitor)
-set(GW_LAYER_app core geometry kinematics perception monitor app)
-set(GW_LAYER_runtime core geometry kinematics perception monitor app protocol runtime)
-set(GW_LAYER_service core geometry kinematics perception monitor app protocol runtime service)
+set(GW_LAYER_grasp core geometry kinematics grasp)
+set(GW_LAYER_app core geometry kinematics perception grasp app)
+set(GW_LAYER_runtime core geometry kinematics perception grasp app protocol runtime)
+set(GW_LAYER_service core geometry kinematics perception grasp app protocol runtime service)
 
 # Configure-time purity check (non-negotiable 2 and 1): the core (src/ but src/cli/) and
 # protocol/ include no OS/vendor headers, and use no new/malloc/std::vector/throw; each folder

@@ -1,4 +1,4 @@
-# The pure core. Dependencies point one way: service -> runtime -> app -> monitor, perception ->
+# The pure core. Dependencies point one way: service -> runtime -> app -> grasp, perception ->
 # geometry, kinematics -> core (cmake/graspwatch.cmake's GW_LAYER_ lists). Nothing here links
 # drivers/ or an OS library; runtime/ and service/ link protocol/ (the wire contract, which
 # knows core/ only).
@@ -7,7 +7,7 @@ add_subdirectory(core)
 add_subdirectory(geometry)
 add_subdirectory(kinematics)
 add_subdirectory(perception)
-add_subdirectory(monitor)
+add_subdirectory(grasp)
 add_subdirectory(app)
 add_subdirectory(runtime)
 add_subdirectory(service)

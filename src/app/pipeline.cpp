@@ -250,7 +250,7 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
       if (d.ok()) out.detector = *d;
     }
   }
-  // The channels' pulses, gated by the grasp's contact (monitor/deformation_decision.h). The
+  // The channels' pulses, gated by the grasp's contact (grasp/deformation_decision.h). The
   // indentation channel sees a dent hidden under the finger, where the histogram cannot.
   out.decision = DecideDeformation(
       ChannelPulses{out.detector.pulse, out.detector.shape_pulse, out.indenting, out.bending},

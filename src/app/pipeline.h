@@ -25,10 +25,10 @@
 #include "geometry/voxel_grid.h"
 #include "kinematics/forward_kinematics.h"
 #include "kinematics/hand_model.h"
-#include "monitor/deformation_decision.h"
-#include "monitor/fingertip_contact.h"
-#include "monitor/plate_bend.h"
-#include "monitor/object_hull.h"
+#include "grasp/deformation_decision.h"
+#include "grasp/fingertip_contact.h"
+#include "grasp/plate_bend.h"
+#include "grasp/object_hull.h"
 
 namespace gw {
 

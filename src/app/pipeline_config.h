@@ -9,13 +9,13 @@
 
 #include "core/status.h"
 #include "geometry/point.h"
-#include "monitor/deformation_detector.h"
-#include "monitor/deformation_fsm.h"
-#include "monitor/fingertip_contact.h"
-#include "monitor/delta_modulator.h"
-#include "monitor/grasp_evaluation.h"
-#include "monitor/plate_bend.h"
-#include "monitor/signature.h"
+#include "grasp/deformation_detector.h"
+#include "grasp/deformation_fsm.h"
+#include "grasp/fingertip_contact.h"
+#include "grasp/delta_modulator.h"
+#include "grasp/grasp_evaluation.h"
+#include "grasp/plate_bend.h"
+#include "grasp/signature.h"
 #include "perception/euclidean_segmenter.h"
 #include "perception/hand_crop.h"
 #include "perception/hand_link_filter.h"
@@ -72,7 +72,7 @@ struct PipelineConfig {
   bool deformation_ends_at_contact_loss = true;
   /// The fingertip–object contact test (gates deformation, ends reference tracking).
   FingertipContactConfig contact;
-  /// The bend of a plate-like object (monitor/plate_bend.h): replaces the shape channel for plates.
+  /// The bend of a plate-like object (grasp/plate_bend.h): replaces the shape channel for plates.
   PlateBendConfig plate;
   /// Until fingertip contact the detector's reference follows the signature (the mean of the
   /// last detector.reference_frames frames; DeformationDetector step 6), so t0 is the moment

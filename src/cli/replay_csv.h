@@ -11,7 +11,7 @@
 /// in_contact: the fingertip contact test this frame / latched (t0); indentation in mm;
 /// histogram_pulse: the curvature histogram's own pulse; shape_level in calibrated σ and
 /// shape_pulse: the shape channel (deformation_detector.h); plate_bend in mm. deformation_pulse is
-/// the pulse the FSM received (monitor/deformation_decision.h); raised_channels the channels
+/// the pulse the FSM received (grasp/deformation_decision.h); raised_channels the channels
 /// that pulsed ("histogram+indentation", "none"), pulse_gate the gate that held them back
 /// ("none", "no-contact", "contact-lost").
 

@@ -4,4 +4,4 @@
 gw_add_module(runtime
   SOURCES bus_output.cpp frame_watchdog.cpp joint_track.cpp run_loop.cpp
   TESTS bus_output_test.cpp frame_watchdog_test.cpp
-  DEPS gw_app gw_protocol gw_monitor gw_core)
+  DEPS gw_app gw_protocol gw_grasp gw_core)

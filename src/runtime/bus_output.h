@@ -16,8 +16,8 @@
 #include <span>
 
 #include "core/status.h"
-#include "monitor/deformation_fsm.h"
-#include "monitor/grasp_evaluation.h"
+#include "grasp/deformation_fsm.h"
+#include "grasp/grasp_evaluation.h"
 #include "protocol/can_frame.h"
 #include "protocol/can_id_plan.h"
 #include "protocol/e2e.h"

@@ -23,7 +23,7 @@
 
 #include "app/pipeline.h"
 #include "core/status.h"
-#include "monitor/signature.h"
+#include "grasp/signature.h"
 #include "protocol/status_frame.h"
 
 namespace gw::service {

@@ -1,4 +1,4 @@
-#include "monitor/deformation_detector.h"
+#include "grasp/deformation_detector.h"
 
 #include <algorithm>
 #include <cmath>

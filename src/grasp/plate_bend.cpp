@@ -1,11 +1,11 @@
-#include "monitor/plate_bend.h"
+#include "grasp/plate_bend.h"
 
 #include <algorithm>
 #include <cmath>
 
 #include "core/small_median.h"
 #include "geometry/solve_augmented.h"
-#include "monitor/shape_term.h"
+#include "grasp/shape_term.h"
 
 namespace gw {
 

@@ -1,4 +1,4 @@
-#include "monitor/deformation_decision.h"
+#include "grasp/deformation_decision.h"
 
 #include <doctest/doctest.h>
 

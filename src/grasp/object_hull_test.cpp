@@ -1,4 +1,4 @@
-#include "monitor/object_hull.h"
+#include "grasp/object_hull.h"
 
 #include <doctest/doctest.h>
 

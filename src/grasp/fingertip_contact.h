@@ -59,8 +59,8 @@
 #include "core/status.h"
 #include "geometry/point.h"
 #include "kinematics/forward_kinematics.h"
-#include "monitor/object_hull.h"
-#include "monitor/surface_memory.h"
+#include "grasp/object_hull.h"
+#include "grasp/surface_memory.h"
 
 namespace gw {
 

@@ -51,7 +51,7 @@
 ///     shape_min_sigma[f]: twenty quiet frames can underestimate it). Its level is
 ///     z(t) = max over the used features (shape_use) of |smoothed_f − reference_f| / σ_f, the Δ of each feature against t0 in units
 ///     of its calibrated noise, and shape pulse = z(t) > shape_sigma_k. The two pulses are
-///     combined with the others in monitor/deformation_decision.h. Why a separate channel: a deformation of the whole object
+///     combined with the others in grasp/deformation_decision.h. Why a separate channel: a deformation of the whole object
 ///     (a plate bending by a few mm over 25 cm) changes no local curvature measurably (radius
 ///     ~3 m) but moves the quadric's bend by ~10 σ; appended to the histogram as one more bin it
 ///     would sit far off the DM staircase's level grid and its bits would not follow it.
@@ -77,9 +77,9 @@
 #include <span>
 
 #include "core/status.h"
-#include "monitor/delta_modulator.h"
-#include "monitor/shape_term.h"
-#include "monitor/signature.h"
+#include "grasp/delta_modulator.h"
+#include "grasp/shape_term.h"
+#include "grasp/signature.h"
 
 namespace gw {
 

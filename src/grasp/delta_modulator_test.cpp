@@ -1,4 +1,4 @@
-#include "monitor/delta_modulator.h"
+#include "grasp/delta_modulator.h"
 
 #include <doctest/doctest.h>
 

@@ -27,7 +27,7 @@
 
 #include "core/fixed_vector.h"
 #include "core/status.h"
-#include "monitor/deformation_fsm.h"
+#include "grasp/deformation_fsm.h"
 
 namespace gw {
 

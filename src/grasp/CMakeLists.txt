@@ -1,7 +1,7 @@
-# The paper's monitoring stages: signature, Δ-modulation, detector channels, FSM, the volumes O,
+# The grasp stages of the paper (its monitoring, Sec. 4): signature, Δ-modulation, detector channels, FSM, the volumes O,
 # H, I (Eq. 12-14: thin wrappers over geometry's Quickhull) and the fingertip-to-O gaps (the
 # contact test that gates deformation pulses).
-gw_add_module(monitor
+gw_add_module(grasp
   SOURCES signature.cpp delta_modulator.cpp deformation_detector.cpp deformation_fsm.cpp grasp_evaluation.cpp
           shape_term.cpp surface_memory.cpp plate_bend.cpp object_hull.cpp fingertip_contact.cpp
           deformation_decision.cpp

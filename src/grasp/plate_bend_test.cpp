@@ -1,4 +1,4 @@
-#include "monitor/plate_bend.h"
+#include "grasp/plate_bend.h"
 
 #include <doctest/doctest.h>
 

@@ -1,4 +1,4 @@
-#include "monitor/deformation_fsm.h"
+#include "grasp/deformation_fsm.h"
 
 namespace gw {
 

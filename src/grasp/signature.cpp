@@ -1,4 +1,4 @@
-#include "monitor/signature.h"
+#include "grasp/signature.h"
 
 #include <cmath>
 #include <cstdint>

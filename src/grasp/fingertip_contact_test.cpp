@@ -1,4 +1,4 @@
-#include "monitor/fingertip_contact.h"
+#include "grasp/fingertip_contact.h"
 
 #include <doctest/doctest.h>
 

@@ -1,4 +1,4 @@
-#include "monitor/deformation_detector.h"
+#include "grasp/deformation_detector.h"
 
 #include <doctest/doctest.h>
 
@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "core/alloc_counter.h"
-#include "monitor/deformation_fsm.h"
+#include "grasp/deformation_fsm.h"
 
 namespace gw {
 namespace {

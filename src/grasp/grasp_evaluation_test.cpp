@@ -1,4 +1,4 @@
-#include "monitor/grasp_evaluation.h"
+#include "grasp/grasp_evaluation.h"
 
 #include <doctest/doctest.h>
 

@@ -1,4 +1,4 @@
-#include "monitor/shape_term.h"
+#include "grasp/shape_term.h"
 
 #include <algorithm>
 #include <cmath>

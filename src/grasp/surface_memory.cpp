@@ -1,4 +1,4 @@
-#include "monitor/surface_memory.h"
+#include "grasp/surface_memory.h"
 
 #include <algorithm>
 #include <cmath>
