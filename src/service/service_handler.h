@@ -63,9 +63,12 @@ struct ConfigFieldInfo {
   FieldKind kind;
   void* (*address)(PipelineConfig& config);  ///< a pipeline field; null for a run setting
   void* (*setting)(RunSettings& settings);   ///< a run setting; null for a pipeline field
+  const char* doc;     ///< the key's meaning and unit, as the YAML file documents it
 };
 
-/// The table, in ascending id order. O(1).
+/// The configuration's one field table (service fields, YAML keys, their docs), in ascending id
+/// order; every id is service.proto's ConfigField of the same name (checked at compile time).
+/// O(1).
 std::span<const ConfigFieldInfo> ConfigFields();
 /// The entry for `id`, or nullptr. O(fields).
 const ConfigFieldInfo* FindConfigField(std::uint32_t id);
