@@ -8,7 +8,7 @@ find_package(PkgConfig REQUIRED)
 # POSIX open/fsync/rename).
 gw_add_library(gw_config_yaml SOURCES config/yaml_config.cpp INCLUDES ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}
                PUBLIC_DEPS gw_app DEPS gw_service yaml-cpp)
-# The file's keys are the service channel's field table (service/service_handler.h); config_test
+# The file's keys are the service channel's field table (service/config_fields.h); config_test
 # checks the round trip.
 gw_add_test(config_test SOURCES config/yaml_config_test.cpp DEPS gw_config_yaml gw_service)
 gw_add_library(gw_config_store SOURCES config/config_store.cpp PUBLIC_DEPS gw_config_yaml)

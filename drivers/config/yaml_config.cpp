@@ -8,7 +8,7 @@
 #include <map>
 #include <sstream>
 
-#include "service/service_handler.h"
+#include "service/config_fields.h"
 
 namespace gw {
 namespace {
@@ -22,7 +22,7 @@ struct Field {
 };
 
 // The keys, their kinds and docs are the configuration's one field table
-// (service/service_handler.h: the service channel's fields, in the same order), so the file,
+// (service/config_fields.h: the service channel's fields, in the same order), so the file,
 // its defaults, its dump and the service channel cannot drift apart.
 std::vector<Field> Fields(DeploymentConfig& d) {
   std::vector<Field> out;

@@ -3,7 +3,7 @@
 # (service_handler), answered over ISO-TP (service_endpoint), behind the run loop's ServicePort
 # seam (service_channel). Pure: no I/O, no allocation.
 gw_add_library(gw_service CORE
-               SOURCES service_codec.cpp service_handler.cpp service_endpoint.cpp service_channel.cpp
+               SOURCES config_fields.cpp service_codec.cpp service_handler.cpp service_endpoint.cpp service_channel.cpp
                PUBLIC_DEPS gw_runtime gw_protocol_isotp gw_protocol gw_app gw_core
                DEPS gw_protocol_service_pb)
 target_compile_definitions(gw_service PUBLIC EIGEN_RUNTIME_NO_MALLOC)

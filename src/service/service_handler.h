@@ -26,9 +26,7 @@
 /// kPersistFailed (the PersistFn failed), kNotIdle (maintenance requested outside kIdle). A
 /// rejected write changes nothing.
 ///
-/// The field table mirrors the YAML keys of drivers/config/yaml_config.cpp and service.proto's
-/// ConfigField numbers; the value kind is deduced from each member's C++ type. A field is either
-/// a PipelineConfig member (ids 1..132) or a RunSettings member (SENSOR_STALL_MS = 140).
+/// The fields are service/config_fields.h's table.
 /// Complexity: O(fields) per request (a set is O(values × fields) plus one validation and one
 /// copy of PipelineConfig). Memory: one PipelineConfig + RunSettings scratch copy inside the
 /// handler; no heap.
@@ -41,6 +39,7 @@
 #include "app/pipeline_config.h"
 #include "core/status.h"
 #include "protocol/run_settings.h"
+#include "service/config_fields.h"
 #include "service/service_codec.h"
 #include "protocol/status_frame.h"
 
@@ -54,28 +53,6 @@ using PersistFn = Status (*)(const PipelineConfig& config, const RunSettings& se
 /// capacities fit the memory reserved at start-up); an error rejects the write as kOutOfRange
 /// with the error's message.
 using CheckFn = Status (*)(const PipelineConfig& candidate, void* ctx);
-
-enum class FieldKind : std::uint8_t { kFloat, kInt, kBool, kU16, kU32, kSize };
-
-struct ConfigFieldInfo {
-  std::uint32_t id;    ///< service.proto ConfigField number
-  const char* path;    ///< YAML key path, e.g. "curvature.radius"
-  FieldKind kind;
-  void* (*address)(PipelineConfig& config);  ///< a pipeline field; null for a run setting
-  void* (*setting)(RunSettings& settings);   ///< a run setting; null for a pipeline field
-  const char* doc;     ///< the key's meaning and unit, as the YAML file documents it
-};
-
-/// The configuration's one field table (service fields, YAML keys, their docs), in ascending id
-/// order; every id is service.proto's ConfigField of the same name (checked at compile time).
-/// O(1).
-std::span<const ConfigFieldInfo> ConfigFields();
-/// The entry for `id`, or nullptr. O(fields).
-const ConfigFieldInfo* FindConfigField(std::uint32_t id);
-/// Where the field lives: in `config` (a pipeline field) or in `settings` (a run setting).
-void* FieldAddress(const ConfigFieldInfo& info, PipelineConfig& config, RunSettings& settings);
-/// The value of one field (kind kReal / kInteger / kFlag by the field's type).
-FieldValue ReadField(const ConfigFieldInfo& info, const PipelineConfig& config, const RunSettings& settings);
 
 struct DiagnosticCounter {
   const char* name;  ///< truncated to kMaxCounterName - 1 characters on the wire
