@@ -238,7 +238,7 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
       out.curvature_mean = signature_.mean();
       // Reference re-estimation until contact (DeformationDetector step 6): t0 = first contact.
       detector_.set_reference_tracking(cfg_.reference_until_contact && !contact_.in_contact());
-      // The whole-object shape channel (shape_term.h) next to the histogram, seen from the
+      // The whole-object shape channel (shape_features.h) next to the histogram, seen from the
       // camera (the origin of the camera frame).
       ShapeFeatures shape;
       // For a plate the bend (plate_bend.h) measures in metres what the thickness measures in

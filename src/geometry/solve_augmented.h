@@ -2,7 +2,7 @@
 /// \file
 /// Small dense linear systems in double: Gaussian elimination with partial pivoting on an
 /// augmented matrix [A | b] held in a fixed-size array — the normal equations of the project's
-/// least-squares fits (Signature's polynomial, ShapeTerm's quadric, PlateBend's quadratic).
+/// least-squares fits (Signature's polynomial, ShapeFeatures' quadric, PlateBend's quadratic).
 /// Errors: none; a pivot not above `min_pivot` in magnitude means singular at that scale
 /// (returns false). Complexity O(m³). Memory: none beyond the caller's arrays; never allocates.
 

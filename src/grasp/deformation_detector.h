@@ -43,7 +43,7 @@
 ///     starts acting on the object). The output of a tracking frame is computed against the
 ///     reference before the frame is added. The R-frame mean keeps the noise statistics the
 ///     threshold was calibrated for.
-///  7. Shape channel (optional, Update with ShapeFeatures; shape_term.h): whole-object shape
+///  7. Shape channel (optional, Update with ShapeFeatures; shape_features.h): whole-object shape
 ///     features (quadric bend, twist, thickness of P^O in its own PCA frame) follow the same
 ///     path as the histogram, per feature: the smoothing median of the last w frames, the
 ///     reference = mean of the R reference frames (tracked like step 6, so t0 is the same), the
@@ -78,7 +78,7 @@
 
 #include "core/status.h"
 #include "grasp/delta_modulator.h"
-#include "grasp/shape_term.h"
+#include "grasp/shape_features.h"
 #include "grasp/signature.h"
 
 namespace gw {

@@ -5,7 +5,7 @@
 
 #include "core/small_median.h"
 #include "geometry/solve_augmented.h"
-#include "grasp/shape_term.h"
+#include "grasp/shape_features.h"
 
 namespace gw {
 

@@ -13,7 +13,7 @@
 /// 3 mm a deformation is defined by (issue #3's truth) becomes the threshold, in metres.
 ///
 /// Method. Frame: the first Update with at least kMinPlatePoints valid points (all finite;
-/// ComputeObjectFrame, shape_term.h, the shape channel's own frame) fixes the centre
+/// ComputeObjectFrame, shape_features.h, the shape channel's own frame) fixes the centre
 /// (centroid), the normal e0 (smallest PCA axis, turned towards `viewpoint`) and the major axis
 /// e2; plate() = that frame's thickness √λ0 is below kPlateRatio of its width √λ1 (an insole
 /// seen face-on: ~0.04; a box, a cup: > 0.3). In that FIXED frame each frame's points are

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// ShapeTerm: whole-object shape features of P^O in the object's own frame, the detector's
+/// ShapeFeatures: whole-object shape features of P^O in the object's own frame, the detector's
 /// second channel next to the curvature-histogram signature (deformation_detector.h).
 ///
 /// Why: the histogram of LOCAL PCA curvature (Eq. 9–10, r = 2.5 cm) cannot see a deformation

@@ -1,4 +1,4 @@
-#include "grasp/shape_term.h"
+#include "grasp/shape_features.h"
 
 #include <doctest/doctest.h>
 
