@@ -55,11 +55,17 @@ if(GW_FIRMWARE_ONLY)
     target_link_libraries(firmware_link_golden_qemu PRIVATE gw_firmware_link m)
     find_program(GW_QEMU_SYSTEM_ARM qemu-system-arm)
     if(GW_QEMU_SYSTEM_ARM)
+      # The image's argv is the semihosting command line, "<kernel> <append>", which newlib's
+      # start-up reads into a 255-byte buffer: both paths relative to the build tree, where the
+      # test runs, so a clone in a deep folder still fits (absolute paths of a 180-character
+      # clone overflowed it: argv[0] came back null).
+      file(RELATIVE_PATH gw_golden_elf ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/firmware_link_golden_qemu.elf)
+      file(RELATIVE_PATH gw_golden_vectors ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}/protocol/golden/can_vectors.txt)
       add_test(NAME firmware_link_golden_qemu
                COMMAND ${GW_QEMU_SYSTEM_ARM} -M mps2-an386 -cpu cortex-m4 -nographic -monitor none
                        -serial none -semihosting-config enable=on,target=native
-                       -kernel $<TARGET_FILE:firmware_link_golden_qemu>
-                       -append ${PROJECT_SOURCE_DIR}/protocol/golden/can_vectors.txt)
+                       -kernel ${gw_golden_elf} -append ${gw_golden_vectors}
+               WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
       set_tests_properties(firmware_link_golden_qemu PROPERTIES TIMEOUT 120 LABELS qemu)
     else()
       message(STATUS "graspwatch: qemu-system-arm not found: firmware_link_golden_qemu is built but not run")
