@@ -4,7 +4,7 @@
 /// (PipelineConfig, src/app/pipeline_config.h) but are configured the same way: keys of the
 /// configuration file (drivers/config/yaml_config.cpp, section `sensor`) and fields of the
 /// service channel (service/service_handler.h; SENSOR_* in service.proto). `graspwatch run`
-/// gives them to its RunLoop (src/cli/run_loop.h) at start-up and, after a service write, when
+/// gives them to its RunLoop (runtime/run_loop.h) at start-up and, after a service write, when
 /// the module leaves maintenance.
 /// Pure data. ValidateRunSettings names the first out-of-range key
 /// ("sensor.stall_ms must be in [20, 10000] ms, got 5"); O(1), no memory.
@@ -17,7 +17,7 @@ namespace gw {
 
 struct SensorSettings {
   /// sensor.stall_ms: no depth frame for this long -> the heartbeat's sensor-stalled bit and,
-  /// for an OpenNI2 sensor, the frame watchdog's recovery (drivers/usb/frame_watchdog.h: stop
+  /// for an OpenNI2 sensor, the frame watchdog's recovery (runtime/frame_watchdog.h: stop
   /// the streams, reset the USB device, reopen the streams, bounded back-off).
   std::int32_t stall_ms = 200;
 };

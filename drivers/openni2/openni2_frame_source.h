@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// OpenNi2FrameSource: the run loop's FrameSource (cli/run_loop.h) over an OpenNi2Source
+/// OpenNi2FrameSource: the run loop's FrameSource (runtime/run_loop.h) over an OpenNi2Source
 /// (drivers/openni2): each Next takes the newest frame the acquisition thread has queued (older
 /// ones are skipped and counted), copied into buffers allocated here at construction, stamped
 /// with the loop-clock time it was taken (the device clock is another time line). Depth is in
@@ -38,7 +38,7 @@ class OpenNi2FrameSource final : public FrameSource {
   std::uint32_t delivered_ = 0;
 };
 
-/// OpenNi2Recovery: the frame watchdog's actions (drivers/usb/frame_watchdog.h, driven by
+/// OpenNi2Recovery: the frame watchdog's actions (runtime/frame_watchdog.h, driven by
 /// RunLoop::AttachRecovery) on an OpenNi2Source: StopStreams = source.Stop() (joins the
 /// acquisition thread, stops the streams), StartStreams = source.Start(), ResetDevice = the
 /// injected reset:

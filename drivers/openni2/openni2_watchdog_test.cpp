@@ -1,4 +1,4 @@
-// The frame watchdog (drivers/usb/frame_watchdog.h) on a real OpenNI2 stream: the graspwatch
+// The frame watchdog (runtime/frame_watchdog.h) on a real OpenNI2 stream: the graspwatch
 // plugin is told to stall; the watchdog raises stalled(), stops the streams, runs the injected
 // reset action (here: the plugin's stall is cleared, as a USB reset would revive a sensor),
 // reopens the streams, and frames flow again; every step counted once.
