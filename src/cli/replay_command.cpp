@@ -1,6 +1,5 @@
 // graspwatch replay: runs the pipeline on every frame of a recorded session, printing each
 // event as it happens; optionally the per-frame CSV and the event lines to files.
-#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -9,7 +8,6 @@
 #include "cli/replay_csv.h"
 #include "cli/session_replay.h"
 #include "protocol/can_id_plan.h"
-#include "protocol/event_frame.h"
 #include "runtime/bus_output.h"
 #include "recording/session_text.h"
 
