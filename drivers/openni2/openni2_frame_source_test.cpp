@@ -24,16 +24,26 @@ TEST_CASE("OpenNi2FrameSource: newest frame, loop-clock stamp, skipped counted, 
   o.ring_slots = 8;
   auto src = gw::oni2::OpenNi2Source::Open(o);
   REQUIRE_MESSAGE(src.ok(), src.status().message());
+  // Deterministic delivery: the device stalls and is stepped one frame at a time, each step
+  // waited for (a free-running device under emulation on a loaded machine raced the reader and
+  // the stall below). Waits are bounded (30 s a frame) and fail, never hang.
   const float speed = 0.0f;
   REQUIRE((*src)->SetDeviceProperty(gw::oni2::kPropertySpeed, &speed, sizeof speed).ok());
-  const int repeat = 1;  // at full speed the 20 frames would be over in a burst
-  REQUIRE((*src)->SetDeviceProperty(gw::oni2::kPropertyRepeat, &repeat, sizeof repeat).ok());
+  const int stall = 1;
+  REQUIRE((*src)->SetDeviceProperty(gw::oni2::kPropertyStall, &stall, sizeof stall).ok());
   REQUIRE((*src)->Start().ok());
   gw::oni2::OpenNi2FrameSource fs(**src);
-  // Let several frames queue up: one Next takes the newest, the rest are skipped.
-  for (int i = 0; i < 1000 && (*src)->counters().acquired < 4; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  const auto before = (*src)->counters();
-  REQUIRE(before.acquired >= 4);
+  const auto wait_acquired = [&](std::uint64_t n) {
+    for (int i = 0; i < 6000 && (*src)->counters().acquired < n; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    return (*src)->counters().acquired >= n;
+  };
+  // Four frames queue up (ring of 8): one Next takes the newest, the three others are skipped.
+  const int one = 1;
+  for (std::uint64_t k = 1; k <= 4; ++k) {
+    REQUIRE((*src)->SetDeviceProperty(gw::oni2::kPropertyStep, &one, sizeof one).ok());
+    REQUIRE_MESSAGE(wait_acquired(k), "frame ", k, " not acquired within 30 s");
+  }
+  REQUIRE((*src)->counters().acquired == 4);
   gw::SensorFrame f;
   bool got = false;
   REQUIRE(fs.Next(12345, f, got).ok());
@@ -42,28 +52,30 @@ TEST_CASE("OpenNi2FrameSource: newest frame, loop-clock stamp, skipped counted, 
   CHECK(f.index == 0);
   CHECK(f.depth.size() == 32u * 24u);
   CHECK(f.rgb.size() == 32u * 24u * 3u);
-  CHECK(fs.skipped() + 1 >= before.acquired);  // all queued but the newest
+  CHECK(fs.skipped() == 3);
+  CHECK(fs.last().device_index == 3);  // session frames 0..3 delivered, the newest taken
   const auto ref = gw::oni2::testing::SyntheticFrame(info, static_cast<std::size_t>(fs.last().device_index));
   int bad = 0;
   for (std::size_t p = 0; p < f.depth.size(); ++p) bad += f.depth[p] != 2 * ref.depth[p];
   CHECK(bad == 0);
+  // Nothing queued: Next reports no frame, and the index does not move.
+  REQUIRE(fs.Next(12346, f, got).ok());
+  CHECK_FALSE(got);
 
-  // The allocation counter is process-wide: OpenNI2's threads are stopped from delivering
-  // (stall) so that only our side is measured, reading what the ring holds.
-  const int stall = 1;
-  REQUIRE((*src)->SetDeviceProperty(gw::oni2::kPropertyStall, &stall, sizeof stall).ok());
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // The allocation counter is process-wide: the device is stalled, so only our side is
+  // measured: three frames stepped in, each read by one Next inside the scope.
   std::uint64_t allocs = 0;
   int frames = 0;
-  {
+  for (std::uint64_t k = 5; k <= 7; ++k) {
+    REQUIRE((*src)->SetDeviceProperty(gw::oni2::kPropertyStep, &one, sizeof one).ok());
+    REQUIRE(wait_acquired(k));
     gw::alloc::Scope scope;
-    for (int i = 0; i < 500 && !fs.AtEnd(); ++i) {
-      if (!fs.Next(20000 + i, f, got).ok()) break;
-      frames += got;
-    }
-    allocs = scope.allocations();
+    REQUIRE(fs.Next(20000 + static_cast<std::int64_t>(k), f, got).ok());
+    allocs += scope.allocations();
+    frames += got;
   }
   CHECK(allocs == 0);
-  CHECK(frames >= 0);
+  CHECK(frames == 3);
+  CHECK(f.index == 3);
   (*src)->Stop();
 }
