@@ -38,9 +38,10 @@ endif()
 
 add_subdirectory(src)
 add_subdirectory(sim)
-add_subdirectory(tests)
 add_subdirectory(protocol)
 add_subdirectory(drivers)
+add_subdirectory(host)
+add_subdirectory(tests)
 add_subdirectory(firmware_link)
 add_subdirectory(src/cli)
 # install() rules and the .deb (cpack): cmake/packaging.cmake, checked by scripts/package.sh.

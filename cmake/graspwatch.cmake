@@ -95,6 +95,15 @@ set(GW_LAYER_grasp core geometry kinematics grasp)
 set(GW_LAYER_app core geometry kinematics perception grasp app)
 set(GW_LAYER_runtime core geometry kinematics perception grasp app protocol runtime)
 set(GW_LAYER_service core geometry kinematics perception grasp app protocol runtime service)
+# The outer folders around the core, checked for their includes only (they may use the OS and
+# allocate): the simulator knows the geometry it renders; drivers/ (OS edges; its subfolders are
+# include roots: "can/...", "openni2/...") implement the core's seams; host/ composes all of them
+# for host programs. Nothing but the composition root (src/cli/) includes cli/, and no driver or
+# simulator file includes host/.
+set(gw_core_layers core geometry kinematics perception grasp app protocol runtime service)
+set(GW_OUTER_sim core geometry kinematics sim)
+set(GW_OUTER_drivers ${gw_core_layers} can clock common config openni2 recording systemd usb)
+set(GW_OUTER_host ${GW_OUTER_drivers} sim host)
 
 # Configure-time purity check (non-negotiable 2 and 1): the core (src/ but src/cli/) and
 # protocol/ include no OS/vendor headers, and use no new/malloc/std::vector/throw; each folder
@@ -140,6 +149,23 @@ function(gw_check_purity)
       if(code MATCHES "(^|[^A-Za-z0-9_])(new|throw|malloc|calloc|realloc)([^A-Za-z0-9_]|$)" OR
          code MATCHES "std::vector|std::string[^_v]|std::map|std::unordered_map|std::list|std::deque|std::function|make_unique|make_shared")
         string(APPEND problems "  ${rel}:${n}: allocation/exception in core: ${line}\n")
+      endif()
+    endforeach()
+  endforeach()
+  file(GLOB_RECURSE outer
+       ${PROJECT_SOURCE_DIR}/sim/*.h ${PROJECT_SOURCE_DIR}/sim/*.cpp
+       ${PROJECT_SOURCE_DIR}/drivers/*.h ${PROJECT_SOURCE_DIR}/drivers/*.cpp
+       ${PROJECT_SOURCE_DIR}/host/*.h ${PROJECT_SOURCE_DIR}/host/*.cpp)
+  foreach(f ${outer})
+    file(RELATIVE_PATH rel ${PROJECT_SOURCE_DIR} ${f})
+    if(rel MATCHES "_test\\.cpp$" OR rel MATCHES "_test_util\\.h$")
+      continue()
+    endif()
+    string(REGEX MATCH "^[a-z]+" layer "${rel}")
+    file(STRINGS ${f} lines REGEX "^[ \t]*#[ \t]*include")
+    foreach(line IN LISTS lines)
+      if(line MATCHES "^[ \t]*#[ \t]*include[ \t]*\"([a-z_0-9]+)/" AND NOT CMAKE_MATCH_1 IN_LIST GW_OUTER_${layer})
+        string(APPEND problems "  ${rel}: ${layer}/ may not include ${CMAKE_MATCH_1}/ (layers: GW_OUTER_${layer}): ${line}\n")
       endif()
     endforeach()
   endforeach()

@@ -11,7 +11,7 @@ gw_add_library(gw_config_yaml SOURCES config/yaml_config.cpp INCLUDES ${CMAKE_CU
 # The file's keys are the service channel's field table (service/config_fields.h); config_test
 # checks the round trip.
 gw_add_test(config_test SOURCES config/yaml_config_test.cpp DEPS gw_config_yaml gw_service)
-gw_add_library(gw_config_store SOURCES config/config_store.cpp PUBLIC_DEPS gw_config_yaml)
+gw_add_library(gw_config_store SOURCES config/config_store.cpp PUBLIC_DEPS gw_config_yaml DEPS gw_service)
 gw_add_test(config_store_test SOURCES config/config_store_test.cpp DEPS gw_config_store)
 
 add_subdirectory(recording)

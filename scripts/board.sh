@@ -113,8 +113,8 @@ fi
 # slip): from 100 the fingertip indentation's deformed event came on the board's last
 # calibration frame (its first frame is stale: no joints yet) but the host's first detection
 # frame, and the events' histogram levels differed (0 vs 0.09).
-key=$( { echo "sponge slip 170 90 70 v1"; find sim/ board/hands board/graspwatch.yaml src/cli/sim_command.cpp \
-          src/cli/sim_source.cpp drivers/recording -type f \( -name '*.cpp' -o -name '*.h' -o -name '*.urdf' \
+key=$( { echo "sponge slip 170 90 70 v1"; find sim/ board/hands board/graspwatch.yaml host/simulate_session.cpp \
+          host/sim_source.cpp drivers/recording -type f \( -name '*.cpp' -o -name '*.h' -o -name '*.urdf' \
           -o -name '*.yaml' \) -print0 | LC_ALL=C sort -z | xargs -0 sha256sum; } | sha256sum | cut -c1-16)
 sess=$GW_BOARD_CACHE/session-$key
 if [ ! -s "$sess/session.gwrec" ]; then

@@ -7,3 +7,32 @@ if(GW_BUILD_TESTS)
   set_tests_properties(pipeline_sim_test PROPERTIES LABELS slow)
 endif()
 
+
+# The run loop (runtime/) driven by the host's frame sources: simulated hand and sensor on a
+# loopback bus. Two cases replay a whole rendered grasp (~2 min under ASan, the renderer): they
+# run as run_loop_sim_test, labelled slow (host preset only); run_loop_test runs the rest.
+set(run_loop_sim_cases "run_loop: simulated grasp*,run_loop + ServiceChannel: maintenance is refused*")
+gw_add_test(run_loop_test SOURCES integration/run_loop_test.cpp
+            DEPS gw_host gw_can_drivers gw_service gw_config_store
+            ARGS "--test-case-exclude=${run_loop_sim_cases}")
+if(GW_BUILD_TESTS)
+  add_test(NAME run_loop_sim_test COMMAND run_loop_test "--test-case=${run_loop_sim_cases}")
+  set_tests_properties(run_loop_sim_test PROPERTIES TIMEOUT 300 LABELS slow)
+endif()
+
+# The run loop and its frame watchdog on the OpenNI2 plugin for real (a commanded stall, an
+# injected reset): renders a 140-frame session first (~5 s; minutes under ASan), so slow.
+gw_add_test(run_loop_openni2_test SOURCES integration/run_loop_openni2_test.cpp
+            DEPS gw_host gw_openni2 gw_can_drivers gw_steady_clock PkgConfig::OPENNI2)
+# End to end: simulated session -> plugin -> openni::Recorder -> .oni -> OpenNi2Source -> the
+# pipeline (renders a 60-frame session: minutes under ASan, like pipeline_sim_test).
+gw_add_test(openni2_e2e_test SOURCES integration/openni2_e2e_test.cpp
+            DEPS gw_host gw_openni2 PkgConfig::OPENNI2)
+if(GW_BUILD_TESTS)
+  foreach(t run_loop_openni2_test openni2_e2e_test)
+    gw_use_openni2_runtime(${t})
+    # OpenNI2 unloads its drivers with allocations of theirs live (drivers/openni2/CMakeLists.txt).
+    set_tests_properties(${t} PROPERTIES TIMEOUT 300 LABELS slow ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+    target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/drivers)
+  endforeach()
+endif()

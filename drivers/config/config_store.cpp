@@ -8,6 +8,8 @@
 #include <cstring>
 #include <sstream>
 
+#include "service/config_fields.h"
+
 namespace gw {
 namespace {
 
@@ -102,6 +104,36 @@ Status PersistToConfigStore(const PipelineConfig& cfg, const RunSettings& settin
   GW_RETURN_IF_ERROR(SaveConfigYaml(next, store->path));
   store->deployment = next;
   return Status::Ok();
+}
+
+Status PersistChangedFields(const PipelineConfig& candidate, const RunSettings& candidate_settings, void* ctx) {
+  auto* s = static_cast<ChangedFieldsStore*>(ctx);
+  if (s == nullptr || s->live == nullptr || s->live_settings == nullptr) {
+    return InvalidArgument("config store: no store or no running configuration given");
+  }
+  PipelineConfig merged = s->store.deployment.pipeline;
+  RunSettings merged_settings = s->store.deployment.run;
+  // FieldAddress hands out mutable addresses: copies of the inputs, read and written through it.
+  PipelineConfig before = *s->live;
+  RunSettings before_settings = *s->live_settings;
+  PipelineConfig cand = candidate;
+  RunSettings cand_settings = candidate_settings;
+  for (const service::ConfigFieldInfo& f : service::ConfigFields()) {
+    const service::FieldValue a = service::ReadField(f, before, before_settings);
+    const service::FieldValue b = service::ReadField(f, cand, cand_settings);
+    if (a.real == b.real && a.integer == b.integer && a.flag == b.flag) continue;
+    std::size_t bytes = 4;
+    if (f.kind == service::FieldKind::kBool) bytes = sizeof(bool);
+    if (f.kind == service::FieldKind::kU16) bytes = 2;
+    if (f.kind == service::FieldKind::kSize) bytes = sizeof(std::size_t);
+    std::memcpy(service::FieldAddress(f, merged, merged_settings), service::FieldAddress(f, cand, cand_settings), bytes);
+  }
+  Status valid = ValidatePipelineConfig(merged);
+  if (valid.ok()) valid = ValidateRunSettings(merged_settings);
+  if (!valid.ok()) {
+    return Status(valid.code(), "%s: the merged file would be invalid: %s", s->store.path.c_str(), valid.message());
+  }
+  return PersistToConfigStore(merged, merged_settings, &s->store);
 }
 
 }  // namespace gw

@@ -40,4 +40,20 @@ struct ConfigStore {
 };
 [[nodiscard]] Status PersistToConfigStore(const PipelineConfig& cfg, const RunSettings& settings, void* ctx);
 
+/// The persistence hook of `graspwatch run --config FILE` (service::PersistFn; `ctx` is a
+/// ChangedFieldsStore*): the running configuration is the file's plus what the source
+/// overrides (a simulated camera, a session's intrinsics and hand), and none of that may leak
+/// into the file. So the file's own deployment is rewritten with only the fields (the service
+/// field table, service/config_fields.h) in which the candidate differs from `live` and
+/// `live_settings` (the running values before the write). Errors: kInvalidArgument (no store,
+/// or the merged file would not validate: nothing written), the save's kUnavailable.
+/// Complexity: O(fields) plus the save.
+struct ChangedFieldsStore {
+  ConfigStore store;                          ///< path + the deployment as the file has it
+  const PipelineConfig* live = nullptr;       ///< the running configuration before the write
+  const RunSettings* live_settings = nullptr; ///< the running settings before the write
+};
+[[nodiscard]] Status PersistChangedFields(const PipelineConfig& candidate, const RunSettings& candidate_settings,
+                                          void* ctx);
+
 }  // namespace gw

@@ -137,5 +137,41 @@ TEST_CASE("errors name the path and the errno text; the old file survives") {
   CHECK(WriteFileAtomically((t.dir / "").string(), "x").code() == StatusCode::kInvalidArgument);
 }
 
+TEST_CASE("PersistChangedFields writes only the fields the write changed, keeping the file's own values") {
+  TempDir t;
+  // The file: its own curvature radius and stall threshold.
+  DeploymentConfig file = DefaultDeploymentConfig("/s");
+  file.pipeline.curvature.radius = 0.021f;
+  file.run.sensor.stall_ms = 333;
+  // Running: the file's values, but the source replaced the camera (a simulated one).
+  PipelineConfig live = file.pipeline;
+  live.intrinsics.fx = 611.0f;
+  live.intrinsics.width = 320;
+  RunSettings live_run = file.run;
+  ChangedFieldsStore store{{(t.dir / "g.yaml").string(), file}, &live, &live_run};
+  // The write: signature.bins and sensor.stall_ms changed, the simulated camera still in it.
+  PipelineConfig cand = live;
+  cand.signature.bins = 40;
+  RunSettings cand_run = live_run;
+  cand_run.sensor.stall_ms = 450;
+  REQUIRE(PersistChangedFields(cand, cand_run, &store).ok());
+  const Result<DeploymentConfig> back = LoadConfigFile(store.store.path, DefaultDeploymentConfig("/s"));
+  REQUIRE(back.ok());
+  CHECK(back->pipeline.signature.bins == 40);                       // written
+  CHECK(back->run.sensor.stall_ms == 450);                          // written
+  CHECK(back->pipeline.curvature.radius == doctest::Approx(0.021)); // the file's own, kept
+  CHECK(back->pipeline.intrinsics.fx == file.pipeline.intrinsics.fx);  // the camera did not leak
+  CHECK(back->pipeline.intrinsics.width == file.pipeline.intrinsics.width);
+  // A change that makes the merged file invalid writes nothing.
+  const std::string before = Read(store.store.path);
+  PipelineConfig bad = live;
+  bad.signature.bins = 0;
+  const Status s = PersistChangedFields(bad, live_run, &store);
+  CHECK_FALSE(s.ok());
+  CHECK(std::string(s.message()).find("merged file would be invalid") != std::string::npos);
+  CHECK(Read(store.store.path) == before);
+  CHECK(PersistChangedFields(cand, cand_run, nullptr).code() == StatusCode::kInvalidArgument);
+}
+
 }  // namespace
 }  // namespace gw

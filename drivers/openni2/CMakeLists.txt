@@ -53,23 +53,12 @@ if(GW_BUILD_TESTS)
   set_tests_properties(openni2_test PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()
 
-# End to end (simulated session -> plugin -> openni::Recorder -> .oni -> OpenNi2Source -> the
-# pipeline): needs the simulator and the CLI's replay helpers, compiled in as run_loop_test does.
+# OpenNi2FrameSource on the plugin, in a process of its own: after another case had shut
+# OpenNI2 down, a new plugin device in the same process delivered no frames (not understood yet;
+# alone it passes).
+gw_add_test(openni2_frame_source_test SOURCES openni2_frame_source_test.cpp
+            DEPS gw_openni2 gw_recording gw_runtime PkgConfig::OPENNI2)
 if(GW_BUILD_TESTS)
-  set(cli ${PROJECT_SOURCE_DIR}/src/cli)
-  gw_add_test(openni2_e2e_test ARGS "--test-case-exclude=OpenNi2FrameSource*" SOURCES openni2_e2e_test.cpp openni2_frame_source_test.cpp
-              ${cli}/sim_command.cpp ${cli}/sim_source.cpp
-              ${cli}/session_replay.cpp ${cli}/pipeline_host.cpp
-              DEPS gw_openni2 gw_app gw_config_yaml gw_sim gw_recording gw_protocol gw_can_drivers gw_runtime CLI11::CLI11
-                   PkgConfig::OPENNI2)
-  target_compile_definitions(openni2_e2e_test PRIVATE GW_DEFAULT_SHARE_DIR="${PROJECT_SOURCE_DIR}/board")
-  gw_use_openni2_runtime(openni2_e2e_test)
-  # The FrameSource case runs in a process of its own: after the e2e case (Recorder, file
-  # device, OpenNI2 shut down) a new plugin device in the same process delivered no frames
-  # (not understood yet; alone it passes).
-  # Labelled slow (host preset only): it renders a 60-frame session and runs the pipeline, which
-  # takes minutes under ASan, like pipeline_sim_test.
-  set_tests_properties(openni2_e2e_test PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0" LABELS slow)
-  add_test(NAME openni2_frame_source_test COMMAND openni2_e2e_test "--test-case=OpenNi2FrameSource*")
+  gw_use_openni2_runtime(openni2_frame_source_test)
   set_tests_properties(openni2_frame_source_test PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()

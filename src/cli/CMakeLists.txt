@@ -1,19 +1,14 @@
 # The composition root: the graspwatch executable (exceptions allowed here: CLI11 uses them).
 add_executable(graspwatch
-  main.cpp pipeline_host.cpp sim_source.cpp config_command.cpp bench_command.cpp demo_command.cpp
-  session_replay.cpp replay_csv.cpp evaluation_report.cpp sim_command.cpp replay_command.cpp
+  main.cpp config_command.cpp bench_command.cpp demo_command.cpp
+  replay_csv.cpp evaluation_report.cpp sim_command.cpp replay_command.cpp
   evaluate_command.cpp report_command.cpp convert_command.cpp monitor_command.cpp
-  run_command.cpp frame_sources.cpp handsim_command.cpp
-  sensors_command.cpp record_command.cpp
+  run_command.cpp handsim_command.cpp sensors_command.cpp record_command.cpp
   service_client.cpp service_command.cpp)
 target_compile_options(graspwatch PRIVATE ${GW_WARNINGS})
 target_compile_definitions(graspwatch PRIVATE GW_VERSION="${PROJECT_VERSION}")
-# The share folder's path only where it is used (an absolute path in every file's flags would
-# keep the compiler cache from sharing objects between clones).
-set_property(SOURCE pipeline_host.cpp APPEND PROPERTY COMPILE_DEFINITIONS
-             GW_DEFAULT_SHARE_DIR="${PROJECT_SOURCE_DIR}/board")
 target_link_libraries(graspwatch PRIVATE
-  gw_app gw_config_yaml gw_config_store gw_sim gw_alloc_counter CLI11::CLI11 gw_recording gw_protocol
+  gw_host gw_app gw_config_yaml gw_config_store gw_sim gw_alloc_counter CLI11::CLI11 gw_recording gw_protocol
   gw_can_drivers gw_openni2 gw_usb gw_sd_notify gw_service gw_runtime gw_steady_clock)
 gw_use_openni2_runtime(graspwatch)
 # CLI11 2.1 (Debian) is header-only and defines its validators as globals in every translation
@@ -25,29 +20,9 @@ if(GW_BUILD_TESTS)
   add_test(NAME run_sensor_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/run_sensor_test.sh
            $<TARGET_FILE:graspwatch> ${CMAKE_BINARY_DIR}/run_sensor_test)
   set_tests_properties(run_sensor_test PROPERTIES TIMEOUT 180 LABELS slow ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
-  # The run loop and its frame watchdog on the plugin for real (a commanded stall, an injected
-  # reset): renders a 140-frame session first (~5 s; minutes under ASan), so labelled slow.
-  gw_add_test(run_loop_openni2_test SOURCES run_loop_openni2_test.cpp frame_sources.cpp
-              pipeline_host.cpp sim_source.cpp sim_command.cpp session_replay.cpp
-              DEPS gw_openni2 gw_app gw_config_yaml gw_sim gw_recording gw_protocol gw_can_drivers
-                   gw_runtime gw_steady_clock CLI11::CLI11 PkgConfig::OPENNI2)
-  target_compile_definitions(run_loop_openni2_test PRIVATE GW_DEFAULT_SHARE_DIR="${PROJECT_SOURCE_DIR}/board")
-  gw_use_openni2_runtime(run_loop_openni2_test)
-  set_tests_properties(run_loop_openni2_test PROPERTIES TIMEOUT 300 LABELS slow ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()
 
-# The run loop (issue #4): simulated hand and sensor on a loopback bus, as a doctest suite.
 if(GW_BUILD_TESTS)
-  # Two cases replay a whole rendered grasp (~2 min under ASan, the renderer): they run as
-  # run_loop_sim_test, labelled slow (host preset only); run_loop_test runs the rest.
-  set(run_loop_sim_cases "run_loop: simulated grasp*,run_loop + ServiceChannel: maintenance is refused*")
-  gw_add_test(run_loop_test SOURCES run_loop_test.cpp frame_sources.cpp
-              pipeline_host.cpp sim_source.cpp
-              DEPS gw_app gw_config_yaml gw_sim gw_recording gw_protocol gw_can_drivers gw_runtime
-              ARGS "--test-case-exclude=${run_loop_sim_cases}")
-  add_test(NAME run_loop_sim_test COMMAND run_loop_test "--test-case=${run_loop_sim_cases}")
-  set_tests_properties(run_loop_sim_test PROPERTIES TIMEOUT 300 LABELS slow)
-  target_link_libraries(run_loop_test PRIVATE gw_service gw_config_store)
   # graspwatch service's client against the module's service channel, in process.
   gw_add_test(service_client_test SOURCES service_client_test.cpp service_client.cpp
               DEPS gw_app gw_service gw_config_store gw_protocol gw_can_drivers)

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "cli/commands.h"
-#include "cli/sim_source.h"
+#include "host/sim_source.h"
 #include "core/alloc_counter.h"
 
 namespace gw::cli {
@@ -19,7 +19,7 @@ struct BenchOptions {
   int distinct = 60;
   bool json = false;
   std::string config;
-  SimOptions sim;
+  host::SimOptions sim;
 };
 
 double Percentile(std::vector<double> v, double p) {
@@ -42,20 +42,20 @@ int Run(const BenchOptions& o) {
     std::fprintf(stderr, "graspwatch bench: --frames and --distinct must be >= 1\n");
     return 2;
   }
-  Result<DeploymentConfig> base = LoadDeployment(o.config);
+  Result<DeploymentConfig> base = host::LoadDeployment(o.config);
   if (!base.ok()) {
     std::fprintf(stderr, "graspwatch bench: %s\n", base.status().message());
     return 2;
   }
   sim::SequenceGenerator gen;
   DeploymentConfig cfg;
-  SimOptions so = o.sim;
-  Status s = MakeSimulation(so, *base, gen, cfg);
+  host::SimOptions so = o.sim;
+  Status s = host::MakeSimulation(so, *base, gen, cfg);
   if (!s.ok()) {
     std::fprintf(stderr, "graspwatch bench: simulation: %s\n", s.message());
     return 2;
   }
-  Result<std::unique_ptr<PipelineHost>> host = PipelineHost::Create(cfg);
+  Result<std::unique_ptr<host::PipelineHost>> host = host::PipelineHost::Create(cfg);
   if (!host.ok()) {
     std::fprintf(stderr, "graspwatch bench: %s\n", host.status().message());
     return 2;

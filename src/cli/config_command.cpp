@@ -2,7 +2,7 @@
 #include <string>
 
 #include "cli/commands.h"
-#include "cli/pipeline_host.h"
+#include "host/pipeline_host.h"
 
 namespace gw::cli {
 
@@ -11,13 +11,13 @@ void AddConfigCommand(CLI::App& app, int& exit_code) {
   auto path = std::make_shared<std::string>();
   cmd->add_option("--file,-c", *path, "YAML configuration to check and print (default: built-in)");
   cmd->callback([path, &exit_code] {
-    Result<DeploymentConfig> cfg = LoadDeployment(*path);
+    Result<DeploymentConfig> cfg = host::LoadDeployment(*path);
     if (!cfg.ok()) {
       std::fprintf(stderr, "graspwatch config: %s\n", cfg.status().message());
       exit_code = 2;
       return;
     }
-    Result<std::unique_ptr<PipelineHost>> host = PipelineHost::Create(*cfg);
+    Result<std::unique_ptr<host::PipelineHost>> host = host::PipelineHost::Create(*cfg);
     if (!host.ok()) {
       std::fprintf(stderr, "graspwatch config: %s\n", host.status().message());
       exit_code = 2;

@@ -3,7 +3,7 @@
 #include <string>
 
 #include "cli/commands.h"
-#include "cli/sim_command.h"
+#include "host/simulate_session.h"
 #include "recording/session.h"
 
 namespace gw::cli {
@@ -18,7 +18,7 @@ Status Convert(const std::string& in, const std::string& out, bool quiet) {
   for (const std::string& w : info.warnings) std::fprintf(stderr, "graspwatch convert: warning: %s\n", w.c_str());
   GW_RETURN_IF_ERROR((*writer)->Begin(info));
   rec::SessionFrame frame;
-  Progress progress("convert", info.frames, quiet);
+  host::Progress progress("convert", info.frames, quiet);
   for (std::size_t i = 0; i < info.frames; ++i) {
     GW_RETURN_IF_ERROR((*reader)->Read(i, frame));
     frame.index = i;

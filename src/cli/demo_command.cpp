@@ -4,32 +4,32 @@
 #include <string>
 
 #include "cli/commands.h"
-#include "cli/sim_source.h"
+#include "host/sim_source.h"
 
 namespace gw::cli {
 namespace {
 
 struct DemoOptions {
   std::string config;
-  SimOptions sim;
+  host::SimOptions sim;
   bool quiet = false;
   bool verbose = false;
 };
 
 int Run(const DemoOptions& o) {
-  Result<DeploymentConfig> base = LoadDeployment(o.config);
+  Result<DeploymentConfig> base = host::LoadDeployment(o.config);
   if (!base.ok()) {
     std::fprintf(stderr, "graspwatch demo: %s\n", base.status().message());
     return 2;
   }
   sim::SequenceGenerator gen;
   DeploymentConfig cfg;
-  Status s = MakeSimulation(o.sim, *base, gen, cfg);
+  Status s = host::MakeSimulation(o.sim, *base, gen, cfg);
   if (!s.ok()) {
     std::fprintf(stderr, "graspwatch demo: simulation: %s\n", s.message());
     return 2;
   }
-  Result<std::unique_ptr<PipelineHost>> host = PipelineHost::Create(cfg);
+  Result<std::unique_ptr<host::PipelineHost>> host = host::PipelineHost::Create(cfg);
   if (!host.ok()) {
     std::fprintf(stderr, "graspwatch demo: %s\n", host.status().message());
     return 2;

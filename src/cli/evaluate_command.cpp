@@ -5,7 +5,7 @@
 
 #include "cli/commands.h"
 #include "cli/evaluation_report.h"
-#include "cli/session_replay.h"
+#include "host/session_replay.h"
 
 namespace gw::cli {
 namespace {
@@ -29,12 +29,12 @@ int Run(const EvaluateOptions& o) {
   for (std::size_t k = 0; k < o.sessions.size(); ++k) {
     const std::string& path = o.sessions[k];
     std::fprintf(stderr, "evaluate: [%zu/%zu] %s\n", k + 1, o.sessions.size(), path.c_str());
-    Result<std::unique_ptr<SessionReplay>> replay = SessionReplay::Open(path, o.config);
+    Result<std::unique_ptr<host::SessionReplay>> replay = host::SessionReplay::Open(path, o.config);
     Status s = replay.status();
     if (s.ok()) {
       for (const std::string& w : (*replay)->info().warnings)
         std::fprintf(stderr, "graspwatch evaluate: %s: warning: %s\n", path.c_str(), w.c_str());
-      s = (*replay)->Run([](const ReplayFrame&) {});
+      s = (*replay)->Run([](const host::ReplayFrame&) {});
     }
     Result<SessionScore> score = s.ok() ? ScoreSession((*replay)->scored(), report.rule, (*replay)->motion_onset())
                                         : Result<SessionScore>(s);

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "cli/commands.h"
-#include "cli/sim_command.h"
+#include "host/simulate_session.h"
 #include "openni2/graspwatch_device.h"
 #include "openni2/oni_recorder.h"
 #include "openni2/openni2_source.h"
@@ -72,7 +72,7 @@ Status RecordSession(const RecordArgs& a, const std::string& uri, rec::SessionRe
   rec::SessionFrame f, from;
   f.depth.resize(static_cast<std::size_t>(s.width()) * static_cast<std::size_t>(s.height()));
   f.rgb.resize(s.has_color() ? f.depth.size() * 3 : 0);
-  Progress progress("record", static_cast<std::size_t>(limit), a.quiet);
+  host::Progress progress("record", static_cast<std::size_t>(limit), a.quiet);
   int n = 0;
   while (n < limit) {
     if (!s.WaitForFrame(3000)) {

@@ -6,7 +6,7 @@
 
 #include "cli/commands.h"
 #include "cli/replay_csv.h"
-#include "cli/session_replay.h"
+#include "host/session_replay.h"
 #include "protocol/can_id_plan.h"
 #include "runtime/bus_output.h"
 #include "recording/session_text.h"
@@ -36,7 +36,7 @@ class BusLog {
     return Status::Ok();
   }
   bool is_open() const { return out_.is_open(); }
-  Status Frame(const ReplayFrame& f) {
+  Status Frame(const host::ReplayFrame& f) {
     const BusOutputResult r = encoder_.Encode(
         f.out->measurements, f.out->events, [&](const can::CanFrame& frame, BusFrameKind) { Write(f.timestamp, frame); });
     GW_RETURN_IF_ERROR(r.first_error);
@@ -51,12 +51,12 @@ class BusLog {
 };
 
 int Run(const ReplayOptions& o) {
-  Result<std::unique_ptr<SessionReplay>> replay = SessionReplay::Open(o.session, o.config);
+  Result<std::unique_ptr<host::SessionReplay>> replay = host::SessionReplay::Open(o.session, o.config);
   if (!replay.ok()) {
     std::fprintf(stderr, "graspwatch replay: %s\n", replay.status().message());
     return 2;
   }
-  SessionReplay& r = **replay;
+  host::SessionReplay& r = **replay;
   for (const std::string& w : r.info().warnings) std::fprintf(stderr, "graspwatch replay: warning: %s\n", w.c_str());
   if (o.joints == "can") {
     Result<JointInput> input = ParseJointInput(o.joint_frames);
@@ -91,11 +91,11 @@ int Run(const ReplayOptions& o) {
     }
   }
   Status bus_status;
-  Status s = r.Run([&](const ReplayFrame& f) {
+  Status s = r.Run([&](const host::ReplayFrame& f) {
     if (csv.is_open()) csv << ReplayCsvRow(f);
     if (bus.is_open() && bus_status.ok()) bus_status = bus.Frame(f);
     for (const GraspEvent& e : f.out->events) {
-      const std::string line = EventLine(f.timestamp, e);
+      const std::string line = host::EventLine(f.timestamp, e);
       if (!o.quiet) std::printf("%s\n", line.c_str());
       if (events.is_open()) events << line << '\n';
     }

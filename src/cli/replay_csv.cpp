@@ -11,7 +11,7 @@ std::string ReplayCsvHeader() {
          "raised_channels,pulse_gate\n";
 }
 
-std::string ReplayCsvRow(const ReplayFrame& f) {
+std::string ReplayCsvRow(const host::ReplayFrame& f) {
   const FrameOutput& o = *f.out;
   const FrameMeasurements& m = o.measurements;
   std::string events;

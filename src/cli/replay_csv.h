@@ -17,11 +17,11 @@
 
 #include <string>
 
-#include "cli/session_replay.h"
+#include "host/session_replay.h"
 
 namespace gw::cli {
 
 std::string ReplayCsvHeader();
-std::string ReplayCsvRow(const ReplayFrame& f);
+std::string ReplayCsvRow(const host::ReplayFrame& f);
 
 }  // namespace gw::cli

@@ -5,14 +5,14 @@
 #include <functional>
 #include <string>
 
-#include "cli/session_replay.h"
+#include "host/session_replay.h"
 
 namespace gw::cli {
 
 /// Replays `replay` writing the replay CSV (cli/replay_csv.h) to `csv_path`; `also` (may be
 /// empty) sees every frame too. Errors: the replay's, or kUnavailable on a write error.
-Status ReplayToCsv(SessionReplay& replay, const std::string& csv_path,
-                   const std::function<void(const ReplayFrame&)>& also);
+Status ReplayToCsv(host::SessionReplay& replay, const std::string& csv_path,
+                   const std::function<void(const host::ReplayFrame&)>& also);
 
 /// Draws the figure from a replay CSV with gnuplot (pngcairo). Errors: kUnavailable if
 /// gnuplot is missing or fails, or wrote no PNG.

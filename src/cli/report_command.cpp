@@ -10,7 +10,7 @@
 #include "cli/commands.h"
 #include "cli/replay_csv.h"
 #include "cli/report.h"
-#include "cli/session_replay.h"
+#include "host/session_replay.h"
 
 namespace gw::cli {
 namespace {
@@ -67,12 +67,12 @@ Status WriteReportFigure(const std::string& csv, const std::string& png, const s
   return Status::Ok();
 }
 
-Status ReplayToCsv(SessionReplay& replay, const std::string& csv_path,
-                   const std::function<void(const ReplayFrame&)>& also) {
+Status ReplayToCsv(host::SessionReplay& replay, const std::string& csv_path,
+                   const std::function<void(const host::ReplayFrame&)>& also) {
   std::ofstream csv(csv_path);
   if (!csv) return Unavailable("cannot write %s", csv_path.c_str());
   csv << ReplayCsvHeader();
-  GW_RETURN_IF_ERROR(replay.Run([&](const ReplayFrame& f) {
+  GW_RETURN_IF_ERROR(replay.Run([&](const host::ReplayFrame& f) {
     csv << ReplayCsvRow(f);
     if (also) also(f);
   }));
@@ -89,7 +89,7 @@ struct ReportOptions {
 };
 
 int Run(const ReportOptions& o) {
-  Result<std::unique_ptr<SessionReplay>> replay = SessionReplay::Open(o.session, o.config);
+  Result<std::unique_ptr<host::SessionReplay>> replay = host::SessionReplay::Open(o.session, o.config);
   if (!replay.ok()) {
     std::fprintf(stderr, "graspwatch report: %s\n", replay.status().message());
     return 2;

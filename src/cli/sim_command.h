@@ -1,38 +1,14 @@
 #pragma once
 /// \file
-/// Simulated sessions on disk (graspwatch sim, and the demo), and the progress bar.
-
-#include <cstddef>
-#include <string>
+/// The simulator's options on the command line, shared by graspwatch sim and demo.
 
 #include <CLI/CLI.hpp>
 
-#include "cli/sim_source.h"
+#include "host/sim_source.h"
 
 namespace gw::cli {
 
-/// A progress bar on stderr: redrawn in place on a terminal, one line per quarter otherwise.
-class Progress {
- public:
-  Progress(const char* what, std::size_t total, bool quiet);
-  void Update(std::size_t done);
-
- private:
-  const char* what_;
-  std::size_t total_;
-  bool quiet_;
-  bool tty_;
-  std::size_t last_quarter_ = 0;
-};
-
-struct SimSummary {
-  int frames = 0, onset = -1, first_contact = -1, deformed = -1;
-};
-
-/// Renders the sequence of `opt` and writes it to `out` (folder or .gwrec).
-Status SimulateSession(const SimOptions& opt, const std::string& out, bool rgb, bool quiet, SimSummary* summary);
-
-/// --object --kind --grasp --frames --seed, shared by sim and demo.
-void AddSimOptions(CLI::App* cmd, SimOptions& sim);
+/// --object --kind --grasp --frames --seed.
+void AddSimOptions(CLI::App* cmd, host::SimOptions& sim);
 
 }  // namespace gw::cli

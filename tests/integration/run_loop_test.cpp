@@ -14,9 +14,9 @@
 #include <memory>
 #include <vector>
 
-#include "cli/frame_sources.h"
-#include "cli/pipeline_host.h"
-#include "cli/sim_source.h"
+#include "host/frame_sources.h"
+#include "host/pipeline_host.h"
+#include "host/sim_source.h"
 #include "can/loopback_bus.h"
 #include "core/alloc_counter.h"
 #include "protocol/event_frame.h"
@@ -31,7 +31,7 @@
 #include "config/config_store.h"
 #include "protocol/isotp.h"
 
-namespace gw::cli {
+namespace gw::host {
 namespace {
 
 // The bus: a LoopbackPair; the loop owns end a, the test (the hand, a listener) end b.
@@ -1257,4 +1257,4 @@ TEST_CASE("run_loop + ServiceChannel: sensor.stall_ms written in maintenance is 
   CHECK(actions.log[0].t_us < last + 600'000 + 1'000);  // the first 1 ms tick at or after it
 }
 
-}  // namespace gw::cli
+}  // namespace gw::host

@@ -1,6 +1,6 @@
-#include "cli/sim_source.h"
+#include "host/sim_source.h"
 
-namespace gw::cli {
+namespace gw::host {
 
 Status MakeSimulation(const SimOptions& opt, const DeploymentConfig& base,
                       sim::SequenceGenerator& gen, DeploymentConfig& out) {
@@ -23,4 +23,4 @@ Status MakeSimulation(const SimOptions& opt, const DeploymentConfig& base,
   return Status::Ok();
 }
 
-}  // namespace gw::cli
+}  // namespace gw::host

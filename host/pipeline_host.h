@@ -12,7 +12,7 @@
 #include "config/yaml_config.h"
 #include "kinematics/hand_model.h"
 
-namespace gw::cli {
+namespace gw::host {
 
 /// Folder with hands/ and the default config: $GRASPWATCH_SHARE, else the build-time default.
 std::string ShareDir();
@@ -45,4 +45,4 @@ class PipelineHost {
 /// Monotonic nanoseconds (the clock the core is given).
 std::uint64_t NowNs();
 
-}  // namespace gw::cli
+}  // namespace gw::host

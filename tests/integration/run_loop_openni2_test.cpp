@@ -16,19 +16,19 @@
 #include <vector>
 
 #include "can/loopback_bus.h"
-#include "cli/frame_sources.h"
+#include "host/frame_sources.h"
 #include "openni2/openni2_frame_source.h"
-#include "cli/pipeline_host.h"
+#include "host/pipeline_host.h"
 #include "clock/steady_loop_clock.h"
 #include "runtime/run_loop.h"
-#include "cli/session_replay.h"
-#include "cli/sim_command.h"
+#include "host/session_replay.h"
+#include "host/simulate_session.h"
 #include "openni2/graspwatch_device.h"
 #include "openni2/oni_test_util.h"
 #include "openni2/openni2_source.h"
 #include "protocol/frame_receiver.h"
 
-namespace gw::cli {
+namespace gw::host {
 namespace {
 
 #if defined(__SANITIZE_ADDRESS__)
@@ -220,4 +220,4 @@ TEST_CASE("run_loop + OpenNI2 plugin: commanded stall -> stalled heartbeat, stop
                              << loop.longest_recovery_us() / 1000.0 << " ms; " << seen.events.size() << " event(s)");
 }
 
-}  // namespace gw::cli
+}  // namespace gw::host

@@ -1,4 +1,4 @@
-#include "cli/pipeline_host.h"
+#include "host/pipeline_host.h"
 
 #include <chrono>
 #include <cstdlib>
@@ -7,7 +7,7 @@
 #include <string_view>
 #include <vector>
 
-namespace gw::cli {
+namespace gw::host {
 
 std::string ShareDir() {
   if (const char* s = std::getenv("GRASPWATCH_SHARE"); s != nullptr && *s != '\0') return s;
@@ -59,4 +59,4 @@ std::uint64_t NowNs() {
                                         .count());
 }
 
-}  // namespace gw::cli
+}  // namespace gw::host

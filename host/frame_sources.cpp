@@ -1,4 +1,4 @@
-#include "cli/frame_sources.h"
+#include "host/frame_sources.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include "protocol/allegro_frames.h"
 #include "protocol/joint_frames.h"
 
-namespace gw::cli {
+namespace gw::host {
 
 SimFrameSource::SimFrameSource(sim::SequenceGenerator& gen, std::int64_t t0_us, int limit)
     : gen_(gen), t0_us_(t0_us), frames_(limit > 0 ? std::min(limit, gen.frames()) : gen.frames()) {}
@@ -141,4 +141,23 @@ void ScheduleSessionCan(const rec::SessionInfo& info, const SessionFrameSource& 
   if (skipped != nullptr) *skipped = n;
 }
 
-}  // namespace gw::cli
+Status ScaledFrameSource::Next(std::int64_t now_us, SensorFrame& out, bool& got) {
+  GW_RETURN_IF_ERROR(inner_->Next(ToInner(now_us), out, got));
+  if (got) out.t_us = ToLoop(out.t_us);
+  return Status::Ok();
+}
+
+std::int64_t ScaledFrameSource::NextDueUs() const {
+  const std::int64_t due = inner_->NextDueUs();
+  return due == kNeverUs ? kNeverUs : ToLoop(due);
+}
+
+std::int64_t ScaledFrameSource::ToInner(std::int64_t t) const {
+  return t0_us_ + static_cast<std::int64_t>(std::floor(static_cast<double>(t - t0_us_) / scale_));
+}
+
+std::int64_t ScaledFrameSource::ToLoop(std::int64_t t) const {
+  return t0_us_ + static_cast<std::int64_t>(std::ceil(static_cast<double>(t - t0_us_) * scale_));
+}
+
+}  // namespace gw::host

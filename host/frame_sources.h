@@ -4,9 +4,10 @@
 ///  - SimFrameSource: the simulator (sim/) renders frame i, due at t0 + i / fps;
 ///  - SessionFrameSource: a recorded session's depth frames at their own timestamps (shifted
 ///    so that the first is due at t0);
+///  - ScaledFrameSource: another source played `scale` times slower than recorded;
 ///  - ScheduledFrames: CAN frames with due times, sent onto a bus when due (the simulated hand
 ///    publishing GW_JOINTS / FINGER_POSE, or a session's can.log played back).
-/// Host side (src/cli): rendering and reading frames may allocate (the simulator's own
+/// Host side (host/): rendering and reading frames may allocate (the simulator's own
 /// buffers); the loop they feed does not.
 
 #include <cstdint>
@@ -19,7 +20,7 @@
 #include "recording/session.h"
 #include "sim/sequence.h"
 
-namespace gw::cli {
+namespace gw::host {
 
 class SimFrameSource final : public FrameSource {
  public:
@@ -101,6 +102,27 @@ class ScheduledFrames {
   std::uint64_t refused_ = 0;
 };
 
+/// A source played `scale` (>= 1) times slower than it was recorded, for a board slower than the
+/// session's camera (e.g. the emulated one): frame k is due at t0 + scale * (its time - t0) on
+/// the loop clock. The inner source keeps its own time line; only the clock it is shown is
+/// scaled. Errors: the inner source's.
+class ScaledFrameSource final : public FrameSource {
+ public:
+  ScaledFrameSource(std::unique_ptr<FrameSource> inner, std::int64_t t0_us, double scale)
+      : inner_(std::move(inner)), t0_us_(t0_us), scale_(scale) {}
+  [[nodiscard]] Status Next(std::int64_t now_us, SensorFrame& out, bool& got) override;
+  [[nodiscard]] bool AtEnd() const override { return inner_->AtEnd(); }
+  [[nodiscard]] std::int64_t NextDueUs() const override;
+  [[nodiscard]] std::uint64_t skipped() const override { return inner_->skipped(); }
+
+ private:
+  std::int64_t ToInner(std::int64_t t) const;
+  std::int64_t ToLoop(std::int64_t t) const;
+  std::unique_ptr<FrameSource> inner_;
+  std::int64_t t0_us_;
+  double scale_;
+};
+
 /// The simulated hand on CAN: frame i's joints (the model's actuated order) as one sample due
 /// at `due(i)`: GW_JOINTS (counter i mod 256) or the Allegro FINGER_POSE frames of the plan's
 /// hand id (fingers 0..3; the model must have joint_0.0 .. joint_15.0). kInvalidArgument from
@@ -114,4 +136,4 @@ Status ScheduleJointSample(std::span<const float> joints, std::uint8_t counter, 
 void ScheduleSessionCan(const rec::SessionInfo& info, const SessionFrameSource& source, ScheduledFrames& out,
                         std::size_t* skipped);
 
-}  // namespace gw::cli
+}  // namespace gw::host

@@ -14,8 +14,8 @@
 #include <thread>
 #include <vector>
 
-#include "cli/session_replay.h"
-#include "cli/sim_command.h"
+#include "host/session_replay.h"
+#include "host/simulate_session.h"
 #include "openni2/graspwatch_device.h"
 #include "openni2/oni_test_util.h"
 #include "openni2/openni2_source.h"
@@ -24,11 +24,11 @@ namespace {
 
 // Per frame: the events and the measurements, floats in hex (bit-exact comparison).
 std::vector<std::string> Events(const std::string& session, int* objects) {
-  auto replay = gw::cli::SessionReplay::Open(session, "");
+  auto replay = gw::host::SessionReplay::Open(session, "");
   REQUIRE_MESSAGE(replay.ok(), replay.status().message());
   std::vector<std::string> lines;
-  const gw::Status s = (*replay)->Run([&](const gw::cli::ReplayFrame& f) {
-    for (const gw::GraspEvent& e : f.out->events) lines.push_back(gw::cli::EventLine(f.timestamp, e));
+  const gw::Status s = (*replay)->Run([&](const gw::host::ReplayFrame& f) {
+    for (const gw::GraspEvent& e : f.out->events) lines.push_back(gw::host::EventLine(f.timestamp, e));
     const auto& m = f.out->measurements;
     const auto& c = f.out->counts;
     char buf[256];
@@ -48,12 +48,12 @@ TEST_CASE("openni2 e2e: plugin -> openni::Recorder -> .oni -> OpenNi2Source, dep
   gw::oni2::testing::TempDir dir("oni_e2e");
   const std::string session = dir.File("s.gwrec");
   const std::string oni = dir.File("s.oni");
-  gw::cli::SimOptions sim;
+  gw::host::SimOptions sim;
   sim.object = "sponge";
   sim.frames = 60;
   sim.seed = 7;
-  gw::cli::SimSummary summary;
-  REQUIRE(gw::cli::SimulateSession(sim, session, /*rgb=*/true, /*quiet=*/true, &summary).ok());
+  gw::host::SimSummary summary;
+  REQUIRE(gw::host::SimulateSession(sim, session, /*rgb=*/true, /*quiet=*/true, &summary).ok());
   auto reader = gw::rec::OpenSession(session);
   REQUIRE(reader.ok());
   const gw::rec::SessionInfo& info = (*reader)->info();

@@ -1,10 +1,10 @@
-#include "cli/session_replay.h"
+#include "host/session_replay.h"
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 
-namespace gw::cli {
+namespace gw::host {
 
 Result<std::unique_ptr<SessionReplay>> SessionReplay::Open(const std::string& session_path,
                                                            const std::string& config_path) {
@@ -141,4 +141,4 @@ std::string EventLine(double timestamp, const GraspEvent& e) {
   return line;
 }
 
-}  // namespace gw::cli
+}  // namespace gw::host

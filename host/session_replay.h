@@ -12,10 +12,10 @@
 
 #include "app/session_score.h"
 #include "runtime/joint_track.h"
-#include "cli/pipeline_host.h"
+#include "host/pipeline_host.h"
 #include "recording/session.h"
 
-namespace gw::cli {
+namespace gw::host {
 
 /// What replay learnt about one frame: a row of the CSV.
 struct ReplayFrame {
@@ -87,4 +87,4 @@ class SessionReplay {
 /// `t=4.033333 frame=121 event=deformed deformation_level=0.451 intersection_level=0.618`.
 std::string EventLine(double timestamp, const GraspEvent& e);
 
-}  // namespace gw::cli
+}  // namespace gw::host

@@ -6,10 +6,10 @@
 #include <memory>
 #include <string>
 
-#include "cli/pipeline_host.h"
+#include "host/pipeline_host.h"
 #include "sim/sequence.h"
 
-namespace gw::cli {
+namespace gw::host {
 
 struct SimOptions {
   std::string object = "sponge";
@@ -25,4 +25,4 @@ struct SimOptions {
 Status MakeSimulation(const SimOptions& opt, const DeploymentConfig& base,
                       sim::SequenceGenerator& gen, DeploymentConfig& out);
 
-}  // namespace gw::cli
+}  // namespace gw::host

@@ -1,0 +1,102 @@
+#include "host/simulate_session.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <string>
+
+#include "protocol/can_id_plan.h"
+#include "protocol/joint_frames.h"
+#include "recording/session.h"
+
+namespace gw::host {
+
+Progress::Progress(const char* what, std::size_t total, bool quiet)
+    : what_(what), total_(total), quiet_(quiet), tty_(isatty(STDERR_FILENO) != 0) {}
+
+void Progress::Update(std::size_t done) {
+  if (quiet_ || total_ == 0) return;
+  if (tty_) {
+    const int width = 30;
+    const int fill = static_cast<int>(static_cast<double>(done) / static_cast<double>(total_) * width);
+    std::fprintf(stderr, "\r%s [%.*s%*s] %zu/%zu", what_, fill, "##############################", width - fill, "",
+                 done, total_);
+    if (done == total_) std::fputc('\n', stderr);
+  } else {
+    // Not a terminal (CI logs): one line per quarter.
+    const std::size_t quarter = (done * 4) / total_;
+    if (quarter != last_quarter_) {
+      last_quarter_ = quarter;
+      std::fprintf(stderr, "%s: %zu/%zu\n", what_, done, total_);
+    }
+  }
+}
+
+Status SimulateSession(const SimOptions& opt, const std::string& out, bool rgb, bool quiet, SimSummary* summary) {
+  Result<DeploymentConfig> base = LoadDeployment("");
+  GW_RETURN_IF_ERROR(base.status());
+  sim::SequenceGenerator gen;
+  DeploymentConfig cfg;
+  GW_RETURN_IF_ERROR(MakeSimulation(opt, *base, gen, cfg));
+  const sim::HandSetup& hand = gen.hand().setup();
+  Result<std::string> urdf = ReadFile(hand.urdf_path);
+  GW_RETURN_IF_ERROR(urdf.status());
+
+  rec::SessionInfo info;
+  info.object = opt.object;
+  info.scenario = opt.kind;
+  info.intrinsics = gen.intrinsics();
+  info.depth_scale = gen.spec().depth_scale;
+  info.distortion.assign(5, 0.0);
+  info.urdf = *urdf;
+  const HandModel& model = gen.hand().model();
+  info.base_link = std::string(model.links()[static_cast<std::size_t>(model.root_link())].name.view());
+  info.fingertip_links = hand.tip_links;
+  info.palm_link = hand.palm_link;
+  info.camera_T_base = gen.camera_T_base().matrix().cast<double>();
+  for (std::size_t j = 0; j < gen.hand().num_joints(); ++j)
+    info.joint_names.emplace_back(gen.hand().model().actuated_name(j));
+  info.frames = static_cast<std::size_t>(gen.frames());
+  info.has_rgb = rgb;
+  info.has_truth = true;
+  // can.log: the hand's joints as it would put them on the bus, one GW_JOINTS sample (default id
+  // plan, counter = frame mod 256) at each frame's time; `replay --joints can` reads them back.
+  const can::CanIdPlan plan;
+  for (int i = 0; i < gen.frames(); ++i) {
+    can::CanFrame frames[can::kMaxJointFrames];
+    Result<std::size_t> n = can::EncodeJointSample(gen.joints(i), static_cast<std::uint8_t>(i), plan.joints, frames);
+    if (!n.ok()) return Status(n.status().code(), "can.log, frame %d: %s", i, n.status().message());
+    for (std::size_t k = 0; k < *n; ++k) {
+      info.can.push_back(rec::ToCanRecord(frames[k], i / static_cast<double>(gen.spec().fps)));
+    }
+  }
+
+  Result<std::unique_ptr<rec::SessionWriter>> writer = rec::CreateSession(out);
+  GW_RETURN_IF_ERROR(writer.status());
+  GW_RETURN_IF_ERROR((*writer)->Begin(info));
+  sim::SequenceFrame fr;
+  rec::SessionFrame sf;
+  Progress progress("sim", info.frames, quiet);
+  for (int i = 0; i < gen.frames(); ++i) {
+    GW_RETURN_IF_ERROR(gen.Render(i, fr));
+    sf.index = static_cast<std::size_t>(i);
+    sf.timestamp = i / static_cast<double>(gen.spec().fps);
+    sf.depth = fr.image.depth;
+    if (rgb) sf.rgb = fr.image.rgb; else sf.rgb.clear();
+    sf.joints = fr.joints;
+    sf.has_truth = true;
+    sf.truth = rec::FrameTruth{fr.truth.deformed, fr.truth.in_contact, fr.truth.in_hand};
+    GW_RETURN_IF_ERROR((*writer)->Append(sf));
+    progress.Update(static_cast<std::size_t>(i + 1));
+  }
+  GW_RETURN_IF_ERROR((*writer)->Finish());
+  if (summary != nullptr) {
+    summary->frames = gen.frames();
+    summary->onset = gen.spec().onset_frame;
+    summary->first_contact = gen.first_contact_frame();
+    summary->deformed = gen.deformed_frame();
+  }
+  return Status::Ok();
+}
+
+}  // namespace gw::host
