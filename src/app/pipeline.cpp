@@ -55,6 +55,7 @@ Status Pipeline::Init(const PipelineConfig& cfg, const HandModel& model, Arena& 
   GW_RETURN_IF_ERROR(detector_.Configure(cfg.detector, cfg.delta));
   GW_RETURN_IF_ERROR(fsm_.Configure(cfg.fsm));
   GW_RETURN_IF_ERROR(contact_.Configure(cfg.contact, cfg.hand_filter.margin));
+  GW_RETURN_IF_ERROR(indentation_.Configure(cfg.contact.indent_depth));
   GW_RETURN_IF_ERROR(evaluation_.Configure(cfg.evaluation));
   return Reset();
 }
@@ -65,6 +66,7 @@ Status Pipeline::Reset() {
   GW_RETURN_IF_ERROR(detector_.Reset());
   fsm_.Reset();
   contact_.Reset();
+  indentation_.Reset();
   plate_.Reset();
   GW_RETURN_IF_ERROR(evaluation_.Reset());
   return Status::Ok();
@@ -192,17 +194,20 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
     m.intersection_volume = s.ok() ? intersection_.volume() : 0.0;
     m.object_centroid = object_hull_.centroid();
     // Seen from the camera (the origin of the camera frame); a failed hull is degenerate: no contact.
-    contact_.Update(pose_, object_hull_, object_.span(), Eigen::Vector3f::Zero());
+    const bool latched = contact_.in_contact();
+    contact_.Update(pose_, object_hull_);
+    indentation_.Update(pose_, contact_, latched, object_.span(), Eigen::Vector3f::Zero());
     // A plate's bend since the latch (plate_bend.h), seen from the camera.
     plate_.Update(object_.span(), pose_.fingertips.span(), Eigen::Vector3f::Zero(), contact_.in_contact());
   } else {
     contact_.NoObject();
+    indentation_.NoObject();
   }
   out.fingertip_gap = contact_.min_gap();
   out.touching = have_object && contact_.touching();
   out.in_contact = contact_.in_contact();
-  out.indentation = contact_.indentation();
-  out.indenting = have_object && contact_.indenting();
+  out.indentation = indentation_.indentation();
+  out.indenting = have_object && indentation_.indenting();
   const bool plate = cfg_.plate.threshold > 0.0f && plate_.plate();
   out.plate_bend = plate ? plate_.displacement() : 0.0f;
   out.bending = have_object && plate && plate_.displacement() >= cfg_.plate.threshold;

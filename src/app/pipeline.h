@@ -27,6 +27,7 @@
 #include "kinematics/hand_model.h"
 #include "grasp/deformation_decision.h"
 #include "grasp/fingertip_contact.h"
+#include "grasp/fingertip_indentation.h"
 #include "grasp/plate_bend.h"
 #include "grasp/object_hull.h"
 
@@ -65,7 +66,7 @@ struct FrameOutput {
   float fingertip_gap = FingertipContact::kNoGap;  ///< m, smallest fingertip–O gap (+inf: none)
   bool touching = false;    ///< a fingertip within contact.touch_gap of O this frame
   bool in_contact = false;  ///< latched fingertip contact (the detector's t0 has passed)
-  float indentation = 0.0f; ///< m, FingertipContact::indentation() (a tip past the remembered surface)
+  float indentation = 0.0f; ///< m, FingertipIndentation::indentation() (a tip past the remembered surface)
   bool indenting = false;   ///< indentation > contact.indent_depth: a deformation pulse
   float plate_bend = 0.0f;  ///< m, PlateBend::displacement() of a plate-like object (0: none)
   bool bending = false;     ///< plate_bend >= plate.bend: a deformation pulse
@@ -134,6 +135,7 @@ class Pipeline {
   ObjectHull object_hull_;
   Intersection intersection_;
   FingertipContact contact_;
+  FingertipIndentation indentation_;
   PlateBend plate_;
   Signature signature_;
   DeformationDetector detector_;

@@ -61,8 +61,7 @@ struct PipelineConfig {
   DetectorConfig detector;
   /// hold_frames 2 (paper: 3): with the shape channel and the calibrated μ + 4σ threshold a
   /// single noise pulse is rare after contact, and each frame of hold is a frame of latency
-  /// (dev sessions: brick sensitivity 0.914 -> 0.938, sponge 0.944 -> 0.950, glass
-  /// specificity 0.985 -> 0.979).
+  /// (docs/decisions.md).
   FsmConfig fsm{2, 0};
   /// Deformation pulses count only once a fingertip has touched the object (FingertipContact's
   /// latched in_contact: a fingertip sphere within contact.touch_gap of O(t)).

@@ -57,11 +57,7 @@
 ///     would sit far off the DM staircase's level grid and its bits would not follow it.
 ///     Frames without features (nullptr) give no shape pulse and are not stored; the shape
 ///     channel calibrates only if all R calibration frames had features.
-/// Defaults come from a simulation (1000 points of c ~ Gamma(mean 0.02, sd 0.008) per frame, 15 %
-/// of them gaining 0.005–0.015 from frame 80, default Signature/Delta configs, FSM hold 3, 200
-/// sequences): R = 20, K = 4 gave frame specificity 0.995, sensitivity 1.000 and 1 % of sequences
-/// with a false "deformed"; R = 10 gave 5 % false sequences (σ from 10 frames is too uncertain).
-/// With 300 points or 5–8 % of deformed points sensitivity fell to ~0.9 at specificity 0.99.
+/// How the defaults (R = 20, K = 4) were chosen: docs/decisions.md.
 /// Frames 0..R−1 after Reset are calibration frames: their output has calibrated = false and no
 /// pulse; frame R is the first detection frame (its smoothing window already holds frames
 /// R−w+1..R, so detection starts with no warm-up). After SetReference the window starts empty:
@@ -98,16 +94,14 @@ struct DetectorConfig {
   /// Shape channel (step 7) on: the pipeline computes ShapeFeatures of P^O and passes them.
   bool shape = true;
   /// Shape channel (step 7): pulse when a used feature is this many calibrated σ from t0 (> 0).
-  /// 8: the first 1.5 mm pinch of a 25 cm plate moves its thickness by 6–10 σ and the second
-  /// (a ~4 mm bend) by 40–50 σ, while boxes and cups under approaching fingers stay < 5 σ
-  /// before contact (simulated dev sessions, seeds 1–9).
+  /// 8: above what boxes and cups under approaching fingers reach before contact, below what a
+  /// plate's first pinch gives (docs/decisions.md).
   float shape_sigma_k = 8.0f;
   /// Floor of each feature's calibrated σ (>= 0; units: bend and twist 1/m, thickness m).
   std::array<float, kShapeFeatures> shape_min_sigma = {0.005f, 0.005f, 0.000005f};
   /// Which features the shape level uses. Default: thickness only. The quadric's bend and twist
   /// fit a box or a cup badly, so fingers covering parts of it after contact move them by
-  /// several σ without a deformation (on the dev sessions they added brick false positives and
-  /// no insole detections the thickness did not already give).
+  /// several σ without a deformation (docs/decisions.md).
   std::array<bool, kShapeFeatures> shape_use = {false, false, true};
 };
 

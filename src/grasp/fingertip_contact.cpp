@@ -38,33 +38,19 @@ Status FingertipContact::Configure(const FingertipContactConfig& config, float h
 
 void FingertipContact::Reset() {
   in_contact_ = false;
-  run_ = 0;
-  touching_ = false;
-  min_gap_ = kNoGap;
-  nearest_ = -1;
-  tips_ = 0;
-  indentation_ = 0.0f;
-  for (SurfaceMemory& m : memory_) m.Clear();
-  depths_.fill(0.0f);
+  NoObject();
 }
 
 void FingertipContact::NoObject() {
   touching_ = false;
+  measured_ = false;
   run_ = 0;
   min_gap_ = kNoGap;
   nearest_ = -1;
   tips_ = 0;
-  indentation_ = 0.0f;
-  depths_.fill(0.0f);
 }
 
-void FingertipContact::Update(const HandPose& pose, const ObjectHull& object,
-                              const Eigen::Vector3f& viewpoint) {
-  Update(pose, object, {}, viewpoint);
-}
-
-void FingertipContact::Update(const HandPose& pose, const ObjectHull& object,
-                              std::span<const Point> points, const Eigen::Vector3f& viewpoint) {
+void FingertipContact::Update(const HandPose& pose, const ObjectHull& object) {
   tips_ = std::min<std::size_t>(pose.fingertips.size(), kMaxTips);
   min_gap_ = kNoGap;
   nearest_ = -1;
@@ -72,9 +58,7 @@ void FingertipContact::Update(const HandPose& pose, const ObjectHull& object,
   const std::span<const HullFacet> facets = object.hull().facets();
   const std::span<const Eigen::Vector3f> vertices = object.hull().points();
   const bool hull = !object.degenerate() && !facets.empty();
-  // Surfaces are remembered until the latch (the frame that latches still adds; file comment).
-  const bool remember = !in_contact_;
-  float depth = 0.0f;
+  measured_ = hull;
   for (std::size_t t = 0; t < tips_; ++t) {
     const Eigen::Vector3f& tip = pose.fingertips[t];
     float radius = config_.fallback_radius;
@@ -84,9 +68,9 @@ void FingertipContact::Update(const HandPose& pose, const ObjectHull& object,
         break;
       }
     }
+    radii_[t] = radius;
     float gap = kNoGap;
     float contact_gap = kNoGap;
-    depths_[t] = 0.0f;
     if (hull) {
       const Eigen::Vector3d p = tip.cast<double>();
       double d = -1e30;
@@ -108,16 +92,9 @@ void FingertipContact::Update(const HandPose& pose, const ObjectHull& object,
       }
       gap = static_cast<float>(d) - radius;
       contact_gap = d_open > -1e29 ? static_cast<float>(d_open) - radius : gap;
-      if (remember && contact_gap <= kSurfaceRange) memory_[t].Add(points, tip, kRememberRadius);
     }
     gaps_[t] = contact_gap;
-    if (in_contact_ && hull && std::min(gap, contact_gap) <= kNearSurface) {
-      const float surface = memory_[t].SurfaceDistance(tip, viewpoint);
-      if (surface < radius) {
-        depths_[t] = radius - surface;
-        depth = std::max(depth, depths_[t]);
-      }
-    }
+    surface_gaps_[t] = std::min(gap, contact_gap);
     if (contact_gap < min_gap_) {
       min_gap_ = contact_gap;
       nearest_ = static_cast<int>(t);
@@ -126,7 +103,6 @@ void FingertipContact::Update(const HandPose& pose, const ObjectHull& object,
   touching_ = hull && min_gap_ <= config_.touch_gap;
   run_ = touching_ ? std::min(run_ + 1, config_.touch_frames) : 0;
   if (run_ >= config_.touch_frames) in_contact_ = true;
-  indentation_ = depth;
 }
 
 }  // namespace gw

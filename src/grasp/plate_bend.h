@@ -8,8 +8,8 @@
 /// end, 10–20 cm from any fingertip, where no local curvature (c ≈ r²/(24R²) ≈ 4e-6 for a
 /// 3 mm bend over 25 cm) and no fingertip sees it. The shape channel's thickness sees it, but
 /// in units of its noise, not of displacement: the same thickness change is a 2.8 mm bend
-/// with the pinch near the centre and a 3.2 mm bend with it off-centre (dev sessions: no σ
-/// threshold served both). A fit over the whole plate measures the displacement itself: the
+/// with the pinch near the centre and a 3.2 mm bend with it off-centre (no σ threshold serves
+/// both). A fit over the whole plate measures the displacement itself: the
 /// 3 mm a deformation is defined by (issue #3's truth) becomes the threshold, in metres.
 ///
 /// Method. Frame: the first Update with at least kMinPlatePoints valid points (all finite;
@@ -26,9 +26,7 @@
 /// it would pull a quadratic), and its displacement is the largest |Δz(x)| of the difference
 /// quadratic over the extent (its ends or its vertex); displacement() is the median of the last
 /// 3 frames (one frame's fit never decides alone).
-/// Measured on the dev sessions (the simulator's GroundTruth::max_displacement in brackets):
-/// insole variant 0 3.03–3.24 mm per frame (3.15), variant 2 2.74–2.91 mm (2.84), variant 1
-/// 4.0 mm (4.11); 0.27–0.55 mm before contact.
+/// Its accuracy against the simulator's displacement: docs/decisions.md.
 /// What it cannot tell: a plate moved rigidly (slid, lifted) reads as displaced by how far it
 /// moved; a bend across the plate's width or a twist is not in the model (it reads its mean
 /// along x only); a real insole's bend is a beam's curve, which a quadratic approximates over

@@ -1,0 +1,49 @@
+#include "grasp/fingertip_indentation.h"
+
+#include <algorithm>
+
+namespace gw {
+
+Status FingertipIndentation::Configure(float indent_depth) {
+  if (!(indent_depth >= 0.0f && indent_depth <= 0.05f)) {
+    return InvalidArgument("contact.indent_depth must be in [0, 0.05] m, got %g", static_cast<double>(indent_depth));
+  }
+  indent_depth_ = indent_depth;
+  Reset();
+  return Status::Ok();
+}
+
+void FingertipIndentation::Reset() {
+  for (SurfaceMemory& m : memory_) m.Clear();
+  NoObject();
+}
+
+void FingertipIndentation::NoObject() {
+  depths_.fill(0.0f);
+  indentation_ = 0.0f;
+}
+
+void FingertipIndentation::Update(const HandPose& pose, const FingertipContact& contact, bool latched,
+                                  std::span<const Point> points, const Eigen::Vector3f& viewpoint) {
+  depths_.fill(0.0f);
+  float depth = 0.0f;
+  if (contact.measured()) {
+    for (std::size_t t = 0; t < contact.tips(); ++t) {
+      const Eigen::Vector3f& tip = pose.fingertips[t];
+      // Surfaces are remembered until the latch (file comment).
+      if (!latched) {
+        if (contact.gap(t) <= kSurfaceRange) memory_[t].Add(points, tip, kRememberRadius);
+        continue;
+      }
+      if (contact.surface_gap(t) > kNearSurface) continue;
+      const float surface = memory_[t].SurfaceDistance(tip, viewpoint);
+      if (surface < contact.radius(t)) {
+        depths_[t] = contact.radius(t) - surface;
+        depth = std::max(depth, depths_[t]);
+      }
+    }
+  }
+  indentation_ = depth;
+}
+
+}  // namespace gw
