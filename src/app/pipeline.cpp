@@ -90,7 +90,7 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
   out.curvature_mean = 0.0f;
   out.fingertip_gap = FingertipContact::kNoGap;
   out.touching = false;
-  out.in_contact = false;
+  out.touched = false;
   out.indentation = 0.0f;
   out.indenting = false;
   out.plate_bend = 0.0f;
@@ -194,18 +194,18 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
     m.intersection_volume = s.ok() ? intersection_.volume() : 0.0;
     m.object_centroid = object_hull_.centroid();
     // Seen from the camera (the origin of the camera frame); a failed hull is degenerate: no contact.
-    const bool latched = contact_.in_contact();
+    const bool latched = contact_.touched();
     contact_.Update(pose_, object_hull_);
     indentation_.Update(pose_, contact_, latched, object_.span(), Eigen::Vector3f::Zero());
     // A plate's bend since the latch (plate_bend.h), seen from the camera.
-    plate_.Update(object_.span(), pose_.fingertips.span(), Eigen::Vector3f::Zero(), contact_.in_contact());
+    plate_.Update(object_.span(), pose_.fingertips.span(), Eigen::Vector3f::Zero(), contact_.touched());
   } else {
     contact_.NoObject();
     indentation_.NoObject();
   }
   out.fingertip_gap = contact_.min_gap();
   out.touching = have_object && contact_.touching();
-  out.in_contact = contact_.in_contact();
+  out.touched = contact_.touched();
   out.indentation = indentation_.indentation();
   out.indenting = have_object && indentation_.indenting();
   const bool plate = cfg_.plate.threshold > 0.0f && plate_.plate();
@@ -242,7 +242,7 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
     if (s.ok()) {
       out.curvature_mean = signature_.mean();
       // Reference re-estimation until contact (DeformationDetector step 6): t0 = first contact.
-      detector_.set_reference_tracking(cfg_.reference_until_contact && !contact_.in_contact());
+      detector_.set_reference_tracking(cfg_.reference_until_contact && !contact_.touched());
       // The whole-object shape channel (shape_features.h) next to the histogram, seen from the
       // camera (the origin of the camera frame).
       ShapeFeatures shape;
@@ -259,7 +259,7 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
   // indentation channel sees a dent hidden under the finger, where the histogram cannot.
   out.decision = DecideDeformation(
       ChannelPulses{out.detector.pulse, out.detector.shape_pulse, out.indenting, out.bending},
-      ContactState{contact_.in_contact(), evaluation_.contact_lost()},
+      ContactState{contact_.touched(), evaluation_.contact_lost()},
       DecisionGates{cfg_.deformation_requires_contact, cfg_.deformation_ends_at_contact_loss});
   m.fsm = fsm_.Update(out.decision.pulse);
   m.deformation_level = out.detector.level;

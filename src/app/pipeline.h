@@ -65,7 +65,7 @@ struct FrameOutput {
   bool table_found = false;
   float fingertip_gap = FingertipContact::kNoGap;  ///< m, smallest fingertip–O gap (+inf: none)
   bool touching = false;    ///< a fingertip within contact.touch_gap of O this frame
-  bool in_contact = false;  ///< latched fingertip contact (the detector's t0 has passed)
+  bool touched = false;     ///< a fingertip has touched O: the latch (the detector's t0 has passed)
   float indentation = 0.0f; ///< m, FingertipIndentation::indentation() (a tip past the remembered surface)
   bool indenting = false;   ///< indentation > contact.indent_depth: a deformation pulse
   float plate_bend = 0.0f;  ///< m, PlateBend::displacement() of a plate-like object (0: none)

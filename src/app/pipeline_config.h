@@ -64,7 +64,7 @@ struct PipelineConfig {
   /// (docs/decisions.md).
   FsmConfig fsm{2, 0};
   /// Deformation pulses count only once a fingertip has touched the object (FingertipContact's
-  /// latched in_contact: a fingertip sphere within contact.touch_gap of O(t)).
+  /// latched touched(): a fingertip sphere within contact.touch_gap of O(t)).
   bool deformation_requires_contact = true;
   /// No deformation pulses once the grasp has lost contact (GraspEvaluation's kContactLost fired
   /// on an earlier frame): a slipping or falling object changes its view, not its shape.

@@ -7,7 +7,7 @@ namespace gw::cli {
 std::string ReplayCsvHeader() {
   return "frame,timestamp,H,O,I,O_minus_I,curvature_mean,deformation_level,deformation_threshold,"
          "deformation_pulse,fsm_state,fsm,event,object_points,truth_deformed,truth_contact,truth_in_hand,"
-         "fingertip_gap,touching,in_contact,indentation,histogram_pulse,shape_level,shape_pulse,plate_bend,"
+         "fingertip_gap,touching,touched,indentation,histogram_pulse,shape_level,shape_pulse,plate_bend,"
          "raised_channels,pulse_gate\n";
 }
 
@@ -38,7 +38,7 @@ std::string ReplayCsvRow(const host::ReplayFrame& f) {
                 m.object_volume - m.intersection_volume, static_cast<double>(o.curvature_mean),
                 static_cast<double>(o.detector.level), static_cast<double>(o.detector.threshold),
                 o.decision.pulse ? 1 : 0, static_cast<int>(m.fsm), FsmStateName(m.fsm), events.c_str(),
-                o.counts.object, td, tc, th, gap, o.touching ? 1 : 0, o.in_contact ? 1 : 0,
+                o.counts.object, td, tc, th, gap, o.touching ? 1 : 0, o.touched ? 1 : 0,
                 1000.0 * static_cast<double>(o.indentation), histogram ? 1 : 0,
                 static_cast<double>(o.detector.shape_level), o.detector.shape_pulse ? 1 : 0,
                 1000.0 * static_cast<double>(o.plate_bend), raised, DecisionGateName(o.decision.gate));

@@ -3,12 +3,12 @@
 /// The replay CSV (graspwatch replay --csv; the input of graspwatch report). One row per frame:
 ///   frame,timestamp,H,O,I,O_minus_I,curvature_mean,deformation_level,deformation_threshold,
 ///   deformation_pulse,fsm_state,fsm,event,object_points,truth_deformed,truth_contact,truth_in_hand,
-///   fingertip_gap,touching,in_contact,indentation,histogram_pulse,shape_level,shape_pulse,
+///   fingertip_gap,touching,touched,indentation,histogram_pulse,shape_level,shape_pulse,
 ///   plate_bend,raised_channels,pulse_gate
 /// Volumes in m³; fsm_state 0 undeformed, 1 on-hold, 2 deformed (fsm: its name); event: the
 /// frame's event names joined by '+', empty if none; truth columns 0/1, or -1 without truth;
 /// fingertip_gap: the smallest fingertip–O gap in mm (empty without a hull); touching,
-/// in_contact: the fingertip contact test this frame / latched (t0); indentation in mm;
+/// touched: a fingertip touches O this frame / has touched it (the latch, t0); indentation in mm;
 /// histogram_pulse: the curvature histogram's own pulse; shape_level in calibrated σ and
 /// shape_pulse: the shape channel (deformation_detector.h); plate_bend in mm. deformation_pulse is
 /// the pulse the FSM received (grasp/deformation_decision.h); raised_channels the channels

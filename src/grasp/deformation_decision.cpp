@@ -13,7 +13,7 @@ DeformationDecision DecideDeformation(const ChannelPulses& channels, const Conta
   if (channels.indentation) d.raised |= kChannelIndentation;
   if (channels.plate_bend) d.raised |= kChannelPlateBend;
   if (d.raised == 0) return d;
-  if (gates.requires_contact && !contact.in_contact) {
+  if (gates.requires_contact && !contact.touched) {
     d.gate = DecisionGate::kNoContact;
   } else if (gates.ends_at_contact_loss && contact.contact_lost) {
     d.gate = DecisionGate::kContactLost;

@@ -37,8 +37,8 @@ struct ChannelPulses {
 };
 
 struct ContactState {
-  bool in_contact = false;    ///< the fingertip contact latch (FingertipContact::in_contact)
-  bool contact_lost = false;  ///< GraspEvaluation::contact_lost() up to the previous frame
+  bool touched = false;       ///< the fingertip touch latch (FingertipContact::touched, t0)
+  bool contact_lost = false;  ///< the hand lost the object (I/O: GraspEvaluation::contact_lost) before this frame
 };
 
 struct DecisionGates {

@@ -58,7 +58,7 @@ TEST_CASE("all 256 combinations against the rule as Pipeline::Process wrote it")
     const DecisionGates g{(bits & 64) != 0, (bits & 128) != 0};
     // The reference: OR of the channels, then each gate in turn.
     bool pulse = ch.histogram || ch.shape || ch.indentation || ch.plate_bend;
-    if (g.requires_contact && pulse) pulse = c.in_contact;
+    if (g.requires_contact && pulse) pulse = c.touched;
     if (g.ends_at_contact_loss && pulse) pulse = !c.contact_lost;
     const DeformationDecision d = DecideDeformation(ch, c, g);
     CHECK(d.pulse == pulse);

@@ -51,6 +51,8 @@ Status DeformationDetector::Configure(const DetectorConfig& config, const DeltaC
   GW_RETURN_IF_ERROR(ValidateDetectorConfig(config, dm));
   config_ = config;
   dm_ = dm;
+  shape_.Configure(ShapeChannelConfig{config.reference_frames, config.smoothing, config.shape_sigma_k,
+                                      config.shape_min_sigma, config.shape_use});
   return Reset();
 }
 
@@ -66,12 +68,7 @@ Status DeformationDetector::Reset() {
   noise_std_ = 0.0f;
   window_head_ = 0;
   window_count_ = 0;
-  shape_window_head_ = 0;
-  shape_window_count_ = 0;
-  shape_count_ = 0;
-  shape_calibrated_ = false;
-  shape_reference_ = {};
-  shape_sigma_ = {};
+  shape_.Reset();
   for (BitString& b : reference_bits_) b.Clear();
   for (BitString& b : bits_) b.Clear();
   return Status::Ok();
@@ -181,15 +178,6 @@ Status DeformationDetector::RebuildReference() {
   return ModulateAll(std::span<const float>(reference_.data(), bins_), reference_bits_);
 }
 
-void DeformationDetector::RebuildShapeReference() {
-  const int r = config_.reference_frames;
-  for (std::size_t f = 0; f < static_cast<std::size_t>(kShapeFeatures); ++f) {
-    double s = 0.0;
-    for (int i = 0; i < r; ++i) s += static_cast<double>(shape_frames_[static_cast<std::size_t>(i)][f]);
-    shape_reference_[f] = static_cast<float>(s / r);
-  }
-}
-
 Status DeformationDetector::Calibrate() {
   const int r = config_.reference_frames;
   const int w = config_.smoothing;
@@ -197,31 +185,13 @@ Status DeformationDetector::Calibrate() {
   const double total_bits =
       static_cast<double>(reference_bits_[0].size()) * static_cast<double>(config_.phases);
 
-  // Leave-window-out distances (see the header, step 4): the R−w+1 consecutive windows first,
-  // then windows of w distinct frames drawn by a fixed LCG, kCalibrationWindows in all.
+  // Leave-window-out distances (see the header, step 4) over the calibration windows.
   const Row* rows[kMaxSmoothing];
   int order[kMaxReferenceFrames];
-  std::uint32_t lcg = 0x9E3779B9u;
   double sum = 0.0, sum2 = 0.0;
-  const bool shape = shape_count_ == r;
-  if (shape) RebuildShapeReference();
-  std::array<double, kShapeFeatures> shape_sum2{};
   int n = 0;
-  const int consecutive = r - w + 1;
-  const int windows = w == 1 ? r : kCalibrationWindows;
-  for (int t = 0; t < windows; ++t) {
-    if (t < consecutive) {
-      for (int i = 0; i < w; ++i) order[i] = t + i;
-    } else {
-      for (int i = 0; i < r; ++i) order[i] = i;
-      for (int i = 0; i < w; ++i) {  // partial Fisher–Yates
-        lcg = lcg * 1664525u + 1013904223u;
-        const int k = i + static_cast<int>((lcg >> 8) % static_cast<std::uint32_t>(r - i));
-        const int tmp = order[i];
-        order[i] = order[k];
-        order[k] = tmp;
-      }
-    }
+  CalibrationWindows windows(r, w);
+  while (windows.Next(order)) {
     for (int i = 0; i < w; ++i) rows[i] = &calibration_[static_cast<std::size_t>(order[i])];
     MedianOf(rows, w, smoothed_);
     for (std::size_t b = 0; b < bins_; ++b) {
@@ -233,19 +203,6 @@ Status DeformationDetector::Calibrate() {
     GW_RETURN_IF_ERROR(ModulateAll(std::span<const float>(scratch_.data(), bins_), loo_bits_));
     const Result<std::size_t> h = Differing(bits_, loo_bits_);
     if (!h.ok()) return h.status();
-    if (shape) {
-      // Step 7: the same window's median against the leave-window-out mean, per feature.
-      for (std::size_t f = 0; f < static_cast<std::size_t>(kShapeFeatures); ++f) {
-        float v[kMaxSmoothing];
-        double s = static_cast<double>(shape_reference_[f]) * r;
-        for (int i = 0; i < w; ++i) {
-          v[i] = shape_frames_[static_cast<std::size_t>(order[i])][f];
-          s -= static_cast<double>(v[i]);
-        }
-        const double diff = static_cast<double>(SmallMedian(v, w)) - s / (r - w);
-        shape_sum2[f] += diff * diff;
-      }
-    }
     const double d = static_cast<double>(*h) / total_bits;
     sum += d;
     sum2 += d * d;
@@ -258,13 +215,7 @@ Status DeformationDetector::Calibrate() {
   noise_std_ = static_cast<float>(sd);
   threshold_ = std::max(config_.min_threshold,
                         static_cast<float>(mean + static_cast<double>(config_.sigma_k) * sd));
-  if (shape) {
-    for (std::size_t f = 0; f < static_cast<std::size_t>(kShapeFeatures); ++f) {
-      shape_sigma_[f] = std::max(config_.shape_min_sigma[f],
-                                 static_cast<float>(std::sqrt(shape_sum2[f] / n)));
-    }
-    shape_calibrated_ = true;
-  }
+  shape_.Calibrate();  // step 7, on the same windows
   calibrated_ = true;
   return Status::Ok();
 }
@@ -297,20 +248,13 @@ Result<DetectorOutput> DeformationDetector::Update(std::span<const float> signat
   GW_RETURN_IF_ERROR(CheckBits(signature.size(), dm_));
   bins_ = signature.size();
   PushWindow(signature);
-  if (shape != nullptr) {
-    shape_window_[static_cast<std::size_t>(shape_window_head_)] = shape->values;
-    shape_window_head_ = (shape_window_head_ + 1) % config_.smoothing;
-    if (shape_window_count_ < config_.smoothing) ++shape_window_count_;
-  }
+  shape_.Push(shape);
 
   DetectorOutput out;
   if (!calibrated_) {
     std::copy(signature.begin(), signature.end(),
               calibration_[static_cast<std::size_t>(frames_)].begin());
-    if (shape != nullptr && shape_count_ == frames_) {
-      shape_frames_[static_cast<std::size_t>(frames_)] = shape->values;
-      ++shape_count_;
-    }
+    shape_.StoreCalibration(frames_, shape);
     ++frames_;
     if (frames_ == config_.reference_frames) GW_RETURN_IF_ERROR(Calibrate());
     out.threshold = threshold_;
@@ -331,29 +275,15 @@ Result<DetectorOutput> DeformationDetector::Update(std::span<const float> signat
   out.level = static_cast<float>(static_cast<double>(*h) / static_cast<double>(total));
   out.threshold = threshold_;
   out.pulse = out.level > threshold_;
-  if (shape_calibrated_ && shape != nullptr) {
-    // Step 7: per-feature median of the window, Δ against t0 in units of its σ.
-    float z = 0.0f;
-    for (std::size_t f = 0; f < static_cast<std::size_t>(kShapeFeatures); ++f) {
-      if (!config_.shape_use[f]) continue;
-      float v[kMaxSmoothing];
-      const int c = shape_window_count_;
-      for (int i = 0; i < c; ++i) v[i] = shape_window_[static_cast<std::size_t>(i)][f];
-      const float med = SmallMedian(v, c);
-      z = std::max(z, std::fabs(med - shape_reference_[f]) / std::max(shape_sigma_[f], 1e-12f));
-    }
-    out.shape_valid = true;
-    out.shape_level = z;
-    out.shape_threshold = config_.shape_sigma_k;
-    out.shape_pulse = z > config_.shape_sigma_k;
-  }
+  const ShapeReading shape_reading = shape_.Read(shape);
+  out.shape_valid = shape_reading.valid;
+  out.shape_level = shape_reading.level;
+  out.shape_threshold = shape_reading.threshold;
+  out.shape_pulse = shape_reading.pulse;
   if (tracking_) {
     std::copy(signature.begin(), signature.end(),
               calibration_[static_cast<std::size_t>(track_head_)].begin());
-    if (shape_calibrated_ && shape != nullptr) {
-      shape_frames_[static_cast<std::size_t>(track_head_)] = shape->values;
-      RebuildShapeReference();
-    }
+    shape_.Track(track_head_, shape);
     track_head_ = (track_head_ + 1) % config_.reference_frames;
     GW_RETURN_IF_ERROR(RebuildReference());
   }

@@ -43,20 +43,10 @@
 ///     starts acting on the object). The output of a tracking frame is computed against the
 ///     reference before the frame is added. The R-frame mean keeps the noise statistics the
 ///     threshold was calibrated for.
-///  7. Shape channel (optional, Update with ShapeFeatures; shape_features.h): whole-object shape
-///     features (quadric bend, twist, thickness of P^O in its own PCA frame) follow the same
-///     path as the histogram, per feature: the smoothing median of the last w frames, the
-///     reference = mean of the R reference frames (tracked like step 6, so t0 is the same), the
-///     noise σ_f = RMS of the leave-window-out differences of step 4 (floored at
-///     shape_min_sigma[f]: twenty quiet frames can underestimate it). Its level is
-///     z(t) = max over the used features (shape_use) of |smoothed_f − reference_f| / σ_f, the Δ of each feature against t0 in units
-///     of its calibrated noise, and shape pulse = z(t) > shape_sigma_k. The two pulses are
-///     combined with the others in grasp/deformation_decision.h. Why a separate channel: a deformation of the whole object
-///     (a plate bending by a few mm over 25 cm) changes no local curvature measurably (radius
-///     ~3 m) but moves the quadric's bend by ~10 σ; appended to the histogram as one more bin it
-///     would sit far off the DM staircase's level grid and its bits would not follow it.
-///     Frames without features (nullptr) give no shape pulse and are not stored; the shape
-///     channel calibrates only if all R calibration frames had features.
+///  7. Shape channel (optional, Update with ShapeFeatures): the object's whole-shape features,
+///     calibrated on the same windows and tracked with the same reference frames, so t0 is the
+///     same: ShapeChannel (shape_channel.h). The detector's output carries both channels'
+///     readings; they are combined with the others in grasp/deformation_decision.h.
 /// How the defaults (R = 20, K = 4) were chosen: docs/decisions.md.
 /// Frames 0..R−1 after Reset are calibration frames: their output has calibrated = false and no
 /// pulse; frame R is the first detection frame (its smoothing window already holds frames
@@ -64,7 +54,7 @@
 /// until it holds w frames the median is over the frames seen (mean of the two middle values
 /// for an even count).
 /// Memory: inline, about 31 KB (kMaxReferenceFrames + kMaxSmoothing signatures, 3·kMaxPhases bit
-/// strings). Complexity per frame O(bins·w + K·bits); the calibrating frame
+/// strings, the ShapeChannel). Complexity per frame O(bins·w + K·bits); the calibrating frame
 /// O(kCalibrationWindows·(bins·w + K·bits)). No heap.
 
 #include <array>
@@ -73,16 +63,14 @@
 #include <span>
 
 #include "core/status.h"
+#include "grasp/calibration_windows.h"
 #include "grasp/delta_modulator.h"
+#include "grasp/shape_channel.h"
 #include "grasp/shape_features.h"
 #include "grasp/signature.h"
 
 namespace gw {
 
-inline constexpr int kMaxReferenceFrames = 32;
-inline constexpr int kMaxSmoothing = 15;
-/// Calibration windows evaluated when smoothing > 1 (see step 4).
-inline constexpr int kCalibrationWindows = 64;
 inline constexpr int kMaxPhases = 8;
 
 struct DetectorConfig {
@@ -175,13 +163,9 @@ class DeformationDetector {
     return {smoothed_.data(), have_smoothed_ ? bins_ : 0};
   }
   /// Shape channel state (step 7): calibrated, the t0 features and their noise σ.
-  [[nodiscard]] bool shape_calibrated() const { return shape_calibrated_; }
-  [[nodiscard]] const std::array<float, kShapeFeatures>& shape_reference() const {
-    return shape_reference_;
-  }
-  [[nodiscard]] const std::array<float, kShapeFeatures>& shape_sigma() const {
-    return shape_sigma_;
-  }
+  [[nodiscard]] bool shape_calibrated() const { return shape_.calibrated(); }
+  [[nodiscard]] const std::array<float, kShapeFeatures>& shape_reference() const { return shape_.reference(); }
+  [[nodiscard]] const std::array<float, kShapeFeatures>& shape_sigma() const { return shape_.sigma(); }
   [[nodiscard]] const DetectorConfig& config() const { return config_; }
   [[nodiscard]] const DeltaConfig& delta_config() const { return dm_; }
 
@@ -224,17 +208,7 @@ class DeformationDetector {
   std::array<BitString, kMaxPhases> bits_{};
   std::array<BitString, kMaxPhases> loo_bits_{};
 
-  // Shape channel (step 7).
-  using ShapeRow = std::array<float, kShapeFeatures>;
-  void RebuildShapeReference();
-  std::array<ShapeRow, kMaxSmoothing> shape_window_{};
-  int shape_window_head_ = 0;
-  int shape_window_count_ = 0;
-  std::array<ShapeRow, kMaxReferenceFrames> shape_frames_{};  // parallel to calibration_
-  int shape_count_ = 0;  // calibration frames that had features
-  bool shape_calibrated_ = false;
-  ShapeRow shape_reference_{};
-  ShapeRow shape_sigma_{};
+  ShapeChannel shape_;  // step 7
 };
 
 }  // namespace gw

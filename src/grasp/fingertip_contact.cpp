@@ -37,7 +37,7 @@ Status FingertipContact::Configure(const FingertipContactConfig& config, float h
 }
 
 void FingertipContact::Reset() {
-  in_contact_ = false;
+  touched_ = false;
   NoObject();
 }
 
@@ -102,7 +102,7 @@ void FingertipContact::Update(const HandPose& pose, const ObjectHull& object) {
   }
   touching_ = hull && min_gap_ <= config_.touch_gap;
   run_ = touching_ ? std::min(run_ + 1, config_.touch_frames) : 0;
-  if (run_ >= config_.touch_frames) in_contact_ = true;
+  if (run_ >= config_.touch_frames) touched_ = true;
 }
 
 }  // namespace gw

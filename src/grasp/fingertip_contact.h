@@ -24,7 +24,7 @@
 /// touching finger's gap as ~6 mm (the latch frames late). Those rim facets are the edge of the hole, not the object's surface: the gap is
 /// the max over the other facets (their planes extended under the finger); if every facet is
 /// on the rim, over all.
-/// touching = min_t gap_t <= touch_gap (this frame); in_contact() latches
+/// touching = min_t gap_t <= touch_gap (this frame); touched() latches
 /// after `touch_frames` consecutive touching frames and holds until Reset (one grasp): it marks
 /// the paper's t0, the moment the hand starts acting on the object.
 ///
@@ -50,7 +50,7 @@ struct FingertipContactConfig {
   /// last approach frames pulse as deformation (docs/decisions.md).
   float touch_gap = 0.003f;
   float fallback_radius = 0.012f;  ///< m: tip radius when the model has no tip sphere
-  int touch_frames = 2;  ///< consecutive touching frames that latch in_contact(), 1..100
+  int touch_frames = 2;  ///< consecutive touching frames that latch touched(), 1..100
   /// m: FingertipIndentation::indenting() when a fingertip reaches this far past the object's
   /// remembered surface (fingertip_indentation.h); 0 = off. In the contact section because it
   /// is measured at the contacts; checked here with the rest of the section.
@@ -81,7 +81,7 @@ class FingertipContact {
 
   [[nodiscard]] bool touching() const { return touching_; }
   /// Latched contact (see the file comment).
-  [[nodiscard]] bool in_contact() const { return in_contact_; }
+  [[nodiscard]] bool touched() const { return touched_; }
   /// Smallest gap (m; +inf without a hull or fingertips), and the fingertip that has it (-1).
   [[nodiscard]] float min_gap() const { return min_gap_; }
   [[nodiscard]] int nearest_tip() const { return nearest_; }
@@ -111,7 +111,7 @@ class FingertipContact {
   int nearest_ = -1;
   bool measured_ = false;
   bool touching_ = false;
-  bool in_contact_ = false;
+  bool touched_ = false;
   int run_ = 0;
 };
 

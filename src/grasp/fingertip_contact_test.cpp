@@ -137,7 +137,7 @@ TEST_CASE("touching follows touch_gap; no hull or no sphere") {
   CHECK(c.config().touch_gap == 0.004f);
 }
 
-TEST_CASE("in_contact latches after touch_frames consecutive touching frames, until Reset") {
+TEST_CASE("touched() latches after touch_frames consecutive touching frames, until Reset") {
   const Eigen::Vector3f h(0.05f, 0.05f, 0.05f);
   Box box(h);
   FingertipContact c;
@@ -152,10 +152,10 @@ TEST_CASE("in_contact latches after touch_frames consecutive touching frames, un
   for (int i = 0; i < 7; ++i) {
     c.Update(seq[i] ? near : far, box.hull);
     CHECK(c.touching() == seq[i]);
-    CHECK(c.in_contact() == want[i]);
+    CHECK(c.touched() == want[i]);
   }
   c.Reset();
-  CHECK_FALSE(c.in_contact());
+  CHECK_FALSE(c.touched());
 }
 
 // The surface of an axis-aligned cube of half extent h at the origin on a 2 mm grid, without

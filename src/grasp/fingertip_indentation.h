@@ -6,7 +6,7 @@
 /// surface WAS says that surface has given way by about d — also where the dent is hidden under
 /// the finger and no point of it is seen. "Where it was" is remembered per tip before contact
 /// (the object is motionless until the hand acts on it, the paper's t0): while the contact
-/// latch (FingertipContact::in_contact) is not set, every frame in which a tip is within kSurfaceRange of O(t), the object points
+/// latch (FingertipContact::touched) is not set, every frame in which a tip is within kSurfaceRange of O(t), the object points
 /// within kRememberRadius of its centre go into the tip's SurfaceMemory (surface_memory.h:
 /// 3 mm cells, each the mean of its points over the frames, which averages the depth noise
 /// down). From the latch on the memories are frozen, and a tip's depth is r_t − the distance

@@ -38,13 +38,13 @@ struct Tracked {
     indent.NoObject();
   }
   void Update(const HandPose& pose, const ObjectHull& hull, std::span<const Point> pts, const Eigen::Vector3f& eye) {
-    const bool latched = contact.in_contact();
+    const bool latched = contact.touched();
     contact.Update(pose, hull);
     indent.Update(pose, contact, latched, pts, eye);
   }
   void Update(const HandPose& pose, const ObjectHull& hull, const Eigen::Vector3f& eye) { Update(pose, hull, {}, eye); }
   bool touching() const { return contact.touching(); }
-  bool in_contact() const { return contact.in_contact(); }
+  bool touched() const { return contact.touched(); }
   float gap(std::size_t t) const { return contact.gap(t); }
   float depth(std::size_t t) const { return indent.depth(t); }
   float indentation() const { return indent.indentation(); }
@@ -104,7 +104,7 @@ TEST_CASE("indentation: a tip past the surface remembered before contact reads t
   // Approach: 25, 20, 15, 10 mm off (remembered, not touching), then touching.
   for (float g : {0.025f, 0.02f, 0.015f, 0.01f}) {
     face.Update(c, at(g), eye);
-    CHECK_FALSE(c.in_contact());
+    CHECK_FALSE(c.touched());
     CHECK(c.indentation() == 0.0f);
   }
   CHECK(c.memory(0).cells() > 100);
@@ -112,10 +112,10 @@ TEST_CASE("indentation: a tip past the surface remembered before contact reads t
   // approaching another part), no indentation.
   face.Update(c, at(-0.001f), eye);
   CHECK(c.touching());
-  CHECK_FALSE(c.in_contact());
+  CHECK_FALSE(c.touched());
   CHECK(c.indentation() == 0.0f);
   face.Update(c, at(0.0f), eye);
-  CHECK(c.in_contact());
+  CHECK(c.touched());
   // From the latch the depth past the remembered mean surface: the checkerboard averages out
   // (the facet would read 1 mm more), with no temporal filter.
   for (float d : {0.001f, 0.0025f, 0.004f, 0.006f}) {
@@ -154,7 +154,7 @@ TEST_CASE("indentation: a tip past the surface remembered before contact reads t
   cfg.indent_depth = 0.0f;
   REQUIRE(c.Configure(cfg).ok());
   for (float g : {0.02f, 0.01f, 0.0f, 0.0f}) face.Update(c, at(g), eye);
-  REQUIRE(c.in_contact());
+  REQUIRE(c.touched());
   face.Update(c, at(-0.01f), eye);
   CHECK(c.indentation() == doctest::Approx(0.01).epsilon(0.05));
   CHECK_FALSE(c.indenting());
@@ -183,7 +183,7 @@ TEST_CASE("indentation: where nothing was seen (the back face) or without points
                 r);
   };
   for (float g : {0.02f, 0.01f, 0.0f, 0.0f}) face.Update(c, pose(g, g), eye);
-  REQUIRE(c.in_contact());
+  REQUIRE(c.touched());
   face.Update(c, pose(0.0f, -0.008f), eye);  // the thumb 8 mm into the hull
   CHECK(c.gap(1) < -0.007f);
   CHECK(c.depth(1) == 0.0f);
@@ -196,7 +196,7 @@ TEST_CASE("indentation: where nothing was seen (the back face) or without points
   Tracked bare;
   REQUIRE(bare.Configure(FingertipContactConfig{}).ok());
   for (float g : {0.02f, 0.01f, 0.0f, 0.0f, -0.005f}) bare.Update(pose(g, g), face.hull[0], eye);
-  CHECK(bare.in_contact());
+  CHECK(bare.touched());
   CHECK(bare.memory(0).cells() == 0);
   CHECK(bare.indentation() == 0.0f);
 }
@@ -255,7 +255,7 @@ TEST_CASE("indentation against a brute-force reference on random tips at a box's
       ++cell->second.second;
     }
   }
-  REQUIRE(c.in_contact());
+  REQUIRE(c.touched());
   REQUIRE(c.memory(0).dropped() == 0);
   std::uniform_real_distribution<float> u(-0.012f, 0.004f);
   int pressing = 0;

@@ -7,7 +7,9 @@
 /// [0, 1], "measured" = object_found with finite I, O and O > 0):
 ///  - kDeformed: on the frame where `fsm` becomes kDeformed (previous frame's state was not),
 ///    carrying that frame's deformation_level and intersection level. No contact needed.
-///  - Contact: a measured frame with ratio > contact_on puts the grasp in contact. In contact,
+///  - Contact (the paper's: the object inside the hand's hull, I/O; not the fingertip touch
+///    latch, FingertipContact::touched): a measured frame with ratio > contact_on puts the grasp
+///    in contact. In contact,
 ///    lost_frames consecutive measured frames with ratio < contact_off (hysteresis) fire
 ///    kContactLost on the last of them and leave contact. With lost_frames = 1 the event comes
 ///    on the first frame where I drops to 0. A later ratio > contact_on re-enters contact (no

@@ -259,7 +259,7 @@ Status RunLoop::HandleFrame(const SensorFrame& f, std::int64_t now_us) {
     ++counters_.overload_frames;
     window_overload_ = true;
   }
-  state_ = out_.in_contact ? can::ModuleState::kSupervising : can::ModuleState::kIdle;
+  state_ = out_.touched ? can::ModuleState::kSupervising : can::ModuleState::kIdle;
 
   const BusOutputResult sent =
       bus_output_.Encode(out_.measurements, out_.events, [&](const can::CanFrame& cf, BusFrameKind kind) {
