@@ -25,7 +25,15 @@ function(gw_add_library name)
     set(kind OBJECT)
   endif()
   add_library(${name} ${kind} ${A_SOURCES})
-  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR}/src ${A_INCLUDES})
+  # A library of a layer of the core (src/<layer>/, protocol/) sees only its layer's view
+  # (gw_layer_view): an include of a layer it may not use does not compile. Others see src/.
+  gw_layer_of_dir(${CMAKE_CURRENT_SOURCE_DIR} layer)
+  if(layer)
+    gw_layer_view(${layer} view)
+    target_include_directories(${name} PUBLIC ${view} ${A_INCLUDES})
+  else()
+    target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR}/src ${A_INCLUDES})
+  endif()
   if(A_SYSTEM_INCLUDES)
     target_include_directories(${name} SYSTEM PUBLIC ${A_SYSTEM_INCLUDES})
   endif()
@@ -104,6 +112,46 @@ set(gw_core_layers core geometry kinematics perception grasp app protocol runtim
 set(GW_OUTER_sim core geometry kinematics sim)
 set(GW_OUTER_drivers ${gw_core_layers} can clock common config openni2 recording systemd usb)
 set(GW_OUTER_host ${GW_OUTER_drivers} sim host)
+
+# gw_layer_of_dir(DIR OUT): the core layer a source folder belongs to (src/<layer> with a
+# GW_LAYER_<layer> list, or protocol), else "".
+function(gw_layer_of_dir dir out)
+  set(layer "")
+  if(dir MATCHES "^${PROJECT_SOURCE_DIR}/src/([a-z_0-9]+)$")
+    if(DEFINED GW_LAYER_${CMAKE_MATCH_1})
+      set(layer ${CMAKE_MATCH_1})
+    endif()
+  elseif(dir STREQUAL "${PROJECT_SOURCE_DIR}/protocol")
+    set(layer protocol)
+  endif()
+  set(${out} ${layer} PARENT_SCOPE)
+endfunction()
+
+# gw_layer_view(LAYER OUT): an include root holding only what LAYER may include: the folder
+# build/layers/<LAYER>/ with one symbolic link per name of GW_LAYER_<LAYER> (core ->
+# src/core, protocol -> protocol/, ...). The layer's libraries export it instead of src/, so
+# `#include "app/pipeline.h"` in grasp/ finds no file (the configure-time check below names
+# the rule as well).
+function(gw_layer_view layer out)
+  set(view ${CMAKE_BINARY_DIR}/layers/${layer})
+  get_property(made GLOBAL PROPERTY GW_LAYER_VIEWS)
+  if(NOT layer IN_LIST made)  # made anew once per configure: the list may have changed
+    set_property(GLOBAL APPEND PROPERTY GW_LAYER_VIEWS ${layer})
+    file(MAKE_DIRECTORY ${view})
+    file(GLOB old_links LIST_DIRECTORIES true ${view}/*)
+    foreach(link IN LISTS old_links)
+      file(REMOVE ${link})  # a symbolic link: removed, its target untouched
+    endforeach()
+    foreach(name IN LISTS GW_LAYER_${layer})
+      if(name STREQUAL "protocol")
+        file(CREATE_LINK ${PROJECT_SOURCE_DIR}/protocol ${view}/${name} SYMBOLIC)
+      else()
+        file(CREATE_LINK ${PROJECT_SOURCE_DIR}/src/${name} ${view}/${name} SYMBOLIC)
+      endif()
+    endforeach()
+  endif()
+  set(${out} ${view} PARENT_SCOPE)
+endfunction()
 
 # Configure-time purity check (non-negotiable 2 and 1): the core (src/ but src/cli/) and
 # protocol/ include no OS/vendor headers, and use no new/malloc/std::vector/throw; each folder

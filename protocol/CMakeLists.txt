@@ -26,7 +26,6 @@ set(GW_PROTOCOL_TESTS crc8_test.cpp e2e_test.cpp can_id_plan_test.cpp allegro_fr
     joint_frames_test.cpp arm_pose_frames_test.cpp event_frame_test.cpp status_frame_test.cpp
     measurement_frame_test.cpp frame_receiver_test.cpp tx_queue_test.cpp)
 gw_add_module(protocol SOURCES ${GW_PROTOCOL_SOURCES} TESTS ${GW_PROTOCOL_TESTS} DEPS gw_core)
-target_include_directories(gw_protocol PUBLIC ${PROJECT_SOURCE_DIR})  # "protocol/...h"
 target_compile_definitions(gw_protocol PUBLIC EIGEN_RUNTIME_NO_MALLOC)
 
 # Independent cross-check against the DBC: protocol_golden prints frames the codecs encoded (as
@@ -45,7 +44,7 @@ endif()
 # The service channel's transport and messages: ISO-TP (no dependency on nanopb) and the nanopb
 # tables of service.proto, generated at build time into the build folder (never committed). The
 # codec, handler and endpoint that give them meaning are src/service/.
-gw_add_library(gw_protocol_isotp CORE SOURCES isotp.cpp INCLUDES ${PROJECT_SOURCE_DIR} PUBLIC_DEPS gw_core)
+gw_add_library(gw_protocol_isotp CORE SOURCES isotp.cpp PUBLIC_DEPS gw_core)
 gw_add_test(protocol_isotp_test SOURCES isotp_test.cpp DEPS gw_protocol_isotp)
 find_package(nanopb CONFIG REQUIRED)
 find_program(GW_NANOPB_GENERATOR nanopb_generator.py PATHS /usr/bin REQUIRED)
