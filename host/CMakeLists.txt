@@ -3,12 +3,13 @@
 # replayed frame by frame (session_replay), the run loop's frame sources over a session or the
 # simulator (frame_sources), simulated sessions written to disk (simulate_session), and
 # `graspwatch run` wired (run_job: run_source, paced_bus, output_sink, sensor_recovery,
-# run_summary). It reads files, talks to the OS through drivers/ and allocates at start-up, so
+# run_summary), and the bus tools graspwatch monitor and handsim (monitor_job, handsim_job).
+# It reads files, talks to the OS through drivers/ and allocates at start-up, so
 # it is not core code; the graspwatch executable and the integration tests link it, nothing in
 # src/ does.
 gw_add_library(gw_host SOURCES pipeline_host.cpp sim_source.cpp simulate_session.cpp session_replay.cpp
                frame_sources.cpp paced_bus.cpp output_sink.cpp sensor_recovery.cpp run_source.cpp
-               run_summary.cpp run_job.cpp
+               run_summary.cpp run_job.cpp monitor_job.cpp handsim_job.cpp
                INCLUDES ${PROJECT_SOURCE_DIR}
                PUBLIC_DEPS gw_app gw_runtime gw_sim gw_recording gw_config_yaml gw_protocol gw_openni2
                            gw_can_drivers
