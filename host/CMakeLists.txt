@@ -3,13 +3,17 @@
 # replayed frame by frame (session_replay), the run loop's frame sources over a session or the
 # simulator (frame_sources), simulated sessions written to disk (simulate_session), and
 # `graspwatch run` wired (run_job: run_source, paced_bus, output_sink, sensor_recovery,
-# run_summary), and the bus tools graspwatch monitor and handsim (monitor_job, handsim_job).
+# run_summary), and every other command's job (replay_job with replay_csv, evaluate_job with
+# evaluation_report, report_job, bench_job, demo_job, service_job with service_client,
+# monitor_job, handsim_job, record_job, sensors_job, convert_job).
 # It reads files, talks to the OS through drivers/ and allocates at start-up, so
 # it is not core code; the graspwatch executable and the integration tests link it, nothing in
 # src/ does.
 gw_add_library(gw_host SOURCES pipeline_host.cpp sim_source.cpp simulate_session.cpp session_replay.cpp
                frame_sources.cpp paced_bus.cpp output_sink.cpp sensor_recovery.cpp run_source.cpp
-               run_summary.cpp run_job.cpp monitor_job.cpp handsim_job.cpp
+               run_summary.cpp run_job.cpp monitor_job.cpp handsim_job.cpp replay_csv.cpp evaluation_report.cpp
+               service_client.cpp replay_job.cpp bench_job.cpp demo_job.cpp report_job.cpp evaluate_job.cpp
+               service_job.cpp record_job.cpp sensors_job.cpp convert_job.cpp
                INCLUDES ${PROJECT_SOURCE_DIR}
                PUBLIC_DEPS gw_app gw_runtime gw_sim gw_recording gw_config_yaml gw_protocol gw_openni2
                            gw_can_drivers
@@ -18,3 +22,6 @@ gw_add_library(gw_host SOURCES pipeline_host.cpp sim_source.cpp simulate_session
 # keep the compiler cache from sharing objects between clones).
 set_property(SOURCE pipeline_host.cpp APPEND PROPERTY COMPILE_DEFINITIONS
              GW_DEFAULT_SHARE_DIR="${PROJECT_SOURCE_DIR}/board")
+
+# graspwatch service's client against the module's service channel, in process.
+gw_add_test(service_client_test SOURCES service_client_test.cpp DEPS gw_host gw_service gw_config_store)

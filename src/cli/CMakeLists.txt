@@ -1,10 +1,10 @@
 # The composition root: the graspwatch executable (exceptions allowed here: CLI11 uses them).
 add_executable(graspwatch
   main.cpp config_command.cpp bench_command.cpp demo_command.cpp
-  replay_csv.cpp evaluation_report.cpp sim_command.cpp replay_command.cpp
+  sim_command.cpp replay_command.cpp
   evaluate_command.cpp report_command.cpp convert_command.cpp monitor_command.cpp
   run_command.cpp handsim_command.cpp sensors_command.cpp record_command.cpp
-  service_client.cpp service_command.cpp)
+  service_command.cpp)
 target_compile_options(graspwatch PRIVATE ${GW_WARNINGS})
 target_compile_definitions(graspwatch PRIVATE GW_VERSION="${PROJECT_VERSION}")
 target_link_libraries(graspwatch PRIVATE
@@ -23,9 +23,6 @@ if(GW_BUILD_TESTS)
 endif()
 
 if(GW_BUILD_TESTS)
-  # graspwatch service's client against the module's service channel, in process.
-  gw_add_test(service_client_test SOURCES service_client_test.cpp service_client.cpp
-              DEPS gw_app gw_service gw_config_store gw_protocol gw_can_drivers)
   # graspwatch run / replay --joints can through the CLI, the bus output decoded by canmatrix.
   add_test(NAME run_cli_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/run_cli_test.sh
            $<TARGET_FILE:graspwatch> ${CMAKE_BINARY_DIR}/run_cli_test)

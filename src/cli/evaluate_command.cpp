@@ -1,82 +1,14 @@
-// graspwatch evaluate: replays sessions and scores them as the paper's Table 1.
-#include <cstdio>
-#include <string>
-#include <vector>
+// graspwatch evaluate (host/evaluate_job.h): the command line parsed into its options, nothing else.
+#include <memory>
 
 #include "cli/commands.h"
-#include "cli/evaluation_report.h"
-#include "host/session_replay.h"
+#include "host/evaluate_job.h"
 
 namespace gw::cli {
-namespace {
-
-struct EvaluateOptions {
-  std::vector<std::string> sessions;
-  std::string config;
-  std::string rule = "truth";
-  bool json = false;
-  std::string json_file;
-};
-
-int Run(const EvaluateOptions& o) {
-  // One replay per session, scored under one rule or both (--rule both: the truth table, then
-  // the paper's).
-  EvaluationReport report, paper;
-  report.rule = o.rule == "paper" ? ScoreRule::kPaper : ScoreRule::kTruth;
-  paper.rule = ScoreRule::kPaper;
-  const bool both = o.rule == "both";
-  int failures = 0;
-  for (std::size_t k = 0; k < o.sessions.size(); ++k) {
-    const std::string& path = o.sessions[k];
-    std::fprintf(stderr, "evaluate: [%zu/%zu] %s\n", k + 1, o.sessions.size(), path.c_str());
-    Result<std::unique_ptr<host::SessionReplay>> replay = host::SessionReplay::Open(path, o.config);
-    Status s = replay.status();
-    if (s.ok()) {
-      for (const std::string& w : (*replay)->info().warnings)
-        std::fprintf(stderr, "graspwatch evaluate: %s: warning: %s\n", path.c_str(), w.c_str());
-      s = (*replay)->Run([](const host::ReplayFrame&) {});
-    }
-    Result<SessionScore> score = s.ok() ? ScoreSession((*replay)->scored(), report.rule, (*replay)->motion_onset())
-                                        : Result<SessionScore>(s);
-    if (!score.ok()) {
-      std::fprintf(stderr, "graspwatch evaluate: %s: %s\n", path.c_str(), score.status().message());
-      ++failures;
-      continue;
-    }
-    if ((*replay)->scored().empty() || (*score).scored == 0)
-      std::fprintf(stderr, "graspwatch evaluate: warning: %s has no truth.csv rows: not scored\n", path.c_str());
-    AddSession(report, SessionResult{path, (*replay)->label(), (*replay)->info().scenario, *score, (*replay)->mean_ms()});
-    if (both) {
-      Result<SessionScore> p = ScoreSession((*replay)->scored(), ScoreRule::kPaper, (*replay)->motion_onset());
-      if (p.ok()) AddSession(paper, SessionResult{path, (*replay)->label(), (*replay)->info().scenario, *p, (*replay)->mean_ms()});
-      else std::fprintf(stderr, "graspwatch evaluate: %s: rule paper: %s\n", path.c_str(), p.status().message());
-    }
-  }
-  const std::string json = FormatJson(report);
-  if (o.json) {
-    std::fputs(json.c_str(), stdout);
-  } else {
-    std::fputs(FormatTable(report).c_str(), stdout);
-    if (both) {
-      const std::string t = FormatTable(paper);
-      std::fputs(("\n" + t.substr(t.find("\n\n") + 2)).c_str(), stdout);  // the pooled part
-    }
-  }
-  if (!o.json_file.empty()) {
-    std::FILE* f = std::fopen(o.json_file.c_str(), "w");
-    if (f == nullptr || std::fputs(json.c_str(), f) < 0 || std::fclose(f) != 0) {
-      std::fprintf(stderr, "graspwatch evaluate: cannot write %s\n", o.json_file.c_str());
-      return 2;
-    }
-  }
-  return failures ? 1 : 0;
-}
-
-}  // namespace
 
 void AddEvaluateCommand(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand("evaluate", "Replay sessions and score them (paper Eq. 16-18, Table 1)");
-  auto o = std::make_shared<EvaluateOptions>();
+  auto o = std::make_shared<host::EvaluateJobOptions>();
   cmd->add_option("sessions", o->sessions, "TUM-style folders or .gwrec files")->required();
   cmd->add_option("--config,-c", o->config, "YAML configuration (default: built-in)");
   cmd->add_option("--rule", o->rule,
@@ -84,7 +16,7 @@ void AddEvaluateCommand(CLI::App& app, int& exit_code) {
       ->capture_default_str()->check(CLI::IsMember({"truth", "paper", "both"}));
   cmd->add_flag("--json", o->json, "one JSON object instead of the table");
   cmd->add_option("--json-file", o->json_file, "also write the JSON object to this file");
-  cmd->callback([o, &exit_code] { exit_code = Run(*o); });
+  cmd->callback([o, &exit_code] { exit_code = host::EvaluateJob(*o); });
 }
 
 }  // namespace gw::cli

@@ -19,9 +19,9 @@
 
 #include "host/session_replay.h"
 
-namespace gw::cli {
+namespace gw::host {
 
 std::string ReplayCsvHeader();
 std::string ReplayCsvRow(const host::ReplayFrame& f);
 
-}  // namespace gw::cli
+}  // namespace gw::host

@@ -1,6 +1,6 @@
-#include "cli/service_client.h"
+#include "host/service_client.h"
 
-namespace gw::cli {
+namespace gw::host {
 
 namespace isotp = can::isotp;
 
@@ -122,4 +122,4 @@ Status ServiceClient::Call(service::ServiceRequest& request, service::ServiceRes
   }
 }
 
-}  // namespace gw::cli
+}  // namespace gw::host

@@ -1,9 +1,9 @@
-#include "cli/evaluation_report.h"
+#include "host/evaluation_report.h"
 
 #include <cmath>
 #include <cstdio>
 
-namespace gw::cli {
+namespace gw::host {
 namespace {
 
 std::string Num(double v, const char* fmt = "%.3f") {
@@ -168,4 +168,4 @@ std::string FormatJson(const EvaluationReport& r) {
   return j + "]}\n";
 }
 
-}  // namespace gw::cli
+}  // namespace gw::host

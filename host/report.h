@@ -7,7 +7,7 @@
 
 #include "host/session_replay.h"
 
-namespace gw::cli {
+namespace gw::host {
 
 /// Replays `replay` writing the replay CSV (cli/replay_csv.h) to `csv_path`; `also` (may be
 /// empty) sees every frame too. Errors: the replay's, or kUnavailable on a write error.
@@ -18,4 +18,4 @@ Status ReplayToCsv(host::SessionReplay& replay, const std::string& csv_path,
 /// gnuplot is missing or fails, or wrote no PNG.
 Status WriteReportFigure(const std::string& csv_path, const std::string& png_path, const std::string& title);
 
-}  // namespace gw::cli
+}  // namespace gw::host

@@ -1,8 +1,8 @@
-#include "cli/replay_csv.h"
+#include "host/replay_csv.h"
 
 #include <cstdio>
 
-namespace gw::cli {
+namespace gw::host {
 
 std::string ReplayCsvHeader() {
   return "frame,timestamp,H,O,I,O_minus_I,curvature_mean,deformation_level,deformation_threshold,"
@@ -45,4 +45,4 @@ std::string ReplayCsvRow(const host::ReplayFrame& f) {
   return line;
 }
 
-}  // namespace gw::cli
+}  // namespace gw::host

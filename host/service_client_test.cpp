@@ -12,11 +12,11 @@
 
 #include "service/service_channel.h"
 #include "testing/make_service_channel.h"
-#include "cli/service_client.h"
+#include "host/service_client.h"
 #include "core/alloc_counter.h"
 #include "service/service_handler.h"
 
-namespace gw::cli {
+namespace gw::host {
 namespace {
 
 class ModuleBus final : public can::CanBus {
@@ -256,4 +256,4 @@ TEST_CASE("service client: a call allocates nothing") {
   CHECK(scope.allocations() == 0);
 }
 
-}  // namespace gw::cli
+}  // namespace gw::host

@@ -28,7 +28,7 @@
 #include "protocol/isotp.h"
 #include "service/service_codec.h"
 
-namespace gw::cli {
+namespace gw::host {
 
 struct ServiceClientOptions {
   std::uint32_t request_id = 0x7A0;   ///< the module's CanIdPlan::service_request
@@ -82,4 +82,4 @@ class ServiceClient {
   ServiceClientCounters counters_;
 };
 
-}  // namespace gw::cli
+}  // namespace gw::host

@@ -9,7 +9,7 @@
 
 #include "app/session_score.h"
 
-namespace gw::cli {
+namespace gw::host {
 
 struct SessionResult {
   std::string path;
@@ -52,4 +52,4 @@ std::string FormatTable(const EvaluationReport& report);
 ///  "sessions": [{"path": ..., "object": ..., ...}]}; undefined metrics are null.
 std::string FormatJson(const EvaluationReport& report);
 
-}  // namespace gw::cli
+}  // namespace gw::host
