@@ -14,6 +14,7 @@
 #include "can/candump_log_bus.h"
 #include "can/error_frame.h"
 #include "can/socketcan_bus.h"
+#include "host/run_summary.h"
 #include "protocol/frame_receiver.h"
 
 namespace gw::host {
@@ -204,13 +205,8 @@ class Monitor {
       }
       case can::FrameKind::kStatus: {
         const can::StatusMessage& m = r.status;
-        std::string err;
-        if (m.errors & can::kErrorSensorStalled) err += ",sensor-stalled";
-        if (m.errors & can::kErrorJointsStale) err += ",joints-stale";
-        if (m.errors & can::kErrorCan) err += ",can";
-        if (m.errors & can::kErrorOverload) err += ",overload";
         return Printf(" state=%s fps=%.2f errors=%s uptime=%us", can::ModuleStateName(m.state), static_cast<double>(m.fps),
-                      err.empty() ? "none" : err.c_str() + 1, m.uptime_s) +
+                      StatusErrorNames(m.errors).c_str(), m.uptime_s) +
                ctr(m.e2e);
       }
       case can::FrameKind::kMeasurement: {

@@ -3,14 +3,20 @@
 #include <sys/resource.h>
 
 #include <cstdio>
+#include <utility>
+
+#include "protocol/status_frame.h"
 
 namespace gw::host {
 
 std::string StatusErrorNames(std::uint8_t bits) {
   std::string s;
-  const char* names[] = {"sensor-stalled", "joints-stale", "can", "overload"};
-  for (int i = 0; i < 4; ++i)
-    if (bits & (1u << i)) s += (s.empty() ? "" : ",") + std::string(names[i]);
+  const std::pair<std::uint8_t, const char*> names[] = {{can::kErrorSensorStalled, "sensor-stalled"},
+                                                        {can::kErrorJointsStale, "joints-stale"},
+                                                        {can::kErrorCan, "can"},
+                                                        {can::kErrorOverload, "overload"}};
+  for (const auto& [bit, name] : names)
+    if (bits & bit) s += (s.empty() ? "" : ",") + std::string(name);
   return s.empty() ? "none" : s;
 }
 

@@ -113,20 +113,11 @@ Status PersistChangedFields(const PipelineConfig& candidate, const RunSettings& 
   }
   PipelineConfig merged = s->store.deployment.pipeline;
   RunSettings merged_settings = s->store.deployment.run;
-  // FieldAddress hands out mutable addresses: copies of the inputs, read and written through it.
-  PipelineConfig before = *s->live;
-  RunSettings before_settings = *s->live_settings;
-  PipelineConfig cand = candidate;
-  RunSettings cand_settings = candidate_settings;
   for (const service::ConfigFieldInfo& f : service::ConfigFields()) {
-    const service::FieldValue a = service::ReadField(f, before, before_settings);
-    const service::FieldValue b = service::ReadField(f, cand, cand_settings);
+    const service::FieldValue a = service::ReadField(f, *s->live, *s->live_settings);
+    const service::FieldValue b = service::ReadField(f, candidate, candidate_settings);
     if (a.real == b.real && a.integer == b.integer && a.flag == b.flag) continue;
-    std::size_t bytes = 4;
-    if (f.kind == service::FieldKind::kBool) bytes = sizeof(bool);
-    if (f.kind == service::FieldKind::kU16) bytes = 2;
-    if (f.kind == service::FieldKind::kSize) bytes = sizeof(std::size_t);
-    std::memcpy(service::FieldAddress(f, merged, merged_settings), service::FieldAddress(f, cand, cand_settings), bytes);
+    service::CopyField(f, candidate, candidate_settings, merged, merged_settings);
   }
   Status valid = ValidatePipelineConfig(merged);
   if (valid.ok()) valid = ValidateRunSettings(merged_settings);

@@ -17,9 +17,12 @@ Status ValidateFingertipContactConfig(const FingertipContactConfig& c) {
   if (c.touch_frames < 1 || c.touch_frames > 100) {
     return InvalidArgument("contact.touch_frames must be in [1, 100], got %d", c.touch_frames);
   }
-  if (!(c.indent_depth >= 0.0f && c.indent_depth <= 0.05f)) {
-    return InvalidArgument("contact.indent_depth must be in [0, 0.05] m, got %g",
-                           static_cast<double>(c.indent_depth));
+  return ValidateIndentDepth(c.indent_depth);
+}
+
+Status ValidateIndentDepth(float indent_depth) {
+  if (!(indent_depth >= 0.0f && indent_depth <= 0.05f)) {
+    return InvalidArgument("contact.indent_depth must be in [0, 0.05] m, got %g", static_cast<double>(indent_depth));
   }
   return Status::Ok();
 }

@@ -62,8 +62,10 @@ struct FingertipContactConfig {
 /// apart, just outside r + margin).
 inline constexpr float kHoleTolerance = 0.003f;
 /// kInvalidArgument naming the bad field (touch_gap in [-0.05, 0.05] m, fallback_radius in
-/// [0, 0.1] m, touch_frames in [1, 100], indent_depth in [0, 0.05] m).
+/// [0, 0.1] m, touch_frames in [1, 100], indent_depth: ValidateIndentDepth).
 [[nodiscard]] Status ValidateFingertipContactConfig(const FingertipContactConfig& config);
+/// kInvalidArgument "contact.indent_depth ..." unless in [0, 0.05] m (also FingertipIndentation's).
+[[nodiscard]] Status ValidateIndentDepth(float indent_depth);
 
 class FingertipContact {
  public:

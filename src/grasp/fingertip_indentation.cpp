@@ -5,9 +5,7 @@
 namespace gw {
 
 Status FingertipIndentation::Configure(float indent_depth) {
-  if (!(indent_depth >= 0.0f && indent_depth <= 0.05f)) {
-    return InvalidArgument("contact.indent_depth must be in [0, 0.05] m, got %g", static_cast<double>(indent_depth));
-  }
+  GW_RETURN_IF_ERROR(ValidateIndentDepth(indent_depth));
   indent_depth_ = indent_depth;
   Reset();
   return Status::Ok();

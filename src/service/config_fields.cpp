@@ -239,4 +239,19 @@ FieldValue ReadField(const ConfigFieldInfo& f, const PipelineConfig& config, con
   return v;
 }
 
+void CopyField(const ConfigFieldInfo& f, const PipelineConfig& from, const RunSettings& from_settings,
+               PipelineConfig& to, RunSettings& to_settings) {
+  // FieldAddress only forms a pointer; reading through it modifies neither.
+  const void* src = FieldAddress(f, const_cast<PipelineConfig&>(from), const_cast<RunSettings&>(from_settings));
+  void* dst = FieldAddress(f, to, to_settings);
+  switch (f.kind) {
+    case FieldKind::kFloat: *static_cast<float*>(dst) = *static_cast<const float*>(src); break;
+    case FieldKind::kBool: *static_cast<bool*>(dst) = *static_cast<const bool*>(src); break;
+    case FieldKind::kInt: *static_cast<int*>(dst) = *static_cast<const int*>(src); break;
+    case FieldKind::kU16: *static_cast<std::uint16_t*>(dst) = *static_cast<const std::uint16_t*>(src); break;
+    case FieldKind::kU32: *static_cast<std::uint32_t*>(dst) = *static_cast<const std::uint32_t*>(src); break;
+    case FieldKind::kSize: *static_cast<std::size_t*>(dst) = *static_cast<const std::size_t*>(src); break;
+  }
+}
+
 }  // namespace gw::service

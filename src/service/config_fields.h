@@ -38,5 +38,9 @@ const ConfigFieldInfo* FindConfigField(std::uint32_t id);
 void* FieldAddress(const ConfigFieldInfo& info, PipelineConfig& config, RunSettings& settings);
 /// The value of one field (kind kReal / kInteger / kFlag by the field's type).
 FieldValue ReadField(const ConfigFieldInfo& info, const PipelineConfig& config, const RunSettings& settings);
+/// Copies one field's value from `from` / `from_settings` into `to` / `to_settings` (its own
+/// type, unchecked: both sides hold valid values of it). O(1).
+void CopyField(const ConfigFieldInfo& info, const PipelineConfig& from, const RunSettings& from_settings,
+               PipelineConfig& to, RunSettings& to_settings);
 
 }  // namespace gw::service
