@@ -78,9 +78,15 @@ contact:
   touch_gap: 0.003  # m, fingertip sphere to object hull gap that counts as touching
   fallback_radius: 0.012  # m, fingertip radius if the URDF has no tip sphere
   touch_frames: 2  # consecutive touching frames that latch contact
-  indent_depth: 0.002  # m, a fingertip this far past the object's surface remembered before contact is a deformation pulse (0 = off)
+  indent_depth: 0.003  # m, a fingertip this far past the object's surface remembered before contact is a deformation pulse (0 = off)
 plate:
   bend: 0.003  # m, a plate-like object bent this far at its ends since contact is a deformation pulse; replaces the shape channel for plates (0 = off)
+deformation:
+  threshold_mm: 3  # mm, the seen surface (rigid motion out) or a fingertip moved this far past where the surface was before contact is a deformation pulse
+  signature_pulses: false  # the appearance channels (histogram signature, shape, plate bend) pulse the FSM too (false: reported only)
+displacement:
+  cell: 0.005  # m, cell edge of the displacement channel's surface (0.002..0.02)
+  hand_margin: 0.01  # m beyond the hand's links where the surface is not compared (hidden or cut by a finger)
 evaluation:
   contact_on: 0.02  # I/O above this: in contact
   contact_off: 0.005  # I/O below this after contact: lost
@@ -92,5 +98,6 @@ capacity:
   max_crop_points: 120000  # points in the workspace sphere
   max_voxels: 60000  # voxels of the scene
   max_object_points: 10000  # points of the object
+  max_surface_cells: 4096  # cells of the displacement channel's surface
 sensor:
   stall_ms: 200  # ms without a depth frame: heartbeat sensor-stalled bit; an OpenNI2 sensor's streams stopped, USB device reset, streams reopened (20..10000)

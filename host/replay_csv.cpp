@@ -8,7 +8,7 @@ std::string ReplayCsvHeader() {
   return "frame,timestamp,H,O,I,O_minus_I,curvature_mean,deformation_level,deformation_threshold,"
          "deformation_pulse,fsm_state,fsm,event,object_points,truth_deformed,truth_contact,truth_in_hand,"
          "fingertip_gap,touching,touched,indentation,histogram_pulse,shape_level,shape_pulse,plate_bend,"
-         "raised_channels,pulse_gate\n";
+         "raised_channels,pulse_gate,displacement,displacement_floor,covisible_cells\n";
 }
 
 std::string ReplayCsvRow(const host::ReplayFrame& f) {
@@ -28,11 +28,11 @@ std::string ReplayCsvRow(const host::ReplayFrame& f) {
     std::snprintf(gap, sizeof gap, "%.2f", 1000.0 * static_cast<double>(o.fingertip_gap));
   }
   const bool histogram = o.detector.calibrated && o.detector.level > o.detector.threshold;
-  char raised[48];
+  char raised[64];
   FormatChannels(o.decision.raised, raised, sizeof raised);
   char line[704];
   std::snprintf(line, sizeof line,
-                "%zu,%.6f,%.6e,%.6e,%.6e,%.6e,%.6f,%.4f,%.4f,%d,%d,%s,%s,%u,%d,%d,%d,%s,%d,%d,%.2f,%d,%.2f,%d,%.2f,%s,%s\n",
+                "%zu,%.6f,%.6e,%.6e,%.6e,%.6e,%.6f,%.4f,%.4f,%d,%d,%s,%s,%u,%d,%d,%d,%s,%d,%d,%.2f,%d,%.2f,%d,%.2f,%s,%s,%.2f,%.2f,%u\n",
                 f.frame,
                 f.timestamp, m.hand_volume, m.object_volume, m.intersection_volume,
                 m.object_volume - m.intersection_volume, static_cast<double>(o.curvature_mean),
@@ -41,7 +41,9 @@ std::string ReplayCsvRow(const host::ReplayFrame& f) {
                 o.counts.object, td, tc, th, gap, o.touching ? 1 : 0, o.touched ? 1 : 0,
                 1000.0 * static_cast<double>(o.indentation), histogram ? 1 : 0,
                 static_cast<double>(o.detector.shape_level), o.detector.shape_pulse ? 1 : 0,
-                1000.0 * static_cast<double>(o.plate_bend), raised, DecisionGateName(o.decision.gate));
+                1000.0 * static_cast<double>(o.plate_bend), raised, DecisionGateName(o.decision.gate),
+                1000.0 * static_cast<double>(o.displacement), 1000.0 * static_cast<double>(o.displacement_floor),
+                o.covisible_cells);
   return line;
 }
 

@@ -37,7 +37,7 @@ TEST_CASE("values override, relative paths resolve against the config folder") {
   Result<DeploymentConfig> d = ParseConfig("contact: {indent_depth: 0.004}\n", "", Base());
   REQUIRE_MESSAGE(d.ok(), d.status().message());
   CHECK(d->pipeline.contact.indent_depth == doctest::Approx(0.004f));
-  CHECK(Base().pipeline.contact.indent_depth == doctest::Approx(0.002f));
+  CHECK(Base().pipeline.contact.indent_depth == doctest::Approx(0.003f));
   CHECK(DumpConfig(*d).find("indent_depth: 0.004") != std::string::npos);
   // The plate bend threshold (plate.bend, 0 = off).
   Result<DeploymentConfig> e = ParseConfig("plate: {bend: 0.005}\n", "", Base());

@@ -52,6 +52,7 @@ Status Pipeline::Init(const PipelineConfig& cfg, const HandModel& model, Arena& 
   GW_RETURN_IF_ERROR(hand_hull_.Init(arena));
   GW_RETURN_IF_ERROR(object_hull_.Init(arena, c.max_object_points));
   GW_RETURN_IF_ERROR(intersection_.Init(arena, c.max_object_points));
+  GW_RETURN_IF_ERROR(displacement_.Init(arena, cfg.displacement, c.max_surface_cells));
   GW_RETURN_IF_ERROR(detector_.Configure(cfg.detector, cfg.delta));
   GW_RETURN_IF_ERROR(fsm_.Configure(cfg.fsm));
   GW_RETURN_IF_ERROR(contact_.Configure(cfg.contact, cfg.hand_filter.margin));
@@ -68,6 +69,7 @@ Status Pipeline::Reset() {
   contact_.Reset();
   indentation_.Reset();
   plate_.Reset();
+  displacement_.Reset();
   GW_RETURN_IF_ERROR(evaluation_.Reset());
   return Status::Ok();
 }
@@ -95,6 +97,9 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
   out.indenting = false;
   out.plate_bend = 0.0f;
   out.bending = false;
+  out.displacement = 0.0f;
+  out.displaced = false;
+  out.covisible_cells = 0;
   curvature_points_ = {};
   std::fill(std::begin(out.stage_ns), std::end(out.stage_ns), 0);
   curvature_n_ = 0;
@@ -199,9 +204,12 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
     indentation_.Update(pose_, contact_, latched, object_.span(), Eigen::Vector3f::Zero());
     // A plate's bend since the latch (plate_bend.h), seen from the camera.
     plate_.Update(object_.span(), pose_.fingertips.span(), Eigen::Vector3f::Zero(), contact_.touched());
+    // The seen surface against where it was before the latch, the object's rigid motion out.
+    displacement_.Update(object_.span(), pose_, !latched, Eigen::Vector3f::Zero());
   } else {
     contact_.NoObject();
     indentation_.NoObject();
+    displacement_.NoObject();
   }
   out.fingertip_gap = contact_.min_gap();
   out.touching = have_object && contact_.touching();
@@ -211,6 +219,10 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
   const bool plate = cfg_.plate.threshold > 0.0f && plate_.plate();
   out.plate_bend = plate ? plate_.displacement() : 0.0f;
   out.bending = have_object && plate && plate_.displacement() >= cfg_.plate.threshold;
+  out.displacement = displacement_.displacement();
+  out.displacement_floor = displacement_.noise_floor();
+  out.displaced = have_object && displacement_.displaced();
+  out.covisible_cells = static_cast<std::uint32_t>(displacement_.covisible_cells());
   lap(Stage::kHulls);
 
   // Curvature (Eq. 9–11) on P^O, at every point or at a coarser subset of query points.
@@ -256,11 +268,13 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
     }
   }
   // The channels' pulses, gated by the grasp's contact (grasp/deformation_decision.h). The
-  // indentation channel sees a dent hidden under the finger, where the histogram cannot.
+  // displacement channel measures the seen surface, the indentation channel a dent hidden under
+  // a finger; the appearance channels count only with signature_pulses.
+  DecisionGates gates{cfg_.deformation_requires_contact, cfg_.deformation_ends_at_contact_loss};
+  gates.channels = cfg_.signature_pulses ? kAllChannels : kDisplacementChannels;
   out.decision = DecideDeformation(
-      ChannelPulses{out.detector.pulse, out.detector.shape_pulse, out.indenting, out.bending},
-      ContactState{contact_.touched(), evaluation_.contact_lost()},
-      DecisionGates{cfg_.deformation_requires_contact, cfg_.deformation_ends_at_contact_loss});
+      ChannelPulses{out.detector.pulse, out.detector.shape_pulse, out.indenting, out.bending, out.displaced},
+      ContactState{contact_.touched(), evaluation_.contact_lost()}, gates);
   m.fsm = fsm_.Update(out.decision.pulse);
   m.deformation_level = out.detector.level;
   evaluation_.Update(m, out.events);

@@ -29,6 +29,7 @@
 #include "grasp/fingertip_contact.h"
 #include "grasp/fingertip_indentation.h"
 #include "grasp/plate_bend.h"
+#include "grasp/surface_displacement.h"
 #include "grasp/object_hull.h"
 
 namespace gw {
@@ -70,6 +71,10 @@ struct FrameOutput {
   bool indenting = false;   ///< indentation > contact.indent_depth: a deformation pulse
   float plate_bend = 0.0f;  ///< m, PlateBend::displacement() of a plate-like object (0: none)
   bool bending = false;     ///< plate_bend >= plate.bend: a deformation pulse
+  float displacement = 0.0f;       ///< m, SurfaceDisplacement::displacement() (the seen surface since t0)
+  float displacement_floor = 0.0f; ///< m, its noise floor calibrated before contact
+  bool displaced = false;          ///< displacement >= the channel's threshold after contact: a pulse
+  std::uint32_t covisible_cells = 0;  ///< cells compared with the reference this frame
   float curvature_mean = 0.0f;
   Status stage_status;  ///< first non-fatal stage problem of this frame (OK if none)
   std::uint64_t stage_ns[kStageCount] = {};
@@ -137,6 +142,7 @@ class Pipeline {
   FingertipContact contact_;
   FingertipIndentation indentation_;
   PlateBend plate_;
+  SurfaceDisplacement displacement_;
   Signature signature_;
   DeformationDetector detector_;
   DeformationFsm fsm_;

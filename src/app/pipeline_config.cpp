@@ -39,11 +39,13 @@ Status ValidatePipelineConfig(const PipelineConfig& c) {
   GW_RETURN_IF_ERROR(Prefixed("fsm", ValidateFsmConfig(c.fsm)));
   GW_RETURN_IF_ERROR(ValidateFingertipContactConfig(c.contact));
   GW_RETURN_IF_ERROR(ValidatePlateBendConfig(c.plate));
+  GW_RETURN_IF_ERROR(ValidateDisplacementConfig(c.displacement));
   GW_RETURN_IF_ERROR(Prefixed("evaluation", ValidateGraspEvaluationConfig(c.evaluation)));
   const CapacityConfig& cap = c.capacity;
   if (cap.max_crop_points < 16 || cap.max_crop_points > 4096u * 4096u) return InvalidArgument("capacity.max_crop_points must be in [16, image size]");
   if (cap.max_voxels < 16 || cap.max_voxels > cap.max_crop_points) return InvalidArgument("capacity.max_voxels must be in [16, max_crop_points]");
   if (cap.max_object_points < 16 || cap.max_object_points > cap.max_voxels) return InvalidArgument("capacity.max_object_points must be in [16, max_voxels]");
+  if (cap.max_surface_cells < 16 || cap.max_surface_cells > 65536) return InvalidArgument("capacity.max_surface_cells must be in [16, 65536]");
   return Status::Ok();
 }
 

@@ -16,6 +16,7 @@
 #include "grasp/grasp_evaluation.h"
 #include "grasp/plate_bend.h"
 #include "grasp/signature.h"
+#include "grasp/surface_displacement.h"
 #include "perception/euclidean_segmenter.h"
 #include "perception/hand_crop.h"
 #include "perception/hand_link_filter.h"
@@ -28,6 +29,9 @@ struct CapacityConfig {
   std::size_t max_crop_points = 120000;  ///< points inside the workspace sphere
   std::size_t max_voxels = 60000;        ///< after the voxel grid (scene, before table removal)
   std::size_t max_object_points = 10000; ///< P^O (a sponge at 0.8 m: ~800; hull work memory ~400 B/point)
+  /// 5 mm cells of the displacement channel's reference and of each frame (~220 B each): a
+  /// 25 x 9 cm plate seen face-on is ~900.
+  std::size_t max_surface_cells = 4096;
 };
 
 struct CurvatureConfig {
@@ -73,6 +77,13 @@ struct PipelineConfig {
   FingertipContactConfig contact;
   /// The bend of a plate-like object (grasp/plate_bend.h): replaces the shape channel for plates.
   PlateBendConfig plate;
+  /// The seen surface's displacement since t0, rigid motion out (grasp/surface_displacement.h):
+  /// with the fingertip indentation, what decides `deformed` (deformation.threshold_mm).
+  DisplacementConfig displacement;
+  /// The appearance channels (the paper's Δ-modulated signature, the shape features, the plate
+  /// bend) pulse the FSM too. Off: they are measured and reported (CSV) but do not decide: they
+  /// react to fingers covering the object and to its rigid motion, not only to deformation.
+  bool signature_pulses = false;
   /// Until fingertip contact the detector's reference follows the signature (the mean of the
   /// last detector.reference_frames frames; DeformationDetector step 6), so t0 is the moment
   /// of contact and the view changing as the hand approaches is not a deformation.

@@ -12,7 +12,8 @@ DeformationDecision DecideDeformation(const ChannelPulses& channels, const Conta
   if (channels.shape) d.raised |= kChannelShape;
   if (channels.indentation) d.raised |= kChannelIndentation;
   if (channels.plate_bend) d.raised |= kChannelPlateBend;
-  if (d.raised == 0) return d;
+  if (channels.displacement) d.raised |= kChannelDisplacement;
+  if ((d.raised & gates.channels) == 0) return d;
   if (gates.requires_contact && !contact.touched) {
     d.gate = DecisionGate::kNoContact;
   } else if (gates.ends_at_contact_loss && contact.contact_lost) {
@@ -39,7 +40,8 @@ const char* FormatChannels(std::uint8_t raised, char* out, std::size_t size) {
   } kNames[] = {{kChannelHistogram, "histogram"},
                 {kChannelShape, "shape"},
                 {kChannelIndentation, "indentation"},
-                {kChannelPlateBend, "plate-bend"}};
+                {kChannelPlateBend, "plate-bend"},
+                {kChannelDisplacement, "displacement"}};
   if (size == 0) return out;
   out[0] = '\0';
   std::size_t at = 0;

@@ -53,8 +53,10 @@ struct FingertipContactConfig {
   int touch_frames = 2;  ///< consecutive touching frames that latch touched(), 1..100
   /// m: FingertipIndentation::indenting() when a fingertip reaches this far past the object's
   /// remembered surface (fingertip_indentation.h); 0 = off. In the contact section because it
-  /// is measured at the contacts; checked here with the rest of the section.
-  float indent_depth = 0.002f;
+  /// is measured at the contacts; checked here with the rest of the section. 3 mm: the same
+  /// physical threshold as deformation.threshold_mm (a rigid tip this far past where the
+  /// surface was means the surface under it moved that far).
+  float indent_depth = 0.003f;
 };
 
 /// m: a hull vertex within (tip radius + hand margin + this) of a tip centre lies on the rim of
