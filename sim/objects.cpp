@@ -20,9 +20,10 @@ float WrapAngle(float a) {
   return a - kPi;
 }
 
-// Undeformed geometry (object frame).
+// Undeformed geometry (object frame), at size_scale 1.
 constexpr float kSpongeH = 0.04f;
 constexpr float kGlassR = 0.035f, kGlassH = 0.10f;
+constexpr float kCanR = 0.033f, kCanH = 0.115f;
 constexpr float kBrickSigma = 0.018f;
 constexpr float kGlassSigmaTheta = 0.45f, kGlassSigmaZ = 0.025f;
 constexpr float kInsoleSigma = 0.012f;
@@ -54,14 +55,15 @@ float BoxDistance(const Box& box, const Eigen::Vector3f& p_obj, Eigen::Vector3f*
   return sd;
 }
 
-// Closed solid cylinder z in [0, H], radius R (the glass as seen by a fingertip).
-float CylinderDistance(const Eigen::Vector3f& p, Eigen::Vector3f* closest, Eigen::Vector3f* normal,
-                       int* part) {
+// Closed solid cylinder z in [0, H], radius R (the glass as seen by a fingertip, the can).
+// Parts: 0 side, 2 top, 3 bottom.
+float CylinderDistance(float r, float h, const Eigen::Vector3f& p, Eigen::Vector3f* closest,
+                       Eigen::Vector3f* normal, int* part) {
   const float rho = std::hypot(p.x(), p.y());
   const Eigen::Vector3f radial =
       rho > 1e-9f ? Eigen::Vector3f(p.x() / rho, p.y() / rho, 0.0f) : Eigen::Vector3f::UnitX();
-  const float dr = rho - kGlassR;
-  const float zc = 0.5f * kGlassH;
+  const float dr = rho - r;
+  const float zc = 0.5f * h;
   const float dz = std::fabs(p.z() - zc) - zc;
   const float top = p.z() >= zc ? 1.0f : -1.0f;
   float sd;
@@ -69,18 +71,18 @@ float CylinderDistance(const Eigen::Vector3f& p, Eigen::Vector3f* closest, Eigen
   int pt;
   if (dr > 0.0f || dz > 0.0f) {
     sd = std::hypot(std::max(dr, 0.0f), std::max(dz, 0.0f));
-    const float rc = std::min(rho, kGlassR);
-    cl = Eigen::Vector3f(radial.x() * rc, radial.y() * rc, std::clamp(p.z(), 0.0f, kGlassH));
+    const float rc = std::min(rho, r);
+    cl = Eigen::Vector3f(radial.x() * rc, radial.y() * rc, std::clamp(p.z(), 0.0f, h));
     n = (p - cl).normalized();
     pt = dz > dr ? (top > 0 ? 2 : 3) : 0;
   } else if (dr > dz) {  // inside, nearer to the side
     sd = dr;
-    cl = Eigen::Vector3f(radial.x() * kGlassR, radial.y() * kGlassR, p.z());
+    cl = Eigen::Vector3f(radial.x() * r, radial.y() * r, p.z());
     n = radial;
     pt = 0;
   } else {
     sd = dz;
-    cl = Eigen::Vector3f(p.x(), p.y(), top > 0 ? kGlassH : 0.0f);
+    cl = Eigen::Vector3f(p.x(), p.y(), top > 0 ? h : 0.0f);
     n = Eigen::Vector3f(0.0f, 0.0f, top);
     pt = top > 0 ? 2 : 3;
   }
@@ -108,60 +110,103 @@ const char* ObjectKindName(ObjectKind kind) {
     case ObjectKind::kBrick: return "brick";
     case ObjectKind::kGlass: return "glass";
     case ObjectKind::kInsole: return "insole";
+    case ObjectKind::kBlock: return "block";
+    case ObjectKind::kCan: return "can";
   }
   return "?";
 }
 
+bool IsRigid(ObjectKind kind) {
+  switch (kind) {
+    case ObjectKind::kBlock:
+    case ObjectKind::kCan: return true;
+    case ObjectKind::kSponge:
+    case ObjectKind::kBrick:
+    case ObjectKind::kGlass:
+    case ObjectKind::kInsole: return false;
+  }
+  return false;
+}
+
 Result<ObjectKind> ParseObjectKind(std::string_view name) {
-  for (ObjectKind k : {ObjectKind::kSponge, ObjectKind::kBrick, ObjectKind::kGlass, ObjectKind::kInsole}) {
+  for (ObjectKind k : kAllObjectKinds) {
     if (name == ObjectKindName(k)) return k;
   }
-  return InvalidArgument("unknown object '%.*s' (sponge, brick, glass, insole)",
+  return InvalidArgument("unknown object '%.*s' (sponge, brick, glass, insole, block, can)",
                          static_cast<int>(name.size()), name.data());
 }
 
-DeformableObject::DeformableObject(ObjectKind kind, std::uint32_t seed) : kind_(kind), seed_(seed) {
+DeformableObject::DeformableObject(ObjectKind kind, std::uint32_t seed, float size_scale)
+    : kind_(kind), scale_(size_scale), seed_(seed) {
+  const float s = size_scale;  // x 1.0f is exact: the default sizes are bit-identical
   switch (kind) {
     case ObjectKind::kSponge:
-      box_.half = Eigen::Vector3f(0.05f, 0.035f, 0.5f * kSpongeH);
-      box_.pose.translation() = Eigen::Vector3f(0.0f, 0.0f, 0.5f * kSpongeH);
+      box_.half = Eigen::Vector3f(0.05f, 0.035f, 0.5f * kSpongeH) * s;
+      box_.pose.translation() = Eigen::Vector3f(0.0f, 0.0f, 0.5f * kSpongeH) * s;
       colour_ = Rgb{230, 200, 40};
       break;
     case ObjectKind::kBrick:
-      box_.half = Eigen::Vector3f(0.03f, 0.02f, 0.05f);
-      box_.pose.translation() = Eigen::Vector3f(0.0f, 0.0f, 0.05f);
+      box_.half = Eigen::Vector3f(0.03f, 0.02f, 0.05f) * s;
+      box_.pose.translation() = Eigen::Vector3f(0.0f, 0.0f, 0.05f) * s;
       colour_ = Rgb{225, 120, 35};
       break;
     case ObjectKind::kGlass:
-      cup_.radius = kGlassR;
-      cup_.height = kGlassH;
-      cup_.wall = 0.0015f;
-      cup_.bottom = 0.002f;
+      radius_ = kGlassR * s;
+      height_ = kGlassH * s;
+      cup_.radius = radius_;
+      cup_.height = height_;
+      cup_.wall = 0.0015f * s;
+      cup_.bottom = 0.002f * s;
       colour_ = Rgb{150, 190, 235};
       break;
     case ObjectKind::kInsole:
-      box_.half = Eigen::Vector3f(0.125f, 0.0025f, 0.045f);
-      box_.pose.translation() = Eigen::Vector3f(0.0f, 0.0f, 0.045f);
+      box_.half = Eigen::Vector3f(0.125f, 0.0025f, 0.045f) * s;
+      box_.pose.translation() = Eigen::Vector3f(0.0f, 0.0f, 0.045f) * s;
       colour_ = Rgb{60, 85, 150};
+      break;
+    case ObjectKind::kBlock:
+      box_.half = Eigen::Vector3f(0.04f, 0.025f, 0.025f) * s;
+      box_.pose.translation() = Eigen::Vector3f(0.0f, 0.0f, 0.025f) * s;
+      colour_ = Rgb{214, 178, 124};  // light wood
+      break;
+    case ObjectKind::kCan:
+      radius_ = kCanR * s;
+      height_ = kCanH * s;
+      tin_.radius = radius_;
+      tin_.half_height = 0.5f * height_;
+      tin_.pose.translation() = Eigen::Vector3f(0.0f, 0.0f, 0.5f * height_);
+      colour_ = Rgb{160, 164, 170};  // grey metal
       break;
   }
   box_.colour = colour_;
   cup_.colour = colour_;
+  tin_.colour = colour_;
   BuildSamples();
+}
+
+bool DeformableObject::Cylindrical() const { return kind_ == ObjectKind::kGlass || kind_ == ObjectKind::kCan; }
+
+Eigen::AlignedBox3f DeformableObject::LocalBox() const {
+  if (Cylindrical()) {
+    return Eigen::AlignedBox3f(Eigen::Vector3f(-radius_, -radius_, 0.0f), Eigen::Vector3f(radius_, radius_, height_));
+  }
+  const Eigen::Vector3f c = box_.pose.translation();
+  return Eigen::AlignedBox3f(c - box_.half, c + box_.half);
 }
 
 void DeformableObject::SetPose(const Eigen::Isometry3f& parent_T_object) { pose_ = parent_T_object; }
 
 void DeformableObject::BuildSamples() {
   samples_.clear();
+  if (IsRigid(kind_)) return;  // nothing moves: MaxDisplacement is 0 without sampling
   if (kind_ == ObjectKind::kGlass) {
     constexpr int kTheta = 64, kZ = 24;
     for (int i = 0; i < kTheta; ++i) {
       const float th = 2.0f * kPi * static_cast<float>(i) / kTheta;
       const Eigen::Vector3f n(std::cos(th), std::sin(th), 0.0f);
       for (int j = 0; j <= kZ; ++j) {
-        const float z = kGlassH * static_cast<float>(j) / kZ;
-        samples_.push_back({Eigen::Vector3f(n.x() * kGlassR, n.y() * kGlassR, z), n, 0});
+        const float z = height_ * static_cast<float>(j) / kZ;
+        samples_.push_back({Eigen::Vector3f(n.x() * radius_, n.y() * radius_, z), n, 0});
       }
     }
     return;
@@ -190,8 +235,8 @@ float DeformableObject::SignedDistance(const Eigen::Vector3f& p_parent, Eigen::V
                                        Eigen::Vector3f* normal, int* part) const {
   const Eigen::Vector3f p = pose_.inverse() * p_parent;
   Eigen::Vector3f cl, n;
-  const float sd = kind_ == ObjectKind::kGlass ? CylinderDistance(p, &cl, &n, part)
-                                               : BoxDistance(box_, p, &cl, &n, part);
+  const float sd = Cylindrical() ? CylinderDistance(radius_, height_, p, &cl, &n, part)
+                                 : BoxDistance(box_, p, &cl, &n, part);
   if (closest) *closest = pose_ * cl;
   if (normal) *normal = pose_.linear() * n;
   return sd;
@@ -217,8 +262,8 @@ bool DeformableObject::Probe(const Eigen::Vector3f& centre_parent, float radius,
   const Eigen::Vector3f p = pose_.inverse() * centre_parent;
   Eigen::Vector3f cl, n;
   int part = 0;
-  const float sd = kind_ == ObjectKind::kGlass ? CylinderDistance(p, &cl, &n, &part)
-                                               : BoxDistance(box_, p, &cl, &n, &part);
+  const float sd = Cylindrical() ? CylinderDistance(radius_, height_, p, &cl, &n, &part)
+                                 : BoxDistance(box_, p, &cl, &n, &part);
   const float depth = radius - sd;
   return Contact(cl, n, depth, part, c);
 }
@@ -228,13 +273,13 @@ bool DeformableObject::ProbeFace(const Eigen::Vector3f& centre_parent, float rad
   const Eigen::Vector3f p = pose_.inverse() * centre_parent;
   Eigen::Vector3f cl, n;
   float height;
-  if (kind_ == ObjectKind::kGlass) {
+  if (Cylindrical()) {
     if (part != 0) return Probe(centre_parent, radius, c);
     const float rho = std::hypot(p.x(), p.y());
-    if (rho < 1e-9f || p.z() < -radius || p.z() > kGlassH + radius) return false;
+    if (rho < 1e-9f || p.z() < -radius || p.z() > height_ + radius) return false;
     n = Eigen::Vector3f(p.x() / rho, p.y() / rho, 0.0f);
-    height = rho - kGlassR;
-    cl = Eigen::Vector3f(n.x() * kGlassR, n.y() * kGlassR, std::clamp(p.z(), 0.0f, kGlassH));
+    height = rho - radius_;
+    cl = Eigen::Vector3f(n.x() * radius_, n.y() * radius_, std::clamp(p.z(), 0.0f, height_));
   } else {
     if (part < 0 || part > 5) return false;
     const int axis = part / 2;
@@ -275,7 +320,7 @@ void DeformableObject::UpdateDerived() {
   bend_amp_ = 0.0f;
   bend_x0_ = 0.0f;
   max_displacement_ = 0.0f;
-  if (num_contacts_ == 0) return;
+  if (num_contacts_ == 0 || IsRigid(kind_)) return;
   switch (kind_) {
     case ObjectKind::kSponge: {
       float volume = 0.0f;
@@ -321,6 +366,8 @@ void DeformableObject::UpdateDerived() {
       break;
     }
     case ObjectKind::kBrick:
+    case ObjectKind::kBlock:
+    case ObjectKind::kCan:
       break;
   }
   float m = 0.0f;
@@ -353,7 +400,7 @@ float DeformableObject::InwardDisplacement(const Eigen::Vector3f& p, const Eigen
         d += contacts_[i].depth * g;
         g_sum += g;
       }
-      const float fade = std::min(1.0f, p.z() / (0.5f * kSpongeH));
+      const float fade = std::min(1.0f, p.z() / box_.half.z());
       d -= bulge_ * std::max(0.0f, fade) * (1.0f - std::min(1.0f, g_sum));
       return d;
     }
@@ -375,7 +422,7 @@ float DeformableObject::InwardDisplacement(const Eigen::Vector3f& p, const Eigen
       if (part != 0 && part != 1) return 0.0f;
       const float th = std::atan2(p.y(), p.x());
       const float stiff = SmoothStep(0.0f, 0.03f, p.z()) *
-                          (1.0f - 0.5f * SmoothStep(kGlassH - 0.015f, kGlassH, p.z()));
+                          (1.0f - 0.5f * SmoothStep(height_ - 0.015f, height_, p.z()));
       float dr = 0.0f;
       for (std::size_t i = 0; i < num_contacts_; ++i) {
         const SurfaceContact& c = contacts_[i];
@@ -407,13 +454,21 @@ float DeformableObject::InwardDisplacement(const Eigen::Vector3f& p, const Eigen
       const float w = bend_amp_ * u * u;  // displacement along +y of the whole plate
       return d - w * n.y();
     }
+    case ObjectKind::kBlock:
+    case ObjectKind::kCan:
+      return 0.0f;  // rigid controls
   }
   return 0.0f;
 }
 
 bool DeformableObject::IntersectUndeformed(const Ray& r, float t_min, Hit& hit) const {
-  return kind_ == ObjectKind::kGlass ? sim::Intersect(r, cup_, t_min, hit)
-                                     : sim::Intersect(r, box_, t_min, hit);
+  if (kind_ == ObjectKind::kGlass) return sim::Intersect(r, cup_, t_min, hit);
+  if (kind_ == ObjectKind::kCan) {
+    if (!sim::Intersect(r, tin_, t_min, hit)) return false;
+    if (hit.part == 1) hit.part = 3;  // the primitive's bottom cap: CylinderDistance's part 3
+    return true;
+  }
+  return sim::Intersect(r, box_, t_min, hit);
 }
 
 bool DeformableObject::Intersect(const Ray& ray_parent, float t_min, Hit& hit) const {
@@ -457,7 +512,9 @@ bool DeformableObject::Intersect(const Ray& ray_parent, float t_min, Hit& hit) c
 }
 
 Sphere DeformableObject::Bound() const {
-  Sphere s = kind_ == ObjectKind::kGlass ? sim::Bound(cup_) : sim::Bound(box_);
+  Sphere s = kind_ == ObjectKind::kGlass ? sim::Bound(cup_)
+             : kind_ == ObjectKind::kCan ? sim::Bound(tin_)
+                                         : sim::Bound(box_);
   s.c = pose_ * s.c;
   s.r += 0.03f;
   return s;

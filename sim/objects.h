@@ -1,7 +1,8 @@
 #pragma once
 /// \file
 /// The paper's four test objects (Mateo, Gil, Torres, Sensors 2016) as ray-traceable solids
-/// with their own deformation mode, driven by fingertip contacts.
+/// with their own deformation mode, driven by fingertip contacts, and two rigid controls that
+/// never deform (a detector must not report them deformed).
 ///
 /// Object frame: origin at the centre of the object's footprint on the table, z up (the same
 /// orientation as the world frame when the pose is identity). `SetPose` places it in the
@@ -11,7 +12,10 @@
 ///  - brick:  juice carton 6 x 4 x 10 cm, standing;
 ///  - glass:  thin-walled plastic cup, r = 3.5 cm, h = 10 cm, open top, wall 1.5 mm;
 ///  - insole: plate 25 x 0.5 x 9 cm standing on its long edge (held by a slot in the table
-///            that is not rendered) so that a top grasp pinches it across its thickness.
+///            that is not rendered) so that a top grasp pinches it across its thickness;
+///  - block:  rigid wooden block 8 x 5 x 5 cm, lying on the table (control);
+///  - can:    rigid steel can, a closed cylinder r = 3.3 cm, h = 11.5 cm, standing (control).
+/// `size_scale` multiplies every dimension above (the deformation widths below stay).
 ///
 /// Deformation: each object has an inward displacement field d(p, n) on its undeformed surface
 /// (p point, n outward normal, both object frame; d > 0 moves the surface into the material,
@@ -29,7 +33,8 @@
 ///            out; stiff bottom and rim; walls move together (inner wall follows the outer);
 ///  - insole: local foam compression (Gaussian sigma 1.2 cm, depth = penetration) plus a
 ///            U-shaped bend of the plate along its length, amplitude = sum of penetrations,
-///            towards the side the outermost contacts push.
+///            towards the side the outermost contacts push;
+///  - block, can: none (d = 0 everywhere, MaxDisplacement() = 0 whatever the contacts).
 /// Rendering a deformed surface (approximation, see Intersect): the undeformed surface is hit
 /// first; the hit point is moved by d along the inward normal and re-expressed as a distance
 /// along the same pixel ray by intersecting the ray with the displaced tangent plane
@@ -51,10 +56,17 @@
 
 namespace gw::sim {
 
-enum class ObjectKind : std::uint8_t { kSponge = 0, kBrick = 1, kGlass = 2, kInsole = 3 };
+enum class ObjectKind : std::uint8_t {
+  kSponge = 0, kBrick = 1, kGlass = 2, kInsole = 3, kBlock = 4, kCan = 5
+};
+/// Every kind, in enum order (for parsing, listing and tests).
+inline constexpr ObjectKind kAllObjectKinds[] = {ObjectKind::kSponge, ObjectKind::kBrick, ObjectKind::kGlass,
+                                                 ObjectKind::kInsole, ObjectKind::kBlock, ObjectKind::kCan};
 
-/// "sponge", "brick", "glass", "insole".
+/// "sponge", "brick", "glass", "insole", "block", "can".
 const char* ObjectKindName(ObjectKind kind);
+/// True for the rigid controls (block, can): their displacement field is identically 0.
+bool IsRigid(ObjectKind kind);
 /// Inverse of ObjectKindName; kInvalidArgument for anything else.
 Result<ObjectKind> ParseObjectKind(std::string_view name);
 
@@ -72,10 +84,14 @@ class DeformableObject {
   static constexpr std::size_t kMaxContacts = 8;
 
   DeformableObject() : DeformableObject(ObjectKind::kSponge, 0) {}
-  /// `seed` drives the glass's buckling phases (other kinds ignore it).
-  DeformableObject(ObjectKind kind, std::uint32_t seed);
+  /// `seed` drives the glass's buckling phases (other kinds ignore it). `size_scale`
+  /// multiplies the object's dimensions (precondition: > 0; 1 = the sizes above).
+  DeformableObject(ObjectKind kind, std::uint32_t seed, float size_scale = 1.0f);
 
   [[nodiscard]] ObjectKind kind() const { return kind_; }
+  [[nodiscard]] float size_scale() const { return scale_; }
+  /// Object-frame axis-aligned bounding box of the undeformed solid (min, max corners).
+  [[nodiscard]] Eigen::AlignedBox3f LocalBox() const;
   [[nodiscard]] Rgb colour() const { return colour_; }
   /// Rigid placement: parent_T_object (rest pose: object frame = world frame).
   void SetPose(const Eigen::Isometry3f& parent_T_object);
@@ -129,14 +145,18 @@ class DeformableObject {
     int part;
   };
   bool IntersectUndeformed(const Ray& ray_local, float t_min, Hit& hit) const;
+  [[nodiscard]] bool Cylindrical() const;  // glass, can: CylinderDistance, radius_/height_
   void BuildSamples();
   void UpdateDerived();
 
   ObjectKind kind_ = ObjectKind::kSponge;
   Rgb colour_;
   Eigen::Isometry3f pose_ = Eigen::Isometry3f::Identity();
-  Box box_;            // sponge, brick, insole (object frame)
+  float scale_ = 1.0f;
+  float radius_ = 0.0f, height_ = 0.0f;  // glass, can
+  Box box_;            // sponge, brick, insole, block (object frame)
   OpenCylinder cup_;   // glass (object frame)
+  Cylinder tin_;       // can (object frame)
   std::array<SurfaceContact, kMaxContacts> contacts_{};
   std::size_t num_contacts_ = 0;
   // Derived per SetContacts.

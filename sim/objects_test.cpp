@@ -3,6 +3,8 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <iterator>
+#include <string>
 #include <vector>
 
 namespace gw::sim {
@@ -18,12 +20,104 @@ SurfaceContact At(const DeformableObject& o, const Eigen::Vector3f& tip, float r
 }  // namespace
 
 TEST_CASE("object kinds parse and print") {
-  for (ObjectKind k : {ObjectKind::kSponge, ObjectKind::kBrick, ObjectKind::kGlass, ObjectKind::kInsole}) {
+  int rigid = 0;
+  for (ObjectKind k : kAllObjectKinds) {
     Result<ObjectKind> r = ParseObjectKind(ObjectKindName(k));
     REQUIRE(r.ok());
     CHECK(*r == k);
+    rigid += IsRigid(k) ? 1 : 0;
   }
+  CHECK(std::size(kAllObjectKinds) == 6);
+  CHECK(rigid == 2);
+  CHECK(IsRigid(ObjectKind::kBlock));
+  CHECK(IsRigid(ObjectKind::kCan));
+  CHECK_FALSE(IsRigid(ObjectKind::kSponge));
+  CHECK(std::string(ObjectKindName(ObjectKind::kBlock)) == "block");
+  CHECK(std::string(ObjectKindName(ObjectKind::kCan)) == "can");
   CHECK(ParseObjectKind("cup").status().code() == StatusCode::kInvalidArgument);
+}
+
+TEST_CASE("rigid controls: block 8 x 5 x 5 cm lying, can r 3.3 cm h 11.5 cm closed, never displaced") {
+  const DeformableObject block(ObjectKind::kBlock, 1);
+  Eigen::Vector3f cl, n;
+  CHECK(block.SignedDistance(Eigen::Vector3f(0, -0.035f, 0.025f), &cl, &n) == doctest::Approx(0.01f));
+  CHECK(n.y() == doctest::Approx(-1.0f));
+  CHECK(block.SignedDistance(Eigen::Vector3f(0.05f, 0, 0.025f), nullptr, nullptr) == doctest::Approx(0.01f));
+  CHECK(block.SignedDistance(Eigen::Vector3f(0, 0, 0.06f), nullptr, nullptr) == doctest::Approx(0.01f));
+  CHECK(block.SignedDistance(Eigen::Vector3f(0, 0, 0.025f), nullptr, nullptr) == doctest::Approx(-0.025f));
+  const DeformableObject can(ObjectKind::kCan, 1);
+  CHECK(can.SignedDistance(Eigen::Vector3f(0.05f, 0, 0.05f), &cl, &n) == doctest::Approx(0.017f));
+  CHECK(n.x() == doctest::Approx(1.0f));
+  CHECK(can.SignedDistance(Eigen::Vector3f(0, 0, 0.125f), nullptr, nullptr) == doctest::Approx(0.01f));
+  CHECK(can.SignedDistance(Eigen::Vector3f(0, 0, 0.05f), nullptr, nullptr) == doctest::Approx(-0.033f));
+  // Rays: the can is closed (a ray down the axis stops on the lid, not the bottom as in the
+  // open glass), the block's top face is at 5 cm.
+  Hit lid;
+  REQUIRE(can.Intersect(Ray{Eigen::Vector3f(0, 0, 0.5f), Eigen::Vector3f(0, 0, -1)}, 0.0f, lid));
+  CHECK(lid.t == doctest::Approx(0.5f - 0.115f));
+  CHECK(lid.n.z() == doctest::Approx(1.0f));
+  Hit side;
+  REQUIRE(can.Intersect(Ray{Eigen::Vector3f(0, -0.5f, 0.05f), Eigen::Vector3f(0, 1, 0)}, 0.0f, side));
+  CHECK(side.t == doctest::Approx(0.5f - 0.033f));
+  Hit top;
+  REQUIRE(block.Intersect(Ray{Eigen::Vector3f(0.01f, 0.01f, 0.5f), Eigen::Vector3f(0, 0, -1)}, 0.0f, top));
+  CHECK(top.t == doctest::Approx(0.45f));
+  CHECK(block.colour().r > block.colour().b);  // wood, not grey
+  CHECK(std::abs(can.colour().r - can.colour().b) < 16);  // grey metal
+  CHECK(std::abs(can.colour().g - can.colour().b) < 16);
+
+  // Deep contacts on both: no displacement anywhere, and the rendered surface does not move.
+  for (const DeformableObject* base : {&block, &can}) {
+    DeformableObject o = *base;
+    INFO(ObjectKindName(o.kind()));
+    const SurfaceContact c1 = At(o, Eigen::Vector3f(0, -0.025f - 0.012f + 0.008f - (o.kind() == ObjectKind::kCan ? 0.008f : 0.0f), 0.03f), 0.012f, 0);
+    const SurfaceContact c2 = At(o, Eigen::Vector3f(0, 0.025f + 0.012f - 0.008f + (o.kind() == ObjectKind::kCan ? 0.008f : 0.0f), 0.03f), 0.012f, 1);
+    CHECK(c1.depth == doctest::Approx(0.008f));
+    const Ray r{Eigen::Vector3f(0, -0.5f, 0.03f), Eigen::Vector3f(0, 1, 0)};
+    Hit before, after;
+    REQUIRE(o.Intersect(r, 0.0f, before));
+    const SurfaceContact both[] = {c1, c2};
+    REQUIRE(o.SetContacts(both).ok());
+    CHECK(o.MaxDisplacement() == 0.0f);
+    CHECK(o.InwardDisplacement(c1.point, c1.normal, c1.part) == 0.0f);
+    CHECK(o.InwardDisplacement(c2.point, c2.normal, c2.part) == 0.0f);
+    REQUIRE(o.Intersect(r, 0.0f, after));
+    CHECK(after.t == before.t);
+    CHECK(after.n.isApprox(before.n));
+  }
+}
+
+TEST_CASE("size scale multiplies every dimension; 1 is the default exactly") {
+  for (ObjectKind k : kAllObjectKinds) {
+    INFO(ObjectKindName(k));
+    const DeformableObject one(k, 3), def(k, 3, 1.0f), big(k, 3, 1.3f), small(k, 3, 0.7f);
+    const Eigen::AlignedBox3f b1 = one.LocalBox(), bb = big.LocalBox(), bs = small.LocalBox();
+    CHECK(def.LocalBox().min() == b1.min());
+    CHECK(def.LocalBox().max() == b1.max());
+    CHECK(b1.min().z() == 0.0f);  // every object stands on the table
+    CHECK((bb.max() - 1.3f * b1.max()).norm() < 1e-6f);
+    CHECK((bb.min() - 1.3f * b1.min()).norm() < 1e-6f);
+    CHECK((bs.max() - 0.7f * b1.max()).norm() < 1e-6f);
+    // The distance field scales with the solid: a point scaled with it keeps its (scaled) distance.
+    const Eigen::Vector3f p(0.01f, -0.08f, 0.03f);
+    CHECK(big.SignedDistance(1.3f * p, nullptr, nullptr) ==
+          doctest::Approx(1.3f * one.SignedDistance(p, nullptr, nullptr)).epsilon(1e-4));
+    CHECK(big.size_scale() == 1.3f);
+  }
+  // Analytic sizes at 1: sponge 10 x 7 x 4, brick 6 x 4 x 10, glass r 3.5 h 10, insole
+  // 25 x 0.5 x 9, block 8 x 5 x 5, can r 3.3 h 11.5 (cm).
+  const auto size = [](ObjectKind k) { return Eigen::Vector3f(DeformableObject(k, 1).LocalBox().sizes()); };
+  CHECK((size(ObjectKind::kSponge) - Eigen::Vector3f(0.10f, 0.07f, 0.04f)).norm() < 1e-6f);
+  CHECK((size(ObjectKind::kBrick) - Eigen::Vector3f(0.06f, 0.04f, 0.10f)).norm() < 1e-6f);
+  CHECK((size(ObjectKind::kGlass) - Eigen::Vector3f(0.07f, 0.07f, 0.10f)).norm() < 1e-6f);
+  CHECK((size(ObjectKind::kInsole) - Eigen::Vector3f(0.25f, 0.005f, 0.09f)).norm() < 1e-6f);
+  CHECK((size(ObjectKind::kBlock) - Eigen::Vector3f(0.08f, 0.05f, 0.05f)).norm() < 1e-6f);
+  CHECK((size(ObjectKind::kCan) - Eigen::Vector3f(0.066f, 0.066f, 0.115f)).norm() < 1e-6f);
+  // A scaled glass is rendered at its scaled radius.
+  const DeformableObject glass(ObjectKind::kGlass, 1, 0.7f);
+  Hit h;
+  REQUIRE(glass.Intersect(Ray{Eigen::Vector3f(0, -0.5f, 0.03f), Eigen::Vector3f(0, 1, 0)}, 0.0f, h));
+  CHECK(h.t == doctest::Approx(0.5f - 0.7f * 0.035f));
 }
 
 TEST_CASE("signed distance and fingertip probes against the undeformed solids") {

@@ -58,7 +58,21 @@ Status Scene::Init(const SceneConfig& cfg) {
   if (!(cfg.fps > 0.0f) || !(cfg.camera_distance > 0.1f) || !(cfg.depth_scale > 0.0f)) {
     return InvalidArgument("fps, camera_distance (> 0.1 m) and depth_scale must be positive");
   }
+  if (!(cfg.focal >= 50.0f && cfg.focal <= 5000.0f)) {
+    return InvalidArgument("focal length %g px not in 50..5000", static_cast<double>(cfg.focal));
+  }
+  if (!(std::fabs(cfg.principal_offset_u) < 320.0f) || !(std::fabs(cfg.principal_offset_v) < 240.0f)) {
+    return InvalidArgument("principal offset (%g, %g) px leaves the 640x480 image",
+                           static_cast<double>(cfg.principal_offset_u), static_cast<double>(cfg.principal_offset_v));
+  }
+  if (!(cfg.object_scale >= 0.1f && cfg.object_scale <= 10.0f)) {
+    return InvalidArgument("object scale %g not in 0.1..10", static_cast<double>(cfg.object_scale));
+  }
   cfg_ = cfg;
+  Intrinsics k;  // 640x480: the defaults (525, 319.5, 239.5) for the default config, exactly
+  k.fx = k.fy = cfg.focal;
+  k.cx += cfg.principal_offset_u;
+  k.cy += cfg.principal_offset_v;
   const Camera full = [&] {
     const float el = cfg.camera_elevation_deg * kDegToRad;
     const float az = cfg.camera_azimuth_deg * kDegToRad;
@@ -68,7 +82,7 @@ Status Scene::Init(const SceneConfig& cfg) {
     const Eigen::Vector3f eye = target + cfg.camera_distance * (std::cos(el) * back +
                                                                std::sin(el) * Eigen::Vector3f::UnitZ());
     const Eigen::Vector3f right(std::cos(az), std::sin(az), 0.0f);
-    return Camera::LookAt(eye, target, right, Intrinsics{});
+    return Camera::LookAt(eye, target, right, k);
   }();
   camera_ = full.Resized(cfg.width, cfg.height);
   camera_T_world_ = camera_.camera_T_world();
@@ -87,7 +101,7 @@ Status Scene::Init(const SceneConfig& cfg) {
   floor_ = plane(Eigen::Vector3f::UnitZ(), Eigen::Vector3f(0.0f, 0.0f, -0.75f), Rgb{95, 95, 100});
   wall_ = plane(Eigen::Vector3f::UnitY(), Eigen::Vector3f(0.0f, 1.6f, 0.0f), Rgb{200, 200, 190});
 
-  object_ = DeformableObject(cfg.object, cfg.seed);
+  object_ = DeformableObject(cfg.object, cfg.seed, cfg.object_scale);
   SetObjectPose(Eigen::Isometry3f::Identity());
 
   KinectNoiseConfig nc = cfg.noise_config;

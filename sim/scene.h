@@ -46,7 +46,11 @@ struct SceneConfig {
   bool noise = true;           ///< false: ideal depth (rounded to the depth scale only)
   int frames = 250;
   float fps = 30.0f;
-  int width = 640, height = 480;  ///< render size; intrinsics scale from 525/319.5/239.5 @ 640x480
+  int width = 640, height = 480;  ///< render size; intrinsics scale from their 640x480 values
+  float focal = 525.0f;           ///< fx = fy at 640x480 (pixels)
+  float principal_offset_u = 0.0f;  ///< cx - 319.5 at 640x480 (pixels)
+  float principal_offset_v = 0.0f;  ///< cy - 239.5 at 640x480 (pixels)
+  float object_scale = 1.0f;      ///< DeformableObject size_scale
   float depth_scale = 5000.0f;
   float camera_distance = 0.8f;       ///< m, camera to the target point
   float camera_elevation_deg = 40.0f; ///< view direction below the horizontal
@@ -63,7 +67,9 @@ struct ScreenRect {
 
 class Scene {
  public:
-  /// Errors: kInvalidArgument for a non-positive size, fps, distance or depth scale.
+  /// Errors: kInvalidArgument for a non-positive size, fps, distance or depth scale, a focal
+  /// length outside 50..5000 px, a principal offset that leaves the image, an object scale
+  /// outside 0.1..10.
   [[nodiscard]] Status Init(const SceneConfig& cfg);
 
   [[nodiscard]] const SceneConfig& config() const { return cfg_; }

@@ -205,6 +205,55 @@ TEST_CASE("steady-state Render into sized buffers makes no allocation") {
   CHECK(allocations == 0);
 }
 
+TEST_CASE("focal length and principal offset: the target projects to the shifted principal point") {
+  Scene def;
+  REQUIRE(def.Init(SceneConfig{}).ok());
+  CHECK(def.camera().k.fx == 525.0f);  // the defaults, exactly
+  CHECK(def.camera().k.fy == 525.0f);
+  CHECK(def.camera().k.cx == 319.5f);
+  CHECK(def.camera().k.cy == 239.5f);
+  for (float az : {0.0f, 75.0f, -140.0f}) {
+    SceneConfig c;
+    c.focal = 580.0f;
+    c.principal_offset_u = 17.0f;
+    c.principal_offset_v = -12.0f;
+    c.camera_distance = 0.55f;
+    c.camera_elevation_deg = 65.0f;
+    c.camera_azimuth_deg = az;
+    Scene s;
+    REQUIRE(s.Init(c).ok());
+    const Intrinsics& k = s.camera().k;
+    CHECK(k.fx == 580.0f);
+    CHECK(k.fy == 580.0f);
+    CHECK(k.cx == doctest::Approx(336.5f));
+    CHECK(k.cy == doctest::Approx(227.5f));
+    // The camera looks at the target: it projects to (cx, cy) and lies 0.55 m ahead.
+    const Eigen::Vector3f t = s.camera_T_world() * Eigen::Vector3f(0, 0, c.target_height);
+    float u = 0.0f, v = 0.0f;
+    REQUIRE(s.camera().Project(t, &u, &v));
+    CHECK(u == doctest::Approx(336.5f));
+    CHECK(v == doctest::Approx(227.5f));
+    CHECK(t.norm() == doctest::Approx(0.55f));
+    // Elevation: the view direction is 65 deg below the horizontal.
+    const Eigen::Vector3f z_world = s.camera().world_T_camera.linear().col(2);
+    CHECK(std::asin(-z_world.z()) == doctest::Approx(65.0f * 3.14159265f / 180.0f));
+    // A point 10 cm to the world's right at the target's depth moves the image by f * 0.1 / z.
+    SceneConfig small = c;
+    small.width = 160;
+    small.height = 120;
+    Scene q;
+    REQUIRE(q.Init(small).ok());
+    CHECK(q.camera().k.fx == doctest::Approx(145.0f));
+    CHECK(q.camera().k.cx == doctest::Approx((336.5f + 0.5f) / 4.0f - 0.5f));
+  }
+  SceneConfig scaled;
+  scaled.object = ObjectKind::kCan;
+  scaled.object_scale = 1.2f;
+  Scene s;
+  REQUIRE(s.Init(scaled).ok());
+  CHECK(s.object().LocalBox().max().z() == doctest::Approx(1.2f * 0.115f));
+}
+
 TEST_CASE("scene config errors") {
   Scene s;
   SceneConfig c;
@@ -212,6 +261,18 @@ TEST_CASE("scene config errors") {
   CHECK(s.Init(c).code() == StatusCode::kInvalidArgument);
   c = SceneConfig{};
   c.fps = 0.0f;
+  CHECK(s.Init(c).code() == StatusCode::kInvalidArgument);
+  c = SceneConfig{};
+  c.focal = 0.0f;
+  CHECK(s.Init(c).code() == StatusCode::kInvalidArgument);
+  c = SceneConfig{};
+  c.principal_offset_u = 400.0f;
+  CHECK(s.Init(c).code() == StatusCode::kInvalidArgument);
+  c = SceneConfig{};
+  c.object_scale = 0.0f;
+  CHECK(s.Init(c).code() == StatusCode::kInvalidArgument);
+  c = SceneConfig{};
+  c.object_scale = std::nanf("");
   CHECK(s.Init(c).code() == StatusCode::kInvalidArgument);
 }
 

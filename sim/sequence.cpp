@@ -15,17 +15,22 @@ float DefaultIndentation(ObjectKind k) {
     case ObjectKind::kBrick: return 0.006f;
     case ObjectKind::kGlass: return 0.008f;
     case ObjectKind::kInsole: return 0.0015f;
+    case ObjectKind::kBlock:
+    case ObjectKind::kCan: return 0.0f;  // rigid: the surface stops the fingertips
   }
   return 0.005f;
 }
 
-// Height above the table of the point the hand closes on (object frame = world at rest).
+// Height above the table of the point the hand closes on (object frame = world at rest), at
+// size scale 1.
 float GraspHeight(ObjectKind k) {
   switch (k) {
     case ObjectKind::kSponge: return 0.025f;
     case ObjectKind::kBrick: return 0.06f;
     case ObjectKind::kGlass: return 0.06f;
     case ObjectKind::kInsole: return 0.06f;
+    case ObjectKind::kBlock: return 0.025f;  // mid-height of the 5 cm block
+    case ObjectKind::kCan: return 0.06f;
   }
   return 0.05f;
 }
@@ -84,6 +89,12 @@ Status SequenceGenerator::Init(const SequenceSpec& spec, const HandSetup& hand) 
     return InvalidArgument("onset_frame %d outside 0..%d", spec.onset_frame, spec.frames - 1);
   }
   if (spec.closing_frames <= 0) return InvalidArgument("closing_frames %d", spec.closing_frames);
+  if (!(spec.stiffness >= 0.05f && spec.stiffness <= 20.0f)) {
+    return InvalidArgument("stiffness %g not in 0.05..20", static_cast<double>(spec.stiffness));
+  }
+  if (!(spec.size_scale >= 0.1f && spec.size_scale <= 10.0f)) {
+    return InvalidArgument("size scale %g not in 0.1..10", static_cast<double>(spec.size_scale));
+  }
   spec_ = spec;
   GW_RETURN_IF_ERROR(hand_.Init(hand));
   SceneConfig sc = spec.scene;
@@ -96,17 +107,48 @@ Status SequenceGenerator::Init(const SequenceSpec& spec, const HandSetup& hand) 
   sc.width = spec.width;
   sc.height = spec.height;
   sc.depth_scale = spec.depth_scale;
+  sc.object_scale = spec.size_scale;
   GW_RETURN_IF_ERROR(scene_.Init(sc));
   profile_.onset_frame = static_cast<float>(spec.onset_frame);
   profile_.closing_frames = static_cast<float>(spec.closing_frames);
-  indentation_ = spec.max_indentation >= 0.0f ? spec.max_indentation : DefaultIndentation(spec.object);
+  indentation_ = spec.max_indentation >= 0.0f ? spec.max_indentation
+                                              : DefaultIndentation(spec.object) * spec.stiffness;
   GW_RETURN_IF_ERROR(Place());
-  return Simulate();
+  GW_RETURN_IF_ERROR(Simulate());
+  return CheckInView();
+}
+
+Status SequenceGenerator::CheckInView() const {
+  const Camera& cam = scene_.camera();
+  const Eigen::AlignedBox3f box = DeformableObject(spec_.object, spec_.seed, spec_.size_scale).LocalBox();
+  const float w = static_cast<float>(cam.k.width), h = static_cast<float>(cam.k.height);
+  // Up to the slip: a slipping object, out of the hand, may leave the view as a real one would.
+  const int end = slip_start_ >= 0 ? std::min(slip_start_, spec_.frames) : spec_.frames;
+  for (int f = 0; f < end; ++f) {
+    const Eigen::Isometry3f& pose = object_poses_[static_cast<std::size_t>(f)];
+    if (f > 0 && pose.isApprox(object_poses_[static_cast<std::size_t>(f - 1)], 0.0f)) continue;
+    const Eigen::Isometry3f camera_T_object = scene_.camera_T_world() * pose;
+    for (int i = 0; i < 8; ++i) {
+      const Eigen::Vector3f corner = box.corner(static_cast<Eigen::AlignedBox3f::CornerType>(i));
+      float u = 0.0f, v = 0.0f;
+      // Pixel centres are integers: the image spans [-0.5, w - 0.5) x [-0.5, h - 0.5).
+      if (!cam.Project(camera_T_object * corner, &u, &v) || u < -0.5f || v < -0.5f || u >= w - 0.5f ||
+          v >= h - 0.5f) {
+        // Status messages hold 118 characters: the object, the frame and the camera.
+        return FailedPrecondition("the %s (x%.2f) leaves the image in frame %d: camera %.2f m, %.0f deg, f %.0f px is too close",
+                                  ObjectKindName(spec_.object), static_cast<double>(spec_.size_scale), f,
+                                  static_cast<double>(spec_.scene.camera_distance),
+                                  static_cast<double>(spec_.scene.camera_elevation_deg),
+                                  static_cast<double>(spec_.scene.focal));
+      }
+    }
+  }
+  return Status::Ok();
 }
 
 Status SequenceGenerator::Place() {
-  const DeformableObject obj(spec_.object, spec_.seed);  // world frame, at rest
-  const Eigen::Vector3f c(0.0f, 0.0f, GraspHeight(spec_.object));
+  const DeformableObject obj(spec_.object, spec_.seed, spec_.size_scale);  // world frame, at rest
+  const Eigen::Vector3f c(0.0f, 0.0f, GraspHeight(spec_.object) * spec_.size_scale);
   const std::size_t nt = hand_.num_tips(), th = hand_.thumb();
   const std::size_t nj = hand_.num_joints();
   if (nt < 2) return FailedPrecondition("placement needs a thumb and a finger");
@@ -225,12 +267,14 @@ Eigen::Isometry3f SequenceGenerator::SlipPose(int frame) const {
          Eigen::AngleAxisf(30.0f * kDegToRad * p, Eigen::Vector3f::UnitZ()) * Eigen::Isometry3f::Identity();
 }
 
-bool SequenceGenerator::Touch(const Eigen::Vector3f& centre, std::size_t tip,
-                              SurfaceContact* c) const {
+bool SequenceGenerator::Touch(const Eigen::Vector3f& centre, std::size_t tip, SurfaceContact* c,
+                              float clearance) const {
   const DeformableObject& obj = scene_.object();
   const int part = sticky_[tip];
-  if (part >= 0 && obj.ProbeFace(centre, hand_.tip_radius(), part, c)) return true;
-  return obj.Probe(centre, hand_.tip_radius(), c);
+  const float r = hand_.tip_radius() + clearance;
+  const bool hit = (part >= 0 && obj.ProbeFace(centre, r, part, c)) || obj.Probe(centre, r, c);
+  if (hit && c != nullptr) c->depth = std::max(0.0f, c->depth - clearance);
+  return hit;
 }
 
 Status SequenceGenerator::TipProbe(std::span<const float> q, std::size_t tip, SurfaceContact* c,
@@ -293,9 +337,10 @@ Status SequenceGenerator::Simulate() {
     GW_RETURN_IF_ERROR(hand_.Pose(qf, camera_T_base_, pose_));
     std::vector<SurfaceContact>& contacts = contacts_[static_cast<std::size_t>(f)];
     bool thumb = false;
+    const float clearance = indentation_ > 0.0f ? 0.0f : kTouchClearance;
     for (std::size_t t = 0; t < nt; ++t) {
       SurfaceContact c;
-      const bool touching = Touch(pose_.fingertips[t], t, &c);
+      const bool touching = Touch(pose_.fingertips[t], t, &c, clearance);
       // A fingertip stays on the face it first touched until it leaves it.
       sticky_[t] = touching ? (sticky_[t] >= 0 ? sticky_[t] : c.part) : -1;
       if (touching) {

@@ -7,7 +7,8 @@
 ///  - kGrasp: the fingers close on the object; each fingertip stops when its penetration into
 ///    the undeformed object reaches the object's indentation limit (a stand-in for the finger
 ///    force limit against the object's stiffness: sponge 18 mm, brick 6 mm, glass 8 mm,
-///    insole 1.5 mm by default), so the deformation grows after contact and then holds.
+///    insole 1.5 mm by default, times `stiffness`; 0 for the rigid block and can, whose
+///    surface stops the fingertips), so the deformation grows after contact and then holds.
 ///  - kSlip: as kGrasp, then `slip_delay` frames after the first contact the object slides out
 ///    of the hand along world +x (0.15 m with a 30 deg turn, accelerating, over slip_frames):
 ///    contact and in-hand go back to 0; released fingers resume closing at the nominal speed.
@@ -19,8 +20,13 @@
 /// thumb behind) tilted about world x by the smallest angle that keeps every capsule above the
 /// table throughout the motion, palm up. Grasp variants: 0 nominal; 1 turned 12 deg about the
 /// vertical and shifted 1 cm along x; 2 tilted 8 deg more, 8 mm higher and 1 cm towards -x.
+/// Placement is done in the world frame: the camera pose only changes the view; the grasp point
+/// and widths scale with size_scale. Init fails (kFailedPrecondition) if the object's bounding
+/// box leaves the image in any frame before a slip starts (a camera too close or too steep
+/// for the object; once it slips out of the hand the object may leave the view).
 /// Ground truth per frame: hand_moving = frame >= onset; in_contact = some fingertip sphere
-/// penetrates the undeformed object; in_hand = the thumb and another fingertip do; deformed =
+/// penetrates the undeformed object (with an indentation limit of 0, e.g. a rigid object: comes
+/// within kTouchClearance of it); in_hand = the thumb and another fingertip do; deformed =
 /// from the first frame whose MaxDisplacement >= deform_threshold on (latched).
 /// Init simulates all frames' joints, contacts and truth (no rendering, a few ms); Render(i)
 /// renders frame i in any order, deterministically (noise seeded with (seed, i)).
@@ -55,12 +61,19 @@ struct SequenceSpec {
   float fps = 30.0f;
   float depth_scale = 5000.0f;
   float deform_threshold = 0.003f;  ///< m
-  float max_indentation = -1.0f;    ///< m; < 0: the object's default (see file comment)
+  float max_indentation = -1.0f;    ///< m; < 0: the object's default x stiffness (file comment)
+  float stiffness = 1.0f;           ///< multiplies the default indentation limit (0.05..20)
+  float size_scale = 1.0f;          ///< object dimensions x size_scale (0.1..10)
   int slip_delay = 20;              ///< frames after the first contact
   int slip_frames = 25;
   HandKind hand = HandKind::kAllegro;
-  SceneConfig scene;  ///< camera / noise settings; object, seed, noise, size, fps are overwritten
+  SceneConfig scene;  ///< camera / noise settings; object, seed, noise, size, fps, object_scale
+                      ///< are overwritten
 };
+
+/// Truth contact tolerance when the indentation limit is 0: the finger stop leaves the tip a
+/// hair (bisection) outside the surface, which still counts as touching (m).
+inline constexpr float kTouchClearance = 3e-4f;
 
 struct GroundTruth {
   bool hand_moving = false;
@@ -84,9 +97,10 @@ class SequenceGenerator {
  public:
   /// Loads the default setup of spec.hand (URDF from the source tree).
   [[nodiscard]] Status Init(const SequenceSpec& spec);
-  /// Errors: kInvalidArgument for frames <= 0, grasp outside 0..2, onset outside the sequence;
-  /// kFailedPrecondition if the hand cannot close to the object's width (no placement); errors
-  /// of HandAnimator::Init / Scene::Init.
+  /// Errors: kInvalidArgument for frames <= 0, grasp outside 0..2, onset outside the sequence,
+  /// stiffness or size_scale out of range; kFailedPrecondition if the hand cannot close to the
+  /// object's width (no placement) or the object leaves the image; errors of
+  /// HandAnimator::Init / Scene::Init.
   [[nodiscard]] Status Init(const SequenceSpec& spec, const HandSetup& hand);
 
   [[nodiscard]] int frames() const { return spec_.frames; }
@@ -103,6 +117,9 @@ class SequenceGenerator {
   [[nodiscard]] int deformed_frame() const { return deformed_frame_; }
   /// Designed closure of first contact (placement), for diagnostics.
   [[nodiscard]] float contact_closure() const { return s_contact_; }
+  /// The fingertip indentation limit in use (m).
+  [[nodiscard]] float indentation() const { return indentation_; }
+  [[nodiscard]] const Eigen::Isometry3f& world_T_base() const { return world_T_base_; }
 
   /// Renders frame `frame` (0 <= frame < frames(), else kInvalidArgument).
   [[nodiscard]] Status Render(int frame, SequenceFrame& out);
@@ -112,7 +129,8 @@ class SequenceGenerator {
   Status Simulate();
   Eigen::Isometry3f SlipPose(int frame) const;
   Status TipProbe(std::span<const float> q, std::size_t tip, SurfaceContact* c, bool* hit);
-  bool Touch(const Eigen::Vector3f& centre, std::size_t tip, SurfaceContact* c) const;
+  bool Touch(const Eigen::Vector3f& centre, std::size_t tip, SurfaceContact* c, float clearance = 0.0f) const;
+  Status CheckInView() const;
 
   SequenceSpec spec_;
   HandAnimator hand_;
