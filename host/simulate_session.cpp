@@ -32,6 +32,21 @@ void Progress::Update(std::size_t done) {
   }
 }
 
+Status PlanSession(const SimOptions& opt, SimSummary* summary) {
+  Result<DeploymentConfig> base = LoadDeployment("");
+  GW_RETURN_IF_ERROR(base.status());
+  sim::SequenceGenerator gen;
+  DeploymentConfig cfg;
+  GW_RETURN_IF_ERROR(MakeSimulation(opt, *base, gen, cfg));
+  if (summary != nullptr) {
+    summary->frames = gen.frames();
+    summary->onset = gen.spec().onset_frame;
+    summary->first_contact = gen.first_contact_frame();
+    summary->deformed = gen.deformed_frame();
+  }
+  return Status::Ok();
+}
+
 Status SimulateSession(const SimOptions& opt, const std::string& out, bool rgb, bool quiet, SimSummary* summary) {
   Result<DeploymentConfig> base = LoadDeployment("");
   GW_RETURN_IF_ERROR(base.status());

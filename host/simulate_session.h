@@ -28,6 +28,10 @@ struct SimSummary {
   int frames = 0, onset = -1, first_contact = -1, deformed = -1;
 };
 
+/// Plans the sequence of `opt` (placement, finger stops, truth, the view check) without
+/// rendering: a few ms. Errors: those of MakeSimulation.
+Status PlanSession(const SimOptions& opt, SimSummary* summary);
+
 /// Renders the sequence of `opt` and writes it to `out` (folder or .gwrec).
 Status SimulateSession(const SimOptions& opt, const std::string& out, bool rgb, bool quiet, SimSummary* summary);
 

@@ -40,6 +40,10 @@ if(GW_BUILD_TESTS)
            $<TARGET_FILE:graspwatch> ${CMAKE_BINARY_DIR}/session_cli_test)
   # slow: the simulator renders 140 frames (minutes under ASan; the readers have their own ASan suites)
   set_tests_properties(session_cli_test PROPERTIES TIMEOUT 300 LABELS slow)
+  # graspwatch sim's camera / object / hand options reach the written session (70 frames).
+  add_test(NAME sim_cli_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/sim_cli_test.sh
+           $<TARGET_FILE:graspwatch> ${CMAKE_BINARY_DIR}/sim_cli_test)
+  set_tests_properties(sim_cli_test PROPERTIES TIMEOUT 120)
   # graspwatch monitor on a checked-in candump log (fast).
   add_test(NAME monitor_cli_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/monitor_test.sh
            $<TARGET_FILE:graspwatch> ${CMAKE_BINARY_DIR}/monitor_cli_test)

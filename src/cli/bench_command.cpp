@@ -2,6 +2,7 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "cli/sim_command.h"
 #include "host/bench_job.h"
 
 namespace gw::cli {
@@ -13,7 +14,7 @@ void AddBenchCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--distinct", o->distinct, "distinct frames rendered and cycled through")->capture_default_str()->check(CLI::Range(1, 1000000));
   cmd->add_flag("--json", o->json, "print one JSON object");
   cmd->add_option("--config,-c", o->config, "YAML configuration (default: built-in)");
-  cmd->add_option("--object", o->sim.object, "sponge, brick, glass or insole")->capture_default_str()->check(CLI::IsMember({"sponge", "brick", "glass", "insole"}));
+  cmd->add_option("--object", o->sim.object, "sponge, brick, glass, insole, block or can")->capture_default_str()->check(ObjectKindCheck());
   cmd->add_option("--seed", o->sim.seed, "simulation seed")->capture_default_str();
   cmd->callback([o, &exit_code] { exit_code = host::BenchJob(*o); });
 }
