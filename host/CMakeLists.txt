@@ -25,3 +25,5 @@ set_property(SOURCE pipeline_host.cpp APPEND PROPERTY COMPILE_DEFINITIONS
 
 # graspwatch service's client against the module's service channel, in process.
 gw_add_test(service_client_test SOURCES service_client_test.cpp DEPS gw_host gw_service gw_config_store)
+# The evaluation report's pooling (objects by name, rigid controls, event latency medians).
+gw_add_test(evaluation_report_test SOURCES evaluation_report_test.cpp DEPS gw_host)

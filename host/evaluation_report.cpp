@@ -1,5 +1,6 @@
 #include "host/evaluation_report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -49,6 +50,9 @@ std::string PooledJson(const PooledScore& p) {
   j += ", \"false_deformation_events\": " + std::to_string(p.false_deformation_events);
   j += ", \"early_deformation_events\": " + std::to_string(p.early_deformation_events);
   j += ", \"false_contact_loss_events\": " + std::to_string(p.false_contact_loss_events);
+  j += ", \"deformation_events\": " + std::to_string(p.deformation_events);
+  j += ", \"deformation_event_latency_sessions\": " + std::to_string(p.deformation_event_latencies.size());
+  j += ", \"deformation_event_latency_median_frames\": " + Num(p.deformation_event_latency_median(), "%.1f");
   return j + "}";
 }
 
@@ -61,8 +65,18 @@ std::string Signed(bool has, int v) {
 
 }  // namespace
 
+double PooledScore::deformation_event_latency_median() const {
+  if (deformation_event_latencies.empty()) return std::nan("");
+  std::vector<int> v = deformation_event_latencies;
+  std::sort(v.begin(), v.end());
+  const std::size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
 void PooledScore::Add(const SessionScore& s) {
   ++sessions;
+  deformation_events += s.deformation_events;
+  if (s.has_deformation_event_latency) deformation_event_latencies.push_back(s.deformation_event_latency_frames);
   confusion.Add(s.confusion);
   if (s.has_onset_latency) {
     onset_latency_mean += (s.onset_latency_frames - onset_latency_mean) / ++onset_sessions;
@@ -162,6 +176,13 @@ std::string FormatJson(const EvaluationReport& r) {
     j += ", \"false_deformation_events\": " + std::to_string(c.false_deformation_events);
     j += ", \"early_deformation_events\": " + std::to_string(c.early_deformation_events);
     j += ", \"false_contact_loss_events\": " + std::to_string(c.false_contact_loss_events);
+    j += ", \"deformation_events\": " + std::to_string(c.deformation_events);
+    j += ", \"truth_deformed_frame\": " +
+         (c.truth_deformed_frame >= 0 ? std::to_string(c.truth_deformed_frame) : "null");
+    j += ", \"first_deformation_event_frame\": " +
+         (c.first_deformation_event_frame >= 0 ? std::to_string(c.first_deformation_event_frame) : "null");
+    j += ", \"deformation_event_latency_frames\": " +
+         (c.has_deformation_event_latency ? std::to_string(c.deformation_event_latency_frames) : "null");
     j += ", \"missed_contact_loss\": " + std::string(c.missed_contact_loss ? "true" : "false");
     j += ", \"pipeline_ms_mean\": " + Num(s.mean_ms, "%.3f") + "}";
   }

@@ -34,6 +34,12 @@ struct PooledScore {
   int false_deformation_events = 0;
   int early_deformation_events = 0;
   int false_contact_loss_events = 0;
+  int deformation_events = 0;
+  /// Per session with both: first deformed event - truth's first deformed frame (frames).
+  std::vector<int> deformation_event_latencies;
+  /// Median of deformation_event_latencies (mean of the middle two for an even count); NaN
+  /// when there is none.
+  [[nodiscard]] double deformation_event_latency_median() const;
   void Add(const SessionScore& s);
 };
 
@@ -49,7 +55,9 @@ void AddSession(EvaluationReport& report, SessionResult result);
 
 std::string FormatTable(const EvaluationReport& report);
 /// {"rule": ..., "objects": {"sponge": {"sensitivity": ..., ...}}, "overall": {...},
-///  "sessions": [{"path": ..., "object": ..., ...}]}; undefined metrics are null.
+///  "sessions": [{"path": ..., "object": ..., ...}]}; undefined metrics are null (an object
+/// that is never deformed, e.g. a rigid control, has sensitivity null). Objects are whatever
+/// names the sessions carry, each pooled on its own.
 std::string FormatJson(const EvaluationReport& report);
 
 }  // namespace gw::host

@@ -39,6 +39,7 @@ Result<SessionScore> ScoreSession(std::span<const ScoredFrame> frames, ScoreRule
   }
   // The reference step (Eq. 16-18 score against a single rising edge).
   s.reference_onset = truth_onset;
+  s.truth_deformed_frame = truth_onset;
   if (rule == ScoreRule::kPaper && truth_onset != kNoFrame) s.reference_onset = motion_onset;
 
   bool i_seen = false;
@@ -54,6 +55,7 @@ Result<SessionScore> ScoreSession(std::span<const ScoredFrame> frames, ScoreRule
     }
     if (s.detected_onset == kNoFrame && f.predicted_deformed) s.detected_onset = i;
     if (f.event_deformed) {
+      if (s.first_deformation_event_frame == kNoFrame) s.first_deformation_event_frame = i;
       ++s.deformation_events;
       if (s.first_contact_frame == kNoFrame || i < s.first_contact_frame) ++s.false_deformation_events;
       else if (!reference) ++s.early_deformation_events;
@@ -75,6 +77,10 @@ Result<SessionScore> ScoreSession(std::span<const ScoredFrame> frames, ScoreRule
   if (s.reference_onset != kNoFrame && s.detected_onset != kNoFrame) {
     s.has_onset_latency = true;
     s.onset_latency_frames = s.detected_onset - s.reference_onset;
+  }
+  if (s.truth_deformed_frame != kNoFrame && s.first_deformation_event_frame != kNoFrame) {
+    s.has_deformation_event_latency = true;
+    s.deformation_event_latency_frames = s.first_deformation_event_frame - s.truth_deformed_frame;
   }
   if (s.release_frame != kNoFrame && s.contact_lost_frame != kNoFrame) {
     s.has_contact_loss_latency = true;

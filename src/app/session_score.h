@@ -75,6 +75,12 @@ struct SessionScore {
   int deformation_events = 0;
   int contact_loss_events = 0;
   int first_contact_frame = kNoFrame;  ///< truth contact, first frame
+  int truth_deformed_frame = kNoFrame; ///< truth deformed, first frame (whatever the rule)
+  int first_deformation_event_frame = kNoFrame;
+  /// first deformed event - truth_deformed_frame (frames; negative = before the truth), under
+  /// either rule; valid when both exist.
+  int deformation_event_latency_frames = 0;
+  bool has_deformation_event_latency = false;
   int false_deformation_events = 0;    ///< before any contact
   int early_deformation_events = 0;    ///< in contact, before the reference's rising edge
   int false_contact_loss_events = 0;

@@ -137,4 +137,29 @@ TEST_CASE("scoring allocates nothing") {
 }
 
 }  // namespace
+TEST_CASE("first deformed event against the truth's first deformed frame, under both rules") {
+  // Truth from 40, event at 47: +7 whatever the reference step is.
+  for (ScoreRule rule : {ScoreRule::kTruth, ScoreRule::kPaper}) {
+    Result<SessionScore> s = ScoreSession(Session(100, 40, 47), rule, 30);
+    REQUIRE(s.ok());
+    CHECK(s->truth_deformed_frame == 40);
+    CHECK(s->first_deformation_event_frame == 47);
+    REQUIRE(s->has_deformation_event_latency);
+    CHECK(s->deformation_event_latency_frames == 7);
+  }
+  Result<SessionScore> early = ScoreSession(Session(100, 40, 35), ScoreRule::kTruth, 30);
+  REQUIRE(early.ok());
+  CHECK(early->deformation_event_latency_frames == -5);
+  // Never deformed (a rigid object): no latency even with an event.
+  Result<SessionScore> rigid = ScoreSession(Session(100, -1, 60), ScoreRule::kTruth, 30);
+  REQUIRE(rigid.ok());
+  CHECK(rigid->truth_deformed_frame == kNoFrame);
+  CHECK(rigid->first_deformation_event_frame == 60);
+  CHECK_FALSE(rigid->has_deformation_event_latency);
+  // No event: no latency.
+  Result<SessionScore> missed = ScoreSession(Session(100, 40, -1), ScoreRule::kTruth, 30);
+  REQUIRE(missed.ok());
+  CHECK_FALSE(missed->has_deformation_event_latency);
+}
+
 }  // namespace gw
