@@ -120,7 +120,7 @@ Status SequenceGenerator::Init(const SequenceSpec& spec, const HandSetup& hand) 
 
 Status SequenceGenerator::CheckInView() const {
   const Camera& cam = scene_.camera();
-  const Eigen::AlignedBox3f box = DeformableObject(spec_.object, spec_.seed, spec_.size_scale).LocalBox();
+  const Eigen::AlignedBox3f box = scene_.object().LocalBox();  // object frame: any pose
   const float w = static_cast<float>(cam.k.width), h = static_cast<float>(cam.k.height);
   // Up to the slip: a slipping object, out of the hand, may leave the view as a real one would.
   const int end = slip_start_ >= 0 ? std::min(slip_start_, spec_.frames) : spec_.frames;
