@@ -163,6 +163,8 @@ std::string FormatJson(const EvaluationReport& r) {
     j += ", \"frames\": " + std::to_string(c.frames) + ", \"scored\": " + std::to_string(c.scored);
     j += ", \"sensitivity\": " + Num(c.confusion.sensitivity()) + ", \"specificity\": " +
          Num(c.confusion.specificity()) + ", \"accuracy\": " + Num(c.confusion.accuracy());
+    j += ", \"tp\": " + std::to_string(c.confusion.tp) + ", \"tn\": " + std::to_string(c.confusion.tn) +
+         ", \"fp\": " + std::to_string(c.confusion.fp) + ", \"fn\": " + std::to_string(c.confusion.fn);
     j += ", \"reference_onset\": " + (c.reference_onset >= 0 ? std::to_string(c.reference_onset) : "null");
     j += ", \"detected_onset\": " + (c.detected_onset >= 0 ? std::to_string(c.detected_onset) : "null");
     j += ", \"onset_latency_frames\": " + (c.has_onset_latency ? std::to_string(c.onset_latency_frames) : "null");

@@ -58,6 +58,10 @@ TEST_CASE("a new object name is pooled on its own; a never-deformed object has n
   CHECK(json.find("\"block\": {\"sessions\": 2, \"sensitivity\": null, \"specificity\": 0.800, \"accuracy\": 0.800") !=
         std::string::npos);
   CHECK(json.find("\"deformation_event_latency_median_frames\": null") != std::string::npos);
+  // Per session too, so a script can pool sessions its own way (e.g. per hand).
+  CHECK(json.find("\"path\": \"block_60\", \"object\": \"block\", \"scenario\": \"grasp\", \"frames\": 100, "
+                  "\"scored\": 100, \"sensitivity\": null, \"specificity\": 0.600, \"accuracy\": 0.600, "
+                  "\"tp\": 0, \"tn\": 60, \"fp\": 40, \"fn\": 0") != std::string::npos);
   CHECK(FormatTable(r).find("block") != std::string::npos);
 }
 
