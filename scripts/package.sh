@@ -98,6 +98,7 @@ for dir in "${dirs[@]}"; do
   for f in usr/bin/graspwatch etc/graspwatch/graspwatch.yaml \
            usr/share/graspwatch/hands/allegro_hand_v4_right.urdf \
            usr/share/graspwatch/hands/shadow_hand_e_right.urdf \
+           usr/share/graspwatch/hands/robotiq_3f_gripper.urdf \
            usr/lib/systemd/system/graspwatch.service usr/lib/udev/rules.d/70-graspwatch-sensors.rules \
            usr/lib/systemd/network/80-graspwatch-can.network usr/share/doc/graspwatch/copyright; do
     check "file /$f" test -f "$tmp/root/$f"

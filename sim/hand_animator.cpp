@@ -12,14 +12,20 @@ namespace gw::sim {
 #endif
 
 const char* HandKindName(HandKind kind) {
-  return kind == HandKind::kShadow ? "shadow" : "allegro";
+  switch (kind) {
+    case HandKind::kAllegro: return "allegro";
+    case HandKind::kShadow: return "shadow";
+    case HandKind::kThreeFinger: return "three_finger";
+  }
+  return "?";
 }
 
 Result<HandKind> ParseHandKind(std::string_view name) {
-  if (name == "allegro") return HandKind::kAllegro;
-  if (name == "shadow") return HandKind::kShadow;
-  return InvalidArgument("unknown hand '%.*s' (allegro, shadow)", static_cast<int>(name.size()),
-                         name.data());
+  for (HandKind k : {HandKind::kAllegro, HandKind::kShadow, HandKind::kThreeFinger}) {
+    if (name == HandKindName(k)) return k;
+  }
+  return InvalidArgument("unknown hand '%.*s' (allegro, shadow, three_finger)",
+                         static_cast<int>(name.size()), name.data());
 }
 
 HandSetup DefaultHandSetup(HandKind kind) {
@@ -54,6 +60,26 @@ HandSetup DefaultHandSetup(HandKind kind) {
     s.closed.push_back({"joint_13.0", 0.3f});
     s.closed.push_back({"joint_14.0", 0.9f});
     s.closed.push_back({"joint_15.0", 0.4f});
+  } else if (kind == HandKind::kThreeFinger) {
+    s.urdf_path = dir + "robotiq_3f_gripper.urdf";
+    s.tip_links = {"finger_middle_tip", "finger_1_tip", "finger_2_tip"};
+    s.palm_link = "palm_surface";
+    s.thumb = 0;
+    // A pinch: every finger turns about its joint_1 only (joint_2 straight, joint_3 at 0, i.e.
+    // the distal phalanx 25 deg inwards as built), from 0.2 rad (fingertips ~16 cm apart) to
+    // 0.9 rad, where finger_middle's tip meets the midpoint of finger_1's and finger_2's: the
+    // aperture closes monotonically through every object's width (the insole's 5 mm included).
+    // finger_1 and finger_2 are turned 8 deg towards each other by their scissor joints (within
+    // the +10 deg limit), so their tips (~4 cm apart) both reach the 7 cm glass, not its sides.
+    for (const char* f : {"finger_1", "finger_2", "finger_middle"}) {
+      const std::string b = f;
+      s.open.push_back({b + "_joint_1", 0.2f});
+      s.closed.push_back({b + "_joint_1", 0.9f});
+    }
+    for (const char* f : {"palm_finger_1_joint", "palm_finger_2_joint"}) {
+      s.open.push_back({f, 0.14f});
+      s.closed.push_back({f, 0.14f});
+    }
   } else {
     s.urdf_path = dir + "shadow_hand_e_right.urdf";
     s.tip_links = {"th_tip", "ff_tip", "mf_tip", "rf_tip", "lf_tip"};

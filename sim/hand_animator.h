@@ -33,8 +33,8 @@
 
 namespace gw::sim {
 
-enum class HandKind : std::uint8_t { kAllegro = 0, kShadow = 1 };
-/// "allegro", "shadow".
+enum class HandKind : std::uint8_t { kAllegro = 0, kShadow = 1, kThreeFinger = 2 };
+/// "allegro", "shadow", "three_finger".
 const char* HandKindName(HandKind kind);
 Result<HandKind> ParseHandKind(std::string_view name);
 
@@ -54,7 +54,8 @@ struct HandSetup {
 
 /// Setup for the project's hands, URDFs under <source>/board/hands/. The Allegro closes into
 /// a pinch with the thumb coming up under the three fingers; the Shadow hand likewise with
-/// FF/MF/RF (LF follows) against the thumb.
+/// FF/MF/RF (LF follows) against the thumb; the three-finger gripper (Robotiq 3-Finger,
+/// robotiq_3f_gripper.urdf) closes finger_1 and finger_2 against finger_middle, its thumb.
 HandSetup DefaultHandSetup(HandKind kind);
 
 /// Whole file as a string; kUnavailable if it cannot be opened.

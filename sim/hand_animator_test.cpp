@@ -164,6 +164,69 @@ TEST_CASE("the hand's body must be drawable: no boxes, a sphere on every tip") {
   CHECK_MESSAGE(std::string(s.message()).find("sphere at its origin") != std::string::npos, s.message());
 }
 
+TEST_CASE("three-finger gripper: two fingers against a thumb, each finger owns its joints") {
+  HandAnimator a;
+  REQUIRE(a.Init(DefaultHandSetup(HandKind::kThreeFinger)).ok());
+  REQUIRE(a.num_joints() == 11);
+  REQUIRE(a.num_tips() == 3);
+  CHECK(a.thumb() == 0);
+  CHECK(a.tip_radius() == doctest::Approx(0.012f));
+  // Actuated order: palm_finger_1_joint, finger_1_joint_1..3, palm_finger_2_joint,
+  // finger_2_joint_1..3, finger_middle_joint_1..3; tips thumb (finger_middle), finger_1, finger_2.
+  for (std::size_t i = 0; i < 11; ++i) {
+    const int want = i < 4 ? 1 : i < 8 ? 2 : 0;
+    CHECK(a.tip_of_joint(i) == want);
+  }
+  const HandModel& m = a.model();
+  CHECK(a.q_open()[m.FindActuated("finger_1_joint_1")] == doctest::Approx(0.2f));
+  CHECK(a.q_closed()[m.FindActuated("finger_middle_joint_1")] == doctest::Approx(0.9f));
+  CHECK(a.q_closed()[m.FindActuated("palm_finger_2_joint")] == doctest::Approx(0.14f));
+
+  // Geometry against the URDF's numbers (its comment): finger_middle's knuckle at x = 0.02225,
+  // joint_1 0.02225 further out and 0.0215138 up, then 0.05715 + 0.0381 straight at 35 deg - q
+  // from the palm axis and 0.030 bent a further 25 deg inwards.
+  std::vector<float> q(11);
+  HandPose pose;
+  auto tip_x = [](float q1) {
+    const float deg = 3.14159265f / 180.0f, phi = 35.0f * deg - q1;
+    return 0.0222504f + 0.02225f + (0.05715f + 0.0381f) * std::sin(phi) + 0.030f * std::sin(phi - 25.0f * deg);
+  };
+  auto tip_z = [](float q1) {
+    const float deg = 3.14159265f / 180.0f, phi = 35.0f * deg - q1;
+    return 0.06111875f + 0.0215138f + (0.05715f + 0.0381f) * std::cos(phi) + 0.030f * std::cos(phi - 25.0f * deg);
+  };
+  for (float s : {0.0f, 0.5f, 1.0f}) {
+    REQUIRE(a.Joints(s, q).ok());
+    REQUIRE(a.Pose(q, Eigen::Isometry3f::Identity(), pose).ok());
+    const float q1 = 0.2f + s * 0.7f;
+    CHECK(pose.fingertips[0].x() == doctest::Approx(tip_x(q1)).epsilon(1e-4));
+    CHECK(pose.fingertips[0].y() == doctest::Approx(0.0f));
+    CHECK(pose.fingertips[0].z() == doctest::Approx(tip_z(q1)).epsilon(1e-4));
+    // finger_1 / finger_2: mirror images about the palm's x = 0 and y = 0 planes.
+    CHECK(pose.fingertips[1].y() == doctest::Approx(-pose.fingertips[2].y()));
+    CHECK(pose.fingertips[1].x() == doctest::Approx(pose.fingertips[2].x()));
+    CHECK(pose.fingertips[1].y() > 0.0f);
+  }
+  CHECK(pose.palm.z() == doctest::Approx(0.092075f));
+  // Open: fingertips ~16 cm apart; closed: the thumb's tip meets the two fingers' midpoint.
+  auto aperture = [&](float s) {
+    REQUIRE(a.Joints(s, q).ok());
+    REQUIRE(a.Pose(q, Eigen::Isometry3f::Identity(), pose).ok());
+    return (pose.fingertips[0] - 0.5f * (pose.fingertips[1] + pose.fingertips[2])).norm();
+  };
+  CHECK(aperture(0.0f) > 0.15f);
+  CHECK(aperture(0.0f) < 0.17f);
+  CHECK(aperture(1.0f) < 0.01f);
+  float prev = aperture(0.0f);
+  for (int i = 1; i <= 20; ++i) {
+    const float ap = aperture(static_cast<float>(i) / 20.0f);
+    if (ap > 0.02f) CHECK(ap < prev);  // closes monotonically down to the insole's width
+    prev = ap;
+  }
+  CHECK(ParseHandKind("three_finger").value() == HandKind::kThreeFinger);
+  CHECK(std::string(HandKindName(HandKind::kThreeFinger)) == "three_finger");
+}
+
 TEST_CASE("Shadow hand setup loads; bad setups are errors") {
   HandAnimator s;
   REQUIRE(s.Init(DefaultHandSetup(HandKind::kShadow)).ok());

@@ -57,6 +57,27 @@ TEST_CASE("grasp sequences: contact after onset, deformation grows after contact
   CHECK(sponge_final > 0.015f);
 }
 
+TEST_CASE("the three-finger gripper is placed and closes on every object") {
+  for (ObjectKind object : {ObjectKind::kSponge, ObjectKind::kBrick, ObjectKind::kGlass, ObjectKind::kInsole}) {
+    for (int grasp = 0; grasp < 3; ++grasp) {
+      INFO(ObjectKindName(object), " grasp ", grasp);
+      SequenceSpec spec = Spec(object, SequenceKind::kGrasp, grasp);
+      spec.hand = HandKind::kThreeFinger;
+      SequenceGenerator gen;
+      const Status s = gen.Init(spec);
+      REQUIRE_MESSAGE(s.ok(), s.message());
+      REQUIRE(gen.hand().num_tips() == 3);
+      const int contact = gen.first_contact_frame();
+      CHECK(contact > gen.spec().onset_frame + 30);
+      REQUIRE(gen.deformed_frame() >= contact);
+      // Every fingertip reaches the object and the object ends up between thumb and fingers.
+      const GroundTruth& last = gen.truth(gen.frames() - 1);
+      CHECK(last.num_contacts == 3);
+      CHECK(last.in_hand);
+    }
+  }
+}
+
 TEST_CASE("slip: contact is lost after the object slides out; no_contact never touches") {
   SequenceGenerator slip;
   REQUIRE(slip.Init(Spec(ObjectKind::kSponge, SequenceKind::kSlip)).ok());

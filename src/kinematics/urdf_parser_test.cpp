@@ -472,9 +472,11 @@ std::pair<Eigen::Vector3f, Eigen::Vector3f> CapsuleEnds(const LinkShape& s) {
 // The board/hands body: every bone (parent origin -> child origin, longer than 1 um) is a
 // capsule of radius link_r on the parent link, each tip link has a sphere of tip_r at its
 // origin, and the palm carries `palm` (a, b, r) capsules. Nothing else.
+// Joints named in `no_bone` are exempt (a bone that would stick out of the hand's body).
 void CheckHandBody(const HandModel& m, float link_r, float tip_r,
                    std::span<const std::string_view> tips,
-                   const std::vector<std::tuple<Eigen::Vector3f, Eigen::Vector3f, float>>& palm) {
+                   const std::vector<std::tuple<Eigen::Vector3f, Eigen::Vector3f, float>>& palm,
+                   std::span<const std::string_view> no_bone = {}) {
   std::vector<bool> used(m.shapes().size(), false);
   auto find_capsule = [&](int link, const Eigen::Vector3f& a, const Eigen::Vector3f& b, float r) {
     for (std::size_t i = 0; i < m.shapes().size(); ++i) {
@@ -491,6 +493,7 @@ void CheckHandBody(const HandModel& m, float link_r, float tip_r,
   for (const Joint& j : m.joints()) {
     const Eigen::Vector3f t = j.origin.translation();
     if (t.norm() <= 1e-6f) continue;
+    if (std::find(no_bone.begin(), no_bone.end(), j.name.view()) != no_bone.end()) continue;
     CHECK_MESSAGE(find_capsule(j.parent_link, Eigen::Vector3f::Zero(), t, link_r), "bone of ",
                   j.name.view());
   }
@@ -540,6 +543,20 @@ TEST_CASE("board/hands collision bodies are the simulator's body model") {
     palm.emplace_back(Eigen::Vector3f(0, 0, -0.2f), Eigen::Vector3f(0, 0, -0.03f), 0.035f);
     const std::string_view tips[] = {"ff_tip", "mf_tip", "rf_tip", "lf_tip", "th_tip"};
     CheckHandBody(m, 0.009f, 0.01f, tips, palm);
+  }
+  {
+    HandModel m;
+    REQUIRE(HandModel::Parse(ReadHand("robotiq_3f_gripper.urdf"), m).ok());
+    CHECK(m.num_actuated() == 11);
+    CHECK(m.shapes().size() == 20);  // 15 bones + 3 tips + 2 palm housing
+    CHECK(m.skipped_meshes() == 0);
+    std::vector<Cap> palm;
+    for (float x : {0.02f, -0.02f}) {
+      palm.emplace_back(Eigen::Vector3f(x, 0.03f, 0.057f), Eigen::Vector3f(x, -0.03f, 0.057f), 0.035f);
+    }
+    const std::string_view tips[] = {"finger_middle_tip", "finger_1_tip", "finger_2_tip"};
+    const std::string_view no_bone[] = {"palm_surface_joint"};  // inside the palm, to its surface
+    CheckHandBody(m, 0.011f, 0.012f, tips, palm, no_bone);
   }
 }
 
