@@ -4,7 +4,8 @@
 /// Eq. 12–14, the deformation level and the FSM state of Fig. 10) into typed grasp events.
 ///
 /// Rules (each event kind fires at most once per grasp, i.e. until Reset; ratio = I/O clamped to
-/// [0, 1], "measured" = object_found with finite I, O and O > 0):
+/// [0, 1], the share of the object's (visible) hull inside the grasping hand's hull H, see
+/// HandHull in grasp/object_hull.h; "measured" = object_found with finite I, O and O > 0):
 ///  - kDeformed: on the frame where `fsm` becomes kDeformed (previous frame's state was not),
 ///    carrying that frame's deformation_level and intersection level. No contact needed.
 ///  - Contact (the paper's: the object inside the hand's hull, I/O; not the fingertip touch
@@ -63,7 +64,11 @@ struct FrameMeasurements {
 };
 
 struct GraspEvaluationConfig {
-  float contact_on = 0.02f;    ///< I/O above this: in contact
+  /// I/O above this: in contact (2 % of the object inside the hand). Fractions of the object's
+  /// volume O, so their meaning does not depend on how much of the hand H covers: a held object
+  /// lies well inside H (I/O ~0.1 for the thin insole, 0.5-0.9 for the others in the simulator's
+  /// grasps), a released one leaves it (I -> 0).
+  float contact_on = 0.02f;
   float contact_off = 0.005f;  ///< I/O below this (after contact): losing contact; < contact_on
   int lost_frames = 1;         ///< consecutive frames below contact_off -> kContactLost, >= 1
   float fall_distance = 0.05f; ///< m: object–hand centroid distance after contact loss -> fell

@@ -63,7 +63,8 @@ Status ForwardKinematics(const HandModel& model, std::span<const float> q,
     const Eigen::Vector3f a = camera_T_parent.translation();
     const Eigen::Vector3f b = camera_T_child.translation();
     if ((b - a).squaredNorm() > kMinSegmentLength * kMinSegmentLength) {
-      out.segments.push_back(LinkSegment{a, b});  // capacity kMaxJoints >= joints: never full
+      // capacity kMaxJoints >= joints: never full
+      out.segments.push_back(LinkSegment{a, b, model.finger_link(static_cast<std::size_t>(j.child_link))});
     }
   }
 
@@ -83,6 +84,8 @@ Status ForwardKinematics(const HandModel& model, std::span<const float> q,
     p->b = centre;
     p->radius = 0.0f;
     p->half_extents = Eigen::Vector3f::Zero();
+    p->link = shape.link;
+    p->finger = model.finger_link(static_cast<std::size_t>(shape.link));
     switch (shape.type) {
       case ShapeType::kCapsule: {
         const Eigen::Vector3f half_axis = p->camera_T_shape.linear().col(2) * shape.size.y();

@@ -13,6 +13,7 @@
 /// allocation, no Eigen heap.
 
 #include <cstddef>
+#include <cstdint>
 #include <span>
 
 #include <Eigen/Geometry>
@@ -27,6 +28,7 @@ namespace gw {
 struct LinkSegment {
   Eigen::Vector3f a = Eigen::Vector3f::Zero();
   Eigen::Vector3f b = Eigen::Vector3f::Zero();
+  bool finger = false;  ///< The child link is a finger link (HandModel::finger_link).
 };
 
 /// A HandModel LinkShape placed in the camera frame (metres).
@@ -40,6 +42,8 @@ struct PosedShape {
   /// camera_T_link * link_T_shape, for every type (boxes need it).
   Eigen::Isometry3f camera_T_shape = Eigen::Isometry3f::Identity();
   Eigen::Vector3f half_extents = Eigen::Vector3f::Zero();  ///< kBox; zero for the others.
+  std::int16_t link = -1;  ///< Index into HandModel::links() of the shape's link.
+  bool finger = false;     ///< The shape's link is a finger link (HandModel::finger_link).
 };
 
 struct HandPose {

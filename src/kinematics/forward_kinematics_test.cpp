@@ -573,5 +573,61 @@ TEST_CASE("a box on a revolute link is posed with the link") {
   CHECK(DistanceToShape(box, box.a) == 0.0f);
 }
 
+// The finger links are what lies between the palm and the fingertips: not the palm, not the
+// wrist / forearm above it, not a palm-surface leaf; the pose marks their bones and solids.
+TEST_CASE("finger links: palm -> fingertip chains, marked on the posed bones and solids") {
+  HandModel robotiq;
+  REQUIRE(HandModel::Parse(ReadHand("robotiq_3f_gripper.urdf"), robotiq).ok());
+  for (std::size_t i = 0; i < robotiq.links().size(); ++i) CHECK_FALSE(robotiq.finger_link(i));  // no key links yet
+  const std::string_view tips3[] = {"finger_middle_tip", "finger_1_tip", "finger_2_tip"};
+  REQUIRE(robotiq.SetKeyLinks(tips3, "palm_surface").ok());
+  const HandModel shadow = LoadShadow(), allegro = LoadAllegro();
+  struct Case {
+    const HandModel* m;
+    std::vector<std::string_view> fingers, not_fingers;
+  };
+  const Case cases[] = {
+      {&shadow, {"ffknuckle", "ffproximal", "ffdistal", "ff_tip", "th_tip", "lf_tip"}, {"forearm", "wrist", "palm"}},
+      {&allegro, {"link_0.0", "link_3.0_tip", "link_12.0", "link_15.0_tip"}, {"palm"}},
+      {&robotiq, {"finger_1_link_0", "finger_1_link_3", "finger_middle_tip", "finger_2_tip"}, {"palm", "palm_surface"}},
+  };
+  for (const Case& c : cases) {
+    CAPTURE(c.m->name());
+    for (std::string_view l : c.fingers) {
+      CAPTURE(l);
+      CHECK(c.m->finger_link(static_cast<std::size_t>(c.m->FindLink(l))));
+    }
+    for (std::string_view l : c.not_fingers) {
+      CAPTURE(l);
+      CHECK_FALSE(c.m->finger_link(static_cast<std::size_t>(c.m->FindLink(l))));
+    }
+    CHECK_FALSE(c.m->finger_link(c.m->links().size()));
+    std::vector<float> q(c.m->num_actuated(), 0.0f);
+    HandPose pose;
+    REQUIRE(ForwardKinematics(*c.m, q, Eigen::Isometry3f::Identity(), pose).ok());
+    std::size_t finger_shapes = 0;
+    for (std::size_t i = 0; i < pose.shapes.size(); ++i) {
+      const LinkShape& ls = c.m->shapes()[i];
+      CHECK(pose.shapes[i].link == ls.link);
+      CHECK(pose.shapes[i].finger == c.m->finger_link(static_cast<std::size_t>(ls.link)));
+      finger_shapes += pose.shapes[i].finger;
+    }
+    std::size_t k = 0;  // segments are the joints with a non-zero offset, in joint order
+    for (const Joint& j : c.m->joints()) {
+      if (j.origin.translation().norm() <= kMinSegmentLength) continue;
+      REQUIRE(k < pose.segments.size());
+      CHECK(pose.segments[k++].finger == c.m->finger_link(static_cast<std::size_t>(j.child_link)));
+    }
+    CHECK(k == pose.segments.size());
+    MESSAGE(c.m->name() << ": " << finger_shapes << " of " << pose.shapes.size() << " solids on fingers");
+  }
+  // Only the chains to the chosen tips are fingers.
+  const std::string_view th[] = {"th_tip"};
+  HandModel one = shadow;
+  REQUIRE(one.SetKeyLinks(th, "palm").ok());  // only the thumb's chain now
+  CHECK_FALSE(one.finger_link(static_cast<std::size_t>(one.FindLink("ff_tip"))));
+  CHECK(one.finger_link(static_cast<std::size_t>(one.FindLink("th_tip"))));
+}
+
 }  // namespace
 }  // namespace gw

@@ -82,9 +82,23 @@ Status HandModel::SetKeyLinks(std::span<const std::string_view> fingertip_links,
     return InvalidArgument("unknown palm link '%.*s' in robot '%s'",
                            static_cast<int>(palm_link.size()), palm_link.data(), name_.s);
   }
+  // The palm and its ancestors are not finger links; a finger is what lies between them and a tip.
+  auto parent_of = [&](int link) {
+    const int j = links_[static_cast<std::size_t>(link)].parent_joint;
+    return j < 0 ? -1 : static_cast<int>(joints_[static_cast<std::size_t>(j)].parent_link);
+  };
+  std::uint64_t palm_chain = 0;
+  for (int l = palm; l >= 0; l = parent_of(l)) palm_chain |= std::uint64_t{1} << l;
+  std::uint64_t fingers = 0;
+  for (std::size_t i = 0; i < fingertip_links.size(); ++i) {
+    for (int l = tips[i]; l >= 0 && ((palm_chain >> l) & 1u) == 0; l = parent_of(l)) {
+      fingers |= std::uint64_t{1} << l;
+    }
+  }
   tips_ = tips;
   num_tips_ = fingertip_links.size();
   palm_ = palm;
+  finger_links_ = fingers;
   return Status::Ok();
 }
 

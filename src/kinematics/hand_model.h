@@ -111,7 +111,8 @@ class HandModel {
   /// Complexity O(J^2 + L*J) with J joints, L links (both <= 64).
   [[nodiscard]] static Status Parse(std::string_view urdf_xml, HandModel& out);
 
-  /// Chooses the fingertip links (in this order) and the palm link by name.
+  /// Chooses the fingertip links (in this order) and the palm link by name, and marks the finger
+  /// links (finger_link()).
   /// Errors: kInvalidArgument naming the unknown link; kResourceExhausted if more than kMaxTips
   /// tips. On error the previous choice is kept. O(tips * links).
   [[nodiscard]] Status SetKeyLinks(std::span<const std::string_view> fingertip_links,
@@ -140,6 +141,15 @@ class HandModel {
   [[nodiscard]] int tip_link(std::size_t i) const { return tips_[i]; }
   /// Link index of the palm (the root until SetKeyLinks), -1 for an empty model.
   [[nodiscard]] int palm_link() const { return palm_; }
+  /// True if link `i` is a finger link: it lies on the chain from the palm to one of the
+  /// fingertip links (the tip link included) and is neither the palm link nor one of the palm
+  /// link's ancestors (wrist, forearm, a mounting flange). With a palm link that is not on the
+  /// chain (a leaf such as a palm-surface frame), the chain starts below the palm link's
+  /// nearest ancestor on it. No link is one before SetKeyLinks; false for i >= links().size().
+  /// These are the links of the grasping hand that HandHull encloses (grasp/object_hull.h). O(1).
+  [[nodiscard]] bool finger_link(std::size_t i) const {
+    return i < num_links_ && ((finger_links_ >> i) & 1u) != 0;
+  }
   [[nodiscard]] bool empty() const { return num_links_ == 0; }
   /// The <collision> solids of all links, in document order (link by link, then element order).
   [[nodiscard]] std::span<const LinkShape> shapes() const { return {shapes_.data(), num_shapes_}; }
@@ -163,6 +173,8 @@ class HandModel {
   std::size_t num_tips_ = 0;
   int root_ = -1;
   int palm_ = -1;
+  static_assert(kMaxLinks <= 64, "finger_links_ has one bit per link");
+  std::uint64_t finger_links_ = 0;  // bit i: link i is a finger link (SetKeyLinks)
 };
 
 }  // namespace gw

@@ -23,14 +23,18 @@ struct Run {
   int first_bending = -1;  // first frame with FrameOutput::bending
   float largest_bend_before_truth = 0.0f;  // m: plate_bend before the truth's deformed onset
   std::uint64_t allocations = 0;
+  std::vector<float> ratio;        // I/O per frame (0 while the object is not measured)
+  std::vector<bool> in_hand;       // the simulator's truth per frame
 };
 
-Run Simulate(sim::ObjectKind object, sim::SequenceKind kind, int grasp = 0) {
+Run Simulate(sim::ObjectKind object, sim::SequenceKind kind, int grasp = 0,
+             sim::HandKind hand = sim::HandKind::kAllegro) {
   Run run;
   sim::SequenceSpec spec;
   spec.object = object;
   spec.kind = kind;
   spec.grasp = grasp;
+  spec.hand = hand;
   sim::SequenceGenerator gen;
   REQUIRE(gen.Init(spec).ok());
   PipelineConfig cfg;
@@ -53,7 +57,12 @@ Run Simulate(sim::ObjectKind object, sim::SequenceKind kind, int grasp = 0) {
     REQUIRE(pipeline->Process(FrameInput{static_cast<std::uint32_t>(i), fr.image.depth, fr.image.rgb, fr.joints}, *out).ok());
     run.allocations += scope.allocations();
     for (const GraspEvent& e : out->events) run.events.push_back(e);
+    const FrameMeasurements& m = out->measurements;
+    run.ratio.push_back(m.object_found && m.object_volume > 0.0
+                            ? static_cast<float>(m.intersection_volume / m.object_volume)
+                            : 0.0f);
     const sim::GroundTruth& t = gen.truth(i);
+    run.in_hand.push_back(t.in_hand);
     if (t.in_contact && run.first_contact < 0) run.first_contact = i;
     if (was_contact && !t.in_contact && run.contact_end < 0) run.contact_end = i;
     if (t.deformed && run.deformed < 0) run.deformed = i;
@@ -91,7 +100,7 @@ TEST_CASE("squeezing the sponge: one deformation event, after contact, no contac
   CHECK(r.allocations == 0);
 }
 
-// The 10 cm glass reaches into conv(fingertips, palm) long before a finger touches it (I/O ~0.3),
+// The 10 cm glass reaches into the hand's hull H long before a finger touches it (I/O ~0.3 or more),
 // and the fingers entering the crop change its visible surface: deformation must wait for a
 // fingertip to touch it (FingertipContact) and be measured against the signature at contact.
 TEST_CASE("squeezing the glass: deformed only after the first fingertip contact") {
@@ -105,8 +114,8 @@ TEST_CASE("squeezing the glass: deformed only after the first fingertip contact"
   CHECK(r.allocations == 0);
 }
 
-// I(t) is the overlap with the hull of fingertips and palm, so it reaches 0 as the object leaves
-// that hull, which can be a few frames before the last fingertip stops touching it (the
+// I(t) is the overlap with the hull of the grasping hand, so it reaches 0 as the object leaves
+// that hull, which can be a few frames before or after the last fingertip stops touching it (the
 // simulator's in_contact truth): the event must come within 5 frames of that truth either way.
 TEST_CASE("the sponge slipping out: contact lost when the fingers let go") {
   const Run r = Simulate(sim::ObjectKind::kSponge, sim::SequenceKind::kSlip);
@@ -156,6 +165,38 @@ TEST_CASE("the brick slipping out: no deformation event after contact is lost") 
     if (e.kind == EventKind::kDeformed) CHECK(static_cast<int>(e.frame) < lost);
   }
   CHECK(r.allocations == 0);
+}
+
+// The three-finger gripper (board/hands/robotiq_3f_gripper.urdf): H is the hull of its fingers'
+// solids, not only of three fingertips and the palm, so I/O stays well above contact_off while
+// the object is held (the insole's was ~0.026 with the tetrahedron of tips and palm, next to
+// contact_on = 0.02; with the finger links ~0.1), and a release still brings it to 0.
+TEST_CASE("three-finger gripper: held objects stay in contact, a slipping one is let go") {
+  for (sim::ObjectKind object : {sim::ObjectKind::kSponge, sim::ObjectKind::kBrick, sim::ObjectKind::kGlass,
+                                 sim::ObjectKind::kInsole}) {
+    const std::string name = sim::ObjectKindName(object);
+    CAPTURE(name);
+    const Run r = Simulate(object, sim::SequenceKind::kGrasp, 0, sim::HandKind::kThreeFinger);
+    REQUIRE(r.first_contact > 0);
+    CHECK(Count(r, EventKind::kContactLost) == 0);
+    CHECK(Count(r, EventKind::kObjectFell) == 0);
+    float lowest = 1.0f;
+    for (std::size_t i = 0; i < r.ratio.size(); ++i) {
+      if (r.in_hand[i]) lowest = std::min(lowest, r.ratio[i]);
+    }
+    MESSAGE("lowest I/O while in hand " << lowest);
+    CHECK(lowest > 0.05f);
+    CHECK(r.allocations == 0);
+  }
+  const Run slip = Simulate(sim::ObjectKind::kSponge, sim::SequenceKind::kSlip, 0, sim::HandKind::kThreeFinger);
+  REQUIRE(slip.contact_end > 0);
+  REQUIRE(Count(slip, EventKind::kContactLost) == 1);
+  for (const GraspEvent& e : slip.events) {
+    if (e.kind != EventKind::kContactLost) continue;
+    CHECK(static_cast<int>(e.frame) >= slip.contact_end - 5);
+    CHECK(static_cast<int>(e.frame) <= slip.contact_end + 5);
+    CHECK(e.intersection_level < 0.01f);
+  }
 }
 
 }  // namespace
