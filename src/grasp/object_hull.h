@@ -47,8 +47,9 @@ class ObjectHull {
 ///  - the surface of every finger solid (HandPose::shapes with `finger` set): each end of a
 ///    capsule contributes kRingPoints points on the circle of its radius around the axis plus
 ///    the point one radius beyond the end along the axis; a sphere the ring about its shape z
-///    plus its two poles. (The hull of these is inside the solids' hull and within
-///    r (1 - cos(pi / kRingPoints)) = 0.134 r of it: 1.5 mm for the 11 mm links of board/hands.)
+///    plus its two poles. (The hull of these lies inside the solids' hull, at most
+///    r (1 - cos(pi / kRingPoints)) = 0.134 r inside it along a cylinder and 0.35 r at a round
+///    cap, which the ring and the pole stand for: 1.5 and 3.8 mm for 11 mm links.)
 /// The palm link's own solids (palm body, wrist stub) and the links above it (wrist, forearm)
 /// are not the grasping hand and are left out. With three fingertips and a palm only, H is a
 /// thin tetrahedron that can miss a tall object held between the fingers; the finger links
@@ -68,8 +69,9 @@ class HandHull {
 
   /// Errors: the arena's kResourceExhausted; Quickhull::Init's.
   [[nodiscard]] Status Init(Arena& arena);
-  /// Gathers P^H from `pose` and computes H. Errors: kInvalidArgument for a non-finite point
-  /// (volume 0); degenerate P^H (coplanar, < 4 points) is OK with volume 0 and degenerate().
+  /// Gathers P^H from `pose` and computes H. Errors (volume 0): kInvalidArgument for a
+  /// non-finite point; kFailedPrecondition before Init. Degenerate P^H (coplanar, < 4 points)
+  /// is OK with volume 0 and degenerate().
   /// Boxes among the shapes contribute their 8 corners (2 * (kRingPoints + 1) >= 8).
   [[nodiscard]] Status Update(const HandPose& pose);
   [[nodiscard]] double volume() const { return volume_; }
