@@ -30,8 +30,8 @@ int DemoJob(const DemoJobOptions& o) {
     return 2;
   }
   Pipeline& pipeline = (*host)->pipeline();
-  std::printf("graspwatch demo: simulated Kinect v1 + Allegro hand, %s, %s variant %d, %d frames at 30 Hz\n",
-              o.sim.object.c_str(), o.sim.kind.c_str(), o.sim.grasp, gen.frames());
+  std::printf("graspwatch demo: simulated Kinect v1 + %s hand, %s, %s variant %d, %d frames at 30 Hz\n",
+              o.sim.hand.c_str(), o.sim.object.c_str(), o.sim.kind.c_str(), o.sim.grasp, gen.frames());
   std::printf("  hand motion starts at frame %d, first contact at %d, deformation (>= 3 mm) from %d\n",
               gen.spec().onset_frame, gen.first_contact_frame(), gen.deformed_frame());
   sim::SequenceFrame fr;

@@ -28,6 +28,11 @@ Status MakeSimulation(const SimOptions& opt, const DeploymentConfig& base,
   spec.scene.principal_offset_v = opt.principal_offset_v;
   GW_RETURN_IF_ERROR(gen.Init(spec));
   out = base;
+  // The simulated hand's own model (the base's hand is the deployment's, e.g. the Allegro).
+  const sim::HandSetup setup = sim::DefaultHandSetup(spec.hand);
+  out.urdf_path = setup.urdf_path;
+  out.fingertip_links = setup.tip_links;
+  out.palm_link = setup.palm_link;
   out.pipeline.intrinsics = gen.intrinsics();
   out.pipeline.depth_scale = spec.depth_scale;
   out.pipeline.camera_T_base = gen.camera_T_base();

@@ -1,5 +1,7 @@
 #include "host/simulate_session.h"
 
+#include <algorithm>
+
 #include <unistd.h>
 
 #include <cstdio>
@@ -38,6 +40,29 @@ Status PlanSession(const SimOptions& opt, SimSummary* summary) {
   sim::SequenceGenerator gen;
   DeploymentConfig cfg;
   GW_RETURN_IF_ERROR(MakeSimulation(opt, *base, gen, cfg));
+  // The camera must see the object when the hand acts on it: a draw whose hand hides it (the
+  // back of a big hand between camera and object) supervises nothing a camera could see. The
+  // object's pixels at first contact are compared with its pixels in the same view without the
+  // hand.
+  const int contact = gen.first_contact_frame();
+  if (contact >= 0) {
+    sim::SequenceFrame frame;
+    GW_RETURN_IF_ERROR(gen.Render(contact, frame));
+    auto object_pixels = [](const sim::FrameBuffers& b) {
+      return static_cast<long>(std::count(b.label.begin(), b.label.end(), static_cast<std::uint8_t>(sim::PixelLabel::kObject)));
+    };
+    const long seen = object_pixels(frame.image);
+    sim::Scene bare;
+    GW_RETURN_IF_ERROR(bare.Init(gen.scene().config()));
+    bare.SetObjectPose(gen.scene().world_T_object());
+    sim::FrameBuffers unhidden;
+    GW_RETURN_IF_ERROR(bare.RenderFrame(static_cast<std::uint32_t>(contact), {}, {}, unhidden));
+    const long all = object_pixels(unhidden);
+    if (4 * seen < all) {
+      return FailedPrecondition("the hand hides the object from the camera at first contact (frame %d): %ld of its %ld pixels seen (< 25 %%)",
+                                contact, seen, all);
+    }
+  }
   if (summary != nullptr) {
     summary->frames = gen.frames();
     summary->onset = gen.spec().onset_frame;

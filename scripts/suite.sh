@@ -26,18 +26,18 @@ sessions=("$out"/*_s*)
 echo "suite: ${#sessions[@]} sessions in $out ($(du -sh "$out" | cut -f1))"
 "$gw" evaluate --rule both --json-file "$out/evaluation.json" "${sessions[@]}" 2>"$out/evaluate.log" |
   tee "$out/table.txt"
-# Regression floor (the goal, >= 0.95 on all three metrics for every object, is met since
-# 2026-12-14; the floor holds what was measured). Every session scored; no event at all in the
-# no-contact sessions; every release detected, at most 2 frames after I -> 0; per object, no more
-# false alarms (deformed before any contact) and no lower sensitivity, specificity and accuracy
-# than measured when the floor was last raised (2026-12-14, the insole's bend measured by
-# PlateBend: sponge 0.983/1.000/0.993, brick 0.988/0.990/0.989, glass 1.000/0.992/0.995,
-# insole 0.980/1.000/0.992).
+# Regression floor. Every session scored; no event at all in the no-contact sessions; every
+# release detected, at most 2 frames after I -> 0; per object no false alarm (deformed before any
+# contact) and NO EARLY deformed event (in contact, before the truth's 3 mm: the detector decides
+# on displacement in millimetres since 2026-12-23, issue #16), and no lower sensitivity,
+# specificity and accuracy than measured then (sponge 0.973/1.000/0.989, brick 0.978/1.000/0.991,
+# glass 0.970/1.000/0.989, insole 0.980/1.000/0.992; the appearance channels it replaced scored
+# 0.98-1.00 sensitivity here with 4 early events, and 0.85 overall on independent recordings).
 /usr/bin/python3 - "$out/evaluation.json" "${#sessions[@]}" <<'PY'
 import json, sys
 e = json.load(open(sys.argv[1]))
 floor = {  # object: (max false alarms, min sensitivity, min specificity, min accuracy)
-    "sponge": (0, 0.98, 0.999, 0.99), "brick": (0, 0.98, 0.99, 0.98), "glass": (0, 0.99, 0.99, 0.99),
+    "sponge": (0, 0.97, 0.999, 0.985), "brick": (0, 0.975, 0.999, 0.985), "glass": (0, 0.965, 0.999, 0.985),
     "insole": (0, 0.975, 0.999, 0.99)}
 problems = []
 if len(e["sessions"]) != int(sys.argv[2]):
@@ -48,6 +48,8 @@ for s in e["sessions"]:
         problems.append(f"{s['path']}: events in a no-contact session")
 for name, o in e["objects"].items():
     alarms, sens, spec, acc = floor.get(name, (0, 0.95, 0.999, 0.95))
+    if o.get("early_deformation_events"):
+        problems.append(f"{name}: {o['early_deformation_events']} early deformed events (goal 0)")
     if o["false_deformation_events"] + o["false_contact_loss_events"] > alarms:
         problems.append(f"{name}: false alarms {o['false_deformation_events']} + {o['false_contact_loss_events']} > {alarms}")
     if o["sensitivity"] is None or o["sensitivity"] < sens:
