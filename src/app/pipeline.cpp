@@ -1,6 +1,7 @@
 #include "app/pipeline.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "perception/hand_link_filter.h"
@@ -200,7 +201,12 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
     m.object_centroid = object_hull_.centroid();
     // Seen from the camera (the origin of the camera frame); a failed hull is degenerate: no contact.
     const bool latched = contact_.touched();
-    contact_.Update(pose_, object_hull_);
+    // Each tip's gap to the surface remembered so far (before the latch): the contact test
+    // reads it next to the hull's.
+    std::array<float, kMaxTips> remembered;
+    const std::size_t n_remembered = latched ? 0
+        : indentation_.RememberedGaps(pose_, contact_, cfg_.contact.fallback_radius, Eigen::Vector3f::Zero(), remembered);
+    contact_.Update(pose_, object_hull_, std::span<const float>(remembered.data(), n_remembered));
     indentation_.Update(pose_, contact_, latched, object_.span(), Eigen::Vector3f::Zero());
     // A plate's bend since the latch (plate_bend.h), seen from the camera.
     plate_.Update(object_.span(), pose_.fingertips.span(), Eigen::Vector3f::Zero(), contact_.touched());

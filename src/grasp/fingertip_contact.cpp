@@ -53,7 +53,8 @@ void FingertipContact::NoObject() {
   tips_ = 0;
 }
 
-void FingertipContact::Update(const HandPose& pose, const ObjectHull& object) {
+void FingertipContact::Update(const HandPose& pose, const ObjectHull& object,
+                              std::span<const float> remembered) {
   tips_ = std::min<std::size_t>(pose.fingertips.size(), kMaxTips);
   min_gap_ = kNoGap;
   nearest_ = -1;
@@ -104,6 +105,13 @@ void FingertipContact::Update(const HandPose& pose, const ObjectHull& object) {
     }
   }
   touching_ = hull && min_gap_ <= config_.touch_gap;
+  // A tip that reaches where the surface was seen before (the remembered surface: not cut by
+  // the hand filter, not bevelled across by the hull) touches as well.
+  if (hull) {
+    for (std::size_t t = 0; t < tips_ && t < remembered.size(); ++t) {
+      if (remembered[t] <= config_.touch_gap) touching_ = true;
+    }
+  }
   run_ = touching_ ? std::min(run_ + 1, config_.touch_frames) : 0;
   if (run_ >= config_.touch_frames) touched_ = true;
 }

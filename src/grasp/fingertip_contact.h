@@ -24,7 +24,8 @@
 /// touching finger's gap as ~6 mm (the latch frames late). Those rim facets are the edge of the hole, not the object's surface: the gap is
 /// the max over the other facets (their planes extended under the finger); if every facet is
 /// on the rim, over all.
-/// touching = min_t gap_t <= touch_gap (this frame); touched() latches
+/// touching = min_t gap_t <= touch_gap, or a tip within touch_gap of the surface remembered
+/// before contact (Update's `remembered`), this frame; touched() latches
 /// after `touch_frames` consecutive touching frames and holds until Reset (one grasp): it marks
 /// the paper's t0, the moment the hand starts acting on the object.
 ///
@@ -35,6 +36,7 @@
 
 #include <array>
 #include <cstddef>
+#include <span>
 
 #include "core/status.h"
 #include "geometry/point.h"
@@ -77,8 +79,13 @@ class FingertipContact {
   /// A new grasp: no contact latched.
   void Reset();
   /// Measures the gaps of `pose`'s fingertips to `object` and updates the latch. A degenerate
-  /// or empty hull gives no contact (every gap +inf). Always succeeds.
-  void Update(const HandPose& pose, const ObjectHull& object);
+  /// or empty hull gives no contact (every gap +inf). `remembered` (optional, one per tip, m):
+  /// each tip's gap to the object's surface as remembered before contact
+  /// (FingertipIndentation::RememberedGaps; kNoGap where none): a tip within touch_gap of it
+  /// touches too — where the hand filter's hole and the hull's chord across a curved wall put
+  /// the hull millimetres inside the surface under a finger (a 28 mm cup's chord across a 20 mm
+  /// hole lies 8 mm in). Always succeeds.
+  void Update(const HandPose& pose, const ObjectHull& object, std::span<const float> remembered = {});
   /// A frame without an object: no gaps, not touching, the touching run restarts (the latch
   /// is kept).
   void NoObject();

@@ -21,6 +21,18 @@ void FingertipIndentation::NoObject() {
   indentation_ = 0.0f;
 }
 
+std::size_t FingertipIndentation::RememberedGaps(const HandPose& pose, const FingertipContact& contact,
+                                                 float fallback_radius, const Eigen::Vector3f& viewpoint,
+                                                 std::span<float> out) const {
+  const std::size_t n = std::min({pose.fingertips.size(), out.size(), kMaxTips});
+  for (std::size_t t = 0; t < n; ++t) {
+    const float r = t < contact.tips() ? contact.radius(t) : fallback_radius;
+    const float d = memory_[t].SurfaceDistance(pose.fingertips[t], viewpoint);
+    out[t] = d >= SurfaceMemory::kNone ? FingertipContact::kNoGap : d - r;
+  }
+  return n;
+}
+
 void FingertipIndentation::Update(const HandPose& pose, const FingertipContact& contact, bool latched,
                                   std::span<const Point> points, const Eigen::Vector3f& viewpoint) {
   depths_.fill(0.0f);

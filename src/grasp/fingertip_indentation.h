@@ -60,6 +60,12 @@ class FingertipIndentation {
               const Eigen::Vector3f& viewpoint);
   /// A frame without an object: indentation 0 this frame (the memories are kept).
   void NoObject();
+  /// Per tip of `pose` (at most out.size()): the gap (m) between its sphere (radius from
+  /// `contact`'s last Update, else `fallback_radius`) and its remembered surface
+  /// (SurfaceMemory::SurfaceDistance − radius), FingertipContact::kNoGap where nothing is
+  /// remembered. Writes min(tips, out.size()) values and returns that count. O(tips × kSurfaceCells).
+  std::size_t RememberedGaps(const HandPose& pose, const FingertipContact& contact, float fallback_radius,
+                             const Eigen::Vector3f& viewpoint, std::span<float> out) const;
 
   /// The surface remembered around tip (tip >= kMaxTips: tip 0's).
   [[nodiscard]] const SurfaceMemory& memory(std::size_t tip) const { return memory_[tip < kMaxTips ? tip : 0]; }

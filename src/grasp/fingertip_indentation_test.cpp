@@ -170,6 +170,44 @@ TEST_CASE("indentation: a tip past the surface remembered before contact reads t
   CHECK(c.indent.indent_depth() == 0.0f);
 }
 
+TEST_CASE("remembered gaps: the surface seen before contact tells a touch the hull cannot") {
+  NoisyFace face;
+  const Eigen::Vector3f eye(0.0f, 0.8f, 0.0f);
+  Tracked c;
+  REQUIRE(c.Configure(FingertipContactConfig{}).ok());
+  const float r = 0.012f;
+  auto at = [&](float g) { return Tips({Eigen::Vector3f(0.004f, face.h.y() + r + g, 0.002f)}, r); };
+  std::array<float, 1> gaps{};
+  // Nothing remembered yet: no reading.
+  REQUIRE(c.indent.RememberedGaps(at(0.02f), c.contact, r, eye, gaps) == 1);
+  CHECK(gaps[0] == FingertipContact::kNoGap);
+  for (float g : {0.025f, 0.02f, 0.015f, 0.01f}) face.Update(c, at(g), eye);
+  // The remembered surface is the face's mean (the ±1 mm checkerboard averages out): a tip
+  // g from it reads g.
+  for (float g : {0.006f, 0.002f, 0.0f}) {
+    CAPTURE(g);
+    REQUIRE(c.indent.RememberedGaps(at(g), c.contact, r, eye, gaps) == 1);
+    CHECK(std::fabs(gaps[0] - g) < 0.0003f);
+  }
+  // A hull 8 mm inside the surface (the chord across a finger's hole on a curved wall) reads a
+  // touching tip as 8 mm away; with the remembered gap the tip touches.
+  NoisyFace inside(0.008f);
+  FingertipContact plain, with_memory;
+  REQUIRE(plain.Configure(FingertipContactConfig{}).ok());
+  REQUIRE(with_memory.Configure(FingertipContactConfig{}).ok());
+  const HandPose touching_pose = at(0.0f);
+  REQUIRE(c.indent.RememberedGaps(touching_pose, c.contact, r, eye, gaps) == 1);
+  plain.Update(touching_pose, inside.hull[0]);
+  with_memory.Update(touching_pose, inside.hull[0], gaps);
+  CHECK(plain.gap(0) > 0.006f);
+  CHECK_FALSE(plain.touching());
+  CHECK(with_memory.touching());
+  // 5 mm off the remembered surface is not a touch either way.
+  REQUIRE(c.indent.RememberedGaps(at(0.005f), c.contact, r, eye, gaps) == 1);
+  with_memory.Update(at(0.005f), inside.hull[0], gaps);
+  CHECK_FALSE(with_memory.touching());
+}
+
 TEST_CASE("indentation: where nothing was seen (the back face) or without points, nothing") {
   NoisyFace face;
   const Eigen::Vector3f eye(0.0f, 0.8f, 0.0f);

@@ -46,7 +46,8 @@ for line in open(events):
 assert len(measurements) == len(rows), (len(measurements), len(rows))
 assert measurements == [int(r["fsm_state"]) for r in rows], "FSM state on the bus != CSV"
 assert [(a, b) for a, b, _ in bus_events] == [(a, b) for a, b, _ in text_events], (bus_events, text_events)
-assert all(abs(x[2] - y[2]) <= 0.0005 for x, y in zip(bus_events, text_events))
+# The text has 3 decimals (±0.0005), the bus 0.00025 steps (±0.000125).
+assert all(abs(x[2] - y[2]) <= 0.000625 + 1e-9 for x, y in zip(bus_events, text_events))
 assert bus_events, "the sponge should raise an event by frame 140"
 print("candump log decoded by canmatrix agrees:", len(measurements), "measurements,", len(bus_events), "events")
 PY

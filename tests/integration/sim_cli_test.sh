@@ -39,8 +39,8 @@ assert max(abs(a - b) for a, b in zip(target, [0.0, 0.0, 0.6])) < 1e-4, target
 PY
 
 # A rigid control with a hand that reaches it: contact, never deformed.
-out="$("$gw" sim --plan-only --object block --hand shadow --frames 200)" || fail "plan-only block/shadow"
-echo "$out" | grep -q 'planned (nothing written): block grasp .*shadow hand, 200 frames; motion from 30, contact [0-9][0-9]*, deformed (>= 3 mm) from -1$' ||
+out="$("$gw" sim --plan-only --object block --hand three_finger --frames 200)" || fail "plan-only block/three_finger"
+echo "$out" | grep -q 'planned (nothing written): block grasp .*three_finger hand, 200 frames; motion from 30, contact [0-9][0-9]*, deformed (>= 3 mm) from -1$' ||
   fail "plan-only summary: $out"
 
 expect_fail() {  # expect_fail PATTERN ARGS...: graspwatch sim fails and says PATTERN
@@ -54,4 +54,6 @@ expect_fail "not in range" --focal 700
 expect_fail "not in range" --size-scale 2
 expect_fail "leaves the image" --object insole --size-scale 1.3 --camera-distance 0.5 --camera-elevation 70 \
   --camera-azimuth 90 --focal 600 --principal-offset -20 -20
+# The Shadow hand's back between the camera and the block at contact: 16 % of it seen.
+expect_fail "the hand hides the object from the camera at first contact" --object block --hand shadow --frames 200
 echo "sim_cli_test: ok"
