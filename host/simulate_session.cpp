@@ -34,6 +34,17 @@ void Progress::Update(std::size_t done) {
   }
 }
 
+namespace {
+// The plan's frames, onset, first contact and deformation onset into *summary (if not null).
+void Summarize(const sim::SequenceGenerator& gen, SimSummary* summary) {
+  if (summary == nullptr) return;
+  summary->frames = gen.frames();
+  summary->onset = gen.spec().onset_frame;
+  summary->first_contact = gen.first_contact_frame();
+  summary->deformed = gen.deformed_frame();
+}
+}  // namespace
+
 Status PlanSession(const SimOptions& opt, SimSummary* summary) {
   Result<DeploymentConfig> base = LoadDeployment("");
   GW_RETURN_IF_ERROR(base.status());
@@ -63,12 +74,7 @@ Status PlanSession(const SimOptions& opt, SimSummary* summary) {
                                 contact, seen, all);
     }
   }
-  if (summary != nullptr) {
-    summary->frames = gen.frames();
-    summary->onset = gen.spec().onset_frame;
-    summary->first_contact = gen.first_contact_frame();
-    summary->deformed = gen.deformed_frame();
-  }
+  Summarize(gen, summary);
   return Status::Ok();
 }
 
@@ -130,12 +136,7 @@ Status SimulateSession(const SimOptions& opt, const std::string& out, bool rgb, 
     progress.Update(static_cast<std::size_t>(i + 1));
   }
   GW_RETURN_IF_ERROR((*writer)->Finish());
-  if (summary != nullptr) {
-    summary->frames = gen.frames();
-    summary->onset = gen.spec().onset_frame;
-    summary->first_contact = gen.first_contact_frame();
-    summary->deformed = gen.deformed_frame();
-  }
+  Summarize(gen, summary);
   return Status::Ok();
 }
 

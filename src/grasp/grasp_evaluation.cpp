@@ -1,5 +1,7 @@
 #include "grasp/grasp_evaluation.h"
 
+#include <algorithm>
+
 #include <cmath>
 
 namespace gw {
@@ -52,6 +54,7 @@ Status GraspEvaluation::Reset() {
   below_ = 0;
   missing_ = 0;
   ratio_ = 0.0f;
+  held_volume_ = 0.0;
   return Status::Ok();
 }
 
@@ -86,11 +89,17 @@ void GraspEvaluation::Update(const FrameMeasurements& m, FixedVector<GraspEvent,
   if (m.object_found) {
     missing_ = 0;
     if (measured) {
+      // While in contact, a frame that sees far less of the object than the grasp has seen
+      // (fingers covering it) is no evidence that it left the hand: its I/O is not counted.
+      const bool seen = m.object_volume >= static_cast<double>(kMinSeenFraction) * held_volume_;
       if (!in_contact_) {
         if (ratio_ > config_.contact_on) {
           in_contact_ = true;
           below_ = 0;
+          held_volume_ = m.object_volume;
         }
+      } else if (!seen) {
+        // neither counts towards nor resets the contact-loss run
       } else if (ratio_ < config_.contact_off) {
         if (++below_ >= config_.lost_frames) {
           in_contact_ = false;
@@ -101,6 +110,7 @@ void GraspEvaluation::Update(const FrameMeasurements& m, FixedVector<GraspEvent,
       } else {
         below_ = 0;
       }
+      if (in_contact_) held_volume_ = std::max(held_volume_, m.object_volume);
     }
     if (contact_lost_ && !in_contact_ && m.object_centroid.allFinite() &&
         m.hand_centroid.allFinite() &&

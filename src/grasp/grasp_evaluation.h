@@ -14,7 +14,10 @@
 ///    lost_frames consecutive measured frames with ratio < contact_off (hysteresis) fire
 ///    kContactLost on the last of them and leave contact. With lost_frames = 1 the event comes
 ///    on the first frame where I drops to 0. A later ratio > contact_on re-enters contact (no
-///    second kContactLost).
+///    second kContactLost). Only frames that SEE the object count: in contact, a frame whose O
+///    is below kMinSeenFraction of the largest O seen since contact (the fingers of a closing
+///    hand covering most of it: O and I collapse together while it is held) neither counts
+///    towards nor resets the run — a released object stays in view and moves out of H.
 ///  - kObjectFell: after a contact loss and while not back in contact: on a frame where the
 ///    object centroid is farther than fall_distance from the hand centroid, or when the object
 ///    has been missing (object_found false) for fall_missing_frames consecutive frames.
@@ -33,6 +36,10 @@
 #include "grasp/deformation_fsm.h"
 
 namespace gw {
+
+/// In contact, frames whose O is below this share of the largest O since contact are not
+/// evidence of a contact loss (see the file comment).
+inline constexpr float kMinSeenFraction = 0.3f;
 
 enum class EventKind : std::uint8_t {
   kDeformed = 1,
@@ -111,6 +118,7 @@ class GraspEvaluation {
   int below_ = 0;
   int missing_ = 0;
   float ratio_ = 0.0f;
+  double held_volume_ = 0.0;  // largest O seen since entering contact (m³)
 };
 
 }  // namespace gw

@@ -250,3 +250,34 @@ TEST_CASE("Update allocates nothing") {
 
 }  // namespace
 }  // namespace gw
+
+namespace gw {
+namespace {
+
+TEST_CASE("contact loss needs the object seen: fingers covering it are no evidence it left") {
+  GraspEvaluation g;
+  REQUIRE(g.Configure(GraspEvaluationConfig{}).ok());
+  std::vector<FrameMeasurements> frames;
+  for (std::uint32_t t = 0; t < 5; ++t) frames.push_back(Frame(t, 0.5));  // held, O = 2e-4 m³
+  // The fingers close over it: 10 %, then 25 % of the object seen, its I collapsing with it.
+  for (std::uint32_t t = 5; t < 10; ++t) {
+    FrameMeasurements m = Frame(t, 0.0);
+    m.object_volume = (t < 8 ? 0.10 : 0.25) * 2e-4;
+    m.intersection_volume = 0.0;
+    frames.push_back(m);
+  }
+  CHECK(Run(g, frames).empty());
+  CHECK(g.in_contact());
+  // Seen again (35 %: at least kMinSeenFraction of the largest O since contact) and outside H: it
+  // left the hand.
+  FrameMeasurements out = Frame(10, 0.0);
+  out.object_volume = 0.35 * 2e-4;
+  out.intersection_volume = 0.0;
+  const std::vector<Fired> fired = Run(g, {out});
+  REQUIRE(fired.size() == 1);
+  CHECK(fired[0].kind == EventKind::kContactLost);
+  CHECK(fired[0].frame == 10);
+}
+
+}  // namespace
+}  // namespace gw

@@ -68,6 +68,20 @@ std::size_t Find(std::span<Cell> table, const Key& key, Used used) {
 
 constexpr std::size_t kNpos = static_cast<std::size_t>(-1);
 
+// Calls fn(cell) for every used cell of `table` in the 3 x 3 x 3 block of keys around `key`
+// (the key's own included).
+template <typename Cell, typename Used, typename Fn>
+void ForNeighbours(std::span<Cell> table, const Key& key, Used used, Fn fn) {
+  for (int dx = -1; dx <= 1; ++dx)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dz = -1; dz <= 1; ++dz) {
+        const Key k{static_cast<std::int16_t>(key[0] + dx), static_cast<std::int16_t>(key[1] + dy),
+                    static_cast<std::int16_t>(key[2] + dz)};
+        const std::size_t s = Find(table, k, used);
+        if (s != kNpos && used(table[s])) fn(table[s]);
+      }
+}
+
 // λ0/Σλ of a cell's 3 x 3 x 3 neighbourhood above which it has no plane. Reference cells are
 // means over many frames: a flat patch reads ~1e-4, a 35 mm cup's wall ~0.004, a box's edge
 // 0.05 or more. Current cells carry one frame's noise (up to ~0.01 at 1.2 m).
@@ -207,14 +221,9 @@ void SurfaceDisplacement::BuildCurrent(std::span<const Point> points, const Hand
     CurCell& c = cur_[cur_used_[i]];
     if (c.near_hand) continue;
     int n = 0;
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
-          const Key k{static_cast<std::int16_t>(c.key[0] + dx), static_cast<std::int16_t>(c.key[1] + dy),
-                      static_cast<std::int16_t>(c.key[2] + dz)};
-          const std::size_t s = Find(cur_, k, used);
-          if (s != kNpos && cur_[s].n != 0 && !cur_[s].near_hand) nb[static_cast<std::size_t>(n++)] = cur_[s].mean;
-        }
+    ForNeighbours(cur_, c.key, used, [&](const CurCell& o) {
+      if (!o.near_hand) nb[static_cast<std::size_t>(n++)] = o.mean;
+    });
     c.normal = PlaneNormal(nb.data(), n, c.mean, viewpoint, kMaxCurrentCurvature);
   }
 }
@@ -261,14 +270,9 @@ void SurfaceDisplacement::ReferenceNormals(const Eigen::Vector3f& viewpoint) {
     r.normal = Eigen::Vector3f::Zero();
     if (r.frames < kMinReferenceFrames) continue;
     int n = 0;
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
-          const Key k{static_cast<std::int16_t>(r.key[0] + dx), static_cast<std::int16_t>(r.key[1] + dy),
-                      static_cast<std::int16_t>(r.key[2] + dz)};
-          const std::size_t s = Find(ref_, k, used);
-          if (s != kNpos && ref_[s].frames >= kMinReferenceFrames) nb[static_cast<std::size_t>(n++)] = ref_[s].mean;
-        }
+    ForNeighbours(ref_, r.key, used, [&](const RefCell& o) {
+      if (o.frames >= kMinReferenceFrames) nb[static_cast<std::size_t>(n++)] = o.mean;
+    });
     r.normal = PlaneNormal(nb.data(), n, r.mean, viewpoint, kMaxReferenceCurvature);
   }
   normals_current_ = true;
@@ -287,19 +291,14 @@ std::size_t SurfaceDisplacement::Correspond(const Eigen::Isometry3f& t) {
     if (!KeyOf(q, config_.cell, key)) continue;
     std::size_t best = kNpos;
     float best_d2 = gate2;
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
-          const Key k{static_cast<std::int16_t>(key[0] + dx), static_cast<std::int16_t>(key[1] + dy),
-                      static_cast<std::int16_t>(key[2] + dz)};
-          const std::size_t s = Find(ref_, k, used);
-          if (s == kNpos || ref_[s].frames == 0 || ref_[s].normal.isZero()) continue;
-          const float d2 = (q - ref_[s].mean).squaredNorm();
-          if (d2 < best_d2) {
-            best_d2 = d2;
-            best = s;
-          }
-        }
+    ForNeighbours(ref_, key, used, [&](const RefCell& o) {
+      if (o.normal.isZero()) return;
+      const float d2 = (q - o.mean).squaredNorm();
+      if (d2 < best_d2) {
+        best_d2 = d2;
+        best = static_cast<std::size_t>(&o - ref_.data());
+      }
+    });
     if (best == kNpos) continue;
     const RefCell& r = ref_[best];
     const Eigen::Vector3f n_cur = t.linear() * c.normal;
@@ -397,16 +396,11 @@ float SurfaceDisplacement::Measure(const Eigen::Isometry3f& t) {
     const RefCell& r = ref_[pair_ref_[i]];
     float sum = 0.0f;
     int n = 0;
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
-          const Key k{static_cast<std::int16_t>(r.key[0] + dx), static_cast<std::int16_t>(r.key[1] + dy),
-                      static_cast<std::int16_t>(r.key[2] + dz)};
-          const std::size_t s = Find(ref_, k, used);
-          if (s == kNpos || ref_[s].stamp != stamp_ || ref_[s].d_n == 0) continue;
-          sum += ref_[s].d_sum / ref_[s].d_n;
-          ++n;
-        }
+    ForNeighbours(ref_, r.key, used, [&](const RefCell& o) {
+      if (o.stamp != stamp_ || o.d_n == 0) return;
+      sum += o.d_sum / o.d_n;
+      ++n;
+    });
     if (n >= config_.min_patch_cells) best = std::max(best, std::fabs(sum / static_cast<float>(n)));
   }
   return best;
@@ -438,6 +432,10 @@ void SurfaceDisplacement::Update(std::span<const Point> points, const HandPose& 
     palm_at_latch_ = pose.palm;
   }
   if (!normals_current_) ReferenceNormals(viewpoint);
+  // Until the object is known to move the fit starts from rest every frame: a surface that
+  // constrains the motion poorly (one face of a box: its in-plane slide) cannot drift the
+  // estimate frame after frame. Once it moves, from the last frame's pose.
+  if (!moved_) motion_ = Eigen::Isometry3f::Identity();
   Align();
   // The fit of a rigid motion also takes up part of any smooth deformation (a plate's bend is
   // partly a tilt): the object counts as still until the fitted motion explains the surface
@@ -446,7 +444,11 @@ void SurfaceDisplacement::Update(std::span<const Point> points, const HandPose& 
   // moving (twice the threshold); from then on the motion is taken out.
   if (!moved_) {
     const bool hand_moved = (pose.palm - palm_at_latch_).norm() >= kHandMotion;
-    moved_ = RigidMotionExplains() && (hand_moved || MotionSize() >= 2.0f * threshold_m());
+    // The fitted motion where the fingers hold the object: a bend leaves the held part in
+    // place, an object slipping through a still hand moves there too.
+    float at_tips = 0.0f;
+    for (const Eigen::Vector3f& tip : pose.fingertips) at_tips = std::max(at_tips, (motion_ * tip - tip).norm());
+    moved_ = RigidMotionExplains() && (hand_moved || at_tips >= threshold_m());
   }
   displacement_ = Measure(moved_ ? motion_ : Eigen::Isometry3f::Identity());
 }

@@ -27,9 +27,11 @@
 /// takes up some of it: the motion is applied only once it explains the surface — the fitted
 /// pose puts ≥ 70 % of the co-visible cells within 1 mm (or the noise floor) of their planes and
 /// the still pose leaves fewer than half there — and the palm has moved 2 mm since the latch
-/// (the arm carries the object) or the motion is twice the threshold (moved(); it latches
-/// until Reset). A bend leaves the held part where it was and the hand still; a lifted, slid or
-/// turned object moves all of it, with the hand.
+/// (the arm carries the object) or the fitted motion moves the object by the threshold where
+/// the fingertips are (it slips through a still hand) (moved(); it latches until Reset). A bend
+/// leaves the held part where it was and the hand still; a lifted, slid or turned object moves
+/// all of it. Until then each frame's fit starts from rest (a face that leaves a slide
+/// unconstrained cannot drift it frame after frame), from then on from the last frame's pose.
 /// Displacement: cell displacements are averaged per reference cell and then over each cell's
 /// 3×3×3 neighbourhood of measured reference cells ("patch", at least `min_patch_cells` of
 /// them): displacement() = the largest |patch mean|. The patch averages the per-cell noise
