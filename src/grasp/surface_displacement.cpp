@@ -92,6 +92,8 @@ constexpr double kMaxCurrentCurvature = 0.03;
 constexpr float kInlierBand = 0.001f;
 // m: the palm moved this far since the latch: the hand (an arm) carries the object.
 constexpr float kHandMotion = 0.002f;
+// Before contact the noise floor is measured on every this-many-th frame.
+constexpr int kFloorEvery = 4;
 
 // PCA normal of the means of `n` cells (unit, towards `viewpoint` from `at`); zero if fewer
 // than 4, a line, or curved beyond `max_curvature` (λ0/Σλ, the paper's curvature: an edge or a
@@ -417,8 +419,9 @@ void SurfaceDisplacement::Update(std::span<const Point> points, const HandPose& 
     displacement_ = 0.0f;
     covisible_ = 0;
     // From kMinReferenceFrames frames on the reference has planes: what this frame reads
-    // against it is the noise floor.
-    if (frames_ > kMinReferenceFrames) {
+    // against it is the noise floor, sampled every kFloorEvery-th frame (its planes are the
+    // costly part of a frame before contact).
+    if (frames_ > kMinReferenceFrames && frames_ % kFloorEvery == 0) {
       ReferenceNormals(viewpoint);
       displacement_ = Measure(Eigen::Isometry3f::Identity());
       floor_ = std::max(floor_, displacement_);

@@ -38,7 +38,7 @@
 /// (σ_z of a Kinect point ≈ 1.4 mm·z², fewer points per cell at range) so that a patch of ~1 cm²
 /// reads a 3 mm motion with a noise floor far below it; a single mixed pixel cannot reach it.
 /// Noise floor: before contact the same measurement against the reference being built (from
-/// kMinReferenceFrames frames on) reads only noise; its largest value is noise_floor(), and the
+/// kMinReferenceFrames frames on, every 4th frame) reads only noise; its largest value is noise_floor(), and the
 /// effective threshold is max(threshold, kFloorMargin × noise_floor()) (stated by
 /// threshold_m()). A dent hidden under a fingertip is not seen: FingertipIndentation measures it
 /// from the kinematics (fingertip_indentation.h).
