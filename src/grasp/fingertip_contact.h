@@ -3,9 +3,10 @@
 /// FingertipContact: does a fingertip touch the object? The gap between each fingertip sphere
 /// and the object hull O(t) = conv(P^O) (Sec. 4.1), as the contact test that gates deformation.
 ///
-/// Why not I/O: I = vol(H ∩ O) with H = conv(fingertips ∪ palm) is large long before contact
-/// for an object that reaches into the hand's hull (a 10 cm glass is inside conv(tips, palm)
-/// while the open fingers are still centimetres away: I/O ≈ 0.2–0.3 with no finger touching).
+/// Why not I/O: I = vol(H ∩ O), H the hull of the palm, fingertips and finger link solids
+/// (HandHull, object_hull.h), is large long before contact for an object that reaches into the
+/// hand's hull (a 10 cm glass is inside the hull of the open hand's tips and palm while the
+/// open fingers are still centimetres away: I/O ≈ 0.2–0.3 with no finger touching).
 /// The hull O spans the holes the fingers cut into P^O (hand points are not object points), so
 /// near a fingertip it is the object's surface even where the finger hides it.
 ///
