@@ -83,13 +83,15 @@ Status Receiver::OnFrame(const CanFrame& f, std::int64_t now_us, Output& out) {
       }
       std::size_t dl = (std::size_t{f.data[0] & 0x0Fu} << 8) | f.data[1];
       bool escape = false;
-      if (dl == 0) {  // ISO 15765-2:2016 escape: 32-bit length in bytes 2..5 (> 4095 for us)
+      if (dl == 0) {  // ISO 15765-2:2016 escape: 32-bit length in bytes 2..5, data from byte 6
         escape = true;
         dl = (std::size_t{f.data[2]} << 24) | (std::size_t{f.data[3]} << 16) | (std::size_t{f.data[4]} << 8) | f.data[5];
       }
-      if (!escape && dl <= kSingleFrameMax) {
+      // FF_DLmin is 8 with either length format (ISO 15765-2:2016, 9.6.3): a shorter message
+      // is a single frame's.
+      if (dl <= kSingleFrameMax) {
         ++counters_.malformed;
-        return InvalidArgument("ISO-TP: first frame length %zu fits a single frame", dl);
+        return InvalidArgument("ISO-TP: %sfirst frame length %zu fits a single frame", escape ? "escape " : "", dl);
       }
       if (receiving_) {
         ++counters_.interrupted;
@@ -101,10 +103,12 @@ Status Receiver::OnFrame(const CanFrame& f, std::int64_t now_us, Output& out) {
         out.flow_control = MakeFlowControl(config_.tx_id, FlowStatus::kOverflow, 0, 0);
         return ResourceExhausted("ISO-TP: message of %zu bytes exceeds the %zu-byte limit", dl, buffer_.size());
       }
-      std::memcpy(buffer_.data(), f.data + 2, 6);
+      // The data follow the PCI: 2 bytes of it in a classic first frame, 6 with the escape.
+      const std::size_t pci = escape ? 6 : 2;
+      std::memcpy(buffer_.data(), f.data + pci, kFrameLen - pci);
       receiving_ = true;
       expected_ = dl;
-      received_ = 6;
+      received_ = kFrameLen - pci;
       next_sn_ = 1;
       block_count_ = 0;
       deadline_us_ = now_us + config_.n_cr_us;

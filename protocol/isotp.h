@@ -7,6 +7,8 @@
 ///   PCI byte 0   frame             payload
 ///   0x0L         single (SF)       L = 1..7 bytes in bytes 1..L
 ///   0x1H LL      first (FF)        length 0xHLL = 8..4095, first 6 bytes in bytes 2..7
+///   0x10 00 L32  escape FF         (received only) 32-bit length L32 in bytes 2..5 (>= 8; above
+///                                  4095 refused with an overflow FC), first 2 bytes in 6..7
 ///   0x2N         consecutive (CF)  sequence number N = 1, 2, .. 15, 0, 1 ..; up to 7 bytes
 ///   0x3S BS ST   flow control (FC) S = 0 continue, 1 wait, 2 overflow; BS frames per block
 ///                                  (0 = no further FC); ST = STmin (0..127 ms, 0xF1..0xF9 =

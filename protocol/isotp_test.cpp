@@ -296,6 +296,37 @@ TEST_CASE("N_Cr timeout: Tick aborts and counts; a late CF is reported as such")
   CHECK(tx.busy());
 }
 
+TEST_CASE("an escape first frame (FF_DL = 0, 32-bit length) with a length that fits: its data from byte 6") {
+  // ISO 15765-2:2016 lets a sender use the escape for any FF_DL >= 8; the Linux can-isotp
+  // receiver accepts it. 20 bytes: 2 in the FF (bytes 6..7), then 7 + 7 + 4 in three CFs.
+  const std::vector<std::uint8_t> msg = Pattern(20, 3);
+  std::vector<std::uint8_t> buf(100);
+  Receiver rx;
+  ReceiverConfig rc;
+  rc.tx_id = kUs;
+  REQUIRE(rx.Init(buf, rc).ok());
+  Receiver::Output out;
+  REQUIRE(rx.OnFrame(Frame(kTester, {0x10, 0x00, 0x00, 0x00, 0x00, 20, msg[0], msg[1]}), 0, out).ok());
+  REQUIRE(out.send_flow_control);
+  CHECK(out.flow_control.data[0] == 0x30);  // continue to send
+  std::size_t at = 2;
+  for (std::uint8_t sn = 1; at < msg.size(); ++sn) {
+    CanFrame cf;
+    cf.id = kTester;
+    cf.len = 8;
+    cf.data[0] = static_cast<std::uint8_t>(0x20 | sn);
+    for (std::size_t i = 1; i < 8; ++i) cf.data[i] = at < msg.size() ? msg[at++] : 0xCC;
+    REQUIRE(rx.OnFrame(cf, 10 * sn, out).ok());
+  }
+  REQUIRE(out.message_ready);
+  CHECK(std::vector<std::uint8_t>(out.message.begin(), out.message.end()) == msg);
+  CHECK(rx.counters().malformed == 0);
+  // An escape length below FF_DLmin (8) is malformed, as the classic one is.
+  CHECK(rx.OnFrame(Frame(kTester, {0x10, 0x00, 0x00, 0x00, 0x00, 7, 1, 2}), 0, out).code() ==
+        StatusCode::kInvalidArgument);
+  CHECK(rx.counters().malformed == 1);
+}
+
 TEST_CASE("overlong lengths: FF beyond the buffer or 4095 -> overflow FC, no state change") {
   std::vector<std::uint8_t> buf(100);
   Receiver rx;
@@ -314,7 +345,7 @@ TEST_CASE("overlong lengths: FF beyond the buffer or 4095 -> overflow FC, no sta
   s = rx.OnFrame(Frame(kTester, {0x10, 0x00, 0x00, 0x01, 0x00, 0x00, 1, 2}), 0, out);
   CHECK(s.code() == StatusCode::kResourceExhausted);
   CHECK(out.flow_control.data[0] == 0x32);
-  // An escape with a small length fits the buffer: accepted like an FF.
+  // A 4096-byte escape does not fit the 4095-byte limit.
   std::vector<std::uint8_t> big(kMaxPayload + 100);
   Receiver rx2;
   REQUIRE(rx2.Init(big).ok());
