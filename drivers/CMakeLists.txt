@@ -4,10 +4,15 @@
 # optional, so a missing package fails the configure step instead of dropping a feature.
 find_package(PkgConfig REQUIRED)
 
+# Whole files the program is told to read (configs, URDFs), bounded and refused when they are
+# not regular files.
+gw_add_library(gw_bounded_file SOURCES common/bounded_file.cpp INCLUDES ${CMAKE_CURRENT_SOURCE_DIR} PUBLIC_DEPS gw_core)
+gw_add_test(bounded_file_test SOURCES common/bounded_file_test.cpp DEPS gw_bounded_file)
+
 # The configuration file (YAML) and its atomic persistence (the service channel's writes:
 # POSIX open/fsync/rename).
 gw_add_library(gw_config_yaml SOURCES config/yaml_config.cpp INCLUDES ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}
-               PUBLIC_DEPS gw_app DEPS gw_service yaml-cpp)
+               PUBLIC_DEPS gw_app DEPS gw_service gw_bounded_file yaml-cpp)
 # The file's keys are the service channel's field table (service/config_fields.h); config_test
 # checks the round trip.
 gw_add_test(config_test SOURCES config/yaml_config_test.cpp DEPS gw_config_yaml gw_service)

@@ -1,9 +1,9 @@
 #include "host/pipeline_host.h"
 
+#include "common/bounded_file.h"
+
 #include <chrono>
 #include <cstdlib>
-#include <fstream>
-#include <sstream>
 #include <string_view>
 #include <vector>
 
@@ -15,11 +15,7 @@ std::string ShareDir() {
 }
 
 Result<std::string> ReadFile(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) return Unavailable("cannot read %s", path.c_str());
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
+  return files::ReadBoundedFile(path, "file", kMaxTextFileBytes);
 }
 
 Result<DeploymentConfig> LoadDeployment(const std::string& config_path) {

@@ -17,7 +17,12 @@ namespace gw::host {
 /// Folder with hands/ and the default config: $GRASPWATCH_SHARE, else the build-time default.
 std::string ShareDir();
 
-/// Reads a whole file. Errors: kUnavailable naming the path.
+/// The largest text file (a URDF, a hand description) ReadFile reads: 16 MiB (a Shadow hand's
+/// URDF is ~60 KB).
+inline constexpr std::size_t kMaxTextFileBytes = std::size_t{16} << 20;
+/// Reads a whole regular file of at most kMaxTextFileBytes (files::ReadBoundedFile). Errors:
+/// kUnavailable (missing, unreadable) or kInvalidArgument (not a regular file, too large), naming
+/// the path.
 Result<std::string> ReadFile(const std::string& path);
 
 /// Loads the configuration: the built-in default, overridden by `config_path` if non-empty.

@@ -1,10 +1,11 @@
 #include "config/yaml_config.h"
 
+#include "common/bounded_file.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <sstream>
 
@@ -110,10 +111,21 @@ bool IsPlainName(const std::string& s) {
   return s[0] != '-';
 }
 
+// A key given twice in one map (yaml-cpp keeps both; the last would silently win): an error at
+// the second, naming the line of the first. `seen` maps the map's keys so far to their lines.
+Status CheckOnce(std::map<std::string, int>& seen, const YAML::Node& key, const std::string& path) {
+  const int line = key.Mark().line + 1;
+  const auto [it, fresh] = seen.emplace(path, line);
+  if (fresh) return Status::Ok();
+  return Error(key, path, "given twice (first at line " + std::to_string(it->second) + ")");
+}
+
 Status ParseHand(const YAML::Node& hand, std::string_view base_dir, DeploymentConfig& out) {
   if (!hand.IsMap()) return Error(hand, "hand", "expected a map");
+  std::map<std::string, int> seen;
   for (const auto& kv : hand) {
     const std::string key = kv.first.as<std::string>();
+    GW_RETURN_IF_ERROR(CheckOnce(seen, kv.first, "hand." + key));
     const YAML::Node& v = kv.second;
     if (key == "urdf") {
       if (!v.IsScalar() || !IsPlainName(v.as<std::string>()))
@@ -182,8 +194,10 @@ Result<DeploymentConfig> ParseConfig(std::string_view yaml, std::string_view bas
     sections[p.substr(0, p.find('.'))] = true;
   }
   try {
+    std::map<std::string, int> seen_sections, seen_keys;
     for (const auto& kv : root) {
       const std::string sec = kv.first.as<std::string>();
+      GW_RETURN_IF_ERROR(CheckOnce(seen_sections, kv.first, sec));
       if (sec == "hand") {
         GW_RETURN_IF_ERROR(ParseHand(kv.second, base_dir, out));
         continue;
@@ -192,6 +206,7 @@ Result<DeploymentConfig> ParseConfig(std::string_view yaml, std::string_view bas
       if (!kv.second.IsMap()) return Error(kv.second, sec, "expected a map");
       for (const auto& f : kv.second) {
         const std::string path = sec + "." + f.first.as<std::string>();
+        GW_RETURN_IF_ERROR(CheckOnce(seen_keys, f.first, path));
         auto it = by_path.find(path);
         if (it == by_path.end()) return Error(f.first, path, "unknown key");
         GW_RETURN_IF_ERROR(SetField(*it->second, f.second));
@@ -209,12 +224,17 @@ Result<DeploymentConfig> ParseConfig(std::string_view yaml, std::string_view bas
 }
 
 Result<DeploymentConfig> LoadConfigFile(const std::string& path, const DeploymentConfig& base) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) return Unavailable("config: cannot read %s", path.c_str());
-  std::stringstream ss;
-  ss << f.rdbuf();
+  Result<std::string> text = files::ReadBoundedFile(path, "config file", kMaxConfigFileBytes);
+  if (!text.ok()) return text.status();
   const std::string dir = path.find('/') == std::string::npos ? "." : path.substr(0, path.rfind('/'));
-  return ParseConfig(ss.str(), dir, base);
+  Result<DeploymentConfig> cfg = ParseConfig(*text, dir, base);
+  if (!cfg.ok()) {
+    // "config line 12: …" -> "FILE line 12: …": the message names the file.
+    std::string m = cfg.status().message();
+    if (m.rfind("config", 0) == 0) m = path + m.substr(6);
+    return Status(cfg.status().code(), "%s", m.c_str());
+  }
+  return cfg;
 }
 
 std::string DumpConfig(const DeploymentConfig& cfg) {

@@ -31,7 +31,12 @@ DeploymentConfig DefaultDeploymentConfig(std::string_view share_dir);
 /// resolve against `base_dir`. Errors: kInvalidArgument with key path and line.
 [[nodiscard]] Result<DeploymentConfig> ParseConfig(std::string_view yaml, std::string_view base_dir,
                                                    const DeploymentConfig& base);
-/// Reads and parses a file. Errors: kUnavailable if it cannot be read; as ParseConfig.
+/// The largest configuration file LoadConfigFile reads: 1 MiB (every key with a comment is
+/// ~10 KB).
+inline constexpr std::size_t kMaxConfigFileBytes = std::size_t{1} << 20;
+/// Reads (files::ReadBoundedFile: a regular file of at most kMaxConfigFileBytes) and parses a
+/// file; the messages name it ("FILE line 12: …"). Errors: kUnavailable if it is missing or
+/// cannot be read; kInvalidArgument if it is not a regular file or too large; as ParseConfig.
 [[nodiscard]] Result<DeploymentConfig> LoadConfigFile(const std::string& path,
                                                       const DeploymentConfig& base);
 /// The configuration as YAML (round-trips through ParseConfig).

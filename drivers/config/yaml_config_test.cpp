@@ -2,6 +2,7 @@
 
 #include <doctest/doctest.h>
 
+#include <cstdio>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -110,8 +111,48 @@ TEST_CASE("bad files give errors that name the key and the line") {
   CHECK(err("hand: {urdf: ''}\n").find("hand.urdf") != std::string::npos);
 }
 
+TEST_CASE("a key or section given twice is an error at the second, naming the first") {
+  auto err = [](const char* text) {
+    Result<DeploymentConfig> r = ParseConfig(text, "", Base());
+    CHECK_FALSE(r.ok());
+    return std::string(r.status().message());
+  };
+  CHECK(err("camera:\n  fx: 500\n  fx: 600\n") == "config line 3: camera.fx: given twice (first at line 2)");
+  CHECK(err("camera: {fx: 500}\ncamera: {fy: 500}\n").find("line 2: camera: given twice (first at line 1)") !=
+        std::string::npos);
+  CHECK(err("hand:\n  palm: a\n  palm: b\n").find("line 3: hand.palm: given twice") != std::string::npos);
+}
+
 TEST_CASE("missing file is kUnavailable") {
   CHECK(LoadConfigFile("/nonexistent/gw.yaml", Base()).status().code() == StatusCode::kUnavailable);
+}
+
+TEST_CASE("a config that is no file, or too large, is refused at once with a message naming it") {
+  Result<DeploymentConfig> r = LoadConfigFile("/dev/zero", Base());  // read whole, it never ends
+  REQUIRE_FALSE(r.ok());
+  CHECK(std::string(r.status().message()).find("/dev/zero is a character device") != std::string::npos);
+  r = LoadConfigFile("/tmp", Base());
+  REQUIRE_FALSE(r.ok());
+  CHECK(std::string(r.status().message()).find("is a directory") != std::string::npos);
+  const std::string big = "/tmp/gw_config_test_big.yaml";
+  {
+    std::ofstream f(big, std::ios::binary);
+    f << "#" << std::string(kMaxConfigFileBytes, ' ') << "\n";  // one byte over
+  }
+  r = LoadConfigFile(big, Base());
+  std::remove(big.c_str());
+  REQUIRE_FALSE(r.ok());
+  CHECK(std::string(r.status().message()).find("limit") != std::string::npos);
+  // A parse error names the file and the line.
+  const std::string bad = "/tmp/gw_config_test_bad.yaml";
+  {
+    std::ofstream f(bad, std::ios::binary);
+    f << "camera:\n  fz: 3\n";
+  }
+  r = LoadConfigFile(bad, Base());
+  std::remove(bad.c_str());
+  REQUIRE_FALSE(r.ok());
+  CHECK(std::string(r.status().message()) == bad + " line 2: camera.fz: unknown key");
 }
 
 TEST_CASE("the shipped board/graspwatch.yaml is valid and states the built-in defaults") {

@@ -5,14 +5,14 @@
 pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET GLOBAL spng)
 gw_add_library(gw_recording_tum SOURCES png_io.cpp session_text.cpp tum_session.cpp
                INCLUDES ${PROJECT_SOURCE_DIR}/drivers ${PROJECT_SOURCE_DIR}
-               PUBLIC_DEPS gw_core DEPS yaml-cpp PkgConfig::SPNG gw_candump_line)
+               PUBLIC_DEPS gw_core DEPS yaml-cpp PkgConfig::SPNG gw_candump_line gw_bounded_file)
 gw_add_test(recording_tum_test SOURCES png_io_test.cpp session_text_test.cpp tum_session_test.cpp
             DEPS gw_recording_tum)
 
 # The native recording `.gwrec` (gwrec_session.h): FlatBuffers, verified, memory-mapped. The
 # test builds malformed buffers with the generated builder API directly.
 gw_add_library(gw_recording_gwrec SOURCES gwrec_session.cpp INCLUDES ${PROJECT_SOURCE_DIR}/drivers ${PROJECT_SOURCE_DIR}
-               PUBLIC_DEPS gw_core DEPS gw_protocol_gwrec)
+               PUBLIC_DEPS gw_core DEPS gw_protocol_gwrec gw_bounded_file)
 gw_add_test(recording_gwrec_test SOURCES gwrec_session_test.cpp DEPS gw_recording_gwrec gw_protocol_gwrec)
 
 gw_add_library(gw_recording SOURCES session.cpp INCLUDES ${PROJECT_SOURCE_DIR}/drivers

@@ -1,5 +1,7 @@
 #include "recording/gwrec_session.h"
 
+#include "common/bounded_file.h"
+
 #include <fcntl.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
@@ -532,7 +534,8 @@ Result<std::unique_ptr<SessionReader>> OpenGwrecBuffer(std::span<const std::uint
 }
 
 Result<std::unique_ptr<SessionReader>> OpenGwrecSession(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  // O_NONBLOCK: a FIFO is refused below instead of waiting here for a writer.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) return Errno("open", path);
   struct stat st = {};
   if (::fstat(fd, &st) != 0) {
@@ -542,7 +545,7 @@ Result<std::unique_ptr<SessionReader>> OpenGwrecSession(const std::string& path)
   }
   if (!S_ISREG(st.st_mode)) {
     ::close(fd);
-    return Unavailable("cannot open %s: not a regular file", ShortPath(path).c_str());
+    return Unavailable("cannot open %s: it is %s, not a file", ShortPath(path).c_str(), files::DescribeFileKind(st.st_mode));
   }
   const auto size = static_cast<std::size_t>(st.st_size);
   if (size < 16 || size > kGwrecMaxBytes) {

@@ -1,5 +1,7 @@
 #include "recording/tum_session.h"
 
+#include "common/bounded_file.h"
+
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -47,12 +49,13 @@ Status Prefixed(const Status& s, const std::string& name) {
 
 // Reads a whole file into `buf` (resized; no allocation when its capacity suffices).
 Status ReadFile(const std::string& path, const std::string& name, std::vector<std::uint8_t>& buf) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  // O_NONBLOCK: a FIFO is refused below instead of waiting here for a writer.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) return Unavailable("cannot open %s: %s", name.c_str(), std::strerror(errno));
   struct stat st = {};
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
     ::close(fd);
-    return Unavailable("cannot read %s: not a regular file", name.c_str());
+    return Unavailable("cannot read %s: it is %s, not a file", name.c_str(), files::DescribeFileKind(st.st_mode));
   }
   if (st.st_size > kMaxFileBytes) {
     ::close(fd);

@@ -13,7 +13,7 @@ void AddBenchCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--frames", o->frames, "frames to process")->capture_default_str()->check(CLI::Range(1, 1000000));
   cmd->add_option("--distinct", o->distinct, "distinct frames rendered and cycled through")->capture_default_str()->check(CLI::Range(1, 1000000));
   cmd->add_flag("--json", o->json, "print one JSON object");
-  cmd->add_option("--config,-c", o->config, "YAML configuration (default: built-in)");
+  cmd->add_option("--config,-c", o->config, "YAML configuration (default: built-in)")->check(kNonEmptyPath);
   cmd->add_option("--object", o->sim.object, "sponge, brick, glass, insole, block or can")->capture_default_str()->check(ObjectKindCheck());
   cmd->add_option("--seed", o->sim.seed, "simulation seed")->capture_default_str();
   cmd->callback([o, &exit_code] { exit_code = host::BenchJob(*o); });

@@ -9,7 +9,7 @@ namespace gw::cli {
 void AddConfigCommand(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand("config", "Print the configuration in force, or check a file");
   auto path = std::make_shared<std::string>();
-  cmd->add_option("--file,-c", *path, "YAML configuration to check and print (default: built-in)");
+  cmd->add_option("--file,-c", *path, "YAML configuration to check and print (default: built-in)")->check(kNonEmptyPath);
   cmd->callback([path, &exit_code] {
     Result<DeploymentConfig> cfg = host::LoadDeployment(*path);
     if (!cfg.ok()) {

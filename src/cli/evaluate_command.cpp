@@ -10,7 +10,7 @@ void AddEvaluateCommand(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand("evaluate", "Replay sessions and score them (paper Eq. 16-18, Table 1)");
   auto o = std::make_shared<host::EvaluateJobOptions>();
   cmd->add_option("sessions", o->sessions, "TUM-style folders or .gwrec files")->required();
-  cmd->add_option("--config,-c", o->config, "YAML configuration (default: built-in)");
+  cmd->add_option("--config,-c", o->config, "YAML configuration (default: built-in)")->check(kNonEmptyPath);
   cmd->add_option("--rule", o->rule,
                   "truth: against truth.csv 'deformed'; paper: a step at the onset of hand motion; both: two tables")
       ->capture_default_str()->check(CLI::IsMember({"truth", "paper", "both"}));

@@ -25,7 +25,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // Prints the help or version (exit 0) or the parser's message; a usage error is kUsageExit,
+    // not CLI11's own codes (104..109 and others).
+    return app.exit(e) == 0 ? 0 : gw::cli::kUsageExit;
   }
   return exit_code;
 }

@@ -10,7 +10,7 @@ void AddReplayCommand(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand("replay", "Run the pipeline on a recorded session (folder or .gwrec)");
   auto o = std::make_shared<host::ReplayJobOptions>();
   cmd->add_option("session", o->session, "TUM-style folder or FILE.gwrec")->required();
-  cmd->add_option("--config,-c", o->config, "YAML configuration (default: built-in)");
+  cmd->add_option("--config,-c", o->config, "YAML configuration (default: built-in)")->check(kNonEmptyPath);
   cmd->add_option("--csv", o->csv, "write one CSV row per frame (columns: see README)");
   cmd->add_option("--events", o->events, "write the event lines to this file");
   cmd->add_option("--candump", o->candump,

@@ -11,7 +11,7 @@ void AddReportCommand(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<host::ReportJobOptions>();
   cmd->add_option("session", o->session, "TUM-style folder or FILE.gwrec")->required();
   cmd->add_option("--out,-o", o->out, "FILE.png (the replay CSV goes to FILE.csv)")->required();
-  cmd->add_option("--config,-c", o->config, "YAML configuration (default: built-in)");
+  cmd->add_option("--config,-c", o->config, "YAML configuration (default: built-in)")->check(kNonEmptyPath);
   cmd->callback([o, &exit_code] { exit_code = host::ReportJob(*o); });
 }
 

@@ -19,7 +19,7 @@ void AddRunCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--sensor", o->sensor, "frames from an OpenNI2 sensor: device URI (graspwatch sensors lists them), "
                                          "FILE.oni, or 'first' (the first device)");
   AddSimOptions(cmd, o->sim_opt);
-  cmd->add_option("--config,-c", o->config, "YAML configuration (default: built-in)");
+  cmd->add_option("--config,-c", o->config, "YAML configuration (default: built-in)")->check(kNonEmptyPath);
   cmd->add_option("--joint-frames", o->joints, "joint input: generic (GW_JOINTS) or allegro (FINGER_POSE)")
       ->capture_default_str()
       ->check(CLI::IsMember({"generic", "allegro"}));

@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# Inputs the program is told to read, refused through the CLI with a message naming them and the
+# documented exit code (src/cli/commands.h: 2 for a usage error or an input that cannot be used),
+# at once: a device (/dev/zero would be read forever), a FIFO (opening it would wait for a
+# writer), a directory, an empty path, a file over the size limit, a key given twice; and the
+# parser's own errors exit 2 too. Usage: input_cli_test.sh GRASPWATCH WORK_DIR
+set -euo pipefail
+gw="$1"; work="$2"
+rm -rf "$work"; mkdir -p "$work"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+expect() {  # expect CODE PATTERN ARGS...: graspwatch ARGS exits CODE within 10 s and says PATTERN
+  local code="$1" pattern="$2"; shift 2
+  local rc=0 msg
+  msg="$(timeout 10 "$gw" "$@" 2>&1)" || rc=$?
+  [[ $rc == 124 ]] && fail "graspwatch $*: still running after 10 s"
+  [[ $rc == "$code" ]] || fail "graspwatch $*: exit $rc, expected $code ($msg)"
+  grep -q -- "$pattern" <<<"$msg" || fail "graspwatch $*: expected '$pattern', got: $msg"
+}
+
+expect 2 "config file /dev/zero is a character device" config --file /dev/zero
+expect 2 "config file /dev/urandom is a character device" replay -c /dev/urandom "$work"
+mkfifo "$work/fifo.yaml"
+expect 2 "is a FIFO" config --file "$work/fifo.yaml"
+expect 2 "config file $work is a directory" config --file "$work"
+mkfifo "$work/fifo.gwrec"
+expect 2 "cannot open .*fifo.gwrec: it is a FIFO, not a file" replay -q "$work/fifo.gwrec"
+expect 2 "/dev/zero is not a session folder" replay -q /dev/zero
+expect 2 "an empty path" config --file ""
+expect 2 "an empty path" replay --config "" "$work"
+expect 2 "does not exist" config --file "$work/missing.yaml"
+head -c $((1024 * 1024 + 1)) /dev/zero | tr '\0' '#' > "$work/big.yaml"
+expect 2 "1048577 bytes, more than the 1048576-byte limit" config --file "$work/big.yaml"
+printf 'camera:\n  fx: 500\n  fx: 600\n' > "$work/twice.yaml"
+expect 2 "$work/twice.yaml line 3: camera.fx: given twice (first at line 2)" config --file "$work/twice.yaml"
+printf 'camera:\n  fz: 1\n' > "$work/unknown.yaml"
+expect 2 "$work/unknown.yaml line 2: camera.fz: unknown key" config --file "$work/unknown.yaml"
+# The parser's errors: CLI11's own exit codes (104..109) are not passed on.
+expect 2 "The following argument was not expected: --nope" replay --nope x
+expect 2 "not in range" sim --plan-only --focal 900
+expect 2 "A subcommand is required" 
+# Help and version are not errors.
+"$gw" --help > /dev/null || fail "--help exits non-zero"
+"$gw" --version > /dev/null || fail "--version exits non-zero"
+echo "input_cli_test: ok"
