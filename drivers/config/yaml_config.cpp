@@ -193,8 +193,8 @@ Result<DeploymentConfig> ParseConfig(std::string_view yaml, std::string_view bas
     std::string p = f.path;
     sections[p.substr(0, p.find('.'))] = true;
   }
+  std::map<std::string, int> seen_sections, seen_keys;  // path -> line given at
   try {
-    std::map<std::string, int> seen_sections, seen_keys;
     for (const auto& kv : root) {
       const std::string sec = kv.first.as<std::string>();
       GW_RETURN_IF_ERROR(CheckOnce(seen_sections, kv.first, sec));
@@ -217,7 +217,17 @@ Result<DeploymentConfig> ParseConfig(std::string_view yaml, std::string_view bas
   }
   Status s = ValidatePipelineConfig(out.pipeline);
   if (s.ok()) s = ValidateRunSettings(out.run);
-  if (!s.ok()) return InvalidArgument("config: %s", s.message());
+  if (!s.ok()) {
+    // The line of the key the message names (the longest such key given in the text); a value
+    // out of range because of another key's (or the base's) has no line of its own.
+    const std::pair<const std::string, int>* named = nullptr;
+    const std::string m = s.message();
+    for (const auto& kv : seen_keys) {
+      if (m.find(kv.first) != std::string::npos && (named == nullptr || kv.first.size() > named->first.size())) named = &kv;
+    }
+    if (named != nullptr) return InvalidArgument("config line %d: %s", named->second, m.c_str());
+    return InvalidArgument("config: %s", m.c_str());
+  }
   if (out.fingertip_links.empty()) return InvalidArgument("config: hand.fingertips is empty");
   if (out.fingertip_links.size() > kMaxTips) return InvalidArgument("config: hand.fingertips has more than %zu links", kMaxTips);
   return out;

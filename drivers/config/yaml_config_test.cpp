@@ -95,6 +95,9 @@ TEST_CASE("bad files give errors that name the key and the line") {
   CHECK(err("camera: {width: 70000}\n").find("out of range") != std::string::npos);
   CHECK(err("camera: {fx: nan}\n").find("finite") != std::string::npos);
   CHECK(err("curvature: {radius: 5}\n").find("curvature.radius") != std::string::npos);
+  // A value out of range names its line as a wrong type does.
+  CHECK(err("camera:\n  fx: 500\ncurvature:\n  radius: 5\n").find("config line 4: curvature.radius must be") == 0);
+  CHECK(err("sensor:\n  stall_ms: 4\n").find("config line 2: sensor.stall_ms") == 0);
   CHECK(err("contact: {indent_depth: -0.001}\n").find("contact.indent_depth") != std::string::npos);
   CHECK(err("contact: {indent_depth: 0.2}\n").find("contact.indent_depth") != std::string::npos);
   CHECK(err("plate: {bend: -0.001}\n").find("plate.bend") != std::string::npos);

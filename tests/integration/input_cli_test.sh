@@ -35,6 +35,8 @@ printf 'camera:\n  fx: 500\n  fx: 600\n' > "$work/twice.yaml"
 expect 2 "$work/twice.yaml line 3: camera.fx: given twice (first at line 2)" config --file "$work/twice.yaml"
 printf 'camera:\n  fz: 1\n' > "$work/unknown.yaml"
 expect 2 "$work/unknown.yaml line 2: camera.fz: unknown key" config --file "$work/unknown.yaml"
+printf 'camera:\n  fx: 500\ncontact:\n  indent_depth: 0.2\n' > "$work/range.yaml"
+expect 2 "$work/range.yaml line 4: contact.indent_depth must be in" config --file "$work/range.yaml"
 # The parser's errors: CLI11's own exit codes (104..109) are not passed on.
 expect 2 "The following argument was not expected: --nope" replay --nope x
 expect 2 "not in range" sim --plan-only --focal 900
