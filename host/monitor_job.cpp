@@ -286,8 +286,6 @@ int MonitorJob(const MonitorJobOptions& o) {
       return 2;
     }
     bus = std::move(live);
-    std::signal(SIGINT, OnSignal);
-    std::signal(SIGTERM, OnSignal);
   } else {
     auto file = std::make_unique<can::CandumpLogBus>();
     can::CandumpLogOptions lo;
@@ -298,6 +296,9 @@ int MonitorJob(const MonitorJobOptions& o) {
     }
     bus = std::move(file);
   }
+  // A signal ends the watch with the summary, on a bus or in a log (a FIFO may never end).
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
   bool io_error = false;
   while (!g_stop) {
     can::BusFrame f;

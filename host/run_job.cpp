@@ -68,7 +68,7 @@ Status OpenBus(const RunJobOptions& o, LoopClock& clock, const RunSource& src, R
   } else if (!o.can_log.empty()) {
     can::CandumpLogOptions lo;
     lo.read_path = o.can_log;
-    if (Status st = out.log_in.Open(lo); !st.ok()) return Status(st.code(), "%s: %s", o.can_log.c_str(), st.message());
+    if (Status st = out.log_in.Open(lo); !st.ok()) return st;  // its message names the log
     out.paced = std::make_unique<PacedBus>(out.log_in, clock, src.log_to_loop);
     out.bus = out.paced.get();
   }

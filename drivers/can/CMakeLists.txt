@@ -5,7 +5,7 @@ gw_add_library(gw_candump_line SOURCES candump_line.cpp bus_frame_check.cpp PUBL
 target_include_directories(gw_candump_line PUBLIC ${PROJECT_SOURCE_DIR}/drivers ${PROJECT_SOURCE_DIR})
 
 gw_add_library(gw_can_drivers SOURCES error_frame.cpp candump_log_bus.cpp loopback_bus.cpp socketcan_bus.cpp
-               PUBLIC_DEPS gw_candump_line gw_core)
+               PUBLIC_DEPS gw_candump_line gw_core DEPS gw_bounded_file)
 
 gw_add_test(can_drivers_test
   SOURCES candump_line_test.cpp error_frame_test.cpp candump_log_bus_test.cpp loopback_bus_test.cpp

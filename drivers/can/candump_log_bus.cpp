@@ -1,10 +1,13 @@
 #include "can/candump_log_bus.h"
 
+#include <sys/stat.h>
+
 #include <cerrno>
 #include <cstring>
 #include <ctime>
 
 #include "can/bus_frame_check.h"
+#include "common/bounded_file.h"
 #include "can/error_frame.h"
 
 namespace gw::can {
@@ -42,6 +45,11 @@ Status CandumpLogBus::Open(const CandumpLogOptions& options) {
   if (!options_.clock) options_.clock = RealtimeUs;
   name_ = !options.read_path.empty() ? options.read_path : options.write_path;
   if (!options.read_path.empty()) {
+    struct stat st = {};
+    if (::stat(options.read_path.c_str(), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISFIFO(st.st_mode)) {
+      return InvalidArgument("%s is %s, not a candump log", options.read_path.c_str(),
+                             files::DescribeFileKind(st.st_mode));
+    }
     in_ = std::fopen(options.read_path.c_str(), "rb");
     if (in_ == nullptr) {
       const int e = errno;
@@ -77,19 +85,27 @@ Status CandumpLogBus::Flush() {
   return Status::Ok();
 }
 
-bool CandumpLogBus::ReadLine(std::size_t& size, bool& overlong) {
+CandumpLogBus::LineRead CandumpLogBus::ReadLine(std::size_t& size) {
   size = 0;
-  overlong = false;
-  int c = std::getc(in_);
-  if (c == EOF) return false;
-  for (; c != EOF && c != '\n'; c = std::getc(in_)) {
-    if (size < sizeof(line_buf_)) {
-      line_buf_[size++] = static_cast<char>(c);
-    } else {
-      overlong = true;
+  int c = 0;
+  if (skipping_) {
+    std::size_t budget = kReadBudget;
+    while ((c = std::getc(in_)) != EOF && c != '\n') {
+      if (--budget == 0) return LineRead::kSkipping;
     }
+    if (c == EOF) return LineRead::kEnd;
+    skipping_ = false;  // the overlong line ended; the next one follows
   }
-  return true;
+  c = std::getc(in_);
+  if (c == EOF) return LineRead::kEnd;
+  for (; c != EOF && c != '\n'; c = std::getc(in_)) {
+    if (size == sizeof(line_buf_)) {
+      skipping_ = true;
+      return LineRead::kOverlong;
+    }
+    line_buf_[size++] = static_cast<char>(c);
+  }
+  return LineRead::kLine;
 }
 
 Status CandumpLogBus::Receive(BusFrame& out, bool& got) {
@@ -97,9 +113,11 @@ Status CandumpLogBus::Receive(BusFrame& out, bool& got) {
   if (in_ == nullptr || at_end_) return Status::Ok();
   const std::string_view source = BaseName(options_.read_path);
   std::size_t size = 0;
-  bool overlong = false;
+  std::size_t blank = 0;  // bytes of blank lines skipped in this call
   while (true) {
-    if (!ReadLine(size, overlong)) {
+    const LineRead read = ReadLine(size);
+    if (read == LineRead::kSkipping) return Status::Ok();  // progress; the caller may stop
+    if (read == LineRead::kEnd) {
       if (std::ferror(in_) != 0) {
         const int e = errno;
         at_end_ = true;
@@ -109,13 +127,17 @@ Status CandumpLogBus::Receive(BusFrame& out, bool& got) {
       return Status::Ok();
     }
     ++line_;
-    if (overlong) {
+    if (read == LineRead::kOverlong) {
       ++counters_.rx_dropped;
       return DataLoss("%.*s line %zu: longer than %zu characters", static_cast<int>(source.size() < 40 ? source.size() : 40),
                       source.data(), line_, sizeof(line_buf_));
     }
     const std::string_view text(line_buf_, size);
-    if (IsBlankLine(text)) continue;
+    if (IsBlankLine(text)) {
+      blank += size + 1;
+      if (blank >= kReadBudget) return Status::Ok();  // a stream of empty lines: progress too
+      continue;
+    }
     CandumpLine parsed;
     const Status s = ParseCandumpLine(text, parsed, line_, source);
     if (!s.ok()) {

@@ -5,8 +5,12 @@
 ///  - Reading: Receive yields the log's frames in file order with the log's timestamps (t_us);
 ///    blank lines are skipped. A malformed line returns kDataLoss naming the file and line
 ///    ("run.log line 7: id: ..."), is counted in rx_dropped, and the next Receive continues after
-///    it. Error frames are delivered (error = true) and counted (can/error_frame.h). At the end of
-///    the file Receive gives got = false and AtEnd() is true.
+///    it. A line longer than the buffer returns kDataLoss once; its rest is skipped by the next
+///    calls, at most kReadBudget bytes per call (got = false, not AtEnd, while skipping), so a
+///    stream without newlines (/dev/zero through a FIFO) never holds a caller that checks for a
+///    stop signal between calls. Error frames are delivered (error = true) and counted
+///    (can/error_frame.h). At the end of the file Receive gives got = false and AtEnd() is true.
+///    The log must be a regular file or a FIFO: a device, folder or socket is refused by Open.
 ///  - Writing: Send appends one line per frame, stamped with the injected clock (microseconds;
 ///    default CLOCK_REALTIME, as candump) and the configured interface name.
 /// Either or both may be open. Memory: one fixed line buffer; Receive/Send do not allocate
@@ -39,8 +43,12 @@ class CandumpLogBus final : public CanBus {
   CandumpLogBus(const CandumpLogBus&) = delete;
   CandumpLogBus& operator=(const CandumpLogBus&) = delete;
 
+  /// Bytes Receive reads at most per call while skipping the rest of an overlong line.
+  static constexpr std::size_t kReadBudget = 64 * 1024;
+
   /// Opens the files. kUnavailable naming the path and the OS error; kInvalidArgument for an
-  /// interface name Format would refuse; kFailedPrecondition if already open.
+  /// interface name Format would refuse or a read path that is neither a regular file nor a
+  /// FIFO ("… is a character device"); kFailedPrecondition if already open.
   [[nodiscard]] Status Open(const CandumpLogOptions& options);
   /// Flushes and closes both files (also done by the destructor).
   void Close();
@@ -61,15 +69,20 @@ class CandumpLogBus final : public CanBus {
   [[nodiscard]] std::size_t line_number() const { return line_; }
 
  private:
-  // Reads one line into line_ (without '\n'). False at end of file. `overlong` when the line
-  // did not fit (the rest of it is consumed).
-  bool ReadLine(std::size_t& size, bool& overlong);
+  enum class LineRead : std::uint8_t {
+    kLine,      // a line in line_buf_ (without '\n'), `size` bytes
+    kEnd,       // end of file (or a read error: ferror)
+    kOverlong,  // a line longer than line_buf_: its rest is skipped by the next calls
+    kSkipping,  // kReadBudget bytes of an overlong line skipped, no newline yet
+  };
+  LineRead ReadLine(std::size_t& size);
 
   CandumpLogOptions options_;
   std::string name_;
   std::FILE* in_ = nullptr;
   std::FILE* out_ = nullptr;
   bool at_end_ = false;
+  bool skipping_ = false;  // in the rest of an overlong line
   std::size_t line_ = 0;
   BusCounters counters_;
   std::string_view last_interface_;

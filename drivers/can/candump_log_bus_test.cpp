@@ -163,6 +163,53 @@ TEST_CASE("candump log bus: malformed lines are kDataLoss naming the line, count
   CHECK(r.line_number() == 7);
 }
 
+TEST_CASE("candump log bus: a line of megabytes without a newline is skipped in bounded steps") {
+  // 1 MiB of NULs (as /dev/zero gives) and then one good frame: one kDataLoss for the line, then
+  // calls that each read at most kReadBudget bytes and return (got = false, not at the end), so
+  // a caller's stop check runs between them; then the frame.
+  const std::string path = TempPath("zeros.log");
+  WriteFile(path, std::string(std::size_t{1} << 20, '\0') + "\n" + std::string(200000, '\n') +
+                      "(1.000000) can0 040#00\n");
+  CandumpLogBus r;
+  CandumpLogOptions o;
+  o.read_path = path;
+  REQUIRE(r.Open(o).ok());
+  int errors = 0, empty_calls = 0, calls = 0;
+  std::vector<std::uint32_t> ids;
+  while (!r.AtEnd() && calls < 1000) {
+    ++calls;
+    BusFrame f;
+    bool got = false;
+    const Status s = r.Receive(f, got);
+    if (!s.ok()) {
+      ++errors;
+      CHECK(std::string(s.message()) == "zeros.log line 1: longer than 512 characters");
+    } else if (got) {
+      ids.push_back(f.id);
+    } else if (!r.AtEnd()) {
+      ++empty_calls;
+    }
+  }
+  CHECK(errors == 1);
+  CHECK(ids == std::vector<std::uint32_t>{0x40});
+  // 1 MiB / 64 KiB = 16 skipping calls, 200000 blank lines / 64 KiB = 3: each call bounded.
+  CHECK(empty_calls >= (1 << 20) / static_cast<int>(CandumpLogBus::kReadBudget) - 1);
+  CHECK(empty_calls <= (1 << 20) / static_cast<int>(CandumpLogBus::kReadBudget) + 200000 / static_cast<int>(CandumpLogBus::kReadBudget) + 2);
+  CHECK(r.line_number() == 200002);
+}
+
+TEST_CASE("candump log bus: a device or a folder is refused as what it is") {
+  CandumpLogBus r;
+  CandumpLogOptions o;
+  o.read_path = "/dev/zero";
+  Status s = r.Open(o);
+  CHECK(s.code() == StatusCode::kInvalidArgument);
+  CHECK(std::string(s.message()) == "/dev/zero is a character device, not a candump log");
+  o.read_path = "/tmp";
+  s = r.Open(o);
+  CHECK(std::string(s.message()) == "/tmp is a directory, not a candump log");
+}
+
 TEST_CASE("candump log bus: open errors and refused sends") {
   CandumpLogBus r;
   CandumpLogOptions o;

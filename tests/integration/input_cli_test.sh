@@ -37,6 +37,38 @@ printf 'camera:\n  fz: 1\n' > "$work/unknown.yaml"
 expect 2 "$work/unknown.yaml line 2: camera.fz: unknown key" config --file "$work/unknown.yaml"
 printf 'camera:\n  fx: 500\ncontact:\n  indent_depth: 0.2\n' > "$work/range.yaml"
 expect 2 "$work/range.yaml line 4: contact.indent_depth must be in" config --file "$work/range.yaml"
+# A candump log must be a file or a FIFO; a stream without newlines through a FIFO is read in
+# bounded steps, so SIGTERM ends monitor and run with their summary at once.
+expect 2 "/dev/zero is a character device, not a candump log" monitor /dev/zero
+expect 2 "/dev/zero is a character device, not a candump log" run --can-log /dev/zero --frames 5
+stop_within() {  # stop_within NAME ARGS...: graspwatch ARGS reading a FIFO of zeros stops on SIGTERM
+  local name="$1"; shift
+  local fifo="$work/$name.fifo"
+  mkfifo "$fifo"
+  cat /dev/zero > "$fifo" 2>/dev/null &
+  local feeder=$!
+  "$gw" "$@" "$fifo" > "$work/$name.out" 2>&1 &
+  local pid=$!
+  sleep 1.5
+  kill -0 "$pid" 2>/dev/null || fail "$name: ended before the signal: $(cat "$work/$name.out")"
+  local t0 t1
+  t0=$(date +%s%N)
+  kill -TERM "$pid"
+  local rc=0
+  wait "$pid" || rc=$?
+  t1=$(date +%s%N)
+  kill "$feeder" 2>/dev/null || true
+  wait "$feeder" 2>/dev/null || true
+  local ms=$(( (t1 - t0) / 1000000 ))
+  echo "$name: stopped ${ms} ms after SIGTERM (exit $rc)"
+  # 100 ms is the goal; a loaded 2-core CI machine gets 500.
+  (( ms <= 500 )) || fail "$name: ${ms} ms after SIGTERM"
+}
+stop_within monitor monitor
+grep -q "longer than 512 characters" "$work/monitor.out" || fail "monitor: no message for the overlong line"
+grep -q "^result: errors found" "$work/monitor.out" || fail "monitor: no summary after SIGTERM"
+stop_within run run --frames 400 --can-log
+grep -q "rx dropped 1" "$work/run.out" || fail "run: the overlong line is not counted: $(tail -3 "$work/run.out")"
 # The parser's errors: CLI11's own exit codes (104..109) are not passed on.
 expect 2 "The following argument was not expected: --nope" replay --nope x
 expect 2 "not in range" sim --plan-only --focal 900
