@@ -30,6 +30,12 @@ int EvaluateJob(const EvaluateJobOptions& o) {
       for (const std::string& w : (*replay)->info().warnings)
         std::fprintf(stderr, "graspwatch evaluate: %s: warning: %s\n", path.c_str(), w.c_str());
       s = (*replay)->Run([](const host::ReplayFrame&) {});
+      if (s.ok() && (*replay)->refused_frames() > 0) {
+        // Scored without them, and the evaluation is not clean (exit 1).
+        std::fprintf(stderr, "graspwatch evaluate: %s: %zu frames not processed, their joints beyond the hand's limits (first: %s)\n",
+                     path.c_str(), (*replay)->refused_frames(), (*replay)->first_refusal().c_str());
+        ++failures;
+      }
     }
     Result<SessionScore> score = s.ok() ? ScoreSession((*replay)->scored(), report.rule, (*replay)->motion_onset())
                                         : Result<SessionScore>(s);

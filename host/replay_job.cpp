@@ -116,6 +116,12 @@ int ReplayJob(const ReplayJobOptions& o) {
   if (!o.quiet)
     std::printf("replayed %zu frames of %s, pipeline %.2f ms/frame mean\n", r.scored().size(), o.session.c_str(),
                 r.mean_ms());
+  if (r.refused_frames() > 0) {
+    // Not silent, not clean: the session holds joint samples no hand can have.
+    std::fprintf(stderr, "graspwatch replay: %s: %zu frames not processed, their joints beyond the hand's limits (first: %s)\n",
+                 o.session.c_str(), r.refused_frames(), r.first_refusal().c_str());
+    return 1;
+  }
   return 0;
 }
 

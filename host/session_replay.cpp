@@ -83,6 +83,8 @@ Status SessionReplay::Run(const std::function<void(const ReplayFrame&)>& on_fram
   auto track = std::make_unique<JointTrack>();
   std::size_t next_record = 0;
   stale_frames_ = 0;
+  refused_frames_ = 0;
+  first_refusal_.clear();
   if (can_joints_) GW_RETURN_IF_ERROR(track->Configure(can::CanIdPlan{}, can_input_, host_->model()));
   const auto to_us = [](double t) { return static_cast<std::int64_t>(std::llround(t * 1e6)); };
   for (std::size_t i = 0; i < info.frames; ++i) {
@@ -105,6 +107,10 @@ Status SessionReplay::Run(const std::function<void(const ReplayFrame&)>& on_fram
       std::copy(tq.begin(), tq.end(), q.begin());
     } else {
       for (std::size_t a = 0; a < column_.size(); ++a) q[a] = view.joints[static_cast<std::size_t>(column_[a])];
+    }
+    if (const Status j = pipeline.CheckJoints(q); !j.ok()) {
+      if (refused_frames_++ == 0) first_refusal_ = "frame " + std::to_string(i) + ": " + j.message();
+      continue;
     }
     all_q.insert(all_q.end(), q.begin(), q.end());
     s = pipeline.Process(FrameInput{static_cast<std::uint32_t>(i), view.depth, view.rgb, q}, out);

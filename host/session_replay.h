@@ -54,6 +54,11 @@ class SessionReplay {
   Status Run(const std::function<void(const ReplayFrame&)>& on_frame);
   /// After Run with UseCanJoints: frames skipped for stale (or no) joints, and the track's counts.
   std::size_t stale_frames() const { return stale_frames_; }
+  /// After Run: frames not processed because a joint value was not finite or beyond the hand's
+  /// limits (Pipeline::CheckJoints; no callback, no ScoredFrame), and the first such refusal
+  /// ("frame 12: pipeline: joint 3 (…) = 1e+06, beyond its limits …"; "" if none).
+  std::size_t refused_frames() const { return refused_frames_; }
+  const std::string& first_refusal() const { return first_refusal_; }
   const JointTrackCounters& can_joint_counters() const { return can_counters_; }
 
   /// For the run loop: the reader, the hand model and the session column of each actuated joint.
@@ -78,6 +83,8 @@ class SessionReplay {
   JointInput can_input_ = JointInput::kGeneric;
   std::int64_t stale_us_ = 50'000;
   std::size_t stale_frames_ = 0;
+  std::size_t refused_frames_ = 0;
+  std::string first_refusal_;
   JointTrackCounters can_counters_;
   std::size_t frames_ = 0;
   double total_ms_ = 0.0;

@@ -75,6 +75,12 @@ Status Pipeline::Reset() {
   return Status::Ok();
 }
 
+Status Pipeline::CheckJoints(std::span<const float> joints) const {
+  if (model_ == nullptr) return FailedPrecondition("pipeline: Init was not called");
+  const Status s = CheckJointLimits(*model_, joints);
+  return s.ok() ? s : InvalidArgument("pipeline: %s", s.message());
+}
+
 std::span<const float> Pipeline::curvature() const { return curvature_.first(curvature_n_); }
 
 Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
@@ -84,6 +90,9 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
   if (in.depth.size() != pixels) return InvalidArgument("pipeline: depth has %zu pixels, config says %ux%u", in.depth.size(), k.width, k.height);
   if (!in.rgb.empty() && in.rgb.size() != 3 * pixels) return InvalidArgument("pipeline: rgb has %zu bytes, want %zu", in.rgb.size(), 3 * pixels);
   if (in.joints.size() != model_->num_actuated()) return InvalidArgument("pipeline: %zu joint values, hand has %zu actuated joints", in.joints.size(), model_->num_actuated());
+  // A joint far beyond its limits is a corrupt or misconfigured sample: never turned into a
+  // pose (ForwardKinematics would clamp it to a limit) or events.
+  if (const Status j = CheckJoints(in.joints); !j.ok()) return j;
 
   out.events.clear();
   out.counts = FrameCounts{};

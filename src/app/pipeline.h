@@ -11,7 +11,8 @@
 /// Memory: `Init` carves everything from the Arena (sizing pass first; see core/arena.h); Process
 /// allocates nothing. Complexity per frame: O(crop pixels + P^O × curvature neighbours).
 /// Errors from Process: kInvalidArgument for frames that do not match the config (sizes, joint
-/// count); stage failures that are facts about the scene (no object, hand out of view) are not
+/// count) and for joint values beyond the hand's limits (CheckJoints: the frame is not
+/// processed); stage failures that are facts about the scene (no object, hand out of view) are not
 /// errors: they come back in FrameOutput::stage_status with the frame still measured.
 
 #include <cstdint>
@@ -91,6 +92,11 @@ class Pipeline {
 
   /// Processes one frame. See the file comment for errors.
   [[nodiscard]] Status Process(const FrameInput& in, FrameOutput& out);
+  /// What Process says of a joint sample before processing it: kInvalidArgument naming the
+  /// joint when the count is wrong or a value is not finite or beyond its URDF limits by more
+  /// than kJointLimitMarginRad / kJointLimitMarginM (kinematics/forward_kinematics.h), so a
+  /// caller can count such frames and go on. kFailedPrecondition before Init. O(joints).
+  [[nodiscard]] Status CheckJoints(std::span<const float> joints) const;
   /// Forgets the reference signature and grasp state (a new grasp).
   [[nodiscard]] Status Reset();
   /// Init again with `cfg` (same model) over the memory the last real Init was given

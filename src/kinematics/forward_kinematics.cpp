@@ -106,4 +106,32 @@ Status ForwardKinematics(const HandModel& model, std::span<const float> q,
   return Status::Ok();
 }
 
+
+namespace {
+// Characters of a name shown in a message (at most 40).
+int Shown(std::string_view name) { return static_cast<int>(std::min<std::size_t>(name.size(), 40)); }
+}  // namespace
+
+Status CheckJointLimits(const HandModel& model, std::span<const float> q) {
+  if (q.size() != model.num_actuated()) {
+    return InvalidArgument("robot '%.40s': %zu joint values, expected %zu", model.name().data(), q.size(),
+                           model.num_actuated());
+  }
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    const Joint& j = model.joints()[static_cast<std::size_t>(model.actuated_joint(i))];
+    const std::string_view name = model.actuated_name(i);
+    if (!std::isfinite(q[i])) {
+      return InvalidArgument("joint %zu (%.*s) is not finite", i, Shown(name), name.data());
+    }
+    if (j.type == JointType::kContinuous) continue;
+    const float margin = j.type == JointType::kPrismatic ? kJointLimitMarginM : kJointLimitMarginRad;
+    if (q[i] < j.lower - margin || q[i] > j.upper + margin) {
+      return InvalidArgument("joint %zu (%.*s) = %g, beyond its limits [%g, %g] by more than %g", i, Shown(name), name.data(),
+                             static_cast<double>(q[i]), static_cast<double>(j.lower), static_cast<double>(j.upper),
+                             static_cast<double>(margin));
+    }
+  }
+  return Status::Ok();
+}
+
 }  // namespace gw

@@ -69,4 +69,17 @@ inline constexpr float kMinSegmentLength = 1e-6f;
                                        const Eigen::Isometry3f& camera_T_base, HandPose& out,
                                        int* clamped = nullptr);
 
+/// How far an actuated joint's value may lie beyond its URDF limits before CheckJointLimits
+/// refuses it: 0.1 rad (5.7°) for a revolute joint, 5 mm for a prismatic one — encoder offsets
+/// and calibration put a real hand's readings a few degrees past its nominal limits, while a
+/// corrupt or misconfigured sample is far out (and ForwardKinematics would clamp it to a limit:
+/// a hand closed or open that is not).
+inline constexpr float kJointLimitMarginRad = 0.1f;
+inline constexpr float kJointLimitMarginM = 0.005f;
+
+/// kInvalidArgument naming the first actuated joint (index and name) whose value in q is not
+/// finite or lies beyond [lower, upper] by more than the margin above (continuous joints: any
+/// finite value), or when q.size() != num_actuated(). O(actuated joints). No allocation.
+[[nodiscard]] Status CheckJointLimits(const HandModel& model, std::span<const float> q);
+
 }  // namespace gw

@@ -286,6 +286,35 @@ TEST_CASE("out-of-range values are clamped and counted; bad input is rejected") 
         StatusCode::kFailedPrecondition);
 }
 
+TEST_CASE("CheckJointLimits: within the limits plus the margin passes, beyond it names the joint") {
+  const HandModel m = ParseText(R"(<robot name="limits">
+    <link name="base"/><link name="a"/><link name="b"/><link name="c"/>
+    <joint name="rev" type="revolute"><parent link="base"/><child link="a"/>
+      <axis xyz="0 0 1"/><limit lower="-0.5" upper="1.5"/></joint>
+    <joint name="slide" type="prismatic"><parent link="a"/><child link="b"/>
+      <axis xyz="1 0 0"/><limit lower="0" upper="0.02"/></joint>
+    <joint name="spin" type="continuous"><parent link="b"/><child link="c"/><axis xyz="0 0 1"/></joint>
+  </robot>)");
+  auto check = [&](float rev, float slide, float spin) {
+    const float q[3] = {rev, slide, spin};
+    return CheckJointLimits(m, q);
+  };
+  CHECK(check(0.0f, 0.01f, 0.0f).ok());
+  CHECK(check(1.5f + 0.099f, 0.02f + 0.0049f, 1e6f).ok());     // inside the margins; continuous: any
+  CHECK(check(-0.5f - 0.099f, -0.0049f, -1e6f).ok());
+  Status s = check(1.5f + 0.101f, 0.0f, 0.0f);
+  CHECK(s.code() == StatusCode::kInvalidArgument);
+  CHECK(std::string(s.message()) == "joint 0 (rev) = 1.601, beyond its limits [-0.5, 1.5] by more than 0.1");
+  s = check(1e6f, 0.0f, 0.0f);
+  CHECK(std::string(s.message()).find("joint 0 (rev) = 1e+06") == 0);
+  s = check(0.0f, 0.0251f, 0.0f);  // 5 mm margin for a prismatic joint
+  CHECK(std::string(s.message()).find("joint 1 (slide) = 0.0251, beyond its limits [0, 0.02] by more than 0.005") == 0);
+  s = check(0.0f, 0.0f, std::numeric_limits<float>::quiet_NaN());
+  CHECK(std::string(s.message()) == "joint 2 (spin) is not finite");
+  const float two[2] = {0.0f, 0.0f};
+  CHECK(std::string(CheckJointLimits(m, two).message()).find("2 joint values, expected 3") != std::string::npos);
+}
+
 TEST_CASE("origin rpy follows URDF: R = Rz(yaw) Ry(pitch) Rx(roll)") {
   const HandModel m = ParseText(R"(<robot name="rpy">
     <link name="base"/><link name="a"/><link name="a_off"/><link name="b"/><link name="b_off"/>

@@ -250,6 +250,14 @@ Status RunLoop::HandleFrame(const SensorFrame& f, std::int64_t now_us) {
     if (observer_ != nullptr) observer_->OnFrame(rf);
     return Status::Ok();
   }
+  if (!pipeline_->CheckJoints(joints_.joints()).ok()) {
+    // A sample no hand can have (corrupt, or another hand's): no pose and no events from it;
+    // the status reports the joints as unusable, as stale ones.
+    ++counters_.refused_frames;
+    window_stale_ = true;
+    if (observer_ != nullptr) observer_->OnFrame(rf);
+    return Status::Ok();
+  }
   const std::int64_t t0 = clock_->NowUs();
   const Status s = pipeline_->Process(FrameInput{f.index, f.depth, f.rgb, joints_.joints()}, out_);
   const std::int64_t t1 = clock_->NowUs();

@@ -178,6 +178,8 @@ struct RunCounters {
   std::uint64_t frames = 0;          ///< taken from the source
   std::uint64_t processed = 0;       ///< fed to the pipeline
   std::uint64_t stale_frames = 0;    ///< not fed: joints older than stale_us (or none yet)
+  std::uint64_t refused_frames = 0;  ///< not fed: a joint value beyond the hand's limits
+                                     ///< (Pipeline::CheckJoints); flagged as stale joints
   std::uint64_t maintenance_frames = 0;  ///< not fed: the service side holds maintenance
   std::uint64_t maintenance_entered = 0; ///< times the loop entered maintenance
   std::uint64_t rebuilds = 0;        ///< pipeline rebuilt with a written configuration

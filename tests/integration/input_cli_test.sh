@@ -69,6 +69,15 @@ grep -q "longer than 512 characters" "$work/monitor.out" || fail "monitor: no me
 grep -q "^result: errors found" "$work/monitor.out" || fail "monitor: no summary after SIGTERM"
 stop_within run run --frames 400 --can-log
 grep -q "rx dropped 1" "$work/run.out" || fail "run: the overlong line is not counted: $(tail -3 "$work/run.out")"
+# A joint sample no hand can have (1e6 rad; joint_1.0's limit is 1.61) is not turned into a pose
+# or events: the frame is not processed, and replay and evaluate say so and exit 1.
+"$gw" sim --quiet --out "$work/session" --object sponge --frames 40 --no-rgb
+awk -F, 'BEGIN { OFS = "," } NR == 6 { $3 = "1e6" } { print }' "$work/session/joints.csv" > "$work/joints.csv"
+mv "$work/joints.csv" "$work/session/joints.csv"
+expect 1 "1 frames not processed, their joints beyond the hand's limits (first: frame 4: pipeline: joint 1 (joint_1.0) = 1e+06, beyond its limits" \
+  replay -q --csv "$work/refused.csv" "$work/session"
+[[ $(wc -l < "$work/refused.csv") == 40 ]] || fail "replay --csv: expected the header and 39 processed frames"
+expect 1 "1 frames not processed" evaluate "$work/session"
 # The parser's errors: CLI11's own exit codes (104..109) are not passed on.
 expect 2 "The following argument was not expected: --nope" replay --nope x
 expect 2 "not in range" sim --plan-only --focal 900

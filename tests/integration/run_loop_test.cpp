@@ -259,6 +259,47 @@ TEST_CASE("run_loop: simulated grasp -> GW_EVENT frames decodable and equal to t
   CHECK(loop.tx().dropped() == 0);
 }
 
+TEST_CASE("run_loop: joints beyond the hand's limits -> frames refused and counted, joints flagged, nothing out of them") {
+  Rig rig(32);
+  auto& [w, bus, clock, t0, tx] = rig;
+  RepeatSource source = rig.Repeat(20);
+  // Frame 0's pose with actuated joint 1 half a radian past its upper limit (encodable on the
+  // wire, far beyond the 0.1 rad margin): the first 10 samples bad, the next 10 good.
+  const std::span<const float> good = w.gen.joints(0);
+  std::vector<float> bad(good.begin(), good.end());
+  const Joint& j1 = w.model().joints()[static_cast<std::size_t>(w.model().actuated_joint(1))];
+  bad[1] = j1.upper + 0.5f;
+  ScheduledFrames hand;
+  for (int i = 0; i < 20; ++i) {
+    REQUIRE(ScheduleJointSample(i < 10 ? std::span<const float>(bad) : good, static_cast<std::uint8_t>(i),
+                                t0 + static_cast<std::int64_t>(i) * 33'333, JointInput::kGeneric, can::CanIdPlan{},
+                                w.model(), hand)
+                .ok());
+  }
+  hand.Finish();
+  RunLoop loop;
+  REQUIRE(rig.Init(loop, source).ok());
+  Recorder rec;
+  loop.set_observer(&rec);
+  std::vector<can::BusFrame> out;
+  bool flagged_while_bad = false;
+  while (!loop.done()) {
+    Step(loop, clock, &hand, bus.peer());
+    for (const can::BusFrame& f : bus.Drain()) out.push_back(f);
+  }
+  CHECK(loop.counters().refused_frames == 10);
+  CHECK(loop.counters().processed == 10);
+  CHECK(loop.counters().stale_frames == 0);
+  CHECK(rec.skipped == 10);
+  const DecodedOut d = Decode(out);
+  CHECK(d.measurements == 10);  // only from the good samples
+  for (const auto& [t, st] : d.status) {
+    if (t > t0 && t <= t0 + 9 * 33'333) flagged_while_bad |= (st.errors & can::kErrorJointsStale) != 0;
+  }
+  CHECK(flagged_while_bad);
+  CHECK((loop.errors_seen() & can::kErrorJointsStale) != 0);
+}
+
 TEST_CASE("run_loop: joints stop -> stale flag in the status, frames not processed, no frames out of them") {
   Rig rig(32);
   auto& [w, bus, clock, t0, tx] = rig;
