@@ -99,8 +99,13 @@ int ReplayJob(const ReplayJobOptions& o) {
     std::fprintf(stderr, "graspwatch replay: %s: %s\n", o.session.c_str(), s.message());
     return 1;
   }
-  if ((csv.is_open() && !csv.flush()) || (events.is_open() && !events.flush()) || (bus.is_open() && !bus.Flush())) {
-    std::fprintf(stderr, "graspwatch replay: write error\n");
+  // Each output flushed and closed, and a failure names the file (a full disk, /dev/full).
+  const char* failed = nullptr;
+  if (csv.is_open() && (!csv.flush() || (csv.close(), csv.fail()))) failed = o.csv.c_str();
+  if (events.is_open() && (!events.flush() || (events.close(), events.fail())) && failed == nullptr) failed = o.events.c_str();
+  if (bus.is_open() && !bus.Flush() && failed == nullptr) failed = o.candump.c_str();
+  if (failed != nullptr) {
+    std::fprintf(stderr, "graspwatch replay: write error on %s\n", failed);
     return 1;
   }
   if (o.joints == "can") {
