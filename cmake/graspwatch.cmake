@@ -99,16 +99,17 @@ set(GW_LAYER_protocol core protocol)
 set(GW_LAYER_geometry core geometry)
 set(GW_LAYER_kinematics core kinematics)
 set(GW_LAYER_perception core geometry kinematics perception)
+set(GW_LAYER_tracking core geometry kinematics tracking)
 set(GW_LAYER_grasp core geometry kinematics grasp)
-set(GW_LAYER_app core geometry kinematics perception grasp app)
-set(GW_LAYER_runtime core geometry kinematics perception grasp app protocol runtime)
-set(GW_LAYER_service core geometry kinematics perception grasp app protocol runtime service)
+set(GW_LAYER_app core geometry kinematics perception tracking grasp app)
+set(GW_LAYER_runtime core geometry kinematics perception tracking grasp app protocol runtime)
+set(GW_LAYER_service core geometry kinematics perception tracking grasp app protocol runtime service)
 # The outer folders around the core, checked for their includes only (they may use the OS and
 # allocate): the simulator knows the geometry it renders; drivers/ (OS edges; its subfolders are
 # include roots: "can/...", "openni2/...") implement the core's seams; host/ composes all of them
 # for host programs. Nothing but the composition root (src/cli/) includes cli/, and no driver or
 # simulator file includes host/.
-set(gw_core_layers core geometry kinematics perception grasp app protocol runtime service)
+set(gw_core_layers core geometry kinematics perception tracking grasp app protocol runtime service)
 set(GW_OUTER_sim core geometry kinematics sim)
 set(GW_OUTER_drivers ${gw_core_layers} can clock common config openni2 recording systemd usb)
 set(GW_OUTER_host ${GW_OUTER_drivers} sim host)

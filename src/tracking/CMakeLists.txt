@@ -1,0 +1,6 @@
+# The paper's tracker (Sec. 3.4): a KLD-sampling adaptive particle filter over the pose of the
+# object cloud P^O. Not wired into the pipeline yet.
+gw_add_module(tracking
+  SOURCES rng.cpp kld_bound.cpp bin_set.cpp alias_sampler.cpp
+  TESTS rng_test.cpp kld_bound_test.cpp bin_set_test.cpp alias_sampler_test.cpp
+  DEPS gw_geometry)
