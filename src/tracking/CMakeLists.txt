@@ -1,6 +1,7 @@
 # The paper's tracker (Sec. 3.4): a KLD-sampling adaptive particle filter over the pose of the
 # object cloud P^O. Not wired into the pipeline yet.
 gw_add_module(tracking
-  SOURCES rng.cpp kld_bound.cpp bin_set.cpp alias_sampler.cpp
-  TESTS rng_test.cpp kld_bound_test.cpp bin_set_test.cpp alias_sampler_test.cpp
+  SOURCES rng.cpp kld_bound.cpp bin_set.cpp alias_sampler.cpp pose_particle_filter.cpp
+  TESTS rng_test.cpp kld_bound_test.cpp bin_set_test.cpp alias_sampler_test.cpp running_stats_test.cpp
+        pose_particle_filter_test.cpp
   DEPS gw_geometry)

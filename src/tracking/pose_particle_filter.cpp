@@ -1,0 +1,396 @@
+#include "tracking/pose_particle_filter.h"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <type_traits>
+
+namespace gw {
+namespace {
+
+bool Finite(double x) { return std::isfinite(x); }
+
+// exp map: the unit quaternion of rotation vector w.
+Eigen::Quaterniond QuatFromRotationVector(const Eigen::Vector3d& w) {
+  const double angle = w.norm();
+  if (angle < 1e-12) return Eigen::Quaterniond(1.0, 0.5 * w.x(), 0.5 * w.y(), 0.5 * w.z()).normalized();
+  const double s = std::sin(0.5 * angle) / angle;
+  return Eigen::Quaterniond(std::cos(0.5 * angle), s * w.x(), s * w.y(), s * w.z());
+}
+
+// log map: the rotation vector of q (angle in [0, π]).
+Eigen::Vector3d RotationVectorOf(Eigen::Quaterniond q) {
+  if (q.w() < 0.0) q.coeffs() = -q.coeffs();
+  const Eigen::Vector3d v = q.vec();
+  const double s = v.norm();
+  if (s < 1e-12) return 2.0 * v;
+  return (2.0 * std::atan2(s, q.w()) / s) * v;
+}
+
+}  // namespace
+
+Status TrackerConfig::Validate() const {
+  if (max_particles < 1 || max_particles > (1u << 20))
+    return InvalidArgument("tracker.max_particles must be in [1, 2^20], got %u", max_particles);
+  if (min_particles < 1 || min_particles > max_particles)
+    return InvalidArgument("tracker.min_particles must be in [1, max_particles = %u], got %u",
+                           max_particles, min_particles);
+  if (!(epsilon > 0.0 && epsilon < 1.0))
+    return InvalidArgument("tracker.epsilon must be in (0, 1), got %g", epsilon);
+  if (!(delta > 0.0 && delta < 1.0))
+    return InvalidArgument("tracker.delta must be in (0, 1), got %g", delta);
+  if (z_mode != KldZMode::kFox && z_mode != KldZMode::kPcl)
+    return InvalidArgument("tracker.z_mode must be fox or pcl, got %d", static_cast<int>(z_mode));
+  if (!(bin_position_m > 0.0) || !Finite(bin_position_m))
+    return InvalidArgument("tracker.bin_position_m must be finite and > 0, got %g", bin_position_m);
+  if (!(bin_rotation_rad > 0.0) || !Finite(bin_rotation_rad))
+    return InvalidArgument("tracker.bin_rotation_rad must be finite and > 0, got %g",
+                           bin_rotation_rad);
+  if (!(process_noise_position_m >= 0.0) || !Finite(process_noise_position_m))
+    return InvalidArgument("tracker.process_noise_position_m must be finite and >= 0, got %g",
+                           process_noise_position_m);
+  if (!(process_noise_rotation_rad >= 0.0) || !Finite(process_noise_rotation_rad))
+    return InvalidArgument("tracker.process_noise_rotation_rad must be finite and >= 0, got %g",
+                           process_noise_rotation_rad);
+  if (!(velocity_share >= 0.0 && velocity_share <= 1.0))
+    return InvalidArgument("tracker.velocity_share must be in [0, 1], got %g", velocity_share);
+  if (reference_points < 3 || reference_points > (1u << 16))
+    return InvalidArgument("tracker.reference_points must be in [3, 65536], got %u",
+                           reference_points);
+  if (!(likelihood_sigma_m > 0.0) || !Finite(likelihood_sigma_m))
+    return InvalidArgument("tracker.likelihood_sigma_m must be finite and > 0, got %g",
+                           likelihood_sigma_m);
+  if (!(inlier_sigmas > 0.0) || !Finite(inlier_sigmas))
+    return InvalidArgument("tracker.inlier_sigmas must be finite and > 0, got %g", inlier_sigmas);
+  if (!(likelihood_gain > 0.0) || !Finite(likelihood_gain))
+    return InvalidArgument("tracker.likelihood_gain must be finite and > 0, got %g",
+                           likelihood_gain);
+  if (!(lost_inlier_fraction >= 0.0 && lost_inlier_fraction <= 1.0))
+    return InvalidArgument("tracker.lost_inlier_fraction must be in [0, 1], got %g",
+                           lost_inlier_fraction);
+  if (lost_frames < 1) return InvalidArgument("tracker.lost_frames must be >= 1, got %u", lost_frames);
+  return Status::Ok();
+}
+
+Status PoseParticleFilter::Init(const TrackerConfig& config, Arena& arena) {
+  static_assert(std::is_trivially_destructible_v<Particle>);
+  initialised_ = false;
+  GW_RETURN_IF_ERROR(config.Validate());
+  const std::size_t n = config.max_particles, m = config.reference_points;
+  std::span<Particle> a, b;
+  std::span<double> w;
+  std::span<Eigen::Vector3f> ref, prev, scratch;
+  GW_RETURN_IF_ERROR(arena.Allocate(n, a));
+  GW_RETURN_IF_ERROR(arena.Allocate(n, b));
+  GW_RETURN_IF_ERROR(arena.Allocate(n, w));
+  GW_RETURN_IF_ERROR(alias_.Init(n, arena));
+  GW_RETURN_IF_ERROR(bins_.Init(n, arena));
+  GW_RETURN_IF_ERROR(arena.Allocate(m, ref));
+  GW_RETURN_IF_ERROR(arena.Allocate(m, prev));
+  GW_RETURN_IF_ERROR(arena.Allocate(m, scratch));
+  config_ = config;
+  z_ = KldZ(config.delta, config.z_mode);
+  rng_.Seed(config.seed);
+  pool_a_ = a;
+  pool_b_ = b;
+  current_ = pool_a_;
+  next_ = pool_b_;
+  current_n_ = 0;
+  weights_ = w;
+  reference_ = ref;
+  ref_n_ = 0;
+  previous_cloud_ = prev;
+  previous_n_ = 0;
+  scratch_ = scratch;
+  pose_ = TrackedPose();
+  has_velocity_ = false;
+  gamma_stats_.Reset();
+  collapsed_ = 0;
+  lost_ = false;
+  initialised_ = !arena.sizing();
+  return Status::Ok();
+}
+
+std::size_t PoseParticleFilter::Subsample(std::span<const Point> cloud,
+                                          std::span<Eigen::Vector3f> out) const {
+  std::size_t valid = 0;
+  for (const Point& p : cloud)
+    if (p.valid != kPointInvalid) ++valid;
+  const std::size_t m = valid < out.size() ? valid : out.size();
+  if (m == 0) return 0;
+  // Keep the floor(i·valid/m)-th valid point for i = 0..m-1: an even stride in index order.
+  std::size_t i = 0, seen = 0, next_pick = 0;
+  for (const Point& p : cloud) {
+    if (p.valid == kPointInvalid) continue;
+    if (seen == next_pick) {
+      out[i++] = p.p;
+      if (i == m) break;
+      next_pick = i * valid / m;
+    }
+    ++seen;
+  }
+  return i;
+}
+
+void PoseParticleFilter::ResetParticles(const TrackedPose& pose) {
+  current_[0].pose = pose;
+  weights_[0] = 1.0;
+  current_n_ = 1;
+  pose_ = pose;
+  has_velocity_ = false;
+  velocity_t_.setZero();
+  velocity_q_.setIdentity();
+  collapsed_ = 0;
+  lost_ = false;
+}
+
+Status PoseParticleFilter::SetTarget(std::span<const Point> object_cloud) {
+  if (!initialised_) return FailedPrecondition("tracker: SetTarget before Init");
+  const std::size_t m = Subsample(object_cloud, scratch_);
+  if (m < 3) return InvalidArgument("tracker: the target has %zu valid points, need 3", m);
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < m; ++i) c += scratch_[i].cast<double>();
+  c /= static_cast<double>(m);
+  const Eigen::Vector3f cf = c.cast<float>();
+  for (std::size_t i = 0; i < m; ++i) reference_[i] = scratch_[i] - cf;
+  ref_n_ = m;
+  TrackedPose pose;
+  pose.t = c;
+  ResetParticles(pose);
+  previous_n_ = 0;
+  gamma_stats_.Reset();
+  return Status::Ok();
+}
+
+Status PoseParticleFilter::ReplaceTarget(std::span<const Point> object_cloud) {
+  if (!initialised_) return FailedPrecondition("tracker: ReplaceTarget before Init");
+  if (ref_n_ == 0) return FailedPrecondition("tracker: ReplaceTarget before SetTarget");
+  const std::size_t m = Subsample(object_cloud, scratch_);
+  if (m < 3) return InvalidArgument("tracker: the target has %zu valid points, need 3", m);
+  const Eigen::Matrix3f rt = pose_.q.toRotationMatrix().transpose().cast<float>();
+  const Eigen::Vector3f t = pose_.t.cast<float>();
+  for (std::size_t i = 0; i < m; ++i) reference_[i] = rt * (scratch_[i] - t);
+  ref_n_ = m;
+  return Status::Ok();
+}
+
+Status PoseParticleFilter::Reinitialize(const TrackedPose& pose) {
+  if (!initialised_ || ref_n_ == 0) return FailedPrecondition("tracker: Reinitialize before SetTarget");
+  TrackedPose p = pose;
+  p.q.normalize();
+  ResetParticles(p);
+  return Status::Ok();
+}
+
+BinKey PoseParticleFilter::KeyOf(const TrackedPose& pose) const {
+  BinKey k;
+  for (int i = 0; i < 3; ++i) k.c[i] = BinIndex(pose.t[i], config_.bin_position_m);
+  const Eigen::Vector3d w = RotationVectorOf(pose.q * pose_.q.conjugate());
+  for (int i = 0; i < 3; ++i) k.c[3 + i] = BinIndex(w[i], config_.bin_rotation_rad);
+  return k;
+}
+
+void PoseParticleFilter::Propagate(TrackedPose& pose) {
+  // One Uniform01 and six normals per particle, always drawn, so the stream does not depend on
+  // which branch is taken.
+  const bool with_velocity = rng_.Uniform01() < config_.velocity_share;
+  Eigen::Vector3d nt, nr;
+  for (int i = 0; i < 3; ++i) nt[i] = rng_.Normal();
+  for (int i = 0; i < 3; ++i) nr[i] = rng_.Normal();
+  if (with_velocity && has_velocity_) {
+    pose.t += velocity_t_;
+    pose.q = velocity_q_ * pose.q;
+  }
+  pose.t += config_.process_noise_position_m * nt;
+  pose.q = QuatFromRotationVector(config_.process_noise_rotation_rad * nr) * pose.q;
+  pose.q.normalize();
+}
+
+PoseParticleFilter::Score PoseParticleFilter::Evaluate(const TrackedPose& pose,
+                                                       const DepthFrame& frame) const {
+  const Eigen::Matrix3f r = pose.q.toRotationMatrix().cast<float>();
+  const Eigen::Vector3f t = pose.t.cast<float>();
+  const Intrinsics& k = frame.intrinsics;
+  const float inv_2s2 = static_cast<float>(0.5 / (config_.likelihood_sigma_m * config_.likelihood_sigma_m));
+  const float cap = static_cast<float>(0.5 * config_.inlier_sigmas * config_.inlier_sigmas);
+  const float band = static_cast<float>(config_.inlier_sigmas * config_.likelihood_sigma_m);
+  const float max_u = static_cast<float>(k.width) - 0.5f, max_v = static_cast<float>(k.height) - 0.5f;
+  const bool has_mask = !frame.hand_mask.empty();
+  constexpr float kOccluded = -0.5f;  // the term of an inlier at one σ
+  constexpr float kMinZ = 1e-3f;
+  float sum = 0.0f;  // float: the terms are bounded by cap and at most 65536 of them
+  std::uint32_t inliers = 0, observed = 0;
+  for (std::size_t i = 0; i < ref_n_; ++i) {
+    const Eigen::Vector3f p = r * reference_[i] + t;
+    if (!(p.z() > kMinZ)) {
+      sum += kOccluded;
+      continue;
+    }
+    const float inv_z = 1.0f / p.z();
+    const float u = k.fx * p.x() * inv_z + k.cx;
+    const float v = k.fy * p.y() * inv_z + k.cy;
+    if (!(u >= -0.5f && u < max_u && v >= -0.5f && v < max_v)) {
+      sum += kOccluded;
+      continue;
+    }
+    const auto iu = static_cast<std::size_t>(u + 0.5f);  // u + 0.5 >= 0: truncation is floor
+    const auto iv = static_cast<std::size_t>(v + 0.5f);
+    const std::size_t idx = iv * k.width + iu;
+    if (has_mask && frame.hand_mask[idx] != 0) {
+      sum += kOccluded;
+      continue;
+    }
+    ++observed;
+    float zo = frame.depth_m[idx];
+    if (!(zo > 0.0f)) {
+      sum -= cap;
+      continue;
+    }
+    // Bilinear depth between the four surrounding pixel centres where they are one smooth
+    // surface (all read, none on the hand, spread below the inlier band): nearest-pixel depth
+    // is piecewise constant in the pose, and on a face tilted by θ it is off by up to half a
+    // pixel times tan θ, more than the sensor noise at 0.75 m.
+    const float fu = std::floor(u), fv = std::floor(v);
+    if (fu >= 0.0f && fv >= 0.0f && fu + 1.0f < static_cast<float>(k.width) &&
+        fv + 1.0f < static_cast<float>(k.height)) {
+      const std::size_t i00 = static_cast<std::size_t>(fv) * k.width + static_cast<std::size_t>(fu);
+      const float z00 = frame.depth_m[i00], z10 = frame.depth_m[i00 + 1];
+      const float z01 = frame.depth_m[i00 + k.width], z11 = frame.depth_m[i00 + k.width + 1];
+      const float lo = std::fmin(std::fmin(z00, z10), std::fmin(z01, z11));
+      const float hi = std::fmax(std::fmax(z00, z10), std::fmax(z01, z11));
+      const bool on_hand = has_mask && (frame.hand_mask[i00] | frame.hand_mask[i00 + 1] |
+                                        frame.hand_mask[i00 + k.width] |
+                                        frame.hand_mask[i00 + k.width + 1]) != 0;
+      if (lo > 0.0f && hi - lo < band && !on_hand) {
+        const float a = u - fu, b = v - fv;
+        zo = (1.0f - b) * ((1.0f - a) * z00 + a * z10) + b * ((1.0f - a) * z01 + a * z11);
+      }
+    }
+    const float d = zo - p.z();
+    const float e = d * d * inv_2s2;
+    if (e < cap) {
+      sum -= e;
+      ++inliers;
+    } else {
+      sum -= cap;
+    }
+  }
+  Score s;
+  s.sum = sum;
+  s.inliers = inliers;
+  s.observed = observed;
+  return s;
+}
+
+TrackedPose PoseParticleFilter::Estimate(std::size_t n) const {
+  double wsum = 0.0;
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  Eigen::Matrix4d m = Eigen::Matrix4d::Zero();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double w = weights_[i];
+    wsum += w;
+    t += w * next_[i].pose.t;
+    const Eigen::Vector4d q = next_[i].pose.q.coeffs();
+    m.noalias() += w * q * q.transpose();
+  }
+  TrackedPose out;
+  out.t = t / wsum;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> es(m);
+  Eigen::Vector4d q = es.eigenvectors().col(3);  // eigenvalues ascending: the largest is last
+  if (q.dot(pose_.q.coeffs()) < 0.0) q = -q;
+  out.q.coeffs() = q;
+  out.q.normalize();
+  return out;
+}
+
+Result<TrackerOutput> PoseParticleFilter::Update(const DepthFrame& frame,
+                                                 std::span<const Point> object_cloud) {
+  if (!initialised_) return FailedPrecondition("tracker: Update before Init");
+  if (ref_n_ == 0) return FailedPrecondition("tracker: Update before SetTarget");
+  if (lost_) return FailedPrecondition("tracker: tracking lost; Reinitialize first");
+  const Intrinsics& k = frame.intrinsics;
+  const std::size_t pixels = std::size_t{k.width} * k.height;
+  if (pixels == 0) return InvalidArgument("tracker: frame is %ux%u", k.width, k.height);
+  if (frame.depth_m.size() != pixels)
+    return InvalidArgument("tracker: depth has %zu pixels, frame %zu", frame.depth_m.size(), pixels);
+  if (!frame.hand_mask.empty() && frame.hand_mask.size() != pixels)
+    return InvalidArgument("tracker: hand mask has %zu pixels, frame %zu", frame.hand_mask.size(),
+                           pixels);
+  if (!(k.fx > 0.0f) || !(k.fy > 0.0f) || !std::isfinite(k.fx) || !std::isfinite(k.fy) ||
+      !std::isfinite(k.cx) || !std::isfinite(k.cy))
+    return InvalidArgument("tracker: focal lengths must be finite and > 0");
+
+  // 1. KLD sampling (Fox 2003, Table 1).
+  Status built = alias_.Build(weights_.first(current_n_));
+  if (!built.ok()) return Internal("tracker: %s", built.message());
+  bins_.Clear();
+  std::size_t n = 0;
+  double bound = 0.0;
+  const std::size_t max_n = config_.max_particles, min_n = config_.min_particles;
+  while (n < max_n) {
+    TrackedPose p = current_[alias_.Sample(rng_)].pose;
+    Propagate(p);
+    next_[n++].pose = p;
+    if (bins_.Insert(KeyOf(p)) == BinInsert::kNew) bound = KldBound(bins_.size(), config_.epsilon, z_);
+    if (n >= min_n && static_cast<double>(n) >= bound) break;
+  }
+  TrackerOutput out;
+  out.particles = static_cast<std::uint32_t>(n);
+  out.bins = static_cast<std::uint32_t>(bins_.size());
+
+  // 2. The paper's rule: Γ(t-1) < γ(t) -> the target becomes P^O(t-1).
+  if (config_.replace_target && gamma_stats_.count() >= 2 && previous_n_ >= 3 &&
+      gamma_stats_.mean() + gamma_stats_.stddev() < static_cast<double>(n)) {
+    const Eigen::Matrix3f rt = previous_pose_.q.toRotationMatrix().transpose().cast<float>();
+    const Eigen::Vector3f t = previous_pose_.t.cast<float>();
+    for (std::size_t i = 0; i < previous_n_; ++i) reference_[i] = rt * (previous_cloud_[i] - t);
+    ref_n_ = previous_n_;
+    out.target_replaced = true;
+  }
+  gamma_stats_.Add(static_cast<double>(n));
+  out.gamma_threshold = gamma_stats_.mean() + gamma_stats_.stddev();
+
+  // 3. Weights, normalised by the maximum log-likelihood.
+  const double gain = config_.likelihood_gain / static_cast<double>(ref_n_);
+  double max_log = -1e300;
+  for (std::size_t i = 0; i < n; ++i) {
+    weights_[i] = gain * Evaluate(next_[i].pose, frame).sum;
+    if (weights_[i] > max_log) max_log = weights_[i];
+  }
+  for (std::size_t i = 0; i < n; ++i) weights_[i] = std::exp(weights_[i] - max_log);
+
+  // 4. Estimate, velocity, inlier fraction.
+  const TrackedPose last = pose_;
+  const TrackedPose est = Estimate(n);
+  velocity_t_ = est.t - last.t;
+  velocity_q_ = (est.q * last.q.conjugate()).normalized();
+  has_velocity_ = true;
+  pose_ = est;
+  out.pose = est;
+  const Score s = Evaluate(est, frame);
+  out.inlier_fraction = s.observed > 0 ? static_cast<double>(s.inliers) / s.observed : 0.0;
+
+  // 5. Lost.
+  if (s.observed > 0) {
+    if (out.inlier_fraction < config_.lost_inlier_fraction) {
+      ++collapsed_;
+    } else {
+      collapsed_ = 0;
+    }
+  }
+  out.collapsed_frames = collapsed_;
+  if (collapsed_ >= config_.lost_frames) {
+    lost_ = true;
+    out.lost = true;
+  }
+
+  // P^O(t) for the next frame's rule, and swap the pools.
+  previous_n_ = Subsample(object_cloud, previous_cloud_);
+  previous_pose_ = est;
+  std::span<Particle> tmp = current_;
+  current_ = next_;
+  next_ = tmp;
+  current_n_ = n;
+  return out;
+}
+
+}  // namespace gw

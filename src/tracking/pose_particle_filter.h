@@ -1,0 +1,202 @@
+#pragma once
+/// \file
+/// The paper's tracker (Mateo, Gil, Torres, Sensors 2016, Sec. 3.4): a KLD-sampling adaptive
+/// particle filter (Fox 2001, 2003) over the 6-DoF pose of the object cloud P^O.
+///
+/// State: the pose T = (t, q) that maps the reference cloud (P^O subsampled to at most
+/// `reference_points`, in its own frame) into the camera frame: x_cam = R(q)·r + t. SetTarget
+/// puts the reference frame's origin at the cloud's centroid with the camera's axes, so the
+/// first pose is (centroid, identity).
+///
+/// One Update per depth frame:
+///  1. KLD sampling (Fox 2003, Table 1): draw a parent from the previous weighted set (Vose alias
+///     table), propagate it by the motion model, put it in the new pool and its 6-D bin in the
+///     bin set, until n >= max(min_particles, KldBound(k)) or n == max_particles. γ(t) = n.
+///     Motion model: with probability velocity_share the constant-velocity step (the last
+///     estimated frame-to-frame motion) is applied first; then Gaussian noise, position per axis
+///     σ = process_noise_position_m, rotation a camera-frame rotation vector per axis
+///     σ = process_noise_rotation_rad, about the reference origin (R' = exp(ω)·R).
+///     Bins: floor(t / bin_position_m) per camera axis; floor(ω / bin_rotation_rad) per
+///     component of the rotation vector of q·q̂⁻¹, q̂ the previous estimate (relative to the
+///     estimate, so the bins do not wrap at π while the object turns).
+///  2. The paper's target rule: Γ(t-1) = μ + σ of γ(1..t-1) (RunningStats, once two counts
+///     exist); when Γ(t-1) < γ(t) and replace_target, the reference becomes P^O(t-1), the cloud
+///     passed to the previous Update, mapped into the reference frame by the pose estimated then
+///     (so the pose stays continuous). Then γ(t) joins the statistics.
+///  3. Likelihood, no kd-tree: each reference point, moved by the particle, is projected with the
+///     pinhole intrinsics to its nearest pixel; with d = z_observed - z_predicted (depth
+///     difference at that pixel) the per-point term is ℓ = -min(d²/(2σ²), c), c = inlier_sigmas²/2
+///     (a truncated quadratic: a Gaussian inlier model with a constant outlier floor), σ =
+///     likelihood_sigma_m. A point that falls on a hand pixel (mask non-zero), off the image or
+///     behind the camera is occluded: it scores ℓ = -1/2, as an inlier at one σ would, so
+///     covering the object neither rewards nor punishes a pose. A pixel without a reading
+///     (depth 0, NaN or < 0) is an outlier (ℓ = -c). log w = likelihood_gain · mean(ℓ); the
+///     weights are exp(log w - max log w) (normalised by the maximum before exponentiating).
+///  4. Estimate: the weighted mean of t and the weighted quaternion average (Markley et al.
+///     2007: the principal eigenvector of Σ w q qᵀ), sign-aligned with the previous estimate.
+///     The inlier fraction is that of the estimate: points with |d| < inlier_sigmas·σ over the
+///     points that are neither occluded nor off the image.
+///  5. Lost: a frame whose estimate has observed points but an inlier fraction below
+///     lost_inlier_fraction is a collapse; lost_frames collapses in a row make the filter lost
+///     (a frame with every point occluded neither counts nor resets). A lost filter refuses
+///     Update (kFailedPrecondition) until Reinitialize.
+///
+/// Deterministic: the same config (seed included) and inputs give bit-identical outputs;
+/// single-threaded. Memory: everything from the Arena at Init (see Init), none per Update; 0
+/// heap allocations after Init.
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "core/arena.h"
+#include "core/status.h"
+#include "geometry/point.h"
+#include "tracking/alias_sampler.h"
+#include "tracking/bin_set.h"
+#include "tracking/kld_bound.h"
+#include "tracking/rng.h"
+#include "tracking/running_stats.h"
+
+namespace gw {
+
+struct TrackerConfig {
+  std::uint32_t max_particles = 500;   ///< Pool size (both buffers); the cap on γ(t).
+  std::uint32_t min_particles = 50;    ///< Fewest particles KLD sampling draws per frame.
+  double epsilon = 0.2;                ///< KLD error bound (Fox's ε), in (0, 1).
+  double delta = 0.99;                 ///< KLD confidence 1 - δ of Fox's paper, in (0, 1).
+  KldZMode z_mode = KldZMode::kFox;    ///< How z is computed from delta (kld_bound.h).
+  double bin_position_m = 0.004;       ///< KLD bin width of each position axis (4 σ).
+  double bin_rotation_rad = 0.03;      ///< KLD bin width per rotation-vector axis (3.75 σ).
+  double process_noise_position_m = 0.001;   ///< σ per axis of the position noise per frame.
+  double process_noise_rotation_rad = 0.008; ///< σ per axis of the rotation noise per frame.
+  double velocity_share = 0.7;         ///< Fraction of particles moved by the last motion.
+  std::uint32_t reference_points = 256;  ///< Most reference points kept from P^O.
+  double likelihood_sigma_m = 0.003;   ///< σ of the depth-difference inlier model.
+  double inlier_sigmas = 3.0;          ///< |d| below this many σ is an inlier; the term's cap.
+  double likelihood_gain = 40.0;       ///< log w = gain · mean per-point term.
+  double lost_inlier_fraction = 0.05;  ///< Below this inlier fraction a frame is a collapse.
+  std::uint32_t lost_frames = 10;      ///< Collapses in a row that make the filter lost.
+  bool replace_target = true;          ///< The paper's Γ(t-1) < γ(t) target replacement.
+  std::uint64_t seed = 2016;           ///< Seed of the filter's Pcg32.
+
+  /// kInvalidArgument naming the first bad field (e.g. "tracker.epsilon must be in (0, 1)").
+  [[nodiscard]] Status Validate() const;
+};
+
+/// A rigid pose: x_cam = q·r + t.
+struct TrackedPose {
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+};
+
+/// One organized depth frame: depth in metres per pixel, row-major width·height (0, NaN or
+/// negative: no reading); hand_mask empty or width·height bytes, non-zero on hand pixels.
+struct DepthFrame {
+  std::span<const float> depth_m;
+  std::span<const std::uint8_t> hand_mask;
+  Intrinsics intrinsics;
+};
+
+struct TrackerOutput {
+  TrackedPose pose;               ///< The estimate (step 4).
+  std::uint32_t particles = 0;    ///< γ(t).
+  double gamma_threshold = 0.0;   ///< Γ(t) = μ + σ of γ(1..t).
+  std::uint32_t bins = 0;         ///< Occupied KLD bins k.
+  bool target_replaced = false;   ///< The reference became P^O(t-1) this frame.
+  double inlier_fraction = 0.0;   ///< Of the estimate (step 4).
+  std::uint32_t collapsed_frames = 0;  ///< Collapses in a row so far.
+  bool lost = false;              ///< This frame made the filter lost.
+};
+
+class PoseParticleFilter {
+ public:
+  /// Validates `config` and carves every buffer from `arena` (a sizing arena only counts): two
+  /// particle pools and weights (~72·max_particles bytes), the alias table (20·max_particles),
+  /// the bin set (56·max_particles rounded up to a power of two), three point buffers
+  /// (12·reference_points each). Errors: Validate's kInvalidArgument; kResourceExhausted from
+  /// the arena. On error the filter stays uninitialised.
+  [[nodiscard]] Status Init(const TrackerConfig& config, Arena& arena);
+
+  /// Sets the reference from `object_cloud` (points with valid != 0, subsampled evenly in
+  /// index order to at most reference_points), the pose to (centroid, identity), all particles
+  /// to that pose; resets Γ, the velocity, the previous cloud and the lost state.
+  /// Errors: kFailedPrecondition (not initialised), kInvalidArgument (fewer than 3 valid
+  /// points); nothing changes on error. O(cloud size + max_particles).
+  [[nodiscard]] Status SetTarget(std::span<const Point> object_cloud);
+
+  /// Replaces the reference by `object_cloud` (camera frame), mapped into the reference frame
+  /// by the current estimate; particles, pose and statistics are kept. Errors as SetTarget, and
+  /// kFailedPrecondition before SetTarget. O(cloud size).
+  [[nodiscard]] Status ReplaceTarget(std::span<const Point> object_cloud);
+
+  /// One filter step (steps 1-5 above) on `frame`; `object_cloud` is P^O(t), kept (subsampled)
+  /// for the target rule of the next frame (may be empty: then no replacement next frame).
+  /// Errors, nothing changed: kFailedPrecondition (not initialised, no target, or lost),
+  /// kInvalidArgument (depth or mask size not width·height, width or height 0, fx/fy not > 0).
+  /// Complexity O(γ·reference_points) for the likelihood plus O(γ) sampling; no heap.
+  Result<TrackerOutput> Update(const DepthFrame& frame, std::span<const Point> object_cloud);
+
+  /// Restarts tracking around `pose` (all particles there, velocity zero, not lost); the
+  /// reference and Γ are kept. kFailedPrecondition before SetTarget.
+  [[nodiscard]] Status Reinitialize(const TrackedPose& pose);
+  /// Reinitialize around the last estimate.
+  [[nodiscard]] Status ReinitializeAtLastPose() { return Reinitialize(pose_); }
+
+  [[nodiscard]] const TrackedPose& pose() const { return pose_; }
+  [[nodiscard]] bool lost() const { return lost_; }
+  [[nodiscard]] bool has_target() const { return reference_.size() > 0 && ref_n_ > 0; }
+  /// The reference cloud in its own frame (for tests and display).
+  [[nodiscard]] std::span<const Eigen::Vector3f> reference() const {
+    return reference_.first(ref_n_);
+  }
+  [[nodiscard]] const TrackerConfig& config() const { return config_; }
+
+ private:
+  struct Particle {
+    TrackedPose pose;
+  };
+  struct Score {
+    double sum = 0.0;  // Σ ℓ over the reference points
+    std::uint32_t inliers = 0;
+    std::uint32_t observed = 0;
+  };
+
+  Score Evaluate(const TrackedPose& pose, const DepthFrame& frame) const;
+  BinKey KeyOf(const TrackedPose& pose) const;
+  void Propagate(TrackedPose& pose);
+  // Subsamples the valid points of `cloud` into `out` (camera frame); returns the count kept.
+  std::size_t Subsample(std::span<const Point> cloud, std::span<Eigen::Vector3f> out) const;
+  void ResetParticles(const TrackedPose& pose);
+  TrackedPose Estimate(std::size_t n) const;
+
+  TrackerConfig config_;
+  bool initialised_ = false;
+  double z_ = 0.0;
+  Pcg32 rng_;
+  std::span<Particle> pool_a_, pool_b_;
+  std::span<Particle> current_;  // the weighted set of the last frame
+  std::span<Particle> next_;
+  std::size_t current_n_ = 0;
+  std::span<double> weights_;
+  AliasSampler alias_;
+  BinSet bins_;
+  std::span<Eigen::Vector3f> reference_;
+  std::size_t ref_n_ = 0;
+  std::span<Eigen::Vector3f> previous_cloud_;  // P^O(t-1), camera frame
+  std::size_t previous_n_ = 0;
+  TrackedPose previous_pose_;                  // the estimate when P^O(t-1) was seen
+  std::span<Eigen::Vector3f> scratch_;
+  TrackedPose pose_;
+  bool has_velocity_ = false;
+  Eigen::Vector3d velocity_t_ = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond velocity_q_ = Eigen::Quaterniond::Identity();
+  RunningStats gamma_stats_;
+  std::uint32_t collapsed_ = 0;
+  bool lost_ = false;
+};
+
+}  // namespace gw
