@@ -36,3 +36,12 @@ if(GW_BUILD_TESTS)
     target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/drivers)
   endforeach()
 endif()
+
+# The tracker's benchmark (a program printing µs per Update on the tracker tests' box scene, not
+# a test): build/<preset>/bin/tracker_bench [key=value ...].
+if(GW_BUILD_TESTS)
+  add_executable(tracker_bench bench/tracker_bench.cpp)
+  target_compile_options(tracker_bench PRIVATE ${GW_WARNINGS} -Wno-conversion)
+  target_include_directories(tracker_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(tracker_bench PRIVATE gw_tracking gw_alloc_counter)
+endif()

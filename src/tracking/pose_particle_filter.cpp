@@ -1,6 +1,7 @@
 #include "tracking/pose_particle_filter.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <type_traits>
 
@@ -232,8 +233,9 @@ PoseParticleFilter::Score PoseParticleFilter::Evaluate(const TrackedPose& pose,
       sum += kOccluded;
       continue;
     }
-    const auto iu = static_cast<std::size_t>(u + 0.5f);  // u + 0.5 >= 0: truncation is floor
-    const auto iv = static_cast<std::size_t>(v + 0.5f);
+    // u + 0.5 >= 0: truncation is floor (via int: a float -> unsigned 64 conversion is slow).
+    const auto iu = static_cast<std::size_t>(static_cast<int>(u + 0.5f));
+    const auto iv = static_cast<std::size_t>(static_cast<int>(v + 0.5f));
     const std::size_t idx = iv * k.width + iu;
     if (has_mask && frame.hand_mask[idx] != 0) {
       sum += kOccluded;
@@ -249,19 +251,22 @@ PoseParticleFilter::Score PoseParticleFilter::Evaluate(const TrackedPose& pose,
     // surface (all read, none on the hand, spread below the inlier band): nearest-pixel depth
     // is piecewise constant in the pose, and on a face tilted by θ it is off by up to half a
     // pixel times tan θ, more than the sensor noise at 0.75 m.
-    const float fu = std::floor(u), fv = std::floor(v);
-    if (fu >= 0.0f && fv >= 0.0f && fu + 1.0f < static_cast<float>(k.width) &&
-        fv + 1.0f < static_cast<float>(k.height)) {
-      const std::size_t i00 = static_cast<std::size_t>(fv) * k.width + static_cast<std::size_t>(fu);
+    // u, v >= -0.5 here: truncation is floor for the non-negative ones (std::floor is a libm
+    // call on baseline x86-64), and a negative one has no left/upper neighbour.
+    if (u >= 0.0f && v >= 0.0f && u + 1.0f < static_cast<float>(k.width) &&
+        v + 1.0f < static_cast<float>(k.height)) {
+      const int u0i = static_cast<int>(u), v0i = static_cast<int>(v);
+      const auto u0 = static_cast<std::size_t>(u0i), v0 = static_cast<std::size_t>(v0i);
+      const std::size_t i00 = v0 * k.width + u0;
       const float z00 = frame.depth_m[i00], z10 = frame.depth_m[i00 + 1];
       const float z01 = frame.depth_m[i00 + k.width], z11 = frame.depth_m[i00 + k.width + 1];
-      const float lo = std::fmin(std::fmin(z00, z10), std::fmin(z01, z11));
-      const float hi = std::fmax(std::fmax(z00, z10), std::fmax(z01, z11));
+      const float lo = std::min(std::min(z00, z10), std::min(z01, z11));
+      const float hi = std::max(std::max(z00, z10), std::max(z01, z11));
       const bool on_hand = has_mask && (frame.hand_mask[i00] | frame.hand_mask[i00 + 1] |
                                         frame.hand_mask[i00 + k.width] |
                                         frame.hand_mask[i00 + k.width + 1]) != 0;
       if (lo > 0.0f && hi - lo < band && !on_hand) {
-        const float a = u - fu, b = v - fv;
+        const float a = u - static_cast<float>(u0i), b = v - static_cast<float>(v0i);
         zo = (1.0f - b) * ((1.0f - a) * z00 + a * z10) + b * ((1.0f - a) * z01 + a * z11);
       }
     }

@@ -115,10 +115,11 @@ struct TrackerOutput {
 class PoseParticleFilter {
  public:
   /// Validates `config` and carves every buffer from `arena` (a sizing arena only counts): two
-  /// particle pools and weights (~72·max_particles bytes), the alias table (20·max_particles),
-  /// the bin set (56·max_particles rounded up to a power of two), three point buffers
-  /// (12·reference_points each). Errors: Validate's kInvalidArgument; kResourceExhausted from
-  /// the arena. On error the filter stays uninitialised.
+  /// particle pools (64 bytes a particle each) and the weights (8), the alias table (20), the
+  /// bin set (28 bytes a slot, slots the power of two >= 2·max_particles), three point buffers
+  /// (12·reference_points bytes each): 115,888 bytes at the defaults (500 particles, 256
+  /// points). Errors: Validate's kInvalidArgument; kResourceExhausted from the arena. On
+  /// error the filter stays uninitialised.
   [[nodiscard]] Status Init(const TrackerConfig& config, Arena& arena);
 
   /// Sets the reference from `object_cloud` (points with valid != 0, subsampled evenly in
