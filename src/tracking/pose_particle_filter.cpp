@@ -13,7 +13,8 @@ bool Finite(double x) { return std::isfinite(x); }
 // exp map: the unit quaternion of rotation vector w.
 Eigen::Quaterniond QuatFromRotationVector(const Eigen::Vector3d& w) {
   const double angle = w.norm();
-  if (angle < 1e-12) return Eigen::Quaterniond(1.0, 0.5 * w.x(), 0.5 * w.y(), 0.5 * w.z()).normalized();
+  if (angle < 1e-12)
+    return Eigen::Quaterniond(1.0, 0.5 * w.x(), 0.5 * w.y(), 0.5 * w.z()).normalized();
   const double s = std::sin(0.5 * angle) / angle;
   return Eigen::Quaterniond(std::cos(0.5 * angle), s * w.x(), s * w.y(), s * w.z());
 }
@@ -68,7 +69,8 @@ Status TrackerConfig::Validate() const {
   if (!(lost_inlier_fraction >= 0.0 && lost_inlier_fraction <= 1.0))
     return InvalidArgument("tracker.lost_inlier_fraction must be in [0, 1], got %g",
                            lost_inlier_fraction);
-  if (lost_frames < 1) return InvalidArgument("tracker.lost_frames must be >= 1, got %u", lost_frames);
+  if (lost_frames < 1)
+    return InvalidArgument("tracker.lost_frames must be >= 1, got %u", lost_frames);
   return Status::Ok();
 }
 
@@ -175,7 +177,8 @@ Status PoseParticleFilter::ReplaceTarget(std::span<const Point> object_cloud) {
 }
 
 Status PoseParticleFilter::Reinitialize(const TrackedPose& pose) {
-  if (!initialised_ || ref_n_ == 0) return FailedPrecondition("tracker: Reinitialize before SetTarget");
+  if (!initialised_ || ref_n_ == 0)
+    return FailedPrecondition("tracker: Reinitialize before SetTarget");
   TrackedPose p = pose;
   p.q.normalize();
   ResetParticles(p);
@@ -211,10 +214,12 @@ PoseParticleFilter::Score PoseParticleFilter::Evaluate(const TrackedPose& pose,
   const Eigen::Matrix3f r = pose.q.toRotationMatrix().cast<float>();
   const Eigen::Vector3f t = pose.t.cast<float>();
   const Intrinsics& k = frame.intrinsics;
-  const float inv_2s2 = static_cast<float>(0.5 / (config_.likelihood_sigma_m * config_.likelihood_sigma_m));
+  const float inv_2s2 =
+      static_cast<float>(0.5 / (config_.likelihood_sigma_m * config_.likelihood_sigma_m));
   const float cap = static_cast<float>(0.5 * config_.inlier_sigmas * config_.inlier_sigmas);
   const float band = static_cast<float>(config_.inlier_sigmas * config_.likelihood_sigma_m);
-  const float max_u = static_cast<float>(k.width) - 0.5f, max_v = static_cast<float>(k.height) - 0.5f;
+  const float max_u = static_cast<float>(k.width) - 0.5f,
+              max_v = static_cast<float>(k.height) - 0.5f;
   const bool has_mask = !frame.hand_mask.empty();
   constexpr float kOccluded = -0.5f;  // the term of an inlier at one σ
   constexpr float kMinZ = 1e-3f;
@@ -262,9 +267,9 @@ PoseParticleFilter::Score PoseParticleFilter::Evaluate(const TrackedPose& pose,
       const float z01 = frame.depth_m[i00 + k.width], z11 = frame.depth_m[i00 + k.width + 1];
       const float lo = std::min(std::min(z00, z10), std::min(z01, z11));
       const float hi = std::max(std::max(z00, z10), std::max(z01, z11));
-      const bool on_hand = has_mask && (frame.hand_mask[i00] | frame.hand_mask[i00 + 1] |
-                                        frame.hand_mask[i00 + k.width] |
-                                        frame.hand_mask[i00 + k.width + 1]) != 0;
+      const bool on_hand =
+          has_mask && (frame.hand_mask[i00] | frame.hand_mask[i00 + 1] |
+                       frame.hand_mask[i00 + k.width] | frame.hand_mask[i00 + k.width + 1]) != 0;
       if (lo > 0.0f && hi - lo < band && !on_hand) {
         const float a = u - static_cast<float>(u0i), b = v - static_cast<float>(v0i);
         zo = (1.0f - b) * ((1.0f - a) * z00 + a * z10) + b * ((1.0f - a) * z01 + a * z11);
@@ -316,7 +321,8 @@ Result<TrackerOutput> PoseParticleFilter::Update(const DepthFrame& frame,
   const std::size_t pixels = std::size_t{k.width} * k.height;
   if (pixels == 0) return InvalidArgument("tracker: frame is %ux%u", k.width, k.height);
   if (frame.depth_m.size() != pixels)
-    return InvalidArgument("tracker: depth has %zu pixels, frame %zu", frame.depth_m.size(), pixels);
+    return InvalidArgument("tracker: depth has %zu pixels, frame %zu", frame.depth_m.size(),
+                           pixels);
   if (!frame.hand_mask.empty() && frame.hand_mask.size() != pixels)
     return InvalidArgument("tracker: hand mask has %zu pixels, frame %zu", frame.hand_mask.size(),
                            pixels);
@@ -335,7 +341,8 @@ Result<TrackerOutput> PoseParticleFilter::Update(const DepthFrame& frame,
     TrackedPose p = current_[alias_.Sample(rng_)].pose;
     Propagate(p);
     next_[n++].pose = p;
-    if (bins_.Insert(KeyOf(p)) == BinInsert::kNew) bound = KldBound(bins_.size(), config_.epsilon, z_);
+    if (bins_.Insert(KeyOf(p)) == BinInsert::kNew)
+      bound = KldBound(bins_.size(), config_.epsilon, z_);
     if (n >= min_n && static_cast<double>(n) >= bound) break;
   }
   TrackerOutput out;

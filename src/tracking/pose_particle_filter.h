@@ -24,13 +24,15 @@
 ///     passed to the previous Update, mapped into the reference frame by the pose estimated then
 ///     (so the pose stays continuous). Then γ(t) joins the statistics.
 ///  3. Likelihood, no kd-tree: each reference point, moved by the particle, is projected with the
-///     pinhole intrinsics to its nearest pixel; with d = z_observed - z_predicted (depth
-///     difference at that pixel) the per-point term is ℓ = -min(d²/(2σ²), c), c = inlier_sigmas²/2
-///     (a truncated quadratic: a Gaussian inlier model with a constant outlier floor), σ =
-///     likelihood_sigma_m. A point that falls on a hand pixel (mask non-zero), off the image or
-///     behind the camera is occluded: it scores ℓ = -1/2, as an inlier at one σ would, so
-///     covering the object neither rewards nor punishes a pose. A pixel without a reading
-///     (depth 0, NaN or < 0) is an outlier (ℓ = -c). log w = likelihood_gain · mean(ℓ); the
+///     pinhole intrinsics to its nearest pixel; z_observed is that pixel's depth, or the
+///     bilinear depth of the four pixel centres around the projection when they are one surface
+///     (all read, none on the hand, spread below inlier_sigmas·σ). With d = z_observed -
+///     z_predicted (the depth difference along the optical axis) the per-point term is
+///     ℓ = -min(d²/(2σ²), c), c = inlier_sigmas²/2 (a truncated quadratic: a Gaussian inlier
+///     model with a constant outlier floor), σ = likelihood_sigma_m. A point that falls on a
+///     hand pixel (mask non-zero), off the image or behind the camera is occluded: it scores
+///     ℓ = -1/2, as an inlier at one σ would, so covering the object neither rewards nor
+///     punishes a pose. A pixel without a reading (depth 0, NaN or < 0) is an outlier (ℓ = -c). log w = likelihood_gain · mean(ℓ); the
 ///     weights are exp(log w - max log w) (normalised by the maximum before exponentiating).
 ///  4. Estimate: the weighted mean of t and the weighted quaternion average (Markley et al.
 ///     2007: the principal eigenvector of Σ w q qᵀ), sign-aligned with the previous estimate.
@@ -41,16 +43,21 @@
 ///     (a frame with every point occluded neither counts nor resets). A lost filter refuses
 ///     Update (kFailedPrecondition) until Reinitialize.
 ///
+/// Limits, measured on the tests' ray-cast box (QVGA, 0.75 m, Kinect noise, 3 mm and 1° per
+/// frame): with a fixed target, rms error 0.6-0.8 mm and 0.7-1.1°, worst frame 1.8-3.2 mm and
+/// 2.5-5° (rotation about the viewing axis is seen only through the silhouette); with the paper's
+/// target rule every replacement bakes that frame's estimate error into the reference, and the
+/// pose drifts (rms 2-3 mm, 4-7° over 300 frames).
+///
 /// Deterministic: the same config (seed included) and inputs give bit-identical outputs;
 /// single-threaded. Memory: everything from the Arena at Init (see Init), none per Update; 0
 /// heap allocations after Init.
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstddef>
 #include <cstdint>
 #include <span>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 #include "core/arena.h"
 #include "core/status.h"
@@ -64,18 +71,18 @@
 namespace gw {
 
 struct TrackerConfig {
-  std::uint32_t max_particles = 500;   ///< Pool size (both buffers); the cap on γ(t).
-  std::uint32_t min_particles = 50;    ///< Fewest particles KLD sampling draws per frame.
-  double epsilon = 0.2;                ///< KLD error bound (Fox's ε), in (0, 1).
-  double delta = 0.99;                 ///< KLD confidence 1 - δ of Fox's paper, in (0, 1).
-  KldZMode z_mode = KldZMode::kFox;    ///< How z is computed from delta (kld_bound.h).
-  double bin_position_m = 0.004;       ///< KLD bin width of each position axis (4 σ).
-  double bin_rotation_rad = 0.03;      ///< KLD bin width per rotation-vector axis (3.75 σ).
-  double process_noise_position_m = 0.001;   ///< σ per axis of the position noise per frame.
-  double process_noise_rotation_rad = 0.008; ///< σ per axis of the rotation noise per frame.
-  double velocity_share = 0.7;         ///< Fraction of particles moved by the last motion.
-  std::uint32_t reference_points = 256;  ///< Most reference points kept from P^O.
-  double likelihood_sigma_m = 0.003;   ///< σ of the depth-difference inlier model.
+  std::uint32_t max_particles = 500;          ///< Pool size (both buffers); the cap on γ(t).
+  std::uint32_t min_particles = 50;           ///< Fewest particles KLD sampling draws per frame.
+  double epsilon = 0.2;                       ///< KLD error bound (Fox's ε), in (0, 1).
+  double delta = 0.99;                        ///< KLD confidence 1 - δ of Fox's paper, in (0, 1).
+  KldZMode z_mode = KldZMode::kFox;           ///< How z is computed from delta (kld_bound.h).
+  double bin_position_m = 0.004;              ///< KLD bin width of each position axis (4 σ).
+  double bin_rotation_rad = 0.03;             ///< KLD bin width per rotation-vector axis (3.75 σ).
+  double process_noise_position_m = 0.001;    ///< σ per axis of the position noise per frame.
+  double process_noise_rotation_rad = 0.008;  ///< σ per axis of the rotation noise per frame.
+  double velocity_share = 0.7;                ///< Fraction of particles moved by the last motion.
+  std::uint32_t reference_points = 256;       ///< Most reference points kept from P^O.
+  double likelihood_sigma_m = 0.003;          ///< σ of the depth-difference inlier model.
   double inlier_sigmas = 3.0;          ///< |d| below this many σ is an inlier; the term's cap.
   double likelihood_gain = 40.0;       ///< log w = gain · mean per-point term.
   double lost_inlier_fraction = 0.05;  ///< Below this inlier fraction a frame is a collapse.
@@ -102,14 +109,14 @@ struct DepthFrame {
 };
 
 struct TrackerOutput {
-  TrackedPose pose;               ///< The estimate (step 4).
-  std::uint32_t particles = 0;    ///< γ(t).
-  double gamma_threshold = 0.0;   ///< Γ(t) = μ + σ of γ(1..t).
-  std::uint32_t bins = 0;         ///< Occupied KLD bins k.
-  bool target_replaced = false;   ///< The reference became P^O(t-1) this frame.
-  double inlier_fraction = 0.0;   ///< Of the estimate (step 4).
+  TrackedPose pose;                    ///< The estimate (step 4).
+  std::uint32_t particles = 0;         ///< γ(t).
+  double gamma_threshold = 0.0;        ///< Γ(t) = μ + σ of γ(1..t).
+  std::uint32_t bins = 0;              ///< Occupied KLD bins k.
+  bool target_replaced = false;        ///< The reference became P^O(t-1) this frame.
+  double inlier_fraction = 0.0;        ///< Of the estimate (step 4).
   std::uint32_t collapsed_frames = 0;  ///< Collapses in a row so far.
-  bool lost = false;              ///< This frame made the filter lost.
+  bool lost = false;                   ///< This frame made the filter lost.
 };
 
 class PoseParticleFilter {
@@ -189,7 +196,7 @@ class PoseParticleFilter {
   std::size_t ref_n_ = 0;
   std::span<Eigen::Vector3f> previous_cloud_;  // P^O(t-1), camera frame
   std::size_t previous_n_ = 0;
-  TrackedPose previous_pose_;                  // the estimate when P^O(t-1) was seen
+  TrackedPose previous_pose_;  // the estimate when P^O(t-1) was seen
   std::span<Eigen::Vector3f> scratch_;
   TrackedPose pose_;
   bool has_velocity_ = false;

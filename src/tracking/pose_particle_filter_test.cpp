@@ -20,7 +20,6 @@ using testing::StartScene;
 using testing::Trajectory;
 using testing::Truth;
 
-
 struct Harness {
   std::vector<std::byte> mem;
   PoseParticleFilter filter;
@@ -74,8 +73,8 @@ RunLog Run(const TrackerConfig& c, int frames, std::uint64_t scene_seed, DentFn 
                       gamma_stats.mean() + gamma_stats.stddev() < out->particles;
     log.rule_held = log.rule_held && rule == out->target_replaced;
     gamma_stats.Add(out->particles);
-    log.rule_held = log.rule_held &&
-                    out->gamma_threshold == doctest::Approx(gamma_stats.mean() + gamma_stats.stddev());
+    log.rule_held = log.rule_held && out->gamma_threshold ==
+                                         doctest::Approx(gamma_stats.mean() + gamma_stats.stddev());
     log.max_terr = std::max(log.max_terr, log.terr.back());
     log.max_rerr = std::max(log.max_rerr, log.rerr.back());
   }
@@ -101,8 +100,10 @@ TEST_CASE("TrackerConfig::Validate names the bad field") {
       {[](TrackerConfig& c) { c.z_mode = static_cast<KldZMode>(7); }, "tracker.z_mode"},
       {[](TrackerConfig& c) { c.bin_position_m = -1.0; }, "tracker.bin_position_m"},
       {[](TrackerConfig& c) { c.bin_rotation_rad = 0.0 / 0.0; }, "tracker.bin_rotation_rad"},
-      {[](TrackerConfig& c) { c.process_noise_position_m = -0.1; }, "tracker.process_noise_position_m"},
-      {[](TrackerConfig& c) { c.process_noise_rotation_rad = 1.0 / 0.0; }, "tracker.process_noise_rotation_rad"},
+      {[](TrackerConfig& c) { c.process_noise_position_m = -0.1; },
+       "tracker.process_noise_position_m"},
+      {[](TrackerConfig& c) { c.process_noise_rotation_rad = 1.0 / 0.0; },
+       "tracker.process_noise_rotation_rad"},
       {[](TrackerConfig& c) { c.velocity_share = 1.5; }, "tracker.velocity_share"},
       {[](TrackerConfig& c) { c.reference_points = 2; }, "tracker.reference_points"},
       {[](TrackerConfig& c) { c.likelihood_sigma_m = 0.0; }, "tracker.likelihood_sigma_m"},
@@ -162,11 +163,12 @@ void PrintErrors(const char* name, const RunLog& log) {
     sq_t += log.terr[i] * log.terr[i];
     sq_r += log.rerr[i] * log.rerr[i];
   }
-  std::printf("%s, %zu frames: max |dt| %.2f mm, rms %.2f mm; max angle %.2f deg, rms %.2f deg;"
-              " mean gamma %.1f, target replaced %d times\n",
-              name, log.terr.size(), 1e3 * log.max_terr, 1e3 * std::sqrt(sq_t / log.terr.size()),
-              log.max_rerr / kDeg, std::sqrt(sq_r / log.rerr.size()) / kDeg,
-              Mean(log.gamma, 0, log.gamma.size()), log.replaced);
+  std::printf(
+      "%s, %zu frames: max |dt| %.2f mm, rms %.2f mm; max angle %.2f deg, rms %.2f deg;"
+      " mean gamma %.1f, target replaced %d times\n",
+      name, log.terr.size(), 1e3 * log.max_terr, 1e3 * std::sqrt(sq_t / log.terr.size()),
+      log.max_rerr / kDeg, std::sqrt(sq_r / log.rerr.size()) / kDeg,
+      Mean(log.gamma, 0, log.gamma.size()), log.replaced);
 }
 
 double Rms(const std::vector<double>& v) {
@@ -180,7 +182,8 @@ double Rms(const std::vector<double>& v) {
 // (the rotation about the viewing axis is seen only through the silhouette). The checks below
 // hold what is met with a margin; they fail for a filter that does not track (errors of
 // centimetres within a few frames).
-TEST_CASE("PoseParticleFilter: a known rigid SE(3) trajectory (3 mm, 1 deg per frame), 300 frames") {
+TEST_CASE(
+    "PoseParticleFilter: a known rigid SE(3) trajectory (3 mm, 1 deg per frame), 300 frames") {
   TrackerConfig c;
   c.replace_target = false;  // the reference of frame 0 throughout: no drift by replacement
   const RunLog log = Run(c, Trajectory::kFrames, 77u, [](int) { return 0.0; });
@@ -218,7 +221,8 @@ TEST_CASE("PoseParticleFilter: same seed -> bit-identical gamma and poses; anoth
                std::memcmp(a.poses[i].t.data(), b.poses[i].t.data(), sizeof(double) * 3) == 0 &&
                std::memcmp(a.poses[i].q.coeffs().data(), b.poses[i].q.coeffs().data(),
                            sizeof(double) * 4) == 0;
-    other_differs = other_differs || a.gamma[i] != other.gamma[i] || a.poses[i].t != other.poses[i].t;
+    other_differs =
+        other_differs || a.gamma[i] != other.gamma[i] || a.poses[i].t != other.poses[i].t;
   }
   CHECK(all_same);
   CHECK(other_differs);
@@ -249,7 +253,8 @@ TEST_CASE("PoseParticleFilter: 0 allocations per Update") {
 // the face the camera sees, frames 30-90, and stays; the control has the same motion and noise.
 // Measured with the defaults (paper's rule on): +1 % to +14 % mean γ over frames 30-120 for scene
 // seeds 1-3; checked on their mean, so one seed's small effect does not decide.
-TEST_CASE("PoseParticleFilter: gamma is higher under a dent than for a rigid control, same motion") {
+TEST_CASE(
+    "PoseParticleFilter: gamma is higher under a dent than for a rigid control, same motion") {
   TrackerConfig c;
   auto dent = [](int f) { return f < 30 ? 0.0 : std::min(1.0, (f - 30) / 60.0) * 0.015; };
   auto rigid = [](int) { return 0.0; };

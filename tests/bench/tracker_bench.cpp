@@ -31,24 +31,42 @@ int main(int argc, char** argv) {
     }
     const std::string k = a.substr(0, eq);
     const char* v = argv[i] + eq + 1;
-    if (k == "frames") frames = std::atoi(v);
-    else if (k == "scene_seed") scene_seed = static_cast<unsigned>(std::atoi(v));
-    else if (k == "max_particles") c.max_particles = std::atoi(v);
-    else if (k == "min_particles") c.min_particles = std::atoi(v);
-    else if (k == "epsilon") c.epsilon = std::atof(v);
-    else if (k == "delta") c.delta = std::atof(v);
-    else if (k == "z_mode") c.z_mode = std::strcmp(v, "pcl") == 0 ? KldZMode::kPcl : KldZMode::kFox;
-    else if (k == "bin_position_m") c.bin_position_m = std::atof(v);
-    else if (k == "bin_rotation_rad") c.bin_rotation_rad = std::atof(v);
-    else if (k == "process_noise_position_m") c.process_noise_position_m = std::atof(v);
-    else if (k == "process_noise_rotation_rad") c.process_noise_rotation_rad = std::atof(v);
-    else if (k == "velocity_share") c.velocity_share = std::atof(v);
-    else if (k == "reference_points") c.reference_points = std::atoi(v);
-    else if (k == "likelihood_sigma_m") c.likelihood_sigma_m = std::atof(v);
-    else if (k == "inlier_sigmas") c.inlier_sigmas = std::atof(v);
-    else if (k == "likelihood_gain") c.likelihood_gain = std::atof(v);
-    else if (k == "replace_target") c.replace_target = std::atoi(v) != 0;
-    else if (k == "seed") c.seed = std::strtoull(v, nullptr, 10);
+    if (k == "frames")
+      frames = std::atoi(v);
+    else if (k == "scene_seed")
+      scene_seed = static_cast<unsigned>(std::atoi(v));
+    else if (k == "max_particles")
+      c.max_particles = std::atoi(v);
+    else if (k == "min_particles")
+      c.min_particles = std::atoi(v);
+    else if (k == "epsilon")
+      c.epsilon = std::atof(v);
+    else if (k == "delta")
+      c.delta = std::atof(v);
+    else if (k == "z_mode")
+      c.z_mode = std::strcmp(v, "pcl") == 0 ? KldZMode::kPcl : KldZMode::kFox;
+    else if (k == "bin_position_m")
+      c.bin_position_m = std::atof(v);
+    else if (k == "bin_rotation_rad")
+      c.bin_rotation_rad = std::atof(v);
+    else if (k == "process_noise_position_m")
+      c.process_noise_position_m = std::atof(v);
+    else if (k == "process_noise_rotation_rad")
+      c.process_noise_rotation_rad = std::atof(v);
+    else if (k == "velocity_share")
+      c.velocity_share = std::atof(v);
+    else if (k == "reference_points")
+      c.reference_points = std::atoi(v);
+    else if (k == "likelihood_sigma_m")
+      c.likelihood_sigma_m = std::atof(v);
+    else if (k == "inlier_sigmas")
+      c.inlier_sigmas = std::atof(v);
+    else if (k == "likelihood_gain")
+      c.likelihood_gain = std::atof(v);
+    else if (k == "replace_target")
+      c.replace_target = std::atoi(v) != 0;
+    else if (k == "seed")
+      c.seed = std::strtoull(v, nullptr, 10);
     else {
       std::fprintf(stderr, "unknown key %s\n", k.c_str());
       return 2;
@@ -109,14 +127,16 @@ int main(int argc, char** argv) {
   for (double x : us) mean_us += x / us.size();
   std::printf("frames %d  max_particles %u  reference points %zu  mean gamma %.1f\n", frames,
               c.max_particles, filter.reference().size(), sum_gamma / frames);
-  std::printf("Update: median %.1f us, mean %.1f us, p95 %.1f us, max %.1f us; %.3f us per "
-              "particle x point; allocations in Update %llu\n",
-              sorted[sorted.size() / 2], mean_us, sorted[sorted.size() * 95 / 100], sorted.back(),
-              mean_us / (sum_gamma / frames) / filter.reference().size(),
-              static_cast<unsigned long long>(allocations));
-  std::printf("error: max |dt| %.2f mm, rms %.2f mm; max angle %.2f deg, rms %.2f deg; target "
-              "replaced %d times\n",
-              1e3 * max_t, 1e3 * std::sqrt(sq_t / frames), max_r / testing::kDeg,
-              std::sqrt(sq_r / frames) / testing::kDeg, replaced);
+  std::printf(
+      "Update: median %.1f us, mean %.1f us, p95 %.1f us, max %.1f us; %.3f us per "
+      "particle x point; allocations in Update %llu\n",
+      sorted[sorted.size() / 2], mean_us, sorted[sorted.size() * 95 / 100], sorted.back(),
+      mean_us / (sum_gamma / frames) / filter.reference().size(),
+      static_cast<unsigned long long>(allocations));
+  std::printf(
+      "error: max |dt| %.2f mm, rms %.2f mm; max angle %.2f deg, rms %.2f deg; target "
+      "replaced %d times\n",
+      1e3 * max_t, 1e3 * std::sqrt(sq_t / frames), max_r / testing::kDeg,
+      std::sqrt(sq_r / frames) / testing::kDeg, replaced);
   return 0;
 }

@@ -60,7 +60,8 @@ struct Scene {
     const Eigen::Vector3d ob = rt * (-t);
     for (int v = 0; v < hgt; ++v) {
       for (int u = 0; u < w; ++u) {
-        const Eigen::Vector3d d((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0);  // depth = ray parameter
+        const Eigen::Vector3d d((u - k.cx) / k.fx, (v - k.cy) / k.fy,
+                                1.0);  // depth = ray parameter
         double z = wall;
         bool on_box = false;
         if (show_box) {
