@@ -61,6 +61,7 @@ class BinSet {
   [[nodiscard]] std::size_t slots() const { return keys_.size(); }
 
  private:
+  friend struct BinSetTestPeer;  // bin_set_test.cpp: drives the generation to its wrap-around
   std::span<BinKey> keys_;
   std::span<std::uint32_t> stamps_;  // slot is occupied iff stamps_[i] == generation_
   std::size_t mask_ = 0;

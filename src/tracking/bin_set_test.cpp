@@ -10,6 +10,11 @@
 #include "tracking/rng.h"
 
 namespace gw {
+
+struct BinSetTestPeer {
+  static void SetGeneration(BinSet& s, std::uint32_t g) { s.generation_ = g; }
+};
+
 namespace {
 
 TEST_CASE("BinIndex floors: negative coordinates fall in negative bins") {
@@ -78,6 +83,25 @@ TEST_CASE("BinSet: Clear forgets every key; keys differing in one coordinate are
   CHECK(s.size() == 0);
   CHECK(s.Insert(b) == BinInsert::kNew);
   CHECK(s.Insert(a) == BinInsert::kNew);
+}
+
+TEST_CASE("BinSet: the generation stamp wraps without resurrecting old keys") {
+  std::vector<std::byte> mem(4096);
+  Arena arena(mem);
+  BinSet s;
+  REQUIRE(s.Init(8, arena).ok());
+  BinKey a, b;
+  a.c[0] = 3;
+  b.c[0] = -3;
+  // Keys stamped with generation 1 (the first after a wrap) and 0xFFFFFFFF (the last before).
+  CHECK(s.Insert(a) == BinInsert::kNew);
+  BinSetTestPeer::SetGeneration(s, 0xFFFFFFFFu);
+  CHECK(s.Insert(b) == BinInsert::kNew);
+  s.Clear();  // wraps: every stamp is zeroed, the generation restarts at 1
+  CHECK(s.size() == 0);
+  CHECK(s.Insert(a) == BinInsert::kNew);  // a's stale stamp 1 would otherwise read as present
+  CHECK(s.Insert(b) == BinInsert::kNew);
+  CHECK(s.Insert(a) == BinInsert::kPresent);
 }
 
 TEST_CASE("BinSet::Init: capacity limits and a too-small arena") {

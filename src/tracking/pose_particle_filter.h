@@ -144,7 +144,8 @@ class PoseParticleFilter {
   /// One filter step (steps 1-5 above) on `frame`; `object_cloud` is P^O(t), kept (subsampled)
   /// for the target rule of the next frame (may be empty: then no replacement next frame).
   /// Errors, nothing changed: kFailedPrecondition (not initialised, no target, or lost),
-  /// kInvalidArgument (depth or mask size not width·height, width or height 0, fx/fy not > 0).
+  /// kInvalidArgument (depth or mask size not width·height, width or height 0, fx/fy not > 0),
+  /// kInternal (a bug: the alias table refused the previous weights).
   /// Complexity O(γ·reference_points) for the likelihood plus O(γ) sampling; no heap.
   Result<TrackerOutput> Update(const DepthFrame& frame, std::span<const Point> object_cloud);
 

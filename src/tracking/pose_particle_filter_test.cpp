@@ -364,3 +364,59 @@ TEST_CASE("PoseParticleFilter: hand pixels are occluded, not outliers") {
 
 }  // namespace
 }  // namespace gw
+
+namespace gw {
+namespace {
+
+TEST_CASE(
+    "PoseParticleFilter: ReplaceTarget keeps the pose; ReinitializeAtLastPose keeps tracking") {
+  TrackerConfig c;
+  c.replace_target = false;
+  std::vector<std::byte> mem;
+  Arena sizing;
+  PoseParticleFilter f;
+  REQUIRE(f.Init(c, sizing).ok());
+  mem.resize(sizing.used() + Arena::kSlack);
+  Arena arena(mem);
+  REQUIRE(f.Init(c, arena).ok());
+  testing::Scene s = testing::StartScene();
+  Pcg32 noise(12u);
+  s.Render(noise);
+  CHECK(f.ReplaceTarget(s.object).code() == StatusCode::kFailedPrecondition);
+  REQUIRE(f.SetTarget(s.object).ok());
+  const TrackedPose start = f.pose();
+  const testing::Truth truth{s.r, s.t, start.t};
+  testing::Trajectory traj;
+  for (int frame = 1; frame <= 20; ++frame) {
+    traj.Step(frame, s);
+    s.Render(noise);
+    REQUIRE(f.Update(s.Frame(), s.object).ok());
+  }
+  // The box has moved 6 cm and turned 20 deg: a new reference from this view, same pose.
+  const TrackedPose before = f.pose();
+  const Eigen::Vector3f first_ref = f.reference()[0];
+  REQUIRE(f.ReplaceTarget(s.object).ok());
+  CHECK(f.pose().t == before.t);
+  CHECK(f.reference()[0] != first_ref);
+  // Every new reference point, mapped by the pose, lands on a point of the cloud it came from.
+  const Eigen::Matrix3f r = f.pose().q.toRotationMatrix().cast<float>();
+  const Eigen::Vector3f t = f.pose().t.cast<float>();
+  const Eigen::Vector3f back = r * f.reference()[0] + t;
+  double nearest = 1e9;
+  for (const Point& p : s.object) nearest = std::min(nearest, double((p.p - back).norm()));
+  CHECK(nearest < 1e-5);
+  REQUIRE(f.ReinitializeAtLastPose().ok());
+  CHECK(!f.lost());
+  for (int frame = 21; frame <= 40; ++frame) {
+    traj.Step(frame, s);
+    s.Render(noise);
+    Result<TrackerOutput> out = f.Update(s.Frame(), s.object);
+    REQUIRE(out.ok());
+    const TrackedPose tp = truth.At(s);
+    CHECK((out->pose.t - tp.t).norm() < 0.005);
+    CHECK(out->pose.q.angularDistance(tp.q) < 5.0 * testing::kDeg);
+  }
+}
+
+}  // namespace
+}  // namespace gw
