@@ -211,6 +211,18 @@ void PoseParticleFilter::Propagate(TrackedPose& pose) {
 
 PoseParticleFilter::Score PoseParticleFilter::Evaluate(const TrackedPose& pose,
                                                        const DepthFrame& frame) const {
+  if (!frame.depth_m.empty()) {
+    const float* d = frame.depth_m.data();
+    return EvaluateWith(pose, frame, [d](std::size_t i) { return d[i]; });
+  }
+  const std::uint16_t* d = frame.depth_raw.data();
+  const float inv = 1.0f / frame.depth_scale;
+  return EvaluateWith(pose, frame, [d, inv](std::size_t i) { return static_cast<float>(d[i]) * inv; });
+}
+
+template <typename DepthAt>
+PoseParticleFilter::Score PoseParticleFilter::EvaluateWith(const TrackedPose& pose, const DepthFrame& frame,
+                                                           DepthAt depth_at) const {
   const Eigen::Matrix3f r = pose.q.toRotationMatrix().cast<float>();
   const Eigen::Vector3f t = pose.t.cast<float>();
   const Intrinsics& k = frame.intrinsics;
@@ -247,7 +259,7 @@ PoseParticleFilter::Score PoseParticleFilter::Evaluate(const TrackedPose& pose,
       continue;
     }
     ++observed;
-    float zo = frame.depth_m[idx];
+    float zo = depth_at(idx);
     if (!(zo > 0.0f)) {
       sum -= cap;
       continue;
@@ -263,8 +275,8 @@ PoseParticleFilter::Score PoseParticleFilter::Evaluate(const TrackedPose& pose,
       const int u0i = static_cast<int>(u), v0i = static_cast<int>(v);
       const auto u0 = static_cast<std::size_t>(u0i), v0 = static_cast<std::size_t>(v0i);
       const std::size_t i00 = v0 * k.width + u0;
-      const float z00 = frame.depth_m[i00], z10 = frame.depth_m[i00 + 1];
-      const float z01 = frame.depth_m[i00 + k.width], z11 = frame.depth_m[i00 + k.width + 1];
+      const float z00 = depth_at(i00), z10 = depth_at(i00 + 1);
+      const float z01 = depth_at(i00 + k.width), z11 = depth_at(i00 + k.width + 1);
       const float lo = std::min(std::min(z00, z10), std::min(z01, z11));
       const float hi = std::max(std::max(z00, z10), std::max(z01, z11));
       const bool on_hand =
@@ -320,9 +332,13 @@ Result<TrackerOutput> PoseParticleFilter::Update(const DepthFrame& frame,
   const Intrinsics& k = frame.intrinsics;
   const std::size_t pixels = std::size_t{k.width} * k.height;
   if (pixels == 0) return InvalidArgument("tracker: frame is %ux%u", k.width, k.height);
-  if (frame.depth_m.size() != pixels)
-    return InvalidArgument("tracker: depth has %zu pixels, frame %zu", frame.depth_m.size(),
-                           pixels);
+  if (frame.depth_m.empty() == frame.depth_raw.empty())
+    return InvalidArgument("tracker: give the depth in metres or raw, one of them");
+  const std::size_t depth_n = frame.depth_m.empty() ? frame.depth_raw.size() : frame.depth_m.size();
+  if (depth_n != pixels)
+    return InvalidArgument("tracker: depth has %zu pixels, frame %zu", depth_n, pixels);
+  if (!frame.depth_raw.empty() && !(frame.depth_scale > 0.0f && std::isfinite(frame.depth_scale)))
+    return InvalidArgument("tracker: depth_scale must be finite and > 0");
   if (!frame.hand_mask.empty() && frame.hand_mask.size() != pixels)
     return InvalidArgument("tracker: hand mask has %zu pixels, frame %zu", frame.hand_mask.size(),
                            pixels);

@@ -100,10 +100,14 @@ struct TrackedPose {
   Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
 };
 
-/// One organized depth frame: depth in metres per pixel, row-major width·height (0, NaN or
-/// negative: no reading); hand_mask empty or width·height bytes, non-zero on hand pixels.
+/// One organized depth frame, row-major width·height: depth in metres per pixel (0, NaN or
+/// negative: no reading), or the sensor's raw frame (depth_raw, depth_scale units per metre,
+/// 0: no reading; read in place, used when depth_m is empty); hand_mask empty or width·height
+/// bytes, non-zero on hand pixels.
 struct DepthFrame {
   std::span<const float> depth_m;
+  std::span<const std::uint16_t> depth_raw;
+  float depth_scale = 1000.0f;
   std::span<const std::uint8_t> hand_mask;
   Intrinsics intrinsics;
 };
@@ -144,7 +148,8 @@ class PoseParticleFilter {
   /// One filter step (steps 1-5 above) on `frame`; `object_cloud` is P^O(t), kept (subsampled)
   /// for the target rule of the next frame (may be empty: then no replacement next frame).
   /// Errors, nothing changed: kFailedPrecondition (not initialised, no target, or lost),
-  /// kInvalidArgument (depth or mask size not width·height, width or height 0, fx/fy not > 0),
+  /// kInvalidArgument (neither or both depth forms, depth or mask size not width·height, width
+  /// or height 0, fx/fy not > 0, depth_scale not > 0),
   /// kInternal (a bug: the alias table refused the previous weights).
   /// Complexity O(γ·reference_points) for the likelihood plus O(γ) sampling; no heap.
   Result<TrackerOutput> Update(const DepthFrame& frame, std::span<const Point> object_cloud);
@@ -175,6 +180,8 @@ class PoseParticleFilter {
   };
 
   Score Evaluate(const TrackedPose& pose, const DepthFrame& frame) const;
+  template <typename DepthAt>
+  Score EvaluateWith(const TrackedPose& pose, const DepthFrame& frame, DepthAt depth_at) const;
   BinKey KeyOf(const TrackedPose& pose) const;
   void Propagate(TrackedPose& pose);
   // Subsamples the valid points of `cloud` into `out` (camera frame); returns the count kept.

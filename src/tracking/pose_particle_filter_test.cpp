@@ -228,6 +228,53 @@ TEST_CASE("PoseParticleFilter: same seed -> bit-identical gamma and poses; anoth
   CHECK(other_differs);
 }
 
+TEST_CASE("PoseParticleFilter: the raw uint16 frame read in place scores as its metres do") {
+  // The sensor's frame (5000 units per metre) and the same frame converted to metres the way the
+  // filter converts it (raw · (1/scale)) give bit-identical γ and poses.
+  TrackerConfig c;
+  Harness raw_h(c), metres_h(c);
+  Scene s = StartScene();
+  Pcg32 noise(5u);
+  s.Render(noise);
+  REQUIRE(raw_h.filter.SetTarget(s.object).ok());
+  REQUIRE(metres_h.filter.SetTarget(s.object).ok());
+  Trajectory traj;
+  std::vector<std::uint16_t> raw(s.depth.size());
+  std::vector<float> metres(s.depth.size());
+  constexpr float kScale = 5000.0f;
+  bool same = true;
+  for (int f = 1; f <= 15; ++f) {
+    traj.Step(f, s);
+    s.Render(noise);
+    for (std::size_t i = 0; i < raw.size(); ++i) {
+      const float z = s.depth[i];
+      raw[i] = z > 0.0f ? static_cast<std::uint16_t>(std::lround(std::min(z * kScale, 65535.0f))) : 0;
+      metres[i] = static_cast<float>(raw[i]) * (1.0f / kScale);
+    }
+    DepthFrame a = s.Frame();
+    a.depth_m = {};
+    a.depth_raw = raw;
+    a.depth_scale = kScale;
+    DepthFrame b = s.Frame();
+    b.depth_m = metres;
+    Result<TrackerOutput> ra = raw_h.filter.Update(a, s.object), rb = metres_h.filter.Update(b, s.object);
+    REQUIRE(ra.ok());
+    REQUIRE(rb.ok());
+    same = same && ra->particles == rb->particles && ra->pose.t == rb->pose.t &&
+           ra->pose.q.coeffs() == rb->pose.q.coeffs();
+  }
+  CHECK(same);
+  // One form only, and a usable scale.
+  DepthFrame both = s.Frame();
+  both.depth_raw = raw;
+  CHECK(raw_h.filter.Update(both, s.object).status().code() == StatusCode::kInvalidArgument);
+  DepthFrame zero_scale = s.Frame();
+  zero_scale.depth_m = {};
+  zero_scale.depth_raw = raw;
+  zero_scale.depth_scale = 0.0f;
+  CHECK(raw_h.filter.Update(zero_scale, s.object).status().code() == StatusCode::kInvalidArgument);
+}
+
 TEST_CASE("PoseParticleFilter: 0 allocations per Update") {
   TrackerConfig c;
   Harness hs(c);
