@@ -7,10 +7,10 @@
 #include "recording/session.h"
 
 namespace gw::host {
-Status ConvertSession(const std::string& in, const std::string& out, bool quiet) {
+Status ConvertSession(const std::string& in, const std::string& out, bool quiet, bool overwrite) {
   Result<std::unique_ptr<rec::SessionReader>> reader = rec::OpenSession(in);
   GW_RETURN_IF_ERROR(reader.status());
-  Result<std::unique_ptr<rec::SessionWriter>> writer = rec::CreateSession(out);
+  Result<std::unique_ptr<rec::SessionWriter>> writer = rec::CreateSession(out, overwrite);
   GW_RETURN_IF_ERROR(writer.status());
   const rec::SessionInfo& info = (*reader)->info();
   for (const std::string& w : info.warnings) std::fprintf(stderr, "graspwatch convert: warning: %s\n", w.c_str());

@@ -1,5 +1,13 @@
 #include "host/record_job.h"
 
+#include <cerrno>
+
+#include <cstring>
+
+#include <unistd.h>
+
+#include <sys/stat.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -55,7 +63,7 @@ Status RecordSession(const RecordJobOptions& a, const std::string& uri, rec::Ses
   info.has_rgb = s.has_color();
   info.frames = static_cast<std::size_t>(limit);
   info.warnings.clear();
-  auto writer = rec::CreateSession(a.out);
+  auto writer = rec::CreateSession(a.out, a.force);
   GW_RETURN_IF_ERROR(writer.status());
   GW_RETURN_IF_ERROR((*writer)->Begin(info));
   GW_RETURN_IF_ERROR(s.Start());
@@ -109,12 +117,24 @@ int RecordJob(const RecordJobOptions& a) {
   Status st;
   int recorded = 0;
   if (RecordHasSuffix(a.out, ".oni")) {
+    struct stat existing = {};
+    if (::stat(a.out.c_str(), &existing) == 0 && (!a.force || !S_ISREG(existing.st_mode))) {
+      std::fprintf(stderr, "graspwatch record: %s exists (not overwritten%s)\n", a.out.c_str(),
+                   S_ISREG(existing.st_mode) ? "; --force replaces it" : "");
+      return 2;
+    }
+    // OpenNI2 writes the file as it goes: it is named only when complete.
+    const std::string partial = a.out + ".partial-" + std::to_string(::getpid());
     oni2::RecordOniOptions o;
     o.uri = uri;
-    o.out = a.out;
+    o.out = partial;
     o.frames = a.frames;
     o.depth_unit = a.depth_unit == "100um" ? oni2::DepthUnit::k100Micrometre : oni2::DepthUnit::kMillimetre;
     st = oni2::RecordOni(o, &recorded);
+    if (st.ok() && ::rename(partial.c_str(), a.out.c_str()) != 0) {
+      st = Unavailable("cannot rename %s onto %s: %s", partial.c_str(), a.out.c_str(), std::strerror(errno));
+    }
+    if (!st.ok()) ::unlink(partial.c_str());
   } else {
     st = RecordSession(a, uri, session.get());
   }

@@ -15,9 +15,12 @@ struct RecordJobOptions {
   std::string out, source, depth_unit = "mm";
   int frames = 0;
   bool quiet = false;
+  bool force = false;  ///< replace an existing FILE.oni / FILE.gwrec (else refused)
 };
 
-/// Records until the source ends (or SIGINT); errors on stderr. Returns the exit status (0 done).
+/// Records until the source ends (or SIGINT); errors on stderr. The output appears at its name
+/// only complete (a .oni is recorded as FILE.oni.partial-PID and renamed); an existing file is
+/// refused unless `force`. Returns the exit status (0 done, 1 failed, 2 refused output).
 int RecordJob(const RecordJobOptions& a);
 
 }  // namespace gw::host

@@ -2,8 +2,11 @@
 
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <string>
+#include <utility>
 
+#include "host/output_file.h"
 #include "host/replay_csv.h"
 #include "host/session_replay.h"
 #include "protocol/can_id_plan.h"
@@ -18,23 +21,19 @@ namespace {
 // frame and a GW_EVENT per event (protocol/graspwatch.dbc), E2E-protected, on "can0".
 class BusLog {
  public:
-  Status Open(const std::string& path) {
-    out_.open(path);
-    if (!out_) return Unavailable("cannot write %s", path.c_str());
-    return Status::Ok();
-  }
+  Status Open(const std::string& path) { return out_.Open(path); }
   bool is_open() const { return out_.is_open(); }
   Status Frame(const host::ReplayFrame& f) {
     const BusOutputResult r = encoder_.Encode(
         f.out->measurements, f.out->events, [&](const can::CanFrame& frame, BusFrameKind) { Write(f.timestamp, frame); });
     GW_RETURN_IF_ERROR(r.first_error);
-    return out_ ? Status::Ok() : Unavailable("write error on the candump log");
+    return out_.stream() ? Status::Ok() : Unavailable("write error on %s", out_.path().c_str());
   }
-  bool Flush() { return static_cast<bool>(out_.flush()); }
+  OutputFile& file() { return out_; }
 
  private:
-  void Write(double t, const can::CanFrame& frame) { out_ << rec::FormatCandumpLine(rec::ToCanRecord(frame, t)); }
-  std::ofstream out_;
+  void Write(double t, const can::CanFrame& frame) { out_.stream() << rec::FormatCandumpLine(rec::ToCanRecord(frame, t)); }
+  OutputFile out_;
   BusOutput encoder_{can::CanIdPlan{}};
 };
 
@@ -56,19 +55,32 @@ int ReplayJob(const ReplayJobOptions& o) {
       return 2;
     }
   }
-  std::ofstream csv, events;
-  if (!o.csv.empty()) {
-    csv.open(o.csv);
-    if (!csv) {
-      std::fprintf(stderr, "graspwatch replay: cannot write %s\n", o.csv.c_str());
+  // The outputs: none of them an input or another output; each appears whole or not at all.
+  const std::string inputs[] = {o.session, o.config};
+  const std::pair<const char*, const std::string*> outputs[] = {{"--csv", &o.csv}, {"--events", &o.events}, {"--candump", &o.candump}};
+  for (std::size_t i = 0; i < std::size(outputs); ++i) {
+    Status c = CheckNotAnInput(*outputs[i].second, inputs, outputs[i].first);
+    for (std::size_t j = 0; j < i && c.ok(); ++j) {
+      const std::string earlier[] = {*outputs[j].second};
+      if (!outputs[i].second->empty() && !CheckNotAnInput(*outputs[i].second, earlier, outputs[i].first).ok())
+        c = InvalidArgument("%s and %s name the same file", outputs[j].first, outputs[i].first);
+    }
+    if (!c.ok()) {
+      std::fprintf(stderr, "graspwatch replay: %s\n", c.message());
       return 2;
     }
-    csv << ReplayCsvHeader();
+  }
+  OutputFile csv, events;
+  if (!o.csv.empty()) {
+    if (const Status c = csv.Open(o.csv); !c.ok()) {
+      std::fprintf(stderr, "graspwatch replay: %s\n", c.message());
+      return 2;
+    }
+    csv.stream() << ReplayCsvHeader();
   }
   if (!o.events.empty()) {
-    events.open(o.events);
-    if (!events) {
-      std::fprintf(stderr, "graspwatch replay: cannot write %s\n", o.events.c_str());
+    if (const Status c = events.Open(o.events); !c.ok()) {
+      std::fprintf(stderr, "graspwatch replay: %s\n", c.message());
       return 2;
     }
   }
@@ -82,12 +94,12 @@ int ReplayJob(const ReplayJobOptions& o) {
   }
   Status bus_status;
   Status s = r.Run([&](const host::ReplayFrame& f) {
-    if (csv.is_open()) csv << ReplayCsvRow(f);
+    if (csv.is_open()) csv.stream() << ReplayCsvRow(f);
     if (bus.is_open() && bus_status.ok()) bus_status = bus.Frame(f);
     for (const GraspEvent& e : f.out->events) {
       const std::string line = host::EventLine(f.timestamp, e);
       if (!o.quiet) std::printf("%s\n", line.c_str());
-      if (events.is_open()) events << line << '\n';
+      if (events.is_open()) events.stream() << line << '\n';
     }
   });
   if (!s.ok()) {
@@ -99,14 +111,14 @@ int ReplayJob(const ReplayJobOptions& o) {
     std::fprintf(stderr, "graspwatch replay: %s: %s\n", o.session.c_str(), s.message());
     return 1;
   }
-  // Each output flushed and closed, and a failure names the file (a full disk, /dev/full).
-  const char* failed = nullptr;
-  if (csv.is_open() && (!csv.flush() || (csv.close(), csv.fail()))) failed = o.csv.c_str();
-  if (events.is_open() && (!events.flush() || (events.close(), events.fail())) && failed == nullptr) failed = o.events.c_str();
-  if (bus.is_open() && !bus.Flush() && failed == nullptr) failed = o.candump.c_str();
-  if (failed != nullptr) {
-    std::fprintf(stderr, "graspwatch replay: write error on %s\n", failed);
-    return 1;
+  // Each output flushed, closed and renamed onto its name; a failure names the file (a full
+  // disk, /dev/full).
+  for (OutputFile* f : {&csv, &events, &bus.file()}) {
+    if (!f->is_open()) continue;
+    if (const Status c = f->Commit(); !c.ok()) {
+      std::fprintf(stderr, "graspwatch replay: %s\n", c.message());
+      return 1;
+    }
   }
   if (o.joints == "can") {
     const JointTrackCounters& j = r.can_joint_counters();

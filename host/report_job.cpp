@@ -1,11 +1,16 @@
 #include "host/report_job.h"
 
+#include <sys/stat.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <string>
 
+#include "host/output_file.h"
 #include "host/replay_csv.h"
 #include "host/report.h"
 #include "host/session_replay.h"
@@ -67,15 +72,14 @@ Status WriteReportFigure(const std::string& csv, const std::string& png, const s
 
 Status ReplayToCsv(host::SessionReplay& replay, const std::string& csv_path,
                    const std::function<void(const host::ReplayFrame&)>& also) {
-  std::ofstream csv(csv_path);
-  if (!csv) return Unavailable("cannot write %s", csv_path.c_str());
-  csv << ReplayCsvHeader();
+  OutputFile csv;
+  GW_RETURN_IF_ERROR(csv.Open(csv_path));
+  csv.stream() << ReplayCsvHeader();
   GW_RETURN_IF_ERROR(replay.Run([&](const host::ReplayFrame& f) {
-    csv << ReplayCsvRow(f);
+    csv.stream() << ReplayCsvRow(f);
     if (also) also(f);
   }));
-  if (!csv.flush()) return Unavailable("write error on %s", csv_path.c_str());
-  return Status::Ok();
+  return csv.Commit();
 }
 
 namespace {
@@ -91,8 +95,26 @@ int ReportJob(const ReportJobOptions& o) {
   std::string csv = o.out;
   if (csv.size() > 4 && csv.substr(csv.size() - 4) == ".png") csv.resize(csv.size() - 4);
   csv += ".csv";
-  Status s = ReplayToCsv(**replay, csv, nullptr);
-  if (s.ok()) s = WriteReportFigure(csv, o.out, "graspwatch: " + o.session);
+  // Neither output is an input; the CSV, which the user did not name, is not replaced unasked.
+  const std::string inputs[] = {o.session, o.config};
+  Status s = CheckNotAnInput(o.out, inputs, "--out");
+  if (s.ok()) s = CheckNotAnInput(csv, inputs, "the report's data");
+  struct stat st = {};
+  if (s.ok() && !o.force && ::stat(csv.c_str(), &st) == 0) {
+    s = InvalidArgument("%s exists (the report's data; --force replaces it)", csv.c_str());
+  }
+  if (!s.ok()) {
+    std::fprintf(stderr, "graspwatch report: %s\n", s.message());
+    return 2;
+  }
+  s = ReplayToCsv(**replay, csv, nullptr);
+  // The figure is drawn into a partial file and named only when gnuplot wrote a PNG.
+  const std::string png_partial = o.out + ".partial-" + std::to_string(::getpid()) + ".png";
+  if (s.ok()) s = WriteReportFigure(csv, png_partial, "graspwatch: " + o.session);
+  if (s.ok() && std::rename(png_partial.c_str(), o.out.c_str()) != 0) {
+    s = Unavailable("cannot rename onto %s: %s", o.out.c_str(), std::strerror(errno));
+  }
+  std::remove(png_partial.c_str());
   if (!s.ok()) {
     std::fprintf(stderr, "graspwatch report: %s\n", s.message());
     return 1;

@@ -12,6 +12,7 @@ struct ReportJobOptions {
   std::string session;
   std::string out;
   std::string config;
+  bool force = false;  ///< replace an existing FILE.csv (the report's data), else refused
 };
 
 /// Runs the command; its output on stdout, errors on stderr ("graspwatch report: ..."). Returns the

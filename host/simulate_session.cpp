@@ -78,7 +78,8 @@ Status PlanSession(const SimOptions& opt, SimSummary* summary) {
   return Status::Ok();
 }
 
-Status SimulateSession(const SimOptions& opt, const std::string& out, bool rgb, bool quiet, SimSummary* summary) {
+Status SimulateSession(const SimOptions& opt, const std::string& out, bool rgb, bool quiet, SimSummary* summary,
+                       bool overwrite) {
   Result<DeploymentConfig> base = LoadDeployment("");
   GW_RETURN_IF_ERROR(base.status());
   sim::SequenceGenerator gen;
@@ -117,7 +118,7 @@ Status SimulateSession(const SimOptions& opt, const std::string& out, bool rgb, 
     }
   }
 
-  Result<std::unique_ptr<rec::SessionWriter>> writer = rec::CreateSession(out);
+  Result<std::unique_ptr<rec::SessionWriter>> writer = rec::CreateSession(out, overwrite);
   GW_RETURN_IF_ERROR(writer.status());
   GW_RETURN_IF_ERROR((*writer)->Begin(info));
   sim::SequenceFrame fr;

@@ -33,6 +33,7 @@ struct SimSummary {
 Status PlanSession(const SimOptions& opt, SimSummary* summary);
 
 /// Renders the sequence of `opt` and writes it to `out` (folder or .gwrec).
-Status SimulateSession(const SimOptions& opt, const std::string& out, bool rgb, bool quiet, SimSummary* summary);
+Status SimulateSession(const SimOptions& opt, const std::string& out, bool rgb, bool quiet, SimSummary* summary,
+                       bool overwrite = false);
 
 }  // namespace gw::host

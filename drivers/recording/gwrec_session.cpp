@@ -2,7 +2,9 @@
 
 #include "common/bounded_file.h"
 
+#include <dirent.h>
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -13,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <string>
 #include <limits>
 #include <utility>
 #include <vector>
@@ -350,10 +353,34 @@ Status Errno(const char* what, const std::string& path) {
 
 // ---- writing
 
+// Where a recording is written before it takes its name: PATH.partial-PID.
+std::string PartialName(const std::string& path, long pid) { return path + ".partial-" + std::to_string(pid); }
+
+// The partial files of `path` (PATH.partial-PID) whose writer process is gone: a killed
+// write's leftover, removed by the next write of the same recording.
+void RemoveStalePartials(const std::string& path) {
+  const std::size_t slash = path.rfind('/');
+  const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
+  const std::string prefix = (slash == std::string::npos ? path : path.substr(slash + 1)) + ".partial-";
+  DIR* d = ::opendir(dir.c_str());
+  if (d == nullptr) return;
+  while (const dirent* e = ::readdir(d)) {
+    const std::string name = e->d_name;
+    if (name.rfind(prefix, 0) != 0) continue;
+    const std::string digits = name.substr(prefix.size());
+    if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) continue;
+    const long pid = std::stol(digits);
+    if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
+      ::unlink((dir + "/" + name).c_str());
+    }
+  }
+  ::closedir(d);
+}
+
 class GwrecWriter final : public SessionWriter {
  public:
-  GwrecWriter(std::string path, std::size_t max_bytes)
-      : path_(std::move(path)), max_bytes_(max_bytes), builder_(1u << 20) {}
+  GwrecWriter(std::string path, std::size_t max_bytes, bool overwrite)
+      : path_(std::move(path)), max_bytes_(max_bytes), overwrite_(overwrite), builder_(1u << 20) {}
 
   [[nodiscard]] Status Begin(const SessionInfo& info) override;
   [[nodiscard]] Status Append(const SessionFrame& frame) override;
@@ -370,6 +397,7 @@ class GwrecWriter final : public SessionWriter {
 
   std::string path_;
   std::size_t max_bytes_;
+  bool overwrite_ = false;
   State state_ = State::kNew;
   flatbuffers::FlatBufferBuilder builder_;
   FrameShape shape_;
@@ -489,7 +517,7 @@ Status GwrecWriter::Finish() {
 }
 
 Status GwrecWriter::WriteFile(const std::uint8_t* data, std::size_t size) const {
-  const std::string tmp = path_ + ".tmp";
+  const std::string tmp = PartialName(path_, ::getpid());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) return Errno("create", tmp);
   std::size_t done = 0;
@@ -517,11 +545,29 @@ Status GwrecWriter::WriteFile(const std::uint8_t* data, std::size_t size) const 
     ::unlink(tmp.c_str());
     return s;
   }
-  if (::rename(tmp.c_str(), path_.c_str()) != 0) {
-    const Status s = Errno("rename onto", path_);
+  if (overwrite_) {
+    if (::rename(tmp.c_str(), path_.c_str()) != 0) {
+      const Status s = Errno("rename onto", path_);
+      ::unlink(tmp.c_str());
+      return s;
+    }
+    return Status::Ok();
+  }
+  // link(2) never replaces: a file that appeared at the name meanwhile is kept (EEXIST), and
+  // the recording stays under its partial name, which the message gives.
+  if (::link(tmp.c_str(), path_.c_str()) != 0) {
+    const int err = errno;
+    if (err == EEXIST) {
+      // The partial name first: it is what the user needs (a message is at most 118 characters).
+      return FailedPrecondition("recording kept as %s: %s appeared meanwhile (not overwritten)",
+                                ShortPath(tmp).c_str(), ShortPath(path_).c_str());
+    }
+    errno = err;
+    const Status s = Errno("link onto", path_);
     ::unlink(tmp.c_str());
     return s;
   }
+  ::unlink(tmp.c_str());
   return Status::Ok();
 }
 
@@ -545,7 +591,7 @@ Result<std::unique_ptr<SessionReader>> OpenGwrecSession(const std::string& path)
   }
   if (!S_ISREG(st.st_mode)) {
     ::close(fd);
-    return Unavailable("cannot open %s: it is %s, not a file", ShortPath(path).c_str(), files::DescribeFileKind(st.st_mode));
+    return InvalidArgument("cannot open %s: it is %s, not a file", ShortPath(path).c_str(), files::DescribeFileKind(st.st_mode));
   }
   const auto size = static_cast<std::size_t>(st.st_size);
   if (size < 16 || size > kGwrecMaxBytes) {
@@ -569,16 +615,24 @@ Result<std::unique_ptr<SessionReader>> OpenGwrecSession(const std::string& path)
   return r;
 }
 
-Result<std::unique_ptr<SessionWriter>> CreateGwrecSession(const std::string& path,
-                                                          std::size_t max_bytes) {
+Result<std::unique_ptr<SessionWriter>> CreateGwrecSession(const std::string& path, std::size_t max_bytes,
+                                                          bool overwrite) {
   if (max_bytes < 1024 || max_bytes > kGwrecMaxBytes)
     return InvalidArgument("gwrec: size limit %zu outside 1024..%zu", max_bytes, kGwrecMaxBytes);
   if (path.empty()) return InvalidArgument("gwrec: empty path");
-  return std::unique_ptr<SessionWriter>(new GwrecWriter(path, max_bytes));
+  struct stat st = {};
+  if (::stat(path.c_str(), &st) == 0) {
+    if (!S_ISREG(st.st_mode))
+      return FailedPrecondition("%s exists and is %s", ShortPath(path).c_str(), files::DescribeFileKind(st.st_mode));
+    if (!overwrite)
+      return FailedPrecondition("%s exists (a recording is not overwritten unless asked to)", ShortPath(path).c_str());
+  }
+  RemoveStalePartials(path);
+  return std::unique_ptr<SessionWriter>(new GwrecWriter(path, max_bytes, overwrite));
 }
 
 Result<std::unique_ptr<SessionWriter>> CreateGwrecSession(const std::string& path) {
-  return CreateGwrecSession(path, kGwrecMaxBytes);
+  return CreateGwrecSession(path, kGwrecMaxBytes, false);
 }
 
 }  // namespace gw::rec

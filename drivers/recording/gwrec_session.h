@@ -71,13 +71,20 @@ inline constexpr std::size_t kGwrecMaxBytes = (std::size_t{1} << 31) - 2;
 /// kResourceExhausted when the frame would take the file past kGwrecMaxBytes (the message
 /// says how many frames of this size fit); the frame is then not added and the writer stays
 /// usable. Finish: kFailedPrecondition without Begin or frames, or when called twice;
-/// kUnavailable if writing or renaming fails (the .tmp file is removed). Calls out of order:
+/// kUnavailable if writing or renaming fails (the partial file is removed). Calls out of order:
 /// kFailedPrecondition. Destroying the writer without Finish writes nothing.
+/// The file is written as PATH.partial-PID and takes its name only complete; an existing PATH
+/// is kFailedPrecondition unless `overwrite` (then it is replaced at Finish), and a file that
+/// appears at PATH while writing is never replaced without `overwrite` (Finish fails and keeps
+/// the recording under its partial name). PATH.partial-PID files of processes that are gone
+/// (a killed write) are removed when the same PATH is created again.
 [[nodiscard]] Result<std::unique_ptr<SessionWriter>> CreateGwrecSession(const std::string& path);
 
-/// As CreateGwrecSession with a smaller size limit (1 KiB .. kGwrecMaxBytes; kInvalidArgument
-/// otherwise), for tests of the limit and for callers that want smaller files.
+/// As CreateGwrecSession with a size limit (1 KiB .. kGwrecMaxBytes; kInvalidArgument
+/// otherwise: smaller for tests of the limit and for callers that want smaller files) and
+/// `overwrite`.
 [[nodiscard]] Result<std::unique_ptr<SessionWriter>> CreateGwrecSession(const std::string& path,
-                                                                        std::size_t max_bytes);
+                                                                        std::size_t max_bytes,
+                                                                        bool overwrite = false);
 
 }  // namespace gw::rec

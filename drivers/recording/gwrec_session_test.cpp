@@ -506,7 +506,7 @@ TEST_CASE("gwrec: frame index out of range is kInvalidArgument for View and Read
   CHECK((*r)->View(1, v).ok());
 }
 
-TEST_CASE("gwrec: files that cannot be opened are kUnavailable naming the file") {
+TEST_CASE("gwrec: files that cannot be opened are kUnavailable naming the file; a folder is not a file") {
   TempDir dir;
   auto missing = gw::rec::OpenGwrecSession(dir.File("missing.gwrec"));
   REQUIRE(!missing.ok());
@@ -514,7 +514,8 @@ TEST_CASE("gwrec: files that cannot be opened are kUnavailable naming the file")
   CHECK(Contains(missing.status().message(), "missing.gwrec"));
   auto folder = gw::rec::OpenGwrecSession(dir.path().string());
   REQUIRE(!folder.ok());
-  CHECK(folder.status().code() == StatusCode::kUnavailable);
+  CHECK(folder.status().code() == StatusCode::kInvalidArgument);
+  CHECK(Contains(folder.status().message(), "it is a directory, not a file"));
   // Not a .gwrec: kDataLoss naming the file.
   std::ofstream(dir.File("text.gwrec")) << "this is not a flatbuffer at all";
   auto text = gw::rec::OpenGwrecSession(dir.File("text.gwrec"));
@@ -806,7 +807,7 @@ TEST_CASE("gwrec writer: a file that cannot be written is kUnavailable and leave
   REQUIRE((*w)->Append(MakeFrame(info, 0, false, false)).ok());
   const gw::Status s = (*w)->Finish();
   CHECK(s.code() == StatusCode::kUnavailable);
-  CHECK(Contains(s.message(), "x.gwrec.tmp"));
+  CHECK(Contains(s.message(), "x.gwrec.partial-"));
   CHECK(!fs::exists(path));
   // Destroying a writer that never finished writes nothing.
   { auto w2 = gw::rec::CreateGwrecSession(dir.File("never.gwrec")); REQUIRE(w2.ok()); }
@@ -817,6 +818,48 @@ TEST_CASE("gwrec writer: a file that cannot be written is kUnavailable and leave
   CHECK(gw::rec::CreateGwrecSession(dir.File("y.gwrec"), gw::rec::kGwrecMaxBytes + 1)
             .status()
             .code() == StatusCode::kInvalidArgument);
+}
+
+TEST_CASE("gwrec writer: an existing recording is replaced only when asked; a killed write's partial file is cleaned up") {
+  TempDir dir;
+  const std::string path = dir.File("s.gwrec");
+  const SessionInfo info = MakeInfo(4, 3, 0, false);
+  auto write = [&](bool overwrite, int frames) {
+    auto w = gw::rec::CreateGwrecSession(path, gw::rec::kGwrecMaxBytes, overwrite);
+    if (!w.ok()) return w.status();
+    GW_RETURN_IF_ERROR((*w)->Begin(info));
+    for (int i = 0; i < frames; ++i) GW_RETURN_IF_ERROR((*w)->Append(MakeFrame(info, static_cast<std::size_t>(i), false, false)));
+    return (*w)->Finish();
+  };
+  REQUIRE(write(false, 2).ok());
+  const auto size2 = fs::file_size(path);
+  const gw::Status refused = write(false, 3);
+  CHECK(refused.code() == StatusCode::kFailedPrecondition);
+  CHECK(Contains(refused.message(), "exists"));
+  CHECK(fs::file_size(path) == size2);  // untouched
+  REQUIRE(write(true, 3).ok());
+  CHECK(fs::file_size(path) > size2);
+  // A file that appears at the name while writing is not replaced: Finish fails and the
+  // recording is kept under its partial name.
+  const std::string other = dir.File("o.gwrec");
+  auto w = gw::rec::CreateGwrecSession(other);
+  REQUIRE(w.ok());
+  REQUIRE((*w)->Begin(info).ok());
+  REQUIRE((*w)->Append(MakeFrame(info, 0, false, false)).ok());
+  { std::ofstream(other) << "mine"; }
+  const gw::Status raced = (*w)->Finish();
+  CHECK(raced.code() == StatusCode::kFailedPrecondition);
+  CHECK(Contains(raced.message(), "o.gwrec.partial-"));
+  CHECK(fs::file_size(other) == 4);
+  CHECK(fs::exists(other + ".partial-" + std::to_string(::getpid())));
+  // The partial file of a process that is gone (pid 2^22 + 1 is above Linux's pid_max default
+  // of 4194304) is removed when the recording is created again; a live process's is kept.
+  const std::string dead = path + ".partial-4194305", live = path + ".partial-1";
+  { std::ofstream(dead) << "x"; }
+  { std::ofstream(live) << "x"; }
+  REQUIRE(write(true, 1).ok());
+  CHECK_FALSE(fs::exists(dead));
+  CHECK(fs::exists(live));  // pid 1 (init) is alive
 }
 
 TEST_CASE("gwrec writer: the size limit refuses a frame before it is passed, saying how many fit") {

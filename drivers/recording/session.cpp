@@ -19,8 +19,8 @@ Result<std::unique_ptr<SessionReader>> OpenSession(const std::string& path) {
   return IsGwrec(path) ? OpenGwrecSession(path) : OpenTumSession(path);
 }
 
-Result<std::unique_ptr<SessionWriter>> CreateSession(const std::string& path) {
-  return IsGwrec(path) ? CreateGwrecSession(path) : CreateTumSession(path);
+Result<std::unique_ptr<SessionWriter>> CreateSession(const std::string& path, bool overwrite) {
+  return IsGwrec(path) ? CreateGwrecSession(path, kGwrecMaxBytes, overwrite) : CreateTumSession(path);
 }
 
 }  // namespace gw::rec

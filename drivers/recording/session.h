@@ -145,7 +145,9 @@ class SessionWriter {
 
 /// A folder (TUM-style) or a `.gwrec` file.
 [[nodiscard]] Result<std::unique_ptr<SessionReader>> OpenSession(const std::string& path);
-/// `.gwrec` suffix -> native recording, else a TUM-style folder (created; must be empty or new).
-[[nodiscard]] Result<std::unique_ptr<SessionWriter>> CreateSession(const std::string& path);
+/// `.gwrec` suffix -> native recording (an existing file only replaced with `overwrite`), else a
+/// TUM-style folder (must be empty or new; never overwritten). Both appear at their name only
+/// complete (tum_session.h, gwrec_session.h).
+[[nodiscard]] Result<std::unique_ptr<SessionWriter>> CreateSession(const std::string& path, bool overwrite = false);
 
 }  // namespace gw::rec

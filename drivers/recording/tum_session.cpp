@@ -55,7 +55,7 @@ Status ReadFile(const std::string& path, const std::string& name, std::vector<st
   struct stat st = {};
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
     ::close(fd);
-    return Unavailable("cannot read %s: it is %s, not a file", name.c_str(), files::DescribeFileKind(st.st_mode));
+    return InvalidArgument("cannot read %s: it is %s, not a file", name.c_str(), files::DescribeFileKind(st.st_mode));
   }
   if (st.st_size > kMaxFileBytes) {
     ::close(fd);
@@ -284,7 +284,18 @@ bool InterpolateJoints(const JointsCsv& joints, double t, float* out) {
 
 class TumSessionWriter final : public SessionWriter {
  public:
-  explicit TumSessionWriter(std::string dir) : dir_(std::move(dir)) {}
+  // Writes into `staging` (a hidden sibling of `final_dir`, created by the caller) and renames
+  // it onto final_dir in Finish; a writer destroyed before that removes the staging folder.
+  TumSessionWriter(std::string staging, std::string final_dir)
+      : dir_(std::move(staging)), final_(std::move(final_dir)) {}
+  ~TumSessionWriter() override {
+    if (state_ == State::kFinished || keep_) return;
+    for (OutFile* f : {&depth_txt_, &rgb_txt_, &joints_csv_, &truth_csv_}) (void)f->Close();
+    std::error_code ec;
+    fs::remove_all(dir_, ec);  // nothing half-written is left behind
+  }
+  TumSessionWriter(const TumSessionWriter&) = delete;
+  TumSessionWriter& operator=(const TumSessionWriter&) = delete;
 
   Status Begin(const SessionInfo& info) override {
     return NoThrow([&] { return BeginImpl(info); });
@@ -368,6 +379,13 @@ class TumSessionWriter final : public SessionWriter {
     for (OutFile* f : {&depth_txt_, &rgb_txt_, &joints_csv_, &truth_csv_}) {
       const Status s = f->Close();
       if (!s.ok()) return Fail(s);
+    }
+    // The session appears at its name only complete: rename(2) moves the folder onto a missing
+    // or empty one and refuses a non-empty one (something else appeared there meanwhile).
+    if (::rename(dir_.c_str(), final_.c_str()) != 0) {
+      const int e = errno;
+      keep_ = true;  // complete: kept under its staging name, which the message gives
+      return Fail(Unavailable("cannot move %s onto %s: %s", dir_.c_str(), final_.c_str(), std::strerror(e)));
     }
     state_ = State::kFinished;
     return Status::Ok();
@@ -477,6 +495,8 @@ class TumSessionWriter final : public SessionWriter {
   std::string dir_;
   State state_ = State::kNew;
   Status error_;
+  std::string final_;
+  bool keep_ = false;
   std::uint16_t width_ = 0, height_ = 0;
   std::size_t joints_ = 0;
   std::size_t appended_ = 0;
@@ -643,6 +663,18 @@ Result<std::unique_ptr<SessionReader>> OpenTumSessionImpl(const std::string& dir
   return std::unique_ptr<SessionReader>(std::move(reader));
 }
 
+// The hidden folder a session is written in before Finish renames it: ".NAME.partial-PID" next
+// to it (so a killed writer leaves no folder that looks like a session, and its leftover says
+// what it is).
+std::string StagingFolder(const std::string& dir) {
+  std::string d = dir;
+  while (d.size() > 1 && d.back() == '/') d.pop_back();
+  const std::size_t slash = d.rfind('/');
+  const std::string parent = slash == std::string::npos ? "" : d.substr(0, slash + 1);
+  const std::string name = slash == std::string::npos ? d : d.substr(slash + 1);
+  return parent + "." + name + ".partial-" + std::to_string(::getpid());
+}
+
 Result<std::unique_ptr<SessionWriter>> CreateTumSessionImpl(const std::string& dir) {
   std::error_code ec;
   if (fs::exists(dir, ec)) {
@@ -653,10 +685,18 @@ Result<std::unique_ptr<SessionWriter>> CreateTumSessionImpl(const std::string& d
       return FailedPrecondition("%s is not empty (a session is never overwritten)", dir.c_str());
     }
   } else {
-    fs::create_directories(dir, ec);
-    if (ec) return Unavailable("cannot create %s: %s", dir.c_str(), ec.message().c_str());
+    const fs::path parent = fs::path(dir).parent_path();
+    if (!parent.empty()) {
+      fs::create_directories(parent, ec);
+      if (ec) return Unavailable("cannot create %s: %s", parent.c_str(), ec.message().c_str());
+    }
   }
-  return std::unique_ptr<SessionWriter>(std::make_unique<TumSessionWriter>(dir));
+  const std::string staging = StagingFolder(dir);
+  fs::remove_all(staging, ec);  // a leftover of this same process id: not a session of anyone's
+  if (!fs::create_directory(staging, ec) || ec) {
+    return Unavailable("cannot create %s: %s", staging.c_str(), ec ? ec.message().c_str() : "exists");
+  }
+  return std::unique_ptr<SessionWriter>(std::make_unique<TumSessionWriter>(staging, dir));
 }
 
 }  // namespace

@@ -23,7 +23,10 @@
 /// Writing: Begin writes camera.yaml, hand.urdf, rig.yaml, the joints.csv header and can.log
 /// (if info.can is non-empty); Append writes the frame's PNGs (named by its timestamp, so
 /// timestamps must increase by >= 1 us) and one line each to depth.txt, rgb.txt (if the frame
-/// has colour), joints.csv and truth.csv (if it has truth); Finish flushes and closes. The writer
+/// has colour), joints.csv and truth.csv (if it has truth); Finish flushes and closes. Everything
+/// goes into a hidden sibling folder ".NAME.partial-PID" that Finish renames onto NAME, so a
+/// session appears at its name only complete; a writer destroyed before Finish (a failed
+/// convert) removes it, and one killed leaves it under that name. The writer
 /// validates everything by decoding what it would write, so it never writes a session the
 /// reader rejects; an invalid frame is refused before anything is written. Note: with truth on
 /// only some frames, a frame without truth may be given a neighbour's row if frames are < 20 ms
@@ -54,7 +57,8 @@ inline constexpr double kTruthMaxDt = 0.02;   ///< s, truth row <-> depth associ
 /// frames * (log samples + joints)), plus one file-existence check per image.
 [[nodiscard]] Result<std::unique_ptr<SessionReader>> OpenTumSession(const std::string& dir);
 
-/// Creates the session folder `dir` (it must not exist, or be an empty folder).
+/// Creates the writer of the session folder `dir` (it must not exist, or be an empty folder; its
+/// parent folders are created), staged as the file comment says.
 [[nodiscard]] Result<std::unique_ptr<SessionWriter>> CreateTumSession(const std::string& dir);
 
 }  // namespace gw::rec

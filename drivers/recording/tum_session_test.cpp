@@ -394,6 +394,57 @@ TEST_CASE("TUM session: bad content is reported with the file and line") {
   }
 }
 
+TEST_CASE("TUM session: a session appears at its name only complete; an unfinished one leaves nothing") {
+  TempDir tmp("staged");
+  const std::string dir = tmp.path + "/sub/s";  // parent folders are created
+  const std::string staging = tmp.path + "/sub/.s.partial-" + std::to_string(::getpid());
+  {
+    auto w = CreateTumSession(dir);
+    REQUIRE(w.ok());
+    REQUIRE((*w)->Begin(MakeInfo()).ok());
+    for (int i = 0; i < 3; ++i) REQUIRE((*w)->Append(MakeFrame(i, true, true)).ok());
+    // Mid-write (a SIGKILL here would leave this): nothing at the name, the frames in the
+    // hidden staging folder.
+    CHECK_FALSE(fs::exists(dir));
+    CHECK(fs::exists(staging + "/depth.txt"));
+    REQUIRE((*w)->Finish().ok());
+    CHECK(fs::exists(dir + "/depth.txt"));
+    CHECK_FALSE(fs::exists(staging));
+  }
+  auto r = OpenTumSession(dir);
+  REQUIRE(r.ok());
+  CHECK((*r)->info().frames == 3);
+  // A writer destroyed before Finish (a failed convert) removes its staging folder.
+  const std::string other = tmp.path + "/t";
+  {
+    auto w = CreateTumSession(other);
+    REQUIRE(w.ok());
+    REQUIRE((*w)->Begin(MakeInfo()).ok());
+    REQUIRE((*w)->Append(MakeFrame(0, false, false)).ok());
+  }
+  CHECK_FALSE(fs::exists(other));
+  CHECK_FALSE(fs::exists(tmp.path + "/.t.partial-" + std::to_string(::getpid())));
+  // An empty folder at the name is replaced by the finished session.
+  fs::create_directories(other);
+  REQUIRE(WriteSession(other, MakeInfo(), 2, false, false).ok());
+  CHECK(fs::exists(other + "/joints.csv"));
+  // Something written at the name meanwhile is not overwritten: Finish fails, the session is
+  // kept under its staging name, which the message gives.
+  const std::string raced = tmp.path + "/u";
+  auto w = CreateTumSession(raced);
+  REQUIRE(w.ok());
+  REQUIRE((*w)->Begin(MakeInfo()).ok());
+  REQUIRE((*w)->Append(MakeFrame(0, false, false)).ok());
+  fs::create_directories(raced);
+  WriteText(raced + "/mine", "x");
+  const Status s = (*w)->Finish();
+  CHECK(s.code() == StatusCode::kUnavailable);
+  CHECK(Contains(s.message(), ".u.partial-"));
+  w = Result<std::unique_ptr<SessionWriter>>(Unavailable("released"));
+  CHECK(fs::exists(tmp.path + "/.u.partial-" + std::to_string(::getpid()) + "/depth.txt"));
+  CHECK(fs::exists(raced + "/mine"));
+}
+
 TEST_CASE("TUM session: the writer refuses what it cannot write, before writing it") {
   TempDir tmp("writer");
   fs::create_directories(tmp.path);

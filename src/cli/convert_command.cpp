@@ -13,13 +13,16 @@ void AddConvertCommand(CLI::App& app, int& exit_code) {
   auto in = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
   auto quiet = std::make_shared<bool>(false);
+  auto force = std::make_shared<bool>(false);
   cmd->add_option("input", *in, "folder or FILE.gwrec")->required();
-  cmd->add_option("output", *out, "FILE.gwrec or a new folder")->required();
+  cmd->add_option("output", *out, "FILE.gwrec or a new folder (an existing file only with --force; a folder must be new or empty)")->required();
   cmd->add_flag("--quiet,-q", *quiet, "no progress");
-  cmd->callback([in, out, quiet, &exit_code] {
-    Status s = host::ConvertSession(*in, *out, *quiet);
+  cmd->add_flag("--force", *force, "replace an existing FILE.gwrec");
+  cmd->callback([in, out, quiet, force, &exit_code] {
+    Status s = host::ConvertSession(*in, *out, *quiet, *force);
     if (!s.ok()) std::fprintf(stderr, "graspwatch convert: %s\n", s.message());
-    exit_code = s.ok() ? 0 : 1;
+    // A refused input or output (missing, malformed, exists) is a usage error: 2.
+    exit_code = s.ok() ? 0 : (s.code() == StatusCode::kInvalidArgument || s.code() == StatusCode::kFailedPrecondition) ? kUsageExit : 1;
   });
 }
 

@@ -14,6 +14,7 @@ namespace {
 
 struct SimCommandOptions {
   std::string out;
+  bool force = false;
   host::SimOptions sim;
   bool no_noise = false;
   bool no_rgb = false;
@@ -33,7 +34,7 @@ int Run(const SimCommandOptions& o) {
     std::fprintf(stderr, "graspwatch sim: --out is required (or --plan-only)\n");
     return 2;
   }
-  Status s = o.plan_only ? host::PlanSession(so, &sum) : host::SimulateSession(so, o.out, !o.no_rgb, o.quiet, &sum);
+  Status s = o.plan_only ? host::PlanSession(so, &sum) : host::SimulateSession(so, o.out, !o.no_rgb, o.quiet, &sum, o.force);
   if (!s.ok()) {
     std::fprintf(stderr, "graspwatch sim: %s\n", s.message());
     return 2;
@@ -111,7 +112,8 @@ void AddSimOptions(CLI::App* cmd, host::SimOptions& sim) {
 void AddSimCommand(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand("sim", "Render a simulated grasp session to a TUM-style folder or a .gwrec file");
   auto o = std::make_shared<SimCommandOptions>();
-  cmd->add_option("--out,-o", o->out, "output folder (new or empty), or FILE.gwrec");
+  cmd->add_option("--out,-o", o->out, "output folder (new or empty), or FILE.gwrec (an existing one only with --force)");
+  cmd->add_flag("--force", o->force, "replace an existing FILE.gwrec");
   AddSimOptions(cmd, o->sim);
   cmd->add_flag("--no-noise", o->no_noise, "ideal depth (no Kinect noise)");
   cmd->add_flag("--no-rgb", o->no_rgb, "depth only");

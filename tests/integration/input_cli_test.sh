@@ -78,6 +78,36 @@ expect 1 "1 frames not processed, their joints beyond the hand's limits (first: 
   replay -q --csv "$work/refused.csv" "$work/session"
 [[ $(wc -l < "$work/refused.csv") == 40 ]] || fail "replay --csv: expected the header and 39 processed frames"
 expect 1 "1 frames not processed" evaluate "$work/session"
+# Nothing overwritten unasked, nothing half-written that looks complete.
+"$gw" sim --quiet --out "$work/r.gwrec" --object sponge --frames 40 --no-rgb
+size=$(stat -c %s "$work/r.gwrec")
+expect 2 "r.gwrec exists (a recording is not overwritten unless asked to)" sim --quiet --out "$work/r.gwrec" --object brick --frames 40 --no-rgb
+[[ $(stat -c %s "$work/r.gwrec") == "$size" ]] || fail "sim -o: the existing recording changed"
+"$gw" sim --quiet --force --out "$work/r.gwrec" --object brick --frames 40 --no-rgb || fail "sim --force"
+expect 2 "r.gwrec exists" convert -q "$work/session" "$work/r.gwrec"
+"$gw" convert -q --force "$work/session" "$work/r.gwrec" || fail "convert --force"
+expect 2 "is not empty (a session is never overwritten)" convert -q "$work/r.gwrec" "$work/session"
+# A convert that fails leaves no folder behind (the folder form is written in a hidden staging
+# folder and renamed when complete).
+mkfifo "$work/not_a_session.gwrec"
+expect 2 "FIFO" convert -q "$work/not_a_session.gwrec" "$work/out_folder"
+[[ ! -e "$work/out_folder" ]] || fail "a failed convert left $work/out_folder"
+# The outputs of replay and report are never one of their inputs.
+expect 2 "is a file of the session this command reads: not overwritten" replay -q --csv "$work/session/joints.csv" "$work/session"
+expect 2 "is an input this command reads" replay -q --events "$work/r.gwrec" "$work/r.gwrec"
+expect 2 "--csv and --events name the same file" replay -q --csv "$work/x.csv" --events "$work/x.csv" "$work/r.gwrec"
+echo old > "$work/rep.csv"
+expect 2 "rep.csv exists (the report's data; --force replaces it)" report -o "$work/rep.png" "$work/r.gwrec"
+[[ $(cat "$work/rep.csv") == old ]] || fail "report replaced rep.csv unasked"
+# Killed while writing (host/output_file_test.cpp tests the mechanism): a session folder does
+# not appear until it is complete.
+"$gw" sim --quiet --out "$work/killed" --object sponge --frames 200 &
+pid=$!
+for _ in $(seq 50); do compgen -G "$work/.killed.partial-*/depth/*.png" > /dev/null && break; sleep 0.1; done
+kill -KILL "$pid" 2>/dev/null || true
+wait "$pid" 2>/dev/null || true
+[[ ! -e "$work/killed" ]] || fail "a killed sim left $work/killed looking like a session"
+compgen -G "$work/.killed.partial-*" > /dev/null || fail "the killed sim's staging folder should be left under its partial name"
 # The parser's errors: CLI11's own exit codes (104..109) are not passed on.
 expect 2 "The following argument was not expected: --nope" replay --nope x
 expect 2 "not in range" sim --plan-only --focal 900
