@@ -68,6 +68,21 @@ Status CheckPose(StatusCode code, const double* m) {
   if (m[12] != 0.0 || m[13] != 0.0 || m[14] != 0.0 || m[15] != 1.0)
     return Status(code, "rig.camera_T_base: last row is %g %g %g %g, expected 0 0 0 1", m[12],
                   m[13], m[14], m[15]);
+  // A rotation, as rig.yaml's reader requires (session_text.cpp): orthonormal to 1e-3, det > 0.
+  double err = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      double dot = 0.0;
+      for (int k = 0; k < 3; ++k) dot += m[4 * k + i] * m[4 * k + j];
+      err = std::max(err, std::fabs(dot - (i == j ? 1.0 : 0.0)));
+    }
+  }
+  if (!(err <= 1e-3))
+    return Status(code, "rig.camera_T_base: 3x3 block not orthonormal (max |R^T R - I| = %.3g > 1e-3)", err);
+  const double det = m[0] * (m[5] * m[10] - m[6] * m[9]) - m[1] * (m[4] * m[10] - m[6] * m[8]) +
+                     m[2] * (m[4] * m[9] - m[5] * m[8]);
+  if (!(det > 0.0))
+    return Status(code, "rig.camera_T_base: 3x3 block has det %.3g: a reflection, not a rotation", det);
   return Status::Ok();
 }
 

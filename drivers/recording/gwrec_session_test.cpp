@@ -592,6 +592,14 @@ TEST_CASE("gwrec: each semantic check refuses a hand-built buffer, naming the fi
     s.m[14] = 0.5;
     ExpectRefused(s, "rig.camera_T_base: last row is 0 0 0.5 1, expected 0 0 0 1");
   }
+  SUBCASE("camera_T_base a scale") {
+    s.m[0] = 2.0;
+    ExpectRefused(s, "rig.camera_T_base: 3x3 block not orthonormal (max |R^T R - I| = 3 > 1e-3)");
+  }
+  SUBCASE("camera_T_base a reflection") {
+    s.m[0] = -1.0;  // the identity with x mirrored: orthonormal, det -1
+    ExpectRefused(s, "rig.camera_T_base: 3x3 block has det -1: a reflection, not a rotation");
+  }
   SUBCASE("no frames") {
     s.frames.clear();
     ExpectRefused(s, "no frames");
