@@ -35,6 +35,20 @@ Result<std::unique_ptr<SessionReplay>> SessionReplay::Open(const std::string& se
   r->host_ = std::move(*host);
 
   const HandModel& model = r->host_->model();
+  // camera_T_base places the URDF's root link: a rig naming another base is another rig.
+  const std::string_view root = model.links()[static_cast<std::size_t>(model.root_link())].name.view();
+  if (!info.base_link.empty() && info.base_link != root) {
+    return InvalidArgument("%s: rig.yaml base_link '%s' is not the hand URDF's root link '%.*s'", session_path.c_str(),
+                           info.base_link.c_str(), static_cast<int>(root.size()), root.data());
+  }
+  // Every joints column is an actuated joint of the URDF: another hand's recording, or a
+  // column in the wrong session, is refused rather than ignored.
+  for (const std::string& column : info.joint_names) {
+    if (model.FindActuated(column) < 0) {
+      return InvalidArgument("%s: the joints have '%s', not an actuated joint of the hand URDF", session_path.c_str(),
+                             column.c_str());
+    }
+  }
   r->column_.assign(model.num_actuated(), -1);
   for (std::size_t a = 0; a < model.num_actuated(); ++a) {
     const std::string_view name = model.actuated_name(a);

@@ -128,9 +128,27 @@ std::size_t LineOf(const YAML::Node& n) {
 
 // yaml-cpp's Node::operator= writes through to the node already referenced, so every node here
 // is a fresh const copy (a handle), never reassigned.
+// A key given twice in a mapping (yaml-cpp keeps both and a lookup finds the first: the
+// second would be silently ignored), at this level and in the mappings below it.
+Status CheckKeysOnce(const YAML::Node& map, std::string_view file, int depth) {
+  std::vector<std::pair<std::string, std::size_t>> seen;
+  for (const auto& kv : map) {
+    const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string();
+    for (const auto& [k, line] : seen) {
+      if (!key.empty() && k == key) {
+        return Fail(file, LineOf(kv.first), "%s given twice (first at line %zu)", Show(key).c_str(), line);
+      }
+    }
+    seen.emplace_back(key, LineOf(kv.first));
+    if (depth > 0 && kv.second.IsMap()) GW_RETURN_IF_ERROR(CheckKeysOnce(kv.second, file, depth - 1));
+  }
+  return Status::Ok();
+}
+
 Result<YAML::Node> LoadYamlMap(std::string_view text, std::string_view file) {
   const YAML::Node root = YAML::Load(std::string(text));
   if (!root.IsMap()) return Fail(file, 0, "expected a mapping of 'key: value' lines");
+  GW_RETURN_IF_ERROR(CheckKeysOnce(root, file, 2));
   return root;
 }
 

@@ -247,6 +247,16 @@ TEST_CASE("rig.yaml: each check says what failed") {
         "rig.yaml line 3: palm_link: 'a?b' contains a control character");
   CHECK(Msg(with("base_link: hand_base\n", "")) == "rig.yaml: base_link missing (URDF link of the hand's base)");
   CHECK(Msg(with("palm_link: palm", "palm_link: {a: 1}")) == "rig.yaml line 3: palm_link: expected a non-empty name");
+  // A key given twice: yaml-cpp keeps both and a lookup would silently take the first.
+  CHECK(Msg(with("palm_link: palm\n", "palm_link: palm\npalm_link: other\n")) ==
+        "rig.yaml line 4: 'palm_link' given twice (first at line 3)");
+}
+
+TEST_CASE("camera.yaml: a key given twice, also inside a block, names both lines") {
+  const std::string cam = "image_width: 4\nimage_height: 3\ncamera_matrix:\n  rows: 3\n  rows: 3\n";
+  CHECK(Msg(ParseCameraYaml(cam)) == "camera.yaml line 5: 'rows' given twice (first at line 4)");
+  CHECK(Msg(ParseCameraYaml("image_width: 4\nimage_width: 5\n")) ==
+        "camera.yaml line 2: 'image_width' given twice (first at line 1)");
 }
 
 // ---- joints.csv ------------------------------------------------------------------------------

@@ -548,6 +548,15 @@ Result<std::unique_ptr<SessionReader>> OpenTumSessionImpl(const std::string& dir
   if (!text.ok()) return text.status();
   Result<std::vector<TumEntry>> depth = ParseTumList(*text, "depth.txt");
   if (!depth.ok()) return depth.status();
+  // The frames, each once and in time order (a repeated line would replay a frame twice).
+  for (std::size_t i = 1; i < depth->size(); ++i) {
+    const TumEntry& a = (*depth)[i - 1];
+    const TumEntry& b = (*depth)[i];
+    if (!(b.timestamp > a.timestamp)) {
+      return InvalidArgument("depth.txt line %zu: timestamp %.6f is not after line %zu's %.6f (frames in time order, each once)",
+                             b.line, b.timestamp, a.line, a.timestamp);
+    }
+  }
 
   text = ReadRequired(dir, kJoints);
   if (!text.ok()) return text.status();

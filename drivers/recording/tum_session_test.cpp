@@ -2,6 +2,8 @@
 
 #include <doctest/doctest.h>
 
+#include <sstream>
+
 #include <unistd.h>
 
 #include <cmath>
@@ -353,6 +355,20 @@ TEST_CASE("TUM session: a missing required file is kUnavailable, naming it and w
 }
 
 TEST_CASE("TUM session: bad content is reported with the file and line") {
+  {
+    // A depth.txt line given twice would replay its frame twice.
+    HandBuilt h;
+    std::ifstream in(h.tmp.path + "/depth.txt");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string list = ss.str();
+    const std::size_t last = list.rfind('\n', list.size() - 2);
+    WriteText(h.tmp.path + "/depth.txt", list + list.substr(last + 1));
+    auto r = OpenTumSession(h.tmp.path);
+    REQUIRE_FALSE(r.ok());
+    CHECK(std::string(r.status().message()).find("depth.txt line 10: timestamp") == 0);
+    CHECK(std::string(r.status().message()).find("is not after line 9's") != std::string::npos);
+  }
   {
     HandBuilt h;
     WriteText(h.tmp.path + "/joints.csv", "timestamp,j0,j1\n10.0,0,0\n10.02,0\n");

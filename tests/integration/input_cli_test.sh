@@ -78,6 +78,16 @@ expect 1 "1 frames not processed, their joints beyond the hand's limits (first: 
   replay -q --csv "$work/refused.csv" "$work/session"
 [[ $(wc -l < "$work/refused.csv") == 40 ]] || fail "replay --csv: expected the header and 39 processed frames"
 expect 1 "1 frames not processed" evaluate "$work/session"
+# Another hand's session: a joints column that is no joint of the URDF, a rig whose base is not
+# the URDF's root link.
+cp -r "$work/session" "$work/extra"
+sed -i '1s/$/,joint_99.0/; 2,$s/$/,0/' "$work/extra/joints.csv"
+expect 2 "the joints have 'joint_99.0', not an actuated joint of the hand URDF" replay -q "$work/extra"
+cp -r "$work/session" "$work/base"
+sed -i 's/^base_link: .*/base_link: forearm/' "$work/base/rig.yaml"
+expect 2 "rig.yaml base_link 'forearm' is not the hand URDF's root link" replay -q "$work/base"
+printf 'base_link: palm\nbase_link: palm\n' >> "$work/base/rig.yaml"
+expect 2 "rig.yaml line .*: 'base_link' given twice (first at line 1)" replay -q "$work/base"
 # Nothing overwritten unasked, nothing half-written that looks complete.
 "$gw" sim --quiet --out "$work/r.gwrec" --object sponge --frames 40 --no-rgb
 size=$(stat -c %s "$work/r.gwrec")
