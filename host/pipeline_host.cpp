@@ -3,6 +3,7 @@
 #include "common/bounded_file.h"
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <string_view>
 #include <vector>
@@ -36,6 +37,14 @@ Result<std::unique_ptr<PipelineHost>> PipelineHost::Create(const DeploymentConfi
   }
   Status s = HandModel::Parse(text, host->model_);
   if (!s.ok()) return Status(s.code(), "%s: %s", cfg.urdf_path.c_str(), s.message());
+  if (host->model_.skipped_meshes() > 0) {
+    // Not silent: the hand filter sees only the box, cylinder and sphere solids, so a link whose
+    // collision is a mesh is not cut from the cloud and its points may be taken for the object's.
+    std::fprintf(stderr,
+                 "graspwatch: warning: %s: %zu <collision> <mesh> elements skipped (only box, cylinder and sphere "
+                 "solids are the hand's body)\n",
+                 cfg.urdf_path.c_str(), host->model_.skipped_meshes());
+  }
   std::vector<std::string_view> tips(cfg.fingertip_links.begin(), cfg.fingertip_links.end());
   GW_RETURN_IF_ERROR(host->model_.SetKeyLinks(tips, cfg.palm_link));
 

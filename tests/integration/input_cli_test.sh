@@ -88,6 +88,12 @@ sed -i 's/^base_link: .*/base_link: forearm/' "$work/base/rig.yaml"
 expect 2 "rig.yaml base_link 'forearm' is not the hand URDF's root link" replay -q "$work/base"
 printf 'base_link: palm\nbase_link: palm\n' >> "$work/base/rig.yaml"
 expect 2 "rig.yaml line .*: 'base_link' given twice (first at line 1)" replay -q "$work/base"
+# A collision mesh the hand filter cannot use is said, not skipped silently.
+cp -r "$work/extra" "$work/mesh"
+cp "$work/session/joints.csv" "$work/mesh/joints.csv"
+sed -i '0,/<collision>/s//<collision><geometry><mesh filename="x.stl"\/><\/geometry><\/collision><collision>/' "$work/mesh/hand.urdf"
+"$gw" replay -q "$work/mesh" 2> "$work/mesh.err" || true
+grep -q "warning: .*hand.urdf: 1 <collision> <mesh> elements skipped" "$work/mesh.err" || fail "no warning for a mesh: $(cat "$work/mesh.err")"
 # Nothing overwritten unasked, nothing half-written that looks complete.
 "$gw" sim --quiet --out "$work/r.gwrec" --object sponge --frames 40 --no-rgb
 size=$(stat -c %s "$work/r.gwrec")
