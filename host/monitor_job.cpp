@@ -157,9 +157,19 @@ class Monitor {
                   j.torn_samples, rx_.allegro().completed(), rx_.allegro().overwritten(),
                   rx_.arm_pose_counters().completed, rx_.arm_pose_counters().torn);
     }
-    const bool clean = malformed_ == 0 && decode_errors_ == 0 && losses_ == 0 && bus_errors_ == 0 && dropped == 0 &&
-                       bus.tx_dropped == 0;
-    std::printf("result: %s\n", clean ? "clean" : "errors found");
+    const bool errors = malformed_ != 0 || decode_errors_ != 0 || losses_ != 0 || bus_errors_ != 0 || dropped != 0 ||
+                        bus.tx_dropped != 0;
+    // Nothing to check is not a clean bus: an empty log, or a stream of which no frame is ours
+    // (another hand id, another joint input, another bus).
+    const bool nothing = frames_ == 0;
+    const bool none_ours = !nothing && other_ == frames_;
+    if (none_ours) {
+      std::printf("  none of the %llu frames is a graspwatch frame or a joint frame of this input (--hand-id %u, "
+                  "--joints): another hand or bus?\n",
+                  static_cast<unsigned long long>(frames_), static_cast<unsigned>(plan_.allegro_hand_id));
+    }
+    const bool clean = !errors && !nothing && !none_ours;
+    std::printf("result: %s\n", errors ? "errors found" : nothing ? "no frames" : none_ours ? "no frame decoded" : "clean");
     return clean;
   }
 

@@ -212,6 +212,12 @@ int RunJob(const RunJobOptions& o) {
     PrintRunSummary({&loop, &sink, bus.bus, live ? bus.socket.reopened() : 0,
                      static_cast<double>(steady.NowUs() - wall_start) * 1e-6, src.recovery.get()});
   }
+  // A --can-log with lines that are no candump frames was not replayed whole: not a clean run.
+  if (!o.can_log.empty() && bus.bus->counters().rx_dropped > 0) {
+    std::fprintf(stderr, "graspwatch run: %s: %llu lines are no candump frames (rx dropped): not replayed whole\n", o.can_log.c_str(),
+                 static_cast<unsigned long long>(bus.bus->counters().rx_dropped));
+    return 1;
+  }
   return 0;
 }
 

@@ -88,6 +88,15 @@ sed -i 's/^base_link: .*/base_link: forearm/' "$work/base/rig.yaml"
 expect 2 "rig.yaml base_link 'forearm' is not the hand URDF's root link" replay -q "$work/base"
 printf 'base_link: palm\nbase_link: palm\n' >> "$work/base/rig.yaml"
 expect 2 "rig.yaml line .*: 'base_link' given twice (first at line 1)" replay -q "$work/base"
+# Nothing to check is not a clean bus: an empty log, or a stream none of whose frames is ours
+# (hand 0's FINGER_POSE frames watched as hand 1).
+: > "$work/empty.log"
+expect 1 "result: no frames" monitor "$work/empty.log"
+grep -E ' 08[0-9A-F]#' "$(dirname "$0")/monitor/bus.log" > "$work/hand0.log"
+expect 1 "result: no frame decoded" monitor --hand-id 1 "$work/hand0.log"
+"$gw" monitor "$work/hand0.log" > /dev/null || fail "hand 0's frames as hand 0 should be clean"
+printf 'garbage\nmore garbage\n' > "$work/garbage.log"
+expect 1 "garbage.log: 2 lines are no candump frames (rx dropped): not replayed whole" run --frames 20 --can-log "$work/garbage.log"
 # A collision mesh the hand filter cannot use is said, not skipped silently.
 cp -r "$work/extra" "$work/mesh"
 cp "$work/session/joints.csv" "$work/mesh/joints.csv"
