@@ -14,7 +14,8 @@
 #   - the udev rules parse (a strict line parser: udevadm verify needs systemd >= 254, and
 #     Debian 12 has 252);
 #   - lintian, if installed (its findings are printed, not counted).
-# Prints `package: N passed, M failed`; exit status 0 only when nothing failed.
+# Prints `package: N passed, M failed, K skipped` (a check whose tool is missing is skipped and
+# named, never left out silently); exit status 0 only when nothing failed.
 # Usage: scripts/package.sh [BUILD_DIR ...]   (default: build/board if configured, else
 #        build/aarch64, plus build/host)        GW_JOBS=n for the build (default 2)
 set -uo pipefail
@@ -26,8 +27,9 @@ if ((${#dirs[@]} == 0)); then
   if [ -f build/board/CMakeCache.txt ]; then dirs+=(build/board); elif [ -f build/aarch64/CMakeCache.txt ]; then dirs+=(build/aarch64); fi
   [ -f build/host/CMakeCache.txt ] && dirs+=(build/host)
 fi
-pass=0; fail=0
+pass=0; fail=0; skip=0
 ok() { echo "  ok   $*"; pass=$((pass + 1)); }
+skipped() { echo "  SKIP $*"; skip=$((skip + 1)); }
 bad() { echo "  FAIL $*"; fail=$((fail + 1)); }
 check() { local what=$1; shift; if "$@" >/dev/null 2>&1; then ok "$what"; else bad "$what"; fi; }
 
@@ -141,6 +143,8 @@ for dir in "${dirs[@]}"; do
     check "systemd-analyze verify graspwatch.service" sh -c \
       "systemd-analyze verify '$tmp/root/usr/lib/systemd/system/graspwatch.service' 2>&1 | tee '$tmp/verify.log' | grep -v 'is not executable' | grep -q . && exit 1; exit 0"
     sed 's/^/    /' "$tmp/verify.log"
+  else
+    skipped "systemd-analyze verify graspwatch.service (systemd-analyze is not installed: Debian package systemd)"
   fi
   check "udev rules parse (strict line parser)" check_udev_rules "$tmp/root/usr/lib/udev/rules.d/70-graspwatch-sensors.rules"
   if command -v lintian >/dev/null; then
@@ -148,5 +152,5 @@ for dir in "${dirs[@]}"; do
   fi
   rm -rf "$tmp"; trap - EXIT
 done
-echo "package: $pass passed, $fail failed"
+echo "package: $pass passed, $fail failed, $skip skipped"
 [ "$fail" -eq 0 ]
