@@ -45,6 +45,15 @@ segmenter:
   min_cluster: 10  # smallest cluster merged into the object
   touch_distance: 0.03  # m, a cluster this close to a hand link touches it
   max_seed_distance: 0.15  # m, seed point to hand centroid
+  kind: euclidean  # object segmentation: euclidean (clusters + hand-link touch merge) or supervoxel (VCCS, merge connected)
+  seed_resolution: 0.015  # m, supervoxel seed grid R_seed (at least the voxel leaf)
+  colour_weight: 0.2  # supervoxel distance weight of the colour term
+  spatial_weight: 0.4  # supervoxel distance weight of the spatial term
+  normal_weight: 1  # supervoxel distance weight of the normal term
+  min_seed_support: 0.1  # a seed needs this fraction of a flat disc's voxels within R_seed/2
+  max_iterations: 8  # supervoxel expansion rounds at most
+  owner_keep: 0.5  # a voxel's last owner scores this x its distance (hysteresis, (0, 1])
+  bridge_hand: true  # supervoxels touching one hand component are connected
 curvature:
   radius: 0.025  # m, PCA neighbourhood radius r
   query_leaf_factor: 3  # curvature at a voxel grid of this x leaf over P^O (1 = every point)

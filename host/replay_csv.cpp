@@ -8,7 +8,7 @@ std::string ReplayCsvHeader() {
   return "frame,timestamp,H,O,I,O_minus_I,curvature_mean,deformation_level,deformation_threshold,"
          "deformation_pulse,fsm_state,fsm,event,object_points,truth_deformed,truth_contact,truth_in_hand,"
          "fingertip_gap,touching,touched,indentation,histogram_pulse,shape_level,shape_pulse,plate_bend,"
-         "raised_channels,pulse_gate,displacement,displacement_floor,covisible_cells\n";
+         "raised_channels,pulse_gate,displacement,displacement_floor,covisible_cells,supervoxels,object_supervoxels\n";
 }
 
 std::string ReplayCsvRow(const host::ReplayFrame& f) {
@@ -32,7 +32,7 @@ std::string ReplayCsvRow(const host::ReplayFrame& f) {
   FormatChannels(o.decision.raised, raised, sizeof raised);
   char line[704];
   std::snprintf(line, sizeof line,
-                "%zu,%.6f,%.6e,%.6e,%.6e,%.6e,%.6f,%.4f,%.4f,%d,%d,%s,%s,%u,%d,%d,%d,%s,%d,%d,%.2f,%d,%.2f,%d,%.2f,%s,%s,%.2f,%.2f,%u\n",
+                "%zu,%.6f,%.6e,%.6e,%.6e,%.6e,%.6f,%.4f,%.4f,%d,%d,%s,%s,%u,%d,%d,%d,%s,%d,%d,%.2f,%d,%.2f,%d,%.2f,%s,%s,%.2f,%.2f,%u,%u,%u\n",
                 f.frame,
                 f.timestamp, m.hand_volume, m.object_volume, m.intersection_volume,
                 m.object_volume - m.intersection_volume, static_cast<double>(o.curvature_mean),
@@ -43,7 +43,7 @@ std::string ReplayCsvRow(const host::ReplayFrame& f) {
                 static_cast<double>(o.detector.shape_level), o.detector.shape_pulse ? 1 : 0,
                 1000.0 * static_cast<double>(o.plate_bend), raised, DecisionGateName(o.decision.gate),
                 1000.0 * static_cast<double>(o.displacement), 1000.0 * static_cast<double>(o.displacement_floor),
-                o.covisible_cells);
+                o.covisible_cells, o.supervoxels, o.object_supervoxels);
   return line;
 }
 

@@ -4,7 +4,8 @@
 ///   frame,timestamp,H,O,I,O_minus_I,curvature_mean,deformation_level,deformation_threshold,
 ///   deformation_pulse,fsm_state,fsm,event,object_points,truth_deformed,truth_contact,truth_in_hand,
 ///   fingertip_gap,touching,touched,indentation,histogram_pulse,shape_level,shape_pulse,
-///   plate_bend,raised_channels,pulse_gate,displacement,displacement_floor,covisible_cells
+///   plate_bend,raised_channels,pulse_gate,displacement,displacement_floor,covisible_cells,
+///   supervoxels,object_supervoxels
 /// Volumes in m³; fsm_state 0 undeformed, 1 on-hold, 2 deformed (fsm: its name); event: the
 /// frame's event names joined by '+', empty if none; truth columns 0/1, or -1 without truth;
 /// fingertip_gap: the smallest fingertip–O gap in mm (empty without a hull); touching,
@@ -15,7 +16,9 @@
 /// that pulsed ("histogram+indentation", "none"), pulse_gate the gate that held them back
 /// ("none", "no-contact", "contact-lost"); displacement and displacement_floor in mm: the seen
 /// surface's displacement since t0 (rigid motion out) and its noise floor calibrated before
-/// contact (grasp/surface_displacement.h), covisible_cells the cells it compared.
+/// contact (grasp/surface_displacement.h), covisible_cells the cells it compared; supervoxels
+/// and object_supervoxels: with segmenter.kind supervoxel, the frame's supervoxels and those
+/// merged into P^O (0 with the Euclidean backend).
 
 #include <string>
 

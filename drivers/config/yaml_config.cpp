@@ -2,8 +2,10 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -19,6 +21,8 @@ struct Field {
   FieldKind kind;
   void* ptr;
   const char* doc;
+  const char* const* names;  // kEnum
+  std::uint8_t name_count;
 };
 
 // The keys, their kinds and docs are the configuration's one field table
@@ -27,7 +31,7 @@ struct Field {
 std::vector<Field> Fields(DeploymentConfig& d) {
   std::vector<Field> out;
   for (const service::ConfigFieldInfo& f : service::ConfigFields()) {
-    out.push_back({f.path, f.kind, service::FieldAddress(f, d.pipeline, d.run), f.doc});
+    out.push_back({f.path, f.kind, service::FieldAddress(f, d.pipeline, d.run), f.doc, f.names, f.name_count});
   }
   return out;
 }
@@ -73,6 +77,19 @@ Status SetField(const Field& f, const YAML::Node& n) {
       if (!As(n, &v)) return Error(n, f.path, "expected true or false");
       *static_cast<bool*>(f.ptr) = v;
       return Status::Ok();
+    }
+    case FieldKind::kEnum: {
+      std::string v, all;
+      if (As(n, &v)) {
+        for (std::uint8_t i = 0; i < f.name_count; ++i) {
+          if (v == f.names[i]) {
+            std::memcpy(f.ptr, &i, 1);
+            return Status::Ok();
+          }
+        }
+      }
+      for (std::uint8_t i = 0; i < f.name_count; ++i) all += (i ? ", " : "") + std::string(f.names[i]);
+      return Error(n, f.path, "expected one of " + all);
     }
     default: break;
   }
@@ -227,25 +244,38 @@ std::string DumpConfig(const DeploymentConfig& cfg) {
   const Eigen::Matrix4f m = copy.pipeline.camera_T_base.matrix();
   for (int i = 0; i < 16; ++i) o << (i ? ", " : "") << ShortestFloat(m(i / 4, i % 4));
   o << "]  # row-major 4x4, camera <- hand base (Eq. 3)\n";
-  std::string section;
   o.precision(9);
-  for (const Field& f : Fields(copy)) {
-    std::string p = f.path;
+  // One block per section, in the order sections first appear in the table (a section's later
+  // fields, e.g. segmenter.kind after the run settings, join its block).
+  const std::vector<Field> fields = Fields(copy);
+  std::vector<std::string> order;
+  for (const Field& f : fields) {
+    const std::string p = f.path;
     const std::string sec = p.substr(0, p.find('.'));
-    if (sec != section) {
-      o << sec << ":\n";
-      section = sec;
+    if (std::find(order.begin(), order.end(), sec) == order.end()) order.push_back(sec);
+  }
+  for (const std::string& section : order) {
+    o << section << ":\n";
+    for (const Field& f : fields) {
+      std::string p = f.path;
+      if (p.substr(0, p.find('.')) != section) continue;
+      o << "  " << p.substr(p.find('.') + 1) << ": ";
+      switch (f.kind) {
+        case FieldKind::kFloat: o << ShortestFloat(*static_cast<float*>(f.ptr)); break;
+        case FieldKind::kBool: o << (*static_cast<bool*>(f.ptr) ? "true" : "false"); break;
+        case FieldKind::kInt: o << *static_cast<int*>(f.ptr); break;
+        case FieldKind::kU16: o << *static_cast<std::uint16_t*>(f.ptr); break;
+        case FieldKind::kU32: o << *static_cast<std::uint32_t*>(f.ptr); break;
+        case FieldKind::kSize: o << *static_cast<std::size_t*>(f.ptr); break;
+        case FieldKind::kEnum: {
+          std::uint8_t v;
+          std::memcpy(&v, f.ptr, 1);
+          o << (v < f.name_count ? f.names[v] : "?");
+          break;
+        }
+      }
+      o << "  # " << f.doc << "\n";
     }
-    o << "  " << p.substr(p.find('.') + 1) << ": ";
-    switch (f.kind) {
-      case FieldKind::kFloat: o << ShortestFloat(*static_cast<float*>(f.ptr)); break;
-      case FieldKind::kBool: o << (*static_cast<bool*>(f.ptr) ? "true" : "false"); break;
-      case FieldKind::kInt: o << *static_cast<int*>(f.ptr); break;
-      case FieldKind::kU16: o << *static_cast<std::uint16_t*>(f.ptr); break;
-      case FieldKind::kU32: o << *static_cast<std::uint32_t*>(f.ptr); break;
-      case FieldKind::kSize: o << *static_cast<std::size_t*>(f.ptr); break;
-    }
-    o << "  # " << f.doc << "\n";
   }
   return o.str();
 }

@@ -82,6 +82,33 @@ TEST_CASE("sensor.stall_ms: default 200, parsed, dumped, range 20..10000") {
   CHECK(std::string(unknown.status().message()).find("sensor.stall: unknown key") != std::string::npos);
 }
 
+TEST_CASE("segmenter.kind: default euclidean, parsed by name, dumped in the segmenter block, bad names rejected") {
+  CHECK(Base().pipeline.segmenter_kind == SegmenterKind::kEuclidean);
+  const std::string dump = DumpConfig(Base());
+  const std::size_t block = dump.find("\nsegmenter:\n");
+  REQUIRE(block != std::string::npos);
+  CHECK(dump.find("\nsegmenter:\n", block + 1) == std::string::npos);  // one block, not two
+  const std::size_t kind = dump.find("\n  kind: euclidean  #");
+  REQUIRE(kind != std::string::npos);
+  CHECK(kind > block);
+  CHECK(kind < dump.find("\ncurvature:\n"));
+  Result<DeploymentConfig> c = ParseConfig("segmenter:\n  kind: supervoxel\n  seed_resolution: 0.02\n", "", Base());
+  REQUIRE_MESSAGE(c.ok(), c.status().message());
+  CHECK(c->pipeline.segmenter_kind == SegmenterKind::kSupervoxel);
+  CHECK(c->pipeline.supervoxel.seed_resolution == 0.02f);
+  Result<DeploymentConfig> back = ParseConfig(DumpConfig(*c), "", DeploymentConfig{});
+  REQUIRE_MESSAGE(back.ok(), back.status().message());
+  CHECK(back->pipeline.segmenter_kind == SegmenterKind::kSupervoxel);
+  for (const char* bad : {"segmenter: {kind: kdtree}\n", "segmenter: {kind: 1}\n", "segmenter: {kind: [a]}\n"}) {
+    Result<DeploymentConfig> r = ParseConfig(bad, "", Base());
+    REQUIRE_FALSE(r.ok());
+    CHECK_MESSAGE(std::string(r.status().message()).find("segmenter.kind") != std::string::npos, r.status().message());
+  }
+  Result<DeploymentConfig> range = ParseConfig("segmenter: {max_iterations: 0}\n", "", Base());
+  REQUIRE_FALSE(range.ok());
+  CHECK_MESSAGE(std::string(range.status().message()).find("max_iterations") != std::string::npos, range.status().message());
+}
+
 TEST_CASE("bad files give errors that name the key and the line") {
   auto err = [](const char* text) {
     Result<DeploymentConfig> r = ParseConfig(text, "", Base());

@@ -49,6 +49,10 @@ Status Pipeline::Init(const PipelineConfig& cfg, const HandModel& model, Arena& 
   object_.bind(object);
   GW_RETURN_IF_ERROR(voxel_grid_.Init(arena, c.max_crop_points));
   GW_RETURN_IF_ERROR(segmenter_.Init(arena, c.max_voxels));
+  // The supervoxel backend's memory only when it is the one in use (about 200 B per voxel).
+  if (cfg.segmenter_kind == SegmenterKind::kSupervoxel) {
+    GW_RETURN_IF_ERROR(supervoxels_.Init(arena, c.max_voxels, kMaxSupervoxels));
+  }
   GW_RETURN_IF_ERROR(curvature_index_.Init(arena, c.max_object_points));
   GW_RETURN_IF_ERROR(hand_hull_.Init(arena));
   GW_RETURN_IF_ERROR(object_hull_.Init(arena, c.max_object_points));
@@ -101,6 +105,8 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
   out.displacement = 0.0f;
   out.displaced = false;
   out.covisible_cells = 0;
+  out.supervoxels = 0;
+  out.object_supervoxels = 0;
   curvature_points_ = {};
   std::fill(std::begin(out.stage_ns), std::end(out.stage_ns), 0);
   curvature_n_ = 0;
@@ -172,14 +178,27 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
       // the points. They stay in the scene as bridges for the segmenter.
       out.counts.hand_marked = static_cast<std::uint32_t>(MarkHandPoints(pose_, cfg_.hand_filter, voxels_));
       lap(Stage::kHandFilter);
-      SegmenterConfig sc = cfg_.segmenter;
-      sc.tolerance = std::max(sc.tolerance, cfg_.segment_leaf_factor * ws->leaf);
-      segmenter_.set_config(sc);
       SegmentationHints hints;
       hints.seed = ws->centre;
       hints.hand_segments = pose_.segments.span();
       hints.fingertips = pose_.fingertips.span();
-      s = segmenter_.Segment(voxels_.span(), hints, object_);
+      if (cfg_.segmenter_kind == SegmenterKind::kSupervoxel) {
+        // Voxels at the workspace leaf the scene was voxelised at; seeds no finer than that.
+        SupervoxelConfig vc = cfg_.supervoxel;
+        vc.voxel_resolution = ws->leaf;
+        vc.seed_resolution = std::max(vc.seed_resolution, ws->leaf);
+        vc.min_points = cfg_.segmenter.min_points;
+        vc.max_seed_distance = cfg_.segmenter.max_seed_distance;
+        supervoxels_.set_config(vc);
+        s = supervoxels_.Segment(voxels_.span(), hints, object_);
+        out.supervoxels = static_cast<std::uint32_t>(supervoxels_.supervoxels());
+        out.object_supervoxels = static_cast<std::uint32_t>(supervoxels_.object_supervoxels());
+      } else {
+        SegmenterConfig sc = cfg_.segmenter;
+        sc.tolerance = std::max(sc.tolerance, cfg_.segment_leaf_factor * ws->leaf);
+        segmenter_.set_config(sc);
+        s = segmenter_.Segment(voxels_.span(), hints, object_);
+      }
       note(s);
       have_object = (s.ok() || s.code() == StatusCode::kResourceExhausted) && !object_.empty();
       out.counts.object = static_cast<std::uint32_t>(object_.size());

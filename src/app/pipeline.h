@@ -75,6 +75,9 @@ struct FrameOutput {
   float displacement_floor = 0.0f; ///< m, its noise floor calibrated before contact
   bool displaced = false;          ///< displacement >= the channel's threshold after contact: a pulse
   std::uint32_t covisible_cells = 0;  ///< cells compared with the reference this frame
+  /// segmenter.kind supervoxel: supervoxels of the scene, and those merged into P^O (else 0).
+  std::uint32_t supervoxels = 0;
+  std::uint32_t object_supervoxels = 0;
   float curvature_mean = 0.0f;
   Status stage_status;  ///< first non-fatal stage problem of this frame (OK if none)
   std::uint64_t stage_ns[kStageCount] = {};
@@ -83,6 +86,9 @@ struct FrameOutput {
 
 class Pipeline {
  public:
+  /// Seeds the supervoxel backend keeps (1024: a 0.15 m workspace at R_seed 1.5 cm is ~450
+  /// cells; the adjacency bitset is 128 KiB).
+  static constexpr std::size_t kMaxSupervoxels = 1024;
   /// `model` must outlive the pipeline. Validates the config. Sizing and real passes alike.
   [[nodiscard]] Status Init(const PipelineConfig& cfg, const HandModel& model, Arena& arena);
   void set_clock(NowFn now) { now_ = now; }
@@ -135,6 +141,7 @@ class Pipeline {
   VoxelGrid voxel_grid_;
   VoxelGrid query_grid_;
   EuclideanSegmenter segmenter_;
+  SupervoxelSegmenter supervoxels_;  // Init only with segmenter.kind: supervoxel
   RadiusSearch curvature_index_;
   HandHull hand_hull_;
   ObjectHull object_hull_;

@@ -30,6 +30,8 @@ Status ValidatePipelineConfig(const PipelineConfig& c) {
   GW_RETURN_IF_ERROR(ValidateTableConfig(c.table));
   GW_RETURN_IF_ERROR(ValidateSegmenterConfig(c.segmenter));
   if (!(c.segment_leaf_factor >= 1.0f) || c.segment_leaf_factor > 20.0f) return InvalidArgument("segment_leaf_factor must be in [1, 20]");
+  if (static_cast<unsigned>(c.segmenter_kind) > 1) return InvalidArgument("segmenter.kind must be euclidean or supervoxel");
+  GW_RETURN_IF_ERROR(ValidateSupervoxelConfig(c.supervoxel));
   if (!(c.curvature.radius > 0.0f) || c.curvature.radius > 0.1f) return InvalidArgument("curvature.radius must be in (0, 0.1] m");
   if (!(c.curvature.query_leaf_factor >= 1.0f) || c.curvature.query_leaf_factor > 20.0f) return InvalidArgument("curvature.query_leaf_factor must be in [1, 20]");
   if (c.curvature.min_neighbors < 3 || c.curvature.min_neighbors > 10000) return InvalidArgument("curvature.min_neighbors must be in [3, 10000]");

@@ -18,12 +18,17 @@
 #include "grasp/signature.h"
 #include "grasp/surface_displacement.h"
 #include "perception/euclidean_segmenter.h"
+#include "perception/supervoxel_segmenter.h"
 #include "perception/hand_crop.h"
 #include "perception/hand_link_filter.h"
 #include "perception/table_removal.h"
 #include "perception/workspace.h"
 
 namespace gw {
+
+/// The ObjectSegmenter backends (`segmenter.kind`); the names are the YAML values.
+enum class SegmenterKind : std::uint8_t { kEuclidean = 0, kSupervoxel = 1 };
+inline constexpr const char* kSegmenterKindNames[] = {"euclidean", "supervoxel"};
 
 struct CapacityConfig {
   std::size_t max_crop_points = 120000;  ///< points inside the workspace sphere
@@ -59,6 +64,11 @@ struct PipelineConfig {
   TableConfig table;
   SegmenterConfig segmenter;
   float segment_leaf_factor = 2.5f;  ///< linking distance >= this × voxel leaf
+  /// Which ObjectSegmenter backend gives P^O. The supervoxel backend's voxel_resolution is the
+  /// workspace leaf each frame (its seed_resolution at least that); its min_points and
+  /// max_seed_distance are the segmenter's.
+  SegmenterKind segmenter_kind = SegmenterKind::kEuclidean;
+  SupervoxelConfig supervoxel;
   CurvatureConfig curvature;
   SignatureConfig signature;
   DeltaConfig delta;

@@ -80,7 +80,8 @@ struct Fixture {
   std::vector<std::byte> memory;
   Pipeline pipeline;
   std::size_t sized = 0;
-  Fixture() {
+  explicit Fixture(SegmenterKind kind = SegmenterKind::kEuclidean) {
+    cfg.segmenter_kind = kind;
     REQUIRE(HandModel::Parse(HandUrdf(), model).ok());
     const std::string_view tips[] = {"tip0", "tip1", "tip2"};
     REQUIRE(model.SetKeyLinks(tips, "palm").ok());
@@ -126,6 +127,36 @@ TEST_CASE("pipeline finds the sphere between the fingers and measures it") {
   const double expect = r * r / (24 * kR * kR);
   CHECK(out.curvature_mean > 0.5 * expect);
   CHECK(out.curvature_mean < 2.0 * expect);
+}
+
+TEST_CASE("pipeline with segmenter.kind supervoxel: the same sphere, supervoxel counts out, 0 allocations") {
+  Fixture e;
+  Fixture f(SegmenterKind::kSupervoxel);
+  CHECK(f.sized > e.sized);  // the supervoxel backend's memory only when selected
+  Scene sc = Render();
+  const float q[1] = {0.0f};
+  FrameOutput out, ref;
+  FrameInput in{0, sc.depth, {}, q};
+  REQUIRE(e.pipeline.Process(in, ref).ok());
+  CHECK(ref.supervoxels == 0);
+  REQUIRE(f.pipeline.Process(in, out).ok());
+  INFO("stage status: " << out.stage_status.message());
+  CHECK(out.measurements.object_found);
+  CHECK(out.supervoxels > 5);
+  CHECK(out.object_supervoxels >= 1);
+  CHECK(out.object_supervoxels <= out.supervoxels);
+  const Eigen::Vector3f c = SphereCentre();
+  REQUIRE(out.counts.object > 100);
+  for (const Point& p : f.pipeline.object_points()) CHECK(std::fabs((p.p - c).norm() - kR) < 0.003f);
+  // The sphere alone is one connected surface: both backends give nearly the same P^O.
+  CHECK(out.counts.object <= ref.counts.object + ref.counts.object / 20);
+  CHECK(out.counts.object >= ref.counts.object - ref.counts.object / 20);
+  alloc::Scope scope;
+  for (std::uint32_t i = 1; i <= 20; ++i) {
+    in.frame = i;
+    REQUIRE(f.pipeline.Process(in, out).ok());
+  }
+  CHECK(scope.allocations() == 0);
 }
 
 TEST_CASE("pipeline: 1000 steady-state frames allocate nothing") {

@@ -1,6 +1,7 @@
 #include "service/config_fields.h"
 
 #include <cstddef>
+#include <cstring>
 #include <iterator>
 #include <type_traits>
 #include <utility>
@@ -17,6 +18,10 @@ constexpr FieldKind KindOf() {
   else if constexpr (std::is_same_v<T, int>) return FieldKind::kInt;
   else if constexpr (std::is_same_v<T, std::uint16_t>) return FieldKind::kU16;
   else if constexpr (std::is_same_v<T, std::uint32_t>) return FieldKind::kU32;
+  else if constexpr (std::is_enum_v<T>) {
+    static_assert(sizeof(T) == 1, "enum fields are one byte");
+    return FieldKind::kEnum;
+  }
   else {
     static_assert(std::is_same_v<T, std::size_t>, "a PipelineConfig field of an unsupported type");
     return FieldKind::kSize;
@@ -33,6 +38,14 @@ constexpr FieldKind KindOf() {
     gw_service_ConfigField_##name, path,                                                          \
         KindOf<std::remove_cvref_t<decltype(std::declval<PipelineConfig&>().member)>>(),          \
         [](PipelineConfig& c) -> void* { return &c.member; }, nullptr, doc                        \
+  }
+// A one-byte enum pipeline field; `names` (an array) gives its values' names.
+#define GW_ENUM_FIELD(name, path, member, names_array, doc)                                       \
+  ConfigFieldInfo {                                                                               \
+    gw_service_ConfigField_##name, path,                                                          \
+        KindOf<std::remove_cvref_t<decltype(std::declval<PipelineConfig&>().member)>>(),          \
+        [](PipelineConfig& c) -> void* { return &c.member; }, nullptr, doc, names_array,          \
+        static_cast<std::uint8_t>(std::size(names_array))                                         \
   }
 // A run setting (protocol/run_settings.h), not a pipeline field.
 #define GW_SETTING(name, path, member, doc)                                                       \
@@ -195,9 +208,28 @@ constexpr ConfigFieldInfo kFields[] = {
               "cells of the displacement channel's surface"),
     GW_SETTING(SENSOR_STALL_MS, "sensor.stall_ms", sensor.stall_ms,
               "ms without a depth frame: heartbeat sensor-stalled bit; an OpenNI2 sensor's streams stopped, USB device reset, streams reopened (20..10000)"),
+    GW_ENUM_FIELD(SEGMENTER_KIND, "segmenter.kind", segmenter_kind, kSegmenterKindNames,
+              "object segmentation: euclidean (clusters + hand-link touch merge) or supervoxel (VCCS, merge connected)"),
+    GW_FIELD(SEGMENTER_SEED_RESOLUTION, "segmenter.seed_resolution", supervoxel.seed_resolution,
+              "m, supervoxel seed grid R_seed (at least the voxel leaf)"),
+    GW_FIELD(SEGMENTER_COLOUR_WEIGHT, "segmenter.colour_weight", supervoxel.colour_weight,
+              "supervoxel distance weight of the colour term"),
+    GW_FIELD(SEGMENTER_SPATIAL_WEIGHT, "segmenter.spatial_weight", supervoxel.spatial_weight,
+              "supervoxel distance weight of the spatial term"),
+    GW_FIELD(SEGMENTER_NORMAL_WEIGHT, "segmenter.normal_weight", supervoxel.normal_weight,
+              "supervoxel distance weight of the normal term"),
+    GW_FIELD(SEGMENTER_MIN_SEED_SUPPORT, "segmenter.min_seed_support", supervoxel.min_seed_support,
+              "a seed needs this fraction of a flat disc's voxels within R_seed/2"),
+    GW_FIELD(SEGMENTER_MAX_ITERATIONS, "segmenter.max_iterations", supervoxel.max_iterations,
+              "supervoxel expansion rounds at most"),
+    GW_FIELD(SEGMENTER_OWNER_KEEP, "segmenter.owner_keep", supervoxel.owner_keep,
+              "a voxel's last owner scores this x its distance (hysteresis, (0, 1])"),
+    GW_FIELD(SEGMENTER_BRIDGE_HAND, "segmenter.bridge_hand", supervoxel.bridge_hand,
+              "supervoxels touching one hand component are connected"),
 };
 #undef GW_FIELD
 #undef GW_SETTING
+#undef GW_ENUM_FIELD
 
 constexpr bool Ascending() {
   for (std::size_t i = 1; i < std::size(kFields); ++i) {
@@ -245,6 +277,7 @@ FieldValue ReadField(const ConfigFieldInfo& f, const PipelineConfig& config, con
       v.kind = ValueKind::kInteger;
       v.integer = static_cast<std::int64_t>(*static_cast<const std::size_t*>(p));
       break;
+    case FieldKind::kEnum: v.kind = ValueKind::kInteger; v.integer = *static_cast<const std::uint8_t*>(p); break;
   }
   return v;
 }
@@ -261,6 +294,7 @@ void CopyField(const ConfigFieldInfo& f, const PipelineConfig& from, const RunSe
     case FieldKind::kU16: *static_cast<std::uint16_t*>(dst) = *static_cast<const std::uint16_t*>(src); break;
     case FieldKind::kU32: *static_cast<std::uint32_t*>(dst) = *static_cast<const std::uint32_t*>(src); break;
     case FieldKind::kSize: *static_cast<std::size_t*>(dst) = *static_cast<const std::size_t*>(src); break;
+    case FieldKind::kEnum: std::memcpy(dst, src, 1); break;
   }
 }
 

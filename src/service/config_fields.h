@@ -6,7 +6,8 @@
 /// ConfigField of the same name (the table is built from the generated enum, so a field the
 /// .proto lacks does not compile; service_handler_test checks the other direction). The value
 /// kind is deduced from each member's C++ type. A field is either a PipelineConfig member (ids
-/// 1..132) or a RunSettings member (SENSOR_STALL_MS = 140). All lookups O(fields), no memory.
+/// 1..133 and 141..) or a RunSettings member (SENSOR_STALL_MS = 140). All lookups O(fields), no
+/// memory.
 
 #include <cstdint>
 #include <span>
@@ -17,7 +18,8 @@
 
 namespace gw::service {
 
-enum class FieldKind : std::uint8_t { kFloat, kInt, kBool, kU16, kU32, kSize };
+/// kEnum: a one-byte enum stored as its index into `names` (YAML: the name; service: the index).
+enum class FieldKind : std::uint8_t { kFloat, kInt, kBool, kU16, kU32, kSize, kEnum };
 
 struct ConfigFieldInfo {
   std::uint32_t id;    ///< service.proto ConfigField number
@@ -26,6 +28,8 @@ struct ConfigFieldInfo {
   void* (*address)(PipelineConfig& config);  ///< a pipeline field; null for a run setting
   void* (*setting)(RunSettings& settings);   ///< a run setting; null for a pipeline field
   const char* doc;     ///< the key's meaning and unit, as the YAML file documents it
+  const char* const* names = nullptr;  ///< kEnum: the value names, index = value
+  std::uint8_t name_count = 0;         ///< kEnum: how many
 };
 
 /// The configuration's one field table (service fields, YAML keys, their docs), in ascending id

@@ -34,6 +34,7 @@ Status WriteField(const ConfigFieldInfo& f, const FieldValue& v, PipelineConfig&
     case FieldKind::kInt: lo = std::numeric_limits<int>::min(); hi = std::numeric_limits<int>::max(); break;
     case FieldKind::kU16: hi = 0xFFFF; break;
     case FieldKind::kU32: hi = 0xFFFFFFFFLL; break;
+    case FieldKind::kEnum: hi = f.name_count - 1; break;
     default: hi = std::int64_t{1} << 40; break;  // sizes: as the YAML loader
   }
   if (v.integer < lo || v.integer > hi) {
@@ -44,6 +45,11 @@ Status WriteField(const ConfigFieldInfo& f, const FieldValue& v, PipelineConfig&
     case FieldKind::kInt: *static_cast<int*>(p) = static_cast<int>(v.integer); break;
     case FieldKind::kU16: *static_cast<std::uint16_t*>(p) = static_cast<std::uint16_t>(v.integer); break;
     case FieldKind::kU32: *static_cast<std::uint32_t*>(p) = static_cast<std::uint32_t>(v.integer); break;
+    case FieldKind::kEnum: {
+      const auto b = static_cast<std::uint8_t>(v.integer);
+      std::memcpy(p, &b, 1);
+      break;
+    }
     default: *static_cast<std::size_t*>(p) = static_cast<std::size_t>(v.integer); break;
   }
   return Status::Ok();
