@@ -261,7 +261,8 @@ std::size_t SupervoxelSegmenter::Expand() {
     const Centroid& c = centroid_[s];
     for (std::uint32_t j = nbr_start_[v]; j < nbr_start_[v + 1]; ++j) {
       const std::uint32_t u = nbr_[j];
-      if (vhand_[u] || vdone_[u] != 0) continue;
+      // D² of (u, s) is fixed within a round: when s is u's best already, it was scored.
+      if (vhand_[u] || vdone_[u] != 0 || vtent_[u] == s) continue;
       float d = Distance2(u, c);
       if (vlabel_[u] == s) d *= cfg_.owner_keep;  // hysteresis against boundary oscillation
       if (d < vdist_[u] || (d == vdist_[u] && s < vtent_[u])) {

@@ -65,14 +65,19 @@
 ///
 /// Errors (Segment): kUnavailable when no object voxel, no seed or no labelled voxel within
 /// max_seed_distance of hints.seed, or the object has fewer than min_points points;
-/// kResourceExhausted when scene exceeds Init's max_points or `object` fills (a prefix kept);
+/// kResourceExhausted when scene exceeds Init's max_points, the voxels have more than
+/// kMeanNeighbours × max_points adjacencies (a solid block, not a seen surface), or `object`
+/// fills (a prefix kept);
 /// kInvalidArgument on an invalid config or a point beyond ±2^20 voxels of the origin.
 /// Seeds beyond max_supervoxels are dropped (dropped_seeds()); voxels only they would reach stay
 /// unlabelled.
 /// Complexity: O(n log n) sort + O(n · (2·normal_ring+1)^3) lookups for the normals +
 /// O(rounds · n · (26 + log n)) for the expansion + O(S²/64) for the adjacency (S supervoxels).
-/// Memory (from Init): about 120 bytes per point plus 16 bytes per hash slot (2 slots per point)
-/// plus S²/8 bytes of adjacency bitset and 56 bytes per supervoxel; no heap, no recursion.
+/// Measured (the skipped "benchmark" test case, x86-64 host): ~42 M instructions per Segment
+/// for 3969 voxels and 150 supervoxels, 8 rounds; about 55 % in the rounds, 14 % in the normals.
+/// Memory (from Init, max_points = n, max_supervoxels = S): about 190 bytes per point (64 of
+/// them the neighbour lists) plus 8 bytes per hash slot (two tables of at least 2n slots each),
+/// S²/8 bytes of adjacency bitset and about 115 bytes per supervoxel; no heap, no recursion.
 
 #include <cstdint>
 

@@ -208,6 +208,33 @@ TEST_CASE("out of range: OUT_OF_RANGE naming the field, nothing applied") {
   CHECK(fx.spy.calls == 0);
 }
 
+TEST_CASE("segmenter.kind (an enum field): its index over the channel, out of range past the names") {
+  Fixture fx;
+  const ConfigFieldInfo* kind = FindConfigField(141);
+  REQUIRE(kind != nullptr);
+  CHECK(std::string(kind->path) == "segmenter.kind");
+  CHECK(kind->kind == FieldKind::kEnum);
+  CHECK(kind->name_count == 2);
+  const auto before = Snapshot(fx.config, fx.settings);
+  for (std::int64_t bad : {std::int64_t{2}, std::int64_t{-1}, std::int64_t{256}}) {
+    fx.handler.Handle(Set({Int(141, bad)}), fx.resp);
+    CHECK(fx.resp.reason == Reason::kOutOfRange);
+    CHECK(fx.resp.field == 141);
+    CHECK(Says(fx.resp, "segmenter.kind"));
+  }
+  fx.handler.Handle(Set({Real(141, 1.0f)}), fx.resp);
+  CHECK(fx.resp.reason == Reason::kMalformed);
+  CHECK(Snapshot(fx.config, fx.settings) == before);
+  fx.handler.Handle(Set({Int(141, 1), Int(147, 3)}), fx.resp);
+  REQUIRE_MESSAGE(fx.resp.reason == Reason::kOk, fx.resp.message);
+  CHECK(fx.config.segmenter_kind == SegmenterKind::kSupervoxel);
+  CHECK(fx.config.supervoxel.max_iterations == 3);
+  CHECK(ReadField(*kind, fx.config, fx.settings).integer == 1);
+  fx.handler.Handle(Set({Int(147, 0)}), fx.resp);  // the config's own range, naming the field
+  CHECK(fx.resp.reason == Reason::kOutOfRange);
+  CHECK(Says(fx.resp, "max_iterations"));
+}
+
 TEST_CASE("sensor.stall_ms (a run setting): range 20..10000 ms, persisted with the pipeline, all or nothing") {
   Fixture fx;
   REQUIRE(fx.settings.sensor.stall_ms == 200);
