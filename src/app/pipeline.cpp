@@ -189,6 +189,7 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
         vc.seed_resolution = std::max(vc.seed_resolution, ws->leaf);
         vc.min_points = cfg_.segmenter.min_points;
         vc.max_seed_distance = cfg_.segmenter.max_seed_distance;
+        vc.touch_distance = cfg_.segmenter.touch_distance;
         supervoxels_.set_config(vc);
         s = supervoxels_.Segment(voxels_.span(), hints, object_);
         out.supervoxels = static_cast<std::uint32_t>(supervoxels_.supervoxels());

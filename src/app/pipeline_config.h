@@ -65,8 +65,8 @@ struct PipelineConfig {
   SegmenterConfig segmenter;
   float segment_leaf_factor = 2.5f;  ///< linking distance >= this × voxel leaf
   /// Which ObjectSegmenter backend gives P^O. The supervoxel backend's voxel_resolution is the
-  /// workspace leaf each frame (its seed_resolution at least that); its min_points and
-  /// max_seed_distance are the segmenter's.
+  /// workspace leaf each frame (its seed_resolution at least that); its min_points,
+  /// max_seed_distance and touch_distance are the segmenter's.
   SegmenterKind segmenter_kind = SegmenterKind::kEuclidean;
   SupervoxelConfig supervoxel;
   CurvatureConfig curvature;

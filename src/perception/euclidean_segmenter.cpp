@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "perception/hand_link_filter.h"
+#include "perception/link_touch.h"
 
 namespace gw {
 namespace {
@@ -82,57 +82,13 @@ Status EuclideanSegmenter::Segment(std::span<const Point> scene, const Segmentat
   if (label_[start] == kUntracked) return ResourceExhausted("segmenter: more than %zu clusters", kMaxClusters);
 
   // 3. Touch sets: which bones / fingertips each cluster comes within touch_distance of.
-  const float t2 = cfg_.touch_distance * cfg_.touch_distance;
-  const std::size_t bones = std::min<std::size_t>(hints.hand_segments.size(), 64);
-  const std::size_t tips = std::min<std::size_t>(hints.fingertips.size(), 64);
-  if (t2 > 0.0f && (bones > 0 || tips > 0)) {
-    // A cull before the exact test: seen from the camera a bone spans [x_lo, x_hi] x [y_lo, y_hi]
-    // in x/z, y/z, so at depth pz its points lie in pz times that box. A point farther than
-    // touch_distance + slack from the box cannot pass the exact test; the slack (1e-4 of the
-    // coordinates' magnitude, plus 0.1 mm) is far above the test's float rounding.
-    struct BoneBox {
-      float x_lo, x_hi, y_lo, y_hi, scale;  // scale = 1 + max |x/z|, |y/z| of the ends
-    };
-    BoneBox box[64];
-    for (std::size_t b = 0; b < bones; ++b) {
-      const LinkSegment& sg = hints.hand_segments[b];
-      const float ax = sg.a.x() / sg.a.z(), ay = sg.a.y() / sg.a.z();
-      const float bx = sg.b.x() / sg.b.z(), by = sg.b.y() / sg.b.z();
-      box[b] = BoneBox{std::min(ax, bx), std::max(ax, bx), std::min(ay, by), std::max(ay, by),
-                       1.0f + std::max(std::max(std::fabs(ax), std::fabs(bx)), std::max(std::fabs(ay), std::fabs(by)))};
-    }
+  LinkTouch touch;
+  touch.Prepare(hints, cfg_.touch_distance);
+  if (touch.active()) {
     for (std::uint32_t i = 0; i < n; ++i) {
       const std::uint32_t c = label_[i];
       if (c >= clusters_) continue;  // hand point or untracked cluster
-      Cluster& cl = clusters_info_[c];
-      const Eigen::Vector3f& p = scene[i].p;
-      // "Touch" is judged as seen from the camera: the link, scaled onto the plane z = p.z
-      // through the camera centre, passes within touch_distance of p, and lies in front of (or
-      // at) p. A finger pressing on the object touches it in 3-D and in this view; a finger
-      // hovering over it still covers the gap it cuts into the visible surface.
-      const float pz = p.z();
-      for (std::size_t b = 0; b < bones; ++b) {
-        if ((cl.touch[0] >> b) & 1u) continue;
-        const LinkSegment& sg = hints.hand_segments[b];
-        if (!(sg.a.z() > 0.0f) || !(sg.b.z() > 0.0f) || std::min(sg.a.z(), sg.b.z()) > pz + cfg_.touch_distance) continue;
-        if (pz > 0.0f) {
-          const BoneBox& bb = box[b];
-          const float reach = cfg_.touch_distance + 1e-4f + 1e-4f * (std::fabs(p.x()) + std::fabs(p.y()) + pz * bb.scale);
-          if (p.x() < bb.x_lo * pz - reach || p.x() > bb.x_hi * pz + reach || p.y() < bb.y_lo * pz - reach ||
-              p.y() > bb.y_hi * pz + reach) {
-            continue;
-          }
-        }
-        if (SegmentDistanceSquared(p, sg.a * (pz / sg.a.z()), sg.b * (pz / sg.b.z())) <= t2) {
-          cl.touch[0] |= std::uint64_t{1} << b;
-        }
-      }
-      for (std::size_t t = 0; t < tips; ++t) {
-        if ((cl.touch[1] >> t) & 1u) continue;
-        const Eigen::Vector3f& tip = hints.fingertips[t];
-        if (!(tip.z() > 0.0f) || tip.z() > pz + cfg_.touch_distance) continue;
-        if ((tip * (pz / tip.z()) - p).squaredNorm() <= t2) cl.touch[1] |= std::uint64_t{1} << t;
-      }
+      touch.Touch(scene[i].p, clusters_info_[c].touch);
     }
   }
 

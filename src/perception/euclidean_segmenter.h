@@ -5,7 +5,7 @@
 /// nearest the workspace centroid) absorbs every other cluster of at least `min_cluster` points
 /// that touches a hand link it touches, transitively. A cluster touches a bone or fingertip when,
 /// seen from the camera, the link passes within `touch_distance` of one of its points and lies in
-/// front of it. Fingers split an object's visible surface into strips (pressing on it or just
+/// front of it (perception/link_touch.h). Fingers split an object's visible surface into strips (pressing on it or just
 /// occluding it); the finger across two strips joins them. Points marked kPointHand take no part.
 ///
 /// Complexity: O(points × neighbours) for the clusters plus O(points × hand links) for the

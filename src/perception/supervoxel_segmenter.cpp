@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "geometry/sym_eigen3.h"
+#include "perception/link_touch.h"
 
 namespace gw {
 namespace {
@@ -77,6 +78,7 @@ Status ValidateSupervoxelConfig(const SupervoxelConfig& c) {
   if (c.max_iterations < 1 || c.max_iterations > 100) return InvalidArgument("supervoxel: max_iterations must be in [1, 100]");
   if (c.min_points < 1) return InvalidArgument("supervoxel: min_points must be >= 1");
   if (!(c.max_seed_distance > 0.0f)) return InvalidArgument("supervoxel: max_seed_distance must be > 0");
+  if (!(c.touch_distance >= 0.0f) || c.touch_distance > 0.2f) return InvalidArgument("supervoxel: touch_distance must be in [0, 0.2] m");
   return Status::Ok();
 }
 
@@ -117,6 +119,7 @@ Status SupervoxelSegmenter::Init(Arena& arena, std::size_t max_points, std::size
   GW_RETURN_IF_ERROR(arena.Allocate(max_supervoxels, accum_));
   GW_RETURN_IF_ERROR(arena.Allocate(max_supervoxels * words_, adjacency_));
   GW_RETURN_IF_ERROR(arena.Allocate(max_supervoxels, in_object_));
+  GW_RETURN_IF_ERROR(arena.Allocate(2 * max_supervoxels, touch_));
   stamp_ = 0;
   points_ = voxels_ = supervoxels_ = 0;
   return Status::Ok();
@@ -321,7 +324,7 @@ void SupervoxelSegmenter::UpdateCentroids() {
 Status SupervoxelSegmenter::Segment(std::span<const Point> scene, const SegmentationHints& hints,
                                     Vector<Point>& object) {
   object.clear();
-  points_ = voxels_ = supervoxels_ = rounds_ = dropped_seeds_ = unlabelled_ = object_supervoxels_ = 0;
+  points_ = voxels_ = supervoxels_ = rounds_ = dropped_seeds_ = unlabelled_ = object_supervoxels_ = touch_merged_ = 0;
   converged_ = false;
   if (scene.empty()) return Unavailable("supervoxel: no points left after table removal");
   if (scene.size() > order_.size()) {
@@ -565,24 +568,48 @@ Status SupervoxelSegmenter::Segment(std::span<const Point> scene, const Segmenta
   if (start == kEmpty || !(std::sqrt(best) <= cfg_.max_seed_distance)) {
     return Unavailable("supervoxel: nearest labelled voxel is %.3f m from the hand centroid", std::sqrt(best));
   }
+  // Hand-link touch sets per supervoxel.
+  std::fill_n(touch_.begin(), 2 * supervoxels_, std::uint64_t{0});
+  LinkTouch link;
+  link.Prepare(hints, cfg_.touch_distance);
+  if (link.active()) {
+    for (std::uint32_t v = 0; v < nv; ++v) {
+      if (vlabel_[v] != kNoLabel) link.Touch(vpos_[v], &touch_[2 * vlabel_[v]]);
+    }
+  }
+  // Merge: BFS over adjacency; then every supervoxel sharing a touched link with the object
+  // joins, and the BFS goes on from it; until neither adds one.
   std::fill_n(in_object_.begin(), supervoxels_, std::uint8_t{0});
   {
     std::size_t head = 0, tail = 0;
     const std::uint32_t s0 = vlabel_[start];
     sv_queue_[tail++] = s0;
     in_object_[s0] = 1;
-    while (head < tail) {
-      const std::uint32_t a = sv_queue_[head++];
-      const std::uint64_t* row = &adjacency_[a * words_];
-      for (std::size_t w = 0; w < words_; ++w) {
-        for (std::uint64_t bits = row[w]; bits != 0; bits &= bits - 1) {
-          const auto b = static_cast<std::uint32_t>(w * 64 + static_cast<std::size_t>(__builtin_ctzll(bits)));
-          if (!in_object_[b]) {
-            in_object_[b] = 1;
-            sv_queue_[tail++] = b;
+    std::uint64_t mask[2] = {0, 0};
+    for (;;) {
+      while (head < tail) {
+        const std::uint32_t a = sv_queue_[head++];
+        mask[0] |= touch_[2 * a];
+        mask[1] |= touch_[2 * a + 1];
+        const std::uint64_t* row = &adjacency_[a * words_];
+        for (std::size_t w = 0; w < words_; ++w) {
+          for (std::uint64_t bits = row[w]; bits != 0; bits &= bits - 1) {
+            const auto b = static_cast<std::uint32_t>(w * 64 + static_cast<std::size_t>(__builtin_ctzll(bits)));
+            if (!in_object_[b]) {
+              in_object_[b] = 1;
+              sv_queue_[tail++] = b;
+            }
           }
         }
       }
+      const std::size_t before = tail;
+      for (std::uint32_t b = 0; b < supervoxels_; ++b) {
+        if (in_object_[b] || ((touch_[2 * b] & mask[0]) == 0 && (touch_[2 * b + 1] & mask[1]) == 0)) continue;
+        in_object_[b] = 1;
+        sv_queue_[tail++] = b;
+      }
+      if (tail == before) break;
+      touch_merged_ += tail - before;
     }
     object_supervoxels_ = tail;
   }

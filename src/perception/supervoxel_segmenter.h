@@ -43,9 +43,14 @@
 ///     the object splits its visible surface into strips, as the Euclidean backend handles with
 ///     its touch sets).
 ///  7. Object: the supervoxel owning the object voxel nearest hints.seed (tie: lower key), within
-///     max_seed_distance; then a BFS over the adjacency bitset. Merge criterion: connected, as the
-///     paper says (adjacent, or bridged through one hand component). Points emitted in scene
-///     order.
+///     max_seed_distance; then the merge. Criterion: connected, as the paper says — adjacent, or
+///     bridged through one hand component, or touching a hand link (bone or fingertip, seen from
+///     the camera within touch_distance: perception/link_touch.h, the Euclidean backend's rule)
+///     that a supervoxel of the object touches; transitively, until nothing joins. Fingers in
+///     front of the object are centimetres nearer the camera than its surface, so their voxels
+///     are rarely 26-adjacent to it: on the bench's sponge grasp only the link rule joins the
+///     strips the fingers cut (P^O 394 points without it, as the Euclidean backend's 395 with
+///     touch_distance 0). Points emitted in scene order.
 ///
 /// Where PCL 1.13's SupervoxelClustering (segmentation/impl/supervoxel_clustering.hpp) differs,
 /// and what this avoids:
@@ -72,12 +77,13 @@
 /// Seeds beyond max_supervoxels are dropped (dropped_seeds()); voxels only they would reach stay
 /// unlabelled.
 /// Complexity: O(n log n) sort + O(n · (2·normal_ring+1)^3) lookups for the normals +
-/// O(rounds · n · (26 + log n)) for the expansion + O(S²/64) for the adjacency (S supervoxels).
+/// O(rounds · n · (26 + log n)) for the expansion + O(S²/64) for the adjacency (S supervoxels)
+/// + O(n × hand links) for the touch sets (mostly culled) + O(S × joins) for the merge.
 /// Measured (the skipped "benchmark" test case, x86-64 host): ~42 M instructions per Segment
 /// for 3969 voxels and 150 supervoxels, 8 rounds; about 55 % in the rounds, 14 % in the normals.
 /// Memory (from Init, max_points = n, max_supervoxels = S): about 190 bytes per point (64 of
 /// them the neighbour lists) plus 8 bytes per hash slot (two tables of at least 2n slots each),
-/// S²/8 bytes of adjacency bitset and about 115 bytes per supervoxel; no heap, no recursion.
+/// S²/8 bytes of adjacency bitset and about 130 bytes per supervoxel; no heap, no recursion.
 
 #include <cstdint>
 
@@ -97,6 +103,7 @@ struct SupervoxelConfig {
   float owner_keep = 0.5f;          ///< a voxel's owner of the last round scores owner_keep·D²
   std::uint32_t max_iterations = 8; ///< expansion rounds at most (>= 1)
   bool bridge_hand = true;          ///< hand components join the supervoxels they touch
+  float touch_distance = 0.03f;     ///< m; a supervoxel this close to a hand link touches it (0: off)
   std::size_t min_points = 30;      ///< a smaller object is no object
   float max_seed_distance = 0.15f;  ///< m; the seed voxel must be this close to hints.seed
 };
@@ -130,6 +137,8 @@ class SupervoxelSegmenter final : public ObjectSegmenter {
   [[nodiscard]] std::size_t dropped_seeds() const { return dropped_seeds_; }
   [[nodiscard]] std::size_t unlabelled() const { return unlabelled_; }
   [[nodiscard]] std::size_t object_supervoxels() const { return object_supervoxels_; }
+  /// Supervoxels of P^O that joined through a hand link only (not adjacency or a hand component).
+  [[nodiscard]] std::size_t touch_merged() const { return touch_merged_; }
 
   /// Inspection of the last Segment (tests, tools). Voxel i < voxels(), in ascending key order.
   struct VoxelKey {
@@ -197,12 +206,13 @@ class SupervoxelSegmenter final : public ObjectSegmenter {
   std::span<Accum> accum_;
   std::span<std::uint64_t> adjacency_;
   std::span<std::uint8_t> in_object_;
+  std::span<std::uint64_t> touch_;  // 2 words per supervoxel: bones, fingertips
   std::size_t heap_size_ = 0;
   float inv_3r2_ = 0.0f;
   std::uint32_t stamp_ = 0;
   std::size_t points_ = 0;
   std::size_t voxels_ = 0, supervoxels_ = 0, rounds_ = 0, dropped_seeds_ = 0, unlabelled_ = 0;
-  std::size_t object_supervoxels_ = 0;
+  std::size_t object_supervoxels_ = 0, touch_merged_ = 0;
   bool converged_ = false;
 };
 

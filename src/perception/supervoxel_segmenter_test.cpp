@@ -394,6 +394,40 @@ TEST_CASE("supervoxel: hand points are never in the object; a finger across the 
   CHECK(obj.size() > 100);
 }
 
+TEST_CASE("supervoxel: strips a finger bone lies across merge through the bone (seen from the camera)") {
+  // The finger is 1.5 cm in front of the face: its voxels (if any were seen) would not be
+  // 26-adjacent to the face's, so only the link rule can join the strips.
+  std::mt19937 rng(12);
+  std::vector<Point> scene;
+  Rect(scene, {0.0f, 0.0f, 0.7f}, Eigen::Vector3f::UnitX(), Eigen::Vector3f::UnitY(), 0.04f, 0.06f, kVoxel / 2, {150, 150, 60}, &rng);
+  Rect(scene, {0.055f, 0.0f, 0.7f}, Eigen::Vector3f::UnitX(), Eigen::Vector3f::UnitY(), 0.04f, 0.06f, kVoxel / 2, {150, 150, 60}, &rng);
+  Rect(scene, {0.0f, 0.09f, 0.7f}, Eigen::Vector3f::UnitX(), Eigen::Vector3f::UnitY(), 0.04f, 0.03f, kVoxel / 2, {150, 150, 60}, &rng);
+  std::size_t in_strips = 0;
+  for (const Point& p : scene) in_strips += p.p.y() < 0.07f;
+  const LinkSegment bone{Eigen::Vector3f(0.02f, 0.03f, 0.685f), Eigen::Vector3f(0.075f, 0.03f, 0.685f)};
+  SegmentationHints h = Seed({0.02f, 0.02f, 0.7f});
+  h.hand_segments = std::span(&bone, 1);
+  Setup s(scene.size());
+  FixedVector<Point, 20000> obj;
+  REQUIRE(s.seg.Segment(scene, h, obj).ok());
+  CHECK(obj.size() == in_strips);  // both strips, not the third rectangle (touches no link)
+  CHECK(s.seg.touch_merged() >= 1);
+  for (const Point& p : obj) CHECK(p.p.y() < 0.07f);
+  // No link reach: the seeded strip alone.
+  SupervoxelConfig c = TestConfig();
+  c.touch_distance = 0.0f;
+  s.seg.set_config(c);
+  REQUIRE(s.seg.Segment(scene, h, obj).ok());
+  CHECK(s.seg.touch_merged() == 0);
+  for (const Point& p : obj) CHECK(p.p.x() < 0.0405f);
+  // A bone behind the face (farther from the camera than touch_distance) touches nothing.
+  const LinkSegment behind{Eigen::Vector3f(0.02f, 0.03f, 0.75f), Eigen::Vector3f(0.075f, 0.03f, 0.75f)};
+  h.hand_segments = std::span(&behind, 1);
+  s.seg.set_config(TestConfig());
+  REQUIRE(s.seg.Segment(scene, h, obj).ok());
+  for (const Point& p : obj) CHECK(p.p.x() < 0.0405f);
+}
+
 // A 640x480 depth-like scene: rays from a pinhole camera hit a table at 0.8 m and three boxes;
 // the points within 0.15 m of the workspace centre, voxelised at a 2 mm leaf as the pipeline does.
 TEST_CASE("supervoxel: benchmark on a 640x480-like scene" * doctest::skip(true)) {
