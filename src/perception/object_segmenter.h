@@ -1,8 +1,8 @@
 #pragma once
 /// \file
 /// The seam for object segmentation (paper Sec. 3.3: supervoxels, seed cluster nearest the
-/// workspace centroid, merge connected clusters -> P^O). `EuclideanSegmenter` is the first
-/// backend; a `SupervoxelSegmenter` (VCCS) and the particle-filter tracker plug in here later.
+/// workspace centroid, merge connected clusters -> P^O). Backends: `EuclideanSegmenter`
+/// (Euclidean clusters) and `SupervoxelSegmenter` (VCCS supervoxels), chosen by segmenter.kind.
 
 #include <Eigen/Core>
 #include <span>
