@@ -81,7 +81,7 @@ TEST_CASE("the field table matches service.proto's ConfigField names and the YAM
     CHECK(name == expect);
   }
   CHECK(enum_values == ConfigFields().size());
-  CHECK(ConfigFields().size() == 76);
+  CHECK(ConfigFields().size() == 85);
   CHECK(FindConfigField(0) == nullptr);
   CHECK(FindConfigField(9999) == nullptr);
   CHECK(FindConfigField(60)->kind == FieldKind::kFloat);
@@ -126,10 +126,10 @@ TEST_CASE("get config returns every field with the live values, in any state") {
   CHECK(fx.resp.reason == Reason::kOk);
   CHECK(fx.resp.sequence == 4);
   CHECK(fx.resp.state == can::ModuleState::kSupervising);
-  REQUIRE(fx.resp.value_count == 76);
+  REQUIRE(fx.resp.value_count == 85);
   std::map<std::uint32_t, FieldValue> got;
   for (std::size_t i = 0; i < fx.resp.value_count; ++i) got[fx.resp.values[i].field] = fx.resp.values[i];
-  CHECK(got.size() == 76);
+  CHECK(got.size() == 85);
   CHECK(got[140].kind == ValueKind::kInteger);
   CHECK(got[140].integer == 200);  // sensor.stall_ms default
   CHECK(got[60].kind == ValueKind::kReal);
@@ -206,6 +206,33 @@ TEST_CASE("out of range: OUT_OF_RANGE naming the field, nothing applied") {
   CHECK(Says(fx.resp, "capacity"));
   CHECK(Snapshot(fx.config) == before);
   CHECK(fx.spy.calls == 0);
+}
+
+TEST_CASE("segmenter.kind (an enum field): its index over the channel, out of range past the names") {
+  Fixture fx;
+  const ConfigFieldInfo* kind = FindConfigField(141);
+  REQUIRE(kind != nullptr);
+  CHECK(std::string(kind->path) == "segmenter.kind");
+  CHECK(kind->kind == FieldKind::kEnum);
+  CHECK(kind->name_count == 2);
+  const auto before = Snapshot(fx.config, fx.settings);
+  for (std::int64_t bad : {std::int64_t{2}, std::int64_t{-1}, std::int64_t{256}}) {
+    fx.handler.Handle(Set({Int(141, bad)}), fx.resp);
+    CHECK(fx.resp.reason == Reason::kOutOfRange);
+    CHECK(fx.resp.field == 141);
+    CHECK(Says(fx.resp, "segmenter.kind"));
+  }
+  fx.handler.Handle(Set({Real(141, 1.0f)}), fx.resp);
+  CHECK(fx.resp.reason == Reason::kMalformed);
+  CHECK(Snapshot(fx.config, fx.settings) == before);
+  fx.handler.Handle(Set({Int(141, 1), Int(147, 3)}), fx.resp);
+  REQUIRE_MESSAGE(fx.resp.reason == Reason::kOk, fx.resp.message);
+  CHECK(fx.config.segmenter_kind == SegmenterKind::kSupervoxel);
+  CHECK(fx.config.supervoxel.max_iterations == 3);
+  CHECK(ReadField(*kind, fx.config, fx.settings).integer == 1);
+  fx.handler.Handle(Set({Int(147, 0)}), fx.resp);  // the config's own range, naming the field
+  CHECK(fx.resp.reason == Reason::kOutOfRange);
+  CHECK(Says(fx.resp, "max_iterations"));
 }
 
 TEST_CASE("sensor.stall_ms (a run setting): range 20..10000 ms, persisted with the pipeline, all or nothing") {
