@@ -110,3 +110,14 @@ capacity:
   max_surface_cells: 4096  # cells of the displacement channel's surface
 sensor:
   stall_ms: 200  # ms without a depth frame: heartbeat sensor-stalled bit; an OpenNI2 sensor's streams stopped, USB device reset, streams reopened (20..10000)
+tracker:
+  enabled: false  # run the KLD particle filter on P^O (gamma, Gamma, pose; tracking-lost when its likelihood collapses)
+  max_particles: 500  # particle pool size, the cap on gamma(t)
+  min_particles: 50  # fewest particles drawn per frame
+  epsilon: 0.2  # KLD error bound (Fox's epsilon), (0, 1)
+  z_mode: fox  # KLD z: fox (upper normal quantile, the paper) or pcl (the normal CDF, as PCL 1.13)
+  reference_points: 256  # points of P^O kept as the tracked reference
+  process_noise_position_m: 0.001  # m per frame, motion model noise per axis
+  process_noise_rotation_rad: 0.008  # rad per frame, motion model noise per axis
+  lost_frames: 10  # frames in a row without inliers that lose the track
+  replace_target: true  # the paper's rule: the target becomes P^O(t-1) when gamma(t) > Gamma(t-1)

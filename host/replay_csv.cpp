@@ -8,7 +8,9 @@ std::string ReplayCsvHeader() {
   return "frame,timestamp,H,O,I,O_minus_I,curvature_mean,deformation_level,deformation_threshold,"
          "deformation_pulse,fsm_state,fsm,event,object_points,truth_deformed,truth_contact,truth_in_hand,"
          "fingertip_gap,touching,touched,indentation,histogram_pulse,shape_level,shape_pulse,plate_bend,"
-         "raised_channels,pulse_gate,displacement,displacement_floor,covisible_cells,supervoxels,object_supervoxels\n";
+         "raised_channels,pulse_gate,displacement,displacement_floor,covisible_cells,supervoxels,object_supervoxels,"
+         "particles,gamma_threshold,target_replaced,tracker_inliers,tracker_lost,pose_x,pose_y,pose_z,pose_qw,pose_qx,"
+         "pose_qy,pose_qz\n";
 }
 
 std::string ReplayCsvRow(const host::ReplayFrame& f) {
@@ -30,9 +32,17 @@ std::string ReplayCsvRow(const host::ReplayFrame& f) {
   const bool histogram = o.detector.calibrated && o.detector.level > o.detector.threshold;
   char raised[64];
   FormatChannels(o.decision.raised, raised, sizeof raised);
-  char line[704];
+  // The tracker's columns: empty where it did not run this frame (off, or setting its target).
+  char tracker[256] = ",,,,,,,,,,,";
+  if (o.tracker_on) {
+    const TrackerOutput& t = o.tracker;
+    std::snprintf(tracker, sizeof tracker, "%u,%.2f,%d,%.3f,%d,%.5f,%.5f,%.5f,%.6f,%.6f,%.6f,%.6f", t.particles,
+                  t.gamma_threshold, t.target_replaced ? 1 : 0, t.inlier_fraction, t.lost ? 1 : 0, t.pose.t.x(),
+                  t.pose.t.y(), t.pose.t.z(), t.pose.q.w(), t.pose.q.x(), t.pose.q.y(), t.pose.q.z());
+  }
+  char line[1024];
   std::snprintf(line, sizeof line,
-                "%zu,%.6f,%.6e,%.6e,%.6e,%.6e,%.6f,%.4f,%.4f,%d,%d,%s,%s,%u,%d,%d,%d,%s,%d,%d,%.2f,%d,%.2f,%d,%.2f,%s,%s,%.2f,%.2f,%u,%u,%u\n",
+                "%zu,%.6f,%.6e,%.6e,%.6e,%.6e,%.6f,%.4f,%.4f,%d,%d,%s,%s,%u,%d,%d,%d,%s,%d,%d,%.2f,%d,%.2f,%d,%.2f,%s,%s,%.2f,%.2f,%u,%u,%u,%s\n",
                 f.frame,
                 f.timestamp, m.hand_volume, m.object_volume, m.intersection_volume,
                 m.object_volume - m.intersection_volume, static_cast<double>(o.curvature_mean),
@@ -43,7 +53,7 @@ std::string ReplayCsvRow(const host::ReplayFrame& f) {
                 static_cast<double>(o.detector.shape_level), o.detector.shape_pulse ? 1 : 0,
                 1000.0 * static_cast<double>(o.plate_bend), raised, DecisionGateName(o.decision.gate),
                 1000.0 * static_cast<double>(o.displacement), 1000.0 * static_cast<double>(o.displacement_floor),
-                o.covisible_cells, o.supervoxels, o.object_supervoxels);
+                o.covisible_cells, o.supervoxels, o.object_supervoxels, tracker);
   return line;
 }
 

@@ -16,6 +16,7 @@ const char* StageName(Stage s) {
     case Stage::kVoxel: return "voxel";
     case Stage::kTable: return "table";
     case Stage::kSegment: return "segment";
+    case Stage::kTracker: return "tracker";
     case Stage::kHulls: return "hulls";
     case Stage::kCurvature: return "curvature";
     case Stage::kMonitor: return "monitor";
@@ -53,6 +54,7 @@ Status Pipeline::Init(const PipelineConfig& cfg, const HandModel& model, Arena& 
   if (cfg.segmenter_kind == SegmenterKind::kSupervoxel) {
     GW_RETURN_IF_ERROR(supervoxels_.Init(arena, c.max_voxels, kMaxSupervoxels));
   }
+  if (cfg.tracking.enabled) GW_RETURN_IF_ERROR(tracker_.Init(ToTrackerConfig(cfg.tracking), arena));
   GW_RETURN_IF_ERROR(curvature_index_.Init(arena, c.max_object_points));
   GW_RETURN_IF_ERROR(hand_hull_.Init(arena));
   GW_RETURN_IF_ERROR(object_hull_.Init(arena, c.max_object_points));
@@ -75,6 +77,7 @@ Status Pipeline::Reset() {
   indentation_.Reset();
   plate_.Reset();
   displacement_.Reset();
+  tracker_target_ = false;  // the next P^O is the new grasp's target
   GW_RETURN_IF_ERROR(evaluation_.Reset());
   return Status::Ok();
 }
@@ -216,6 +219,32 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
     }
   }
 
+  // The paper's tracker (Sec. 3.4): the first P^O of a grasp is its target; then every frame
+  // moves the particles and scores them on the depth frame (also where segmentation found no
+  // object this frame), P^O(t) is kept for the target rule. A collapse makes it lost: the
+  // tracking-lost event (below) and a new target from the next P^O (recovery).
+  out.tracker_on = false;
+  out.tracker = TrackerOutput{};
+  bool tracker_collapsed = false;
+  if (cfg_.tracking.enabled) {
+    if (!tracker_target_ || tracker_.lost()) {
+      tracker_target_ = have_object && tracker_.SetTarget(object_.span()).ok();
+    } else {
+      DepthFrame frame;
+      frame.depth_raw = in.depth;
+      frame.depth_scale = cfg_.depth_scale;
+      frame.intrinsics = k;
+      Result<TrackerOutput> tracked = tracker_.Update(frame, have_object ? object_.span() : std::span<const Point>());
+      note(tracked.status());
+      if (tracked.ok()) {
+        out.tracker_on = true;
+        out.tracker = *tracked;
+        tracker_collapsed = tracked->lost;
+      }
+    }
+  }
+  lap(Stage::kTracker);
+
   // O(t), I(t) (Eq. 12–14).
   if (have_object) {
     Status s = object_hull_.Update(object_.span());
@@ -313,6 +342,7 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
   m.fsm = fsm_.Update(out.decision.pulse);
   m.deformation_level = out.detector.level;
   evaluation_.Update(m, out.events);
+  if (tracker_collapsed) evaluation_.TrackingCollapsed(m, out.events);
   lap(Stage::kMonitor);
   out.total_ns = t - t_start;
   return Status::Ok();

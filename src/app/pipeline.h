@@ -4,6 +4,7 @@
 /// events out (Fig. 3's whole chain), with every buffer sized at construction.
 ///
 ///   depth ─▶ HandCrop ─▶ VoxelGrid ─▶ table out ─▶ hand points marked ─▶ ObjectSegmenter ─▶ P^O
+///   depth, P^O ─▶ PoseParticleFilter (tracker.enabled): γ(t), Γ(t), the object's pose
 ///   joints ─▶ ForwardKinematics ─▶ Workspace, HandHull            │
 ///   P^O ─▶ ObjectHull, Intersection ─┐     P^O ─▶ curvature ─▶ Signature ─▶ DeformationDetector
 ///                                    └──────▶ GraspEvaluation ◀── DeformationFsm ◀┘
@@ -26,6 +27,7 @@
 #include "geometry/voxel_grid.h"
 #include "kinematics/forward_kinematics.h"
 #include "kinematics/hand_model.h"
+#include "tracking/pose_particle_filter.h"
 #include "grasp/deformation_decision.h"
 #include "grasp/fingertip_contact.h"
 #include "grasp/fingertip_indentation.h"
@@ -39,7 +41,7 @@ namespace gw {
 using NowFn = std::uint64_t (*)();
 
 enum class Stage : std::uint8_t {
-  kKinematics, kCrop, kVoxel, kTable, kHandFilter, kSegment, kHulls, kCurvature, kMonitor, kCount
+  kKinematics, kCrop, kVoxel, kTable, kHandFilter, kSegment, kTracker, kHulls, kCurvature, kMonitor, kCount
 };
 inline constexpr std::size_t kStageCount = static_cast<std::size_t>(Stage::kCount);
 /// "kinematics", "crop", ...
@@ -79,6 +81,11 @@ struct FrameOutput {
   /// segmenter.kind supervoxel: supervoxels of the scene, and those merged into P^O (else 0).
   std::uint32_t supervoxels = 0;
   std::uint32_t object_supervoxels = 0;
+  /// tracker.enabled: the particle filter's frame (γ(t) = particles, Γ(t), the pose of the
+  /// reference, target_replaced, lost); tracker_on false and tracker zero otherwise, and on the
+  /// frame that sets a target.
+  bool tracker_on = false;
+  TrackerOutput tracker;
   float curvature_mean = 0.0f;
   Status stage_status;  ///< first non-fatal stage problem of this frame (OK if none)
   std::uint64_t stage_ns[kStageCount] = {};
@@ -156,6 +163,8 @@ class Pipeline {
   FingertipIndentation indentation_;
   PlateBend plate_;
   SurfaceDisplacement displacement_;
+  PoseParticleFilter tracker_;  // Init only with tracker.enabled
+  bool tracker_target_ = false;  // a target is set for this grasp
   Signature signature_;
   DeformationDetector detector_;
   DeformationFsm fsm_;

@@ -48,7 +48,25 @@ Status ValidatePipelineConfig(const PipelineConfig& c) {
   if (cap.max_voxels < 16 || cap.max_voxels > cap.max_crop_points) return InvalidArgument("capacity.max_voxels must be in [16, max_crop_points]");
   if (cap.max_object_points < 16 || cap.max_object_points > cap.max_voxels) return InvalidArgument("capacity.max_object_points must be in [16, max_voxels]");
   if (cap.max_surface_cells < 16 || cap.max_surface_cells > 65536) return InvalidArgument("capacity.max_surface_cells must be in [16, 65536]");
+  if (static_cast<unsigned>(c.tracking.z_mode) > 1) return InvalidArgument("tracker.z_mode must be fox or pcl");
+  if (c.tracking.max_particles > 20000) return InvalidArgument("tracker.max_particles must be at most 20000");
+  if (c.tracking.reference_points > 4096) return InvalidArgument("tracker.reference_points must be at most 4096");
+  GW_RETURN_IF_ERROR(ToTrackerConfig(c.tracking).Validate());
   return Status::Ok();
+}
+
+TrackerConfig ToTrackerConfig(const TrackingConfig& c) {
+  TrackerConfig t;
+  t.max_particles = c.max_particles;
+  t.min_particles = c.min_particles;
+  t.epsilon = c.epsilon;
+  t.z_mode = c.z_mode;
+  t.reference_points = c.reference_points;
+  t.process_noise_position_m = c.process_noise_position_m;
+  t.process_noise_rotation_rad = c.process_noise_rotation_rad;
+  t.lost_frames = c.lost_frames;
+  t.replace_target = c.replace_target;
+  return t;
 }
 
 }  // namespace gw

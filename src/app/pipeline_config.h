@@ -23,10 +23,30 @@
 #include "perception/hand_link_filter.h"
 #include "perception/table_removal.h"
 #include "perception/workspace.h"
+#include "tracking/pose_particle_filter.h"
 
 namespace gw {
 
 /// The ObjectSegmenter backends (`segmenter.kind`); the names are the YAML values.
+/// The paper's tracker on P^O (tracking/pose_particle_filter.h) as the pipeline runs it: off by
+/// default (its figures are in the README); the keys the configuration file sets (tracker.*),
+/// the rest of TrackerConfig at its defaults.
+struct TrackingConfig {
+  bool enabled = false;
+  std::uint32_t max_particles = 500;
+  std::uint32_t min_particles = 50;
+  float epsilon = 0.2f;
+  KldZMode z_mode = KldZMode::kFox;
+  std::uint32_t reference_points = 256;
+  float process_noise_position_m = 0.001f;  ///< per frame
+  float process_noise_rotation_rad = 0.008f;  ///< per frame
+  std::uint32_t lost_frames = 10;
+  bool replace_target = true;  ///< the paper's Γ(t−1) < γ(t) rule
+};
+inline constexpr const char* kKldZModeNames[] = {"fox", "pcl"};
+/// The filter's configuration from the pipeline's.
+[[nodiscard]] TrackerConfig ToTrackerConfig(const TrackingConfig& c);
+
 enum class SegmenterKind : std::uint8_t { kEuclidean = 0, kSupervoxel = 1 };
 inline constexpr const char* kSegmenterKindNames[] = {"euclidean", "supervoxel"};
 
@@ -100,6 +120,8 @@ struct PipelineConfig {
   bool reference_until_contact = true;
   GraspEvaluationConfig evaluation;
   CapacityConfig capacity;
+  /// The KLD particle filter after segmentation (tracker.*): γ(t), Γ(t), the pose, tracking-lost.
+  TrackingConfig tracking;
 };
 
 /// First invalid field, named, e.g. "curvature.radius must be in (0, 0.1] m".

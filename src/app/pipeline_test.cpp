@@ -49,10 +49,11 @@ struct Scene {
   std::vector<std::uint16_t> depth;
 };
 
-Scene Render() {
+// The table and the sphere, the sphere moved by `offset` (camera frame, m) from SphereCentre().
+Scene Render(const Eigen::Vector3f& offset = Eigen::Vector3f::Zero()) {
   Scene sc;
   sc.depth.assign(sc.k.width * sc.k.height, 0);
-  const Eigen::Vector3f c = SphereCentre();
+  const Eigen::Vector3f c = SphereCentre() + offset;
   for (int v = 0; v < sc.k.height; ++v) {
     for (int u = 0; u < sc.k.width; ++u) {
       const Eigen::Vector3f d((u - sc.k.cx) / sc.k.fx, (v - sc.k.cy) / sc.k.fy, 1.0f);
@@ -80,8 +81,9 @@ struct Fixture {
   std::vector<std::byte> memory;
   Pipeline pipeline;
   std::size_t sized = 0;
-  explicit Fixture(SegmenterKind kind = SegmenterKind::kEuclidean) {
+  explicit Fixture(SegmenterKind kind = SegmenterKind::kEuclidean, bool tracker = false) {
     cfg.segmenter_kind = kind;
+    cfg.tracking.enabled = tracker;
     REQUIRE(HandModel::Parse(HandUrdf(), model).ok());
     const std::string_view tips[] = {"tip0", "tip1", "tip2"};
     REQUIRE(model.SetKeyLinks(tips, "palm").ok());
@@ -157,6 +159,58 @@ TEST_CASE("pipeline with segmenter.kind supervoxel: the same sphere, supervoxel 
     REQUIRE(f.pipeline.Process(in, out).ok());
   }
   CHECK(scope.allocations() == 0);
+}
+
+TEST_CASE("pipeline with tracker.enabled: the target is the first P^O, then the pose follows the sphere; 0 allocations") {
+  Fixture off;
+  Fixture f(SegmenterKind::kEuclidean, true);
+  CHECK(f.sized > off.sized);  // the filter's memory only when enabled
+  const float q[1] = {0.0f};
+  FrameOutput out;
+  Scene sc = Render();
+  FrameInput in{0, sc.depth, {}, q};
+  REQUIRE(f.pipeline.Process(in, out).ok());
+  CHECK_FALSE(out.tracker_on);  // this frame set the target
+  Eigen::Vector3f centroid = Eigen::Vector3f::Zero();
+  for (const Point& p : f.pipeline.object_points()) centroid += p.p;
+  centroid /= static_cast<float>(f.pipeline.object_points().size());
+  // The sphere slides 1 mm per frame along x and 0.5 mm along y (camera frame), 12 frames; the
+  // reference's origin is the first P^O's centroid, so the pose is that centroid moved with it.
+  std::vector<Scene> moved;
+  for (int i = 1; i <= 12; ++i) moved.push_back(Render(Eigen::Vector3f(0.001f * static_cast<float>(i), 0.0005f * static_cast<float>(i), 0.0f)));
+  alloc::Scope scope;
+  for (std::uint32_t i = 1; i <= 12; ++i) {
+    const Eigen::Vector3f offset(0.001f * static_cast<float>(i), 0.0005f * static_cast<float>(i), 0.0f);
+    in = FrameInput{i, moved[i - 1].depth, {}, q};
+    REQUIRE(f.pipeline.Process(in, out).ok());
+    REQUIRE(out.tracker_on);
+    CHECK(out.tracker.particles >= f.cfg.tracking.min_particles);
+    CHECK(out.tracker.particles <= f.cfg.tracking.max_particles);
+    CHECK_FALSE(out.tracker.lost);
+    // 3.5 mm: the depth is quantised to 1 mm here, and with the paper's target rule on each
+    // replacement keeps that frame's error (pose_particle_filter.h states the drift).
+    const Eigen::Vector3f expected = centroid + offset;
+    CHECK((out.tracker.pose.t.cast<float>() - expected).norm() < 0.0035f);
+  }
+  CHECK(scope.allocations() == 0);
+  CHECK(out.tracker.inlier_fraction > 0.9);
+  // Without the sphere (an empty scene) the likelihood collapses: lost after tracker.lost_frames.
+  std::vector<std::uint16_t> empty(sc.depth.size(), 0);
+  bool lost = false;
+  for (std::uint32_t i = 13; i < 13 + f.cfg.tracking.lost_frames + 2 && !lost; ++i) {
+    in = FrameInput{i, empty, {}, q};
+    REQUIRE(f.pipeline.Process(in, out).ok());
+    lost = out.tracker_on && out.tracker.lost;
+  }
+  CHECK(lost);
+  // Recovery: the next frame with an object sets a new target.
+  sc = Render();
+  in = FrameInput{40, sc.depth, {}, q};
+  REQUIRE(f.pipeline.Process(in, out).ok());
+  in.frame = 41;
+  REQUIRE(f.pipeline.Process(in, out).ok());
+  CHECK(out.tracker_on);
+  CHECK_FALSE(out.tracker.lost);
 }
 
 TEST_CASE("pipeline: 1000 steady-state frames allocate nothing") {

@@ -128,4 +128,8 @@ void GraspEvaluation::Update(const FrameMeasurements& m, FixedVector<GraspEvent,
   }
 }
 
+void GraspEvaluation::TrackingCollapsed(const FrameMeasurements& m, FixedVector<GraspEvent, 4>& events) {
+  if (in_contact_) Fire(EventKind::kTrackingLost, m, events);
+}
+
 }  // namespace gw

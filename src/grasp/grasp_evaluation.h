@@ -96,6 +96,9 @@ class GraspEvaluation {
   [[nodiscard]] Status Reset();
   /// Processes one frame; `events` is cleared and receives this frame's events (at most 4).
   void Update(const FrameMeasurements& m, FixedVector<GraspEvent, 4>& events);
+  /// The tracker's likelihood collapsed this frame (tracking/pose_particle_filter.h): the
+  /// tracking-lost event, once per grasp as the others, while the grasp is in contact.
+  void TrackingCollapsed(const FrameMeasurements& m, FixedVector<GraspEvent, 4>& events);
 
   [[nodiscard]] bool in_contact() const { return in_contact_; }
   /// True once contact was lost after having been established (until Reset).

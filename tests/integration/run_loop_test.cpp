@@ -851,11 +851,11 @@ TEST_CASE("run_loop + ServiceChannel: maintenance from IDLE, a write persisted a
   REQUIRE(resp.reason == service::Reason::kOk);
   REQUIRE(resp.has_diagnostics);
   const service::DiagnosticsData& d = resp.diagnostics;
-  REQUIRE(d.stage_count == 9);
-  const char* names[] = {"kinematics", "crop", "voxel", "table", "hand_filter", "segment", "hulls", "curvature", "monitor"};
-  for (std::size_t i = 0; i < 9; ++i) {
+  REQUIRE(d.stage_count == 10);
+  const char* names[] = {"kinematics", "crop", "voxel", "table", "hand_filter", "segment", "tracker", "hulls", "curvature", "monitor"};
+  for (std::size_t i = 0; i < 10; ++i) {
     CHECK(std::string(d.stages[i].name) == names[i]);
-    CHECK_MESSAGE(d.stages[i].ns > 0, names[i]);
+    if (std::string(names[i]) != "tracker") CHECK_MESSAGE(d.stages[i].ns > 0, names[i]);  // off by default
   }
   REQUIRE(pipeline.signature().bins() > 0);
   CHECK(d.signature_count == pipeline.signature().bins());
