@@ -121,3 +121,4 @@ tracker:
   process_noise_rotation_rad: 0.008  # rad per frame, motion model noise per axis
   lost_frames: 10  # frames in a row without inliers that lose the track
   replace_target: true  # the paper's rule: the target becomes P^O(t-1) when gamma(t) > Gamma(t-1)
+  gamma_pulses: false  # gamma(t) > Gamma(t-1) pulses the FSM as a deformation channel (false: reported only)

@@ -335,9 +335,11 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
   // displacement channel measures the seen surface, the indentation channel a dent hidden under
   // a finger; the appearance channels count only with signature_pulses.
   DecisionGates gates{cfg_.deformation_requires_contact, cfg_.deformation_ends_at_contact_loss};
-  gates.channels = cfg_.signature_pulses ? kAllChannels : kDisplacementChannels;
+  gates.channels = cfg_.signature_pulses ? (kAllChannels & ~kChannelGamma) : kDisplacementChannels;
+  if (cfg_.tracking.gamma_pulses) gates.channels |= kChannelGamma;
   out.decision = DecideDeformation(
-      ChannelPulses{out.detector.pulse, out.detector.shape_pulse, out.indenting, out.bending, out.displaced},
+      ChannelPulses{out.detector.pulse, out.detector.shape_pulse, out.indenting, out.bending, out.displaced,
+                    out.tracker_on && out.tracker.target_replaced},
       ContactState{contact_.touched(), evaluation_.contact_lost()}, gates);
   m.fsm = fsm_.Update(out.decision.pulse);
   m.deformation_level = out.detector.level;

@@ -42,6 +42,10 @@ struct TrackingConfig {
   float process_noise_rotation_rad = 0.008f;  ///< per frame
   std::uint32_t lost_frames = 10;
   bool replace_target = true;  ///< the paper's Γ(t−1) < γ(t) rule
+  /// γ(t) > Γ(t−1) (the frame the target rule fires) pulses the FSM as a deformation channel
+  /// (grasp/deformation_decision.h kChannelGamma); off: reported only (CSV), as the paper's other
+  /// appearance cues.
+  bool gamma_pulses = false;
 };
 inline constexpr const char* kKldZModeNames[] = {"fox", "pcl"};
 /// The filter's configuration from the pipeline's.

@@ -13,6 +13,7 @@ DeformationDecision DecideDeformation(const ChannelPulses& channels, const Conta
   if (channels.indentation) d.raised |= kChannelIndentation;
   if (channels.plate_bend) d.raised |= kChannelPlateBend;
   if (channels.displacement) d.raised |= kChannelDisplacement;
+  if (channels.gamma) d.raised |= kChannelGamma;
   if ((d.raised & gates.channels) == 0) return d;
   if (gates.requires_contact && !contact.touched) {
     d.gate = DecisionGate::kNoContact;
@@ -41,7 +42,8 @@ const char* FormatChannels(std::uint8_t raised, char* out, std::size_t size) {
                 {kChannelShape, "shape"},
                 {kChannelIndentation, "indentation"},
                 {kChannelPlateBend, "plate-bend"},
-                {kChannelDisplacement, "displacement"}};
+                {kChannelDisplacement, "displacement"},
+                {kChannelGamma, "gamma"}};
   if (size == 0) return out;
   out[0] = '\0';
   std::size_t at = 0;

@@ -31,11 +31,12 @@ enum DeformationChannel : std::uint8_t {
   kChannelIndentation = 1u << 2,  ///< a fingertip past the remembered surface (fingertip_contact.h)
   kChannelPlateBend = 1u << 3,    ///< a plate bent by plate.bend since the latch (plate_bend.h)
   kChannelDisplacement = 1u << 4, ///< the seen surface moved by deformation.threshold_mm (surface_displacement.h)
+  kChannelGamma = 1u << 5,        ///< the tracker's γ(t) above Γ(t−1) (the paper's cue of surface change)
 };
 /// The channels that measure displacement in millimetres: what decides by default.
 inline constexpr std::uint8_t kDisplacementChannels = kChannelDisplacement | kChannelIndentation;
 /// Every channel.
-inline constexpr std::uint8_t kAllChannels = 31;
+inline constexpr std::uint8_t kAllChannels = 63;
 
 struct ChannelPulses {
   bool histogram = false;
@@ -43,6 +44,7 @@ struct ChannelPulses {
   bool indentation = false;
   bool plate_bend = false;
   bool displacement = false;
+  bool gamma = false;
 };
 
 struct ContactState {
@@ -76,8 +78,8 @@ struct DeformationDecision {
 /// "none", "no-contact", "contact-lost". Never null.
 const char* DecisionGateName(DecisionGate gate);
 
-/// The raised channels as "histogram+shape+indentation+plate-bend+displacement" (those set, in
-/// that order), "none" when no bit is set, into `out` (NUL-terminated, cut to `size`); returns
+/// The raised channels as "histogram+shape+indentation+plate-bend+displacement+gamma" (those set,
+/// in that order), "none" when no bit is set, into `out` (NUL-terminated, cut to `size`); returns
 /// `out`. 64 bytes hold every combination.
 const char* FormatChannels(std::uint8_t raised, char* out, std::size_t size);
 

@@ -17,7 +17,8 @@ TEST_CASE("every channel alone raises its bit; by default only the millimetre ch
                {{false, true, false, false, false}, kChannelShape, false},
                {{false, false, true, false, false}, kChannelIndentation, true},
                {{false, false, false, true, false}, kChannelPlateBend, false},
-               {{false, false, false, false, true}, kChannelDisplacement, true}};
+               {{false, false, false, false, true}, kChannelDisplacement, true},
+               {{false, false, false, false, false, true}, kChannelGamma, false}};
   for (const auto& c : cases) {
     const DeformationDecision d = DecideDeformation(c.in, held, DecisionGates{});
     CHECK(d.pulse == c.counted);
@@ -35,7 +36,7 @@ TEST_CASE("every channel alone raises its bit; by default only the millimetre ch
 }
 
 TEST_CASE("gate 1: no contact latched holds every channel") {
-  const DeformationDecision d = DecideDeformation({true, true, true, true, true}, {false, false}, DecisionGates{});
+  const DeformationDecision d = DecideDeformation({true, true, true, true, true, true}, {false, false}, DecisionGates{});
   CHECK_FALSE(d.pulse);
   CHECK(d.raised == kAllChannels);
   CHECK(d.gate == DecisionGate::kNoContact);
@@ -57,20 +58,23 @@ TEST_CASE("gate 2: after contact loss nothing reaches the FSM") {
 }
 
 TEST_CASE("all combinations against the rule written out") {
-  for (int bits = 0; bits < 1024; ++bits) {
-    const ChannelPulses ch{(bits & 1) != 0, (bits & 2) != 0, (bits & 4) != 0, (bits & 8) != 0, (bits & 16) != 0};
+  for (int bits = 0; bits < 4096; ++bits) {
+    const ChannelPulses ch{(bits & 1) != 0, (bits & 2) != 0, (bits & 4) != 0, (bits & 8) != 0, (bits & 16) != 0,
+                           (bits & 1024) != 0};
     const ContactState c{(bits & 32) != 0, (bits & 64) != 0};
     DecisionGates g{(bits & 128) != 0, (bits & 256) != 0};
     g.channels = (bits & 512) != 0 ? kAllChannels : kDisplacementChannels;
+    if ((bits & 2048) != 0) g.channels |= kChannelGamma;
     // The reference: OR of the counted channels, then each gate in turn.
     bool pulse = ch.indentation || ch.displacement;
-    if (g.channels == kAllChannels) pulse = pulse || ch.histogram || ch.shape || ch.plate_bend;
+    if ((bits & 512) != 0) pulse = pulse || ch.histogram || ch.shape || ch.plate_bend;
+    if ((bits & (512 | 2048)) != 0) pulse = pulse || ch.gamma;
     const bool counted = pulse;
     if (g.requires_contact && pulse) pulse = c.touched;
     if (g.ends_at_contact_loss && pulse) pulse = !c.contact_lost;
     const DeformationDecision d = DecideDeformation(ch, c, g);
     CHECK(d.pulse == pulse);
-    CHECK(d.raised == (bits & 31));
+    CHECK(d.raised == ((bits & 31) | ((bits & 1024) != 0 ? kChannelGamma : 0)));
     CHECK((d.gate != DecisionGate::kNone) == (counted && !pulse));
   }
 }
@@ -81,7 +85,8 @@ TEST_CASE("names") {
   CHECK(std::string(FormatChannels(kChannelShape, buf, sizeof buf)) == "shape");
   CHECK(std::string(FormatChannels(kChannelHistogram | kChannelPlateBend, buf, sizeof buf)) == "histogram+plate-bend");
   CHECK(std::string(FormatChannels(15, buf, sizeof buf)) == "histogram+shape+indentation+plate-bend");
-  CHECK(std::string(FormatChannels(kAllChannels, buf, sizeof buf)) == "histogram+shape+indentation+plate-bend+displacement");
+  CHECK(std::string(FormatChannels(kAllChannels, buf, sizeof buf)) == "histogram+shape+indentation+plate-bend+displacement+gamma");
+  CHECK(std::string(FormatChannels(kChannelGamma | kChannelIndentation, buf, sizeof buf)) == "indentation+gamma");
   char tiny[8];
   CHECK(std::string(FormatChannels(15, tiny, sizeof tiny)).size() < sizeof tiny);  // cut, terminated
   CHECK(std::string(DecisionGateName(DecisionGate::kNoContact)) == "no-contact");

@@ -246,6 +246,8 @@ constexpr ConfigFieldInfo kFields[] = {
               "frames in a row without inliers that lose the track"),
     GW_FIELD(TRACKER_REPLACE_TARGET, "tracker.replace_target", tracking.replace_target,
               "the paper's rule: the target becomes P^O(t-1) when gamma(t) > Gamma(t-1)"),
+    GW_FIELD(TRACKER_GAMMA_PULSES, "tracker.gamma_pulses", tracking.gamma_pulses,
+              "gamma(t) > Gamma(t-1) pulses the FSM as a deformation channel (false: reported only)"),
 };
 #undef GW_FIELD
 #undef GW_SETTING
