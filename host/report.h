@@ -14,8 +14,11 @@ namespace gw::host {
 Status ReplayToCsv(host::SessionReplay& replay, const std::string& csv_path,
                    const std::function<void(const host::ReplayFrame&)>& also);
 
-/// Draws the figure from a replay CSV with gnuplot (pngcairo). Errors: kUnavailable if
-/// gnuplot is missing or fails, or wrote no PNG.
-Status WriteReportFigure(const std::string& csv_path, const std::string& png_path, const std::string& title);
+/// Draws the figure from a replay CSV with gnuplot (pngcairo): H, O, I; the mean curvature;
+/// with `tracker` the particle filter's γ(t) and Γ(t) and its target replacements (the paper's
+/// figures); the deformation level, FSM and events. Errors: kUnavailable if gnuplot is missing
+/// or fails, or wrote no PNG.
+Status WriteReportFigure(const std::string& csv_path, const std::string& png_path, const std::string& title,
+                         bool tracker = false);
 
 }  // namespace gw::host

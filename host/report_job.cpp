@@ -26,12 +26,12 @@ std::string GnuplotString(const std::string& s) {
 
 }  // namespace
 
-Status WriteReportFigure(const std::string& csv, const std::string& png, const std::string& title) {
+Status WriteReportFigure(const std::string& csv, const std::string& png, const std::string& title, bool tracker) {
   std::string script;
   script += "set terminal pngcairo size 1200,1000 font 'Sans,10'\n";
   script += "set output " + GnuplotString(png) + "\n";
   script += "set datafile separator ','\n";
-  script += "set multiplot layout 3,1 title " + GnuplotString(title) + "\n";
+  script += std::string("set multiplot layout ") + (tracker ? "4" : "3") + ",1 title " + GnuplotString(title) + "\n";
   script += "set grid\nset key outside right top\nset xlabel 'time (s)'\n";
   script += "set lmargin 12\nset rmargin 24\n";
   // Truth 'deformed' as a shaded band (column 15, -1 without truth).
@@ -45,6 +45,15 @@ Status WriteReportFigure(const std::string& csv, const std::string& png, const s
             "'' skip 1 using 2:($6*1e6) with lines lw 1 dt 2 title 'O - I'\n";
   script += "set ylabel 'mean curvature'\n";
   script += "plot " + GnuplotString(csv) + " skip 1 using 2:7 with lines lw 2 title 'mean c = λ0/Σλ'\n";
+  if (tracker) {
+    // Columns 33-35 (replay_csv.h): γ(t), Γ(t), target replaced; empty where it did not run.
+    script += "set ylabel 'particles'\n";
+    script += "plot " + GnuplotString(csv) +
+              " skip 1 using 2:33 with lines lw 2 title 'γ(t)', "
+              "'' skip 1 using 2:34 with lines lw 1 dt 2 lc rgb 'red' title 'Γ(t) = μ + σ', "
+              "'' skip 1 using 2:(column(35) == 1 ? column(33) : NaN) with points pt 7 ps 0.8 lc rgb 'orange' "
+              "title 'target replaced'\n";
+  }
   script += "set key inside left top\nset ylabel 'deformation level d(t)'\nset y2label 'FSM state'\nset y2range [-0.2:2.2]\n";
   script += "set y2tics ('undeformed' 0, 'on-hold' 1, 'deformed' 2)\nset ytics nomirror\n";
   script += "plot " + GnuplotString(csv) +
@@ -110,7 +119,7 @@ int ReportJob(const ReportJobOptions& o) {
   s = ReplayToCsv(**replay, csv, nullptr);
   // The figure is drawn into a partial file and named only when gnuplot wrote a PNG.
   const std::string png_partial = o.out + ".partial-" + std::to_string(::getpid()) + ".png";
-  if (s.ok()) s = WriteReportFigure(csv, png_partial, "graspwatch: " + o.session);
+  if (s.ok()) s = WriteReportFigure(csv, png_partial, "graspwatch: " + o.session, (*replay)->config().pipeline.tracking.enabled);
   if (s.ok() && std::rename(png_partial.c_str(), o.out.c_str()) != 0) {
     s = Unavailable("cannot rename onto %s: %s", o.out.c_str(), std::strerror(errno));
   }

@@ -38,6 +38,8 @@ class SessionReplay {
                                                      const DeploymentConfig& base);
   const rec::SessionInfo& info() const { return reader_->info(); }
   Pipeline& pipeline() { return host_->pipeline(); }
+  /// The deployment the replay runs (the base config with the session's camera, rig and hand).
+  const DeploymentConfig& config() const { return host_->config(); }
   const std::string& path() const { return path_; }
   /// "sponge" etc.: the session's object label, else the folder/file name.
   std::string label() const;

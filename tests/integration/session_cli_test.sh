@@ -82,6 +82,11 @@ PY
 
 "$gw" report "$work/s" -o "$work/r.png" > /dev/null
 [ "$(head -c 4 "$work/r.png" | od -An -c | tr -d ' ')" = "211PNG" ] || fail "report did not write a PNG"
+# With the tracker on: its panel (gamma, Gamma), and the CSV's tracker columns filled.
+printf 'tracker:\n  enabled: true\n' > "$work/tracker.yaml"
+"$gw" report -c "$work/tracker.yaml" "$work/s" -o "$work/t.png" > /dev/null
+[ "$(head -c 4 "$work/t.png" | od -An -c | tr -d ' ')" = "211PNG" ] || fail "report with the tracker did not write a PNG"
+awk -F, 'NR > 2 && $33 == "" { bad = 1 } END { exit bad }' "$work/t.csv" || fail "tracker columns empty after the first frame"
 
 # Bad input: a clear message and a non-zero exit, never a crash.
 if "$gw" replay "$work/nowhere" 2> "$work/err1"; then fail "replay of a missing folder succeeded"; fi
