@@ -176,12 +176,13 @@ int RunJob(const RunJobOptions& o) {
   }
   if (service) loop.set_service(service.get());
 
+  // The handlers first: once the banner is out, a signal ends the run with its summary.
+  std::signal(SIGINT, OnRunStopSignal);
+  std::signal(SIGTERM, OnRunStopSignal);
   if (!o.quiet) PrintBanner(o, cfg, real_time);
   sysd::Notifier notify = NotifyReady();
   const std::int64_t wall_start = steady.NowUs();
   std::int64_t end_at = kNeverUs;
-  std::signal(SIGINT, OnRunStopSignal);
-  std::signal(SIGTERM, OnRunStopSignal);
   while (!g_run_stop) {
     notify.MaybeWatchdog(steady.NowUs()).IgnoreError();  // a lost keep-alive shows as a watchdog restart
     std::int64_t due = std::min(loop.NextDueUs(), src.hand.NextDueUs());

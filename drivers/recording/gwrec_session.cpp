@@ -2,7 +2,6 @@
 
 #include "common/bounded_file.h"
 
-#include <dirent.h>
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/mman.h>
@@ -15,8 +14,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <string>
 #include <limits>
+#include <system_error>
 #include <utility>
 #include <vector>
 
@@ -374,22 +375,24 @@ std::string PartialName(const std::string& path, long pid) { return path + ".par
 // The partial files of `path` (PATH.partial-PID) whose writer process is gone: a killed
 // write's leftover, removed by the next write of the same recording.
 void RemoveStalePartials(const std::string& path) {
-  const std::size_t slash = path.rfind('/');
-  const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
-  const std::string prefix = (slash == std::string::npos ? path : path.substr(slash + 1)) + ".partial-";
-  DIR* d = ::opendir(dir.c_str());
-  if (d == nullptr) return;
-  while (const dirent* e = ::readdir(d)) {
-    const std::string name = e->d_name;
+  // std::filesystem, not readdir(3): a 32-bit build's readdir fails with EOVERFLOW on a 64-bit
+  // host's directories (armhf under qemu-user).
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path p(path);
+  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  const std::string prefix = p.filename().string() + ".partial-";
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
     if (name.rfind(prefix, 0) != 0) continue;
     const std::string digits = name.substr(prefix.size());
     if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) continue;
     const long pid = std::stol(digits);
     if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
-      ::unlink((dir + "/" + name).c_str());
+      std::error_code rm;
+      fs::remove(it->path(), rm);
     }
   }
-  ::closedir(d);
 }
 
 class GwrecWriter final : public SessionWriter {

@@ -43,7 +43,10 @@ class Arena {
     const std::size_t bytes = n * sizeof(T);
     if (n != 0 && bytes / n != sizeof(T)) return ResourceExhausted("arena: size overflow");
     if (sizing_) {
-      used_ = start + bytes;
+      // A type aligned beyond max_align_t (Eigen's fixed-size types on armhf: 16 > 8) may need
+      // that much more padding in a buffer that is only max-aligned: counted here, so that
+      // used() + kSlack always suffices.
+      used_ = start + bytes + (align > kSlack ? align - kSlack : 0);
       return std::span<T>();
     }
     // The buffer base may be less aligned than T: align the absolute address.

@@ -9,11 +9,14 @@ gw="$1"; work="$2"
 rm -rf "$work"; mkdir -p "$work"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
-expect() {  # expect CODE PATTERN ARGS...: graspwatch ARGS exits CODE within 10 s and says PATTERN
+# Under qemu-user (the cross builds) a run of the simulator takes seconds: a hang is what the
+# timeout catches, not slowness.
+limit=60
+expect() {  # expect CODE PATTERN ARGS...: graspwatch ARGS exits CODE within $limit s and says PATTERN
   local code="$1" pattern="$2"; shift 2
   local rc=0 msg
-  msg="$(timeout 10 "$gw" "$@" 2>&1)" || rc=$?
-  [[ $rc == 124 ]] && fail "graspwatch $*: still running after 10 s"
+  msg="$(timeout "$limit" "$gw" "$@" 2>&1)" || rc=$?
+  [[ $rc == 124 ]] && fail "graspwatch $*: still running after $limit s"
   [[ $rc == "$code" ]] || fail "graspwatch $*: exit $rc, expected $code ($msg)"
   grep -q -- "$pattern" <<<"$msg" || fail "graspwatch $*: expected '$pattern', got: $msg"
 }
@@ -49,7 +52,9 @@ stop_within() {  # stop_within NAME ARGS...: graspwatch ARGS reading a FIFO of z
   local feeder=$!
   "$gw" "$@" "$fifo" > "$work/$name.out" 2>&1 &
   local pid=$!
-  sleep 1.5
+  # Started (its first line written: the signal handlers are in place), then a moment of reading.
+  for _ in $(seq 300); do [[ -s "$work/$name.out" ]] && break; sleep 0.1; done
+  sleep 0.5
   kill -0 "$pid" 2>/dev/null || fail "$name: ended before the signal: $(cat "$work/$name.out")"
   local t0 t1
   t0=$(date +%s%N)
