@@ -47,7 +47,7 @@ if(GW_BUILD_TESTS)
   # Inputs refused at once with a message and exit 2 (devices, FIFOs, folders, sizes, duplicates).
   add_test(NAME input_cli_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/input_cli_test.sh
            $<TARGET_FILE:graspwatch> ${CMAKE_BINARY_DIR}/input_cli_test)
-  set_tests_properties(input_cli_test PROPERTIES TIMEOUT 60)
+  set_tests_properties(input_cli_test PROPERTIES TIMEOUT 600)  # minutes under qemu-user (cross builds)
   # graspwatch monitor on a checked-in candump log (fast).
   add_test(NAME monitor_cli_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/monitor_test.sh
            $<TARGET_FILE:graspwatch> ${CMAKE_BINARY_DIR}/monitor_cli_test)

@@ -66,8 +66,11 @@ stop_within() {  # stop_within NAME ARGS...: graspwatch ARGS reading a FIFO of z
   wait "$feeder" 2>/dev/null || true
   local ms=$(( (t1 - t0) / 1000000 ))
   echo "$name: stopped ${ms} ms after SIGTERM (exit $rc)"
-  # 100 ms is the goal; a loaded 2-core CI machine gets 500.
-  (( ms <= 500 )) || fail "$name: ${ms} ms after SIGTERM"
+  # 100 ms is the goal; a loaded 2-core CI machine gets 500, a qemu-user emulated target (its
+  # frame takes ~20x longer, the wrapper build/<preset>/emulated/) 3000.
+  local bound=500
+  [[ "$gw" == */emulated/* ]] && bound=3000
+  (( ms <= bound )) || fail "$name: ${ms} ms after SIGTERM (at most $bound)"
 }
 stop_within monitor monitor
 grep -q "longer than 512 characters" "$work/monitor.out" || fail "monitor: no message for the overlong line"
