@@ -1,6 +1,7 @@
 #include "recording/gwrec_session.h"
 
 #include "common/bounded_file.h"
+#include "recording/gwrec_checksum.h"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -240,6 +241,17 @@ Result<std::unique_ptr<SessionReader>> GwrecReader::Open(std::span<const std::ui
   if (bytes.size() > kGwrecMaxBytes)
     return InvalidArgument("%zu bytes exceed the .gwrec limit of %zu", bytes.size(),
                            kGwrecMaxBytes);
+  // The checksum trailer (gwrec_checksum.h) first: every byte is checked before any is parsed,
+  // and the FlatBuffers buffer is what precedes the trailer. A file without one is accepted
+  // only at format version 1 (written before checksums), with a warning.
+  const bool has_trailer = FindGwrecTrailer(bytes) == GwrecTrailerKind::kPresent;
+  if (has_trailer) {
+    std::size_t buffer_bytes = 0;
+    GW_RETURN_IF_ERROR(VerifyGwrecTrailer(bytes, buffer_bytes));
+    if (buffer_bytes < 16)
+      return DataLoss("not a .gwrec: %zu bytes before the trailer are too short", buffer_bytes);
+    bytes = bytes.first(buffer_bytes);
+  }
   // Root offset + identifier, plus the smallest possible table.
   if (bytes.size() < 16)
     return DataLoss("not a .gwrec: %zu bytes are too short", bytes.size());
@@ -264,11 +276,19 @@ Result<std::unique_ptr<SessionReader>> GwrecReader::Open(std::span<const std::ui
     return DataLoss("corrupt or truncated .gwrec (%zu bytes): FlatBuffers verification failed",
                     bytes.size());
   const fb::Recording* root = fb::GetRecording(bytes.data());
-  if (root->format_version() != kGwrecFormatVersion)
-    return DataLoss("format version %u not supported (this build reads %u)",
-                    root->format_version(), kGwrecFormatVersion);
+  const std::uint32_t version = root->format_version();
+  if (version != kGwrecFormatVersion && version != kGwrecFormatVersionUnchecked)
+    return DataLoss("format version %u not supported (this build reads %u and %u)", version,
+                    kGwrecFormatVersionUnchecked, kGwrecFormatVersion);
+  if (version == kGwrecFormatVersion && !has_trailer)
+    return DataLoss("checksum trailer missing: no \"GWRCSUMS\" at the end (byte %zu): cut short?",
+                    bytes.size());
   std::unique_ptr<GwrecReader> reader(new GwrecReader(std::move(mapping), root));
   GW_RETURN_IF_ERROR(reader->Load(*root));
+  if (!has_trailer)
+    reader->info_.warnings.push_back(
+        "format version 1: no checksums, corruption cannot be detected (graspwatch convert "
+        "rewrites it with them)");
   return std::unique_ptr<SessionReader>(std::move(reader));
 }
 
@@ -409,9 +429,10 @@ class GwrecWriter final : public SessionWriter {
 
   // The builder's size if `more` bytes were added now and Finish ran after.
   [[nodiscard]] std::size_t Projected(std::size_t more) const {
-    return builder_.GetSize() + more + 4 * (frames_.size() + 1) + kFinishReserve;
+    const std::size_t buffer = builder_.GetSize() + more + 4 * (frames_.size() + 1) + kFinishReserve;
+    return buffer + GwrecTrailerBytes(buffer);
   }
-  Status WriteFile(const std::uint8_t* data, std::size_t size) const;
+  Status WriteFile(std::span<const std::uint8_t> buffer, std::span<const std::uint8_t> trailer) const;
 
   std::string path_;
   std::size_t max_bytes_;
@@ -528,28 +549,40 @@ Status GwrecWriter::Finish() {
                           can_, object_, scenario_);
   fb::FinishRecordingBuffer(builder_, root);
   state_ = State::kFinished;
-  const Status s = WriteFile(builder_.GetBufferPointer(), builder_.GetSize());
+  const std::span<const std::uint8_t> buffer(builder_.GetBufferPointer(), builder_.GetSize());
+  std::vector<std::uint8_t> trailer(GwrecTrailerBytes(buffer.size()));
+  Status s = WriteGwrecTrailer(buffer, kGwrecSectionBytes, trailer);
+  if (s.ok()) s = WriteFile(buffer, trailer);
   builder_.Reset();  // releases the buffer
   frames_ = {};
   return s;
 }
 
-Status GwrecWriter::WriteFile(const std::uint8_t* data, std::size_t size) const {
-  const std::string tmp = PartialName(path_, ::getpid());
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) return Errno("create", tmp);
+// Writes all of `bytes` to `fd`; false with errno set on failure.
+bool WriteAll(int fd, std::span<const std::uint8_t> bytes) {
   std::size_t done = 0;
-  while (done < size) {
-    const ssize_t w = ::write(fd, data + done, size - done);
+  while (done < bytes.size()) {
+    const ssize_t w = ::write(fd, bytes.data() + done, bytes.size() - done);
     if (w < 0 && errno == EINTR) continue;
     if (w <= 0) {
       if (w == 0) errno = EIO;  // no progress and no error: do not loop forever
-      const Status s = Errno("write", tmp);
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      return s;
+      return false;
     }
     done += static_cast<std::size_t>(w);
+  }
+  return true;
+}
+
+Status GwrecWriter::WriteFile(std::span<const std::uint8_t> buffer,
+                              std::span<const std::uint8_t> trailer) const {
+  const std::string tmp = PartialName(path_, ::getpid());
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) return Errno("create", tmp);
+  if (!WriteAll(fd, buffer) || !WriteAll(fd, trailer)) {
+    const Status s = Errno("write", tmp);
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    return s;
   }
   // fsync before rename: otherwise a crash can leave the new name on an empty file.
   if (::fsync(fd) != 0) {

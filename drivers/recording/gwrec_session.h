@@ -5,7 +5,8 @@
 /// session.h; `OpenSession` / `CreateSession` call these for paths ending in `.gwrec`.
 ///
 /// Reading: the file is mapped (PROT_READ, MAP_PRIVATE) and verified once, in full, before any
-/// use: the file identifier, the FlatBuffers Verifier (every offset, vector and string inside
+/// use: the checksum trailer and the CRC-32 of every 1 MiB section (gwrec_checksum.h; a
+/// corrupt byte is reported with its section's byte range), the file identifier, the FlatBuffers Verifier (every offset, vector and string inside
 /// the file; at most 8 levels of nesting, at most one table per 8 bytes), the format version,
 /// then what the Verifier cannot know: camera sizes 1..8192 with finite positive focal lengths
 /// and depth scale, camera_T_base finite with last row 0 0 0 1, at least one frame, for every
@@ -13,12 +14,13 @@
 /// joint names, timestamps finite and non-decreasing (frames, and CAN records), and each CAN
 /// record's id within 11/29 bits, len <= 64 (<= 8 classic) and <= its data. After that, View and
 /// Read cannot fail on content. SessionInfo::has_rgb / has_truth are true if any frame has
-/// colour / truth; SessionInfo::warnings is always empty (a .gwrec has nothing to skip).
+/// colour / truth; SessionInfo::warnings is empty but for a format-1 file (no checksums).
 ///
 /// Writing: the session is built in memory with a FlatBufferBuilder as frames are appended (the
 /// input is checked against the same rules, so the writer never produces a file the reader
-/// refuses) and written at Finish to `path + ".tmp"`, fsync'ed, then renamed onto `path`, so a
-/// crash never leaves a partial file under the real name. A FlatBuffers buffer is limited to
+/// refuses) and written at Finish, with its checksum trailer, to PATH.partial-PID, fsync'ed,
+/// then linked (or, overwriting, renamed) onto PATH, so a crash never leaves a partial file
+/// under the real name. A FlatBuffers buffer is limited to
 /// 2 GiB: an Append that would exceed it is refused before anything is added.
 ///
 /// Size: 2 bytes per depth pixel + 3 per rgb pixel + 4 per joint + ~50 bytes per frame, plus the
@@ -37,17 +39,22 @@
 
 namespace gw::rec {
 
-/// The layout version this build writes and reads (Recording.format_version).
-inline constexpr std::uint32_t kGwrecFormatVersion = 1;
+/// The layout version this build writes (Recording.format_version): the buffer is followed by
+/// the checksum trailer of gwrec_checksum.h, which the reader then requires.
+inline constexpr std::uint32_t kGwrecFormatVersion = 2;
+/// The version written before checksums: the same buffer, no trailer. Still read, with a
+/// warning (SessionInfo::warnings), since nothing can tell a flipped byte in it.
+inline constexpr std::uint32_t kGwrecFormatVersionUnchecked = 1;
 /// Largest .gwrec in bytes: FlatBuffers' limit (2^31 - 1) minus one, as its Verifier wants a
 /// buffer strictly smaller than the limit.
 inline constexpr std::size_t kGwrecMaxBytes = (std::size_t{1} << 31) - 2;
 
 /// Opens and fully verifies `path` (see the file comment). Memory: the mapping (file size, paged
 /// in on demand) plus a SessionInfo copy of the header and CAN records. Verifying is
-/// O(frames + CAN records): it reads the tables and length prefixes, not the pixel payload.
+/// O(file size): the CRC-32 reads every byte once (zlib), the rest is O(frames + CAN records).
 /// Errors: kUnavailable (cannot open, stat or map the file, naming it); kDataLoss (not a
-/// .gwrec, truncated, corrupt, wrong version or a failed check: the message names the file, the
+/// .gwrec, truncated, a section whose CRC-32 fails (its byte range), corrupt, wrong version or
+/// a failed check: the message names the file, the
 /// frame or record index and the field); kInvalidArgument (larger than kGwrecMaxBytes).
 /// Frames: View(i) returns spans into the mapping (zero-copy, no allocation, O(1)), valid for
 /// the reader's lifetime; Read(i) copies into `out`, reusing its vectors' capacity (no

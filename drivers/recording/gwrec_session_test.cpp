@@ -3,6 +3,7 @@
 // (run under ASan + UBSan), the size limit, 0 allocations per View/Read in steady state, and the
 // fuzz seed corpus (tests/fuzz/corpus/gwrec) being exactly what this writer writes.
 #include "recording/gwrec_session.h"
+#include "recording/gwrec_checksum.h"
 
 #include <doctest/doctest.h>
 #include <unistd.h>
@@ -283,7 +284,9 @@ struct SpecCan {
 };
 struct Spec {
   std::string identifier = "GWRC";
-  std::uint32_t version = gw::rec::kGwrecFormatVersion;
+  // Format 1 (no checksum trailer): these buffers test the checks behind the trailer, and a
+  // spoilt byte must reach them (gwrec_checksum_test.cpp tests the trailer itself).
+  std::uint32_t version = gw::rec::kGwrecFormatVersionUnchecked;
   bool camera = true;
   std::uint16_t width = 16, height = 12;
   float fx = 500.0f, fy = 500.0f, cx = 8.0f, cy = 6.0f, depth_scale = 5000.0f;
@@ -536,6 +539,29 @@ TEST_CASE("gwrec: a valid hand-built buffer opens (the spec the checks below spo
   CHECK((*r)->info().frames == 4);
   CHECK((*r)->info().can.size() == 3);
   CheckViewsInside(**r, bytes.span());
+  // Format 1 has no checksums: said, not hidden.
+  REQUIRE((*r)->info().warnings.size() == 1);
+  CHECK(Contains((*r)->info().warnings[0], "no checksums"));
+}
+
+TEST_CASE("gwrec: format 2 needs its checksum trailer; with one appended the same buffer opens") {
+  Spec spec;
+  spec.version = gw::rec::kGwrecFormatVersion;
+  const Bytes bare = Build(spec);
+  const gw::Status s = OpenStatus(spec);
+  CHECK(s.code() == StatusCode::kDataLoss);
+  CHECK(Contains(s.message(), "checksum trailer missing"));
+  std::vector<std::uint8_t> file(bare.span().begin(), bare.span().end());
+  std::vector<std::uint8_t> trailer(gw::rec::GwrecTrailerBytes(file.size(), 64));
+  REQUIRE(gw::rec::WriteGwrecTrailer(bare.span(), 64, trailer).ok());
+  file.insert(file.end(), trailer.begin(), trailer.end());
+  const Bytes with(file.data(), file.size());
+  auto r = gw::rec::OpenGwrecBuffer(with.span());
+  REQUIRE_MESSAGE(r.ok(), r.status().message());
+  CHECK((*r)->info().frames == 4);
+  CHECK((*r)->info().warnings.empty());
+  // A format-1 reader's view (the buffer without the trailer) and this one agree.
+  CheckViewsInside(**r, with.span().first(bare.size()));
 }
 
 TEST_CASE("gwrec: each semantic check refuses a hand-built buffer, naming the field") {
@@ -545,8 +571,8 @@ TEST_CASE("gwrec: each semantic check refuses a hand-built buffer, naming the fi
     ExpectRefused(s, "file identifier \"XXXX\", expected \"GWRC\"");
   }
   SUBCASE("version") {
-    s.version = 2;
-    ExpectRefused(s, "format version 2 not supported (this build reads 1)");
+    s.version = 3;
+    ExpectRefused(s, "format version 3 not supported (this build reads 1 and 2)");
     s.version = 0;
     ExpectRefused(s, "format version 0");
   }
@@ -689,7 +715,7 @@ TEST_CASE("gwrec: buffers the Verifier or the framing refuse") {
   }
 }
 
-TEST_CASE("gwrec: every truncation is refused (or only trailing padding was cut), never a crash") {
+TEST_CASE("gwrec: every truncation is refused, never a crash") {
   TempDir dir;
   const Seed seed = Seeds()[1];
   Write(dir.File("t.gwrec"), seed.info, seed.frames);
@@ -705,39 +731,45 @@ TEST_CASE("gwrec: every truncation is refused (or only trailing padding was cut)
       CHECK(r.status().message()[0] != '\0');
       continue;
     }
-    // FlatBuffers pads objects towards the end of the buffer: cutting only that padding loses
-    // nothing, and the session must then read back exactly.
-    CHECK(file.size() - n < 8);
-    CheckSession(**r, seed.info, seed.frames);
   }
-  CHECK(refused + 8 > file.size());
+  // The trailer states the file's length, so even a cut of the last byte is found (format 1
+  // let a cut of FlatBuffers' trailing padding through).
+  CHECK(refused == file.size());
 }
 
-TEST_CASE("gwrec: single-byte changes at every offset open or fail cleanly, never crash") {
+TEST_CASE("gwrec: a single-byte change at any offset is refused, naming where") {
   TempDir dir;
   const Seed seed = Seeds()[1];
   Write(dir.File("f.gwrec"), seed.info, seed.frames);
   const Bytes file(Slurp(dir.File("f.gwrec")));
-  std::size_t opened = 0, refused = 0;
+  std::size_t buffer_bytes = 0;
+  REQUIRE(gw::rec::VerifyGwrecTrailer(file.span(), buffer_bytes).ok());
+  REQUIRE(buffer_bytes < gw::rec::kGwrecSectionBytes);  // one section: its range is the buffer
+  const std::string range = "bytes 0.." + std::to_string(buffer_bytes - 1) + " corrupt (CRC-32 of section 1/1)";
+  std::size_t refused = 0, named = 0;
   for (std::size_t at = 0; at < file.size(); ++at) {
     for (std::uint8_t x : {std::uint8_t{0x01}, std::uint8_t{0x80}, std::uint8_t{0xFF}}) {
       CAPTURE(at);
       Bytes bad = file;
       bad.data()[at] ^= x;
       auto r = gw::rec::OpenGwrecBuffer(bad.span());
-      if (r.ok()) {
-        ++opened;
-        CheckViewsInside(**r, bad.span());
+      // CRC-32 detects every error burst of up to 32 bits: no flip may get through (format 1
+      // let most flips in the payload through as data).
+      REQUIRE(!r.ok());
+      ++refused;
+      CHECK(r.status().code() == StatusCode::kDataLoss);
+      const std::string m = r.status().message();
+      if (at < buffer_bytes) {
+        CHECK_MESSAGE(Contains(m, range), m);
+        named += Contains(m, range);
       } else {
-        ++refused;
-        REQUIRE(r.status().message()[0] != '\0');
+        CHECK_MESSAGE(Contains(m, "checksum trailer"), m);
+        named += Contains(m, "checksum trailer");
       }
     }
   }
-  // Flips in the payload (depth, rgb, joint values) are legitimate data; flips in the framing
-  // are caught. Both kinds must occur, or the test exercises nothing.
-  CHECK(opened > file.size() / 2);
-  CHECK(refused > 50);
+  CHECK(refused == 3 * file.size());
+  CHECK(named == refused);
 }
 
 TEST_CASE("gwrec writer: input is checked with the reader's rules; a refused frame adds nothing") {

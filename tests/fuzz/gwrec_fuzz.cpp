@@ -1,22 +1,23 @@
-// Fuzz target: the .gwrec reader (drivers/recording/gwrec_session.cpp): FlatBuffers Verifier plus
-// the semantic checks. Any input opens or fails with a message; an opened session must view and
-// read every frame, with spans inside the input and of the verified sizes.
+// Fuzz target: the .gwrec reader (drivers/recording/gwrec_session.cpp): the checksum trailer, the
+// FlatBuffers Verifier and the semantic checks. Any input opens or fails with a message; an
+// opened session must view and read every frame, with spans inside the input and of the
+// verified sizes. Each input is tried as it is (the trailer's checks) and, when it has no
+// trailer, again with a valid one appended, so mutations reach the checks behind the CRC.
 #include <cstdint>
 #include <cstring>
 #include <vector>
 
+#include "recording/gwrec_checksum.h"
 #include "recording/gwrec_session.h"
 
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  // The reader wants an 8-byte aligned buffer (it reads doubles and the depth in place); the
-  // fuzzer's is not. operator new aligns to 16, and the exact size keeps ASan's redzone right
-  // after the last byte.
-  const std::vector<std::uint8_t> copy(data, data + size);
-  const std::uint8_t* buf = copy.data();
+namespace {
+
+// Opens `buf` and checks what an opened session promises.
+void OpenAndCheck(const std::uint8_t* buf, std::size_t size) {
   auto r = gw::rec::OpenGwrecBuffer({buf, size});
   if (!r.ok()) {
     if (r.status().message()[0] == '\0') __builtin_trap();  // an error must say why
-    return 0;
+    return;
   }
   gw::rec::SessionReader& reader = **r;
   const gw::rec::SessionInfo& info = reader.info();
@@ -40,5 +41,22 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       __builtin_trap();
   }
   if (reader.View(info.frames, view).ok()) __builtin_trap();
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  // The reader wants an 8-byte aligned buffer (it reads doubles and the depth in place); the
+  // fuzzer's is not. operator new aligns to 16, and the exact size keeps ASan's redzone right
+  // after the last byte.
+  const std::vector<std::uint8_t> copy(data, data + size);
+  OpenAndCheck(copy.data(), size);
+  if (gw::rec::FindGwrecTrailer(copy) == gw::rec::GwrecTrailerKind::kAbsent) {
+    std::vector<std::uint8_t> sealed(copy);
+    std::vector<std::uint8_t> trailer(gw::rec::GwrecTrailerBytes(size, 4096));
+    if (!gw::rec::WriteGwrecTrailer(copy, 4096, trailer).ok()) __builtin_trap();
+    sealed.insert(sealed.end(), trailer.begin(), trailer.end());
+    OpenAndCheck(sealed.data(), sealed.size());
+  }
   return 0;
 }

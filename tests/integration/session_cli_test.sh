@@ -96,6 +96,29 @@ deep="$work/$(printf 'deep-folder-%02d/' $(seq 1 12))nowhere"
 if "$gw" replay "$deep" 2> "$work/err1b"; then fail "replay of a missing deep folder succeeded"; fi
 grep -q "deep-folder-12/nowhere does not exist" "$work/err1b" ||
   fail "a long missing path's message should keep its end: $(cat "$work/err1b")"
+# The checksum trailer, read by an independent implementation (Python's zlib, the layout of
+# drivers/recording/gwrec_checksum.h); then one flipped byte in the middle is refused, named.
+/usr/bin/python3 - "$work/s.gwrec" <<'PY'
+import struct, sys, zlib
+b = open(sys.argv[1], "rb").read()
+assert b[-8:] == b"GWRCSUMS", "no trailer magic"
+fb, sec, n, ver, tcrc = struct.unpack_from("<QIIII", b, len(b) - 32)
+assert ver == 1 and len(b) == fb + 4 * n + 32 and n == (fb + sec - 1) // sec, (fb, sec, n, ver)
+assert tcrc == zlib.crc32(b[fb:len(b) - 12]), "trailer CRC"
+for k in range(n):
+    (want,) = struct.unpack_from("<I", b, fb + 4 * k)
+    assert zlib.crc32(b[k * sec:min((k + 1) * sec, fb)]) == want, "section %d" % k
+assert b[4:8] == b"GWRC"
+PY
+cp "$work/s.gwrec" "$work/flip.gwrec"
+size=$(stat -c %s "$work/flip.gwrec"); at=$((size / 2))
+printf '\x5a' | dd of="$work/flip.gwrec" bs=1 seek=$at conv=notrunc status=none
+if cmp -s "$work/s.gwrec" "$work/flip.gwrec"; then
+  printf '\xa5' | dd of="$work/flip.gwrec" bs=1 seek=$at conv=notrunc status=none
+fi
+if "$gw" replay "$work/flip.gwrec" 2> "$work/err2f"; then fail "a .gwrec with a flipped byte replayed"; fi
+grep -qE "flip.gwrec: bytes [0-9]+\.\.[0-9]+ corrupt \(CRC-32 of section [0-9]+/[0-9]+\)" "$work/err2f" ||
+  fail "flipped byte not named by its section: $(cat "$work/err2f")"
 head -c 5000 "$work/s.gwrec" > "$work/t.gwrec"
 if "$gw" replay "$work/t.gwrec" 2> "$work/err2"; then fail "truncated .gwrec replayed"; fi
 [ -s "$work/err2" ] || fail "no message for a truncated .gwrec"
