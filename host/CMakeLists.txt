@@ -13,7 +13,7 @@ gw_add_library(gw_host SOURCES pipeline_host.cpp sim_source.cpp simulate_session
                frame_sources.cpp paced_bus.cpp output_sink.cpp sensor_recovery.cpp run_source.cpp
                run_summary.cpp run_job.cpp monitor_job.cpp handsim_job.cpp replay_csv.cpp evaluation_report.cpp
                service_client.cpp output_file.cpp replay_job.cpp bench_job.cpp demo_job.cpp report_job.cpp evaluate_job.cpp
-               service_job.cpp record_job.cpp sensors_job.cpp convert_job.cpp
+               service_job.cpp record_job.cpp sensors_job.cpp convert_job.cpp log_epoch.cpp
                INCLUDES ${PROJECT_SOURCE_DIR}
                PUBLIC_DEPS gw_app gw_runtime gw_sim gw_recording gw_config_yaml gw_protocol gw_openni2
                            gw_can_drivers
@@ -28,3 +28,4 @@ gw_add_test(service_client_test SOURCES service_client_test.cpp DEPS gw_host gw_
 # The evaluation report's pooling (objects by name, rigid controls, event latency medians).
 gw_add_test(evaluation_report_test SOURCES evaluation_report_test.cpp DEPS gw_host)
 gw_add_test(output_file_test SOURCES output_file_test.cpp DEPS gw_host)
+gw_add_test(log_epoch_test SOURCES log_epoch_test.cpp DEPS gw_host)

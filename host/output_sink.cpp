@@ -12,6 +12,7 @@ namespace gw::host {
 Status OutputSink::Open(const OutputSinkOptions& o, const can::CanIdPlan& plan) {
   quiet_ = o.quiet;
   print_ = o.print_frames;
+  epoch_us_ = o.log_epoch_offset_us;
   GW_RETURN_IF_ERROR(rx_.Configure(plan, 0));
   if (!o.tx_log.empty()) {
     log_.open(o.tx_log);
@@ -23,7 +24,7 @@ Status OutputSink::Open(const OutputSinkOptions& o, const can::CanIdPlan& plan) 
 void OutputSink::Frame(const can::CanFrame& f, std::int64_t t_us) {
   ++frames;
   if (log_.is_open() || print_) {
-    const std::string line = rec::FormatCandumpLine(rec::ToCanRecord(f, static_cast<double>(t_us) * 1e-6));
+    const std::string line = rec::FormatCandumpLine(rec::ToCanRecord(f, static_cast<double>(t_us + epoch_us_) * 1e-6));
     if (log_.is_open()) log_ << line;
     if (print_) std::fputs(line.c_str(), stdout);
   }

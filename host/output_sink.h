@@ -18,13 +18,16 @@ struct OutputSinkOptions {
   std::string tx_log;        ///< candump -l log of every frame ("" none)
   bool print_frames = false; ///< every frame as a candump line on stdout
   bool quiet = false;        ///< no event lines
+  /// Added to the loop time of every logged or printed frame: epoch times (host/log_epoch.h).
+  std::int64_t log_epoch_offset_us = 0;
 };
 
 class OutputSink {
  public:
   /// Errors: the receiver's kInvalidArgument (plan), kUnavailable (the log cannot be written).
   [[nodiscard]] Status Open(const OutputSinkOptions& o, const can::CanIdPlan& plan);
-  /// One frame the module sent at `t_us` (loop time). Undecodable frames are counted.
+  /// One frame the module sent at `t_us` (loop time; logged and printed at t_us +
+  /// log_epoch_offset_us). Undecodable frames are counted.
   void Frame(const can::CanFrame& f, std::int64_t t_us);
   /// Flushes the log; false on a write error.
   [[nodiscard]] bool Close();
@@ -37,6 +40,7 @@ class OutputSink {
   std::ofstream log_;
   bool quiet_ = false;
   bool print_ = false;
+  std::int64_t epoch_us_ = 0;
 };
 
 /// On a live bus (or a log input) the frames the loop sent are the output.

@@ -1,5 +1,8 @@
 #include "host/replay_job.h"
 
+#include "host/log_epoch.h"
+
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iterator>
@@ -32,8 +35,18 @@ class BusLog {
   OutputFile& file() { return out_; }
 
  private:
-  void Write(double t, const can::CanFrame& frame) { out_.stream() << rec::FormatCandumpLine(rec::ToCanRecord(frame, t)); }
+  // Epoch times (host/log_epoch.h): the session's own, or its time line moved to start now.
+  void Write(double t, const can::CanFrame& frame) {
+    if (!epoch_set_) {
+      epoch_us_ = SessionEpochOffsetUs(t, WallClockUs());
+      epoch_set_ = true;
+    }
+    const double epoch_t = static_cast<double>(std::llround(t * 1e6) + epoch_us_) * 1e-6;
+    out_.stream() << rec::FormatCandumpLine(rec::ToCanRecord(frame, epoch_t));
+  }
   OutputFile out_;
+  std::int64_t epoch_us_ = 0;
+  bool epoch_set_ = false;
   BusOutput encoder_{can::CanIdPlan{}};
 };
 

@@ -14,6 +14,7 @@
 #include "can/socketcan_bus.h"
 #include "clock/steady_loop_clock.h"
 #include "config/config_store.h"
+#include "host/log_epoch.h"
 #include "host/output_sink.h"
 #include "host/paced_bus.h"
 #include "host/run_source.h"
@@ -134,7 +135,9 @@ int RunJob(const RunJobOptions& o) {
   RunBus bus;
   if (Status st = OpenBus(o, clock, src, bus); !st.ok()) return Fail("", st);
   OutputSink sink;
-  if (Status st = sink.Open({o.tx_log, o.print_frames, o.quiet}, cfg.plan); !st.ok()) return Fail("", st);
+  // Logged frames carry epoch times: the loop's t0 is now on the wall clock.
+  const std::int64_t log_epoch = LoopEpochOffsetUs(t0, WallClockUs());
+  if (Status st = sink.Open({o.tx_log, o.print_frames, o.quiet, log_epoch}, cfg.plan); !st.ok()) return Fail("", st);
   SentObserver sent(sink);
 
   std::vector<can::TxQueue::Entry> tx(static_cast<std::size_t>(std::max(1, o.tx_capacity)));

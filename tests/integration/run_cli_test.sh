@@ -46,12 +46,20 @@ work, dbc = sys.argv[1:3]
 db = canmatrix.formats.loadp_flat(dbc)
 kinds = {1: "deformed", 2: "contact-lost", 3: "object-fell", 4: "tracking-lost"}
 
+import time
+
 def decode(path):
     events, status, meas = [], [], 0
+    t0 = None
     for line in open(path):
         m = re.match(r"\((\d+\.\d+)\) can0 ([0-9A-F]{3})#([0-9A-F]*)$", line.strip())
         assert m, line
         t, ident, data = float(m.group(1)), int(m.group(2), 16), bytes.fromhex(m.group(3))
+        # Epoch times (the run's wall clock), as candump -l writes; below, times from the start.
+        if t0 is None:
+            t0 = t
+            assert abs(t0 - time.time()) < 3600, (path, "log does not start at the wall clock", t0)
+        t -= t0
         d = db.frame_by_id(canmatrix.ArbitrationId(ident)).decode(data)
         if ident == 0x040:
             events.append((int(d["FrameIndex"].raw_value), kinds[int(d["Kind"].raw_value)]))
@@ -86,5 +94,34 @@ stale = [t for t, b in status if any(v for k, v in b.items() if "Stale" in k)]
 assert stale and min(stale) > 2.3 + 0.05 and len(stale) >= 10, stale
 assert all(f <= 70 for f, _ in events), events
 print(f"run_stale.log: {meas} measurements, joints-stale from t={min(stale):.1f} s in {len(stale)} status frames")
+PY
+# can-utils read the logs: log2asc writes one header dated at the first frame's epoch second and
+# times relative to it; asc2log reads them back. can-utils 2020.11's asc2log cannot parse the
+# date line log2asc writes ("Not able to determine original log file date"), so the absolute
+# time is checked in the header and the round trip checks ids, data and every interval (µs).
+TZ=UTC log2asc -I "$work/run.log" -O "$work/run.asc" can0
+asc2log -I "$work/run.asc" -O "$work/run_back.log" 2>/dev/null
+/usr/bin/python3 - "$work/run.log" "$work/run.asc" "$work/run_back.log" <<'PY'
+import re, sys, time
+log, asc, back = sys.argv[1:4]
+def frames(path):
+    out = []
+    for line in open(path):
+        m = re.match(r"\((\d+)\.(\d{6})\) can\d ([0-9A-F]+)#([0-9A-F]*)", line.strip())
+        assert m, line
+        out.append((int(m.group(1)) * 1000000 + int(m.group(2)), int(m.group(3), 16), m.group(4)))
+    return out
+a, b = frames(log), frames(back)
+assert len(a) == len(b) and len(a) > 100, (len(a), len(b))
+assert [(i, d) for _, i, d in a] == [(i, d) for _, i, d in b], "ids or data changed"
+assert [t - a[0][0] for t, _, _ in a] == [t - b[0][0] for t, _, _ in b], "intervals changed"
+head = [l for l in open(asc) if l.startswith("date ")]
+assert len(head) == 1, head
+want = time.strftime("%a %b %d %H:%M:%S %Y", time.gmtime(a[0][0] // 1000000))
+assert head[0].split(None, 1)[1].strip() == want, (head[0], want)
+rel = [float(l.split()[0]) for l in open(asc) if re.match(r"\s+\d+\.\d+ \d", l)]
+assert len(rel) == len(a) and rel[0] == 0.0, (len(rel), rel[:2])
+assert all(abs(r - (t - a[0][0]) * 1e-6) < 5e-7 for r, (t, _, _) in zip(rel, a)), "asc times"
+print(f"log2asc/asc2log: {len(a)} frames, one header ({want} UTC), every interval kept")
 PY
 echo "run CLI test: OK"

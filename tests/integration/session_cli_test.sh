@@ -29,9 +29,12 @@ db = canmatrix.formats.loadp_flat(dbc)
 kinds = {1: "deformed", 2: "contact-lost", 3: "object-fell", 4: "tracking-lost"}
 rows = list(csv.DictReader(open(table)))
 bus_events, measurements = [], []
+import time
+stamps = []
 for line in open(log):
     m = re.match(r"\((\d+\.\d+)\) can0 ([0-9A-F]{3})#([0-9A-F]*)$", line.strip())
     assert m, line
+    stamps.append(float(m.group(1)))
     ident, data = int(m.group(2), 16), bytes.fromhex(m.group(3))
     d = db.frame_by_id(canmatrix.ArbitrationId(ident)).decode(data)
     if ident == 0x040:
@@ -43,6 +46,12 @@ text_events = []
 for line in open(events):
     f = dict(kv.split("=") for kv in line.split())
     text_events.append((int(f["frame"]), f["event"], float(f["deformation_level"])))
+# The simulated session starts at 0 s: the log is on epoch time from the replay's wall clock,
+# each measurement at its frame's session time after the first.
+assert abs(stamps[0] - time.time()) < 3600, ("log not on epoch time", stamps[0])
+meas_t = [t for t, l in zip(stamps, open(log)) if " 400#" in l]
+assert all(abs((t - meas_t[0]) - (float(r["timestamp"]) - float(rows[0]["timestamp"]))) < 2e-6
+           for t, r in zip(meas_t, rows)), "measurement times != session times"
 assert len(measurements) == len(rows), (len(measurements), len(rows))
 assert measurements == [int(r["fsm_state"]) for r in rows], "FSM state on the bus != CSV"
 assert [(a, b) for a, b, _ in bus_events] == [(a, b) for a, b, _ in text_events], (bus_events, text_events)
