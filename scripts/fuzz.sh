@@ -4,9 +4,11 @@
 #   short (CI): each target for SECONDS (default 20) from a copy of its seed corpus, nproc at a time.
 #   long:       each target until GW_FUZZ_RUNS executions (default 10,000,000) or
 #               GW_FUZZ_MAX_SECONDS (default 3600), whichever comes first, GW_FUZZ_PAR at a time
-#               (default nproc); its corpus grows in build/fuzz/long/<target> and is kept between
-#               runs (the seed corpus is merged in each time). Writes one row per target,
-#               appended as it finishes, to build/fuzz/long-report.md: executions, seconds,
+#               (default nproc); its corpus grows in GW_FUZZ_LONG_DIR/<target> (default
+#               /var/cache/graspwatch/fuzz-long, outside the clone, so it carries over to later
+#               runs and clones on this machine; the seed corpus is merged in each time). Writes
+#               one row per target, appended as it finishes, to GW_FUZZ_LONG_DIR/report.md
+#               (and a copy in build/fuzz/long-report.md): executions, seconds,
 #               executions/s, coverage (libFuzzer's edge counters `cov` and features `ft`),
 #               corpus units, peak RSS, findings.
 # A crash leaves the reproducer in build/fuzz/artifacts/ and fails the script; a fixed finding
@@ -22,10 +24,11 @@ time_cap="${GW_FUZZ_MAX_SECONDS:-3600}"
 source scripts/build-env.sh  # compiler cache (ccache)
 cmake --preset fuzz "${gw_cmake_args[@]}" >/dev/null
 cmake --build --preset fuzz -j "$(nproc)"
-work=build/fuzz/work; art=build/fuzz/artifacts; report=build/fuzz/long-report.md
+work=build/fuzz/work; art=build/fuzz/artifacts
+long_dir="${GW_FUZZ_LONG_DIR:-/var/cache/graspwatch/fuzz-long}"; report="$long_dir/report.md"
 mkdir -p "$art" "$work"
 if [ "$long" = 1 ]; then
-  mkdir -p build/fuzz/long
+  mkdir -p "$long_dir"
   if [ ! -f "$report" ]; then
     {
       echo "| target | executions | seconds | exec/s | cov | ft | corpus | peak RSS MB | findings |"
@@ -39,7 +42,7 @@ stat_of() { grep -oE "stat::$1: *[0-9]+" "$2" | grep -oE '[0-9]+$' | tail -1; }
 
 run_one() {
   local target="$1" corpora="$2" log="$work/$1.log" dir
-  if [ "$long" = 1 ]; then dir="build/fuzz/long/$target"; else dir="$work/$target"; rm -rf "$dir"; fi
+  if [ "$long" = 1 ]; then dir="$long_dir/$target"; else dir="$work/$target"; rm -rf "$dir"; fi
   mkdir -p "$dir"
   for c in ${corpora//;/ }; do
     if [ -d "$c" ]; then find "$c" -type f -exec cp {} "$dir"/ \; ; elif [ -f "$c" ]; then cp "$c" "$dir"/; fi
@@ -92,5 +95,5 @@ while [ "$running" -gt 0 ]; do
   wait -n || failed=$((failed + 1)); running=$((running - 1))
 done
 echo "fuzz: $ran targets, $failed failed"
-[ "$long" = 0 ] || echo "fuzz: long-mode table in $report"
+if [ "$long" = 1 ]; then cp "$report" build/fuzz/long-report.md; echo "fuzz: long-mode table in $report"; fi
 [ "$failed" -eq 0 ]
