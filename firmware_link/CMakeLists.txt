@@ -1,7 +1,8 @@
 # firmware_link: gwlink, the C99 freestanding CAN link library of the hand controller's
 # firmware (issue #4). Two builds of the same sources:
 #  - host (part of the graspwatch project): static library gw_firmware_link and the test
-#    firmware_link_golden, which checks it against protocol/golden/can_vectors.txt;
+#    firmware_link_golden, which checks it against protocol/golden/can_vectors.txt and
+#    protocol/golden/e2e_p01_vectors.txt;
 #  - firmware (preset `firmware`: toolchains/arm-none-eabi-cortex-m4.cmake, GW_FIRMWARE_ONLY=ON):
 #    the library for Cortex-M4F plus gwlink_size.elf, a minimal image calling every function,
 #    whose flash / RAM use is printed after each build; preset `cortex-m4` is the same build and
@@ -43,7 +44,8 @@ if(GW_FIRMWARE_ONLY)
   # firmware_link_golden_qemu: the golden test (test/gwlink_golden_test.c, unchanged) built for
   # the Cortex-M4F with newlib + semihosting (librdimon) and run by ctest on an emulated MPS2
   # AN386 board (qemu-system-arm -M mps2-an386). Semihosting carries printf/stderr to the host,
-  # opens protocol/golden/can_vectors.txt on the host (argv[1] comes from -append) and turns
+  # opens protocol/golden/can_vectors.txt and e2e_p01_vectors.txt on the host (argv[1], argv[2]
+  # come from -append) and turns
   # exit()'s status into qemu's exit code.
   if(NOT DEFINED GW_BUILD_TESTS OR GW_BUILD_TESTS)
     add_executable(firmware_link_golden_qemu test/gwlink_golden_test.c target/qemu_start.c)
@@ -61,10 +63,11 @@ if(GW_FIRMWARE_ONLY)
       # clone overflowed it: argv[0] came back null).
       file(RELATIVE_PATH gw_golden_elf ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/firmware_link_golden_qemu.elf)
       file(RELATIVE_PATH gw_golden_vectors ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}/protocol/golden/can_vectors.txt)
+      file(RELATIVE_PATH gw_p01_vectors ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}/protocol/golden/e2e_p01_vectors.txt)
       add_test(NAME firmware_link_golden_qemu
                COMMAND ${GW_QEMU_SYSTEM_ARM} -M mps2-an386 -cpu cortex-m4 -nographic -monitor none
                        -serial none -semihosting-config enable=on,target=native
-                       -kernel ${gw_golden_elf} -append ${gw_golden_vectors}
+                       -kernel ${gw_golden_elf} -append "${gw_golden_vectors} ${gw_p01_vectors}"
                WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
       set_tests_properties(firmware_link_golden_qemu PROPERTIES TIMEOUT 120 LABELS qemu)
     else()
@@ -80,6 +83,7 @@ if(GW_BUILD_TESTS)
   target_compile_options(firmware_link_golden PRIVATE ${GWLINK_C_WARNINGS})
   target_link_libraries(firmware_link_golden PRIVATE gw_firmware_link m)
   add_test(NAME firmware_link_golden
-           COMMAND firmware_link_golden ${PROJECT_SOURCE_DIR}/protocol/golden/can_vectors.txt)
+           COMMAND firmware_link_golden ${PROJECT_SOURCE_DIR}/protocol/golden/can_vectors.txt
+                   ${PROJECT_SOURCE_DIR}/protocol/golden/e2e_p01_vectors.txt)
   set_tests_properties(firmware_link_golden PROPERTIES TIMEOUT 60)
 endif()

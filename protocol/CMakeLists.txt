@@ -78,6 +78,14 @@ if(GW_BUILD_TESTS)
                     DEPENDS protocol_golden_vectors_test
                     COMMENT "Regenerating protocol/golden/can_vectors.txt from the C++ codecs"
                     VERBATIM)
+  # protocol_e2e_p01_vectors: protocol/golden/e2e_p01_vectors.txt is what its generator
+  # computes with crcmod (Debian python3-crcmod) and a bit-by-bit AUTOSAR CRC chain, and every
+  # E2E frame of can_vectors.txt carries that Profile 1 CRC (protocol_test and
+  # firmware_link_golden check the C++ and C code against the same file).
+  add_test(NAME protocol_e2e_p01_vectors
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/golden/e2e_p01_vectors.py check
+                   ${CMAKE_CURRENT_SOURCE_DIR}/golden/e2e_p01_vectors.txt ${CMAKE_CURRENT_SOURCE_DIR}/golden/can_vectors.txt)
+  set_tests_properties(protocol_e2e_p01_vectors PROPERTIES TIMEOUT 60)
   add_test(NAME protocol_dissector
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dissector_test.sh ${CMAKE_CURRENT_SOURCE_DIR}/graspwatch.lua
                    ${CMAKE_CURRENT_SOURCE_DIR}/golden/can_vectors.txt)

@@ -31,7 +31,7 @@ TEST_CASE("published check values of \"123456789\"") {
   CHECK(Crc8(msg, kCrc8Autosar) == 0xDF);   // CRC-8/AUTOSAR
   CHECK(Crc8(msg) == 0x4B);                 // the default is SAE-J1850
   // Other published catalogue entries, as a check of the parametric form:
-  CHECK(Crc8(msg, Crc8Params{0x1D, 0x00, 0x00}) == 0x37);  // CRC-8/GSM-A
+  CHECK(Crc8(msg, kCrc8E2eP01) == 0x37);                   // CRC-8/GSM-A parameters
   CHECK(Crc8(msg, Crc8Params{0x07, 0x00, 0x00}) == 0xF4);  // CRC-8/SMBUS
 }
 
@@ -58,12 +58,38 @@ TEST_CASE("table and bitwise paths equal the long-division reference; incrementa
   }
 }
 
+// AUTOSAR's Crc_CalculateCRC8(ptr, len, start, IsFirstCall = FALSE), written from its
+// definition with the long-division reference: register = start ^ 0xFF, SAE-J1850 over the
+// bytes from that register, result = register ^ 0xFF.
+std::uint8_t AutosarCrc8(const std::vector<std::uint8_t>& bytes, std::uint8_t start) {
+  return ReferenceCrc(bytes, Crc8Params{0x1D, static_cast<std::uint8_t>(start ^ 0xFFu), 0xFF});
+}
+
+TEST_CASE("kCrc8E2eP01 equals Profile 1's chain of Crc_CalculateCRC8 calls") {
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 300; ++trial) {
+    const std::uint8_t id_lo = static_cast<std::uint8_t>(rng());
+    const std::uint8_t id_hi = static_cast<std::uint8_t>(rng());
+    std::vector<std::uint8_t> data(rng() % 8);
+    for (auto& b : data) b = static_cast<std::uint8_t>(rng());
+    // E2E_P01 (DataIDMode BOTH): start 0xFF, low byte, high byte, data; final ^ 0xFF.
+    std::uint8_t c = AutosarCrc8({id_lo}, 0xFF);
+    c = AutosarCrc8({id_hi}, c);
+    c = AutosarCrc8(data, c);
+    c = static_cast<std::uint8_t>(c ^ 0xFFu);
+    std::vector<std::uint8_t> all = {id_lo, id_hi};
+    all.insert(all.end(), data.begin(), data.end());
+    CHECK(Crc8(all, kCrc8E2eP01) == c);
+    CHECK(Crc8(all, kCrc8SaeJ1850) != Crc8(all, kCrc8E2eP01));  // init 0xFF vs 0x00 always differ
+  }
+}
+
 TEST_CASE("detects every single-bit error in a 9-byte E2E input") {
   std::vector<std::uint8_t> msg = {0x01, 0x47, 0x23, 0xD0, 0x87, 0x3E, 0x56, 0x34, 0x12};
-  const std::uint8_t good = Crc8(msg);
+  const std::uint8_t good = Crc8(msg, kCrc8E2eP01);
   for (std::size_t i = 0; i < msg.size() * 8; ++i) {
     msg[i / 8] ^= static_cast<std::uint8_t>(1u << (i % 8));
-    CHECK(Crc8(msg) != good);
+    CHECK(Crc8(msg, kCrc8E2eP01) != good);
     msg[i / 8] ^= static_cast<std::uint8_t>(1u << (i % 8));
   }
 }

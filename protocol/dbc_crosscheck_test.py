@@ -10,8 +10,9 @@ candump line with canmatrix (Debian python3-canmatrix) using the DBC, and assert
     one count: the C++ decoder renormalizes it),
   - it is within half a count (the signal factor / 2) of the value given to the encoder,
   - every DBC signal of the frame was compared, every DBC message was exercised,
-  - for E2E frames (attribute GwE2eDataId) the CRC recomputed here — CRC-8/SAE-J1850, a separate
-    implementation — over [data id LE, bytes 1..7] equals byte 0.
+  - for E2E frames (attribute GwE2eDataId) the AUTOSAR E2E Profile 1 CRC recomputed here with
+    crcmod (Debian python3-crcmod: CRC-8 poly 0x1D, init 0, no xorout) over [data id LE,
+    bytes 1..7] equals byte 0 and the counter is 0..14.
 Run with /usr/bin/python3: the python3 on PATH may not see Debian's packages.
 """
 import json
@@ -23,22 +24,17 @@ import warnings
 warnings.filterwarnings("ignore")
 import canmatrix  # noqa: E402
 import canmatrix.formats  # noqa: E402
+import crcmod  # noqa: E402
 
 CANDUMP = re.compile(r"^\((\d+\.\d+)\) (\S+) ([0-9A-F]{3}|[0-9A-F]{8})#([0-9A-F]*)$")
 
 
-def crc8_sae_j1850(data):
-    crc = 0xFF
-    for byte in data:
-        crc ^= byte
-        for _ in range(8):
-            crc = ((crc << 1) ^ 0x1D) & 0xFF if crc & 0x80 else (crc << 1) & 0xFF
-    return crc ^ 0xFF
+P01_CRC = crcmod.mkCrcFun(0x11D, initCrc=0, rev=False, xorOut=0)
 
 
 def main():
     golden, dbc_path = sys.argv[1], sys.argv[2]
-    assert crc8_sae_j1850(b"123456789") == 0x4B
+    assert P01_CRC(b"123456789") == 0x37
     db = canmatrix.formats.loadp_flat(dbc_path)
     out = subprocess.run([golden], check=True, capture_output=True, text=True).stdout
     failures = []
@@ -69,7 +65,7 @@ def main():
                 continue
             phys = float(decoded[name].phys_value)
             factor = float(signals[name].factor)
-            tol = factor if name.startswith("Q") else 1e-6 * max(1.0, abs(phys))
+            tol = factor if name.startswith("ArmOriQ") else 1e-6 * max(1.0, abs(phys))
             if abs(phys - cpp) > tol:
                 failures.append("%s.%s: canmatrix %r != C++ %r" % (frame.name, name, phys, cpp))
         for name, given in rec["input"].items():
@@ -80,9 +76,12 @@ def main():
         data_id = frame.attributes.get("GwE2eDataId")
         if data_id is not None:
             did = int(data_id)
-            crc = crc8_sae_j1850(bytes([did & 0xFF, did >> 8]) + data[1:8])
-            if crc != data[0] or int(decoded["Crc"].raw_value) != crc:
+            crc = P01_CRC(bytes([did & 0xFF, did >> 8]) + data[1:8])
+            crc_signal = [s.name for s in frame.signals if s.name.endswith("Crc") and s.start_bit == 0]
+            if len(crc_signal) != 1 or crc != data[0] or int(decoded[crc_signal[0]].raw_value) != crc:
                 failures.append("%s: CRC byte 0x%02X, recomputed 0x%02X" % (frame.name, data[0], crc))
+            if data[1] & 0x0F > 14:
+                failures.append("%s: E2E counter %d, Profile 1 counts 0..14" % (frame.name, data[1] & 0x0F))
     missing = {f.name for f in db.frames} - seen
     if missing:
         failures.append("DBC messages never exercised: %s" % sorted(missing))

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # protocol_dissector: the Wireshark dissector protocol/graspwatch.lua, run by tshark, decodes
 # the frames of protocol/golden/can_vectors.txt (encoded by the C++ codecs) to the values the
-# C++ decoders read back, flags the corrupted frames' CRC (expert info) and the repeated counters.
+# C++ decoders read back, flags the corrupted frames' CRC (expert info), the repeated counters and
+# the counter 15 that AUTOSAR E2E Profile 1 does not allow.
 # Two captures of the same frames: the candump -l log itself (tshark 4.0 reads those) and a pcap
 # with LINKTYPE_CAN_SOCKETCAN (227), as `tcpdump -i can0` or Wireshark would record.
 # Usage: dissector_test.sh graspwatch.lua can_vectors.txt. Exit 77 (skipped) without tshark.
@@ -44,10 +45,11 @@ for line in open(vectors):
     parts = line.split()
     expected.append((parts[3], parts[4], dict(p.split("=", 1) for p in parts[5:])))
 signals = sorted({(m, k) for m, _, kv in expected for k in kv})
-cols = ["frame.number", "graspwatch.message", "graspwatch.e2e.crc_status", "graspwatch.e2e.repeated"]
+cols = ["frame.number", "graspwatch.message", "graspwatch.e2e.crc_status", "graspwatch.e2e.repeated",
+        "graspwatch.e2e.counter_invalid"]
 cols += ["graspwatch.%s.%s" % mk for mk in signals]
 # Quaternions: the C++ decoder renormalizes, the DBC (and the dissector) give raw / 8191.
-tolerance = lambda name, v: 1.0 / 8191 if name.startswith("Q") else 1e-6 * max(1.0, abs(v))
+tolerance = lambda name, v: 1.0 / 8191 if name.startswith("ArmOriQ") else 1e-6 * max(1.0, abs(v))
 failures = []
 for capture in ("frames.log", "frames.pcap"):
     cmd = ["tshark", "-X", "lua_script:" + lua, "-r", work + "/" + capture, "-T", "fields", "-E", "separator=\t",
@@ -77,6 +79,10 @@ for capture in ("frames.log", "frames.pcap"):
             rep = got["graspwatch.e2e.repeated"] in ("1", "True", "TRUE")
             if rep != (outcome == "repeated"):
                 failures.append("%s: repeated flag %r" % (where, got["graspwatch.e2e.repeated"]))
+            # The vectors' only invalid E2E frames carry counter 15 with a correct CRC.
+            bad = got["graspwatch.e2e.counter_invalid"] in ("1", "True", "TRUE")
+            if bad != (outcome == "invalid"):
+                failures.append("%s: counter_invalid flag %r" % (where, got["graspwatch.e2e.counter_invalid"]))
         for name, value in kv.items():
             have = got["graspwatch.%s.%s" % (msg, name)]
             checked += 1

@@ -20,9 +20,9 @@ WireEvent Event(WireEventKind kind, float d, float io, std::uint32_t frame) {
 }
 
 // contact lost, counter 3, d 0.5 (2000 = 0x7D0), I/O 0.25 (1000 = 0x3E8), frame 0x123456.
-// byte1 = kind 2 << 4 | counter 3; bytes 2..4 = 0x3E8 << 12 | 0x7D0 = D0 87 3E; CRC-8/SAE-J1850
-// of 01 47 23 D0 87 3E 56 34 12 = 0x7F.
-const CanFrame kGolden{0x040, 8, false, {0x7F, 0x23, 0xD0, 0x87, 0x3E, 0x56, 0x34, 0x12}};
+// byte1 = kind 2 << 4 | counter 3; bytes 2..4 = 0x3E8 << 12 | 0x7D0 = D0 87 3E; E2E Profile 1
+// CRC (crcmod: CRC-8 poly 0x1D, init 0, no xorout) of 01 47 23 D0 87 3E 56 34 12 = 0x03.
+const CanFrame kGolden{0x040, 8, false, {0x03, 0x23, 0xD0, 0x87, 0x3E, 0x56, 0x34, 0x12}};
 
 TEST_CASE("golden event frame") {
   CanFrame f;

@@ -16,9 +16,10 @@
 // File format (documented in the file's header too): '#' comments; directive lines
 // '@<kind> key=value ...' give an encoder's inputs and are followed by the frames it produced;
 // frame lines are '<candump -l line> <DBC message> <outcome> <Signal>=<value> ...' with
-// outcome ok, lost=N (accepted after N lost frames), crc, repeated or invalid; signal values are
-// the C++ decoder's, in the DBC's physical units (%.9g), raw for Crc/Counter, 'none' for an
-// absent joint slot. Rejected frames list only Crc and Counter (E2E) or nothing.
+// outcome ok, lost=N (accepted after N lost frames), crc, repeated or invalid (counter 15, a
+// field out of range); signal values are the C++ decoder's, in the DBC's physical units
+// (%.9g), raw for the E2E *Crc / *Counter, 'none' for an absent joint slot. Rejected frames
+// list only *Crc and *Counter (E2E) or nothing.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -75,7 +76,10 @@ std::string Outcome(const Status& s, const E2eCounters& before, const E2eCounter
   return "invalid";
 }
 
-std::string E2eRaw(const CanFrame& f) { return Fmt(" Crc=%u Counter=%u", unsigned{f.data[0]}, f.data[1] & 0x0Fu); }
+// The E2E signals, raw, named after the DBC message tag (EventCrc, EventCounter, ...).
+std::string E2eRaw(const char* tag, const CanFrame& f) {
+  return Fmt(" %sCrc=%u %sCounter=%u", tag, unsigned{f.data[0]}, tag, f.data[1] & 0x0Fu);
+}
 
 // "<MESSAGE> <outcome> <fields>" as the C++ decoders see `f` (default id plan).
 std::string Describe(const CanFrame& f, Receivers& rx) {
@@ -84,18 +88,19 @@ std::string Describe(const CanFrame& f, Receivers& rx) {
       const E2eCounters before = rx.event.counters();
       EventMessage m;
       const Status s = DecodeEvent(f, 0x040, rx.event, m);
-      std::string o = "GW_EVENT " + Outcome(s, before, rx.event.counters(), m.e2e.lost_before) + E2eRaw(f);
+      std::string o = "GW_EVENT " + Outcome(s, before, rx.event.counters(), m.e2e.lost_before) + E2eRaw("Event", f);
       if (!s.ok()) return o;
-      return o + Fmt(" Kind=%u DeformationLevel=%s IntersectionLevel=%s FrameIndex=%u", unsigned(m.event.kind),
+      return o + Fmt(" EventKind=%u EventDeformationLevel=%s EventIntersectionLevel=%s EventFrameIndex=%u", unsigned(m.event.kind),
                      G(m.event.deformation_level).c_str(), G(m.event.intersection_level).c_str(), m.event.frame);
     }
     case 0x041: {
       const E2eCounters before = rx.status.counters();
       StatusMessage m;
       const Status s = DecodeStatus(f, 0x041, rx.status, m);
-      std::string o = "GW_STATUS " + Outcome(s, before, rx.status.counters(), m.e2e.lost_before) + E2eRaw(f);
+      std::string o = "GW_STATUS " + Outcome(s, before, rx.status.counters(), m.e2e.lost_before) + E2eRaw("Status", f);
       if (!s.ok()) return o;
-      return o + Fmt(" State=%u Fps=%s ErrSensorStalled=%d ErrJointsStale=%d ErrCan=%d ErrOverload=%d Reserved=0 Uptime=%u",
+      return o + Fmt(" StatusState=%u StatusFps=%s StatusErrSensorStalled=%d StatusErrJointsStale=%d StatusErrCan=%d "
+                     "StatusErrOverload=%d StatusReserved=0 StatusUptime=%u",
                      unsigned(m.state), G(m.fps).c_str(), (m.errors & kErrorSensorStalled) ? 1 : 0,
                      (m.errors & kErrorJointsStale) ? 1 : 0, (m.errors & kErrorCan) ? 1 : 0,
                      (m.errors & kErrorOverload) ? 1 : 0, m.uptime_s);
@@ -103,21 +108,21 @@ std::string Describe(const CanFrame& f, Receivers& rx) {
     case 0x048: {
       JointFrame j;
       if (!DecodeJointFrame(f, 0x048, j).ok()) return "GW_JOINTS invalid";
-      std::string o = Fmt("GW_JOINTS ok SampleCounter=%u FrameIndex=%u LastFrameIndex=%u", unsigned{j.counter},
+      std::string o = Fmt("GW_JOINTS ok JointsSampleCounter=%u JointsFrameIndex=%u JointsLastFrameIndex=%u", unsigned{j.counter},
                           unsigned{j.frame_index}, unsigned{j.last_frame});
-      for (int s = 0; s < kJointsPerFrame; ++s) o += Fmt(" JointSlot%d=%s", s, s < j.present ? G(j.joints[s]).c_str() : "none");
+      for (int s = 0; s < kJointsPerFrame; ++s) o += Fmt(" JointsSlot%d=%s", s, s < j.present ? G(j.joints[s]).c_str() : "none");
       return o;
     }
     case 0x04C: {
       ArmPose p;
       if (!DecodeArmPosePosition(f, 0x04C, p).ok()) return "GW_ARM_POSE_POSITION invalid";
-      return Fmt("GW_ARM_POSE_POSITION ok Counter=%u X=%s Y=%s Z=%s Reserved=0", unsigned{p.counter},
+      return Fmt("GW_ARM_POSE_POSITION ok ArmPosCounter=%u ArmPosX=%s ArmPosY=%s ArmPosZ=%s ArmPosReserved=0", unsigned{p.counter},
                  G(p.position[0]).c_str(), G(p.position[1]).c_str(), G(p.position[2]).c_str());
     }
     case 0x04D: {
       ArmPose p;
       if (!DecodeArmPoseOrientation(f, 0x04D, p).ok()) return "GW_ARM_POSE_ORIENTATION invalid";
-      return Fmt("GW_ARM_POSE_ORIENTATION ok Counter=%u Qw=%s Qx=%s Qy=%s Qz=%s", unsigned{p.counter},
+      return Fmt("GW_ARM_POSE_ORIENTATION ok ArmOriCounter=%u ArmOriQw=%s ArmOriQx=%s ArmOriQy=%s ArmOriQz=%s", unsigned{p.counter},
                  G(p.orientation[0]).c_str(), G(p.orientation[1]).c_str(), G(p.orientation[2]).c_str(),
                  G(p.orientation[3]).c_str());
     }
@@ -125,10 +130,11 @@ std::string Describe(const CanFrame& f, Receivers& rx) {
       const E2eCounters before = rx.measurement.counters();
       MeasurementMessage m;
       const Status s = DecodeMeasurement(f, 0x400, rx.measurement, m);
-      std::string o = "GW_MEASUREMENT " + Outcome(s, before, rx.measurement.counters(), m.e2e.lost_before) + E2eRaw(f);
+      std::string o = "GW_MEASUREMENT " + Outcome(s, before, rx.measurement.counters(), m.e2e.lost_before) + E2eRaw("Meas", f);
       if (!s.ok()) return o;
       const double na = kVolumeNotAvailable * 0.25;  // raw 16383 in the DBC's cm^3
-      return o + Fmt(" FsmState=%u DeformationLevel=%s HandVolume=%s ObjectVolume=%s IntersectionVolume=%s",
+      return o + Fmt(" MeasFsmState=%u MeasDeformationLevel=%s MeasHandVolume=%s MeasObjectVolume=%s "
+                     "MeasIntersectionVolume=%s",
                      unsigned(m.fsm), G(m.deformation_level).c_str(), G(m.hand_volume * 1e6).c_str(),
                      G(m.object_found ? m.object_volume * 1e6 : na).c_str(),
                      G(m.object_found ? m.intersection_volume * 1e6 : na).c_str());
@@ -264,7 +270,8 @@ std::string Generate() {
   w.Line("# followed by the frames it produced; '<candump -l line> <DBC message> <outcome> <Signal>=<value> ...'");
   w.Line("# = one frame, decoded in file order with one E2E receiver per message. outcome: ok | lost=N");
   w.Line("# (accepted, N frames lost before it) | crc (CRC mismatch) | repeated (counter repeated) |");
-  w.Line("# invalid. Values in DBC physical units (%.9g); Crc/Counter raw; JointSlotN=none: no joint.");
+  w.Line("# invalid (E2E counter 15, a field out of range). Values in DBC physical units (%.9g); the E2E");
+  w.Line("# *Crc / *Counter raw; JointsSlotN=none: no joint. E2E: AUTOSAR Profile 1, counters 0..14.");
   w.Line("# Default id plan: 040 GW_EVENT, 041 GW_STATUS, 048 GW_JOINTS, 04C/04D GW_ARM_POSE_*, 400 GW_MEASUREMENT.");
 
   // Joints: a 22-joint hand (8 frames, the last with one joint, incl. both range limits), a
@@ -349,7 +356,8 @@ std::string Generate() {
   }
 
   // Status: states 0..4 with counters 0..4, then 4 again (repeated), a frame whose CRC byte is
-  // corrupted, counter 15 (10 lost), counter 0 (wraps, accepted).
+  // corrupted, counter 14 (9 lost), a frame with counter 15 and a correct CRC (invalid: not a
+  // Profile 1 counter), counter 0 (wraps 14 -> 0, accepted).
   {
     for (unsigned k = 0; k < 5; ++k) {
       const float fps = 29.97f + static_cast<float>(k) * 3.3f;
@@ -361,7 +369,12 @@ std::string Generate() {
     bad.data[0] ^= 0xFF;
     w.Line("# corrupted: @status counter=5 ... uptime=20001 with the CRC byte inverted");
     w.Frame(bad);
-    w.Encoded("@status counter=15 state=2 fps=655.35 errors=15 uptime=16777215");
+    w.Encoded("@status counter=14 state=2 fps=655.35 errors=15 uptime=16777215");
+    CanFrame c15 = w.Last("@status counter=0 state=2 fps=30 errors=0 uptime=20002");
+    c15.data[1] = static_cast<std::uint8_t>(c15.data[1] | 0x0Fu);
+    c15.data[0] = E2eCrc(kDataIdStatus, c15);
+    w.Line("# invalid: @status counter=0 ... uptime=20002 with the counter set to 15, CRC recomputed");
+    w.Frame(c15);
     w.Encoded("@status counter=0 state=1 fps=0.01 errors=8 uptime=20000000");
   }
 
@@ -440,6 +453,7 @@ TEST_CASE("golden vectors: every directive re-encodes and every frame decodes as
   int crc = 0;
   int repeated = 0;
   int lost = 0;
+  int invalid = 0;
   for (std::size_t i = 0; i < lines.size(); ++i) {
     const std::string& line = lines[i];
     INFO(kPath << ":" << i + 1 << ": " << line);
@@ -465,6 +479,7 @@ TEST_CASE("golden vectors: every directive re-encodes and every frame decodes as
     crc += rest.find(" crc ") != std::string::npos;
     repeated += rest.find(" repeated ") != std::string::npos;
     lost += rest.find(" lost=") != std::string::npos;
+    invalid += rest.find(" invalid") != std::string::npos;
   }
   CHECK(next == expected.size());
   CHECK(directives >= 30);
@@ -473,6 +488,7 @@ TEST_CASE("golden vectors: every directive re-encodes and every frame decodes as
   CHECK(crc >= 3);
   CHECK(repeated >= 2);
   CHECK(lost >= 2);
+  CHECK(invalid >= 1);
 }
 
 }  // namespace

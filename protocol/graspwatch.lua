@@ -1,12 +1,13 @@
 -- graspwatch.lua: Wireshark (>= 4.0) dissector for graspwatch's CAN frames (issue #4), a third
 -- reading of protocol/graspwatch.dbc next to the C++ codecs and firmware_link/:
---   0x040 GW_EVENT, 0x041 GW_STATUS, 0x400 GW_MEASUREMENT  (E2E: CRC-8/SAE-J1850 + counter)
+--   0x040 GW_EVENT, 0x041 GW_STATUS, 0x400 GW_MEASUREMENT  (E2E: AUTOSAR E2E Profile 1)
 --   0x048 GW_JOINTS, 0x04C GW_ARM_POSE_POSITION, 0x04D GW_ARM_POSE_ORIENTATION
--- Fields are named graspwatch.<MESSAGE>.<Signal> after the DBC (e.g. graspwatch.GW_EVENT.Kind),
+-- Fields are named graspwatch.<MESSAGE>.<Signal> after the DBC (e.g. graspwatch.GW_EVENT.EventKind),
 -- in the DBC's physical units; raw values as graspwatch.<MESSAGE>.<Signal>.raw where scaled.
 -- E2E frames get graspwatch.e2e.crc_status (1 good, 0 bad), graspwatch.e2e.crc_expected and,
 -- on a mismatch, the expert info graspwatch.e2e.crc_bad (checksum error). A counter that
--- repeats the previous frame's (same message, in capture order) is flagged graspwatch.e2e.repeated.
+-- repeats the previous frame's (same message, in capture order) is flagged graspwatch.e2e.repeated;
+-- counter 15 (not a Profile 1 value, which runs 0..14) gets graspwatch.e2e.counter_invalid.
 --
 -- Use: tshark -X lua_script:protocol/graspwatch.lua -r capture.log   (candump -l logs are read
 -- directly, as are SocketCAN pcaps); or copy it to ~/.local/lib/wireshark/plugins/.
@@ -26,32 +27,32 @@ local FSM = { [0] = "undeformed", [1] = "on_hold", [2] = "deformed" }
 -- Signal tables, as in the DBC: name, start bit, width, signed, factor, unit, value strings.
 local MESSAGES = {
   GW_EVENT = {
-    { "Crc", 0, 8 }, { "Counter", 8, 4 }, { "Kind", 12, 4, false, nil, nil, KIND },
-    { "DeformationLevel", 16, 12, false, 0.00025 }, { "IntersectionLevel", 28, 12, false, 0.00025 },
-    { "FrameIndex", 40, 24 },
+    { "EventCrc", 0, 8 }, { "EventCounter", 8, 4 }, { "EventKind", 12, 4, false, nil, nil, KIND },
+    { "EventDeformationLevel", 16, 12, false, 0.00025 }, { "EventIntersectionLevel", 28, 12, false, 0.00025 },
+    { "EventFrameIndex", 40, 24 },
   },
   GW_STATUS = {
-    { "Crc", 0, 8 }, { "Counter", 8, 4 }, { "State", 12, 4, false, nil, nil, STATE },
-    { "Fps", 16, 16, false, 0.01, "1/s" }, { "ErrSensorStalled", 32, 1 }, { "ErrJointsStale", 33, 1 },
-    { "ErrCan", 34, 1 }, { "ErrOverload", 35, 1 }, { "Reserved", 36, 4 }, { "Uptime", 40, 24, false, nil, "s" },
+    { "StatusCrc", 0, 8 }, { "StatusCounter", 8, 4 }, { "StatusState", 12, 4, false, nil, nil, STATE },
+    { "StatusFps", 16, 16, false, 0.01, "1/s" }, { "StatusErrSensorStalled", 32, 1 }, { "StatusErrJointsStale", 33, 1 },
+    { "StatusErrCan", 34, 1 }, { "StatusErrOverload", 35, 1 }, { "StatusReserved", 36, 4 }, { "StatusUptime", 40, 24, false, nil, "s" },
   },
   GW_JOINTS = {
-    { "SampleCounter", 0, 8 }, { "FrameIndex", 8, 4 }, { "LastFrameIndex", 12, 4 },
-    { "JointSlot0", 16, 16, true, 0.0001, "rad" }, { "JointSlot1", 32, 16, true, 0.0001, "rad" },
-    { "JointSlot2", 48, 16, true, 0.0001, "rad" },
+    { "JointsSampleCounter", 0, 8 }, { "JointsFrameIndex", 8, 4 }, { "JointsLastFrameIndex", 12, 4 },
+    { "JointsSlot0", 16, 16, true, 0.0001, "rad" }, { "JointsSlot1", 32, 16, true, 0.0001, "rad" },
+    { "JointsSlot2", 48, 16, true, 0.0001, "rad" },
   },
   GW_ARM_POSE_POSITION = {
-    { "Counter", 0, 8 }, { "X", 8, 16, true, 0.0001, "m" }, { "Y", 24, 16, true, 0.0001, "m" },
-    { "Z", 40, 16, true, 0.0001, "m" }, { "Reserved", 56, 8 },
+    { "ArmPosCounter", 0, 8 }, { "ArmPosX", 8, 16, true, 0.0001, "m" }, { "ArmPosY", 24, 16, true, 0.0001, "m" },
+    { "ArmPosZ", 40, 16, true, 0.0001, "m" }, { "ArmPosReserved", 56, 8 },
   },
   GW_ARM_POSE_ORIENTATION = {
-    { "Counter", 0, 8 }, { "Qw", 8, 14, true, 1 / 8191 }, { "Qx", 22, 14, true, 1 / 8191 },
-    { "Qy", 36, 14, true, 1 / 8191 }, { "Qz", 50, 14, true, 1 / 8191 },
+    { "ArmOriCounter", 0, 8 }, { "ArmOriQw", 8, 14, true, 1 / 8191 }, { "ArmOriQx", 22, 14, true, 1 / 8191 },
+    { "ArmOriQy", 36, 14, true, 1 / 8191 }, { "ArmOriQz", 50, 14, true, 1 / 8191 },
   },
   GW_MEASUREMENT = {
-    { "Crc", 0, 8 }, { "Counter", 8, 4 }, { "FsmState", 12, 2, false, nil, nil, FSM },
-    { "DeformationLevel", 14, 8, false, 0.004 }, { "HandVolume", 22, 14, false, 0.25, "cm3" },
-    { "ObjectVolume", 36, 14, false, 0.25, "cm3" }, { "IntersectionVolume", 50, 14, false, 0.25, "cm3" },
+    { "MeasCrc", 0, 8 }, { "MeasCounter", 8, 4 }, { "MeasFsmState", 12, 2, false, nil, nil, FSM },
+    { "MeasDeformationLevel", 14, 8, false, 0.004 }, { "MeasHandVolume", 22, 14, false, 0.25, "cm3" },
+    { "MeasObjectVolume", 36, 14, false, 0.25, "cm3" }, { "MeasIntersectionVolume", 50, 14, false, 0.25, "cm3" },
   },
 }
 local ORDER = { "GW_EVENT", "GW_STATUS", "GW_JOINTS", "GW_ARM_POSE_POSITION", "GW_ARM_POSE_ORIENTATION",
@@ -69,7 +70,7 @@ for _, msg in ipairs(ORDER) do
       entry.value = ProtoField.double(abbr, name .. (unit and (" [" .. unit .. "]") or ""))
       entry.raw = (signed and ProtoField.int32 or ProtoField.uint32)(abbr .. ".raw", name .. " (raw)", base.DEC)
       table.insert(fields, entry.raw)
-    elseif name == "Crc" then
+    elseif name:sub(-3) == "Crc" then
       entry.value = ProtoField.uint8(abbr, name, base.HEX)
     else
       entry.value = ProtoField.uint32(abbr, name, base.DEC, vs)
@@ -82,21 +83,25 @@ local f_message = ProtoField.string("graspwatch.message", "Message")
 local f_crc_status = ProtoField.uint8("graspwatch.e2e.crc_status", "CRC status", base.DEC, { [0] = "Bad", [1] = "Good" })
 local f_crc_expected = ProtoField.uint8("graspwatch.e2e.crc_expected", "CRC expected", base.HEX)
 local f_repeated = ProtoField.bool("graspwatch.e2e.repeated", "Counter repeated")
+local f_counter_invalid = ProtoField.bool("graspwatch.e2e.counter_invalid", "Counter 15 (invalid in Profile 1)")
 table.insert(fields, f_message)
 table.insert(fields, f_crc_status)
 table.insert(fields, f_crc_expected)
 table.insert(fields, f_repeated)
+table.insert(fields, f_counter_invalid)
 gw.fields = fields
 
 local ex_crc = ProtoExpert.new("graspwatch.e2e.crc_bad", "E2E CRC mismatch (corrupted or misrouted frame)",
                                expert.group.CHECKSUM, expert.severity.ERROR)
 local ex_repeated = ProtoExpert.new("graspwatch.e2e.repeated_counter", "E2E counter repeated (stuck sender)",
                                     expert.group.SEQUENCE, expert.severity.WARN)
+local ex_counter = ProtoExpert.new("graspwatch.e2e.counter_invalid", "E2E counter 15 (Profile 1 counts 0..14)",
+                                   expert.group.PROTOCOL, expert.severity.ERROR)
 local ex_len = ProtoExpert.new("graspwatch.bad_length", "graspwatch frames carry 8 bytes",
                                expert.group.MALFORMED, expert.severity.ERROR)
 local ex_range = ProtoExpert.new("graspwatch.out_of_range", "Signal outside its DBC range",
                                  expert.group.PROTOCOL, expert.severity.WARN)
-gw.experts = { ex_crc, ex_repeated, ex_len, ex_range }
+gw.experts = { ex_crc, ex_repeated, ex_counter, ex_len, ex_range }
 
 -- Preferences: the deployment's CAN ids (default plan).
 local DEFAULT_IDS = { GW_EVENT = 0x040, GW_STATUS = 0x041, GW_JOINTS = 0x048, GW_ARM_POSE_POSITION = 0x04C,
@@ -108,9 +113,10 @@ for _, msg in ipairs(ORDER) do
   gw.prefs[PREF_NAME[msg]] = Pref.uint(msg .. " CAN id", DEFAULT_IDS[msg], "11-bit CAN id of " .. msg)
 end
 
--- CRC-8/SAE-J1850: poly 0x1D, init 0xFF, xorout 0xFF, not reflected (check "123456789" = 0x4B).
+-- AUTOSAR E2E Profile 1 (DataIDMode BOTH): Crc_CalculateCRC8 chained from start 0xFF, the
+-- result XORed with 0xFF, which is CRC-8 poly 0x1D, init 0x00, no final xor, not reflected.
 local function crc8(bytes)
-  local crc = 0xFF
+  local crc = 0x00
   for _, b in ipairs(bytes) do
     crc = bit32.bxor(crc, b)
     for _ = 1, 8 do
@@ -121,7 +127,7 @@ local function crc8(bytes)
       end
     end
   end
-  return bit32.bxor(crc, 0xFF)
+  return crc
 end
 
 -- Bits start .. start+width-1 of the little-endian 8 data bytes (DBC "@1" numbering).
@@ -160,7 +166,7 @@ local function dissect(msg, tvb, pinfo, tree)
     if msg == "GW_JOINTS" and factor and raw == -32768 then
       subtree:add(range, name .. ": no joint (raw -32768)")
       entry = nil
-    elseif (msg == "GW_MEASUREMENT") and (name == "ObjectVolume" or name == "IntersectionVolume") and raw == 16383 then
+    elseif (msg == "GW_MEASUREMENT") and (name == "MeasObjectVolume" or name == "MeasIntersectionVolume") and raw == 16383 then
       local item = subtree:add(entry.value, range, raw * factor)
       item:append_text(" (not_available)")
       subtree:add(entry.raw, range, raw)
@@ -174,7 +180,7 @@ local function dissect(msg, tvb, pinfo, tree)
       else
         local item = subtree:add(entry.value, range, raw)
         if vs and vs[raw] == nil then item:add_proto_expert_info(ex_range) end
-        if name ~= "Crc" then table.insert(info, name .. "=" .. (vs and vs[raw] or tostring(raw))) end
+        if name:sub(-3) ~= "Crc" then table.insert(info, name .. "=" .. (vs and vs[raw] or tostring(raw))) end
       end
     end
   end
@@ -188,8 +194,17 @@ local function dissect(msg, tvb, pinfo, tree)
       item:add_proto_expert_info(ex_crc)
       table.insert(info, "[CRC BAD]")
     end
-    -- Repeated counter, judged in capture order (first pass) and remembered per frame.
+    -- Counter 15 is not a Profile 1 value: flagged, and (as a receiver does) not remembered.
     local counter = bytes[2] % 16
+    if ok then
+      local bad = subtree:add(f_counter_invalid, counter == 15)
+      if counter == 15 then
+        bad:add_proto_expert_info(ex_counter)
+        table.insert(info, "[COUNTER INVALID]")
+        ok = false
+      end
+    end
+    -- Repeated counter, judged in capture order (first pass) and remembered per frame.
     last_counter[msg] = last_counter[msg] or {}
     if not pinfo.visited and ok then
       last_counter[msg][pinfo.number] = prev_counter[msg] or -1

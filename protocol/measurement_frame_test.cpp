@@ -24,15 +24,17 @@ MeasurementMessage Msg(WireFsmState fsm, float d, bool found, double h, double o
   return m;
 }
 
-// deformed (2), counter 15, d 0.2 (50), H 1000 cm^3 (4000), O 65 cm^3 (260), I 1.5 cm^3 (6):
-// fields at bits 12, 14, 22, 36, 50; CRC-8/SAE-J1850 of 03 47 AF 0C E8 43 10 18 00 = 0x42.
-const CanFrame kGolden{0x400, 8, false, {0x42, 0xAF, 0x0C, 0xE8, 0x43, 0x10, 0x18, 0x00}};
-// object not found: O and I = 16383 (not available), undeformed, counter 0, H 1000 cm^3.
-const CanFrame kGoldenNotFound{0x400, 8, false, {0xF8, 0x00, 0x00, 0xE8, 0xF3, 0xFF, 0xFF, 0xFF}};
+// deformed (2), counter 14, d 0.2 (50), H 1000 cm^3 (4000), O 65 cm^3 (260), I 1.5 cm^3 (6):
+// fields at bits 12, 14, 22, 36, 50; E2E Profile 1 CRC (crcmod: CRC-8 poly 0x1D, init 0, no
+// xorout) of 03 47 AE 0C E8 43 10 18 00 = 0x63.
+const CanFrame kGolden{0x400, 8, false, {0x63, 0xAE, 0x0C, 0xE8, 0x43, 0x10, 0x18, 0x00}};
+// object not found: O and I = 16383 (not available), undeformed, counter 0, H 1000 cm^3; CRC of
+// 03 47 00 00 E8 F3 FF FF FF = 0x84.
+const CanFrame kGoldenNotFound{0x400, 8, false, {0x84, 0x00, 0x00, 0xE8, 0xF3, 0xFF, 0xFF, 0xFF}};
 
 TEST_CASE("golden measurement frames") {
   CanFrame f;
-  REQUIRE(EncodeMeasurement(Msg(WireFsmState::kDeformed, 0.2f, true, 1000 * kCm3, 65 * kCm3, 1.5 * kCm3), 15, 0x400, f).ok());
+  REQUIRE(EncodeMeasurement(Msg(WireFsmState::kDeformed, 0.2f, true, 1000 * kCm3, 65 * kCm3, 1.5 * kCm3), 14, 0x400, f).ok());
   for (int i = 0; i < 8; ++i) CHECK(f.data[i] == kGolden.data[i]);
   REQUIRE(EncodeMeasurement(Msg(WireFsmState::kUndeformed, 0, false, 1000 * kCm3, 7, 7), 0, 0x400, f).ok());
   for (int i = 0; i < 8; ++i) CHECK(f.data[i] == kGoldenNotFound.data[i]);
@@ -93,7 +95,7 @@ TEST_CASE("measurement errors are reported") {
   CHECK(Says(DecodeMeasurement(f, 0x400, rx, m), "CRC"));
   f = kGolden;
   f.data[1] |= 0x30;  // FSM 3
-  E2eProtect(kDataIdMeasurement, 15, f);
+  E2eProtect(kDataIdMeasurement, 14, f);
   CHECK(Says(DecodeMeasurement(f, 0x400, rx, m), "FSM state 3"));
   f = kGoldenNotFound;
   f.data[7] = 0x7F;  // I available, O not

@@ -73,11 +73,11 @@ void Events() {
     EventMessage m;
     if (!Ok(DecodeEvent(f, 0x040, rx, m), "decode event")) continue;
     Emit(f,
-         {{"Counter", counter}, {"Kind", static_cast<double>(in.kind)}, {"DeformationLevel", in.d},
-          {"IntersectionLevel", in.io}, {"FrameIndex", in.frame}},
-         {{"Crc", f.data[0]}, {"Counter", m.e2e.counter}, {"Kind", static_cast<double>(m.event.kind)},
-          {"DeformationLevel", m.event.deformation_level}, {"IntersectionLevel", m.event.intersection_level},
-          {"FrameIndex", m.event.frame}});
+         {{"EventCounter", counter}, {"EventKind", static_cast<double>(in.kind)}, {"EventDeformationLevel", in.d},
+          {"EventIntersectionLevel", in.io}, {"EventFrameIndex", in.frame}},
+         {{"EventCrc", f.data[0]}, {"EventCounter", m.e2e.counter}, {"EventKind", static_cast<double>(m.event.kind)},
+          {"EventDeformationLevel", m.event.deformation_level}, {"EventIntersectionLevel", m.event.intersection_level},
+          {"EventFrameIndex", m.event.frame}});
   }
 }
 
@@ -96,12 +96,12 @@ void Statuses() {
     StatusMessage m;
     if (!Ok(DecodeStatus(f, 0x041, rx, m), "decode status")) continue;
     auto bits = [](std::uint8_t e) {
-      return Fields{{"ErrSensorStalled", (e & kErrorSensorStalled) ? 1 : 0}, {"ErrJointsStale", (e & kErrorJointsStale) ? 1 : 0},
-                    {"ErrCan", (e & kErrorCan) ? 1 : 0}, {"ErrOverload", (e & kErrorOverload) ? 1 : 0}};
+      return Fields{{"StatusErrSensorStalled", (e & kErrorSensorStalled) ? 1 : 0}, {"StatusErrJointsStale", (e & kErrorJointsStale) ? 1 : 0},
+                    {"StatusErrCan", (e & kErrorCan) ? 1 : 0}, {"StatusErrOverload", (e & kErrorOverload) ? 1 : 0}};
     };
-    Fields in = {{"Counter", counter}, {"State", k}, {"Fps", s.fps}, {"Uptime", s.uptime_s}};
-    Fields out = {{"Crc", f.data[0]}, {"Counter", m.e2e.counter}, {"State", static_cast<double>(m.state)},
-                  {"Fps", m.fps}, {"Reserved", 0}, {"Uptime", m.uptime_s}};
+    Fields in = {{"StatusCounter", counter}, {"StatusState", k}, {"StatusFps", s.fps}, {"StatusUptime", s.uptime_s}};
+    Fields out = {{"StatusCrc", f.data[0]}, {"StatusCounter", m.e2e.counter}, {"StatusState", static_cast<double>(m.state)},
+                  {"StatusFps", m.fps}, {"StatusReserved", 0}, {"StatusUptime", m.uptime_s}};
     for (auto& b : bits(s.errors)) in.push_back(b);
     for (auto& b : bits(m.errors)) out.push_back(b);
     Emit(f, in, out);
@@ -131,12 +131,12 @@ void Measurements() {
     // "not available" is raw 16383, i.e. 4095.75 cm^3 in the DBC's physical units.
     const double na = kVolumeNotAvailable * 0.25;
     Emit(f,
-         {{"Counter", counter}, {"FsmState", static_cast<double>(in.fsm)}, {"DeformationLevel", in.d},
-          {"HandVolume", in.h}, {"ObjectVolume", in.found ? in.o : na}, {"IntersectionVolume", in.found ? in.i : na}},
-         {{"Crc", f.data[0]}, {"Counter", m.e2e.counter}, {"FsmState", static_cast<double>(m.fsm)},
-          {"DeformationLevel", m.deformation_level}, {"HandVolume", m.hand_volume * 1e6},
-          {"ObjectVolume", m.object_found ? m.object_volume * 1e6 : na},
-          {"IntersectionVolume", m.object_found ? m.intersection_volume * 1e6 : na}});
+         {{"MeasCounter", counter}, {"MeasFsmState", static_cast<double>(in.fsm)}, {"MeasDeformationLevel", in.d},
+          {"MeasHandVolume", in.h}, {"MeasObjectVolume", in.found ? in.o : na}, {"MeasIntersectionVolume", in.found ? in.i : na}},
+         {{"MeasCrc", f.data[0]}, {"MeasCounter", m.e2e.counter}, {"MeasFsmState", static_cast<double>(m.fsm)},
+          {"MeasDeformationLevel", m.deformation_level}, {"MeasHandVolume", m.hand_volume * 1e6},
+          {"MeasObjectVolume", m.object_found ? m.object_volume * 1e6 : na},
+          {"MeasIntersectionVolume", m.object_found ? m.intersection_volume * 1e6 : na}});
   }
 }
 
@@ -151,11 +151,11 @@ void Joints() {
   for (std::size_t i = 0; i < *n; ++i) {
     JointFrame jf;
     if (!Ok(DecodeJointFrame(frames[i], 0x048, jf), "decode joints")) continue;
-    Fields in = {{"SampleCounter", 200}, {"FrameIndex", i}, {"LastFrameIndex", *n - 1}};
-    Fields out = {{"SampleCounter", jf.counter}, {"FrameIndex", jf.frame_index}, {"LastFrameIndex", jf.last_frame}};
+    Fields in = {{"JointsSampleCounter", 200}, {"JointsFrameIndex", i}, {"JointsLastFrameIndex", *n - 1}};
+    Fields out = {{"JointsSampleCounter", jf.counter}, {"JointsFrameIndex", jf.frame_index}, {"JointsLastFrameIndex", jf.last_frame}};
     for (int s = 0; s < kJointsPerFrame; ++s) {
       const std::size_t j = i * kJointsPerFrame + static_cast<std::size_t>(s);
-      const std::string name = "JointSlot" + std::to_string(s);
+      const std::string name = "JointsSlot" + std::to_string(s);
       in.push_back({name, j < q.size() ? q[j] : kJointNotPresent * kJointUnit});
       out.push_back({name, s < jf.present ? jf.joints[s] : kJointNotPresent * kJointUnit});
     }
@@ -182,12 +182,13 @@ void ArmPoses() {
   ArmPose b;
   if (!Ok(DecodeArmPosePosition(pf, 0x04C, a), "decode arm position")) return;
   if (!Ok(DecodeArmPoseOrientation(of, 0x04D, b), "decode arm orientation")) return;
-  Emit(pf, {{"Counter", 42}, {"X", p.position[0]}, {"Y", p.position[1]}, {"Z", p.position[2]}},
-       {{"Counter", a.counter}, {"X", a.position[0]}, {"Y", a.position[1]}, {"Z", a.position[2]}, {"Reserved", 0}});
+  Emit(pf, {{"ArmPosCounter", 42}, {"ArmPosX", p.position[0]}, {"ArmPosY", p.position[1]}, {"ArmPosZ", p.position[2]}},
+       {{"ArmPosCounter", a.counter}, {"ArmPosX", a.position[0]}, {"ArmPosY", a.position[1]}, {"ArmPosZ", a.position[2]},
+        {"ArmPosReserved", 0}});
   // The decoder returns the quaternion renormalized: within one count of the raw value.
-  Emit(of, {{"Counter", 42}, {"Qw", w}, {"Qx", s}, {"Qy", s}, {"Qz", -s}},
-       {{"Counter", b.counter}, {"Qw", b.orientation[0]}, {"Qx", b.orientation[1]}, {"Qy", b.orientation[2]},
-        {"Qz", b.orientation[3]}});
+  Emit(of, {{"ArmOriCounter", 42}, {"ArmOriQw", w}, {"ArmOriQx", s}, {"ArmOriQy", s}, {"ArmOriQz", -s}},
+       {{"ArmOriCounter", b.counter}, {"ArmOriQw", b.orientation[0]}, {"ArmOriQx", b.orientation[1]}, {"ArmOriQy", b.orientation[2]},
+        {"ArmOriQz", b.orientation[3]}});
 }
 
 void Allegro() {

@@ -20,8 +20,9 @@ StatusMessage Msg(ModuleState st, float fps, std::uint8_t errors, std::uint32_t 
 }
 
 // supervising (2), counter 9, 29.97 fps (2997 = 0x0BB5), joints stale | overload (0x0A),
-// uptime 3600 s (0x000E10); CRC-8/SAE-J1850 of 02 47 29 B5 0B 0A 10 0E 00 = 0xD2.
-const CanFrame kGolden{0x041, 8, false, {0xD2, 0x29, 0xB5, 0x0B, 0x0A, 0x10, 0x0E, 0x00}};
+// uptime 3600 s (0x000E10); E2E Profile 1 CRC (crcmod: CRC-8 poly 0x1D, init 0, no xorout) of
+// 02 47 29 B5 0B 0A 10 0E 00 = 0xAE.
+const CanFrame kGolden{0x041, 8, false, {0xAE, 0x29, 0xB5, 0x0B, 0x0A, 0x10, 0x0E, 0x00}};
 
 TEST_CASE("golden status frame") {
   CanFrame f;

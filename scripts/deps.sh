@@ -4,7 +4,7 @@
 set -euo pipefail
 pkgs=(cmake ninja-build g++ pkgconf libeigen3-dev doctest-dev libcli11-dev libtinyxml2-dev
       libyaml-cpp-dev libspng-dev flatbuffers-compiler libflatbuffers-dev gnuplot-nox libopenni2-dev libusb-1.0-0-dev
-      clang libclang-rt-14-dev python3-canmatrix python3-can nanopb libnanopb-dev
+      clang libclang-rt-14-dev python3-canmatrix python3-lxml python3-crcmod python3-can nanopb libnanopb-dev
       gcc-arm-none-eabi libnewlib-arm-none-eabi tshark
       g++-aarch64-linux-gnu g++-arm-linux-gnueabihf qemu-user-static qemu-system-arm ccache cpio)
 missing=()

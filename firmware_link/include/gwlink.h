@@ -12,7 +12,8 @@
  *   - encode the generic joint frames GW_JOINTS (gwlink_encode_joints) and the arm pose
  *     GW_ARM_POSE_POSITION / _ORIENTATION (gwlink_encode_arm_pose) it sends to graspwatch;
  *   - decode graspwatch's GW_EVENT and GW_STATUS (gwlink_decode_event, gwlink_decode_status)
- *     with the E2E check (CRC-8/SAE-J1850 over the data id and bytes 1..7, 4-bit counter).
+ *     with the E2E check (AUTOSAR E2E Profile 1: CRC over the data id and bytes 1..7 in
+ *     byte 0, counter 0..14 in bits 8..11).
  *
  * Wire format (little-endian "Intel" bit fields, bit k = bit k%8 of data[k/8]):
  *   GW_JOINTS 0x048: bits 0..7 sample counter (the same in every frame of one sample, +1 per
@@ -55,7 +56,8 @@ typedef enum gwlink_status {
   GWLINK_INVALID_ARGUMENT = 1,  /**< NULL pointer, an input outside its range, id > 0x7FF */
   GWLINK_BUFFER_TOO_SMALL = 2,  /**< the output array holds fewer frames than needed */
   GWLINK_WRONG_FRAME = 3,       /**< extended frame, id not the expected one, or len != 8 */
-  GWLINK_BAD_FIELD = 4,         /**< CRC holds but a field is outside its range/reserved != 0 */
+  GWLINK_BAD_FIELD = 4,         /**< CRC holds but a field (the E2E counter included: 15) is
+                                     outside its range, or reserved != 0 */
   GWLINK_CRC_MISMATCH = 5,      /**< E2E CRC does not match: frame corrupted or misrouted */
   GWLINK_REPEATED_COUNTER = 6   /**< E2E counter equals the last accepted one: stuck sender */
 } gwlink_status;
@@ -93,11 +95,14 @@ typedef struct gwlink_frame {
 /* ---- CRC and E2E --------------------------------------------------------------------- */
 
 /** CRC-8/SAE-J1850 (poly 0x1D, init 0xFF, xorout 0xFF, not reflected) of n bytes;
- *  check("123456789") = 0x4B. O(n), bitwise (no table: 0 bytes of flash for data). */
+ *  check("123456789") = 0x4B: AUTOSAR's Crc_CalculateCRC8 for a first call. O(n), bitwise
+ *  (no table: 0 bytes of flash for data). */
 uint8_t gwlink_crc8_sae_j1850(const uint8_t* bytes, size_t n);
 
-/** The E2E CRC a protected frame must carry in data[0]: the CRC over
- *  [data_id & 0xFF, data_id >> 8, data[1], ..., data[7]]. */
+/** The AUTOSAR E2E Profile 1 CRC (DataIDMode BOTH, CRC in byte 0) a protected frame must
+ *  carry in data[0]: Crc_CalculateCRC8 chained from start 0xFF over [data_id & 0xFF,
+ *  data_id >> 8, data[1], ..., data[7]], XORed with 0xFF, which is CRC-8 poly 0x1D with
+ *  init 0x00 and no final xor over those 9 bytes. O(9 bytes), bitwise. */
 uint8_t gwlink_e2e_crc(uint16_t data_id, const gwlink_frame* frame);
 
 /** E2E receiver state for one data id. Zero-initialize or call gwlink_e2e_receiver_init. */
@@ -105,6 +110,7 @@ typedef struct gwlink_e2e_receiver {
   uint32_t accepted;       /**< frames accepted (incl. those after a counter jump) */
   uint32_t crc_errors;     /**< frames rejected: CRC mismatch */
   uint32_t repeated;       /**< frames rejected: same counter as the last accepted */
+  uint32_t invalid_counter; /**< frames rejected: counter 15 with a good CRC */
   uint32_t counter_jumps;  /**< accepted frames whose counter skipped (delta >= 2) */
   uint32_t lost_frames;    /**< sum of (delta - 1) over the jumps (a lower bound) */
   uint8_t last_counter;
@@ -115,10 +121,13 @@ void gwlink_e2e_receiver_init(gwlink_e2e_receiver* rx);
 /** Forget the last counter (after a bus-off, say); the counts are kept. */
 void gwlink_e2e_resync(gwlink_e2e_receiver* rx);
 
-/** Checks CRC and counter of an 8-byte protected frame (the caller checked id and len).
- *  delta = (counter - last) mod 16: first frame or delta 1 -> OK; delta 2..15 -> OK with
- *  *lost_before = delta - 1; delta 0 -> GWLINK_REPEATED_COUNTER. A CRC mismatch ->
- *  GWLINK_CRC_MISMATCH. On error only the counts change. counter/lost_before may be NULL. */
+/** Checks CRC and counter of an 8-byte protected frame (the caller checked id and len), as an
+ *  AUTOSAR E2E_P01Check with MaxDeltaCounter 14: CRC mismatch -> GWLINK_CRC_MISMATCH
+ *  (WRONGCRC); counter 15 -> GWLINK_BAD_FIELD (not a Profile 1 value); then
+ *  delta = (counter - last) mod 15: first frame (INITIAL) or delta 1 (OK) -> GWLINK_OK;
+ *  delta 2..14 (OKSOMELOST) -> GWLINK_OK with *lost_before = delta - 1; delta 0 (REPEATED)
+ *  -> GWLINK_REPEATED_COUNTER. On error only the counts change. counter/lost_before may be
+ *  NULL. */
 gwlink_status gwlink_e2e_check(gwlink_e2e_receiver* rx, uint16_t data_id, const gwlink_frame* frame,
                                uint8_t* counter, uint8_t* lost_before);
 
@@ -160,7 +169,7 @@ typedef struct gwlink_event {
   float deformation_level;    /**< d(t), 0..1 */
   float intersection_level;   /**< I/O, 0..1 */
   uint32_t frame_index;       /**< low 24 bits of graspwatch's depth frame index */
-  uint8_t counter;            /**< E2E counter 0..15 */
+  uint8_t counter;            /**< E2E counter 0..14 */
   uint8_t lost_before;        /**< events lost just before this one (counter gap - 1) */
 } gwlink_event;
 
@@ -189,7 +198,7 @@ typedef struct gwlink_status_msg {
   float fps;           /**< depth frames per second, 0..655.35 */
   uint8_t errors;      /**< GWLINK_ERR_* bits */
   uint32_t uptime_s;   /**< seconds since start, saturates at 16777215 */
-  uint8_t counter;     /**< E2E counter 0..15 */
+  uint8_t counter;     /**< E2E counter 0..14 */
   uint8_t lost_before; /**< heartbeats lost just before this one */
 } gwlink_status_msg;
 

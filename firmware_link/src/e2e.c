@@ -1,6 +1,8 @@
 #include "gwlink_internal.h"
 
-#define GWLINK_COUNTER_MODULO 16u
+/* AUTOSAR E2E Profile 1: the counter runs 0..14, deltas are taken modulo 15. */
+#define GWLINK_COUNTER_MODULO 15u
+#define GWLINK_COUNTER_MAX 14u
 
 static uint8_t crc8_update(uint8_t crc, uint8_t byte) {
   unsigned int c = (unsigned int)crc ^ (unsigned int)byte;
@@ -14,12 +16,15 @@ uint8_t gwlink_crc8_sae_j1850(const uint8_t* bytes, size_t n) {
   return (uint8_t)(crc ^ 0xFFu);
 }
 
+/* Profile 1 chains Crc_CalculateCRC8(..., IsFirstCall = FALSE) from start 0xFF and XORs the
+ * result with 0xFF; each call's XOR with 0xFF on entry and exit cancels the previous one, so
+ * the shift register simply starts at 0x00 and is never XORed. */
 uint8_t gwlink_e2e_crc(uint16_t data_id, const gwlink_frame* frame) {
-  uint8_t crc = 0xFFu;
+  uint8_t crc = 0x00u;
   crc = crc8_update(crc, (uint8_t)(data_id & 0xFFu));
   crc = crc8_update(crc, (uint8_t)(data_id >> 8));
   for (int i = 1; i < 8; ++i) crc = crc8_update(crc, frame->data[i]);
-  return (uint8_t)(crc ^ 0xFFu);
+  return crc;
 }
 
 void gwlink_e2e_receiver_init(gwlink_e2e_receiver* rx) {
@@ -27,6 +32,7 @@ void gwlink_e2e_receiver_init(gwlink_e2e_receiver* rx) {
   rx->accepted = 0;
   rx->crc_errors = 0;
   rx->repeated = 0;
+  rx->invalid_counter = 0;
   rx->counter_jumps = 0;
   rx->lost_frames = 0;
   rx->last_counter = 0;
@@ -45,6 +51,10 @@ gwlink_status gwlink_e2e_check(gwlink_e2e_receiver* rx, uint16_t data_id, const 
     return GWLINK_CRC_MISMATCH;
   }
   const uint8_t c = (uint8_t)(frame->data[1] & 0x0Fu);
+  if (c > GWLINK_COUNTER_MAX) {
+    ++rx->invalid_counter;
+    return GWLINK_BAD_FIELD;
+  }
   uint8_t lost = 0;
   if (rx->synced) {
     const uint8_t delta = (uint8_t)((c + GWLINK_COUNTER_MODULO - rx->last_counter) % GWLINK_COUNTER_MODULO);

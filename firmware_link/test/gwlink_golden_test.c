@@ -1,5 +1,8 @@
 /* firmware_link_golden: gwlink (the C side) against protocol/golden/can_vectors.txt, the
- * vectors the C++ codecs produced, plus gwlink's error paths.
+ * vectors the C++ codecs produced, protocol/golden/e2e_p01_vectors.txt, AUTOSAR E2E Profile 1
+ * frames computed with crcmod (independent of both codecs), plus gwlink's error paths.
+ *   - every Profile 1 vector's byte 0 is gwlink_e2e_crc of its data id and bytes, and a fresh
+ *     receiver accepts it;
  *   - every @joints / @arm_pose directive, encoded by gwlink, gives byte for byte the frames
  *     that follow it in the file;
  *   - every GW_EVENT / GW_STATUS frame, decoded by gwlink in file order with one E2E receiver
@@ -7,7 +10,7 @@
  *     line (floats exactly: both sides compute the correctly rounded counts * unit);
  *   - the quantization equals round((double)x * 10000) (libm, exact for a float x) over many
  *     pseudo-random floats, and the documented errors leave outputs untouched.
- * Usage: firmware_link_golden <can_vectors.txt>. A host test program: stdio and libm are fine
+ * Usage: firmware_link_golden <can_vectors.txt> <e2e_p01_vectors.txt>. A host test program: stdio and libm are fine
  * here, the library itself uses neither. */
 #include <math.h>
 #include <stdio.h>
@@ -138,13 +141,14 @@ static void check_event(const char* rest, const gwlink_frame* f, gwlink_e2e_rece
   t->crc += s == GWLINK_CRC_MISMATCH;
   t->repeated += s == GWLINK_REPEATED_COUNTER;
   t->lost += s == GWLINK_OK && e.lost_before > 0;
-  CHECK(ival(rest, "Crc") == f->data[0]);
+  CHECK(ival(rest, "EventCrc") == f->data[0]);
+  CHECK(ival(rest, "EventCounter") == (f->data[1] & 0x0F));
   if (s != GWLINK_OK) return;
-  CHECK(ival(rest, "Counter") == e.counter);
-  CHECK(ival(rest, "Kind") == e.kind);
-  CHECK(fval(rest, "DeformationLevel") == e.deformation_level);
-  CHECK(fval(rest, "IntersectionLevel") == e.intersection_level);
-  CHECK(ival(rest, "FrameIndex") == (long)e.frame_index);
+  CHECK(e.counter == (f->data[1] & 0x0F));
+  CHECK(ival(rest, "EventKind") == e.kind);
+  CHECK(fval(rest, "EventDeformationLevel") == e.deformation_level);
+  CHECK(fval(rest, "EventIntersectionLevel") == e.intersection_level);
+  CHECK(ival(rest, "EventFrameIndex") == (long)e.frame_index);
 }
 
 static void check_status(const char* rest, const gwlink_frame* f, gwlink_e2e_receiver* rx, tally* t) {
@@ -161,15 +165,17 @@ static void check_status(const char* rest, const gwlink_frame* f, gwlink_e2e_rec
   t->crc += s == GWLINK_CRC_MISMATCH;
   t->repeated += s == GWLINK_REPEATED_COUNTER;
   t->lost += s == GWLINK_OK && m.lost_before > 0;
+  CHECK(ival(rest, "StatusCrc") == f->data[0]);
+  CHECK(ival(rest, "StatusCounter") == (f->data[1] & 0x0F));
   if (s != GWLINK_OK) return;
-  CHECK(ival(rest, "Counter") == m.counter);
-  CHECK(ival(rest, "State") == m.state);
-  CHECK(fval(rest, "Fps") == m.fps);
-  CHECK(ival(rest, "ErrSensorStalled") == ((m.errors & GWLINK_ERR_SENSOR_STALLED) ? 1 : 0));
-  CHECK(ival(rest, "ErrJointsStale") == ((m.errors & GWLINK_ERR_JOINTS_STALE) ? 1 : 0));
-  CHECK(ival(rest, "ErrCan") == ((m.errors & GWLINK_ERR_CAN) ? 1 : 0));
-  CHECK(ival(rest, "ErrOverload") == ((m.errors & GWLINK_ERR_OVERLOAD) ? 1 : 0));
-  CHECK(ival(rest, "Uptime") == (long)m.uptime_s);
+  CHECK(m.counter == (f->data[1] & 0x0F));
+  CHECK(ival(rest, "StatusState") == m.state);
+  CHECK(fval(rest, "StatusFps") == m.fps);
+  CHECK(ival(rest, "StatusErrSensorStalled") == ((m.errors & GWLINK_ERR_SENSOR_STALLED) ? 1 : 0));
+  CHECK(ival(rest, "StatusErrJointsStale") == ((m.errors & GWLINK_ERR_JOINTS_STALE) ? 1 : 0));
+  CHECK(ival(rest, "StatusErrCan") == ((m.errors & GWLINK_ERR_CAN) ? 1 : 0));
+  CHECK(ival(rest, "StatusErrOverload") == ((m.errors & GWLINK_ERR_OVERLOAD) ? 1 : 0));
+  CHECK(ival(rest, "StatusUptime") == (long)m.uptime_s);
 }
 
 static int run_golden(const char* path) {
@@ -250,7 +256,9 @@ static int run_golden(const char* path) {
   CHECK(t.crc >= 2);
   CHECK(t.repeated >= 2);
   CHECK(t.lost >= 2);
-  CHECK(event_rx.accepted == (uint32_t)t.events - 2u && status_rx.accepted == (uint32_t)t.statuses - 2u);
+  /* Rejected: events 1 repeated + 1 crc; statuses 1 repeated + 1 crc + 1 counter 15. */
+  CHECK(event_rx.accepted == (uint32_t)t.events - 2u && status_rx.accepted == (uint32_t)t.statuses - 3u);
+  CHECK(status_rx.invalid_counter == 1u && event_rx.invalid_counter == 0u);
   printf("golden vectors: %d joint samples + %d arm poses encoded to %d identical frames; %d events, %d status "
          "decoded identically (%d CRC errors, %d repeated, %d counter jumps); %d other frames\n",
          t.joint_samples, t.arm_poses, t.encoded_frames, t.events, t.statuses, t.crc, t.repeated, t.lost, t.other);
@@ -377,31 +385,83 @@ static void check_errors(void) {
   gwlink_e2e_receiver_init(&srx);
   CHECK(gwlink_decode_status(&g, GWLINK_ID_STATUS, &srx, &st) == GWLINK_BAD_FIELD);
   CHECK(gwlink_decode_status(NULL, GWLINK_ID_STATUS, &srx, &st) == GWLINK_INVALID_ARGUMENT);
-  /* Counter wrap 15 -> 0 is delta 1; resync accepts any counter. */
+  /* Counter wrap 14 -> 0 is delta 1; 15 is refused (good CRC or not, state unchanged); a gap
+   * across the wrap counts modulo 15; resync accepts any counter. */
   gwlink_e2e_receiver w;
   gwlink_e2e_receiver_init(&w);
-  gwlink_frame h = {GWLINK_ID_EVENT, 8, false, {0, 0x1F, 0, 0, 0, 0, 0, 0}};
+  gwlink_frame h = {GWLINK_ID_EVENT, 8, false, {0, 0x1E, 0, 0, 0, 0, 0, 0}};
   h.data[0] = gwlink_e2e_crc(GWLINK_DATA_ID_EVENT, &h);
   uint8_t c = 0;
   uint8_t lost = 9;
-  CHECK(gwlink_e2e_check(&w, GWLINK_DATA_ID_EVENT, &h, &c, &lost) == GWLINK_OK && c == 15 && lost == 0);
+  CHECK(gwlink_e2e_check(&w, GWLINK_DATA_ID_EVENT, &h, &c, &lost) == GWLINK_OK && c == 14 && lost == 0);
+  h.data[1] = 0x1F;
+  h.data[0] = gwlink_e2e_crc(GWLINK_DATA_ID_EVENT, &h);
+  CHECK(gwlink_e2e_check(&w, GWLINK_DATA_ID_EVENT, &h, &c, &lost) == GWLINK_BAD_FIELD);
+  CHECK(w.invalid_counter == 1 && w.accepted == 1 && w.last_counter == 14);
   h.data[1] = 0x10;
   h.data[0] = gwlink_e2e_crc(GWLINK_DATA_ID_EVENT, &h);
   CHECK(gwlink_e2e_check(&w, GWLINK_DATA_ID_EVENT, &h, &c, &lost) == GWLINK_OK && c == 0 && lost == 0);
   CHECK(gwlink_e2e_check(&w, GWLINK_DATA_ID_EVENT, &h, &c, &lost) == GWLINK_REPEATED_COUNTER);
+  h.data[1] = 0x1D; /* 0 -> 13: 12 lost */
+  h.data[0] = gwlink_e2e_crc(GWLINK_DATA_ID_EVENT, &h);
+  CHECK(gwlink_e2e_check(&w, GWLINK_DATA_ID_EVENT, &h, &c, &lost) == GWLINK_OK && c == 13 && lost == 12);
+  h.data[1] = 0x12; /* 13 -> 2 across the wrap: delta (2 - 13) mod 15 = 4, 3 lost */
+  h.data[0] = gwlink_e2e_crc(GWLINK_DATA_ID_EVENT, &h);
+  CHECK(gwlink_e2e_check(&w, GWLINK_DATA_ID_EVENT, &h, &c, &lost) == GWLINK_OK && c == 2 && lost == 3);
   gwlink_e2e_resync(&w);
-  CHECK(gwlink_e2e_check(&w, GWLINK_DATA_ID_EVENT, &h, &c, &lost) == GWLINK_OK);
-  CHECK(w.accepted == 3 && w.repeated == 1);
+  CHECK(gwlink_e2e_check(&w, GWLINK_DATA_ID_EVENT, &h, &c, &lost) == GWLINK_OK && lost == 0);
+  CHECK(w.accepted == 5 && w.repeated == 1 && w.lost_frames == 15);
+  /* The CRC is Profile 1's, not SAE-J1850's: hand-worked in e2e_p01_vectors.txt's header. */
+  gwlink_frame z = {GWLINK_ID_EVENT, 8, false, {0, 0, 0, 0, 0, 0, 0, 0}};
+  CHECK(gwlink_e2e_crc(GWLINK_DATA_ID_EVENT, &z) == 0xBB);
+}
+
+/* protocol/golden/e2e_p01_vectors.txt: "<data id hex> <16 hex digits>" per line. */
+static int run_p01(const char* path) {
+  FILE* in = fopen(path, "r");
+  if (in == NULL) {
+    fprintf(stderr, "cannot open %s\n", path);
+    return 1;
+  }
+  char line[256];
+  int vectors = 0;
+  g_line = 0;
+  while (fgets(line, sizeof(line), in) != NULL) {
+    ++g_line;
+    if (line[0] == '#' || line[0] == '\n') continue;
+    unsigned id = 0;
+    char hex[17] = {0};
+    CHECK(sscanf(line, "%4x %16s", &id, hex) == 2 && strlen(hex) == 16);
+    gwlink_frame f;
+    memset(&f, 0, sizeof(f));
+    f.len = 8;
+    for (int i = 0; i < 8; ++i) {
+      char byte[3] = {hex[2 * i], hex[2 * i + 1], '\0'};
+      f.data[i] = (uint8_t)strtoul(byte, NULL, 16);
+    }
+    const uint8_t crc = gwlink_e2e_crc((uint16_t)id, &f);
+    CHECK(crc == f.data[0]);
+    if (crc != f.data[0]) fprintf(stderr, "  gwlink_e2e_crc 0x%02X, vector says 0x%02X\n", crc, f.data[0]);
+    gwlink_e2e_receiver rx;
+    gwlink_e2e_receiver_init(&rx);
+    uint8_t counter = 0xFF;
+    CHECK(gwlink_e2e_check(&rx, (uint16_t)id, &f, &counter, NULL) == GWLINK_OK && counter == (f.data[1] & 0x0Fu));
+    ++vectors;
+  }
+  fclose(in);
+  CHECK(vectors >= 45);
+  printf("e2e p01 vectors: %d frames, CRC and check identical\n", vectors);
+  return 0;
 }
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    fprintf(stderr, "usage: %s can_vectors.txt\n", argv[0]);
+  if (argc != 3) {
+    fprintf(stderr, "usage: %s can_vectors.txt e2e_p01_vectors.txt\n", argv[0]);
     return 2;
   }
   check_errors();
   check_quantization();
-  const int rc = run_golden(argv[1]);
+  const int rc = run_golden(argv[1]) | run_p01(argv[2]);
   printf("firmware_link_golden: %d checks, %d failures\n", g_checks, g_failures);
   return (rc == 0 && g_failures == 0) ? 0 : 1;
 }

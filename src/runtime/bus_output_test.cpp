@@ -68,7 +68,7 @@ TEST_CASE("a frame's output: the measurement, then its events in order, each dec
     REQUIRE(can::DecodeMeasurement(sent[0].frame, plan.measurement, mrx, m).ok());
     CHECK(m.fsm == can::WireFsmState::kOnHold);
     CHECK(m.deformation_level == doctest::Approx(1.0));  // clamped
-    CHECK(m.e2e.counter == frame % 16);
+    CHECK(m.e2e.counter == frame % 15);  // E2E Profile 1 counts 0..14
     CHECK(m.object_found == (frame % 3 != 0));
     CHECK(m.hand_volume == doctest::Approx(250e-6).epsilon(1e-3));
     CHECK(m.object_volume == doctest::Approx(frame % 3 != 0 ? 100e-6 : 0.0).epsilon(1e-3));

@@ -35,7 +35,7 @@ expect_line "$A" "t=1700000000.027000 0x04D GW_ARM_POSE_ORIENTATION ctr=5 q=(1.0
 expect_line "$A" "t=1700000000.030000 0x048 GW_JOINTS sample=7 frame=0/0 joints=0.1000,-0.2000,0.3000 (sample of 3 joints complete)"
 expect_line "$A" "t=1700000000.033000 0x700 other len=2 data=0102"
 expect_line "$A" "t=1700000000.036000 0x400 GW_MEASUREMENT LOSS 1 frame before this one (counter jump)"
-expect_line "$A" "t=1700000000.039000 0x400 GW_MEASUREMENT ERROR crc: E2E data id 0x4703: CRC 0x48, expected 0xB7 data=48541F780014A000"
+expect_line "$A" "t=1700000000.039000 0x400 GW_MEASUREMENT ERROR crc: E2E data id 0x4703: CRC 0x34, expected 0xCB data=34541F780014A000"
 expect_line "$A" "ERROR malformed: bus.log line 15: id: expected 3 (standard) or 8 (extended) hex digits, got '12G'"
 expect_line "$A" "t=1700000000.045000 ERROR bus: controller rx-passive (error frame class=0x4 data=0010000000000000)"
 expect_line "$A" "t=1700000000.048000 0x041 GW_STATUS state=supervising fps=30.00 errors=none uptime=12s ctr=1 crc ok"

@@ -54,9 +54,9 @@ def decode(path):
         t, ident, data = float(m.group(1)), int(m.group(2), 16), bytes.fromhex(m.group(3))
         d = db.frame_by_id(canmatrix.ArbitrationId(ident)).decode(data)
         if ident == 0x040:
-            events.append((int(d["FrameIndex"].raw_value), kinds[int(d["Kind"].raw_value)]))
+            events.append((int(d["EventFrameIndex"].raw_value), kinds[int(d["EventKind"].raw_value)]))
         elif ident == 0x041:
-            bits = {k: int(d[k].raw_value) for k in d if k.startswith("Err")}
+            bits = {k: int(d[k].raw_value) for k in d if k.startswith("StatusErr")}
             status.append((t, bits))
         elif ident == 0x400:
             meas += 1

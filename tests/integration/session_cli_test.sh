@@ -35,10 +35,10 @@ for line in open(log):
     ident, data = int(m.group(2), 16), bytes.fromhex(m.group(3))
     d = db.frame_by_id(canmatrix.ArbitrationId(ident)).decode(data)
     if ident == 0x040:
-        bus_events.append((int(d["FrameIndex"].raw_value), kinds[int(d["Kind"].raw_value)],
-                           float(d["DeformationLevel"].phys_value)))
+        bus_events.append((int(d["EventFrameIndex"].raw_value), kinds[int(d["EventKind"].raw_value)],
+                           float(d["EventDeformationLevel"].phys_value)))
     elif ident == 0x400:
-        measurements.append(int(d["FsmState"].raw_value))
+        measurements.append(int(d["MeasFsmState"].raw_value))
 text_events = []
 for line in open(events):
     f = dict(kv.split("=") for kv in line.split())
