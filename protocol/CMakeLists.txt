@@ -39,6 +39,13 @@ if(GW_BUILD_TESTS)
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dbc_crosscheck_test.py
                    $<TARGET_FILE:protocol_golden> ${CMAKE_CURRENT_SOURCE_DIR}/graspwatch.dbc)
   set_tests_properties(protocol_dbc_crosscheck PROPERTIES TIMEOUT 120)
+  # protocol_dbc_roundtrip: graspwatch.dbc through canmatrix DBC -> ARXML -> DBC and
+  # DBC -> KCD -> DBC loses nothing canmatrix can carry (the test's header lists what it cannot),
+  # no signal name is used twice, every [min|max] is encodable.
+  add_test(NAME protocol_dbc_roundtrip
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dbc_roundtrip_test.py
+                   ${CMAKE_CURRENT_SOURCE_DIR}/graspwatch.dbc ${CMAKE_CURRENT_BINARY_DIR}/dbc_roundtrip)
+  set_tests_properties(protocol_dbc_roundtrip PROPERTIES TIMEOUT 120)
 endif()
 
 # The service channel's transport and messages: ISO-TP (no dependency on nanopb) and the nanopb

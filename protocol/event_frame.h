@@ -2,7 +2,7 @@
 /// \file
 /// GW_EVENT (default id 0x040, the highest priority of ours): one grasp event, E2E-protected
 /// (protocol/e2e.h, data ID 0x4701). 8 bytes, little-endian bit fields:
-///   bits  0..7   CRC-8/SAE-J1850 (E2E)      bits 8..11  E2E counter (0..15)
+///   bits  0..7   E2E Profile 1 CRC          bits 8..11  E2E counter (0..14)
 ///   bits 12..15  kind: 1 deformed, 2 contact lost, 3 object fell, 4 tracking lost (WireEventKind)
 ///   bits 16..27  deformation level d(t), 0..4000 counts of 0.00025 (0..1)
 ///   bits 28..39  intersection level I/O,  0..4000 counts of 0.00025 (0..1)
@@ -52,8 +52,9 @@ struct EventMessage {
 [[nodiscard]] Status EncodeEvent(const WireEvent& event, std::uint8_t counter, std::uint32_t id, CanFrame& out);
 
 /// Checks in order: id (kInvalidArgument), len == 8 (kInvalidArgument), CRC (kDataLoss, counted
-/// by `rx`), field ranges (kInvalidArgument: kind, levels > 4000), counter (kDataLoss if
-/// repeated; a jump is accepted and reported in out.e2e.lost_before and rx's counters).
+/// by `rx`), field ranges (kInvalidArgument: kind, levels > 4000), counter (kInvalidArgument if
+/// 15, kDataLoss if repeated, both counted by `rx`; a jump is accepted and reported in
+/// out.e2e.lost_before and rx's counters).
 /// `out` and `rx`'s sequence state change only on success.
 [[nodiscard]] Status DecodeEvent(const CanFrame& frame, std::uint32_t id, E2eReceiver& rx, EventMessage& out);
 

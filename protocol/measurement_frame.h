@@ -3,7 +3,7 @@
 /// GW_MEASUREMENT (default id 0x400, low priority telemetry): the measurements of one processed
 /// depth frame (paper Sec. 4: volumes H, O, I of Eq. 12-14, the deformation level and the FSM
 /// state of Fig. 10), E2E-protected (data ID 0x4703). 8 bytes, little-endian bit fields:
-///   bits  0..7   CRC-8/SAE-J1850 (E2E)      bits 8..11  E2E counter (0..15)
+///   bits  0..7   E2E Profile 1 CRC          bits 8..11  E2E counter (0..14)
 ///   bits 12..13  FSM state (0 undeformed, 1 on hold, 2 deformed; 3 invalid)
 ///   bits 14..21  deformation level d(t), 0..250 counts of 0.004 (0..1)
 ///   bits 22..35  H, bits 36..49 O, bits 50..63 I: uint14, 0.25 cm^3 per count, 0..16382

@@ -2,7 +2,7 @@
 /// \file
 /// GW_STATUS (default id 0x041): the heartbeat, sent at >= 10 Hz, E2E-protected (data ID
 /// 0x4702). 8 bytes, little-endian bit fields:
-///   bits  0..7   CRC-8/SAE-J1850 (E2E)      bits 8..11  E2E counter (0..15)
+///   bits  0..7   E2E Profile 1 CRC          bits 8..11  E2E counter (0..14)
 ///   bits 12..15  module state (ModuleState, 0..4)
 ///   bits 16..31  frames per second, uint16, 0.01 fps per count (0..655.35)
 ///   bit  32 sensor stalled, 33 joints stale, 34 CAN errors, 35 overload; 36..39 reserved (0)
@@ -49,7 +49,8 @@ struct StatusMessage {
 [[nodiscard]] Status EncodeStatus(const StatusMessage& msg, std::uint8_t counter, std::uint32_t id, CanFrame& out);
 
 /// As DecodeEvent: id, len (kInvalidArgument), CRC (kDataLoss), ranges (state > 4, reserved
-/// bits: kInvalidArgument), counter (kDataLoss if repeated, jumps reported in out.e2e).
+/// bits: kInvalidArgument), counter (kInvalidArgument if 15, kDataLoss if repeated, jumps reported
+/// in out.e2e).
 [[nodiscard]] Status DecodeStatus(const CanFrame& frame, std::uint32_t id, E2eReceiver& rx, StatusMessage& out);
 
 }  // namespace gw::can

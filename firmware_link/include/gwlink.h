@@ -175,7 +175,7 @@ typedef struct gwlink_event {
 
 /** Checks, in order: id/extended/len (GWLINK_WRONG_FRAME); if the CRC holds, the fields
  *  (GWLINK_BAD_FIELD: kind not 1..4, a level > 4000 counts); then E2E (GWLINK_CRC_MISMATCH,
- *  GWLINK_REPEATED_COUNTER). `out` and rx's sequence state change only on GWLINK_OK.
+ *  GWLINK_BAD_FIELD for counter 15, GWLINK_REPEATED_COUNTER). `out` and rx's sequence state change only on GWLINK_OK.
  *  GWLINK_INVALID_ARGUMENT: a NULL pointer. */
 gwlink_status gwlink_decode_event(const gwlink_frame* frame, uint32_t id, gwlink_e2e_receiver* rx,
                                   gwlink_event* out);
