@@ -39,6 +39,13 @@ if(GW_BUILD_TESTS)
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dbc_crosscheck_test.py
                    $<TARGET_FILE:protocol_golden> ${CMAKE_CURRENT_SOURCE_DIR}/graspwatch.dbc)
   set_tests_properties(protocol_dbc_crosscheck PROPERTIES TIMEOUT 120)
+  # protocol_dbc_roundtrip: graspwatch.dbc through canmatrix DBC -> ARXML -> DBC and
+  # DBC -> KCD -> DBC loses nothing canmatrix can carry (the test's header lists what it cannot),
+  # no signal name is used twice, every [min|max] is encodable.
+  add_test(NAME protocol_dbc_roundtrip
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dbc_roundtrip_test.py
+                   ${CMAKE_CURRENT_SOURCE_DIR}/graspwatch.dbc ${CMAKE_CURRENT_BINARY_DIR}/dbc_roundtrip)
+  set_tests_properties(protocol_dbc_roundtrip PROPERTIES TIMEOUT 120)
 endif()
 
 # The service channel's transport and messages: ISO-TP (no dependency on nanopb) and the nanopb
@@ -78,6 +85,14 @@ if(GW_BUILD_TESTS)
                     DEPENDS protocol_golden_vectors_test
                     COMMENT "Regenerating protocol/golden/can_vectors.txt from the C++ codecs"
                     VERBATIM)
+  # protocol_e2e_p01_vectors: protocol/golden/e2e_p01_vectors.txt is what its generator
+  # computes with crcmod (Debian python3-crcmod) and a bit-by-bit AUTOSAR CRC chain, and every
+  # E2E frame of can_vectors.txt carries that Profile 1 CRC (protocol_test and
+  # firmware_link_golden check the C++ and C code against the same file).
+  add_test(NAME protocol_e2e_p01_vectors
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/golden/e2e_p01_vectors.py check
+                   ${CMAKE_CURRENT_SOURCE_DIR}/golden/e2e_p01_vectors.txt ${CMAKE_CURRENT_SOURCE_DIR}/golden/can_vectors.txt)
+  set_tests_properties(protocol_e2e_p01_vectors PROPERTIES TIMEOUT 60)
   add_test(NAME protocol_dissector
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dissector_test.sh ${CMAKE_CURRENT_SOURCE_DIR}/graspwatch.lua
                    ${CMAKE_CURRENT_SOURCE_DIR}/golden/can_vectors.txt)
