@@ -6,7 +6,8 @@
 # indentation limit) and the grasp variant; objects go round the six (sponge brick glass insole
 # and the rigid controls block and can), kinds are mostly grasp, SLIPS slip and NO_CONTACT
 # no_contact sessions. Two seed sets, strictly apart:
-#   scripts/gen_suite.sh dev      seeds 1000-1039: development, tune and diagnose on these;
+#   scripts/gen_suite.sh dev      seeds 1000-1039: development, tune and diagnose on these
+#                                 (dev2: seeds 3000-3039, a second development set);
 #   scripts/gen_suite.sh heldout  seeds 2000-2047: scoring only, never for tuning.
 # A draw the simulator cannot stage (`graspwatch sim --plan-only` fails: no hand placement
 # above the table, or the camera cannot see the whole object) is drawn again from the same
@@ -34,8 +35,9 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 set_name="${1:-}"
 case "$set_name" in
   dev) first=1000; count=40 ;;
+  dev2) first=3000; count=40 ;;  # a second development set (more draws to diagnose on)
   heldout) first=2000; count=48 ;;
-  *) echo "usage: $0 dev|heldout [GRASPWATCH_BINARY] [OUT_DIR] [-- extra evaluate args]" >&2; exit 2 ;;
+  *) echo "usage: $0 dev|dev2|heldout [GRASPWATCH_BINARY] [OUT_DIR] [-- extra evaluate args]" >&2; exit 2 ;;
 esac
 shift
 gw="${1:-$root/build/host/bin/graspwatch}"

@@ -52,6 +52,7 @@ Status GraspEvaluation::Reset() {
   contact_lost_ = false;
   fired_ = 0;
   below_ = 0;
+  above_ = 0;
   missing_ = 0;
   ratio_ = 0.0f;
   held_volume_ = 0.0;
@@ -93,8 +94,10 @@ void GraspEvaluation::Update(const FrameMeasurements& m, FixedVector<GraspEvent,
       // (fingers covering it) is no evidence that it left the hand: its I/O is not counted.
       const bool seen = m.object_volume >= static_cast<double>(kMinSeenFraction) * held_volume_;
       if (!in_contact_) {
-        if (ratio_ > config_.contact_on) {
+        above_ = ratio_ > config_.contact_on ? above_ + 1 : 0;
+        if (above_ >= kContactEntryFrames) {
           in_contact_ = true;
+          above_ = 0;
           below_ = 0;
           held_volume_ = m.object_volume;
         }
@@ -118,6 +121,7 @@ void GraspEvaluation::Update(const FrameMeasurements& m, FixedVector<GraspEvent,
       Fire(EventKind::kObjectFell, m, events);
     }
   } else {
+    above_ = 0;  // an object not seen is no frame of a grasp
     if (missing_ < (1 << 30)) ++missing_;
     if (in_contact_ && missing_ >= config_.tracking_lost_frames) {
       Fire(EventKind::kTrackingLost, m, events);

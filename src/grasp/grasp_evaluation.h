@@ -9,8 +9,10 @@
 ///  - kDeformed: on the frame where `fsm` becomes kDeformed (previous frame's state was not),
 ///    carrying that frame's deformation_level and intersection level. No contact needed.
 ///  - Contact (the paper's: the object inside the hand's hull, I/O; not the fingertip touch
-///    latch, FingertipContact::touched): a measured frame with ratio > contact_on puts the grasp
-///    in contact. In contact,
+///    latch, FingertipContact::touched): kContactEntryFrames consecutive measured frames with
+///    ratio > contact_on put the grasp in contact (a grasp holds for many frames; one frame of a
+///    segmentation glitch — part of the hand or table taken into P^O as the hand approaches —
+///    is no grasp, and the contact loss it would arm is false). In contact,
 ///    lost_frames consecutive measured frames with ratio < contact_off (hysteresis) fire
 ///    kContactLost on the last of them and leave contact. With lost_frames = 1 the event comes
 ///    on the first frame where I drops to 0. A later ratio > contact_on re-enters contact (no
@@ -40,6 +42,9 @@ namespace gw {
 /// In contact, frames whose O is below this share of the largest O since contact are not
 /// evidence of a contact loss (see the file comment).
 inline constexpr float kMinSeenFraction = 0.3f;
+/// Consecutive measured frames with I/O > contact_on that put a grasp in contact (0.1 s at
+/// 30 Hz): 2 frames sooner would take a one-frame glitch for a grasp (see the file comment).
+inline constexpr int kContactEntryFrames = 3;
 
 enum class EventKind : std::uint8_t {
   kDeformed = 1,
@@ -119,6 +124,7 @@ class GraspEvaluation {
   bool contact_lost_ = false;
   unsigned fired_ = 0;
   int below_ = 0;
+  int above_ = 0;  // consecutive measured frames above contact_on while not in contact
   int missing_ = 0;
   float ratio_ = 0.0f;
   double held_volume_ = 0.0;  // largest O seen since entering contact (m³)

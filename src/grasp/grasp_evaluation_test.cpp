@@ -82,20 +82,43 @@ TEST_CASE("contact lost on the frame I drops to 0 (lost_frames = 1), once") {
   CHECK(std::string(EventKindName(EventKind::kContactLost)) == "contact-lost");
 }
 
-TEST_CASE("contact starts above contact_on and hysteresis ignores dips above contact_off") {
+TEST_CASE("contact starts after 3 frames above contact_on; hysteresis ignores dips above contact_off") {
   GraspEvaluation g = Make();
   FixedVector<GraspEvent, 4> ev;
   g.Update(Frame(0, 0.02), ev);  // not above 0.02
   CHECK_FALSE(g.in_contact());
   g.Update(Frame(1, 0.021), ev);
+  g.Update(Frame(2, 0.021), ev);
+  CHECK_FALSE(g.in_contact());  // two frames are no grasp yet
+  g.Update(Frame(3, 0.021), ev);
   CHECK(g.in_contact());
-  g.Update(Frame(2, 0.006), ev);  // below contact_on, above contact_off: still in contact
+  g.Update(Frame(4, 0.006), ev);  // below contact_on, above contact_off: still in contact
   CHECK(g.in_contact());
   CHECK(ev.empty());
-  g.Update(Frame(3, 0.004), ev);
+  g.Update(Frame(5, 0.004), ev);
   CHECK_FALSE(g.in_contact());
   REQUIRE(ev.size() == 1);
-  CHECK(ev[0].frame == 3);
+  CHECK(ev[0].frame == 5);
+}
+
+TEST_CASE("a one- or two-frame glitch of I before any grasp arms no contact loss") {
+  // As in a simulated can grasp (Allegro, dev2 seed 3025): 38 mm before the fingers reach
+  // the can, one frame's P^O took in part of the hand (O x1.9, I/O 0.08), the next was back
+  // to I = 0: with contact entered on one frame, contact-lost and object-fell fired.
+  for (int glitch : {1, 2}) {
+    CAPTURE(glitch);
+    GraspEvaluation g = Make();
+    std::vector<FrameMeasurements> f;
+    for (int t = 0; t < 40; ++t) f.push_back(Frame(t, 0.0, 0.06f));
+    for (int t = 20; t < 20 + glitch; ++t) f[t] = Frame(t, 0.08, 0.06f);
+    CHECK(Run(g, f).empty());
+    CHECK_FALSE(g.contact_lost());
+    // A missing object in between restarts the count as well.
+    GraspEvaluation h = Make();
+    std::vector<FrameMeasurements> k = {Frame(0, 0.1), Frame(1, 0.1), Missing(2), Frame(3, 0.1),
+                                        Frame(4, 0.0, 0.06f)};
+    CHECK(Run(h, k).empty());
+  }
 }
 
 TEST_CASE("lost_frames = 2 fires on the second frame below, a recovery resets the run") {
@@ -182,7 +205,7 @@ TEST_CASE("object fell: far from the hand after contact loss, or disappears") {
 
 TEST_CASE("tracking lost after tracking_lost_frames missing frames in contact, once") {
   GraspEvaluation g = Make();
-  auto f = GraspProfile(100, 40);  // in contact from frame 2
+  auto f = GraspProfile(100, 40);  // in contact from frame 4 (above contact_on from 2)
   for (int t = 30; t < 40; ++t) f[t] = Missing(t);
   f[20] = Missing(20);  // short gaps do not count
   f[21] = Missing(21);
