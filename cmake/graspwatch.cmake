@@ -98,6 +98,8 @@ set(GW_LAYER_core core)
 set(GW_LAYER_protocol core protocol)
 set(GW_LAYER_geometry core geometry)
 set(GW_LAYER_kinematics core kinematics)
+# The marker board and its pose from tag corners (paper Eq. 3); the YAML and the detector are drivers.
+set(GW_LAYER_calibration core geometry calibration)
 set(GW_LAYER_perception core geometry kinematics perception)
 set(GW_LAYER_tracking core geometry kinematics tracking)
 set(GW_LAYER_grasp core geometry kinematics grasp)
@@ -109,9 +111,9 @@ set(GW_LAYER_service core geometry kinematics perception tracking grasp app prot
 # include roots: "can/...", "openni2/...") implement the core's seams; host/ composes all of them
 # for host programs. Nothing but the composition root (src/cli/) includes cli/, and no driver or
 # simulator file includes host/.
-set(gw_core_layers core geometry kinematics perception tracking grasp app protocol runtime service)
-set(GW_OUTER_sim core geometry kinematics sim)
-set(GW_OUTER_drivers ${gw_core_layers} can clock common config openni2 recording systemd usb)
+set(gw_core_layers core geometry kinematics calibration perception tracking grasp app protocol runtime service)
+set(GW_OUTER_sim core geometry kinematics calibration sim)
+set(GW_OUTER_drivers ${gw_core_layers} can clock common config markerboard openni2 recording systemd usb)
 set(GW_OUTER_host ${GW_OUTER_drivers} sim host)
 
 # gw_layer_of_dir(DIR OUT): the core layer a source folder belongs to (src/<layer> with a

@@ -3,7 +3,7 @@
 # network) when they are already installed. Run as root on Debian 12.
 set -euo pipefail
 pkgs=(cmake ninja-build g++ pkgconf libeigen3-dev doctest-dev libcli11-dev libtinyxml2-dev
-      libyaml-cpp-dev libspng-dev flatbuffers-compiler libflatbuffers-dev gnuplot-nox libopenni2-dev libusb-1.0-0-dev
+      libyaml-cpp-dev libspng-dev libapriltag-dev flatbuffers-compiler libflatbuffers-dev gnuplot-nox libopenni2-dev libusb-1.0-0-dev
       clang libclang-rt-14-dev python3-canmatrix python3-can can-utils nanopb libnanopb-dev
       gcc-arm-none-eabi libnewlib-arm-none-eabi tshark
       g++-aarch64-linux-gnu g++-arm-linux-gnueabihf qemu-user-static qemu-system-arm ccache cpio)
