@@ -19,6 +19,11 @@ gw_add_test(config_test SOURCES config/yaml_config_test.cpp DEPS gw_config_yaml 
 gw_add_library(gw_config_store SOURCES config/config_store.cpp PUBLIC_DEPS gw_config_yaml DEPS gw_service)
 gw_add_test(config_store_test SOURCES config/config_store_test.cpp DEPS gw_config_store)
 
+# The marker board's description (board.yaml, paper Eq. 3) read into calibration/'s MarkerBoard.
+gw_add_library(gw_board_yaml SOURCES markerboard/board_yaml.cpp INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}
+               PUBLIC_DEPS gw_calibration DEPS gw_bounded_file yaml-cpp)
+gw_add_test(board_yaml_test SOURCES markerboard/board_yaml_test.cpp DEPS gw_board_yaml)
+
 add_subdirectory(recording)
 add_subdirectory(can)
 

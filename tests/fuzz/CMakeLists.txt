@@ -31,3 +31,7 @@ gw_add_fuzz(candump_line SOURCES candump_line_fuzz.cpp DEPS gw_candump_line CORP
 # byte).
 gw_add_fuzz(isotp SOURCES isotp_fuzz.cpp DEPS gw_protocol_isotp CORPUS ${corpus}/isotp)
 gw_add_fuzz(service SOURCES service_fuzz.cpp DEPS gw_service CORPUS ${corpus}/service)
+
+# The marker board description (drivers/markerboard/board_yaml.h): valid boards of both families
+# and a few refused ones as seeds.
+gw_add_fuzz(board_yaml SOURCES board_yaml_fuzz.cpp DEPS gw_board_yaml CORPUS ${corpus}/board_yaml)
