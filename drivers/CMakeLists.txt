@@ -24,6 +24,12 @@ gw_add_library(gw_board_yaml SOURCES markerboard/board_yaml.cpp INCLUDES ${CMAKE
                PUBLIC_DEPS gw_calibration DEPS gw_bounded_file yaml-cpp)
 gw_add_test(board_yaml_test SOURCES markerboard/board_yaml_test.cpp DEPS gw_board_yaml)
 
+# AprilTag 3 detection (libapriltag) in the form calibration/board_pose.h takes, and the
+# families' printed patterns for the simulator. Allocates per call: calibration, not frame path.
+pkg_check_modules(APRILTAG REQUIRED IMPORTED_TARGET GLOBAL apriltag)
+gw_add_library(gw_apriltag SOURCES markerboard/apriltag_detector.cpp INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}
+               PUBLIC_DEPS gw_calibration DEPS PkgConfig::APRILTAG)
+
 add_subdirectory(recording)
 add_subdirectory(can)
 

@@ -32,7 +32,8 @@ esac
 # package is missing from this list.
 target_pkgs=(libyaml-cpp-dev libyaml-cpp0.7 libtinyxml2-dev libtinyxml2-9 libspng-dev libspng0
              zlib1g-dev zlib1g libflatbuffers-dev libflatbuffers2 libnanopb-dev
-             libopenni2-dev libopenni2-0 libjpeg62-turbo libusb-1.0-0-dev libusb-1.0-0 libudev1)
+             libopenni2-dev libopenni2-0 libjpeg62-turbo libusb-1.0-0-dev libusb-1.0-0 libudev1
+             libapriltag-dev libapriltag3)
 all_pkgs=(libeigen3-dev doctest-dev libcli11-dev)
 
 cache=build/cache/$arch

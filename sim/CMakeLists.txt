@@ -2,12 +2,12 @@
 # graspwatch sim / demo / bench and the tests. Not frame-path code: it may use std::vector /
 # std::string, but reports errors through gw::Status like the core.
 set(GW_SIM_SOURCES camera.cpp primitives.cpp objects.cpp kinect_noise.cpp scene.cpp
-    hand_animator.cpp sequence.cpp)
+    hand_animator.cpp sequence.cpp marker_render.cpp)
 set(GW_SIM_TESTS primitives_test.cpp objects_test.cpp kinect_noise_test.cpp scene_test.cpp
     hand_animator_test.cpp sequence_test.cpp)
 
 gw_add_library(gw_sim SOURCES ${GW_SIM_SOURCES} INCLUDES ${PROJECT_SOURCE_DIR}
-               PUBLIC_DEPS gw_core gw_kinematics)
+               PUBLIC_DEPS gw_core gw_kinematics gw_calibration)
 target_compile_definitions(gw_sim PRIVATE GW_SIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Same Eigen configuration as src/ (whose headers gw_sim includes): lets tests forbid Eigen heap.
 target_compile_definitions(gw_sim PUBLIC EIGEN_RUNTIME_NO_MALLOC)

@@ -45,3 +45,9 @@ if(GW_BUILD_TESTS)
   target_include_directories(tracker_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_link_libraries(tracker_bench PRIVATE gw_tracking gw_alloc_counter)
 endif()
+
+# The marker board end to end: tags with their family's real bits rendered by the simulator,
+# detected by libapriltag (drivers/markerboard/apriltag_detector.h), camera_T_board estimated
+# (calibration/board_pose.h) and compared with the pose they were rendered at.
+gw_add_test(marker_board_sim_test SOURCES integration/marker_board_sim_test.cpp
+            DEPS gw_apriltag gw_sim gw_calibration gw_board_yaml)

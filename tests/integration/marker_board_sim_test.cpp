@@ -1,0 +1,184 @@
+// The marker board end to end: the simulator draws the board's tags with their family's real
+// bits (libapriltag's tables), libapriltag detects them, calibration/board_pose estimates
+// camera_T_board; checked against the pose the board was drawn at.
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <doctest/doctest.h>
+
+#include "calibration/board_pose.h"
+#include "markerboard/apriltag_detector.h"
+#include "markerboard/board_yaml.h"
+#include "sim/marker_render.h"
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+gw::calib::MarkerBoard ExampleBoard() {
+  const auto b = gw::board::LoadBoardYaml(std::string(GW_SOURCE_DIR) + "/board/boards/hand_base_4tags.yaml");
+  REQUIRE(b.ok());
+  return *b;
+}
+
+std::vector<gw::calib::TagPattern> Patterns(const gw::calib::MarkerBoard& b) {
+  std::vector<gw::calib::TagPattern> out;
+  for (std::size_t i = 0; i < b.tag_count; ++i) {
+    const auto p = gw::board::AprilTagPattern(b.family, b.tags[i].id);
+    REQUIRE(p.ok());
+    out.push_back(*p);
+  }
+  return out;
+}
+
+Eigen::Isometry3d Pose(double distance, double tilt_deg, const Eigen::Vector3d& axis, const Eigen::Vector3d& offset) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = Eigen::AngleAxisd(tilt_deg * kPi / 180.0, axis.normalized()).toRotationMatrix();
+  t.translation() = offset + Eigen::Vector3d(0, 0, distance);
+  return t;
+}
+
+struct Rendered {
+  std::vector<std::uint8_t> rgb;
+  std::vector<std::uint16_t> depth;
+};
+
+Rendered Render(const gw::Intrinsics& k, const gw::calib::MarkerBoard& b, const std::vector<gw::calib::TagPattern>& p,
+                const Eigen::Isometry3d& pose, std::uint32_t seed) {
+  Rendered r;
+  r.rgb.assign(3u * k.width * k.height, 120);  // a grey background
+  r.depth.assign(static_cast<std::size_t>(k.width) * k.height, 0);
+  gw::sim::MarkerBoardScene s;
+  s.board = b;
+  s.patterns = p;
+  s.camera_T_board = pose;
+  s.seed = seed;
+  REQUIRE(gw::sim::RenderMarkerBoard(k, s, r.rgb, r.depth, 1000.0f).ok());
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("AprilTagPattern: tag36h11's layout (black border, white ring, 36 data bits)") {
+  const auto p = gw::board::AprilTagPattern(gw::calib::TagFamily::kTag36h11, 0);
+  REQUIRE(p.ok());
+  CHECK(p->width_at_border == 8);
+  CHECK(p->total_width == 10);
+  CHECK(p->min_coord == -1);
+  int border_black = 0, ring_white = 0, data_white = 0;
+  for (int y = -1; y <= 8; ++y) {
+    for (int x = -1; x <= 8; ++x) {
+      const bool outer = x == -1 || y == -1 || x == 8 || y == 8;
+      const bool border = !outer && (x == 0 || y == 0 || x == 7 || y == 7);
+      if (outer) ring_white += p->White(x, y);
+      else if (border) border_black += !p->White(x, y);
+      else data_white += p->White(x, y);
+    }
+  }
+  CHECK(ring_white == 36);
+  CHECK(border_black == 28);
+  CHECK(data_white > 0);
+  CHECK(data_white < 36);
+  CHECK(!gw::board::AprilTagPattern(gw::calib::TagFamily::kTag36h11, 587).ok());
+}
+
+TEST_CASE("rendered board: libapriltag finds every tag; corners and pose match the drawn pose") {
+  const gw::Intrinsics k;
+  const gw::calib::MarkerBoard b = ExampleBoard();
+  const auto patterns = Patterns(b);
+  auto det = gw::board::AprilTagDetector::Create(b.family);
+  REQUIRE(det.ok());
+  struct Case { double distance, tilt; Eigen::Vector3d axis, offset; double pos_tol_m, rot_tol_deg; };
+  const Case cases[] = {{0.5, 20.0, {1, 0, 0}, {0.03, -0.02, 0}, 0.003, 1.0},
+                        {0.5, 35.0, {1, 1, 0}, {-0.05, 0.03, 0}, 0.003, 1.0},
+                        {0.8, 25.0, {0, 1, 0.2}, {0.06, 0.04, 0}, 0.005, 1.5},
+                        {1.0, 15.0, {1, -1, 0}, {-0.04, 0.02, 0}, 0.008, 2.0}};
+  std::uint32_t seed = 1;
+  for (const Case& c : cases) {
+    const Eigen::Isometry3d truth = Pose(c.distance, c.tilt, c.axis, c.offset);
+    const Rendered r = Render(k, b, patterns, truth, seed++);
+    std::vector<gw::calib::TagDetection> tags;
+    REQUIRE((*det)->DetectRgb(r.rgb, k.width, k.height, tags).ok());
+    REQUIRE(tags.size() == 4);
+    // Corners against the analytic projection of the drawn board.
+    Eigen::Vector2d bias = Eigen::Vector2d::Zero();
+    double sq = 0.0;
+    for (const auto& t : tags) {
+      const int i = gw::calib::FindBoardTag(b, t.id);
+      REQUIRE(i >= 0);
+      for (int j = 0; j < 4; ++j) {
+        const Eigen::Vector3d p = truth * (b.tags[i].board_T_tag * gw::calib::TagCorner(b.tag_size, j));
+        const Eigen::Vector2d e = t.corners[j] - gw::calib::ProjectPinhole(k, p);
+        bias += e / 16.0;
+        sq += e.squaredNorm() / 16.0;
+      }
+    }
+    const auto pose = gw::calib::EstimateBoardPose(k, b, tags);
+    REQUIRE(pose.ok());
+    const gw::calib::DepthView view{r.depth, 1000.0f};
+    const auto with_depth = gw::calib::EstimateBoardPose(k, b, tags, {}, &view);
+    REQUIRE(with_depth.ok());
+    const double pos = (pose->camera_T_board.translation() - truth.translation()).norm();
+    const double pos_d = (with_depth->camera_T_board.translation() - truth.translation()).norm();
+    const double rot = Eigen::AngleAxisd(pose->camera_T_board.linear() * truth.linear().transpose()).angle() * 180 / kPi;
+    const double sig = std::sqrt(pose->covariance.block<3, 3>(3, 3).trace());
+    MESSAGE("at ", c.distance, " m, tilt ", c.tilt, " deg: corner RMS ", std::sqrt(sq), " px (bias ", bias.x(), ", ",
+            bias.y(), "), position error ", pos * 1000, " mm (predicted sigma ", sig * 1000, " mm), with depth plane ",
+            pos_d * 1000, " mm, rotation error ", rot, " deg, reprojection RMS ", pose->rms_px, " px");
+    CHECK(std::sqrt(sq) < 0.3);
+    CHECK(bias.norm() < 0.1);
+    CHECK(pos < c.pos_tol_m);
+    CHECK(pos_d < c.pos_tol_m);
+    CHECK(rot < c.rot_tol_deg);
+    const Eigen::Isometry3d base = gw::calib::CameraTBase(*pose, b);
+    CHECK((base.translation() - (truth * b.board_T_base).translation()).norm() < c.pos_tol_m + 0.002);
+  }
+}
+
+TEST_CASE("a single tagStandard41h12 tag is drawn and found") {
+  const gw::Intrinsics k;
+  gw::calib::MarkerBoard b;
+  b.family = gw::calib::TagFamily::kTagStandard41h12;
+  b.tag_size = 0.05;
+  b.tag_count = 1;
+  b.tags[0].id = 1234;
+  const auto patterns = Patterns(b);
+  CHECK(patterns[0].total_width == 9);
+  CHECK(patterns[0].min_coord == -2);
+  auto det = gw::board::AprilTagDetector::Create(b.family);
+  REQUIRE(det.ok());
+  const Eigen::Isometry3d truth = Pose(0.5, 20.0, {0, 1, 0}, {0.02, 0.01, 0});
+  const Rendered r = Render(k, b, patterns, truth, 9);
+  std::vector<gw::calib::TagDetection> tags;
+  REQUIRE((*det)->DetectRgb(r.rgb, k.width, k.height, tags).ok());
+  REQUIRE(tags.size() == 1);
+  CHECK(tags[0].id == 1234);
+  const gw::calib::DepthView view{r.depth, 1000.0f};
+  const auto pose = gw::calib::EstimateBoardPose(k, b, tags, {}, &view);
+  REQUIRE(pose.ok());
+  CHECK(pose->used_depth_plane);
+  const double pos = (pose->camera_T_board.translation() - truth.translation()).norm();
+  const double rot = Eigen::AngleAxisd(pose->camera_T_board.linear() * truth.linear().transpose()).angle() * 180 / kPi;
+  MESSAGE("single 41h12 tag at 0.5 m with depth plane: position error ", pos * 1000, " mm, rotation error ", rot, " deg");
+  CHECK(pos < 0.004);
+  CHECK(rot < 3.0);
+}
+
+TEST_CASE("detector and renderer refuse bad input") {
+  auto det = gw::board::AprilTagDetector::Create(gw::calib::TagFamily::kTag36h11);
+  REQUIRE(det.ok());
+  std::vector<gw::calib::TagDetection> tags;
+  std::vector<std::uint8_t> img(100);
+  CHECK((*det)->Detect(img, 20, 20, tags).code() == gw::StatusCode::kInvalidArgument);
+  CHECK((*det)->Detect(img, 10, 10, tags).ok());
+  CHECK(tags.empty());
+  gw::board::AprilTagOptions o;
+  o.max_hamming = 4;
+  CHECK(!gw::board::AprilTagDetector::Create(gw::calib::TagFamily::kTag36h11, o).ok());
+  const gw::Intrinsics k;
+  gw::sim::MarkerBoardScene s;
+  s.board = ExampleBoard();
+  std::vector<std::uint8_t> rgb(3u * k.width * k.height);
+  CHECK(gw::sim::RenderMarkerBoard(k, s, rgb).code() == gw::StatusCode::kInvalidArgument);  // no patterns
+}
