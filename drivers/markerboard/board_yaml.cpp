@@ -117,6 +117,9 @@ Status ToPose(const YAML::Node& map, std::string_view file, const char* where, b
   if (!pos) return Fail(file, LineOf(map), "%s: position missing ([x, y, z], metres)", where);
   double p[3];
   GW_RETURN_IF_ERROR(ToNumbers(pos, file, "position", 3, p));
+  for (const double v : p) {
+    if (std::abs(v) > 10.0) return Fail(file, LineOf(pos), "%s: position %g m outside -10..10", where, v);
+  }
   out.translation() << p[0], p[1], p[2];
   const YAML::Node rot = map["rotation"], rpy = map["rpy_deg"];
   if (rot && rpy) return Fail(file, LineOf(rpy), "%s: give rotation or rpy_deg, not both", where);

@@ -17,9 +17,10 @@
 ///   rotation: [1,0,0, 0,1,0, 0,0,1]
 /// ```
 /// Every key is required but the rotations; an unknown key, a key given twice, an unknown
-/// family, a duplicate or out-of-range id, a non-positive or non-finite size, a matrix that is
-/// not a rotation (|RᵀR − I| > 1e-3 or det < 0; within that it is orthonormalised) are errors
-/// that name the file, the line and the key.
+/// family, a duplicate or out-of-range id, a non-positive or non-finite size (or over 10 m), a
+/// position coordinate beyond ±10 m, a matrix that is not a rotation (|RᵀR − I| > 1e-3 or
+/// det < 0; within that it is orthonormalised) are errors that name the file, the line and the
+/// key.
 /// Memory: yaml-cpp's tree of the text while parsing; the result is a fixed-size MarkerBoard.
 
 #include <string>

@@ -86,6 +86,8 @@ TEST_CASE("board.yaml: errors name the file, the line and the key") {
             .find("not both") != std::string::npos);
   CHECK(Error(Replace(g, "position: [0.035, 0.0, 0.001]", "position: [0.035, x, 0.001]")) ==
         "board.yaml line 7: position: 'x' is not a finite number");
+  CHECK(Error(Replace(g, "position: [0.035, 0.0, 0.001]", "position: [0.035, 0.0, 11]")) ==
+        "board.yaml line 7: tags[1]: position 11 m outside -10..10");
   CHECK(Error(Replace(g, "MA_T_FA:", "MB_T_FA:")).find("unknown key 'MB_T_FA'") != std::string::npos);
   CHECK(Error(g.substr(0, g.find("MA_T_FA:"))).find("MA_T_FA missing") != std::string::npos);
   CHECK(Error("tags: [").find("board.yaml line") != std::string::npos);  // YAML syntax
