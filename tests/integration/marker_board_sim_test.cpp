@@ -10,6 +10,7 @@
 #include "calibration/board_pose.h"
 #include "markerboard/apriltag_detector.h"
 #include "markerboard/board_yaml.h"
+#include "sim/kinect_noise.h"
 #include "sim/marker_render.h"
 
 namespace {
@@ -163,6 +164,56 @@ TEST_CASE("a single tagStandard41h12 tag is drawn and found") {
   MESSAGE("single 41h12 tag at 0.5 m with depth plane: position error ", pos * 1000, " mm, rotation error ", rot, " deg");
   CHECK(pos < 0.004);
   CHECK(rot < 3.0);
+}
+
+TEST_CASE("a single tag nearly fronto-parallel: the depth plane (Kinect noise) picks the right minimum") {
+  const gw::Intrinsics k;
+  gw::calib::MarkerBoard b;
+  b.tag_size = 0.04;
+  b.tag_count = 1;
+  b.tags[0].id = 5;
+  const auto patterns = Patterns(b);
+  auto det = gw::board::AprilTagDetector::Create(b.family);
+  REQUIRE(det.ok());
+  gw::sim::KinectNoise kinect;  // the simulator's Kinect v1 model, depth_scale 5000
+  int trials = 0, image_wrong = 0, depth_wrong = 0;
+  double worst_depth_deg = 0.0;
+  for (int t = 0; t < 12; ++t) {
+    const Eigen::Isometry3d truth = Pose(1.0, 12.0, {std::cos(t), std::sin(t), 0}, {0.08, -0.04, 0});
+    Rendered r;
+    r.rgb.assign(3u * k.width * k.height, 120);
+    r.depth.assign(static_cast<std::size_t>(k.width) * k.height, 0);
+    gw::sim::MarkerBoardScene s;
+    s.board = b;
+    s.patterns = patterns;
+    s.camera_T_board = truth;
+    s.plate_margin = 0.02;
+    s.seed = 100 + t;
+    REQUIRE(gw::sim::RenderMarkerBoard(k, s, r.rgb, r.depth, 5000.0f).ok());
+    std::vector<float> ideal(r.depth.size());
+    for (std::size_t i = 0; i < ideal.size(); ++i) ideal[i] = r.depth[i] / 5000.0f;
+    std::vector<std::uint16_t> noisy(r.depth.size());
+    REQUIRE(kinect.Apply(ideal, {}, k, 7, static_cast<std::uint32_t>(t), noisy).ok());
+    std::vector<gw::calib::TagDetection> tags;
+    REQUIRE((*det)->DetectRgb(r.rgb, k.width, k.height, tags).ok());
+    REQUIRE(tags.size() == 1);
+    ++trials;
+    const auto image_only = gw::calib::EstimateBoardPose(k, b, tags);
+    const gw::calib::DepthView view{noisy, 5000.0f};
+    const auto with_depth = gw::calib::EstimateBoardPose(k, b, tags, {}, &view);
+    REQUIRE(image_only.ok());
+    REQUIRE(with_depth.ok());
+    CHECK(with_depth->used_depth_plane);
+    const auto deg = [&](const Eigen::Isometry3d& e) {
+      return Eigen::AngleAxisd(e.linear() * truth.linear().transpose()).angle() * 180 / kPi;
+    };
+    if (deg(image_only->camera_T_board) > 8.0) ++image_wrong;
+    if (deg(with_depth->camera_T_board) > 8.0) ++depth_wrong;
+    worst_depth_deg = std::max(worst_depth_deg, deg(with_depth->camera_T_board));
+  }
+  MESSAGE("one 40 mm tag at 1 m, tilted 12 deg, ", trials, " poses: image-only picks the mirrored pose ", image_wrong,
+          " times, with the Kinect depth plane ", depth_wrong, " times (worst rotation error ", worst_depth_deg, " deg)");
+  CHECK(depth_wrong == 0);
 }
 
 TEST_CASE("detector and renderer refuse bad input") {
