@@ -9,8 +9,9 @@
 ///  2. initial pose: the DLT homography (Hartley-normalised) from the board's best-fit plane to
 ///     normalised image coordinates, decomposed into [r1 r2 t] and orthonormalised;
 ///  3. a second candidate: the first's board plane reflected about the line of sight to the
-///     corners' centroid (the two-fold ambiguity of a small planar target, exact under weak
-///     perspective; Collins & Bartoli, IPPE, 2014). Both are refined;
+///     corners' centroid. This is the two-fold ambiguity of a small planar target that IPPE
+///     (Collins & Bartoli 2014) solves in closed form; here the mirror (exact under weak
+///     perspective) is only a starting point, and both candidates are refined;
 ///  4. Levenberg–Marquardt on SE(3) (left perturbation) minimising the squared reprojection
 ///     error in pixels; the candidate with the lower error wins, unless a depth plane is given:
 ///     then the candidate whose normal agrees with the depth plane wins and is refined again with
@@ -96,7 +97,7 @@ struct BoardPose {
 /// the board (no homography); intrinsics not finite / fx, fy <= 0; an invalid board
 /// (ValidateBoard); a depth span not k.width·k.height or depth_scale <= 0. kFailedPrecondition
 /// if the homography puts the board behind the camera or the optimisation diverges (non-finite).
-/// Complexity O(tags · iterations), plus O(pixels inside the tags) with depth. Memory: ~40 KB of
+/// Complexity O(tags · iterations), plus O(pixels inside the tags) with depth. Memory: about 30 KB of
 /// stack (the correspondences, 9x9 eigen-solver); no heap.
 [[nodiscard]] Result<BoardPose> EstimateBoardPose(const Intrinsics& k, const MarkerBoard& board,
                                                   std::span<const TagDetection> tags,
