@@ -8,6 +8,9 @@ find_package(PkgConfig REQUIRED)
 # not regular files.
 gw_add_library(gw_bounded_file SOURCES common/bounded_file.cpp INCLUDES ${CMAKE_CURRENT_SOURCE_DIR} PUBLIC_DEPS gw_core)
 gw_add_test(bounded_file_test SOURCES common/bounded_file_test.cpp DEPS gw_bounded_file)
+# The text decoders' messages: file, line, the field clipped and masked.
+gw_add_library(gw_file_messages SOURCES common/file_messages.cpp INCLUDES ${CMAKE_CURRENT_SOURCE_DIR} PUBLIC_DEPS gw_core)
+gw_add_test(file_messages_test SOURCES common/file_messages_test.cpp DEPS gw_file_messages)
 
 # The configuration file (YAML) and its atomic persistence (the service channel's writes:
 # POSIX open/fsync/rename).
@@ -21,7 +24,7 @@ gw_add_test(config_store_test SOURCES config/config_store_test.cpp DEPS gw_confi
 
 # The marker board's description (board.yaml, paper Eq. 3) read into calibration/'s MarkerBoard.
 gw_add_library(gw_board_yaml SOURCES markerboard/board_yaml.cpp INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}
-               PUBLIC_DEPS gw_calibration DEPS gw_bounded_file yaml-cpp)
+               PUBLIC_DEPS gw_calibration DEPS gw_bounded_file gw_file_messages yaml-cpp)
 gw_add_test(board_yaml_test SOURCES markerboard/board_yaml_test.cpp DEPS gw_board_yaml)
 
 # AprilTag 3 detection (libapriltag) in the form calibration/board_pose.h takes, and the

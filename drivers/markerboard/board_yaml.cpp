@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "common/bounded_file.h"
+#include "common/file_messages.h"
 
 namespace gw::board {
 
@@ -20,20 +21,8 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-Status Fail(std::string_view file, std::size_t line, const char* fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-Status Fail(std::string_view file, std::size_t line, const char* fmt, ...) {
-  char what[Status::kMaxMessage];
-  va_list ap;
-  va_start(ap, fmt);
-  std::vsnprintf(what, sizeof(what), fmt, ap);
-  va_end(ap);
-  // A long path keeps its end (the file's name).
-  if (file.size() > 40) file = file.substr(file.size() - 40);
-  const int n = static_cast<int>(file.size());
-  if (line == 0) return InvalidArgument("%.*s: %s", n, file.data(), what);
-  return InvalidArgument("%.*s line %zu: %s", n, file.data(), line, what);
-}
+// The messages: common/file_messages.h (printf-checked).
+using files::FileLineError;
 
 std::size_t LineOf(const YAML::Node& n) {
   const YAML::Mark m = n.Mark();
@@ -43,13 +32,7 @@ std::size_t LineOf(const YAML::Node& n) {
 // A scalar's text for a message: clipped, control characters as '?'.
 std::string Show(const YAML::Node& n) {
   if (!n.IsScalar()) return "a non-scalar";
-  const std::string& s = n.Scalar();
-  std::string o = "'";
-  for (std::size_t i = 0; i < s.size() && i < 20; ++i) {
-    const auto c = static_cast<unsigned char>(s[i]);
-    o += (c < 0x20 || c == 0x7F) ? '?' : static_cast<char>(c);
-  }
-  return o + (s.size() > 20 ? "...'" : "'");
+  return files::QuoteField(n.Scalar(), 20);
 }
 
 // Every key of a mapping once and known (yaml-cpp keeps a repeated key and finds the first:
@@ -58,16 +41,16 @@ Status CheckKeys(const YAML::Node& map, std::span<const char* const> known, std:
                  const char* where) {
   std::vector<std::pair<std::string, std::size_t>> seen;
   for (const auto& kv : map) {
-    if (!kv.first.IsScalar()) return Fail(file, LineOf(kv.first), "%s: a key must be a name", where);
+    if (!kv.first.IsScalar()) return FileLineError(file, LineOf(kv.first), "%s: a key must be a name", where);
     const std::string& key = kv.first.Scalar();
     for (const auto& [k, line] : seen) {
       if (k == key) {
-        return Fail(file, LineOf(kv.first), "%s: %s given twice (first at line %zu)", where,
+        return FileLineError(file, LineOf(kv.first), "%s: %s given twice (first at line %zu)", where,
                     Show(kv.first).c_str(), line);
       }
     }
     if (std::none_of(known.begin(), known.end(), [&](const char* k) { return key == k; })) {
-      return Fail(file, LineOf(kv.first), "%s: unknown key %s", where, Show(kv.first).c_str());
+      return FileLineError(file, LineOf(kv.first), "%s: unknown key %s", where, Show(kv.first).c_str());
     }
     seen.emplace_back(key, LineOf(kv.first));
   }
@@ -87,7 +70,7 @@ Status ToNumber(const YAML::Node& n, std::string_view file, const char* key, T& 
     if (ok) out = v;
   }
   if (!ok) {
-    return Fail(file, LineOf(n), "%s: %s is not a finite %s", key, Show(n).c_str(),
+    return FileLineError(file, LineOf(n), "%s: %s is not a finite %s", key, Show(n).c_str(),
                 std::is_integral_v<T> ? "integer" : "number");
   }
   return Status::Ok();
@@ -96,7 +79,7 @@ Status ToNumber(const YAML::Node& n, std::string_view file, const char* key, T& 
 Status ToNumbers(const YAML::Node& n, std::string_view file, const char* key, std::size_t count,
                  double* out) {
   if (!n.IsSequence() || n.size() != count) {
-    return Fail(file, LineOf(n), "%s: expected a list of %zu numbers", key, count);
+    return FileLineError(file, LineOf(n), "%s: expected a list of %zu numbers", key, count);
   }
   for (std::size_t i = 0; i < count; ++i) GW_RETURN_IF_ERROR(ToNumber(n[i], file, key, out[i]));
   return Status::Ok();
@@ -114,20 +97,20 @@ Status ToPose(const YAML::Node& map, std::string_view file, const char* where, b
   }
   out.setIdentity();
   const YAML::Node pos = map["position"];
-  if (!pos) return Fail(file, LineOf(map), "%s: position missing ([x, y, z], metres)", where);
+  if (!pos) return FileLineError(file, LineOf(map), "%s: position missing ([x, y, z], metres)", where);
   double p[3];
   GW_RETURN_IF_ERROR(ToNumbers(pos, file, "position", 3, p));
   for (const double v : p) {
-    if (std::abs(v) > 10.0) return Fail(file, LineOf(pos), "%s: position %g m outside -10..10", where, v);
+    if (std::abs(v) > 10.0) return FileLineError(file, LineOf(pos), "%s: position %g m outside -10..10", where, v);
   }
   out.translation() << p[0], p[1], p[2];
   const YAML::Node rot = map["rotation"], rpy = map["rpy_deg"];
-  if (rot && rpy) return Fail(file, LineOf(rpy), "%s: give rotation or rpy_deg, not both", where);
+  if (rot && rpy) return FileLineError(file, LineOf(rpy), "%s: give rotation or rpy_deg, not both", where);
   if (rpy) {
     double a[3];
     GW_RETURN_IF_ERROR(ToNumbers(rpy, file, "rpy_deg", 3, a));
     for (const double v : a) {
-      if (std::abs(v) > 360.0) return Fail(file, LineOf(rpy), "rpy_deg: %g outside -360..360", v);
+      if (std::abs(v) > 360.0) return FileLineError(file, LineOf(rpy), "rpy_deg: %g outside -360..360", v);
     }
     const double k = kPi / 180.0;
     out.linear() = (Eigen::AngleAxisd(a[2] * k, Eigen::Vector3d::UnitZ()) *
@@ -141,10 +124,10 @@ Status ToPose(const YAML::Node& map, std::string_view file, const char* where, b
     r << m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8];
     const double err = (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
     if (!(err <= 1e-3)) {
-      return Fail(file, LineOf(rot), "rotation: not a rotation matrix (max |R^T R - I| = %.3g > 1e-3)", err);
+      return FileLineError(file, LineOf(rot), "rotation: not a rotation matrix (max |R^T R - I| = %.3g > 1e-3)", err);
     }
     if (!(r.determinant() > 0.0)) {
-      return Fail(file, LineOf(rot), "rotation: det %.3g: a reflection, not a rotation", r.determinant());
+      return FileLineError(file, LineOf(rot), "rotation: det %.3g: a reflection, not a rotation", r.determinant());
     }
     if (err > 1e-9) {  // printed with few digits: the nearest rotation (exact ones are kept as given)
       const Eigen::JacobiSVD<Eigen::Matrix3d> svd(r, Eigen::ComputeFullU | Eigen::ComputeFullV);
@@ -157,51 +140,51 @@ Status ToPose(const YAML::Node& map, std::string_view file, const char* where, b
 
 Result<calib::MarkerBoard> ParseImpl(std::string_view text, std::string_view file) {
   const YAML::Node root = YAML::Load(std::string(text));
-  if (!root.IsMap()) return Fail(file, 0, "expected a mapping of 'key: value' lines");
+  if (!root.IsMap()) return FileLineError(file, 0, "expected a mapping of 'key: value' lines");
   static constexpr const char* kKnown[] = {"family", "tag_size", "tags", "MA_T_FA"};
   GW_RETURN_IF_ERROR(CheckKeys(root, kKnown, file, "board"));
   calib::MarkerBoard b;
 
   const YAML::Node fam = root["family"];
-  if (!fam) return Fail(file, 0, "family missing (tag36h11 or tagStandard41h12)");
+  if (!fam) return FileLineError(file, 0, "family missing (tag36h11 or tagStandard41h12)");
   if (fam.IsScalar() && fam.Scalar() == "tag36h11") {
     b.family = calib::TagFamily::kTag36h11;
   } else if (fam.IsScalar() && fam.Scalar() == "tagStandard41h12") {
     b.family = calib::TagFamily::kTagStandard41h12;
   } else {
-    return Fail(file, LineOf(fam), "family: unknown %s (tag36h11 or tagStandard41h12)", Show(fam).c_str());
+    return FileLineError(file, LineOf(fam), "family: unknown %s (tag36h11 or tagStandard41h12)", Show(fam).c_str());
   }
 
   const YAML::Node size = root["tag_size"];
-  if (!size) return Fail(file, 0, "tag_size missing (metres, outer edge of the black border)");
+  if (!size) return FileLineError(file, 0, "tag_size missing (metres, outer edge of the black border)");
   GW_RETURN_IF_ERROR(ToNumber(size, file, "tag_size", b.tag_size));
   if (!(b.tag_size > 0.0) || b.tag_size > 10.0) {
-    return Fail(file, LineOf(size), "tag_size: %g m must be > 0 and <= 10", b.tag_size);
+    return FileLineError(file, LineOf(size), "tag_size: %g m must be > 0 and <= 10", b.tag_size);
   }
 
   const YAML::Node tags = root["tags"];
-  if (!tags) return Fail(file, 0, "tags missing (a list of {id, position, rotation})");
+  if (!tags) return FileLineError(file, 0, "tags missing (a list of {id, position, rotation})");
   if (!tags.IsSequence() || tags.size() < 1 || tags.size() > calib::kMaxBoardTags) {
-    return Fail(file, LineOf(tags), "tags: expected a list of 1..%zu tags", calib::kMaxBoardTags);
+    return FileLineError(file, LineOf(tags), "tags: expected a list of 1..%zu tags", calib::kMaxBoardTags);
   }
   std::size_t id_line[calib::kMaxBoardTags] = {};
   for (std::size_t i = 0; i < tags.size(); ++i) {
     const YAML::Node t = tags[i];
-    if (!t.IsMap()) return Fail(file, LineOf(t), "tags[%zu]: expected {id, position, rotation}", i);
+    if (!t.IsMap()) return FileLineError(file, LineOf(t), "tags[%zu]: expected {id, position, rotation}", i);
     char where[24];
     std::snprintf(where, sizeof(where), "tags[%zu]", i);
     calib::BoardTag& tag = b.tags[i];
     GW_RETURN_IF_ERROR(ToPose(t, file, where, true, tag.board_T_tag));
     const YAML::Node id = t["id"];
-    if (!id) return Fail(file, LineOf(t), "%s: id missing", where);
+    if (!id) return FileLineError(file, LineOf(t), "%s: id missing", where);
     GW_RETURN_IF_ERROR(ToNumber(id, file, "id", tag.id));
     const int max_id = calib::TagFamilyMaxId(b.family);
     if (tag.id < 0 || tag.id > max_id) {
-      return Fail(file, LineOf(id), "id: %d outside %s's 0..%d", tag.id, calib::TagFamilyName(b.family), max_id);
+      return FileLineError(file, LineOf(id), "id: %d outside %s's 0..%d", tag.id, calib::TagFamilyName(b.family), max_id);
     }
     for (std::size_t j = 0; j < i; ++j) {
       if (b.tags[j].id == tag.id) {
-        return Fail(file, LineOf(id), "id: tag %d listed twice (first at line %zu)", tag.id, id_line[j]);
+        return FileLineError(file, LineOf(id), "id: tag %d listed twice (first at line %zu)", tag.id, id_line[j]);
       }
     }
     id_line[i] = LineOf(id);
@@ -209,12 +192,12 @@ Result<calib::MarkerBoard> ParseImpl(std::string_view text, std::string_view fil
   }
 
   const YAML::Node base = root["MA_T_FA"];
-  if (!base) return Fail(file, 0, "MA_T_FA missing (the hand base's pose on the board: {position, rotation})");
-  if (!base.IsMap()) return Fail(file, LineOf(base), "MA_T_FA: expected {position, rotation}");
+  if (!base) return FileLineError(file, 0, "MA_T_FA missing (the hand base's pose on the board: {position, rotation})");
+  if (!base.IsMap()) return FileLineError(file, LineOf(base), "MA_T_FA: expected {position, rotation}");
   GW_RETURN_IF_ERROR(ToPose(base, file, "MA_T_FA", false, b.board_T_base));
 
   const Status valid = calib::ValidateBoard(b);
-  if (!valid.ok()) return Fail(file, 0, "%s", valid.message());
+  if (!valid.ok()) return FileLineError(file, 0, "%s", valid.message());
   return b;
 }
 
@@ -240,12 +223,12 @@ Result<calib::MarkerBoard> ParseBoardYaml(std::string_view text, std::string_vie
   try {
     return ParseImpl(text, name);
   } catch (const YAML::Exception& e) {
-    return Fail(name, e.mark.line >= 0 ? static_cast<std::size_t>(e.mark.line) + 1 : 0, "YAML: %s",
+    return FileLineError(name, e.mark.line >= 0 ? static_cast<std::size_t>(e.mark.line) + 1 : 0, "YAML: %s",
                 e.msg.c_str());
   } catch (const std::bad_alloc&) {
     return ResourceExhausted("%s: out of memory", std::string(name).c_str());
   } catch (const std::exception& e) {
-    return Fail(name, 0, "%s", e.what());
+    return FileLineError(name, 0, "%s", e.what());
   }
 }
 

@@ -21,7 +21,7 @@ file(CREATE_LINK ${gw_oni_dir}/OpenNI2/Drivers/libOniFile.so.0
 # position-independent code (Debian's GCC defaults to PIE, whose thread-locals a shared object
 # cannot use). Only the oniDriver* entry points are exported (version script): the plugin's own
 # copy of gw_recording never interposes the host program's.
-set_target_properties(gw_recording gw_recording_tum gw_recording_gwrec gw_candump_line gw_bounded_file gw_core
+set_target_properties(gw_recording gw_recording_tum gw_recording_gwrec gw_candump_line gw_bounded_file gw_file_messages gw_core
                       PROPERTIES POSITION_INDEPENDENT_CODE ON)
 gw_add_library(gw_openni2_plugin SHARED SOURCES graspwatch_device.cpp INCLUDES ${PROJECT_SOURCE_DIR}/drivers
                DEPS gw_recording PkgConfig::OPENNI2)

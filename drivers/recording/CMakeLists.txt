@@ -5,7 +5,7 @@
 pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET GLOBAL spng)
 gw_add_library(gw_recording_tum SOURCES png_io.cpp session_text.cpp tum_session.cpp
                INCLUDES ${PROJECT_SOURCE_DIR}/drivers ${PROJECT_SOURCE_DIR}
-               PUBLIC_DEPS gw_core DEPS yaml-cpp PkgConfig::SPNG gw_candump_line gw_bounded_file)
+               PUBLIC_DEPS gw_core DEPS yaml-cpp PkgConfig::SPNG gw_candump_line gw_bounded_file gw_file_messages)
 gw_add_test(recording_tum_test SOURCES png_io_test.cpp session_text_test.cpp tum_session_test.cpp
             DEPS gw_recording_tum)
 

@@ -1,6 +1,7 @@
 #include "recording/session_text.h"
 
 #include "can/candump_line.h"
+#include "common/file_messages.h"
 #include "common/text_fields.h"
 
 #include <yaml-cpp/yaml.h>
@@ -21,29 +22,10 @@ namespace {
 
 // ---- messages --------------------------------------------------------------------------------
 
-Status Fail(std::string_view file, std::size_t line, const char* fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-Status Fail(std::string_view file, std::size_t line, const char* fmt, ...) {
-  char what[Status::kMaxMessage];
-  va_list ap;
-  va_start(ap, fmt);
-  std::vsnprintf(what, sizeof(what), fmt, ap);
-  va_end(ap);
-  const int n = static_cast<int>(std::min<std::size_t>(file.size(), 40));
-  if (line == 0) return InvalidArgument("%.*s: %s", n, file.data(), what);
-  return InvalidArgument("%.*s line %zu: %s", n, file.data(), line, what);
-}
+// The messages: common/file_messages.h (printf-checked).
+using files::FileLineError;
 
-// A field's text for a message: clipped, control characters shown as '?'.
-std::string Show(std::string_view s, std::size_t max = 24) {
-  std::string o = "'";
-  for (std::size_t i = 0; i < s.size() && i < max; ++i) {
-    const auto c = static_cast<unsigned char>(s[i]);
-    o += (c < 0x20 || c == 0x7F) ? '?' : static_cast<char>(c);
-  }
-  if (s.size() > max) o += "...";
-  return o + "'";
-}
+std::string Show(std::string_view s, std::size_t max = 24) { return files::QuoteField(s, max); }
 
 bool HasControl(std::string_view s) {
   return std::any_of(s.begin(), s.end(), [](char ch) {
@@ -136,7 +118,7 @@ Status CheckKeysOnce(const YAML::Node& map, std::string_view file, int depth) {
     const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string();
     for (const auto& [k, line] : seen) {
       if (!key.empty() && k == key) {
-        return Fail(file, LineOf(kv.first), "%s given twice (first at line %zu)", Show(key).c_str(), line);
+        return FileLineError(file, LineOf(kv.first), "%s given twice (first at line %zu)", Show(key).c_str(), line);
       }
     }
     seen.emplace_back(key, LineOf(kv.first));
@@ -147,7 +129,7 @@ Status CheckKeysOnce(const YAML::Node& map, std::string_view file, int depth) {
 
 Result<YAML::Node> LoadYamlMap(std::string_view text, std::string_view file) {
   const YAML::Node root = YAML::Load(std::string(text));
-  if (!root.IsMap()) return Fail(file, 0, "expected a mapping of 'key: value' lines");
+  if (!root.IsMap()) return FileLineError(file, 0, "expected a mapping of 'key: value' lines");
   GW_RETURN_IF_ERROR(CheckKeysOnce(root, file, 2));
   return root;
 }
@@ -172,13 +154,13 @@ void WarnUnknownKeys(const YAML::Node& map, std::span<const char* const> known,
 }
 
 Status Missing(const char* key, std::string_view file, const char* what) {
-  return Fail(file, 0, "%s missing (%s)", key, what);
+  return FileLineError(file, 0, "%s missing (%s)", key, what);
 }
 
 template <typename T>
 Status ToNumber(const YAML::Node& n, std::string_view file, const char* field, T& out) {
   if (!n.IsScalar() || !ParseNumber(n.Scalar(), out)) {
-    return Fail(file, LineOf(n), "%s: %s is not a finite %s", field,
+    return FileLineError(file, LineOf(n), "%s: %s is not a finite %s", field,
                 n.IsScalar() ? Show(n.Scalar()).c_str() : "a non-scalar",
                 std::is_integral_v<T> ? "integer" : "number");
   }
@@ -187,7 +169,7 @@ Status ToNumber(const YAML::Node& n, std::string_view file, const char* field, T
 
 Status ToNumbers(const YAML::Node& n, std::string_view file, const char* field,
                  std::vector<double>& out) {
-  if (!n.IsSequence()) return Fail(file, LineOf(n), "%s: expected a list of numbers [a, b, ...]", field);
+  if (!n.IsSequence()) return FileLineError(file, LineOf(n), "%s: expected a list of numbers [a, b, ...]", field);
   out.clear();
   for (std::size_t i = 0; i < n.size(); ++i) {
     double v = 0.0;
@@ -199,10 +181,10 @@ Status ToNumbers(const YAML::Node& n, std::string_view file, const char* field,
 
 Status ToName(const YAML::Node& n, std::string_view file, const char* field, std::string& out) {
   if (!n.IsScalar() || n.Scalar().empty()) {
-    return Fail(file, LineOf(n), "%s: expected a non-empty name", field);
+    return FileLineError(file, LineOf(n), "%s: expected a non-empty name", field);
   }
   if (HasControl(n.Scalar())) {
-    return Fail(file, LineOf(n), "%s: %s contains a control character", field, Show(n.Scalar()).c_str());
+    return FileLineError(file, LineOf(n), "%s: %s contains a control character", field, Show(n.Scalar()).c_str());
   }
   out = n.Scalar();
   return Status::Ok();
@@ -228,15 +210,15 @@ std::string YamlString(std::string_view s) {
 // {rows: r, cols: c, data: [...]} with rows*cols == data size.
 Status ToMatrix(const YAML::Node& n, std::string_view file, const char* field, std::vector<double>& data,
                 long long& rows, long long& cols) {
-  if (!n.IsMap()) return Fail(file, LineOf(n), "%s: expected {rows, cols, data}", field);
+  if (!n.IsMap()) return FileLineError(file, LineOf(n), "%s: expected {rows, cols, data}", field);
   const YAML::Node r = n["rows"], c = n["cols"], d = n["data"];
-  if (!r || !c || !d) return Fail(file, LineOf(n), "%s: needs rows, cols and data", field);
+  if (!r || !c || !d) return FileLineError(file, LineOf(n), "%s: needs rows, cols and data", field);
   GW_RETURN_IF_ERROR(ToNumber(r, file, field, rows));
   GW_RETURN_IF_ERROR(ToNumber(c, file, field, cols));
   GW_RETURN_IF_ERROR(ToNumbers(d, file, field, data));
   if (rows < 0 || cols < 0 || rows > 64 || cols > 64 ||
       static_cast<std::size_t>(rows * cols) != data.size()) {
-    return Fail(file, LineOf(d), "%s: rows x cols = %lld x %lld but data has %zu numbers", field, rows,
+    return FileLineError(file, LineOf(d), "%s: rows x cols = %lld x %lld but data has %zu numbers", field, rows,
                 cols, data.size());
   }
   return Status::Ok();
@@ -259,7 +241,7 @@ Result<CameraYaml> ParseCameraYamlImpl(std::string_view text, std::string_view f
     if (!n) return Missing(size_keys[i], file, "image size, pixels");
     GW_RETURN_IF_ERROR(ToNumber(n, file, size_keys[i], size[i]));
     if (size[i] < 1 || size[i] > 8192) {
-      return Fail(file, LineOf(n), "%s: %lld outside 1..8192", size_keys[i], size[i]);
+      return FileLineError(file, LineOf(n), "%s: %lld outside 1..8192", size_keys[i], size[i]);
     }
   }
   cam.intrinsics.width = static_cast<std::uint16_t>(size[0]);
@@ -275,11 +257,11 @@ Result<CameraYaml> ParseCameraYamlImpl(std::string_view text, std::string_view f
   long long rows = 0, cols = 0;
   GW_RETURN_IF_ERROR(ToMatrix(n, file, "camera_matrix", k, rows, cols));
   if (rows != 3 || cols != 3) {
-    return Fail(file, LineOf(n), "camera_matrix: expected rows: 3, cols: 3, got %lld x %lld", rows, cols);
+    return FileLineError(file, LineOf(n), "camera_matrix: expected rows: 3, cols: 3, got %lld x %lld", rows, cols);
   }
   const YAML::Node data = n["data"];
   if (k[3] != 0.0 || k[6] != 0.0 || k[7] != 0.0 || k[8] != 1.0) {
-    return Fail(file, LineOf(data), "camera_matrix: not a pinhole K (expected [fx s cx 0 fy cy 0 0 1])");
+    return FileLineError(file, LineOf(data), "camera_matrix: not a pinhole K (expected [fx s cx 0 fy cy 0 0 1])");
   }
   // Floats read as floats: the round trip through FormatCameraYaml is then exact.
   float* dst[4] = {&cam.intrinsics.fx, &cam.intrinsics.cx, &cam.intrinsics.fy, &cam.intrinsics.cy};
@@ -287,7 +269,7 @@ Result<CameraYaml> ParseCameraYamlImpl(std::string_view text, std::string_view f
   const char* names[4] = {"camera_matrix fx", "camera_matrix cx", "camera_matrix fy", "camera_matrix cy"};
   for (int i = 0; i < 4; ++i) GW_RETURN_IF_ERROR(ToNumber(data[idx[i]], file, names[i], *dst[i]));
   if (!(cam.intrinsics.fx > 0.0f) || !(cam.intrinsics.fy > 0.0f)) {
-    return Fail(file, LineOf(data), "camera_matrix: focal lengths must be > 0, got fx %g fy %g",
+    return FileLineError(file, LineOf(data), "camera_matrix: focal lengths must be > 0, got fx %g fy %g",
                 static_cast<double>(cam.intrinsics.fx), static_cast<double>(cam.intrinsics.fy));
   }
   if (k[1] != 0.0) {
@@ -297,7 +279,7 @@ Result<CameraYaml> ParseCameraYamlImpl(std::string_view text, std::string_view f
 
   if (const YAML::Node d = root["distortion_model"]) {
     if (!d.IsScalar() || HasControl(d.Scalar())) {
-      return Fail(file, LineOf(d), "distortion_model: expected a name");
+      return FileLineError(file, LineOf(d), "distortion_model: expected a name");
     }
     cam.distortion_model = d.Scalar();
   }
@@ -307,7 +289,7 @@ Result<CameraYaml> ParseCameraYamlImpl(std::string_view text, std::string_view f
   if (const YAML::Node d = root["depth_scale"]) {
     GW_RETURN_IF_ERROR(ToNumber(d, file, "depth_scale", cam.depth_scale));
     if (!(cam.depth_scale > 0.0f)) {
-      return Fail(file, LineOf(d), "depth_scale: must be > 0 (raw units per metre), got %g",
+      return FileLineError(file, LineOf(d), "depth_scale: must be > 0 (raw units per metre), got %g",
                   static_cast<double>(cam.depth_scale));
     }
   }
@@ -332,14 +314,14 @@ Result<RigYaml> ParseRigYamlImpl(std::string_view text, std::string_view file) {
   const YAML::Node n = root["fingertip_links"];
   if (!n) return Missing("fingertip_links", file, "list of URDF fingertip links");
   if (!n.IsSequence() || n.size() < 1 || n.size() > 8) {
-    return Fail(file, LineOf(n), "fingertip_links: expected a list of 1..8 link names");
+    return FileLineError(file, LineOf(n), "fingertip_links: expected a list of 1..8 link names");
   }
   for (std::size_t i = 0; i < n.size(); ++i) {
     std::string name;
     GW_RETURN_IF_ERROR(ToName(n[i], file, "fingertip_links", name));
     if (std::find(rig.fingertip_links.begin(), rig.fingertip_links.end(), name) !=
         rig.fingertip_links.end()) {
-      return Fail(file, LineOf(n[i]), "fingertip_links: %s listed twice", Show(name).c_str());
+      return FileLineError(file, LineOf(n[i]), "fingertip_links: %s listed twice", Show(name).c_str());
     }
     rig.fingertip_links.push_back(name);
   }
@@ -350,23 +332,23 @@ Result<RigYaml> ParseRigYamlImpl(std::string_view text, std::string_view file) {
   GW_RETURN_IF_ERROR(ToNumbers(t, file, "camera_T_base", m));
   const std::size_t tl = LineOf(t);
   if (m.size() != 16) {
-    return Fail(file, tl, "camera_T_base: expected 16 numbers (row-major 4x4), got %zu", m.size());
+    return FileLineError(file, tl, "camera_T_base: expected 16 numbers (row-major 4x4), got %zu", m.size());
   }
   for (int r = 0; r < 4; ++r) {
     for (int c = 0; c < 4; ++c) rig.camera_T_base(r, c) = m[static_cast<std::size_t>(4 * r + c)];
   }
   if (m[12] != 0.0 || m[13] != 0.0 || m[14] != 0.0 || m[15] != 1.0) {
-    return Fail(file, tl, "camera_T_base: last row must be 0 0 0 1, got %g %g %g %g", m[12], m[13],
+    return FileLineError(file, tl, "camera_T_base: last row must be 0 0 0 1, got %g %g %g %g", m[12], m[13],
                 m[14], m[15]);
   }
   const Eigen::Matrix3d rot = rig.camera_T_base.topLeftCorner<3, 3>();
   const double err = (rot.transpose() * rot - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   if (!(err <= 1e-3)) {
-    return Fail(file, tl, "camera_T_base: 3x3 block not orthonormal (max |R^T R - I| = %.3g > 1e-3)", err);
+    return FileLineError(file, tl, "camera_T_base: 3x3 block not orthonormal (max |R^T R - I| = %.3g > 1e-3)", err);
   }
   const double det = rot.determinant();
   if (!(det > 0.0)) {
-    return Fail(file, tl, "camera_T_base: 3x3 block has det %.3g: a reflection, not a rotation", det);
+    return FileLineError(file, tl, "camera_T_base: 3x3 block has det %.3g: a reflection, not a rotation", det);
   }
   return rig;
 }
@@ -378,12 +360,12 @@ Result<T> Guarded(std::string_view file, F&& parse) {
   try {
     return parse();
   } catch (const YAML::Exception& e) {
-    return Fail(file, e.mark.line >= 0 ? static_cast<std::size_t>(e.mark.line) + 1 : 0, "YAML: %s",
+    return FileLineError(file, e.mark.line >= 0 ? static_cast<std::size_t>(e.mark.line) + 1 : 0, "YAML: %s",
                 e.msg.c_str());
   } catch (const std::bad_alloc&) {
     return ResourceExhausted("%s: out of memory", std::string(file).c_str());
   } catch (const std::exception& e) {
-    return Fail(file, 0, "%s", e.what());
+    return FileLineError(file, 0, "%s", e.what());
   }
 }
 
@@ -425,24 +407,24 @@ Result<std::vector<TumEntry>> ParseTumListImpl(std::string_view text, std::strin
     std::string_view f[2];
     const std::size_t n = SplitBlanks(t, f, 2);
     if (n != 2) {
-      return Fail(name, ln, "expected 'timestamp filename', got %zu field%s", n, n == 1 ? "" : "s");
+      return FileLineError(name, ln, "expected 'timestamp filename', got %zu field%s", n, n == 1 ? "" : "s");
     }
     TumEntry e;
     e.line = ln;
     if (!ParseNumber(f[0], e.timestamp)) {
-      return Fail(name, ln, "timestamp: %s is not a finite number", Show(f[0]).c_str());
+      return FileLineError(name, ln, "timestamp: %s is not a finite number", Show(f[0]).c_str());
     }
     if (!out.empty() && e.timestamp < out.back().timestamp) {
-      return Fail(name, ln, "timestamp %.6f is before the previous line's %.6f", e.timestamp,
+      return FileLineError(name, ln, "timestamp %.6f is before the previous line's %.6f", e.timestamp,
                   out.back().timestamp);
     }
-    if (f[1][0] == '/') return Fail(name, ln, "filename: %s is absolute", Show(f[1]).c_str());
-    if (HasControl(f[1])) return Fail(name, ln, "filename: %s has a control character", Show(f[1]).c_str());
+    if (f[1][0] == '/') return FileLineError(name, ln, "filename: %s is absolute", Show(f[1]).c_str());
+    if (HasControl(f[1])) return FileLineError(name, ln, "filename: %s has a control character", Show(f[1]).c_str());
     for (std::size_t b = 0; b <= f[1].size();) {
       std::size_t slash = f[1].find('/', b);
       if (slash == std::string_view::npos) slash = f[1].size();
       if (f[1].substr(b, slash - b) == "..") {
-        return Fail(name, ln, "filename: %s leaves the session folder ('..')", Show(f[1]).c_str());
+        return FileLineError(name, ln, "filename: %s leaves the session folder ('..')", Show(f[1]).c_str());
       }
       b = slash + 1;
     }
@@ -552,18 +534,18 @@ Result<JointsCsv> ParseJointsCsvImpl(std::string_view text, std::string_view nam
   JointsCsv out;
   Lines lines(text);
   std::vector<std::string_view> f;
-  if (!CsvHeader(lines, f)) return Fail(name, 0, "empty: expected a header 'timestamp,<joint names>'");
+  if (!CsvHeader(lines, f)) return FileLineError(name, 0, "empty: expected a header 'timestamp,<joint names>'");
   const std::size_t hl = lines.number();
   if (f[0] != "timestamp") {
-    return Fail(name, hl, "header: first column must be 'timestamp', got %s", Show(f[0]).c_str());
+    return FileLineError(name, hl, "header: first column must be 'timestamp', got %s", Show(f[0]).c_str());
   }
   std::unordered_set<std::string_view> seen;
   for (std::size_t c = 1; c < f.size(); ++c) {
     if (f[c].empty() || HasControl(f[c])) {
-      return Fail(name, hl, "header column %zu: expected a joint name, got %s", c + 1, Show(f[c]).c_str());
+      return FileLineError(name, hl, "header column %zu: expected a joint name, got %s", c + 1, Show(f[c]).c_str());
     }
     if (!seen.insert(f[c]).second) {
-      return Fail(name, hl, "header column %zu: joint %s listed twice", c + 1, Show(f[c]).c_str());
+      return FileLineError(name, hl, "header column %zu: joint %s listed twice", c + 1, Show(f[c]).c_str());
     }
     out.names.emplace_back(f[c]);
   }
@@ -574,20 +556,20 @@ Result<JointsCsv> ParseJointsCsvImpl(std::string_view text, std::string_view nam
     const std::size_t ln = lines.number();
     SplitCsv(line, f);
     if (f.size() != columns) {
-      return Fail(name, ln, "expected %zu columns (as the header), got %zu", columns, f.size());
+      return FileLineError(name, ln, "expected %zu columns (as the header), got %zu", columns, f.size());
     }
     JointRow row;
     if (!ParseNumber(f[0], row.timestamp)) {
-      return Fail(name, ln, "timestamp: %s is not a finite number", Show(f[0]).c_str());
+      return FileLineError(name, ln, "timestamp: %s is not a finite number", Show(f[0]).c_str());
     }
     if (!out.rows.empty() && row.timestamp < out.rows.back().timestamp) {
-      return Fail(name, ln, "timestamp %.6f is before the previous row's %.6f", row.timestamp,
+      return FileLineError(name, ln, "timestamp %.6f is before the previous row's %.6f", row.timestamp,
                   out.rows.back().timestamp);
     }
     row.values.resize(columns - 1);
     for (std::size_t c = 1; c < columns; ++c) {
       if (!ParseNumber(f[c], row.values[c - 1])) {
-        return Fail(name, ln, "column %zu (%s): %s is not a finite float", c + 1,
+        return FileLineError(name, ln, "column %zu (%s): %s is not a finite float", c + 1,
                     Show(out.names[c - 1], 20).c_str(), Show(f[c]).c_str());
       }
     }
@@ -623,7 +605,7 @@ Result<TruthCsv> ParseTruthCsvImpl(std::string_view text, std::string_view name)
   Lines lines(text);
   std::vector<std::string_view> f;
   if (!CsvHeader(lines, f)) {
-    return Fail(name, 0, "empty: expected a header 'timestamp,deformed,contact,in_hand'");
+    return FileLineError(name, 0, "empty: expected a header 'timestamp,deformed,contact,in_hand'");
   }
   const std::size_t hl = lines.number();
   static constexpr const char* kColumns[4] = {"timestamp", "deformed", "contact", "in_hand"};
@@ -632,7 +614,7 @@ Result<TruthCsv> ParseTruthCsvImpl(std::string_view text, std::string_view name)
   std::set<std::string_view> seen;
   for (std::size_t c = 0; c < f.size(); ++c) {
     if (!seen.insert(f[c]).second) {
-      return Fail(name, hl, "header column %zu: %s listed twice", c + 1, Show(f[c]).c_str());
+      return FileLineError(name, hl, "header column %zu: %s listed twice", c + 1, Show(f[c]).c_str());
     }
     bool known = false;
     for (int k = 0; k < 4; ++k) {
@@ -644,7 +626,7 @@ Result<TruthCsv> ParseTruthCsvImpl(std::string_view text, std::string_view name)
     if (!known) out.ignored_columns.emplace_back(f[c]);
   }
   for (int k = 0; k < 4; ++k) {
-    if (!found[k]) return Fail(name, hl, "header: column '%s' missing", kColumns[k]);
+    if (!found[k]) return FileLineError(name, hl, "header: column '%s' missing", kColumns[k]);
   }
   const std::size_t columns = f.size();
   std::string_view line;
@@ -653,21 +635,21 @@ Result<TruthCsv> ParseTruthCsvImpl(std::string_view text, std::string_view name)
     const std::size_t ln = lines.number();
     SplitCsv(line, f);
     if (f.size() != columns) {
-      return Fail(name, ln, "expected %zu columns (as the header), got %zu", columns, f.size());
+      return FileLineError(name, ln, "expected %zu columns (as the header), got %zu", columns, f.size());
     }
     TruthRow row;
     if (!ParseNumber(f[at[0]], row.timestamp)) {
-      return Fail(name, ln, "timestamp: %s is not a finite number", Show(f[at[0]]).c_str());
+      return FileLineError(name, ln, "timestamp: %s is not a finite number", Show(f[at[0]]).c_str());
     }
     if (!out.rows.empty() && row.timestamp < out.rows.back().timestamp) {
-      return Fail(name, ln, "timestamp %.6f is before the previous row's %.6f", row.timestamp,
+      return FileLineError(name, ln, "timestamp %.6f is before the previous row's %.6f", row.timestamp,
                   out.rows.back().timestamp);
     }
     bool* flags[3] = {&row.truth.deformed, &row.truth.contact, &row.truth.in_hand};
     for (int k = 1; k < 4; ++k) {
       const std::string_view v = f[at[k]];
       if (v != "0" && v != "1") {
-        return Fail(name, ln, "%s: expected 0 or 1, got %s", kColumns[k], Show(v).c_str());
+        return FileLineError(name, ln, "%s: expected 0 or 1, got %s", kColumns[k], Show(v).c_str());
       }
       *flags[k - 1] = v == "1";
     }
