@@ -183,6 +183,18 @@ TEST_CASE("a single tag seen nearly fronto-parallel has two minima that both rep
   CHECK(AngleDeg(r->camera_T_board.linear(), r->alternative.linear()) > 10.0);
 }
 
+// The wrong one of the two minima was chosen: the rejected pose is nearer the truth. (Not an
+// angle threshold: one 40 mm tag at 1 m is only good to ~2-12 deg even in the right minimum,
+// and which side of a fixed threshold a trial falls on then depends on the last bits of the
+// arithmetic: aarch64's fused multiply-adds moved one trial past 8 deg.)
+// Both starts may also end in the same minimum (then there is no other to have chosen).
+bool WrongMinimum(const gw::calib::BoardPose& p, const Eigen::Isometry3d& truth) {
+  const bool distinct = std::isfinite(p.alternative_rms_px) &&
+                        AngleDeg(p.camera_T_board.linear(), p.alternative.linear()) > 1.0;
+  return distinct &&
+         AngleDeg(p.camera_T_board.linear(), truth.linear()) > AngleDeg(p.alternative.linear(), truth.linear());
+}
+
 TEST_CASE("the multi-tag board and the depth plane pick the right minimum") {
   const gw::Intrinsics k;
   gw::Pcg32 rng(11);
@@ -194,20 +206,20 @@ TEST_CASE("the multi-tag board and the depth plane pick the right minimum") {
     const auto tags1 = Observe(k, one, truth, 0.3, &rng);
     const auto image_only = gw::calib::EstimateBoardPose(k, one, tags1);
     REQUIRE(image_only.ok());
-    if (AngleDeg(image_only->camera_T_board.linear(), truth.linear()) > 8.0) ++single_wrong;
+    if (WrongMinimum(*image_only, truth)) ++single_wrong;
 
     const auto depth = PlaneDepth(k, truth, 0.002, &rng);
     const gw::calib::DepthView view{depth, 1000.0f};
     const auto with_depth = gw::calib::EstimateBoardPose(k, one, tags1, {}, &view);
     REQUIRE(with_depth.ok());
     CHECK(with_depth->used_depth_plane);
-    if (AngleDeg(with_depth->camera_T_board.linear(), truth.linear()) > 8.0) ++depth_wrong;
+    if (WrongMinimum(*with_depth, truth)) ++depth_wrong;
 
     const MarkerBoard four = FourTags();
     const auto board = gw::calib::EstimateBoardPose(k, four, Observe(k, four, truth, 0.3, &rng));
     REQUIRE(board.ok());
-    if (AngleDeg(board->camera_T_board.linear(), truth.linear()) > 8.0) ++board_wrong;
-    CHECK(board->alternative_rms_px > board->rms_px);  // the mirror fits the board worse
+    if (WrongMinimum(*board, truth)) ++board_wrong;
+    CHECK(board->alternative_rms_px >= board->rms_px);  // the mirror fits the board worse (or is the same minimum)
   }
   MESSAGE("wrong minimum in ", trials, " trials: single tag ", single_wrong, ", single tag + depth plane ",
           depth_wrong, ", four-tag board ", board_wrong);
