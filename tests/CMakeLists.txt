@@ -45,3 +45,12 @@ if(GW_BUILD_TESTS)
   target_include_directories(tracker_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_link_libraries(tracker_bench PRIVATE gw_tracking gw_alloc_counter)
 endif()
+
+# The soak (issue #18): the run loop and the pipeline on a simulated clock for GW_SOAK_FRAMES
+# frames (default 30 000: ~17 min of simulated time), three simulated sessions cycled with
+# stalls, stale and refused joints, CAN error frames and a full bus injected between them;
+# scripts/soak.sh 2600000 is the 24 h run. Renders 410 frames first (minutes under ASan), so slow.
+gw_add_test(soak_test SOURCES soak/soak_test.cpp DEPS gw_host gw_can_drivers TIMEOUT 900)
+if(GW_BUILD_TESTS)
+  set_tests_properties(soak_test PROPERTIES LABELS slow)
+endif()
