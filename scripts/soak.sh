@@ -9,7 +9,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 frames="${1:-30000}"
 [[ "$frames" =~ ^[0-9]+$ && "$frames" -gt 0 ]] || { echo "usage: soak.sh [FRAMES]" >&2; exit 2; }
-bin=build/host/bin/soak_test
+bin="${GW_SOAK_BIN:-build/host/bin/soak_test}"  # GW_SOAK_BIN: another copy of the binary
 if [ ! -x "$bin" ]; then
   source scripts/build-env.sh
   cmake --preset host "${gw_cmake_args[@]}" >/dev/null

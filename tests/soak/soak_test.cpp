@@ -8,7 +8,7 @@
 //                 at slot 5 three CAN error frames arrive;
 //   slots 12..29  frames (the next session's first) with no joint sample: stale, not processed;
 //   slots 30..39  the hand sends samples beyond the URDF's limits: refused, not processed;
-//   slots 12..35  the listener stops reading: the bus refuses the loop's sends (full bus).
+//   slots 12..36  the listener stops reading: the bus refuses the loop's sends (full bus).
 // The hand's joints arrive over the loop's bus (GW_JOINTS, encoded per slot); what the loop
 // sends is decoded by protocol/'s FrameReceiver on the listener's side.
 // Truth, independent of the loop: each session's events from a direct Pipeline pass over the
@@ -57,8 +57,11 @@ constexpr std::uint32_t kIndexBase = (1u << 24) - 20'000;
 constexpr int kStallSlots = 12, kStaleSlots = 18, kRefusedSlots = 10;
 constexpr int kGapSlots = kStallSlots + kStaleSlots + kRefusedSlots;  // 40
 constexpr int kErrorFrameSlot = 5, kErrorFramesPerGap = 3;
-constexpr int kBlockBegin = 12, kBlockEnd = 36;
-constexpr std::size_t kListenerQueue = 8;  // the listener's receive queue (frames)
+// The listener reads nothing for 25 slots (833 ms: 8 or 9 statuses, more than its queue holds,
+// so every gap has refused sends); it reads again 3 slots before the session's first frame, so
+// the backlog is out before the next measurement.
+constexpr int kBlockBegin = 12, kBlockEnd = 37;
+constexpr std::size_t kListenerQueue = 5;  // the listener's receive queue (frames)
 
 std::int64_t Due(std::uint64_t slot) { return kT0 + static_cast<std::int64_t>(slot) * 1'000'000 / 30; }
 // The slot whose due time is t, or -1 when t is no slot's time.
@@ -616,7 +619,7 @@ TEST_CASE("soak: the run loop for GW_SOAK_FRAMES frames on a simulated clock, fa
   CHECK(gaps_can_bit == gaps);
   // The bus: every queued frame sent (the full bus delays, never drops), refusals counted on
   // both sides, nothing lost or repeated on the wire, time never backwards.
-  CHECK(c.tx_refused > 0);
+  CHECK(c.tx_refused >= gaps);  // at least one refusal per gap (kBlockEnd's comment)
   CHECK(c.tx_refused == listen_pair.a().counters().tx_dropped);
   CHECK(c.tx_errors == 0);
   CHECK(c.encode_errors == 0);
