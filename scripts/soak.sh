@@ -2,7 +2,7 @@
 # The soak (issue #18): the run loop and the pipeline on a simulated clock for FRAMES depth
 # frames (default 30 000, the CI test's; 2600000 is 24 h at 30 Hz), three simulated sessions
 # cycled with stalls, stale and refused joints, CAN error frames and a full bus injected
-# (tests/soak/soak_test.cpp). Prints a progress line every 100 000 frames and the figures at the
+# (tests/soak/soak_test.cpp). Prints a progress line every 50 000 frames and the figures at the
 # end; exit status 0 when every check holds. Builds the host preset's soak_test if missing.
 #   bash scripts/soak.sh [FRAMES]          e.g. nice -n 19 bash scripts/soak.sh 2600000
 set -euo pipefail

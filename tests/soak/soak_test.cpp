@@ -457,7 +457,7 @@ TEST_CASE("soak: the run loop for GW_SOAK_FRAMES frames on a simulated clock, fa
   std::uint64_t rss_warm = 0, alloc_warm = 0;
   auto wall_run0 = std::chrono::steady_clock::now();
   auto last_progress = wall_run0;
-  std::uint64_t progress_every = 100'000, next_progress = progress_every;
+  std::uint64_t progress_every = 50'000, next_progress = progress_every;
   Say("soak: %" PRIu64 " cycles of %" PRIu64 " slots (%" PRIu64 " frames each), %" PRIu64 " frames, %.2f simulated h\n", cycles,
       cycle_slots, sch.frames, cycles * sch.frames, static_cast<double>(Due(total_slots) - kT0) / 3.6e9);
   // Until every slot is played, the loop has sent everything and the listener read it.
@@ -523,10 +523,15 @@ TEST_CASE("soak: the run loop for GW_SOAK_FRAMES frames on a simulated clock, fa
       const double wall = std::chrono::duration<double>(now - wall0).count();
       const double since = std::chrono::duration<double>(now - last_progress).count();
       last_progress = now;
+      const RunCounters& pc = loop.counters();
       Say("soak: %" PRIu64 " frames, %.2f simulated h, wall %.0f s, %.0f frames/s (last %" PRIu64 "), RSS %.1f MiB, allocations %" PRIu64
-          "\n",
+          "; events seen %" PRIu64 "/%" PRIu64 "/%" PRIu64 " (deformed/contact-lost/object-fell), out of place %" PRIu64
+          ", missing %" PRIu64 "; stalls %" PRIu64 ", stale %" PRIu64 ", refused %" PRIu64 ", CAN error frames %" PRIu64
+          ", sends refused %" PRIu64 ", TX dropped %" PRIu64 "\n",
           taken, static_cast<double>(clock.now() - kT0) / 3.6e9, wall, static_cast<double>(progress_every) / since,
-          progress_every, static_cast<double>(RssBytes()) / 1048576.0, rss_warm != 0 ? alloc::Count() - alloc_warm : 0);
+          progress_every, static_cast<double>(RssBytes()) / 1048576.0, rss_warm != 0 ? alloc::Count() - alloc_warm : 0,
+          seen[1], seen[2], seen[3], event_out_of_place, event_missing, pc.stalls, pc.stale_frames, pc.refused_frames,
+          pc.rx_error_frames, pc.tx_refused, loop.tx().dropped());
     }
   }
   const std::uint64_t allocations = alloc::Count() - alloc_warm;
