@@ -22,6 +22,11 @@
 // Checks: RSS after the first cycle vs at the end within 1 %; 0 allocations after the first
 // cycle; every expected event of every cycle, in order, at its frame; counters equal to the
 // injected faults. Speed is printed, never asserted.
+// The re-arm between grasps is the test's (Pipeline::Reset at gap slot 0): the run loop has
+// none. Every event kind fires once per grasp (grasp/grasp_evaluation.h) and RunLoop never
+// resets the pipeline (only a rebuild on leaving maintenance does, and maintenance is refused
+// once a grasp has latched SUPERVISING), so without it only the first cycle's events come out
+// (checked by hand: 3 of 16 events in 4 cycles).
 #include "runtime/run_loop.h"
 
 #include <doctest/doctest.h>
@@ -469,7 +474,8 @@ TEST_CASE("soak: the run loop for GW_SOAK_FRAMES frames on a simulated clock, fa
       const Slot& x = sch.At(slot);
       const Session& s = sessions[static_cast<std::size_t>(x.session)];
       if (x.rearm) {
-        // A new grasp (the next object): the pipeline's grasp state re-armed, the rig's pose.
+        // A new grasp (the next object): the pipeline's grasp state re-armed (by the test: the
+        // loop cannot, see the file comment) and the rig's pose for the next object.
         if (!pipeline.Reset().ok()) ++rearm_failures;
         pipeline.set_camera_T_base(s.camera_T_base);
       }
