@@ -244,6 +244,24 @@ struct QueueWatch final : RunObserver {
   }
 };
 
+// The service seam with no service behind it: what the loop shows as its diagnostics each Tick
+// (LoopDiagnostics, copied without allocating).
+struct DiagnosticsWatch final : ServicePort {
+  std::uint64_t observed = 0, tx_dropped = 0, bus_errors = 0, source_skipped = 0;
+  const RunCounters* counters = nullptr;
+  Status OnFrame(const can::CanFrame&, std::int64_t) override { return Status::Ok(); }
+  void Tick(std::int64_t) override {}
+  bool PopTx(can::CanFrame&, std::int64_t) override { return false; }
+  void SetState(can::ModuleState) override {}
+  void Observe(const LoopDiagnostics& d) override {
+    ++observed;
+    tx_dropped = d.tx_dropped;
+    bus_errors = d.bus_errors;
+    source_skipped = d.source_skipped;
+    counters = d.counters;
+  }
+};
+
 constexpr int kKinds = 5;
 const char* KindName(int k) { return k >= 1 && k <= 4 ? EventKindName(static_cast<EventKind>(k)) : "?"; }
 
@@ -362,6 +380,8 @@ TEST_CASE("soak: the run loop for GW_SOAK_FRAMES frames on a simulated clock, fa
   watch.start = kT0;
   watch.period = lcfg.status_period_us;
   loop.set_observer(&watch);
+  DiagnosticsWatch diagnostics;
+  loop.set_service(&diagnostics);
 
   can::FrameReceiver rx;
   REQUIRE(rx.Configure(can::CanIdPlan{}, 0).ok());
@@ -647,6 +667,17 @@ TEST_CASE("soak: the run loop for GW_SOAK_FRAMES frames on a simulated clock, fa
   // A run past 2^32 us (30 000 frames are) kept going across it: frames still sent after it.
   if (Due(total_slots) > (std::int64_t{1} << 32)) CHECK(last_bus_t > (std::int64_t{1} << 32));
   CHECK(c.frames >= want_frames);
+  // Nothing else happened: no service traffic, no maintenance, no foreign frames.
+  CHECK(c.service_frames + c.service_errors + c.service_unrouted == 0);
+  CHECK(c.maintenance_entered + c.rebuilds + c.rebuild_failures + c.settings_applied == 0);
+  CHECK(c.rx_not_classic == 0);
+  // The diagnostics the service side is shown: the same counters, the bus's refusals as its
+  // errors, nothing dropped or skipped; shown every Tick.
+  CHECK(diagnostics.observed == c.ticks);
+  CHECK(diagnostics.counters == &c);
+  CHECK(diagnostics.bus_errors == listen_pair.a().counters().tx_dropped);
+  CHECK(diagnostics.tx_dropped == 0);
+  CHECK(diagnostics.source_skipped == 0);
 }
 
 }  // namespace gw::host
