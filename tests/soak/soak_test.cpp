@@ -30,6 +30,7 @@
 #include "runtime/run_loop.h"
 
 #include <doctest/doctest.h>
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <Eigen/Core>
@@ -78,13 +79,17 @@ std::int64_t SlotAt(std::int64_t t) {
   return -1;
 }
 
+// Resident bytes from /proc/self/statm, read with open/read (fopen would allocate its FILE and
+// buffer: the progress lines are inside the measured part).
 std::uint64_t RssBytes() {
-  std::FILE* f = std::fopen("/proc/self/statm", "r");
-  REQUIRE(f != nullptr);
+  const int fd = open("/proc/self/statm", O_RDONLY);
+  REQUIRE(fd >= 0);
+  char buf[128] = {};
+  const ssize_t n = read(fd, buf, sizeof buf - 1);
+  close(fd);
+  REQUIRE(n > 0);
   unsigned long long size = 0, resident = 0;
-  const int n = std::fscanf(f, "%llu %llu", &size, &resident);
-  std::fclose(f);
-  REQUIRE(n == 2);
+  REQUIRE(std::sscanf(buf, "%llu %llu", &size, &resident) == 2);
   return static_cast<std::uint64_t>(resident) * static_cast<std::uint64_t>(sysconf(_SC_PAGESIZE));
 }
 
@@ -482,7 +487,9 @@ TEST_CASE("soak: the run loop for GW_SOAK_FRAMES frames on a simulated clock, fa
   std::uint64_t rss_warm = 0, alloc_warm = 0;
   auto wall_run0 = std::chrono::steady_clock::now();
   auto last_progress = wall_run0;
-  std::uint64_t progress_every = 50'000, next_progress = progress_every;
+  const char* pe = std::getenv("GW_SOAK_PROGRESS");  // frames between progress lines
+  const std::uint64_t progress_every = pe != nullptr && std::strtoull(pe, nullptr, 10) > 0 ? std::strtoull(pe, nullptr, 10) : 50'000;
+  std::uint64_t next_progress = progress_every;
   Say("soak: %" PRIu64 " cycles of %" PRIu64 " slots (%" PRIu64 " frames each), %" PRIu64 " frames, %.2f simulated h\n", cycles,
       cycle_slots, sch.frames, cycles * sch.frames, static_cast<double>(Due(total_slots) - kT0) / 3.6e9);
   // Until every slot is played, the loop has sent everything and the listener read it.
