@@ -17,8 +17,8 @@
 // block never deforms); the counters against the numbers injected by the schedule; frame
 // indices and timestamps against the slot times the clock was set to.
 // The run starts at 2^32 us - 4.2 min (the loop's times cross 2^32 us, where a 32-bit
-// microsecond counter would wrap) and at frame index 2^24 - 20 000 (the events' 24-bit wire
-// index wraps, by design, inside the 30 000-frame run).
+// microsecond counter would wrap) and at frame index 2^31 - 20 000 (the index passes 2^31 and
+// the events' 24-bit wire index wraps, by design, inside the 30 000-frame run).
 // Checks: RSS after the first cycle vs at the end within 1 %; 0 allocations after the first
 // cycle; every expected event of every cycle, in order, at its frame; counters equal to the
 // injected faults. Speed is printed, never asserted.
@@ -59,7 +59,9 @@ namespace gw::host {
 namespace {
 
 constexpr std::int64_t kT0 = 4'294'967'296 - 250'000'000;  // 2^32 us - 250 s
-constexpr std::uint32_t kIndexBase = (1u << 24) - 20'000;
+// 2^31 - 20 000: the index crosses 2^31 (a signed 32-bit index would turn negative) where its
+// low 24 bits, the events' wire index, wrap (2^31 is a multiple of 2^24).
+constexpr std::uint32_t kIndexBase = (1u << 31) - 20'000;
 constexpr int kStallSlots = 12, kStaleSlots = 18, kRefusedSlots = 10;
 constexpr int kGapSlots = kStallSlots + kStaleSlots + kRefusedSlots;  // 40
 constexpr int kErrorFrameSlot = 5, kErrorFramesPerGap = 3;
@@ -636,7 +638,7 @@ TEST_CASE("soak: the run loop for GW_SOAK_FRAMES frames on a simulated clock, fa
   CHECK(c.events == expected_events);
   // The 24-bit wire index wraps where the frame index crosses 2^24 (designed: event_frame.h).
   const std::uint64_t last_index = kIndexBase + total_slots;
-  if (last_index >= (1u << 24)) CHECK(wraps_seen >= 1);
+  if (last_index >= (std::uint64_t{1} << 31)) CHECK(wraps_seen >= 1);
   // Measurements: one per processed frame, each at its frame's slot time.
   CHECK(c.measurements == c.processed);
   CHECK(measurements == c.processed);
