@@ -51,3 +51,12 @@ endif()
 # (calibration/board_pose.h) and compared with the pose they were rendered at.
 gw_add_test(marker_board_sim_test SOURCES integration/marker_board_sim_test.cpp
             DEPS gw_apriltag gw_sim gw_calibration gw_board_yaml)
+
+# The soak (issue #18): the run loop and the pipeline on a simulated clock for GW_SOAK_FRAMES
+# frames (default 30 000: ~17 min of simulated time), three simulated sessions cycled with
+# stalls, stale and refused joints, CAN error frames and a full bus injected between them;
+# scripts/soak.sh 2600000 is the 24 h run. Renders 410 frames first (minutes under ASan), so slow.
+gw_add_test(soak_test SOURCES soak/soak_test.cpp DEPS gw_host gw_can_drivers TIMEOUT 900)
+if(GW_BUILD_TESTS)
+  set_tests_properties(soak_test PROPERTIES LABELS slow)
+endif()
