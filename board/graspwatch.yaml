@@ -103,6 +103,7 @@ evaluation:
   fall_distance: 0.05  # m, object-hand distance for a fall
   fall_missing_frames: 1  # frames without object after loss -> fell
   tracking_lost_frames: 3  # frames without object
+  rearm_frames: 30  # frames with the hand opened and off the object that end a grasp and re-arm its events (0 = never)
 capacity:
   max_crop_points: 120000  # points in the workspace sphere
   max_voxels: 60000  # voxels of the scene

@@ -27,11 +27,12 @@ void PrintRunSummary(const RunSummaryInputs& in) {
   std::printf(
       "graspwatch run: %llu frames, %llu processed, %llu stale (not processed), %llu refused (joints beyond the "
       "hand's limits), %llu in maintenance, "
-      "%llu overloaded; %llu events, %llu measurements, %llu status out; status errors seen: %s\n",
+      "%llu overloaded; %llu grasps ended; %llu events, %llu measurements, %llu status out; status errors seen: %s\n",
       static_cast<unsigned long long>(c.frames), static_cast<unsigned long long>(c.processed),
       static_cast<unsigned long long>(c.stale_frames), static_cast<unsigned long long>(c.refused_frames),
       static_cast<unsigned long long>(c.maintenance_frames),
-      static_cast<unsigned long long>(c.overload_frames), static_cast<unsigned long long>(c.events),
+      static_cast<unsigned long long>(c.overload_frames), static_cast<unsigned long long>(c.grasps_ended),
+      static_cast<unsigned long long>(c.events),
       static_cast<unsigned long long>(c.measurements), static_cast<unsigned long long>(c.status_frames),
       StatusErrorNames(loop.errors_seen()).c_str());
   std::printf(

@@ -65,6 +65,7 @@ Status Pipeline::Init(const PipelineConfig& cfg, const HandModel& model, Arena& 
   GW_RETURN_IF_ERROR(contact_.Configure(cfg.contact, cfg.hand_filter.margin));
   GW_RETURN_IF_ERROR(indentation_.Configure(cfg.contact.indent_depth));
   GW_RETURN_IF_ERROR(evaluation_.Configure(cfg.evaluation));
+  GW_RETURN_IF_ERROR(cycle_.Configure(cfg.evaluation.rearm_frames));
   return Reset();
 }
 
@@ -79,6 +80,7 @@ Status Pipeline::Reset() {
   displacement_.Reset();
   tracker_target_ = false;  // the next P^O is the new grasp's target
   GW_RETURN_IF_ERROR(evaluation_.Reset());
+  cycle_.Reset();
   return Status::Ok();
 }
 
@@ -110,6 +112,7 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
   out.fingertip_gap = FingertipContact::kNoGap;
   out.touching = false;
   out.touched = false;
+  out.grasp_ended = false;
   out.indentation = 0.0f;
   out.indenting = false;
   out.plate_bend = 0.0f;
@@ -345,6 +348,14 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
   m.deformation_level = out.detector.level;
   evaluation_.Update(m, out.events);
   if (tracker_collapsed) evaluation_.TrackingCollapsed(m, out.events);
+  // The hand let go (grasp/grasp_cycle.h): this frame's events are out, the next grasp starts over.
+  // Started: a fingertip touched (t0), or a contact (I/O) was lost; I/O alone is no start, an
+  // object standing in the open hand's hull has it before any finger moves.
+  const bool started = contact_.touched() || evaluation_.contact_lost();
+  if (cycle_.Update(started, out.touching, HandAperture(pose_.fingertips.span(), pose_.palm))) {
+    out.grasp_ended = true;
+    GW_RETURN_IF_ERROR(Reset());
+  }
   lap(Stage::kMonitor);
   out.total_ns = t - t_start;
   return Status::Ok();

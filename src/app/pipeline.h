@@ -30,6 +30,7 @@
 #include "tracking/pose_particle_filter.h"
 #include "grasp/deformation_decision.h"
 #include "grasp/fingertip_contact.h"
+#include "grasp/grasp_cycle.h"
 #include "grasp/fingertip_indentation.h"
 #include "grasp/plate_bend.h"
 #include "grasp/surface_displacement.h"
@@ -70,6 +71,9 @@ struct FrameOutput {
   float fingertip_gap = FingertipContact::kNoGap;  ///< m, smallest fingertip–O gap (+inf: none)
   bool touching = false;    ///< a fingertip within contact.touch_gap of O this frame
   bool touched = false;     ///< a fingertip has touched O: the latch (the detector's t0 has passed)
+  /// This frame ended the grasp (GraspCycle: evaluation.rearm_frames frames with the hand off the
+  /// object): the pipeline was Reset after it, and the next frame starts a new grasp.
+  bool grasp_ended = false;
   float indentation = 0.0f; ///< m, FingertipIndentation::indentation() (a tip past the remembered surface)
   bool indenting = false;   ///< indentation > contact.indent_depth: a deformation pulse
   float plate_bend = 0.0f;  ///< m, PlateBend::displacement() of a plate-like object (0: none)
@@ -169,6 +173,7 @@ class Pipeline {
   DeformationDetector detector_;
   DeformationFsm fsm_;
   GraspEvaluation evaluation_;
+  GraspCycle cycle_;  // when the grasp is over (grasp/grasp_cycle.h): Reset, the next grasp re-armed
 };
 
 }  // namespace gw

@@ -37,7 +37,7 @@ Status ValidateGraspEvaluationConfig(const GraspEvaluationConfig& c) {
     return InvalidArgument("evaluation.tracking_lost_frames must be >= 1, got %d",
                            c.tracking_lost_frames);
   }
-  return Status::Ok();
+  return ValidateRearmFrames(c.rearm_frames);
 }
 
 Status GraspEvaluation::Configure(const GraspEvaluationConfig& config) {

@@ -36,6 +36,7 @@
 #include "core/fixed_vector.h"
 #include "core/status.h"
 #include "grasp/deformation_fsm.h"
+#include "grasp/grasp_cycle.h"
 
 namespace gw {
 
@@ -86,10 +87,15 @@ struct GraspEvaluationConfig {
   float fall_distance = 0.05f; ///< m: object–hand centroid distance after contact loss -> fell
   int fall_missing_frames = 1; ///< frames without object after contact loss -> fell, >= 1
   int tracking_lost_frames = 3;  ///< frames without object while in contact -> tracking lost
+  /// Frames with the hand opened and off the object that end a grasp and re-arm every event for
+  /// the next (GraspCycle, grasp_cycle.h; 0 = never). 30 = 1 s at 30 Hz: longer than an object
+  /// released in the air takes to fall fall_distance (0.1 s for 5 cm), so its fall is reported
+  /// first; shorter than the pause between two grasps of a pick-and-place cycle.
+  int rearm_frames = 30;
 };
 
 /// kInvalidArgument naming the bad field (0 <= contact_off < contact_on <= 1, counts >= 1,
-/// fall_distance finite > 0).
+/// fall_distance finite > 0, rearm_frames in [0, kMaxRearmFrames]).
 [[nodiscard]] Status ValidateGraspEvaluationConfig(const GraspEvaluationConfig& config);
 
 class GraspEvaluation {

@@ -267,6 +267,8 @@ Status RunLoop::HandleFrame(const SensorFrame& f, std::int64_t now_us) {
     ++counters_.overload_frames;
     window_overload_ = true;
   }
+  // A grasp that ended this frame reset the pipeline: idle again, until the next touch.
+  if (out_.grasp_ended) ++counters_.grasps_ended;
   state_ = out_.touched ? can::ModuleState::kSupervising : can::ModuleState::kIdle;
 
   const BusOutputResult sent =

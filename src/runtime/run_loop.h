@@ -186,6 +186,7 @@ struct RunCounters {
   std::uint64_t rebuild_failures = 0;///< a written configuration did not build (previous kept)
   std::uint64_t overload_frames = 0; ///< processed slower than frame_period_us
   std::uint64_t events = 0;          ///< events queued
+  std::uint64_t grasps_ended = 0;    ///< grasps the pipeline ended (FrameOutput::grasp_ended: re-armed)
   std::uint64_t measurements = 0;    ///< measurements queued
   std::uint64_t status_frames = 0;   ///< status frames queued
   std::uint64_t status_slots_missed = 0;  ///< status periods that passed without a Tick

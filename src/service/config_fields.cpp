@@ -198,6 +198,8 @@ constexpr ConfigFieldInfo kFields[] = {
               "frames without object after loss -> fell"),
     GW_FIELD(EVALUATION_TRACKING_LOST_FRAMES, "evaluation.tracking_lost_frames", evaluation.tracking_lost_frames,
               "frames without object"),
+    GW_FIELD(EVALUATION_REARM_FRAMES, "evaluation.rearm_frames", evaluation.rearm_frames,
+              "frames with the hand opened and off the object that end a grasp and re-arm its events (0 = never)"),
     GW_FIELD(CAPACITY_MAX_CROP_POINTS, "capacity.max_crop_points", capacity.max_crop_points,
               "points in the workspace sphere"),
     GW_FIELD(CAPACITY_MAX_VOXELS, "capacity.max_voxels", capacity.max_voxels,

@@ -29,7 +29,7 @@
 namespace gw::service {
 
 inline constexpr std::size_t kMaxSetValues = 16;      ///< SetConfig.values
-inline constexpr std::size_t kMaxConfigValues = 96;   ///< Response.config
+inline constexpr std::size_t kMaxConfigValues = 104;  ///< Response.config
 inline constexpr std::size_t kMaxMessage = 120;       ///< Response.message, with the NUL
 inline constexpr std::size_t kMaxStages = 12;         ///< Diagnostics.stages (>= kStageCount)
 inline constexpr std::size_t kMaxStageName = 16;      ///< StageTiming.name, with the NUL

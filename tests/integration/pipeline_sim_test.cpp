@@ -212,5 +212,90 @@ TEST_CASE("three-finger gripper: held objects stay in contact, a slipping one is
   }
 }
 
+// One pipeline, grasp after grasp (grasp/grasp_cycle.h): a grasp ends once the hand has opened
+// beyond where it first touched and is off the object for evaluation.rearm_frames frames, and
+// the next grasp is supervised as if the pipeline were new — the same events, at the same
+// frames, as a fresh pipeline's (every event kind fires once per grasp, so without the re-arm the
+// second grasp reports nothing). An object that slips out of a closing hand does not end the
+// grasp: the fingers close on air, they have not let go.
+struct Sequence {
+  sim::SequenceGenerator gen;
+  std::vector<sim::SequenceFrame> frames;
+  Sequence(sim::ObjectKind object, sim::SequenceKind kind) {
+    sim::SequenceSpec spec;
+    spec.object = object;
+    spec.kind = kind;
+    REQUIRE(gen.Init(spec).ok());
+    frames.resize(static_cast<std::size_t>(gen.frames()));
+    for (int i = 0; i < gen.frames(); ++i) REQUIRE(gen.Render(i, frames[static_cast<std::size_t>(i)]).ok());
+  }
+};
+
+struct Pass {
+  std::vector<GraspEvent> events;
+  std::vector<int> ended;  // frames with grasp_ended
+};
+
+bool Feed(Pipeline& p, const sim::SequenceFrame& fr, std::uint32_t index, Pass& pass) {
+  static FrameOutput out;
+  REQUIRE(p.Process(FrameInput{index, fr.image.depth, fr.image.rgb, fr.joints}, out).ok());
+  for (const GraspEvent& e : out.events) pass.events.push_back(e);
+  if (out.grasp_ended) pass.ended.push_back(static_cast<int>(index));
+  return out.grasp_ended;
+}
+
+Pass Play(Pipeline& p, const Sequence& s) {
+  Pass pass;
+  for (std::size_t i = 0; i < s.frames.size(); ++i) (void)Feed(p, s.frames[i], static_cast<std::uint32_t>(i), pass);
+  return pass;
+}
+
+TEST_CASE("grasp after grasp: the hand opens after a slip, the grasp ends, the next is as a new pipeline's") {
+  // Both sequences are rendered from the same rig (SequenceGenerator's default camera).
+  const Sequence slip(sim::ObjectKind::kBrick, sim::SequenceKind::kSlip);
+  const Sequence grasp(sim::ObjectKind::kSponge, sim::SequenceKind::kGrasp);
+  PipelineConfig cfg;
+  cfg.intrinsics = slip.gen.intrinsics();
+  cfg.depth_scale = sim::SequenceSpec{}.depth_scale;
+  cfg.camera_T_base = slip.gen.camera_T_base();
+  const HandModel& model = slip.gen.hand().model();
+  auto make = [&](std::vector<std::byte>& memory) {
+    auto p = std::make_unique<Pipeline>();
+    Arena sizing;
+    REQUIRE(p->Init(cfg, model, sizing).ok());
+    memory.resize(sizing.used() + Arena::kSlack);
+    Arena arena(memory);
+    REQUIRE(p->Init(cfg, model, arena).ok());
+    return p;
+  };
+  std::vector<std::byte> m1, m2;
+  auto both = make(m1);
+  auto fresh = make(m2);
+  const Pass first = Play(*both, slip);
+  bool lost = false;
+  for (const GraspEvent& e : first.events) lost |= e.kind == EventKind::kContactLost;
+  REQUIRE(lost);
+  CHECK(first.ended.empty());  // the brick slipped out, the fingers closed on air
+  // The hand opens (the grasp sequence's first frame: the open hand before its onset) and stays
+  // open: the grasp ends on the rearm_frames-th frame.
+  Pass open;
+  int n = 0;
+  while (n < 3 * cfg.evaluation.rearm_frames && !Feed(*both, grasp.frames[0], 1000 + static_cast<std::uint32_t>(n), open)) ++n;
+  CHECK(n + 1 == cfg.evaluation.rearm_frames);
+  REQUIRE(open.ended.size() == 1);
+  CHECK(open.events.empty());
+  const Pass second = Play(*both, grasp);
+  const Pass alone = Play(*fresh, grasp);
+  REQUIRE(!alone.events.empty());
+  REQUIRE(second.events.size() == alone.events.size());
+  for (std::size_t i = 0; i < alone.events.size(); ++i) {
+    CHECK(second.events[i].kind == alone.events[i].kind);
+    CHECK(second.events[i].frame == alone.events[i].frame);
+  }
+  // A held sponge is never let go: no re-arm inside the grasp.
+  CHECK(alone.ended.empty());
+  CHECK(second.ended.empty());
+}
+
 }  // namespace
 }  // namespace gw

@@ -81,11 +81,12 @@ struct World {
   sim::SequenceGenerator gen;
   std::unique_ptr<PipelineHost> host;
   sim::SequenceFrame frame0;
-  explicit World(int frames = 40, const char* object = "sponge", std::uint32_t seed = 3) {
+  explicit World(int frames = 40, const char* object = "sponge", std::uint32_t seed = 3, const char* kind = "grasp") {
     Result<DeploymentConfig> base = LoadDeployment("");
     REQUIRE(base.ok());
     SimOptions opt;
     opt.object = object;
+    opt.kind = kind;
     opt.frames = frames;
     opt.seed = seed;
     DeploymentConfig cfg;
@@ -197,8 +198,8 @@ struct Rig {
   const std::int64_t t0;
   std::vector<can::TxQueue::Entry> tx;
   explicit Rig(std::size_t tx_entries, std::int64_t t0_us = 1'000'000, int frames = 40,
-               const char* object = "sponge", std::uint32_t seed = 3)
-      : w(frames, object, seed), t0(t0_us), tx(tx_entries) {
+               const char* object = "sponge", std::uint32_t seed = 3, const char* kind = "grasp")
+      : w(frames, object, seed, kind), t0(t0_us), tx(tx_entries) {
     clock.Set(t0);
   }
   // Frame 0 repeated at 30 Hz from t0, `frames` times.
@@ -803,6 +804,85 @@ TEST_CASE("run_loop + ServiceChannel: maintenance is refused while a grasp is su
   CHECK(loop.counters().maintenance_frames == 0);
   REQUIRE(ServiceExchange(loop, clock, bus, SetOne(22, {91, service::ValueKind::kReal, 7.0f, 0, false}), resp));
   CHECK(resp.reason == service::Reason::kNotInMaintenance);
+}
+
+namespace {
+// The simulated sequence, then its first frame (the open hand, before the onset) `repeats`
+// times at the same 30 Hz.
+class ThenFirstFrame final : public FrameSource {
+ public:
+  ThenFirstFrame(SimFrameSource& seq, std::span<const std::uint16_t> first, int repeats)
+      : seq_(seq), first_(first), repeats_(repeats) {}
+  Status Next(std::int64_t now_us, SensorFrame& out, bool& got) override {
+    if (!seq_.AtEnd()) return seq_.Next(now_us, out, got);
+    got = k_ < repeats_ && Due() <= now_us;
+    if (!got) return Status::Ok();
+    out.index = static_cast<std::uint32_t>(seq_.frames() + k_);
+    out.t_us = Due();
+    out.depth = first_;
+    out.rgb = {};
+    ++k_;
+    return Status::Ok();
+  }
+  bool AtEnd() const override { return seq_.AtEnd() && k_ >= repeats_; }
+  std::int64_t NextDueUs() const override { return !seq_.AtEnd() ? seq_.NextDueUs() : AtEnd() ? kNeverUs : Due(); }
+  std::int64_t Due() const { return seq_.DueUs(seq_.frames() + k_); }
+
+ private:
+  SimFrameSource& seq_;
+  std::span<const std::uint16_t> first_;
+  int repeats_;
+  int k_ = 0;
+};
+}  // namespace
+
+TEST_CASE("run_loop + ServiceChannel: the brick slips out, the hand opens -> the grasp ends, IDLE, maintenance accepted") {
+  Rig rig(32, 5'000'000, 250, "brick", 3, "slip");
+  auto& [w, bus, clock, t0, tx] = rig;
+  SimFrameSource seq(w.gen, t0);
+  constexpr int kOpenFrames = 60;
+  ThenFirstFrame source(seq, w.frame0.image.depth, kOpenFrames);
+  ScheduledFrames hand;  // the sequence's joints, then the open hand's (frame 0's)
+  for (int i = 0; i < seq.frames() + kOpenFrames; ++i) {
+    const std::span<const float> q = w.gen.joints(i < seq.frames() ? i : 0);
+    REQUIRE(ScheduleJointSample(q, static_cast<std::uint8_t>(i), seq.DueUs(i), JointInput::kGeneric, can::CanIdPlan{},
+                                w.model(), hand)
+                .ok());
+  }
+  hand.Finish();
+  RunLoop loop;
+  REQUIRE(rig.Init(loop, source).ok());
+  PipelineConfig live = w.host->pipeline().config();
+  Result<std::unique_ptr<ServiceChannel>> ch = testing::MakeServiceChannel(live);
+  REQUIRE(ch.ok());
+  loop.set_service(ch->get());
+  Recorder rec;
+  loop.set_observer(&rec);
+  bool supervised = false;
+  std::uint64_t processed_at_end = 0;
+  while (!loop.done() && loop.counters().grasps_ended == 0) {
+    Step(loop, clock, &hand, bus.peer());
+    (void)bus.Drain();
+    supervised |= loop.state() == can::ModuleState::kSupervising;
+    if (seq.AtEnd() && processed_at_end == 0) processed_at_end = loop.counters().processed;
+  }
+  REQUIRE(supervised);
+  REQUIRE(loop.counters().grasps_ended == 1);
+  // Not while the fingers closed on air after the slip: only once the hand had opened.
+  CHECK(processed_at_end >= 250);
+  CHECK(loop.counters().processed == processed_at_end + static_cast<std::uint64_t>(live.evaluation.rearm_frames));
+  bool lost = false;
+  for (const GraspEvent& e : rec.events) lost |= e.kind == EventKind::kContactLost;
+  CHECK(lost);
+  // The next frame starts idle: no grasp latched, so maintenance may be entered.
+  const std::uint64_t processed = loop.counters().processed;
+  while (!loop.done() && loop.counters().processed == processed) Step(loop, clock, &hand, bus.peer());
+  REQUIRE(loop.counters().processed == processed + 1);
+  CHECK(loop.state() == can::ModuleState::kIdle);
+  static service::ServiceResponse resp;
+  REQUIRE(ServiceExchange(loop, clock, bus, MaintenanceRequest(31, true), resp));
+  CHECK(resp.reason == service::Reason::kOk);
+  CHECK((*ch)->maintenance());
 }
 
 TEST_CASE("run_loop + ServiceChannel: maintenance from IDLE, a write persisted and in force on leaving; diagnostics") {
