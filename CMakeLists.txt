@@ -17,6 +17,13 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(GW_BUILD_TESTS "Build the doctest suites" ON)
+# The test presets that skip label `slow` (asan, aarch64, armhf) turn this off: the suites that
+# only slow tests run are then not built at all.
+option(GW_BUILD_SLOW_TESTS "Build the suites only tests labelled slow run" ON)
+# OFF (the armhf preset, the 32-bit check): only the pure core, protocol/, drivers/,
+# firmware_link/, their suites and the fuzz targets' replays; not the simulator, host/, the
+# graspwatch program or the cross-module tests. The deployment target (aarch64) builds all.
+option(GW_BUILD_PROGRAM "Build the simulator, host/, the graspwatch program and their tests" ON)
 
 include(cmake/graspwatch.cmake)
 # Non-negotiable 2: the core and protocol/ stay pure. Fails the configure step when they do not.
@@ -37,15 +44,23 @@ if(GW_BUILD_TESTS)
 endif()
 
 add_subdirectory(src)
-add_subdirectory(sim)
+if(GW_BUILD_PROGRAM)
+  add_subdirectory(sim)
+endif()
 add_subdirectory(protocol)
 add_subdirectory(drivers)
-add_subdirectory(host)
-add_subdirectory(tests)
+if(GW_BUILD_PROGRAM)
+  add_subdirectory(host)
+  add_subdirectory(tests)
+else()
+  add_subdirectory(tests/fuzz)
+endif()
 add_subdirectory(firmware_link)
-add_subdirectory(src/cli)
-# install() rules and the .deb (cpack): cmake/packaging.cmake, checked by scripts/package.sh.
-include(cmake/packaging.cmake)
+if(GW_BUILD_PROGRAM)
+  add_subdirectory(src/cli)
+  # install() rules and the .deb (cpack): cmake/packaging.cmake, checked by scripts/package.sh.
+  include(cmake/packaging.cmake)
+endif()
 
 # The list of fuzz targets and their seed corpora, for scripts/fuzz.sh.
 get_property(gw_fuzz_targets GLOBAL PROPERTY GW_FUZZ_TARGETS)

@@ -227,6 +227,14 @@ endfunction()
 
 # gw_add_module(NAME SOURCES ... TESTS ... [DEPS ...]): a core library (CORE flags) plus its
 # doctest suite `${NAME}_test` built from the side-by-side *_test.cpp files.
+# gw_test_cost(TEST SECONDS): ctest starts the costliest tests first. A fresh tree has no cost
+# data yet, and a long test started last leaves the other core idle at the end of the run.
+function(gw_test_cost test seconds)
+  if(GW_BUILD_TESTS AND TEST ${test})
+    set_tests_properties(${test} PROPERTIES COST ${seconds})
+  endif()
+endfunction()
+
 function(gw_add_module name)
   cmake_parse_arguments(A "" "" "SOURCES;TESTS;DEPS;TEST_DEPS" ${ARGN})
   gw_add_library(gw_${name} CORE SOURCES ${A_SOURCES} PUBLIC_DEPS ${A_DEPS})

@@ -2,9 +2,11 @@ add_subdirectory(fuzz)
 # Cross-module: the pipeline on simulated sequences (renders ~3 x 250 frames).
 # Labelled slow: ~20 s on the host preset, but > 10 min under ASan (the renderer), so the asan
 # test preset skips it; the pipeline's own 1000-frame test runs under ASan instead.
-gw_add_test(pipeline_sim_test SOURCES integration/pipeline_sim_test.cpp DEPS gw_app gw_sim TIMEOUT 600)
-if(GW_BUILD_TESTS)
-  set_tests_properties(pipeline_sim_test PROPERTIES LABELS slow)
+if(GW_BUILD_SLOW_TESTS)
+  gw_add_test(pipeline_sim_test SOURCES integration/pipeline_sim_test.cpp DEPS gw_app gw_sim TIMEOUT 600)
+  if(GW_BUILD_TESTS)
+    set_tests_properties(pipeline_sim_test PROPERTIES LABELS slow COST 75)
+  endif()
 endif()
 
 
@@ -22,13 +24,15 @@ endif()
 
 # The run loop and its frame watchdog on the OpenNI2 plugin for real (a commanded stall, an
 # injected reset): renders a 140-frame session first (~5 s; minutes under ASan), so slow.
-gw_add_test(run_loop_openni2_test SOURCES integration/run_loop_openni2_test.cpp
-            DEPS gw_host gw_openni2 gw_can_drivers gw_steady_clock PkgConfig::OPENNI2)
-# End to end: simulated session -> plugin -> openni::Recorder -> .oni -> OpenNi2Source -> the
-# pipeline (renders a 60-frame session: minutes under ASan, like pipeline_sim_test).
-gw_add_test(openni2_e2e_test SOURCES integration/openni2_e2e_test.cpp
-            DEPS gw_host gw_openni2 PkgConfig::OPENNI2)
-if(GW_BUILD_TESTS)
+if(GW_BUILD_SLOW_TESTS)
+  gw_add_test(run_loop_openni2_test SOURCES integration/run_loop_openni2_test.cpp
+              DEPS gw_host gw_openni2 gw_can_drivers gw_steady_clock PkgConfig::OPENNI2)
+  # End to end: simulated session -> plugin -> openni::Recorder -> .oni -> OpenNi2Source -> the
+  # pipeline (renders a 60-frame session: minutes under ASan, like pipeline_sim_test).
+  gw_add_test(openni2_e2e_test SOURCES integration/openni2_e2e_test.cpp
+              DEPS gw_host gw_openni2 PkgConfig::OPENNI2)
+endif()
+if(GW_BUILD_TESTS AND GW_BUILD_SLOW_TESTS)
   foreach(t run_loop_openni2_test openni2_e2e_test)
     gw_use_openni2_runtime(${t})
     # OpenNI2 unloads its drivers with allocations of theirs live (drivers/openni2/CMakeLists.txt).
@@ -56,7 +60,9 @@ gw_add_test(marker_board_sim_test SOURCES integration/marker_board_sim_test.cpp
 # frames (default 30 000: ~17 min of simulated time), three simulated sessions cycled with
 # stalls, stale and refused joints, CAN error frames and a full bus injected between them;
 # scripts/soak.sh 2600000 is the 24 h run. Renders 410 frames first (minutes under ASan), so slow.
-gw_add_test(soak_test SOURCES soak/soak_test.cpp DEPS gw_host gw_can_drivers TIMEOUT 900)
-if(GW_BUILD_TESTS)
-  set_tests_properties(soak_test PROPERTIES LABELS slow)
+if(GW_BUILD_SLOW_TESTS)
+  gw_add_test(soak_test SOURCES soak/soak_test.cpp DEPS gw_host gw_can_drivers TIMEOUT 900)
+  if(GW_BUILD_TESTS)
+    set_tests_properties(soak_test PROPERTIES LABELS slow COST 60)
+  endif()
 endif()

@@ -56,3 +56,8 @@ if(GW_BUILD_TESTS)
            $<TARGET_FILE:graspwatch> ${CMAKE_BINARY_DIR}/suite)
   set_tests_properties(suite_evaluation PROPERTIES TIMEOUT 1800 LABELS "slow;suite")
 endif()
+# Seconds on the host preset (or under emulation, the larger): the longest start first.
+foreach(cost suite_evaluation:120 input_cli_test:110 sim_cli_test:45 session_cli_test:20 run_cli_test:13)
+  string(REPLACE ":" ";" cost ${cost})
+  gw_test_cost(${cost})
+endforeach()

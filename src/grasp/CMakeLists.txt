@@ -10,3 +10,4 @@ gw_add_module(grasp
         object_hull_test.cpp fingertip_contact_test.cpp fingertip_indentation_test.cpp deformation_decision_test.cpp
         shape_channel_test.cpp surface_displacement_test.cpp grasp_cycle_test.cpp
   DEPS gw_core gw_geometry gw_hull gw_kinematics)
+gw_test_cost(grasp_test 30)
