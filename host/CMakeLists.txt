@@ -5,7 +5,7 @@
 # `graspwatch run` wired (run_job: run_source, paced_bus, output_sink, sensor_recovery,
 # run_summary), and every other command's job (replay_job with replay_csv, evaluate_job with
 # evaluation_report, report_job, bench_job, demo_job, service_job with service_client,
-# monitor_job, handsim_job, record_job, sensors_job, convert_job).
+# monitor_job, handsim_job, record_job, sensors_job, convert_job, calibrate_job).
 # It reads files, talks to the OS through drivers/ and allocates at start-up, so
 # it is not core code; the graspwatch executable and the integration tests link it, nothing in
 # src/ does.
@@ -13,11 +13,11 @@ gw_add_library(gw_host SOURCES pipeline_host.cpp sim_source.cpp simulate_session
                frame_sources.cpp paced_bus.cpp output_sink.cpp sensor_recovery.cpp run_source.cpp
                run_summary.cpp run_job.cpp monitor_job.cpp handsim_job.cpp replay_csv.cpp evaluation_report.cpp
                service_client.cpp output_file.cpp replay_job.cpp bench_job.cpp demo_job.cpp report_job.cpp evaluate_job.cpp
-               service_job.cpp record_job.cpp sensors_job.cpp convert_job.cpp log_epoch.cpp
+               service_job.cpp record_job.cpp sensors_job.cpp convert_job.cpp log_epoch.cpp calibrate_job.cpp
                INCLUDES ${PROJECT_SOURCE_DIR}
                PUBLIC_DEPS gw_app gw_runtime gw_sim gw_recording gw_config_yaml gw_protocol gw_openni2
                            gw_can_drivers
-               DEPS gw_config_store gw_service gw_usb gw_sd_notify gw_steady_clock)
+               DEPS gw_config_store gw_service gw_usb gw_sd_notify gw_steady_clock gw_apriltag gw_board_yaml)
 # The share folder's path only where it is used (an absolute path in every file's flags would
 # keep the compiler cache from sharing objects between clones).
 set_property(SOURCE pipeline_host.cpp APPEND PROPERTY COMPILE_DEFINITIONS
@@ -29,3 +29,6 @@ gw_add_test(service_client_test SOURCES service_client_test.cpp DEPS gw_host gw_
 gw_add_test(evaluation_report_test SOURCES evaluation_report_test.cpp DEPS gw_host)
 gw_add_test(output_file_test SOURCES output_file_test.cpp DEPS gw_host)
 gw_add_test(log_epoch_test SOURCES log_epoch_test.cpp DEPS gw_host)
+# calibrate's pure parts: the outlier rule, the pose average, the rig.yaml text edit, the atomic
+# replace with its .bak.
+gw_add_test(calibrate_job_test SOURCES calibrate_job_test.cpp DEPS gw_host)

@@ -4,9 +4,15 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
+#include "sim/marker_render.h"
+
+#include "markerboard/apriltag_detector.h"
+#include "markerboard/board_yaml.h"
 #include "protocol/can_id_plan.h"
 #include "protocol/joint_frames.h"
 #include "recording/session.h"
@@ -78,8 +84,68 @@ Status PlanSession(const SimOptions& opt, SimSummary* summary) {
   return Status::Ok();
 }
 
+Status DrawBoardIntoFrame(const calib::MarkerBoard& board, const Eigen::Isometry3d& camera_T_board,
+                          const Intrinsics& k, sim::KinectNoise& noise, std::uint32_t seed,
+                          std::uint32_t frame, sim::FrameBuffers& image) {
+  std::vector<calib::TagPattern> patterns;
+  for (std::size_t i = 0; i < board.tag_count; ++i) {
+    Result<calib::TagPattern> p = board::AprilTagPattern(board.family, board.tags[i].id);
+    GW_RETURN_IF_ERROR(p.status());
+    patterns.push_back(*p);
+  }
+  const std::size_t n = static_cast<std::size_t>(k.width) * k.height;
+  if (image.rgb.size() != 3 * n || image.ideal_depth.size() != n || image.cos_incidence.size() != n ||
+      image.depth.size() != n) {
+    return InvalidArgument("board render: frame buffers are not %dx%d", k.width, k.height);
+  }
+  sim::MarkerBoardScene scene;
+  scene.board = board;
+  scene.patterns = patterns;
+  scene.camera_T_board = camera_T_board;
+  // Its own grey-level noise per frame (the board's pixels), independent of the depth noise.
+  scene.seed = seed * 2654435761u + frame;
+  std::vector<std::uint8_t> drawn = image.rgb;
+  std::vector<std::uint16_t> board_depth(n, 0);
+  GW_RETURN_IF_ERROR(sim::RenderMarkerBoard(k, scene, drawn, board_depth, 10000.0f));
+  // The board's plane n·p = d (camera frame); a pixel's ray (x, y, 1) meets it at z = d / n·ray.
+  const Eigen::Vector3d normal = camera_T_board.linear().col(2);
+  const double offset = normal.dot(camera_T_board.translation());
+  for (int v = 0; v < k.height; ++v) {
+    for (int u = 0; u < k.width; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * k.width + u;
+      const bool touched = board_depth[i] != 0 || drawn[3 * i] != image.rgb[3 * i] ||
+                           drawn[3 * i + 1] != image.rgb[3 * i + 1] || drawn[3 * i + 2] != image.rgb[3 * i + 2];
+      if (!touched) continue;
+      const Eigen::Vector3d ray((u - static_cast<double>(k.cx)) / k.fx, (v - static_cast<double>(k.cy)) / k.fy, 1.0);
+      const double den = normal.dot(ray);
+      if (std::abs(den) < 1e-12) continue;
+      const double z = offset / den;
+      // The scene's surface in front of the board (the hand, the object) hides it.
+      if (!(z > 0.0) || (image.ideal_depth[i] > 0.0f && image.ideal_depth[i] < z)) continue;
+      image.rgb[3 * i] = drawn[3 * i];
+      image.rgb[3 * i + 1] = drawn[3 * i + 1];
+      image.rgb[3 * i + 2] = drawn[3 * i + 2];
+      if (board_depth[i] != 0) {
+        image.ideal_depth[i] = static_cast<float>(z);
+        image.cos_incidence[i] = static_cast<float>(std::abs(den) / ray.norm());
+      }
+    }
+  }
+  return noise.Apply(image.ideal_depth, image.cos_incidence, k, seed, frame, image.depth);
+}
+
 Status SimulateSession(const SimOptions& opt, const std::string& out, bool rgb, bool quiet, SimSummary* summary,
-                       bool overwrite) {
+                       bool overwrite, const std::string& board_path) {
+  calib::MarkerBoard board;
+  std::string board_text;
+  if (!board_path.empty()) {
+    Result<calib::MarkerBoard> b = board::LoadBoardYaml(board_path);
+    GW_RETURN_IF_ERROR(b.status());
+    board = *b;
+    Result<std::string> text = ReadFile(board_path);
+    GW_RETURN_IF_ERROR(text.status());
+    board_text = *text;
+  }
   Result<DeploymentConfig> base = LoadDeployment("");
   GW_RETURN_IF_ERROR(base.status());
   sim::SequenceGenerator gen;
@@ -106,6 +172,7 @@ Status SimulateSession(const SimOptions& opt, const std::string& out, bool rgb, 
   info.frames = static_cast<std::size_t>(gen.frames());
   info.has_rgb = rgb;
   info.has_truth = true;
+  info.board_yaml = board_text;
   // can.log: the hand's joints as it would put them on the bus, one GW_JOINTS sample (default id
   // plan, counter = frame mod 256) at each frame's time; `replay --joints can` reads them back.
   const can::CanIdPlan plan;
@@ -124,8 +191,19 @@ Status SimulateSession(const SimOptions& opt, const std::string& out, bool rgb, 
   sim::SequenceFrame fr;
   rec::SessionFrame sf;
   Progress progress("sim", info.frames, quiet);
+  // The board's noise as the scene's (sim/scene.cpp: its config, `noise` and the depth scale).
+  sim::KinectNoiseConfig nc = gen.scene().config().noise_config;
+  nc.enabled = gen.scene().config().noise;
+  nc.depth_scale = gen.scene().config().depth_scale;
+  sim::KinectNoise board_noise(nc);
+  const Eigen::Isometry3d camera_T_board = Eigen::Isometry3d(info.camera_T_base) * board.board_T_base.inverse();
   for (int i = 0; i < gen.frames(); ++i) {
     GW_RETURN_IF_ERROR(gen.Render(i, fr));
+    if (!board_text.empty()) {
+      const Status drawn = DrawBoardIntoFrame(board, camera_T_board, gen.intrinsics(), board_noise,
+                                              gen.scene().config().seed, static_cast<std::uint32_t>(i), fr.image);
+      if (!drawn.ok()) return Status(drawn.code(), "frame %d: %s", i, drawn.message());
+    }
     sf.index = static_cast<std::size_t>(i);
     sf.timestamp = i / static_cast<double>(gen.spec().fps);
     sf.depth = fr.image.depth;

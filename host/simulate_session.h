@@ -6,7 +6,10 @@
 #include <cstddef>
 #include <string>
 
+#include "calibration/marker_board.h"
 #include "host/sim_source.h"
+#include "sim/kinect_noise.h"
+#include "sim/scene.h"
 
 namespace gw::host {
 
@@ -33,7 +36,22 @@ struct SimSummary {
 Status PlanSession(const SimOptions& opt, SimSummary* summary);
 
 /// Renders the sequence of `opt` and writes it to `out` (folder or .gwrec).
+/// With `board_path` (a board.yaml, drivers/markerboard/board_yaml.h), the marker board is drawn
+/// on the hand base where its MA_T_FA puts it (camera_T_board = camera_T_base · MA_T_FA⁻¹),
+/// into the RGB image (the family's real bits, sim/marker_render.h; hidden where the scene's
+/// surfaces are nearer) and into the depth before the Kinect noise; the file's text goes into
+/// the session (SessionInfo::board_yaml: board.yaml in a folder). The truth is the session's
+/// own camera_T_base. Without a board the session is byte for byte what it was.
+/// Errors: those of LoadBoardYaml (the board file named), of the render and of the writer.
 Status SimulateSession(const SimOptions& opt, const std::string& out, bool rgb, bool quiet, SimSummary* summary,
-                       bool overwrite = false);
+                       bool overwrite = false, const std::string& board_path = "");
+
+/// Draws `board` at camera_T_board into a rendered frame: RGB where no scene surface is nearer
+/// than the board's plane, and the board's surface into ideal_depth / cos_incidence, after which
+/// `noise` is applied again to give the depth (seeded with (seed, frame) as the scene does).
+/// Errors: kInvalidArgument from RenderMarkerBoard, those of AprilTagPattern, KinectNoise.
+Status DrawBoardIntoFrame(const calib::MarkerBoard& board, const Eigen::Isometry3d& camera_T_board,
+                          const Intrinsics& k, sim::KinectNoise& noise, std::uint32_t seed,
+                          std::uint32_t frame, sim::FrameBuffers& image);
 
 }  // namespace gw::host

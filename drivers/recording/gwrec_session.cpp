@@ -363,6 +363,7 @@ Status GwrecReader::Load(const fb::Recording& root) {
   info.urdf = ToString(root.urdf());
   info.object = ToString(root.object());
   info.scenario = ToString(root.scenario());
+  info.board_yaml = ToString(root.board_yaml());
   info.base_link = ToString(rig->base_link());
   info.palm_link = ToString(rig->palm_link());
   info.fingertip_links.clear();
@@ -446,6 +447,7 @@ class GwrecWriter final : public SessionWriter {
   flatbuffers::Offset<flatbuffers::String> urdf_;
   flatbuffers::Offset<flatbuffers::String> object_;
   flatbuffers::Offset<flatbuffers::String> scenario_;
+  flatbuffers::Offset<flatbuffers::String> board_;  // 0 (absent) without a board: same bytes as before
   flatbuffers::Offset<flatbuffers::Vector<flatbuffers::Offset<flatbuffers::String>>> joints_;
   flatbuffers::Offset<flatbuffers::Vector<flatbuffers::Offset<fb::CanFrame>>> can_;
   std::vector<flatbuffers::Offset<fb::Frame>> frames_;
@@ -463,6 +465,7 @@ Status GwrecWriter::Begin(const SessionInfo& info) {
   GW_RETURN_IF_ERROR(CheckPose(kBad, m));
   double previous = -std::numeric_limits<double>::infinity();
   std::size_t bytes = info.urdf.size() + info.object.size() + info.scenario.size() + info.base_link.size() + info.palm_link.size() +
+                      info.board_yaml.size() +
                       info.distortion_model.size() + 8 * info.distortion.size() +
                       16 * kStringOverhead;
   for (std::size_t i = 0; i < info.can.size(); ++i) {
@@ -502,6 +505,7 @@ Status GwrecWriter::Begin(const SessionInfo& info) {
   urdf_ = builder_.CreateString(info.urdf);
   object_ = builder_.CreateString(info.object);
   scenario_ = builder_.CreateString(info.scenario);
+  if (!info.board_yaml.empty()) board_ = builder_.CreateString(info.board_yaml);
   joints_ = builder_.CreateVectorOfStrings(info.joint_names);
   shape_ = FrameShape{std::size_t{in.width} * in.height, info.joint_names.size()};
   state_ = State::kBegun;
@@ -546,7 +550,7 @@ Status GwrecWriter::Finish() {
   const auto frames = builder_.CreateVector(frames_);
   const auto root =
       fb::CreateRecording(builder_, kGwrecFormatVersion, camera_, rig_, urdf_, joints_, frames,
-                          can_, object_, scenario_);
+                          can_, object_, scenario_, board_);
   fb::FinishRecordingBuffer(builder_, root);
   state_ = State::kFinished;
   const std::span<const std::uint8_t> buffer(builder_.GetBufferPointer(), builder_.GetSize());

@@ -78,6 +78,12 @@ struct SessionInfo {
   /// session.yaml in a folder; a field of the .gwrec.
   std::string object;
   std::string scenario;                     ///< e.g. "grasp", "slip", "no_contact"; optional
+  /// The marker board on the hand (drivers/markerboard/board_yaml.h), verbatim text; "" if the
+  /// session has none. Optional board.yaml in a folder; a field of the .gwrec. Not parsed here
+  /// (graspwatch calibrate parses it). A simulated session's board sits at its rig's
+  /// camera_T_base, so there camera_T_base is the board's truth: camera_T_board =
+  /// camera_T_base · MA_T_FA⁻¹.
+  std::string board_yaml;
   Intrinsics intrinsics;
   float depth_scale = 5000.0f;              ///< raw depth units per metre (TUM: 5000)
   std::string distortion_model = "plumb_bob";

@@ -454,6 +454,9 @@ class TumSessionWriter final : public SessionWriter {
       const std::string labels = FormatSessionYaml(SessionYaml{info.object, info.scenario, {}});
       GW_RETURN_IF_ERROR(WriteWholeFile(dir_, "session.yaml", labels.data(), labels.size()));
     }
+    if (!info.board_yaml.empty()) {
+      GW_RETURN_IF_ERROR(WriteWholeFile(dir_, "board.yaml", info.board_yaml.data(), info.board_yaml.size()));
+    }
     if (!info.can.empty()) {
       std::string log;
       for (const CanRecord& r : info.can) log += FormatCandumpLine(r);
@@ -597,6 +600,11 @@ Result<std::unique_ptr<SessionReader>> OpenTumSessionImpl(const std::string& dir
     info.object = labels->object;
     info.scenario = labels->scenario;
     for (const std::string& w : labels->warnings) info.warnings.push_back(w);
+  }
+  if (IsFile(dir + "/board.yaml")) {
+    text = ReadText(dir + "/board.yaml", "board.yaml");
+    if (!text.ok()) return text.status();
+    info.board_yaml = std::move(*text);
   }
   if (IsFile(dir + "/can.log")) {
     text = ReadText(dir + "/can.log", "can.log");

@@ -4,7 +4,7 @@ add_executable(graspwatch
   sim_command.cpp replay_command.cpp
   evaluate_command.cpp report_command.cpp convert_command.cpp monitor_command.cpp
   run_command.cpp handsim_command.cpp sensors_command.cpp record_command.cpp
-  service_command.cpp)
+  service_command.cpp calibrate_command.cpp)
 target_compile_options(graspwatch PRIVATE ${GW_WARNINGS})
 target_compile_definitions(graspwatch PRIVATE GW_VERSION="${PROJECT_VERSION}")
 target_link_libraries(graspwatch PRIVATE

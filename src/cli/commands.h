@@ -32,6 +32,7 @@ void AddMonitorCommand(CLI::App& app, int& exit_code);
 void AddServiceCommand(CLI::App& app, int& exit_code);
 void AddHandsimCommand(CLI::App& app, int& exit_code);
 void AddSensorsCommand(CLI::App& app, int& exit_code);
-void AddRecordCommand(CLI::App& app, int& exit_code); 
+void AddRecordCommand(CLI::App& app, int& exit_code);
+void AddCalibrateCommand(CLI::App& app, int& exit_code);
 
 }  // namespace gw::cli

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   gw::cli::AddHandsimCommand(app, exit_code);
   gw::cli::AddSensorsCommand(app, exit_code);
   gw::cli::AddRecordCommand(app, exit_code);
+  gw::cli::AddCalibrateCommand(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

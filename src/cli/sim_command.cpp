@@ -20,6 +20,7 @@ struct SimCommandOptions {
   bool no_rgb = false;
   bool quiet = false;
   bool plan_only = false;
+  std::string board;
 };
 
 }  // namespace
@@ -34,7 +35,7 @@ int Run(const SimCommandOptions& o) {
     std::fprintf(stderr, "graspwatch sim: --out is required (or --plan-only)\n");
     return 2;
   }
-  Status s = o.plan_only ? host::PlanSession(so, &sum) : host::SimulateSession(so, o.out, !o.no_rgb, o.quiet, &sum, o.force);
+  Status s = o.plan_only ? host::PlanSession(so, &sum) : host::SimulateSession(so, o.out, !o.no_rgb, o.quiet, &sum, o.force, o.board);
   if (!s.ok()) {
     std::fprintf(stderr, "graspwatch sim: %s\n", s.message());
     return 2;
@@ -115,6 +116,10 @@ void AddSimCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--out,-o", o->out, "output folder (new or empty), or FILE.gwrec (an existing one only with --force)");
   cmd->add_flag("--force", o->force, "replace an existing FILE.gwrec");
   AddSimOptions(cmd, o->sim);
+  cmd->add_option("--board", o->board,
+                  "board.yaml: draw the marker board on the hand base (its MA_T_FA) and store the file in the "
+                  "session (the truth is the session's camera_T_base)")
+      ->check(kNonEmptyPath);
   cmd->add_flag("--no-noise", o->no_noise, "ideal depth (no Kinect noise)");
   cmd->add_flag("--no-rgb", o->no_rgb, "depth only");
   cmd->add_flag("--quiet,-q", o->quiet, "no progress or summary");
