@@ -287,6 +287,7 @@ struct FrameResult {
   Reject reject = Reject::kNone;
   std::string detail;  // the first rejected frame's detail is printed
   Eigen::Isometry3d camera_T_base = Eigen::Isometry3d::Identity();
+  double board_distance_m = 0.0;  // camera to MA's origin
   bool used_depth = false;
   std::vector<calib::TagDetection> tags;
   std::vector<double> corner_error_px;
@@ -393,6 +394,7 @@ class Calibrator {
       return;
     }
     r.camera_T_base = calib::CameraTBase(pose, board_);
+    r.board_distance_m = pose.camera_T_board.translation().norm();
     r.corner_error_px.assign(pose.corner_error_px.begin(), pose.corner_error_px.begin() + pose.corner_count);
   }
 
@@ -589,9 +591,11 @@ int CalibrateJob(const CalibrateJobOptions& o) {
   std::map<std::pair<int, int>, std::pair<double, int>> per_corner;
   double sq = 0.0;
   int corners = 0, with_depth = 0;
+  double distance = 0.0;
   for (const FrameResult& f : frames) {
     if (f.reject != Reject::kNone) continue;
     with_depth += f.used_depth;
+    distance += f.board_distance_m / used;
     for (std::size_t t = 0; t < f.tags.size(); ++t) {
       for (int c = 0; c < 4; ++c) {
         const double e = f.corner_error_px[4 * t + static_cast<std::size_t>(c)];
@@ -615,12 +619,22 @@ int CalibrateJob(const CalibrateJobOptions& o) {
   if (!o.quiet) {
   std::printf("%s: %s, board %s (%s, %zu tags of %.1f mm)\n", kPrefix, set.what.c_str(), board_name.c_str(),
               calib::TagFamilyName(board.family), board.tag_count, board.tag_size * 1000.0);
-  std::printf("frames: %d read, %d used (%d with the depth plane), %d rejected\n", total, used, with_depth,
-              total - used);
+  std::printf("frames: %d read, %d used (%d with the depth plane), %d rejected; board at %.3f m\n", total, used,
+              with_depth, total - used, distance);
   for (const auto& [why, list] : by_reason) {
     std::printf("  rejected, %s: frames %s (frame %d: %s)\n", RejectName(why), FrameList(list).c_str(), list.front(),
                 detail[why].c_str());
   }
+  // How often each of the board's tags was found (a tag hidden by the hand shows here).
+  std::string seen = "tags found (in frames of " + std::to_string(total) + "):";
+  for (std::size_t t = 0; t < board.tag_count && t < 16; ++t) {
+    int count = 0;
+    for (const FrameResult& f : frames) {
+      for (const auto& d : f.tags) count += d.id == board.tags[t].id;
+    }
+    seen += " " + std::to_string(board.tags[t].id) + " (" + std::to_string(count) + ")";
+  }
+  std::printf("%s%s\n", seen.c_str(), board.tag_count > 16 ? " ..." : "");
   std::printf("# camera <- hand base (camera x right, y down, z forward), row-major 4x4, metres\n");
   std::printf("# = camera_T_board (C_T_MA) * MA_T_FA of the board file\n");
   PrintMatrix(mean.matrix());

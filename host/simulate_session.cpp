@@ -196,7 +196,11 @@ Status SimulateSession(const SimOptions& opt, const std::string& out, bool rgb, 
   nc.enabled = gen.scene().config().noise;
   nc.depth_scale = gen.scene().config().depth_scale;
   sim::KinectNoise board_noise(nc);
-  const Eigen::Isometry3d camera_T_board = Eigen::Isometry3d(info.camera_T_base) * board.board_T_base.inverse();
+  // The rig is float (the simulator's): its rotation made orthonormal in double first, so the
+  // board's tags and plate are one plane (the change is ~1e-7 rad, far below what is measured).
+  Eigen::Isometry3d camera_T_base(info.camera_T_base);
+  camera_T_base.linear() = Eigen::Quaterniond(camera_T_base.linear()).normalized().toRotationMatrix();
+  const Eigen::Isometry3d camera_T_board = camera_T_base * board.board_T_base.inverse();
   for (int i = 0; i < gen.frames(); ++i) {
     GW_RETURN_IF_ERROR(gen.Render(i, fr));
     if (!board_text.empty()) {

@@ -48,8 +48,10 @@ Hit Trace(const Eigen::Vector3d& d, const std::vector<TagGeometry>& tags, double
   const double den = plate.n.dot(d);
   if (std::abs(den) > 1e-12) {
     const double z = plate.d / den;
-    // Tags printed on the plate win the tie (same plane).
-    if (z > 0.0 && z * (1.0 + 1e-9) < best.z) {
+    // Tags printed on the plate win the tie (same plane). 1e-6 relative: a rotation that is
+    // orthonormal only to float precision (a rig read from a file) tilts a tag's plane off the
+    // plate's by ~1e-7 times the tag's offset, more than a tighter margin would cover.
+    if (z > 0.0 && z * (1.0 + 1e-6) < best.z) {
       const Eigen::Vector3d q = plate.r.transpose() * (z * d - plate.t);
       if (q.x() >= plate_box(0) && q.x() <= plate_box(1) && q.y() >= plate_box(2) && q.y() <= plate_box(3)) {
         best.z = z;

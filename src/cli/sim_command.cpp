@@ -83,7 +83,7 @@ void AddSimOptions(CLI::App* cmd, host::SimOptions& sim) {
       ->check(HandKindCheck());
   cmd->add_option("--camera-distance", sim.camera_distance, "camera to the object's centre, m")
       ->capture_default_str()
-      ->check(CLI::Range(0.5f, 1.2f));
+      ->check(CLI::Range(0.5f, 1.5f));
   cmd->add_option("--camera-elevation", sim.camera_elevation_deg, "view direction below the horizontal, degrees")
       ->capture_default_str()
       ->check(CLI::Range(20.0f, 70.0f));
