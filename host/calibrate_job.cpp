@@ -36,10 +36,12 @@ constexpr double kMadToSigma = 1.4826;
 constexpr double kOutlierSigmas = 3.0;
 constexpr double kMinTranslationCutM = 0.001;
 constexpr double kMinRotationCutRad = 0.2 / kRadToDeg;
-// A wrong tag_size scales the image-only pose by (true / stated size); the depth plane does not
-// scale. 5 % is ~10x the 4-tag board's distance error at 1.2 m (README), 10 mm the depth's bias.
-constexpr double kScaleTolerance = 0.05;
-constexpr double kScaleSlackM = 0.010;
+// A wrong tag_size moves the image-only pose along the line of sight (by the size ratio when the
+// tags' spacing scales too; less when it does not: 50 mm stated for the simulator's 40 mm tags
+// puts the board 7 % too far); the depth plane does not move. With the right size the two agree
+// within 0.25 % on the simulated sessions (0.5-0.8 m); 2 % + 5 mm leaves room for the depth's bias.
+constexpr double kScaleTolerance = 0.02;
+constexpr double kScaleSlackM = 0.005;
 constexpr std::size_t kMaxRigYamlBytes = 1024 * 1024;
 
 double Median(std::vector<double> v) {
@@ -309,11 +311,25 @@ std::string IdList(const std::vector<int>& ids) {
   return s;
 }
 
+// "0-29", "3, 7, 9-12": ascending frame numbers as runs, at most 4 (then ", ...").
 std::string FrameList(const std::vector<int>& frames) {
   std::string s;
-  for (std::size_t i = 0; i < frames.size() && i < 6; ++i) s += (i ? ", " : "") + std::to_string(frames[i]);
-  if (frames.size() > 6) s += ", ... (" + std::to_string(frames.size()) + ")";
+  int runs = 0;
+  for (std::size_t i = 0; i < frames.size();) {
+    std::size_t j = i;
+    while (j + 1 < frames.size() && frames[j + 1] == frames[j] + 1) ++j;
+    if (++runs > 4) return s + ", ...";
+    s += (i ? ", " : "") + std::to_string(frames[i]);
+    if (j > i) s += "-" + std::to_string(frames[j]);
+    i = j + 1;
+  }
   return s;
+}
+
+// A path for a message of at most 118 characters: a long one keeps its last 40 characters
+// (the file's name is what tells), as drivers/common/file_messages does.
+std::string ShortPath(const std::string& path) {
+  return path.size() <= 40 ? path : "..." + path.substr(path.size() - 37);
 }
 
 class Calibrator {
@@ -344,7 +360,7 @@ class Calibrator {
       std::vector<int> ids;
       for (const auto& t : r.tags) ids.push_back(t.id);
       r.detail = std::to_string(r.tags.size()) + " of the board's " + std::to_string(board_.tag_count) +
-                 " tags (" + IdList(ids) + "), need " + std::to_string(need);
+                 " tags (" + IdList(ids) + "), need " + std::to_string(need);  // MinBoardTags
     } else {
       Solve(r, depth);
     }
@@ -557,11 +573,13 @@ int CalibrateJob(const CalibrateJobOptions& o) {
     if (!detail.count(f.reject)) detail[f.reject] = f.detail;
   }
   if (used < need) {
-    std::fprintf(stderr, "%s: %s: %d of %d frames usable, %d needed; nothing written\n", kPrefix, set.what.c_str(),
-                 used, total, need);
+    std::fprintf(stderr, "%s: %s: %d of %d frames usable, %d needed; nothing written\n", kPrefix,
+                 ShortPath(set.what).c_str(), used, total, need);
+    std::fprintf(stderr, "%s:   board %s (%s, %zu tags of %.1f mm)\n", kPrefix, ShortPath(board_name).c_str(),
+                 calib::TagFamilyName(board.family), board.tag_count, board.tag_size * 1000.0);
     for (const auto& [why, list] : by_reason) {
-      std::fprintf(stderr, "%s:   %s: frames %s (frame %d: %s)\n", kPrefix, RejectName(why), FrameList(list).c_str(),
-                   list.front(), detail[why].c_str());
+      std::fprintf(stderr, "%s:   frames %s: %s\n", kPrefix, FrameList(list).c_str(), RejectName(why));
+      std::fprintf(stderr, "%s:     frame %d: %s\n", kPrefix, list.front(), detail[why].c_str());
     }
     if (by_reason.count(Reject::kNoTag) && static_cast<int>(by_reason[Reject::kNoTag].size()) == total) {
       // The other family on the first frame: a board file naming the wrong family sees nothing.
@@ -572,12 +590,12 @@ int CalibrateJob(const CalibrateJobOptions& o) {
       if (od.ok() && (*od)->DetectRgb(cal->first_rgb(), set.k.width, set.k.height, seen).ok() && !seen.empty()) {
         std::vector<int> ids;
         for (const auto& t : seen) ids.push_back(t.id);
-        std::fprintf(stderr, "%s:   frame 0 shows %zu %s tags (%s), %s says %s: wrong family?\n", kPrefix,
-                     seen.size(), calib::TagFamilyName(other), IdList(ids).c_str(), board_name.c_str(),
+        std::fprintf(stderr, "%s:   frame 0 shows %zu %s tags (%s), the board file says %s: wrong family?\n",
+                     kPrefix, seen.size(), calib::TagFamilyName(other), IdList(ids).c_str(),
                      calib::TagFamilyName(board.family));
       } else if (!cal->foreign().empty()) {
-        std::fprintf(stderr, "%s:   tags seen (%s) are none of %s's: wrong board file?\n", kPrefix,
-                     IdList(cal->foreign()).c_str(), board_name.c_str());
+        std::fprintf(stderr, "%s:   tags seen (%s) are none of the board's: wrong board file?\n", kPrefix,
+                     IdList(cal->foreign()).c_str());
       } else {
         std::fprintf(stderr, "%s:   is the board in view, lit and not too far?\n", kPrefix);
       }
@@ -617,13 +635,14 @@ int CalibrateJob(const CalibrateJobOptions& o) {
     }
   }
   if (!o.quiet) {
-  std::printf("%s: %s, board %s (%s, %zu tags of %.1f mm)\n", kPrefix, set.what.c_str(), board_name.c_str(),
+  std::printf("%s: %s\n", kPrefix, ShortPath(set.what).c_str());
+  std::printf("board: %s (%s, %zu tags of %.1f mm)\n", ShortPath(board_name).c_str(),
               calib::TagFamilyName(board.family), board.tag_count, board.tag_size * 1000.0);
   std::printf("frames: %d read, %d used (%d with the depth plane), %d rejected; board at %.3f m\n", total, used,
               with_depth, total - used, distance);
   for (const auto& [why, list] : by_reason) {
-    std::printf("  rejected, %s: frames %s (frame %d: %s)\n", RejectName(why), FrameList(list).c_str(), list.front(),
-                detail[why].c_str());
+    std::printf("  rejected, frames %s: %s\n", FrameList(list).c_str(), RejectName(why));
+    std::printf("    frame %d: %s\n", list.front(), detail[why].c_str());
   }
   // How often each of the board's tags was found (a tag hidden by the hand shows here).
   std::string seen = "tags found (in frames of " + std::to_string(total) + "):";

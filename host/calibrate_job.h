@@ -12,8 +12,8 @@
 /// Frame rules (each rejected frame is counted with its reason):
 ///  - tags: at least MinBoardTags(board) of the board's tags detected (ids not on the board are
 ///    ignored and named if nothing else is seen);
-///  - scale: the image-only pose's distance to the board plane within 5 % (+ 10 mm) of the depth
-///    plane's (a wrong tag_size scales the image pose, not the depth);
+///  - scale: the image-only pose's distance to the board plane within 2 % (+ 5 mm) of the depth
+///    plane's (a wrong tag_size moves the image pose, not the depth); only with the depth plane;
 ///  - reprojection RMS at most kMaxFrameRmsPx;
 ///  - outliers (RejectPoseOutliers): translation farther from the per-axis median than
 ///    max(1 mm, 3 · 1.4826 · MAD), or rotation farther from the medoid rotation than
