@@ -998,3 +998,28 @@ TEST_CASE("gwrec: the fuzz seed corpus is exactly what this writer writes") {
     CheckSession(**r, seed.info, seed.frames);
   }
 }
+
+TEST_CASE("gwrec: the board's text round-trips; without a board the file is the same bytes as before the field") {
+  TempDir dir;
+  SessionInfo info = MakeInfo(16, 12, 2, false);
+  std::vector<SessionFrame> frames;
+  for (std::size_t i = 0; i < 2; ++i) frames.push_back(MakeFrame(info, i, true, false));
+  Write(dir.File("plain.gwrec"), info, frames);
+  info.board_yaml = "family: tag36h11\ntag_size: 0.04\n# a comment\n";
+  Write(dir.File("board.gwrec"), info, frames);
+  auto with = gw::rec::OpenGwrecSession(dir.File("board.gwrec"));
+  REQUIRE_MESSAGE(with.ok(), with.status().message());
+  CHECK((*with)->info().board_yaml == info.board_yaml);
+  auto plain = gw::rec::OpenGwrecSession(dir.File("plain.gwrec"));
+  REQUIRE_MESSAGE(plain.ok(), plain.status().message());
+  CHECK((*plain)->info().board_yaml.empty());
+  // No board: the field is absent (not an empty string); FlatBuffers writes no vtable slot for a
+  // trailing absent field, so the bytes are those of a build without the field.
+  const std::string a = Slurp(dir.File("plain.gwrec")), b = Slurp(dir.File("board.gwrec"));
+  const auto* plain_root = gw::gwrec::GetRecording(a.data());
+  const auto* board_root = gw::gwrec::GetRecording(b.data());
+  CHECK(plain_root->board_yaml() == nullptr);
+  REQUIRE(board_root->board_yaml() != nullptr);
+  CHECK(board_root->board_yaml()->str() == info.board_yaml);
+  CHECK(a.find("tag36h11") == std::string::npos);
+}

@@ -530,4 +530,24 @@ TEST_CASE("TUM session: the writer refuses what it cannot write, before writing 
   CHECK(HasWarning((*r)->info(), "1 frame of 2 without a truth.csv row"));
 }
 
+
+TEST_CASE("TUM session: board.yaml is optional and kept verbatim") {
+  TempDir tmp("board");
+  SessionInfo in = MakeInfo();
+  REQUIRE(WriteSession(tmp.path, in, 2, false, false).ok());
+  CHECK(!fs::exists(tmp.path + "/board.yaml"));
+  {
+    auto r = OpenTumSession(tmp.path);
+    REQUIRE_MESSAGE(r.ok(), r.status().message());
+    CHECK((*r)->info().board_yaml.empty());
+  }
+  TempDir tmp2("board2");
+  in.board_yaml = "# the board\nfamily: tag36h11\r\ntag_size: 0.04\n";
+  REQUIRE(WriteSession(tmp2.path, in, 2, false, false).ok());
+  REQUIRE(fs::is_regular_file(tmp2.path + "/board.yaml"));
+  auto r = OpenTumSession(tmp2.path);
+  REQUIRE_MESSAGE(r.ok(), r.status().message());
+  CHECK((*r)->info().board_yaml == in.board_yaml);
+}
+
 }  // namespace gw::rec
