@@ -30,6 +30,9 @@ install(FILES ${CMAKE_BINARY_DIR}/packaging/graspwatch.yaml DESTINATION ${GW_PKG
 
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/board/hands/ DESTINATION ${GW_PKG_SHARE}/hands
         COMPONENT graspwatch FILES_MATCHING PATTERN "*.urdf" PATTERN "README.md")
+# The marker boards (board.yaml, issue #19) for graspwatch calibrate --board.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/board/boards/ DESTINATION ${GW_PKG_SHARE}/boards
+        COMPONENT graspwatch FILES_MATCHING PATTERN "*.yaml")
 install(FILES ${PROJECT_SOURCE_DIR}/board/systemd/graspwatch.service
         DESTINATION lib/systemd/system COMPONENT graspwatch)
 install(FILES ${PROJECT_SOURCE_DIR}/board/udev/70-graspwatch-sensors.rules

@@ -101,6 +101,7 @@ for dir in "${dirs[@]}"; do
            usr/share/graspwatch/hands/allegro_hand_v4_right.urdf \
            usr/share/graspwatch/hands/shadow_hand_e_right.urdf \
            usr/share/graspwatch/hands/robotiq_3f_gripper.urdf \
+           usr/share/graspwatch/boards/hand_base_4tags.yaml \
            usr/lib/systemd/system/graspwatch.service usr/lib/udev/rules.d/70-graspwatch-sensors.rules \
            usr/lib/systemd/network/80-graspwatch-can.network usr/share/doc/graspwatch/copyright; do
     check "file /$f" test -f "$tmp/root/$f"
@@ -112,6 +113,7 @@ for dir in "${dirs[@]}"; do
   depends=$(field Depends)
   echo "  Depends: $depends"
   check "Depends has adduser (postinst)" sh -c "echo '$depends' | grep -qw adduser"
+  check "Depends has libapriltag3 (graspwatch calibrate's detector)" sh -c "echo '$depends' | grep -qw libapriltag3"
   for so in $(readelf -d "$tmp/root/usr/bin/graspwatch" | sed -n 's/.*(NEEDED).*\[\(.*\)\]/\1/p'); do
     pkg=""
     if [ -n "$sysroot" ]; then
