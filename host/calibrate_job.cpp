@@ -18,6 +18,7 @@
 
 #include "calibration/board_pose.h"
 #include "common/bounded_file.h"
+#include "config/yaml_config.h"
 #include "markerboard/apriltag_detector.h"
 #include "markerboard/board_yaml.h"
 #include "openni2/openni2_source.h"
@@ -130,8 +131,20 @@ Eigen::Matrix<double, 6, 1> PoseSpread(std::span<const Eigen::Isometry3d> poses,
 
 Result<std::string> ReplaceCameraTBase(std::string_view text, const Eigen::Matrix4d& m, std::string_view name) {
   const std::string file(name);
+  // Which file it is: a session's rig.yaml (camera_T_base at the top level) or the deployment's
+  // graspwatch.yaml (hand.camera_T_base, indented under hand:).
   const Result<rec::RigYaml> before = rec::ParseRigYaml(text, name);
-  GW_RETURN_IF_ERROR(before.status());
+  const std::string dir = std::filesystem::path(file).has_parent_path()
+                              ? std::filesystem::path(file).parent_path().string() : std::string(".");
+  const DeploymentConfig defaults = DefaultDeploymentConfig("");
+  const bool rig = before.ok();
+  if (!rig) {
+    const Result<DeploymentConfig> cfg = ParseConfig(text, dir, defaults);
+    if (!cfg.ok()) {
+      return InvalidArgument("%s: neither a rig.yaml (%s) nor a graspwatch.yaml", file.c_str(),
+                             before.status().message());
+    }
+  }
   constexpr std::string_view kKey = "camera_T_base";
   std::size_t key_at = std::string_view::npos;
   int key_line = 0;
@@ -139,8 +152,11 @@ Result<std::string> ReplaceCameraTBase(std::string_view text, const Eigen::Matri
   for (std::size_t pos = 0; pos < text.size(); ++line) {
     const std::size_t end = std::min(text.find('\n', pos), text.size());
     const std::string_view l = text.substr(pos, end - pos);
-    if (l.substr(0, kKey.size()) == kKey) {
-      std::size_t k = kKey.size();
+    std::size_t indent = 0;
+    while (indent < l.size() && l[indent] == ' ') ++indent;
+    // rig.yaml: the key at the start of a line; graspwatch.yaml: indented (under hand:).
+    if ((indent == 0) == rig && l.substr(indent, kKey.size()) == kKey) {
+      std::size_t k = indent + kKey.size();
       while (k < l.size() && (l[k] == ' ' || l[k] == '\t')) ++k;
       if (k < l.size() && l[k] == ':') {
         if (key_at != std::string_view::npos) {
@@ -154,7 +170,9 @@ Result<std::string> ReplaceCameraTBase(std::string_view text, const Eigen::Matri
     pos = end + 1;
   }
   if (key_at == std::string_view::npos) {
-    return InvalidArgument("%s: no top-level camera_T_base key (at the start of a line) to replace", file.c_str());
+    return InvalidArgument(rig ? "%s: no top-level camera_T_base key to replace"
+                               : "%s: no camera_T_base key under hand: to replace (add one)",
+                           file.c_str());
   }
   std::size_t open = key_at;
   while (open < text.size() && (text[open] == ' ' || text[open] == '\t')) ++open;
@@ -188,11 +206,20 @@ Result<std::string> ReplaceCameraTBase(std::string_view text, const Eigen::Matri
   std::string out(text.substr(0, open));
   out += value;
   out += text.substr(close + 1);
-  const Result<rec::RigYaml> after = rec::ParseRigYaml(out, name);
-  if (!after.ok()) return Internal("%s: the edited text does not read back: %s", file.c_str(), after.status().message());
-  if (after->base_link != before->base_link || after->palm_link != before->palm_link ||
-      after->fingertip_links != before->fingertip_links || !after->camera_T_base.isApprox(m, 1e-8)) {
-    return Internal("%s: the edited text reads back different (not written)", file.c_str());
+  if (rig) {
+    const Result<rec::RigYaml> after = rec::ParseRigYaml(out, name);
+    if (!after.ok()) return Internal("%s: the edited text does not read back: %s", file.c_str(), after.status().message());
+    if (after->base_link != before->base_link || after->palm_link != before->palm_link ||
+        after->fingertip_links != before->fingertip_links || !after->camera_T_base.isApprox(m, 1e-8)) {
+      return Internal("%s: the edited text reads back different (not written)", file.c_str());
+    }
+  } else {
+    const Result<DeploymentConfig> after = ParseConfig(out, dir, defaults);
+    if (!after.ok()) return Internal("%s: the edited text does not read back: %s", file.c_str(), after.status().message());
+    // The configuration holds floats.
+    if (!after->pipeline.camera_T_base.matrix().cast<double>().isApprox(m, 1e-6)) {
+      return Internal("%s: the edited text reads back different (not written)", file.c_str());
+    }
   }
   return out;
 }
@@ -674,7 +701,7 @@ int CalibrateJob(const CalibrateJobOptions& o) {
     if (!edited.ok()) return Fail(1, edited.status().message());
     const Status s = ReplaceFileKeepingBackup(o.write, *edited, rig_text);
     if (!s.ok()) return Fail(1, std::string(s.message()) + " (nothing written)");
-    if (!o.quiet) std::printf("wrote camera_T_base into %s (the previous file is %s.bak)\n", o.write.c_str(), o.write.c_str());
+    if (!o.quiet) std::printf("wrote camera_T_base into %s (the previous file: .bak)\n", ShortPath(o.write).c_str());
   }
   return 0;
 }

@@ -70,12 +70,15 @@ inline constexpr double kMaxFrameRmsPx = 2.0;
 [[nodiscard]] Eigen::Matrix<double, 6, 1> PoseSpread(std::span<const Eigen::Isometry3d> poses,
                                                      const Eigen::Isometry3d& mean);
 
-/// rig.yaml text with the value of its top-level `camera_T_base` key replaced by `m`
-/// (row-major, laid out as FormatRigYaml does); every other byte (comments, other keys, the
-/// line endings) kept. `name` names the file in messages. Errors (kInvalidArgument, naming the
-/// file and line): no top-level camera_T_base key, or it appears twice; its value not a flow
-/// sequence `[...]` or one holding a comment (that would be lost); the result not a rig.yaml
-/// that ParseRigYaml reads back with the new matrix and every other field unchanged.
+/// The text of a session's rig.yaml (top-level `camera_T_base`) or of a deployment's
+/// graspwatch.yaml (`hand: camera_T_base`, indented) with that key's value replaced by `m`
+/// (row-major, 10 significant digits, rows on lines aligned under the `[`); every other byte
+/// (comments, other keys, the line endings, a comment after the `]`) kept. `name` names the file
+/// in messages (and its folder resolves a graspwatch.yaml's relative paths). Errors
+/// (kInvalidArgument, naming the file and line): neither file kind parses; no such key, or it
+/// appears twice; its value not a flow sequence `[...]` or one holding a comment (that would be
+/// lost). kInternal if the result does not read back with the new matrix (and, for a rig.yaml,
+/// every other field unchanged).
 [[nodiscard]] Result<std::string> ReplaceCameraTBase(std::string_view rig_text, const Eigen::Matrix4d& m,
                                                      std::string_view name = "rig.yaml");
 

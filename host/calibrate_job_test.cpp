@@ -13,6 +13,7 @@
 
 #include <doctest/doctest.h>
 
+#include "config/yaml_config.h"
 #include "recording/session_text.h"
 
 namespace {
@@ -171,4 +172,30 @@ TEST_CASE("ReplaceFileKeepingBackup: new text in place, the old one as .bak, no 
   CHECK(!gw::host::ReplaceFileKeepingBackup((dir / "none.yaml").string(), "x", "y").ok());
   CHECK(!fs::exists(dir / "none.yaml.bak"));
   fs::remove_all(dir);
+}
+
+TEST_CASE("ReplaceCameraTBase: a graspwatch.yaml's hand.camera_T_base, indented, its comment kept") {
+  const std::string cfg =
+      "# deployment\n"
+      "hand:\n"
+      "  palm: palm\n"
+      "  camera_T_base: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]  # Eq. 3\n"
+      "camera:\n"
+      "  fx: 525  # px\n";
+  const Eigen::Isometry3d p = Pose({1, 1, 0}, 25.0, {0.01, 0.02, 0.9});
+  const auto out = gw::host::ReplaceCameraTBase(cfg, p.matrix(), "graspwatch.yaml");
+  REQUIRE_MESSAGE(out.ok(), out.status().message());
+  const std::size_t a = cfg.find('['), b = cfg.find(']') + 1;
+  CHECK(out->substr(0, a) == cfg.substr(0, a));
+  CHECK(out->substr(out->find(']') + 1) == cfg.substr(b));
+  const auto parsed = gw::ParseConfig(*out, ".", gw::DefaultDeploymentConfig(""));
+  REQUIRE(parsed.ok());
+  CHECK(parsed->pipeline.camera_T_base.matrix().cast<double>().isApprox(p.matrix(), 1e-6));
+  // The continuation rows line up under the '[' of the indented key.
+  const std::size_t column = cfg.find('[') - cfg.rfind('\n', cfg.find('['));  // 1 past the '['
+  CHECK(out->find("\n" + std::string(column, ' ') + "0.") != std::string::npos);
+  // A graspwatch.yaml without the key: nothing to replace (the built-in default is not in the text).
+  const auto none = gw::host::ReplaceCameraTBase("hand:\n  palm: palm\n", p.matrix(), "graspwatch.yaml");
+  REQUIRE(!none.ok());
+  CHECK(std::string(none.status().message()).find("no camera_T_base key under hand:") != std::string::npos);
 }

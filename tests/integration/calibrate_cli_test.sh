@@ -77,6 +77,14 @@ assert b[:i] == a[:i], "the text before the value changed"
 assert b[b.index("]", i) + 1:] == a[a.index("]", i) + 1:], "the text after the value changed"
 PY
 [ -z "$(find "$work" -maxdepth 1 -name '.*calibrate-*')" ] || fail "a temporary file was left"
+awk 'length > 118 { print; bad = 1 } END { exit bad }' "$work/write.txt" || fail "an output line over 118 characters"
+# The deployment's graspwatch.yaml (hand.camera_T_base) is edited the same way.
+cp "$src/board/graspwatch.yaml" "$work/graspwatch.yaml"
+"$gw" calibrate "$work/s" --write "$work/graspwatch.yaml" > /dev/null || fail "calibrate --write graspwatch.yaml"
+cmp -s "$src/board/graspwatch.yaml" "$work/graspwatch.yaml.bak" || fail "graspwatch.yaml.bak should be the previous file"
+check_pose "$work/graspwatch.yaml" "$work/s/rig.yaml" 2.0 0.3 || fail "graspwatch.yaml's camera_T_base is off the truth"
+[ "$(diff "$src/board/graspwatch.yaml" "$work/graspwatch.yaml" | grep -c '^[<>]')" = 5 ] ||
+  fail "graspwatch.yaml: only the camera_T_base line should change (1 line -> 4)"
 
 # 4. Refused: exit status, message, and nothing written (rig.yaml and its .bak untouched).
 cp "$work/rig.yaml" "$work/rig.now"; cp "$work/rig.yaml.bak" "$work/bak.now"
