@@ -51,6 +51,12 @@ awk 'length > 118 { print; bad = 1 } END { exit bad }' "$work/out.txt" || fail "
   fail "calibrate --sensor: $(cat "$work/sensor.txt")"
 check_pose "$work/sensor.txt" "$work/s/rig.yaml" 2.0 0.3 || fail "calibrate --sensor is off the truth"
 
+# 2b. A .gwrec session carries its board too (the board_yaml field).
+"$gw" sim --quiet --out "$work/s.gwrec" --frames 40 --board "$board"
+"$gw" calibrate "$work/s.gwrec" > "$work/gwrec.txt" || fail "calibrate on a .gwrec: $(cat "$work/gwrec.txt")"
+grep -q "^board: .*s.gwrec (its board.yaml)" "$work/gwrec.txt" || fail "the .gwrec's own board: $(head -2 "$work/gwrec.txt")"
+check_pose "$work/gwrec.txt" "$work/s/rig.yaml" 2.0 0.3 || fail "calibrate on the .gwrec is off the truth"
+
 # 3. --write: a rig.yaml with comments, another key and a wrong camera_T_base.
 cat > "$work/rig.yaml" <<'EOF'
 # cell 3, measured by hand in 2026
@@ -130,6 +136,8 @@ expect_fail 1 "frames 0-29: image and depth disagree on the distance (tag_size?)
 expect_fail 1 "tag_size 0.0500 m" "$work/s" --board "$work/size.yaml"
 expect_fail 1 "tags seen (0, 1, 2, 3) are none of the board's: wrong board file?" "$work/s" --board "$work/ids.yaml"
 expect_fail 2 "give a SESSION or --sensor URI" "$work/s" --sensor "graspwatch://$work/s"
+"$gw" sim --quiet --out "$work/norgb" --frames 40 --no-rgb --board "$board"
+expect_fail 2 "norgb has no colour images" "$work/norgb"
 # A rig.yaml that cannot be edited safely: refused before any frame is read.
 printf 'base_link: palm\nfingertip_links: [a]\npalm_link: palm\ncamera_T_base: [1,0,0,0, 0,1,0,0, # x\n 0,0,1,0, 0,0,0,1]\n' \
   > "$work/comment.yaml"
