@@ -22,7 +22,9 @@
 /// result and nothing written. Averaging: translation mean; rotation the quaternion average
 /// (Markley et al. 2007: the principal eigenvector of Σ q qᵀ).
 ///
-/// Not the frame path: it reads files, allocates and runs libapriltag.
+/// Not the frame path: it reads files, allocates (a frame's images, the detections, O(N) per-frame
+/// results) and runs libapriltag. Complexity: O(N · (detection + EstimateBoardPose)) for N frames,
+/// plus O(N²) for the medoid rotation.
 
 #include <span>
 #include <string>

@@ -16,6 +16,9 @@ board="$src/board/boards/sim_hand_back_4tags.yaml"
 cmp -s "$board" "$work/s/board.yaml" || fail "the session should hold the board file verbatim"
 "$gw" sim --quiet --out "$work/plain" --frames 40
 [ ! -e "$work/plain/board.yaml" ] || fail "a session without --board has no board.yaml"
+rc=0; "$gw" sim --quiet --out "$work/nosim" --frames 40 --board "$work/none.yaml" 2> "$work/sim.err" || rc=$?
+[ "$rc" = 2 ] && grep -q "none.yaml does not exist" "$work/sim.err" && [ ! -e "$work/nosim" ] ||
+  fail "sim --board with a missing file: exit $rc, $(cat "$work/sim.err"), nothing written"
 
 # check_pose OUTPUT TRUTH_RIG MAX_MM MAX_DEG: the printed camera_T_base against the truth.
 check_pose() {
