@@ -28,10 +28,12 @@ if(GW_BUILD_TESTS)
            $<TARGET_FILE:graspwatch> ${CMAKE_BINARY_DIR}/run_cli_test)
   set_tests_properties(run_cli_test PROPERTIES TIMEOUT 300 LABELS slow)
   # graspwatch calibrate on simulated sessions with the marker board (issue #19): the truth
-  # recovered, --write's edit and .bak, every refused input (~40 s: four 40-frame sessions).
+  # recovered (from the session, a .gwrec and through the OpenNI2 plugin), --write's edit and
+  # .bak, every refused input. ~20 s on the host; slow: it renders five 40-frame sessions
+  # (minutes under ASan or qemu-user, as session_cli_test).
   add_test(NAME calibrate_cli_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/calibrate_cli_test.sh
            $<TARGET_FILE:graspwatch> ${CMAKE_BINARY_DIR}/calibrate_cli_test ${PROJECT_SOURCE_DIR})
-  set_tests_properties(calibrate_cli_test PROPERTIES TIMEOUT 300)
+  set_tests_properties(calibrate_cli_test PROPERTIES TIMEOUT 600 LABELS slow ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
   add_test(NAME service_cli_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/service_cli_test.sh
            $<TARGET_FILE:graspwatch>)
   set_tests_properties(service_cli_test PROPERTIES TIMEOUT 60)
