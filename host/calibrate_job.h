@@ -44,7 +44,7 @@ struct CalibrateJobOptions {
   bool use_sensor = false;
   std::string board;    ///< board.yaml; default: the session's own
   int frames = 30;
-  std::string write;    ///< rig.yaml whose camera_T_base is replaced
+  std::string write;    ///< rig.yaml or graspwatch.yaml whose camera_T_base is replaced
   bool quiet = false;
 };
 

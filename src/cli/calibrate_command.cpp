@@ -17,8 +17,8 @@ void AddCalibrateCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--board", o->board, "board.yaml (default: the session's own board.yaml)")->check(kNonEmptyPath);
   cmd->add_option("--frames", o->frames, "frames averaged")->capture_default_str()->check(CLI::Range(1, 10000));
   cmd->add_option("--write", o->write,
-                  "replace camera_T_base in this rig.yaml (atomically; comments and other keys kept; the previous "
-                  "file kept as FILE.bak)")
+                  "replace camera_T_base in this rig.yaml or graspwatch.yaml (atomically; comments and other keys "
+                  "kept; the previous file kept as FILE.bak)")
       ->check(kNonEmptyPath);
   cmd->add_flag("--quiet,-q", o->quiet, "print nothing but errors");
   cmd->callback([o, sensor, &exit_code] {
