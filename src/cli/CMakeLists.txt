@@ -4,7 +4,7 @@ add_executable(graspwatch
   sim_command.cpp replay_command.cpp
   evaluate_command.cpp report_command.cpp convert_command.cpp monitor_command.cpp
   run_command.cpp handsim_command.cpp sensors_command.cpp record_command.cpp
-  service_command.cpp)
+  service_command.cpp calibrate_command.cpp)
 target_compile_options(graspwatch PRIVATE ${GW_WARNINGS})
 target_compile_definitions(graspwatch PRIVATE GW_VERSION="${PROJECT_VERSION}")
 target_link_libraries(graspwatch PRIVATE
@@ -27,6 +27,13 @@ if(GW_BUILD_TESTS)
   add_test(NAME run_cli_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/run_cli_test.sh
            $<TARGET_FILE:graspwatch> ${CMAKE_BINARY_DIR}/run_cli_test)
   set_tests_properties(run_cli_test PROPERTIES TIMEOUT 300 LABELS slow)
+  # graspwatch calibrate on simulated sessions with the marker board (issue #19): the truth
+  # recovered (from the session, a .gwrec and through the OpenNI2 plugin), --write's edit and
+  # .bak, every refused input. ~20 s on the host; slow: it renders five 40-frame sessions
+  # (minutes under ASan or qemu-user, as session_cli_test).
+  add_test(NAME calibrate_cli_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/calibrate_cli_test.sh
+           $<TARGET_FILE:graspwatch> ${CMAKE_BINARY_DIR}/calibrate_cli_test ${PROJECT_SOURCE_DIR})
+  set_tests_properties(calibrate_cli_test PROPERTIES TIMEOUT 600 LABELS slow ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
   add_test(NAME service_cli_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/service_cli_test.sh
            $<TARGET_FILE:graspwatch>)
   set_tests_properties(service_cli_test PROPERTIES TIMEOUT 60)
