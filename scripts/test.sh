@@ -9,7 +9,8 @@
 #      (qemu-system-aarch64, Debian's arm64 kernel, real SocketCAN: scripts/board.sh), and its
 #      instructions-per-frame figure (scripts/board.sh --icount), and the .deb packages of both
 #      (scripts/package.sh; GW_BOARD=0 skips these);
-#   4. cross: the doctest suites built for aarch64 and armhf and run under qemu-user, and
+#   4. cross: the doctest suites built for aarch64 (all but `slow`) and armhf (the core, protocol/,
+#      drivers/ and the fuzz replays: the 32-bit check) and run under qemu-user, and
 #      firmware_link's golden test on an emulated Cortex-M4 (scripts/cross.sh; GW_CROSS=0 skips);
 #   5. fuzz: clang + libFuzzer, every decoder's fuzz target for GW_FUZZ_SECONDS (default 10) s.
 # Usage: scripts/test.sh                         (everything)

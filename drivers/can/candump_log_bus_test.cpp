@@ -15,10 +15,20 @@
 namespace gw::can {
 namespace {
 
+// This process's scratch folder, removed when the suite exits.
+struct TempDir {
+  std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("gw_candump_test_" + std::to_string(::getpid()));
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(dir, ec);
+  }
+};
+
 std::string TempPath(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("gw_candump_test_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  return (dir / name).string();
+  static TempDir temp;
+  std::filesystem::create_directories(temp.dir);
+  return (temp.dir / name).string();
 }
 
 void WriteFile(const std::string& path, const std::string& text) {
