@@ -1,7 +1,10 @@
 #include "geometry/sym_eigen3.h"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
+
+#include <Eigen/Geometry>
 
 namespace gw {
 
@@ -95,6 +98,32 @@ Eigen::Vector3d SymmetricEigenvalues3(const Eigen::Matrix3d& a) {
   if (d(2) < d(1)) std::swap(d(1), d(2));
   if (d(1) < d(0)) std::swap(d(0), d(1));
   return d;
+}
+
+Eigen::Vector3d SmallestEigenvector3(const Eigen::Matrix3d& a) {
+  const double a00 = a(0, 0), a11 = a(1, 1), a22 = a(2, 2);
+  const double a01 = a(0, 1), a02 = a(0, 2), a12 = a(1, 2);
+  const double p1 = a01 * a01 + a02 * a02 + a12 * a12;
+  const double q = (a00 + a11 + a22) / 3.0;
+  const double b00 = a00 - q, b11 = a11 - q, b22 = a22 - q;
+  const double p2 = b00 * b00 + b11 * b11 + b22 * b22 + 2.0 * p1;
+  if (!(p2 > 0.0)) return SymmetricEigen3(a).vectors.col(0);  // a multiple of I (or not finite)
+  const double p = std::sqrt(p2 / 6.0);
+  // det(B) / 2 with B = (a - qI) / p: the cosine of three times the angle of the roots.
+  const double det = b00 * (b11 * b22 - a12 * a12) - a01 * (a01 * b22 - a12 * a02) + a02 * (a01 * a12 - b11 * a02);
+  const double r = std::clamp(det / (2.0 * p * p * p), -1.0, 1.0);
+  const double phi = std::acos(r) / 3.0;
+  constexpr double kTwoThirdsPi = 2.0943951023931954923;
+  const double lambda = q + 2.0 * p * std::cos(phi + kTwoThirdsPi);  // the smallest root
+  const Eigen::Vector3d r0(a00 - lambda, a01, a02), r1(a01, a11 - lambda, a12), r2(a02, a12, a22 - lambda);
+  const Eigen::Vector3d c01 = r0.cross(r1), c02 = r0.cross(r2), c12 = r1.cross(r2);
+  const double n01 = c01.squaredNorm(), n02 = c02.squaredNorm(), n12 = c12.squaredNorm();
+  const Eigen::Vector3d& c = n01 >= n02 ? (n01 >= n12 ? c01 : c12) : (n02 >= n12 ? c02 : c12);
+  const double n = std::max(n01, std::max(n02, n12));
+  // |c| is about (λ_mid − λ_min)(λ_max − λ_min); against p² (the spread squared) below 1e-12,
+  // the gap is below ~1e-6 of the spread: rounding decides the direction, Jacobi does not.
+  if (!(n > 1e-24 * p2 * p2)) return SymmetricEigen3(a).vectors.col(0);
+  return c / std::sqrt(n);
 }
 
 }  // namespace gw

@@ -25,4 +25,16 @@ struct SymEigen3 {
 /// Eigenvalues only (ascending); same algorithm without accumulating the rotations.
 [[nodiscard]] Eigen::Vector3d SymmetricEigenvalues3(const Eigen::Matrix3d& a);
 
+/// The unit eigenvector of the smallest eigenvalue of the symmetric matrix `a` (upper triangle
+/// read): a normal by PCA, where only the direction matters. Closed form: the eigenvalues from
+/// the trigonometric solution of the characteristic cubic (Smith 1961), then the largest of the
+/// three cross products of the rows of a − λ_min·I. Where that product is tiny against the
+/// matrix's scale (λ_min not separated from λ_mid by ~1e-6 of the spread: the direction is
+/// ill-conditioned) it falls back to SymmetricEigen3, so the result is always an eigenvector of
+/// λ_min to within what the gap allows (near a repeated root the closed form's λ_min is good to
+/// ~sqrt(ε) of the spread: |a·v − λ_min·v| ≤ 1e-7·λ_max, tested). Sign: arbitrary. About a third
+/// of SymmetricEigen3's cost.
+/// Errors: none (a non-finite input gives non-finite output). O(1), no memory.
+[[nodiscard]] Eigen::Vector3d SmallestEigenvector3(const Eigen::Matrix3d& a);
+
 }  // namespace gw

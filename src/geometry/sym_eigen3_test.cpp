@@ -53,3 +53,57 @@ TEST_CASE("SymmetricEigen3 on diagonal and zero matrices, no allocation") {
   CHECK(std::abs(d.vectors.col(0).dot(Eigen::Vector3d::UnitY())) == 1.0);
   CHECK(z.values == Eigen::Vector3d::Zero());
 }
+
+TEST_CASE("SmallestEigenvector3: the eigenvector of the smallest eigenvalue, against the matrix's own construction") {
+  std::mt19937 rng(21);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_real_distribution<double> e(-12.0, 0.0);
+  std::uniform_real_distribution<double> scale(-8.0, 2.0);
+  double worst_angle = 0, worst_residual = 0;
+  int fallbacks_checked = 0;
+  for (int trial = 0; trial < 5000; ++trial) {
+    const Eigen::Quaterniond q = Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized();
+    // λ_min, λ_mid, λ_max = s·(10^e0, 10^(e1/3), 1): planes (λ_min ≪ λ_mid), lines, blobs.
+    const double s = std::pow(10.0, scale(rng));
+    Eigen::Vector3d l(std::pow(10.0, e(rng)), std::pow(10.0, e(rng) / 3), 1.0);
+    if (l(0) > l(1)) std::swap(l(0), l(1));
+    bool degenerate = false;
+    if (trial % 10 == 0) l(1) = l(0), degenerate = true;  // repeated smallest: any vector of the plane
+    if (trial % 17 == 0) l = Eigen::Vector3d(0.5, 0.5, 0.5), degenerate = true;
+    l *= s;
+    const Eigen::Matrix3d r = q.toRotationMatrix();
+    const Eigen::Matrix3d a = r * l.asDiagonal() * r.transpose();
+    const Eigen::Vector3d v = gw::SmallestEigenvector3(a);
+    REQUIRE(std::abs(v.norm() - 1.0) < 1e-12);
+    // Backward: an eigenvector of λ_min (holds in the degenerate cases too, for any vector of
+    // the eigenspace). Near a repeated root acos loses half the digits: λ_min is good to about
+    // sqrt(ε)·spread ≈ 1.5e-8 of it, so the residual is too.
+    const double residual = (a * v - l(0) * v).norm() / l(2);
+    worst_residual = std::max(worst_residual, residual);
+    CHECK(residual < 1e-7);
+    if (!degenerate && l(1) - l(0) > 1e-6 * l(2)) {
+      // Forward: the angle to the true direction is bounded by rounding over the gap.
+      const double angle = std::acos(std::min(1.0, std::abs(v.dot(r.col(0)))));
+      const double bound = 1e-9 * l(2) / (l(1) - l(0)) + 1e-7;
+      worst_angle = std::max(worst_angle, angle / bound);
+      CHECK(angle <= bound);
+    } else {
+      ++fallbacks_checked;
+    }
+  }
+  CHECK(fallbacks_checked > 500);
+  MESSAGE("worst residual " << worst_residual << ", worst angle / bound " << worst_angle);
+}
+
+TEST_CASE("SmallestEigenvector3: a planar patch's normal, diagonal matrices, no allocation") {
+  // Covariance of a 1 cm disc (λ ~ 2.5e-5 m²) with 0.5 mm of noise along z (2.5e-7 m²).
+  const Eigen::Matrix3d flat = Eigen::Vector3d(2.5e-5, 2.4e-5, 2.5e-7).asDiagonal();
+  CHECK(std::abs(gw::SmallestEigenvector3(flat).z()) == doctest::Approx(1.0).epsilon(1e-12));
+  const Eigen::Matrix3d d = Eigen::Vector3d(3.0, 1.0, 2.0).asDiagonal();
+  CHECK(std::abs(gw::SmallestEigenvector3(d).y()) == doctest::Approx(1.0).epsilon(1e-12));
+  gw::alloc::Scope scope;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 100; ++i) sum += gw::SmallestEigenvector3(flat);
+  CHECK(scope.allocations() == 0);
+  CHECK(sum.norm() > 0.0);
+}

@@ -437,7 +437,7 @@ Status SupervoxelSegmenter::Segment(std::span<const Point> scene, const Segmenta
     if (object_voxel && count >= 3) {
       const Eigen::Vector3d mean = s1 / count;
       const Eigen::Matrix3d cov = s2 / count - mean * mean.transpose();
-      normal = SymmetricEigen3(cov).vectors.col(0).cast<float>();
+      normal = SmallestEigenvector3(cov).cast<float>();
       if (normal.dot(vpos_[v]) > 0.0f) normal = -normal;  // towards the camera
     }
     vnormal_[v] = normal;

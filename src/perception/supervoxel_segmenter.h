@@ -12,8 +12,9 @@
 ///  2. 26-adjacency by key lookup in an open-addressing hash of the keys (no kd-tree), stored
 ///     once as neighbour lists (at most kMeanNeighbours per point on average).
 ///  3. Voxel normal: PCA of the voxel centroids of its (2·normal_ring+1)^3 neighbourhood (object
-///     voxels only; SymmetricEigen3), oriented towards the camera; zero (unknown) with fewer
-///     than 3 voxels.
+///     voxels only), oriented towards the camera; zero (unknown) with fewer
+///     than 3 voxels. The direction from SmallestEigenvector3 (closed form; Jacobi only where
+///     the smallest two eigenvalues meet).
 ///  4. Seeds: one candidate per occupied cell of the `seed_resolution` grid, the object voxel of
 ///     that cell nearest the cell centre (tie: lower voxel key). A voxel lies in one cell only,
 ///     so no two seeds share a voxel. Kept when at least min_seed_support × π(R_seed/2)²/r²
