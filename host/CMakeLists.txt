@@ -5,7 +5,8 @@
 # `graspwatch run` wired (run_job: run_source, paced_bus, output_sink, sensor_recovery,
 # run_summary), and every other command's job (replay_job with replay_csv, evaluate_job with
 # evaluation_report, report_job, bench_job, demo_job, service_job with service_client,
-# monitor_job, handsim_job, record_job, sensors_job, convert_job, calibrate_job).
+# monitor_job, handsim_job, record_job, sensors_job, convert_job, calibrate_job with board_frame),
+# and the drift check of `graspwatch run` (drift_check: the board measured on its own thread).
 # It reads files, talks to the OS through drivers/ and allocates at start-up, so
 # it is not core code; the graspwatch executable and the integration tests link it, nothing in
 # src/ does.
@@ -14,6 +15,7 @@ gw_add_library(gw_host SOURCES pipeline_host.cpp sim_source.cpp simulate_session
                run_summary.cpp run_job.cpp monitor_job.cpp handsim_job.cpp replay_csv.cpp evaluation_report.cpp
                service_client.cpp output_file.cpp replay_job.cpp bench_job.cpp demo_job.cpp report_job.cpp evaluate_job.cpp
                service_job.cpp record_job.cpp sensors_job.cpp convert_job.cpp log_epoch.cpp calibrate_job.cpp
+               board_frame.cpp drift_check.cpp
                INCLUDES ${PROJECT_SOURCE_DIR}
                PUBLIC_DEPS gw_app gw_runtime gw_sim gw_recording gw_config_yaml gw_protocol gw_openni2
                            gw_can_drivers

@@ -18,6 +18,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "calibration/board_pose.h"
+#include "host/board_frame.h"
 #include "common/bounded_file.h"
 #include "config/yaml_config.h"
 #include "markerboard/apriltag_detector.h"
@@ -38,12 +39,6 @@ constexpr double kMadToSigma = 1.4826;
 constexpr double kOutlierSigmas = 3.0;
 constexpr double kMinTranslationCutM = 0.001;
 constexpr double kMinRotationCutRad = 0.2 / kRadToDeg;
-// A wrong tag_size moves the image-only pose along the line of sight (by the size ratio when the
-// tags' spacing scales too; less when it does not: 50 mm stated for the simulator's 40 mm tags
-// puts the board 7 % too far); the depth plane does not move. With the right size the two agree
-// within 0.25 % on the simulated sessions (0.5-0.8 m); 2 % + 5 mm leaves room for the depth's bias.
-constexpr double kScaleTolerance = 0.02;
-constexpr double kScaleSlackM = 0.005;
 constexpr std::size_t kMaxRigYamlBytes = 1024 * 1024;
 
 double Median(std::vector<double> v) {
@@ -60,11 +55,6 @@ double AngleBetween(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
 }
 
 }  // namespace
-
-int MinBoardTags(const calib::MarkerBoard& board) {
-  if (board.tag_count <= 1) return 1;
-  return std::max(2, static_cast<int>((board.tag_count + 1) / 2));
-}
 
 std::vector<bool> RejectPoseOutliers(std::span<const Eigen::Isometry3d> poses) {
   const std::size_t n = poses.size();
@@ -296,32 +286,9 @@ Status ReplaceFileKeepingBackup(const std::string& path, std::string_view text, 
 
 namespace {
 
-// Why a frame was not used; the order is the order of the checks.
-enum class Reject { kNone, kNoTag, kFewTags, kSolve, kScale, kReprojection, kOutlier };
-
-const char* RejectName(Reject r) {
-  switch (r) {
-    case Reject::kNone: return "used";
-    case Reject::kNoTag: return "no tag of the board seen";
-    case Reject::kFewTags: return "too few of the board's tags";
-    case Reject::kSolve: return "no pose";
-    case Reject::kScale: return "image and depth disagree on the distance (tag_size?)";
-    case Reject::kReprojection: return "reprojection error too large";
-    case Reject::kOutlier: return "outlier";
-  }
-  return "?";
-}
-
-struct FrameResult {
-  int index = 0;
-  Reject reject = Reject::kNone;
-  std::string detail;  // the first rejected frame's detail is printed
-  Eigen::Isometry3d camera_T_base = Eigen::Isometry3d::Identity();
-  double board_distance_m = 0.0;  // camera to MA's origin
-  bool used_depth = false;
-  std::vector<calib::TagDetection> tags;
-  std::vector<double> corner_error_px;
-};
+using Reject = BoardReject;
+using FrameResult = BoardFrame;
+const char* RejectName(Reject r) { return BoardRejectName(r); }
 
 struct FrameSet {
   Intrinsics k;
@@ -369,28 +336,9 @@ class Calibrator {
     if (first_rgb_.empty()) first_rgb_.assign(rgb.begin(), rgb.end());
     FrameResult r;
     r.index = index;
-    std::vector<calib::TagDetection> seen;
-    GW_RETURN_IF_ERROR(det_->DetectRgb(rgb, set_.k.width, set_.k.height, seen));
-    std::vector<int> foreign;
-    for (const auto& t : seen) {
-      if (calib::FindBoardTag(board_, t.id) >= 0) r.tags.push_back(t);
-      else foreign.push_back(t.id);
-    }
-    for (int id : foreign) {
+    GW_RETURN_IF_ERROR(MeasureBoardFrame(*det_, board_, BoardCamera{set_.k, set_.depth_scale}, rgb, depth, r));
+    for (int id : r.foreign) {
       if (std::find(foreign_.begin(), foreign_.end(), id) == foreign_.end()) foreign_.push_back(id);
-    }
-    const int need = MinBoardTags(board_);
-    if (r.tags.empty()) {
-      r.reject = Reject::kNoTag;
-      r.detail = foreign.empty() ? "no tag" : "only tags not on the board (" + IdList(foreign) + ")";
-    } else if (static_cast<int>(r.tags.size()) < need) {
-      r.reject = Reject::kFewTags;
-      std::vector<int> ids;
-      for (const auto& t : r.tags) ids.push_back(t.id);
-      r.detail = std::to_string(r.tags.size()) + " of the board's " + std::to_string(board_.tag_count) +
-                 " tags (" + IdList(ids) + "), need " + std::to_string(need);  // MinBoardTags
-    } else {
-      Solve(r, depth);
     }
     frames_.push_back(std::move(r));
     return Status::Ok();
@@ -402,46 +350,6 @@ class Calibrator {
   const std::vector<std::uint8_t>& first_rgb() const { return first_rgb_; }
 
  private:
-  void Solve(FrameResult& r, std::span<const std::uint16_t> depth) {
-    const Result<calib::BoardPose> image = calib::EstimateBoardPose(set_.k, board_, r.tags);
-    if (!image.ok()) {
-      r.reject = Reject::kSolve;
-      r.detail = image.status().message();
-      return;
-    }
-    calib::BoardPose pose = *image;
-    if (!depth.empty()) {
-      const calib::DepthView view{depth, set_.depth_scale};
-      const Result<calib::BoardPose> with = calib::EstimateBoardPose(set_.k, board_, r.tags, {}, &view);
-      if (with.ok() && with->used_depth_plane) {
-        // The board origin lies on its plane: its distance along the depth plane's normal is what
-        // the image says the plane's distance is.
-        const double image_d = with->plane_normal.dot(image->camera_T_board.translation());
-        const double depth_d = with->plane_offset_m;
-        if (std::abs(image_d - depth_d) > kScaleTolerance * depth_d + kScaleSlackM) {
-          r.reject = Reject::kScale;
-          char buf[160];
-          std::snprintf(buf, sizeof(buf), "the image puts the board at %.3f m (tag_size %.4f m), the depth at %.3f m",
-                        image_d, board_.tag_size, depth_d);
-          r.detail = buf;
-          return;
-        }
-        pose = *with;
-        r.used_depth = true;
-      }
-    }
-    if (!(pose.rms_px <= kMaxFrameRmsPx)) {
-      r.reject = Reject::kReprojection;
-      char buf[96];
-      std::snprintf(buf, sizeof(buf), "reprojection RMS %.2f px (> %.1f)", pose.rms_px, kMaxFrameRmsPx);
-      r.detail = buf;
-      return;
-    }
-    r.camera_T_base = calib::CameraTBase(pose, board_);
-    r.board_distance_m = pose.camera_T_board.translation().norm();
-    r.corner_error_px.assign(pose.corner_error_px.begin(), pose.corner_error_px.begin() + pose.corner_count);
-  }
-
   const calib::MarkerBoard& board_;
   const FrameSet& set_;
   std::unique_ptr<board::AprilTagDetector> det_;

@@ -35,6 +35,7 @@
 
 #include "calibration/marker_board.h"
 #include "core/status.h"
+#include "host/board_frame.h"  // MinBoardTags, kMaxFrameRmsPx: the per-frame rules
 
 namespace gw::host {
 
@@ -53,13 +54,6 @@ struct CalibrateJobOptions {
 /// not seen, too few tags, wrong size, frames disagree; or the write failed), 2 (an input that
 /// cannot be used: session, sensor, board file, rig.yaml). Nothing is written unless 0.
 int CalibrateJob(const CalibrateJobOptions& o);
-
-/// Reprojection RMS above which a frame is refused, px.
-inline constexpr double kMaxFrameRmsPx = 2.0;
-
-/// Fewest of the board's tags a frame must show: 1 for a one-tag board, else
-/// max(2, ⌈tags / 2⌉) (a board half hidden by the hand still calibrates).
-[[nodiscard]] int MinBoardTags(const calib::MarkerBoard& board);
 
 /// Which of `poses` are outliers by the rule above (true = rejected). O(n²) (the medoid).
 [[nodiscard]] std::vector<bool> RejectPoseOutliers(std::span<const Eigen::Isometry3d> poses);

@@ -35,7 +35,16 @@ void OutputSink::Frame(const can::CanFrame& f, std::int64_t t_us) {
   }
   if (r.kind == can::FrameKind::kEvent) {
     ++events;
-    if (!quiet_) std::printf("%s\n", EventLine(static_cast<double>(t_us) * 1e-6, FromWire(r.event.event)).c_str());
+    if (r.event.event.kind == can::WireEventKind::kCalibrationDrift) {
+      ++drift_events;
+      // Not a grasp event (no levels): the wire's name and the checked frame.
+      if (!quiet_) {
+        std::printf("t=%.6f frame=%u event=%s\n", static_cast<double>(t_us) * 1e-6, r.event.event.frame,
+                    can::WireEventKindName(r.event.event.kind));
+      }
+    } else if (!quiet_) {
+      std::printf("%s\n", EventLine(static_cast<double>(t_us) * 1e-6, FromWire(r.event.event)).c_str());
+    }
   } else if (r.kind == can::FrameKind::kStatus) {
     ++status;
     errors = static_cast<std::uint8_t>(errors | r.status.errors);

@@ -33,6 +33,7 @@ class OutputSink {
   [[nodiscard]] bool Close();
 
   std::uint64_t frames = 0, events = 0, status = 0, measurements = 0, decode_errors = 0;
+  std::uint64_t drift_events = 0;  ///< of events, calibration-drift (the drift check's)
   std::uint8_t errors = 0;  ///< the status frames' error bits, ORed
 
  private:

@@ -14,7 +14,8 @@ std::string StatusErrorNames(std::uint8_t bits) {
   const std::pair<std::uint8_t, const char*> names[] = {{can::kErrorSensorStalled, "sensor-stalled"},
                                                         {can::kErrorJointsStale, "joints-stale"},
                                                         {can::kErrorCan, "can"},
-                                                        {can::kErrorOverload, "overload"}};
+                                                        {can::kErrorOverload, "overload"},
+                                                        {can::kErrorCalibrationDrift, "calibration-drift"}};
   for (const auto& [bit, name] : names)
     if (bits & bit) s += (s.empty() ? "" : ",") + std::string(name);
   return s.empty() ? "none" : s;

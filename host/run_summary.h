@@ -13,7 +13,7 @@
 
 namespace gw::host {
 
-/// "sensor-stalled,joints-stale,can,overload" for the status frame's error bits; "none" for 0
+/// "sensor-stalled,joints-stale,can,overload,calibration-drift" for the status frame's error bits; "none" for 0
 /// (the run summary's and graspwatch monitor's).
 std::string StatusErrorNames(std::uint8_t bits);
 

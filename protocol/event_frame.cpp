@@ -19,13 +19,14 @@ const char* WireEventKindName(WireEventKind kind) {
     case WireEventKind::kContactLost: return "contact-lost";
     case WireEventKind::kObjectFell: return "object-fell";
     case WireEventKind::kTrackingLost: return "tracking-lost";
+    case WireEventKind::kCalibrationDrift: return "calibration-drift";
   }
   return "invalid";
 }
 
 Status EncodeEvent(const WireEvent& event, std::uint8_t counter, std::uint32_t id, CanFrame& out) {
   const auto kind = static_cast<unsigned>(event.kind);
-  if (kind < 1 || kind > 4) return InvalidArgument("GW_EVENT: kind %u, must be 1..4", kind);
+  if (kind < 1 || kind > kMaxWireEventKind) return InvalidArgument("GW_EVENT: kind %u, must be 1..5", kind);
   if (id > kMaxStandardId) return InvalidArgument("GW_EVENT: id 0x%X is not an 11-bit id", id);
   std::uint32_t d = 0;
   std::uint32_t io = 0;
@@ -60,7 +61,7 @@ Status DecodeEvent(const CanFrame& frame, std::uint32_t id, E2eReceiver& rx, Eve
   const std::uint32_t io = GetBits(w, 28, 12);
   // Ranges are judged only on frames whose CRC holds; a corrupted frame reports its CRC.
   if (frame.data[0] == E2eCrc(kDataIdEvent, frame)) {
-    if (kind < 1 || kind > 4) return InvalidArgument("GW_EVENT: kind %u, must be 1..4", kind);
+    if (kind < 1 || kind > kMaxWireEventKind) return InvalidArgument("GW_EVENT: kind %u, must be 1..5", kind);
     if (d > kLevelMaxCount) return InvalidArgument("GW_EVENT: deformation level %u counts > %u", d, kLevelMaxCount);
     if (io > kLevelMaxCount) return InvalidArgument("GW_EVENT: intersection level %u counts > %u", io, kLevelMaxCount);
   }

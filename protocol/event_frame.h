@@ -3,7 +3,8 @@
 /// GW_EVENT (default id 0x040, the highest priority of ours): one grasp event, E2E-protected
 /// (protocol/e2e.h, data ID 0x4701). 8 bytes, little-endian bit fields:
 ///   bits  0..7   E2E Profile 1 CRC          bits 8..11  E2E counter (0..14)
-///   bits 12..15  kind: 1 deformed, 2 contact lost, 3 object fell, 4 tracking lost (WireEventKind)
+///   bits 12..15  kind: 1 deformed, 2 contact lost, 3 object fell, 4 tracking lost, 5 calibration
+///                drift (WireEventKind; 5: the levels are 0, the frame is the checked frame's)
 ///   bits 16..27  deformation level d(t), 0..4000 counts of 0.00025 (0..1)
 ///   bits 28..39  intersection level I/O,  0..4000 counts of 0.00025 (0..1)
 ///   bits 40..63  frame index, the low 24 bits of the event's frame (wraps after 155 h at 30 fps)
@@ -28,9 +29,14 @@ enum class WireEventKind : std::uint8_t {
   kContactLost = 2,
   kObjectFell = 3,
   kTrackingLost = 4,
+  /// The marker board's camera_T_base left the configured rig by more than
+  /// calibration.max_drift_mm / max_drift_deg (the sensor knocked out of place; issue #19).
+  kCalibrationDrift = 5,
 };
+inline constexpr unsigned kMaxWireEventKind = 5;
 
-/// "deformed", "contact-lost", "object-fell", "tracking-lost"; "invalid" for any other value.
+/// "deformed", "contact-lost", "object-fell", "tracking-lost", "calibration-drift"; "invalid" for
+/// any other value.
 /// Never null.
 const char* WireEventKindName(WireEventKind kind);
 
@@ -47,7 +53,7 @@ struct EventMessage {
   E2eInfo e2e;
 };
 
-/// kInvalidArgument: kind not 1..4, a level non-finite or outside [0, 1], id > 0x7FF. The
+/// kInvalidArgument: kind not 1..5, a level non-finite or outside [0, 1], id > 0x7FF. The
 /// frame index is sent modulo 2^24. `out` untouched on error.
 [[nodiscard]] Status EncodeEvent(const WireEvent& event, std::uint8_t counter, std::uint32_t id, CanFrame& out);
 

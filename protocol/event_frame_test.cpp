@@ -44,7 +44,7 @@ TEST_CASE("round trip of every kind and level grid; frame index mod 2^24") {
   E2eSender tx;
   E2eReceiver rx;
   const WireEventKind kinds[] = {WireEventKind::kDeformed, WireEventKind::kContactLost, WireEventKind::kObjectFell,
-                             WireEventKind::kTrackingLost};
+                             WireEventKind::kTrackingLost, WireEventKind::kCalibrationDrift};
   int n = 0;
   for (WireEventKind k : kinds) {
     for (int i = 0; i <= 40; ++i) {
@@ -103,6 +103,8 @@ TEST_CASE("wrong len, bad CRC, counter jump, repeat, ranges: each reported") {
   CHECK(EncodeEvent(Event(WireEventKind::kDeformed, 1.01f, 0, 0), 0, 0x040, f).code() == StatusCode::kInvalidArgument);
   CHECK(EncodeEvent(Event(WireEventKind::kDeformed, 0, NAN, 0), 0, 0x040, f).code() == StatusCode::kInvalidArgument);
   CHECK(EncodeEvent(Event(static_cast<WireEventKind>(0), 0, 0, 0), 0, 0x040, f).code() == StatusCode::kInvalidArgument);
+  CHECK(EncodeEvent(Event(static_cast<WireEventKind>(6), 0, 0, 0), 0, 0x040, f).code() == StatusCode::kInvalidArgument);
+  CHECK(std::string(WireEventKindName(WireEventKind::kCalibrationDrift)) == "calibration-drift");
 }
 
 }  // namespace

@@ -100,10 +100,10 @@ std::string Describe(const CanFrame& f, Receivers& rx) {
       std::string o = "GW_STATUS " + Outcome(s, before, rx.status.counters(), m.e2e.lost_before) + E2eRaw("Status", f);
       if (!s.ok()) return o;
       return o + Fmt(" StatusState=%u StatusFps=%s StatusErrSensorStalled=%d StatusErrJointsStale=%d StatusErrCan=%d "
-                     "StatusErrOverload=%d StatusReserved=0 StatusUptime=%u",
+                     "StatusErrOverload=%d StatusErrCalibrationDrift=%d StatusReserved=0 StatusUptime=%u",
                      unsigned(m.state), G(m.fps).c_str(), (m.errors & kErrorSensorStalled) ? 1 : 0,
                      (m.errors & kErrorJointsStale) ? 1 : 0, (m.errors & kErrorCan) ? 1 : 0,
-                     (m.errors & kErrorOverload) ? 1 : 0, m.uptime_s);
+                     (m.errors & kErrorOverload) ? 1 : 0, (m.errors & kErrorCalibrationDrift) ? 1 : 0, m.uptime_s);
     }
     case 0x048: {
       JointFrame j;
@@ -353,6 +353,7 @@ std::string Generate() {
     w.Line("# corrupted: @event counter=4 ... frame=79 with bit 44 flipped");
     w.Frame(bad);
     w.Encoded("@event counter=6 kind=2 deformation=0.333 intersection=0.6667 frame=80");
+    w.Encoded("@event counter=7 kind=5 deformation=0 intersection=0 frame=81");  // calibration drift
   }
 
   // Status: states 0..4 with counters 0..4, then 4 again (repeated), a frame whose CRC byte is
@@ -376,6 +377,8 @@ std::string Generate() {
     w.Line("# invalid: @status counter=0 ... uptime=20002 with the counter set to 15, CRC recomputed");
     w.Frame(c15);
     w.Encoded("@status counter=0 state=1 fps=0.01 errors=8 uptime=20000000");
+    w.Encoded("@status counter=1 state=2 fps=30 errors=16 uptime=20000001");  // calibration drift
+    w.Encoded("@status counter=2 state=1 fps=29.5 errors=31 uptime=20000002");  // every flag
   }
 
   // Measurements (not decoded by the firmware; for the C++ side and the Wireshark dissector).

@@ -20,7 +20,7 @@ local gw = Proto("graspwatch", "graspwatch CAN (GRASPWATCH)")
 
 local DATA_ID = { GW_EVENT = 0x4701, GW_STATUS = 0x4702, GW_MEASUREMENT = 0x4703 }
 
-local KIND = { [1] = "deformed", [2] = "contact_lost", [3] = "object_fell", [4] = "tracking_lost" }
+local KIND = { [1] = "deformed", [2] = "contact_lost", [3] = "object_fell", [4] = "tracking_lost", [5] = "calibration_drift" }
 local STATE = { [0] = "starting", [1] = "idle", [2] = "supervising", [3] = "maintenance", [4] = "fault" }
 local FSM = { [0] = "undeformed", [1] = "on_hold", [2] = "deformed" }
 
@@ -34,7 +34,8 @@ local MESSAGES = {
   GW_STATUS = {
     { "StatusCrc", 0, 8 }, { "StatusCounter", 8, 4 }, { "StatusState", 12, 4, false, nil, nil, STATE },
     { "StatusFps", 16, 16, false, 0.01, "1/s" }, { "StatusErrSensorStalled", 32, 1 }, { "StatusErrJointsStale", 33, 1 },
-    { "StatusErrCan", 34, 1 }, { "StatusErrOverload", 35, 1 }, { "StatusReserved", 36, 4 }, { "StatusUptime", 40, 24, false, nil, "s" },
+    { "StatusErrCan", 34, 1 }, { "StatusErrOverload", 35, 1 },
+    { "StatusErrCalibrationDrift", 36, 1 }, { "StatusReserved", 37, 3 }, { "StatusUptime", 40, 24, false, nil, "s" },
   },
   GW_JOINTS = {
     { "JointsSampleCounter", 0, 8 }, { "JointsFrameIndex", 8, 4 }, { "JointsLastFrameIndex", 12, 4 },

@@ -58,7 +58,8 @@ bool Ok(const gw::Status& s, const char* what) {
 void Events() {
   struct In { WireEventKind kind; float d, io; std::uint32_t frame; };
   const In ins[] = {{WireEventKind::kContactLost, 0.5f, 0.25f, 0x123456}, {WireEventKind::kDeformed, 0.0f, 1.0f, 0},
-                    {WireEventKind::kObjectFell, 0.12345f, 0.0061f, 0xFFFFFF}, {WireEventKind::kTrackingLost, 1.0f, 0.0f, 77}};
+                    {WireEventKind::kObjectFell, 0.12345f, 0.0061f, 0xFFFFFF}, {WireEventKind::kTrackingLost, 1.0f, 0.0f, 77},
+                    {WireEventKind::kCalibrationDrift, 0.0f, 0.0f, 78}};
   E2eSender tx;
   E2eReceiver rx;
   for (const In& in : ins) {
@@ -97,7 +98,8 @@ void Statuses() {
     if (!Ok(DecodeStatus(f, 0x041, rx, m), "decode status")) continue;
     auto bits = [](std::uint8_t e) {
       return Fields{{"StatusErrSensorStalled", (e & kErrorSensorStalled) ? 1 : 0}, {"StatusErrJointsStale", (e & kErrorJointsStale) ? 1 : 0},
-                    {"StatusErrCan", (e & kErrorCan) ? 1 : 0}, {"StatusErrOverload", (e & kErrorOverload) ? 1 : 0}};
+                    {"StatusErrCan", (e & kErrorCan) ? 1 : 0}, {"StatusErrOverload", (e & kErrorOverload) ? 1 : 0},
+                    {"StatusErrCalibrationDrift", (e & kErrorCalibrationDrift) ? 1 : 0}};
     };
     Fields in = {{"StatusCounter", counter}, {"StatusState", k}, {"StatusFps", s.fps}, {"StatusUptime", s.uptime_s}};
     Fields out = {{"StatusCrc", f.data[0]}, {"StatusCounter", m.e2e.counter}, {"StatusState", static_cast<double>(m.state)},

@@ -5,7 +5,8 @@
 ///   bits  0..7   E2E Profile 1 CRC          bits 8..11  E2E counter (0..14)
 ///   bits 12..15  module state (ModuleState, 0..4)
 ///   bits 16..31  frames per second, uint16, 0.01 fps per count (0..655.35)
-///   bit  32 sensor stalled, 33 joints stale, 34 CAN errors, 35 overload; 36..39 reserved (0)
+///   bit  32 sensor stalled, 33 joints stale, 34 CAN errors, 35 overload, 36 calibration drift;
+///        37..39 reserved (0)
 ///   bits 40..63  uptime, s, uint24 (saturates at 16777215 s = 194 days)
 /// Encode/decode O(1), allocation-free.
 
@@ -32,7 +33,9 @@ inline constexpr std::uint8_t kErrorSensorStalled = 1u << 0;
 inline constexpr std::uint8_t kErrorJointsStale = 1u << 1;
 inline constexpr std::uint8_t kErrorCan = 1u << 2;
 inline constexpr std::uint8_t kErrorOverload = 1u << 3;
-inline constexpr std::uint8_t kErrorMask = 0x0F;
+/// The marker board's pose is off the configured rig (the drift check, issue #19).
+inline constexpr std::uint8_t kErrorCalibrationDrift = 1u << 4;
+inline constexpr std::uint8_t kErrorMask = 0x1F;
 inline constexpr double kFpsUnit = 0.01;
 inline constexpr std::uint32_t kMaxUptime = 0xFFFFFF;
 

@@ -73,7 +73,7 @@ TEST_CASE("status errors are reported") {
   f.data[0] ^= 0xFF;
   CHECK(Says(DecodeStatus(f, 0x041, rx, m), "CRC"));
   f = kGolden;
-  f.data[4] = 0x10;  // reserved error bit 36
+  f.data[4] = 0x20;  // reserved error bit 37
   E2eProtect(kDataIdStatus, 9, f);
   CHECK(Says(DecodeStatus(f, 0x041, rx, m), "reserved"));
   f = kGolden;
@@ -82,7 +82,12 @@ TEST_CASE("status errors are reported") {
   CHECK(Says(DecodeStatus(f, 0x041, rx, m), "state 5"));
   CHECK(EncodeStatus(Msg(ModuleState::kIdle, -1, 0, 0), 0, 0x041, f).code() == StatusCode::kInvalidArgument);
   CHECK(EncodeStatus(Msg(ModuleState::kIdle, 700, 0, 0), 0, 0x041, f).code() == StatusCode::kInvalidArgument);
-  CHECK(EncodeStatus(Msg(ModuleState::kIdle, 30, 0x10, 0), 0, 0x041, f).code() == StatusCode::kInvalidArgument);
+  CHECK(EncodeStatus(Msg(ModuleState::kIdle, 30, 0x20, 0), 0, 0x041, f).code() == StatusCode::kInvalidArgument);
+  // Bit 36, the calibration drift, is a flag of its own.
+  REQUIRE(EncodeStatus(Msg(ModuleState::kIdle, 30, kErrorCalibrationDrift, 0), 10, 0x041, f).ok());
+  CHECK(f.data[4] == 0x10);
+  REQUIRE(DecodeStatus(f, 0x041, rx, m).ok());
+  CHECK(m.errors == kErrorCalibrationDrift);
   CHECK(EncodeStatus(Msg(static_cast<ModuleState>(5), 30, 0, 0), 0, 0x041, f).code() == StatusCode::kInvalidArgument);
 }
 

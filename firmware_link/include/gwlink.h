@@ -27,7 +27,7 @@
  *     16..27 deformation level, 28..39 intersection level (0..4000 counts of 0.00025),
  *     40..63 frame index (low 24 bits).
  *   GW_STATUS 0x041 (data id 0x4702): byte 0 CRC, bits 8..11 counter, 12..15 state (0..4),
- *     16..31 fps (0.01 per count), bits 32..35 error flags, 36..39 reserved 0, 40..63 uptime s.
+ *     16..31 fps (0.01 per count), bits 32..36 error flags, 37..39 reserved 0, 40..63 uptime s.
  *
  * Quantization (encoders): value / unit rounded to nearest, halves away from zero. For
  * float inputs this is computed exactly in integer arithmetic (no FPU needed), which is
@@ -161,7 +161,8 @@ enum {
   GWLINK_EVENT_DEFORMED = 1,
   GWLINK_EVENT_CONTACT_LOST = 2,
   GWLINK_EVENT_OBJECT_FELL = 3,
-  GWLINK_EVENT_TRACKING_LOST = 4
+  GWLINK_EVENT_TRACKING_LOST = 4,
+  GWLINK_EVENT_CALIBRATION_DRIFT = 5 /**< the marker board's pose left the rig (levels 0) */
 };
 
 typedef struct gwlink_event {
@@ -174,7 +175,7 @@ typedef struct gwlink_event {
 } gwlink_event;
 
 /** Checks, in order: id/extended/len (GWLINK_WRONG_FRAME); if the CRC holds, the fields
- *  (GWLINK_BAD_FIELD: kind not 1..4, a level > 4000 counts); then E2E (GWLINK_CRC_MISMATCH,
+ *  (GWLINK_BAD_FIELD: kind not 1..5, a level > 4000 counts); then E2E (GWLINK_CRC_MISMATCH,
  *  GWLINK_BAD_FIELD for counter 15, GWLINK_REPEATED_COUNTER). `out` and rx's sequence state change only on GWLINK_OK.
  *  GWLINK_INVALID_ARGUMENT: a NULL pointer. */
 gwlink_status gwlink_decode_event(const gwlink_frame* frame, uint32_t id, gwlink_e2e_receiver* rx,
@@ -192,6 +193,7 @@ enum {
 #define GWLINK_ERR_JOINTS_STALE 0x02u
 #define GWLINK_ERR_CAN 0x04u
 #define GWLINK_ERR_OVERLOAD 0x08u
+#define GWLINK_ERR_CALIBRATION_DRIFT 0x10u
 
 typedef struct gwlink_status_msg {
   uint8_t state;       /**< GWLINK_STATE_* */
@@ -202,7 +204,7 @@ typedef struct gwlink_status_msg {
   uint8_t lost_before; /**< heartbeats lost just before this one */
 } gwlink_status_msg;
 
-/** As gwlink_decode_event; GWLINK_BAD_FIELD: state > 4 or reserved bits 36..39 set. */
+/** As gwlink_decode_event; GWLINK_BAD_FIELD: state > 4 or reserved bits 37..39 set. */
 gwlink_status gwlink_decode_status(const gwlink_frame* frame, uint32_t id, gwlink_e2e_receiver* rx,
                                    gwlink_status_msg* out);
 

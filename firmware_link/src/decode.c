@@ -12,7 +12,7 @@ gwlink_status gwlink_decode_event(const gwlink_frame* frame, uint32_t id, gwlink
   const uint32_t io = gwlink_get_bits(w, 28, 12);
   /* Ranges are judged only when the CRC holds: a corrupted frame reports its CRC. */
   if (frame->data[0] == gwlink_e2e_crc(GWLINK_DATA_ID_EVENT, frame)) {
-    if (kind < 1 || kind > 4 || d > 4000u || io > 4000u) return GWLINK_BAD_FIELD;
+    if (kind < 1 || kind > 5 || d > 4000u || io > 4000u) return GWLINK_BAD_FIELD;
   }
   uint8_t counter = 0;
   uint8_t lost = 0;
@@ -37,7 +37,7 @@ gwlink_status gwlink_decode_status(const gwlink_frame* frame, uint32_t id, gwlin
   const uint32_t state = gwlink_get_bits(w, 12, 4);
   const uint32_t errors = gwlink_get_bits(w, 32, 8);
   if (frame->data[0] == gwlink_e2e_crc(GWLINK_DATA_ID_STATUS, frame)) {
-    if (state > 4u || (errors & ~0x0Fu) != 0u) return GWLINK_BAD_FIELD;
+    if (state > 4u || (errors & ~0x1Fu) != 0u) return GWLINK_BAD_FIELD;
   }
   uint8_t counter = 0;
   uint8_t lost = 0;

@@ -175,6 +175,7 @@ static void check_status(const char* rest, const gwlink_frame* f, gwlink_e2e_rec
   CHECK(ival(rest, "StatusErrJointsStale") == ((m.errors & GWLINK_ERR_JOINTS_STALE) ? 1 : 0));
   CHECK(ival(rest, "StatusErrCan") == ((m.errors & GWLINK_ERR_CAN) ? 1 : 0));
   CHECK(ival(rest, "StatusErrOverload") == ((m.errors & GWLINK_ERR_OVERLOAD) ? 1 : 0));
+  CHECK(ival(rest, "StatusErrCalibrationDrift") == ((m.errors & GWLINK_ERR_CALIBRATION_DRIFT) ? 1 : 0));
   CHECK(ival(rest, "StatusUptime") == (long)m.uptime_s);
 }
 
@@ -379,7 +380,7 @@ static void check_errors(void) {
   gwlink_status_msg st;
   f.id = GWLINK_ID_STATUS;
   CHECK(gwlink_decode_status(&f, GWLINK_ID_STATUS, &rx, &st) == GWLINK_CRC_MISMATCH);
-  gwlink_frame g = {GWLINK_ID_STATUS, 8, false, {0, 0x01, 0, 0, 0x10, 0, 0, 0}}; /* reserved bit 36 */
+  gwlink_frame g = {GWLINK_ID_STATUS, 8, false, {0, 0x01, 0, 0, 0x20, 0, 0, 0}}; /* reserved bit 37 */
   g.data[0] = gwlink_e2e_crc(GWLINK_DATA_ID_STATUS, &g);
   gwlink_e2e_receiver srx;
   gwlink_e2e_receiver_init(&srx);

@@ -8,11 +8,17 @@
 
 namespace {
 std::atomic<std::uint64_t> g_count{0};
-inline void Bump() { g_count.fetch_add(1, std::memory_order_relaxed); }
+// Zero-initialised, no constructor: static TLS, usable from the first malloc of every thread.
+thread_local std::uint64_t t_count = 0;
+inline void Bump() {
+  g_count.fetch_add(1, std::memory_order_relaxed);
+  ++t_count;
+}
 }  // namespace
 
 namespace gw::alloc {
 std::uint64_t Count() { return g_count.load(std::memory_order_relaxed); }
+std::uint64_t ThreadCount() { return t_count; }
 }  // namespace gw::alloc
 
 #if defined(__SANITIZE_ADDRESS__)

@@ -14,6 +14,9 @@ namespace gw::alloc {
 
 /// Allocations (operator new + malloc family, where hooked) since process start.
 std::uint64_t Count();
+/// Allocations made by the calling thread (the frame path's own, while another thread, e.g.
+/// the drift check's, allocates beside it).
+std::uint64_t ThreadCount();
 /// True if malloc/calloc/realloc are counted too (false under ASan, which owns malloc).
 bool CountsMalloc();
 
@@ -22,6 +25,16 @@ class Scope {
  public:
   Scope() : start_(Count()) {}
   [[nodiscard]] std::uint64_t allocations() const { return Count() - start_; }
+
+ private:
+  std::uint64_t start_;
+};
+
+/// Counts the calling thread's allocations during its lifetime.
+class ThreadScope {
+ public:
+  ThreadScope() : start_(ThreadCount()) {}
+  [[nodiscard]] std::uint64_t allocations() const { return ThreadCount() - start_; }
 
  private:
   std::uint64_t start_;

@@ -63,6 +63,19 @@ class BusOutput {
     return r;
   }
 
+  /// One calibration-drift GW_EVENT (the drift check's, runtime/run_loop.h's DriftMonitor):
+  /// levels 0, `frame` the checked frame's index; on the events' counter sequence.
+  template <typename Sink>
+  BusOutputResult EncodeDrift(std::uint32_t frame, Sink&& sink) {
+    BusOutputResult r;
+    can::WireEvent e;
+    e.kind = can::WireEventKind::kCalibrationDrift;
+    e.frame = frame;
+    can::CanFrame out;
+    Take(r, can::EncodeEvent(e, event_seq_.Next(), event_id_, out), out, BusFrameKind::kEvent, sink);
+    return r;
+  }
+
  private:
   template <typename Sink>
   static void Take(BusOutputResult& r, const Status& s, const can::CanFrame& frame, BusFrameKind kind, Sink& sink) {

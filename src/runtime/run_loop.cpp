@@ -42,6 +42,8 @@ Status RunLoop::Init(const RunLoopConfig& cfg, Pipeline& pipeline, const HandMod
   actions_ = nullptr;
   longest_recovery_us_ = 0;
   applied_generation_ = service_ != nullptr ? service_->config_generation() : 0;
+  drifted_ = false;
+  last_drift_ = DriftReading{};
   for (std::uint64_t& ns : out_.stage_ns) ns = 0;
   initialized_ = true;
   return Status::Ok();
@@ -91,6 +93,7 @@ Status RunLoop::Tick() {
     if (!s.ok()) return s;
   }
   if (got) GW_RETURN_IF_ERROR(HandleFrame(frame, now));
+  const bool drift_onset = PollDrift(now);
 
   // The stall is reported when it begins, not at the next period (issue #6: the bit within
   // sensor.stall_ms of the last frame, where a 100 ms period alone would add up to 100 ms).
@@ -98,7 +101,7 @@ Status RunLoop::Tick() {
   const bool stall_onset = stalled && !stalled_;
   stalled_ = stalled;
   if (stall_onset) ++counters_.stalls;
-  const bool status_due = now >= next_status_us_ || stall_onset;
+  const bool status_due = now >= next_status_us_ || stall_onset || drift_onset;
 
   if (service_ != nullptr) {
     ShowDiagnostics();
@@ -123,12 +126,38 @@ Status RunLoop::Tick() {
       counters_.status_slots_missed += static_cast<std::uint64_t>(missed);
       next_status_us_ += missed * cfg_.status_period_us;
     }
-  } else if (stall_onset) {
+  } else if (stall_onset || drift_onset) {
     SendStatus(now);  // out of the period, which keeps its phase
   }
   FlushTx(now);
   TickRecovery(now);
   return Status::Ok();
+}
+
+bool RunLoop::PollDrift(std::int64_t now_us) {
+  if (drift_ == nullptr) return false;
+  DriftReading r;
+  if (!drift_->Poll(r)) return false;
+  ++counters_.drift_checks;
+  if (!r.board_seen) {
+    // The hand in front of the board is not a rig that came back (nor one that moved).
+    ++counters_.drift_unseen;
+    return false;
+  }
+  last_drift_ = r;
+  if (!r.drifted) {
+    drifted_ = false;  // re-armed: the next drift is a new episode
+    return false;
+  }
+  if (drifted_) return false;  // one event per episode
+  drifted_ = true;
+  const BusOutputResult sent = bus_output_.EncodeDrift(r.frame, [&](const can::CanFrame& cf, BusFrameKind) {
+    ++counters_.drift_events;
+    ++counters_.events;
+    Queue(cf, now_us);
+  });
+  counters_.encode_errors += sent.errors;
+  return true;
 }
 
 void RunLoop::TickRecovery(std::int64_t now_us) {
@@ -146,6 +175,7 @@ void RunLoop::ApplySettings(const RunSettings& settings) {
   cfg_.stall_us = static_cast<std::int64_t>(static_cast<double>(settings.sensor.stall_ms) * 1000.0 * cfg_.stall_scale);
   // The handler validated the settings, and the back-off times were valid at AttachRecovery.
   if (actions_ != nullptr) (void)watchdog_.Reconfigure(WatchdogSettings());
+  if (drift_ != nullptr) drift_->Apply(settings);
 }
 
 Status RunLoop::FollowMaintenance() {
@@ -231,6 +261,8 @@ Status RunLoop::HandleFrame(const SensorFrame& f, std::int64_t now_us) {
   ++counters_.frames;
   last_frame_us_ = now_us;
   if (actions_ != nullptr) watchdog_.OnFrame(now_us);
+  // Before the pipeline: the check may take this frame (a copy, when its checker is idle).
+  if (drift_ != nullptr) drift_->Offer(f, now_us);
   frame_times_[frame_times_head_] = now_us;
   frame_times_head_ = (frame_times_head_ + 1) % kFpsWindow;
   if (frame_times_n_ < kFpsWindow) ++frame_times_n_;
@@ -295,6 +327,7 @@ std::uint8_t RunLoop::ErrorBits(std::int64_t now_us) const {
   const BusErrorSnapshot c = CanErrorSnapshot();
   if (c.bus != can_at_status_.bus || c.tx != can_at_status_.tx || c.rx != can_at_status_.rx) bits |= can::kErrorCan;
   if (window_overload_ || source_->skipped() != skipped_at_status_) bits |= can::kErrorOverload;
+  if (drifted_) bits |= can::kErrorCalibrationDrift;
   return bits;
 }
 

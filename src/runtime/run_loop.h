@@ -22,7 +22,16 @@
 ///    overflow, rx/tx dropped) grew, a Receive failed, Send refused a frame or the TX queue
 ///    dropped one;
 ///  - kErrorOverload: a frame took longer than frame_period_us to process (loop clock), or the
-///    source skipped frames that came due while the loop was busy.
+///    source skipped frames that came due while the loop was busy;
+///  - kErrorCalibrationDrift: the latest drift check (DriftMonitor, optional: set_drift) that
+///    saw the marker board found its camera_T_base off the rig; set until a check finds it
+///    within the limits again.
+/// Drift check (issue #19): every frame taken is offered to the DriftMonitor (it copies it
+/// only when its checker is idle and a check is due; never blocks, never allocates), and the
+/// monitor is polled once per Tick. A check that says drifted while none did before queues one
+/// calibration-drift GW_EVENT (BusOutput::EncodeDrift) and sends a status at once (out of the
+/// period, as a stall onset); further drifted checks send nothing until a check within the
+/// limits re-arms it. Checks that did not see the board change nothing.
 /// A Send refused with kUnavailable leaves the frame queued (retried next Tick; the queue's
 /// capacity bounds what waits, its evictions and rejections are the drop counts); any other
 /// Send error removes the frame and counts it in tx_errors.
@@ -50,7 +59,8 @@
 /// Memory: the TX queue on the caller's span, the pipeline's arena (the caller's); the loop
 /// itself (watchdog included) allocates nothing after Init (checked in run_loop_test with
 /// core/alloc_counter.h).
-/// Tick is O(RX frames drained + one pipeline frame + TX queue capacity^2).
+/// Tick is O(RX frames drained + one pipeline frame + TX queue capacity^2) (+ one frame copied
+/// when a drift check takes it).
 
 #include <cstdint>
 #include <limits>
@@ -157,6 +167,29 @@ class ServicePort {
   virtual void Observe(const LoopDiagnostics& d) { (void)d; }
 };
 
+/// What one finished drift check found (host/drift_check.h measures it).
+struct DriftReading {
+  std::uint32_t frame = 0;  ///< the checked frame's index
+  bool board_seen = false;  ///< false: the board was not measured (hidden, too few tags)
+  bool drifted = false;     ///< beyond calibration.max_drift_mm / max_drift_deg
+  float drift_mm = 0.0f;    ///< |t_board - t_rig|
+  float drift_deg = 0.0f;   ///< angle of R_board · R_rigᵀ
+};
+
+/// The seam for the marker board's drift check (issue #19): the detection runs elsewhere (its
+/// own thread, host/drift_check.h); the loop only offers frames and polls results, on its own
+/// thread. Implementations must neither block nor allocate in Offer and Poll.
+class DriftMonitor {
+ public:
+  virtual ~DriftMonitor() = default;
+  /// Each frame the loop takes (processed or not; views valid during the call only).
+  virtual void Offer(const SensorFrame& frame, std::int64_t now_us) = 0;
+  /// A check finished since the previous Poll: true and `out`; else false.
+  virtual bool Poll(DriftReading& out) = 0;
+  /// Run settings written through the service channel, on leaving maintenance.
+  virtual void Apply(const RunSettings& settings) { (void)settings; }
+};
+
 struct RunLoopConfig {
   can::CanIdPlan plan;
   JointInput joints = JointInput::kGeneric;
@@ -203,6 +236,9 @@ struct RunCounters {
   std::uint64_t service_unrouted = 0;///< service requests with no port attached
   std::uint64_t stalls = 0;          ///< times the sensor-stalled condition began
   std::uint64_t settings_applied = 0;///< written run settings taken on leaving maintenance
+  std::uint64_t drift_checks = 0;    ///< drift checks finished (DriftMonitor::Poll)
+  std::uint64_t drift_unseen = 0;    ///< of them, without the board
+  std::uint64_t drift_events = 0;    ///< calibration-drift events queued (one per episode)
 };
 
 /// What the observer sees for each depth frame.
@@ -237,6 +273,15 @@ class RunLoop {
     applied_generation_ = port != nullptr ? port->config_generation() : 0;
   }
   void set_observer(RunObserver* observer) { observer_ = observer; }
+  /// Attach (or detach with nullptr) the drift check; detaching clears its status bit.
+  void set_drift(DriftMonitor* monitor) {
+    drift_ = monitor;
+    drifted_ = false;
+  }
+  /// The latest drift check that saw the board said drifted (the status bit).
+  [[nodiscard]] bool drifted() const { return drifted_; }
+  /// The latest such check's reading.
+  [[nodiscard]] const DriftReading& last_drift() const { return last_drift_; }
   /// Sensor recovery: a FrameWatchdog (stall_us, recovery_backoff_us .. recovery_backoff_max_us)
   /// driving `actions` (outlives the loop), armed now (the first frame is due within stall_us);
   /// nullptr detaches. Call after Init. Errors: kFailedPrecondition before Init, the
@@ -285,6 +330,7 @@ class RunLoop {
   void Queue(const can::CanFrame& f, std::int64_t now_us);
   void SendStatus(std::int64_t now_us);
   void FlushTx(std::int64_t now_us);
+  bool PollDrift(std::int64_t now_us);
   BusErrorSnapshot CanErrorSnapshot() const;
 
   static constexpr int kFpsWindow = 16;
@@ -296,6 +342,9 @@ class RunLoop {
   LoopClock* clock_ = nullptr;
   ServicePort* service_ = nullptr;
   RunObserver* observer_ = nullptr;
+  DriftMonitor* drift_ = nullptr;
+  bool drifted_ = false;
+  DriftReading last_drift_;
   JointTrack joints_;
   can::TxQueue tx_;
   BusOutput bus_output_{can::CanIdPlan{}};

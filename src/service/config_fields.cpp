@@ -250,6 +250,12 @@ constexpr ConfigFieldInfo kFields[] = {
               "the paper's rule: the target becomes P^O(t-1) when gamma(t) > Gamma(t-1)"),
     GW_FIELD(TRACKER_GAMMA_PULSES, "tracker.gamma_pulses", tracking.gamma_pulses,
               "gamma(t) > Gamma(t-1) pulses the FSM as a deformation channel (false: reported only)"),
+    GW_SETTING(CALIBRATION_CHECK_HZ, "calibration.check_hz", calibration.check_hz,
+              "marker-board drift checks per second in graspwatch run (0 = off, at most 1; needs run --board or the session's board)"),
+    GW_SETTING(CALIBRATION_MAX_DRIFT_MM, "calibration.max_drift_mm", calibration.max_drift_mm,
+              "mm the board's camera_T_base may depart from the rig before the calibration-drift bit and event (0.5..1000)"),
+    GW_SETTING(CALIBRATION_MAX_DRIFT_DEG, "calibration.max_drift_deg", calibration.max_drift_deg,
+              "degrees it may turn away from the rig before the calibration-drift bit and event (0.05..90)"),
 };
 #undef GW_FIELD
 #undef GW_SETTING

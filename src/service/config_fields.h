@@ -6,7 +6,8 @@
 /// ConfigField of the same name (the table is built from the generated enum, so a field the
 /// .proto lacks does not compile; service_handler_test checks the other direction). The value
 /// kind is deduced from each member's C++ type. A field is either a PipelineConfig member (ids
-/// 1..133 and 141..) or a RunSettings member (SENSOR_STALL_MS = 140). All lookups O(fields), no
+/// 1..133 and 141..) or a RunSettings member (SENSOR_STALL_MS = 140,
+/// CALIBRATION_* = 170..172). All lookups O(fields), no
 /// memory.
 
 #include <cstdint>

@@ -2,6 +2,8 @@
 
 #include <doctest/doctest.h>
 
+#include <cmath>
+
 #include <cctype>
 #include <limits>
 #include <map>
@@ -81,7 +83,7 @@ TEST_CASE("the field table matches service.proto's ConfigField names and the YAM
     CHECK(name == expect);
   }
   CHECK(enum_values == ConfigFields().size());
-  CHECK(ConfigFields().size() == 97);
+  CHECK(ConfigFields().size() == 100);
   CHECK(FindConfigField(0) == nullptr);
   CHECK(FindConfigField(9999) == nullptr);
   CHECK(FindConfigField(60)->kind == FieldKind::kFloat);
@@ -97,7 +99,8 @@ TEST_CASE("the field table matches service.proto's ConfigField names and the YAM
   for (const ConfigFieldInfo& f : ConfigFields()) {
     const bool pipeline = f.address != nullptr, setting = f.setting != nullptr;
     CHECK_MESSAGE(pipeline != setting, f.path);
-    CHECK_MESSAGE(setting == (std::string(f.path).rfind("sensor.", 0) == 0), f.path);
+    const std::string path(f.path);
+    CHECK_MESSAGE(setting == (path.rfind("sensor.", 0) == 0 || path.rfind("calibration.", 0) == 0), f.path);
   }
   const ConfigFieldInfo* stall = FindConfigField(140);
   REQUIRE(stall != nullptr);
@@ -126,10 +129,10 @@ TEST_CASE("get config returns every field with the live values, in any state") {
   CHECK(fx.resp.reason == Reason::kOk);
   CHECK(fx.resp.sequence == 4);
   CHECK(fx.resp.state == can::ModuleState::kSupervising);
-  REQUIRE(fx.resp.value_count == 97);
+  REQUIRE(fx.resp.value_count == 100);
   std::map<std::uint32_t, FieldValue> got;
   for (std::size_t i = 0; i < fx.resp.value_count; ++i) got[fx.resp.values[i].field] = fx.resp.values[i];
-  CHECK(got.size() == 97);
+  CHECK(got.size() == 100);
   CHECK(got[140].kind == ValueKind::kInteger);
   CHECK(got[140].integer == 200);  // sensor.stall_ms default
   CHECK(got[60].kind == ValueKind::kReal);
@@ -233,6 +236,31 @@ TEST_CASE("segmenter.kind (an enum field): its index over the channel, out of ra
   fx.handler.Handle(Set({Int(147, 0)}), fx.resp);  // the config's own range, naming the field
   CHECK(fx.resp.reason == Reason::kOutOfRange);
   CHECK(Says(fx.resp, "max_iterations"));
+}
+
+TEST_CASE("calibration.* (run settings of the drift check): defaults, ranges, written all or nothing") {
+  Fixture fx;
+  CHECK(fx.settings.calibration.check_hz == 0.0f);  // off by default
+  CHECK(fx.settings.calibration.max_drift_mm == 5.0f);
+  CHECK(fx.settings.calibration.max_drift_deg == 1.0f);
+  const auto before = Snapshot(fx.config, fx.settings);
+  struct Bad { std::uint32_t field; float value; const char* key; };
+  for (const Bad& b : {Bad{170, -0.1f, "calibration.check_hz"}, Bad{170, 1.01f, "calibration.check_hz"},
+                       Bad{170, NAN, "calibration.check_hz"}, Bad{171, 0.0f, "calibration.max_drift_mm"},
+                       Bad{171, 2000.0f, "calibration.max_drift_mm"}, Bad{172, 0.0f, "calibration.max_drift_deg"},
+                       Bad{172, 91.0f, "calibration.max_drift_deg"}}) {
+    fx.handler.Handle(Set({Real(b.field, b.value)}), fx.resp);
+    CHECK(fx.resp.reason == Reason::kOutOfRange);
+    CHECK(fx.resp.field == b.field);
+    CHECK(Says(fx.resp, b.key));
+  }
+  CHECK(Snapshot(fx.config, fx.settings) == before);
+  fx.handler.Handle(Set({Real(170, 1.0f), Real(171, 10.0f), Real(172, 2.0f)}), fx.resp);
+  REQUIRE_MESSAGE(fx.resp.reason == Reason::kOk, fx.resp.message);
+  CHECK(fx.settings.calibration.check_hz == 1.0f);
+  CHECK(fx.settings.calibration.max_drift_mm == 10.0f);
+  CHECK(fx.settings.calibration.max_drift_deg == 2.0f);
+  CHECK(fx.spy.last_settings.calibration.check_hz == 1.0f);
 }
 
 TEST_CASE("sensor.stall_ms (a run setting): range 20..10000 ms, persisted with the pipeline, all or nothing") {

@@ -44,7 +44,7 @@ import re, sys
 import canmatrix, canmatrix.formats
 work, dbc = sys.argv[1:3]
 db = canmatrix.formats.loadp_flat(dbc)
-kinds = {1: "deformed", 2: "contact-lost", 3: "object-fell", 4: "tracking-lost"}
+kinds = {1: "deformed", 2: "contact-lost", 3: "object-fell", 4: "tracking-lost", 5: "calibration-drift"}
 
 import time
 

@@ -26,7 +26,7 @@ import csv, re, sys
 import canmatrix, canmatrix.formats
 log, events, table, dbc = sys.argv[1:5]
 db = canmatrix.formats.loadp_flat(dbc)
-kinds = {1: "deformed", 2: "contact-lost", 3: "object-fell", 4: "tracking-lost"}
+kinds = {1: "deformed", 2: "contact-lost", 3: "object-fell", 4: "tracking-lost", 5: "calibration-drift"}
 rows = list(csv.DictReader(open(table)))
 bus_events, measurements = [], []
 import time
