@@ -14,11 +14,13 @@
 #include "can/socketcan_bus.h"
 #include "clock/steady_loop_clock.h"
 #include "config/config_store.h"
+#include "host/drift_check.h"
 #include "host/log_epoch.h"
 #include "host/output_sink.h"
 #include "host/paced_bus.h"
 #include "host/run_source.h"
 #include "host/run_summary.h"
+#include "markerboard/board_yaml.h"
 #include "service/service_channel.h"
 #include "systemd/sd_notify.h"
 
@@ -100,6 +102,55 @@ sysd::Notifier NotifyReady() {
   return std::move(*notify);
 }
 
+// The drift check's checker, when calibration.check_hz asks for one or a board is given.
+// Errors: kInvalidArgument (check_hz > 0 and no board), the board file's, the checker's.
+Status OpenDriftCheck(const RunJobOptions& o, const RunSettings& settings, RunSource& src,
+                      std::unique_ptr<BoardDriftCheck>& out) {
+  const bool session_board = src.replay != nullptr && !src.replay->reader().info().board_yaml.empty();
+  if (settings.calibration.check_hz <= 0.0f && o.board.empty()) return Status::Ok();
+  calib::MarkerBoard board;
+  if (!o.board.empty()) {
+    Result<calib::MarkerBoard> b = board::LoadBoardYaml(o.board);
+    GW_RETURN_IF_ERROR(b.status());
+    board = *b;
+  } else if (session_board) {
+    const std::string name = o.session + " (its board.yaml)";
+    Result<calib::MarkerBoard> b = board::ParseBoardYaml(src.replay->reader().info().board_yaml, name);
+    GW_RETURN_IF_ERROR(b.status());
+    board = *b;
+  } else {
+    return InvalidArgument("calibration.check_hz %g needs the marker board: --board FILE (or a session with its "
+                           "board.yaml)", static_cast<double>(settings.calibration.check_hz));
+  }
+  DriftCheckOptions d;
+  d.board = board;
+  const PipelineConfig& pc = src.pipeline->config();
+  d.camera = BoardCamera{pc.intrinsics, pc.depth_scale};
+  d.rig = Eigen::Isometry3d(pc.camera_T_base.matrix().cast<double>());
+  d.settings = settings.calibration;
+  d.time_scale = o.time_scale;
+  Result<std::unique_ptr<BoardDriftCheck>> c = BoardDriftCheck::Create(d);
+  if (!c.ok()) return Status(c.status().code(), "drift check: %s", c.status().message());
+  out = std::move(c).value();
+  return Status::Ok();
+}
+
+void PrintDriftSummary(const BoardDriftCheck& c, const RunLoop& loop) {
+  const DriftCheckStats s = c.stats();
+  const RunCounters& k = loop.counters();
+  const double mean_ms = s.checks > 0 ? static_cast<double>(s.detect_ns_total) / static_cast<double>(s.checks) * 1e-6 : 0.0;
+  std::printf("  drift check: %llu checks (%llu without the board, %llu skipped busy), %llu calibration-drift "
+              "events, %s; detection %.1f ms mean, %.1f ms max",
+              static_cast<unsigned long long>(k.drift_checks), static_cast<unsigned long long>(k.drift_unseen),
+              static_cast<unsigned long long>(s.busy), static_cast<unsigned long long>(k.drift_events),
+              loop.drifted() ? "drifted" : "within the limits", mean_ms, static_cast<double>(s.detect_ns_max) * 1e-6);
+  if (k.drift_checks > k.drift_unseen) {
+    std::printf("; last board: %.2f mm, %.3f deg from the rig (frame %u)", static_cast<double>(loop.last_drift().drift_mm),
+                static_cast<double>(loop.last_drift().drift_deg), loop.last_drift().frame);
+  }
+  std::printf("\n");
+}
+
 }  // namespace
 
 int RunJob(const RunJobOptions& o) {
@@ -178,6 +229,9 @@ int RunJob(const RunJobOptions& o) {
     if (Status st = loop.AttachRecovery(src.recovery.get()); !st.ok()) return Fail("", st);
   }
   if (service) loop.set_service(service.get());
+  std::unique_ptr<BoardDriftCheck> drift;
+  if (Status st = OpenDriftCheck(o, run_settings, src, drift); !st.ok()) return Fail("", st);
+  if (drift) loop.set_drift(drift.get());
 
   // The handlers first: once the banner is out, a signal ends the run with its summary.
   std::signal(SIGINT, OnRunStopSignal);
@@ -215,6 +269,7 @@ int RunJob(const RunJobOptions& o) {
   if (!o.quiet) {
     PrintRunSummary({&loop, &sink, bus.bus, live ? bus.socket.reopened() : 0,
                      static_cast<double>(steady.NowUs() - wall_start) * 1e-6, src.recovery.get()});
+    if (drift) PrintDriftSummary(*drift, loop);
   }
   // A --can-log with lines that are no candump frames was not replayed whole: not a clean run.
   if (!o.can_log.empty() && bus.bus->counters().rx_dropped > 0) {

@@ -15,6 +15,11 @@
 /// persisted into FILE, only the fields they changed (drivers/config/config_store.h); without,
 /// applied in memory only. The sensor's stall threshold is the file's sensor.stall_ms; with a
 /// sensor the loop also drives the frame watchdog (host/sensor_recovery.h).
+/// The drift check (issue #19, host/drift_check.h): with calibration.check_hz > 0 (or `board`
+/// given), the board (`board`, else the session's board.yaml; none: exit 2 when check_hz > 0)
+/// is measured at check_hz on its own thread and compared with the rig the pipeline runs with
+/// (the session's rig.yaml, or the configuration's hand.camera_T_base); a drift is the
+/// calibration-drift status bit and event. Its checks are counted in the summary.
 
 #include <string>
 
@@ -31,6 +36,9 @@ struct RunJobOptions {
   std::string sensor;   ///< from an OpenNI2 device URI, FILE.oni, or "first"
   std::string config;   ///< the YAML configuration ("" built in), where writes persist
   std::string joints = "generic";  ///< joint frames: generic (GW_JOINTS) or allegro
+  /// The marker board of the drift check (calibration.check_hz > 0); "" = the session's own
+  /// board.yaml (a session recorded or simulated with its board).
+  std::string board;
   bool sim = false;                ///< the simulator, said explicitly
   SimOptions sim_opt;
   double stale_ms = 50.0;    ///< joint samples older than this are stale

@@ -56,6 +56,16 @@ endif()
 gw_add_test(marker_board_sim_test SOURCES integration/marker_board_sim_test.cpp
             DEPS gw_apriltag gw_sim gw_calibration gw_board_yaml)
 
+# The marker board's drift check in the run loop (issue #19): a 300-frame session simulated with
+# the board (~20 s of rendering; minutes under ASan), run with the rig off by 10 mm / 2 deg and
+# right; the frame path's allocations with the check on. Slow.
+if(GW_BUILD_SLOW_TESTS)
+  gw_add_test(drift_check_test SOURCES integration/drift_check_test.cpp DEPS gw_host gw_can_drivers TIMEOUT 600)
+  if(GW_BUILD_TESTS)
+    set_tests_properties(drift_check_test PROPERTIES LABELS slow)
+  endif()
+endif()
+
 # The soak (issue #18): the run loop and the pipeline on a simulated clock for GW_SOAK_FRAMES
 # frames (default 30 000: ~17 min of simulated time), three simulated sessions cycled with
 # stalls, stale and refused joints, CAN error frames and a full bus injected between them;

@@ -28,6 +28,9 @@ void AddRunCommand(CLI::App& app, int& exit_code) {
                   "with --session on --can: play the session this many times slower than recorded (a board slower "
                   "than the camera, e.g. emulated); the joints' stale rule stays in real time")
       ->capture_default_str();
+  cmd->add_option("--board", o->board,
+                  "marker board of the drift check (calibration.check_hz; default: the session's board.yaml)")
+      ->check(kNonEmptyPath);
   cmd->add_option("--tx-capacity", o->tx_capacity, "TX queue capacity, frames")->capture_default_str()->check(CLI::Range(1, 4096));
   cmd->add_flag("--realtime", o->realtime, "pace the simulated sensor and bus by the real clock");
   cmd->add_flag("--no-service", o->no_service, "do not answer service requests (0x7A0)");
