@@ -441,6 +441,92 @@ TEST_CASE("run_loop: heartbeat >= 10 Hz at any tick rate; sensor stall after sta
   CHECK(loop.watchdog() == nullptr);
 }
 
+namespace {
+// A scripted drift check: each Offer counts; the test queues the readings Poll hands out.
+class ScriptedDrift final : public DriftMonitor {
+ public:
+  void Offer(const SensorFrame& f, std::int64_t) override {
+    ++offered;
+    last_frame = f.index;
+  }
+  bool Poll(DriftReading& out) override {
+    if (pending.empty()) return false;
+    out = pending.front();
+    pending.erase(pending.begin());
+    return true;
+  }
+  void Push(bool seen, bool drifted) {
+    DriftReading r;
+    r.frame = last_frame;
+    r.board_seen = seen;
+    r.drifted = drifted;
+    pending.push_back(r);
+  }
+  int offered = 0;
+  std::uint32_t last_frame = 0;
+  std::vector<DriftReading> pending;
+};
+}  // namespace
+
+TEST_CASE("run_loop: drift seam -> one calibration-drift event per episode, the bit until back within the limits") {
+  Rig rig(16);
+  auto& [w, bus, clock, t0, tx] = rig;
+  RepeatSource source = rig.Repeat(1000);
+  ScheduledFrames hand = rig.Hand(1000);
+  RunLoop loop;
+  REQUIRE(rig.Init(loop, source).ok());
+  ScriptedDrift drift;
+  loop.set_drift(&drift);
+  std::vector<can::BusFrame> out;
+  auto steps = [&](int n) {
+    for (int i = 0; i < n; ++i) {
+      Step(loop, clock, &hand, bus.peer());
+      for (const can::BusFrame& f : bus.Drain()) out.push_back(f);
+    }
+  };
+  auto drift_events = [&] {
+    int n = 0;
+    for (const can::EventMessage& e : Decode(out).events) n += e.event.kind == can::WireEventKind::kCalibrationDrift;
+    return n;
+  };
+  auto last_status_bit = [&] {
+    const DecodedOut d = Decode(out);
+    REQUIRE(!d.status.empty());
+    return (d.status.back().second.errors & can::kErrorCalibrationDrift) != 0;
+  };
+  steps(10);
+  CHECK(drift.offered > 0);  // every frame taken is offered
+  CHECK(drift_events() == 0);
+  CHECK(!last_status_bit());
+  drift.Push(true, true);  // drifted: the event, and a status with the bit at once
+  const std::size_t before = out.size();
+  steps(1);
+  CHECK(drift_events() == 1);
+  CHECK(loop.drifted());
+  {
+    std::vector<can::BusFrame> onset(out.begin() + static_cast<std::ptrdiff_t>(before), out.end());
+    const DecodedOut d = Decode(onset);
+    REQUIRE(!d.status.empty());
+    CHECK((d.status.back().second.errors & can::kErrorCalibrationDrift) != 0);
+  }
+  drift.Push(true, true);  // still drifted: no second event
+  drift.Push(false, false);  // the board not seen: changes nothing
+  steps(10);
+  CHECK(drift_events() == 1);
+  CHECK(last_status_bit());
+  CHECK(loop.counters().drift_unseen == 1);
+  drift.Push(true, false);  // back within the limits: re-armed, the bit clears
+  steps(10);
+  CHECK(!loop.drifted());
+  CHECK(!last_status_bit());
+  drift.Push(true, true);  // a new episode: a second event
+  steps(4);
+  CHECK(drift_events() == 2);
+  CHECK(loop.counters().drift_events == 2);
+  CHECK(loop.counters().drift_checks == 5);
+  CHECK(Decode(out).errors == 0);
+}
+
 TEST_CASE("run_loop: processing slower than the frame period -> overload") {
   Rig rig(16);
   auto& [w, bus, clock, t0, tx] = rig;
