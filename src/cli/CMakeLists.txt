@@ -34,6 +34,11 @@ if(GW_BUILD_TESTS)
   add_test(NAME calibrate_cli_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/calibrate_cli_test.sh
            $<TARGET_FILE:graspwatch> ${CMAKE_BINARY_DIR}/calibrate_cli_test ${PROJECT_SOURCE_DIR})
   set_tests_properties(calibrate_cli_test PROPERTIES TIMEOUT 600 LABELS slow ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+  # graspwatch run's drift check (issue #19): a 90-frame session with the board, its rig offset by
+  # 10 mm / 2 deg and right, run in real time (~3 s each), the bus decoded by graspwatch monitor.
+  add_test(NAME drift_cli_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/drift_cli_test.sh
+           $<TARGET_FILE:graspwatch> ${CMAKE_BINARY_DIR}/drift_cli_test ${PROJECT_SOURCE_DIR})
+  set_tests_properties(drift_cli_test PROPERTIES TIMEOUT 300 LABELS slow ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
   add_test(NAME service_cli_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/service_cli_test.sh
            $<TARGET_FILE:graspwatch>)
   set_tests_properties(service_cli_test PROPERTIES TIMEOUT 60)
