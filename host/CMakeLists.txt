@@ -34,3 +34,5 @@ gw_add_test(log_epoch_test SOURCES log_epoch_test.cpp DEPS gw_host)
 # calibrate's pure parts: the outlier rule, the pose average, the rig.yaml text edit, the atomic
 # replace with its .bak.
 gw_add_test(calibrate_job_test SOURCES calibrate_job_test.cpp DEPS gw_host)
+# The drift check's own rules (settings, period, handoff, busy skip, Apply), no run.
+gw_add_test(drift_check_unit_test SOURCES drift_check_test.cpp DEPS gw_host gw_board_yaml)
