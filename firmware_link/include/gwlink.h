@@ -23,7 +23,7 @@
  *   GW_ARM_POSE_POSITION 0x04C: bits 0..7 pose counter, x/y/z int16 at 8/24/40 (1e-4 m),
  *     bits 56..63 reserved 0. GW_ARM_POSE_ORIENTATION 0x04D: bits 0..7 the same counter,
  *     qw/qx/qy/qz int14 at 8/22/36/50, 1/8191 per count.
- *   GW_EVENT 0x040 (data id 0x4701): byte 0 CRC, bits 8..11 counter, 12..15 kind (1..4),
+ *   GW_EVENT 0x040 (data id 0x4701): byte 0 CRC, bits 8..11 counter, 12..15 kind (1..5),
  *     16..27 deformation level, 28..39 intersection level (0..4000 counts of 0.00025),
  *     40..63 frame index (low 24 bits).
  *   GW_STATUS 0x041 (data id 0x4702): byte 0 CRC, bits 8..11 counter, 12..15 state (0..4),
