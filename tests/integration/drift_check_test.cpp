@@ -39,9 +39,19 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kFrames = 300;
 
+// Removed when the test binary exits (~70 MB of frames).
+struct TempSession {
+  std::string path;
+  ~TempSession() {
+    std::error_code ec;
+    if (!path.empty()) std::filesystem::remove_all(path, ec);
+  }
+};
+
 // One simulated session with the board, rendered once for every case (~20 s).
 const std::string& Session() {
-  static const std::string path = [] {
+  static TempSession session;
+  static const std::string& path = session.path = [] {
     const std::string dir = (std::filesystem::temp_directory_path() /
                              ("gw_drift_" + std::to_string(::getpid()))).string();
     SimOptions opt;
