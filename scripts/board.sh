@@ -11,8 +11,9 @@
 #   image    board/emu/image.sh: kernel + initramfs from Debian arm64 packages (cached)
 #   session  a simulated slip of the sponge (graspwatch sim), frames 90..159 (deformation,
 #            contact lost, object fell), as a .gwrec; cached by the simulator's sources. The host's
-#            `graspwatch replay` of it gives the expected events.
-#   boot     one boot runs every case (board/emu/board-test.sh): main, stale, link, flood
+#            `graspwatch replay` of it gives the expected events. And a 40-frame session with the
+#            marker board (board/boards/sim_hand_back_4tags.yaml) for `graspwatch calibrate`.
+#   boot     one boot runs every case (board/emu/board-test.sh): main, stale, link, flood, calibrate
 #   check    board/emu/check.py: one line per check
 # Ends with `board: N passed, M failed`; exit 0 only if none failed.
 #
@@ -113,26 +114,29 @@ fi
 # slip): from 100 the fingertip indentation's deformed event came on the board's last
 # calibration frame (its first frame is stale: no joints yet) but the host's first detection
 # frame, and the events' histogram levels differed (0 vs 0.09).
-key=$( { echo "sponge slip 170 90 70 v1"; find sim/ board/hands board/graspwatch.yaml host/simulate_session.cpp \
+key=$( { echo "sponge slip 170 90 70 v1; calib sponge 40 v1"; find sim/ board/hands board/boards board/graspwatch.yaml host/simulate_session.cpp \
           host/sim_source.cpp drivers/recording -type f \( -name '*.cpp' -o -name '*.h' -o -name '*.urdf' \
           -o -name '*.yaml' \) -print0 | LC_ALL=C sort -z | xargs -0 sha256sum; } | sha256sum | cut -c1-16)
 sess=$GW_BOARD_CACHE/session-$key
-if [ ! -s "$sess/session.gwrec" ]; then
+if [ ! -s "$sess/session.gwrec" ] || [ ! -s "$sess/calib.gwrec" ]; then
   rm -rf "$sess.new"
   mkdir -p "$sess.new"
   "$host_gw" sim --out "$sess.new/full" --object sponge --kind slip --frames 170 --no-rgb -q || die "sim failed"
   board/emu/trim-session.sh "$sess.new/full" "$sess.new/slice" 90 70 || die "trim failed"
   "$host_gw" convert -q "$sess.new/slice" "$sess.new/session.gwrec" || die "convert failed"
+  "$host_gw" sim --out "$sess.new/calib.gwrec" --object sponge --frames 40 \
+    --board board/boards/sim_hand_back_4tags.yaml -q || die "sim --board failed"
   rm -rf "$sess.new/full" "$sess"
   mv "$sess.new" "$sess"
   ls -1dt "$GW_BOARD_CACHE"/session-* | tail -n +3 | xargs -r rm -rf
 fi
 "$host_gw" replay "$sess/session.gwrec" --events "$out/host_events.txt" -q || die "host replay failed"
+"$host_gw" calibrate "$sess/calib.gwrec" --frames 10 > "$out/host_calibrate.txt" 2>&1 || die "host calibrate failed"
 phase session
 
 cp board/emu/board-test.sh "$out/share/run.sh"
 cat > "$out/share/params.sh" <<EOF
-CASES="${GW_BOARD_CASES:-main stale link flood}"
+CASES="${GW_BOARD_CASES:-main stale link flood calibrate}"
 SESSION=session.gwrec
 SCALE=$scale
 LEAD=12
@@ -149,7 +153,7 @@ grep '^guest:' "$out/console.log" | sed 's/^/  /'
 phase boot
 
 python3 board/emu/check.py --out "$out/share/out" --expected "$out/host_events.txt" --guest-rc "$rc" \
-  --monitor "$host_gw" --scale "$scale" --cases "${GW_BOARD_CASES:-main stale link flood}" > "$out/checks.txt" 2>&1 ||
+  --monitor "$host_gw" --host-calibrate "$out/host_calibrate.txt" --scale "$scale" --cases "${GW_BOARD_CASES:-main stale link flood calibrate}" > "$out/checks.txt" 2>&1 ||
   echo "FAIL check.py: exit $?" >> "$out/checks.txt"
 cat "$out/checks.txt"
 [ "$rc" = 0 ] || { echo "board: the guest's console ($out/console.log) ends:"; tail -25 "$out/console.log" | sed 's/^/  /'; }

@@ -6,6 +6,7 @@
 #   stale  on vcan0: the hand stops streaming after STOP_S; the module must flag it, send no events
 #   link   as main, can1 goes down for DOWN_FOR_S and comes back; marker frames 7EE#01 / 7EE#02
 #   flood  as main with a foreign node (can2) flooding the bus (cangen, no gap)
+#   calibrate  graspwatch calibrate on the session with the marker board (libapriltag on arm64)
 #   bench  graspwatch bench (under -icount: nanoseconds = instructions)
 . /mnt/host/params.sh
 OUT=/mnt/host/out
@@ -90,6 +91,11 @@ case_flood() {
   kill $g; wait $g
   sleep 0.1; kill $d; wait $d
   finish flood
+}
+
+case_calibrate() {
+  graspwatch calibrate /mnt/data/calib.gwrec --frames 10 > /tmp/calibrate_out.txt 2>&1; echo $? > /tmp/calibrate_rc
+  finish calibrate
 }
 
 for c in $CASES; do

@@ -206,6 +206,26 @@ def case_link(out, gw):
           f"run: tx dropped {run.get('tx_dropped')}, errors seen {run.get('errors_seen')}")
 
 
+def calibration(text):
+    """camera_T_base (16 numbers) and the 'vs the session's rig' mm / deg from calibrate's output."""
+    m = re.search(r"camera_T_base: \[([^\]]*)\]", text)
+    values = [float(v) for v in m.group(1).replace(",", " ").split()] if m else []
+    vs = re.search(r"vs the session's rig\.yaml camera_T_base: ([0-9.]+) mm, ([0-9.]+) deg", text)
+    return values, (float(vs.group(1)), float(vs.group(2))) if vs else None
+
+
+def case_calibrate(out, host_file):
+    guest = read(os.path.join(out, "calibrate_out.txt"))
+    got, vs = calibration(guest)
+    want, _ = calibration(read(host_file))
+    diff = max((abs(a - b) for a, b in zip(got, want)), default=None) if len(got) == 16 == len(want) else None
+    check("calibrate: the board found by libapriltag on arm64, the rig within 2 mm / 0.3 deg of the truth",
+          rc(out, "calibrate_rc") == 0 and vs is not None and vs[0] <= 2.0 and vs[1] <= 0.3,
+          f"exit {rc(out, 'calibrate_rc')}, vs the session's rig: {vs[0] if vs else '?'} mm, {vs[1] if vs else '?'} deg")
+    check("calibrate: the same camera_T_base as the host's", diff is not None and diff <= 1e-4,
+          f"largest element difference {diff} (limit 1e-4; 16 elements each: {len(got)} / {len(want)})")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--out", required=True)
@@ -213,7 +233,8 @@ def main():
     ap.add_argument("--guest-rc", required=True)
     ap.add_argument("--monitor", required=True, help="the host's graspwatch")
     ap.add_argument("--scale", type=float, default=1.0)
-    ap.add_argument("--cases", default="main stale link flood")
+    ap.add_argument("--cases", default="main stale link flood calibrate")
+    ap.add_argument("--host-calibrate", default="", help="the host's graspwatch calibrate output")
     a = ap.parse_args()
     cases = a.cases.split()
     check("boot: the guest ran every case", a.guest_rc == "0", f"guest exit {a.guest_rc} (98: no exit line)")
@@ -225,6 +246,8 @@ def main():
         case_stale(a.out, a.monitor, a.scale)
     if "link" in cases:
         case_link(a.out, a.monitor)
+    if "calibrate" in cases:
+        case_calibrate(a.out, a.host_calibrate)
     if "flood" in cases:
         _, run, hand = case_stream("flood", a.out, a.monitor, expected)
         joint_frames = 4 * run.get("samples", 0)

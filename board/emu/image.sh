@@ -35,7 +35,8 @@ trace() { [ -z "${GW_IMAGE_TRACE:-}" ] || log "$(awk -v a="$t_start" -v b="$EPOC
 # DT_NEEDED closure check names any that is missing here.
 base_pkgs=(busybox-static can-utils iproute2 libc6 libgcc-s1 libstdc++6
            libbpf1 libelf1 libmnl0 libbsd0 libmd0 libcap2 zlib1g libzstd1
-           libyaml-cpp0.7 libtinyxml2-9 libspng0 libflatbuffers2 libopenni2-0 libusb-1.0-0 libudev1 libjpeg62-turbo)
+           libyaml-cpp0.7 libtinyxml2-9 libspng0 libflatbuffers2 libopenni2-0 libusb-1.0-0 libudev1 libjpeg62-turbo
+           libapriltag3)
 # Modules to load (their dependencies come first, found in the modules' .modinfo).
 modules=(can can-raw can-bcm can-isotp can-dev vcan sja1000 kvaser_pci
          virtio_pci 9pnet 9pnet_virtio netfs fscache 9p)
