@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <random>
 #include <vector>
 
 #include "sim/marker_render.h"
@@ -104,6 +105,14 @@ Status DrawBoardIntoFrame(const calib::MarkerBoard& board, const Eigen::Isometry
   scene.camera_T_board = camera_T_board;
   // Its own grey-level noise per frame (the board's pixels), independent of the depth noise.
   scene.seed = seed * 2654435761u + frame;
+  // The camera's optics and exposure, drawn once per session (from its seed): blur σ 0.5-1.0 px
+  // (a Kinect-class colour camera's soft focus), white 170-245 and black 15-60 grey levels
+  // (exposure, and the print's contrast under the cell's light).
+  std::mt19937 optics(seed ^ 0x0b0a4d5eu);
+  const auto draw = [&optics] { return (static_cast<double>(optics()) + 0.5) / 4294967296.0; };
+  scene.blur_sigma = 0.5 + 0.5 * draw();
+  scene.white = static_cast<std::uint8_t>(170.0 + 75.0 * draw());
+  scene.black = static_cast<std::uint8_t>(15.0 + 45.0 * draw());
   std::vector<std::uint8_t> drawn = image.rgb;
   std::vector<std::uint16_t> board_depth(n, 0);
   GW_RETURN_IF_ERROR(sim::RenderMarkerBoard(k, scene, drawn, board_depth, 10000.0f));

@@ -13,7 +13,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 gw="${1:-build/host/bin/graspwatch}"; work="${2:-build/host/calibrate_figures}"
 rm -rf "$work"; mkdir -p "$work"
-board=board/boards/sim_hand_back_4tags.yaml
+board=${GW_CAL_BOARD:-board/boards/sim_hand_back_4tags.yaml}  # GW_CAL_BOARD: another board file
 /usr/bin/python3 - "$board" "$work/half.yaml" <<'PY'
 import re, sys
 t = open(sys.argv[1]).read()

@@ -71,6 +71,7 @@ Status RenderMarkerBoard(const Intrinsics& k, const MarkerBoardScene& s, std::sp
   if (!depth.empty() && depth.size() != n) return InvalidArgument("marker render: depth has %zu values, expected %zu", depth.size(), n);
   if (!(depth_scale > 0.0f)) return InvalidArgument("marker render: depth_scale must be > 0");
   if (s.supersample < 1 || s.supersample > 8) return InvalidArgument("marker render: supersample %d outside 1..8", s.supersample);
+  if (!(s.blur_sigma >= 0.0 && s.blur_sigma <= 5.0)) return InvalidArgument("marker render: blur_sigma %g outside 0..5 px", s.blur_sigma);
   GW_RETURN_IF_ERROR(calib::ValidateBoard(s.board));
   if (s.patterns.size() != s.board.tag_count) {
     return InvalidArgument("marker render: %zu patterns for %zu tags", s.patterns.size(), s.board.tag_count);
@@ -128,6 +129,12 @@ Status RenderMarkerBoard(const Intrinsics& k, const MarkerBoardScene& s, std::sp
   std::mt19937 gen(s.seed);
   const auto uniform = [&gen] { return (static_cast<double>(gen()) + 0.5) / 4294967296.0; };
   const int ss = s.supersample;
+  if (u1 < u0 || v1 < v0) return Status::Ok();
+  // Pass 1: each pixel's anti-aliased grey (partly covered pixels blend with what the scene
+  // drew there), and whether the board covers it at all.
+  const int bw = u1 - u0 + 1, bh = v1 - v0 + 1;
+  std::vector<double> grey(static_cast<std::size_t>(bw) * bh);
+  std::vector<std::uint8_t> covered_px(grey.size(), 0);
   for (int v = v0; v <= v1; ++v) {
     for (int u = u0; u <= u1; ++u) {
       double sum = 0.0;
@@ -142,14 +149,45 @@ Status RenderMarkerBoard(const Intrinsics& k, const MarkerBoardScene& s, std::sp
           }
         }
       }
-      if (covered == 0) continue;
       const std::size_t idx = static_cast<std::size_t>(v) * k.width + u;
-      // Partly covered pixels blend with what the scene drew there (its grey level).
       const double under = (rgb[3 * idx] + rgb[3 * idx + 1] + rgb[3 * idx + 2]) / 3.0;
-      double grey = (sum + (ss * ss - covered) * under) / (ss * ss);
+      const std::size_t b = static_cast<std::size_t>(v - v0) * bw + (u - u0);
+      grey[b] = (sum + (ss * ss - covered) * under) / (ss * ss);
+      covered_px[b] = covered > 0;
+    }
+  }
+  // Pass 2: the optics' blur, a separable Gaussian of blur_sigma px (3 sigma each side).
+  if (s.blur_sigma > 0.0) {
+    const int r = static_cast<int>(std::ceil(3.0 * s.blur_sigma));
+    std::vector<double> w(static_cast<std::size_t>(2 * r + 1));
+    double wsum = 0.0;
+    for (int i = -r; i <= r; ++i) wsum += w[static_cast<std::size_t>(i + r)] = std::exp(-0.5 * i * i / (s.blur_sigma * s.blur_sigma));
+    for (double& x : w) x /= wsum;
+    std::vector<double> tmp(grey.size());
+    for (int pass = 0; pass < 2; ++pass) {  // rows, then columns; the box's edge is clamped
+      for (int y = 0; y < bh; ++y) {
+        for (int x = 0; x < bw; ++x) {
+          double acc = 0.0;
+          for (int i = -r; i <= r; ++i) {
+            const int xx = pass == 0 ? std::clamp(x + i, 0, bw - 1) : x;
+            const int yy = pass == 1 ? std::clamp(y + i, 0, bh - 1) : y;
+            acc += w[static_cast<std::size_t>(i + r)] * grey[static_cast<std::size_t>(yy) * bw + xx];
+          }
+          tmp[static_cast<std::size_t>(y) * bw + x] = acc;
+        }
+      }
+      grey.swap(tmp);
+    }
+  }
+  // Pass 3: the sensor's grey-level noise; written where the board covers the pixel.
+  for (int v = v0; v <= v1; ++v) {
+    for (int u = u0; u <= u1; ++u) {
+      const std::size_t b = static_cast<std::size_t>(v - v0) * bw + (u - u0);
+      if (!covered_px[b]) continue;
+      const std::size_t idx = static_cast<std::size_t>(v) * k.width + u;
       const double r1 = uniform(), r2 = uniform();
-      grey += s.noise_grey * std::sqrt(-2.0 * std::log(r1)) * std::cos(6.283185307179586 * r2);
-      const auto g8 = static_cast<std::uint8_t>(std::clamp(std::lround(grey), 0L, 255L));
+      const double g = grey[b] + s.noise_grey * std::sqrt(-2.0 * std::log(r1)) * std::cos(6.283185307179586 * r2);
+      const auto g8 = static_cast<std::uint8_t>(std::clamp(std::lround(g), 0L, 255L));
       rgb[3 * idx] = rgb[3 * idx + 1] = rgb[3 * idx + 2] = g8;
       if (!depth.empty()) {
         const Hit c = Trace({(u - static_cast<double>(k.cx)) / k.fx, (v - static_cast<double>(k.cy)) / k.fy, 1.0}, tags, half, plate, box, s);

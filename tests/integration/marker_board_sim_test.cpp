@@ -137,6 +137,82 @@ TEST_CASE("rendered board: libapriltag finds every tag; corners and pose match t
   }
 }
 
+// The optics' blur and the exposure. A step edge blurred by a Gaussian of sigma px rises from
+// 10 % to 90 % over 2.563 sigma_eff (2 x 1.2816), sigma_eff^2 = sigma^2 + the 4x4 supersampling
+// box's variance (15/192 px^2). Measured on the first falling (white -> black) tag edge of the
+// middle row of a fronto-parallel board at 0.3 m (cells ~9 px: the edges do not interact), no
+// noise. The white and black levels are the plateaus the image shows. Then a blurred, dimmer
+// board with noise is still found and solved.
+TEST_CASE("rendered board: blur widens a tag edge as a Gaussian PSF; exposure levels; still found and solved") {
+  const gw::Intrinsics k;
+  const gw::calib::MarkerBoard b = ExampleBoard();
+  const auto patterns = Patterns(b);
+  const Eigen::Isometry3d near = Pose(0.3, 0.0, {1, 0, 0}, {0.0, 0.0, 0});
+  auto render = [&](double sigma, std::uint8_t white, std::uint8_t black, double noise, const Eigen::Isometry3d& pose) {
+    std::vector<std::uint8_t> rgb(3u * k.width * k.height, 120);
+    gw::sim::MarkerBoardScene s;
+    s.board = b;
+    s.patterns = patterns;
+    s.camera_T_board = pose;
+    s.noise_grey = noise;
+    s.blur_sigma = sigma;
+    s.white = white;
+    s.black = black;
+    REQUIRE(gw::sim::RenderMarkerBoard(k, s, rgb).ok());
+    return rgb;
+  };
+  int v = k.height / 2;
+  const auto sharp = render(0.0, 200, 40, 0.0, near);
+  auto at = [&](const std::vector<std::uint8_t>& img, int u) {
+    return static_cast<double>(img[3u * (static_cast<std::size_t>(v) * k.width + u)]);
+  };
+  // The first edge from the left where 6 px of white are followed by 6 px of black, on the first
+  // row below the middle that has one (the middle row runs between the tags).
+  int edge = -1;
+  for (v = k.height / 2; v < k.height && edge < 0; ++v) {
+    for (int u = 6; u + 7 < k.width && edge < 0; ++u) {
+      bool ok = true;
+      for (int i = 1; i <= 6; ++i) ok = ok && at(sharp, u - i) >= 199.0 && at(sharp, u + i) <= 41.0;
+      if (ok) edge = u;
+    }
+  }
+  --v;  // the row the edge was found on
+  REQUIRE(edge > 0);
+  CHECK(at(sharp, edge - 4) == doctest::Approx(200.0).epsilon(0.005));  // the exposure's white
+  CHECK(at(sharp, edge + 4) == doctest::Approx(40.0).epsilon(0.03));    // and black
+  for (const double sigma : {1.0, 2.0}) {
+    const auto img = render(sigma, 200, 40, 0.0, near);
+    const double w = at(img, edge - 8), bl = at(img, edge + 8);  // this edge's plateaus
+    double hi = -1, lo = -1;
+    for (int u = edge - 8; u < edge + 8; ++u) {
+      const double f = (at(img, u) - bl) / (w - bl), g = (at(img, u + 1) - bl) / (w - bl);
+      if (hi < 0 && f >= 0.9 && g < 0.9) hi = u + (f - 0.9) / (f - g);
+      if (lo < 0 && f >= 0.1 && g < 0.1) lo = u + (f - 0.1) / (f - g);
+    }
+    REQUIRE(hi > 0);
+    REQUIRE(lo > 0);
+    const double want = 2.563 * std::sqrt(sigma * sigma + 15.0 / 192.0);
+    MESSAGE("blur sigma ", sigma, " px: 10-90 % edge width ", lo - hi, " px (Gaussian: ", want, ")");
+    CHECK(lo - hi == doctest::Approx(want).epsilon(0.15));
+  }
+  // Blurred (1.0 px), dimmer (white 170, black 60) and noisy, at 0.8 m: every tag found, the pose
+  // within the sharp board's tolerance at that distance (the cases above: 5 mm, 1.5 deg).
+  const Eigen::Isometry3d truth = Pose(0.8, 25.0, {0, 1, 0.2}, {0.06, 0.04, 0});
+  const auto img = render(1.0, 170, 60, 2.0, truth);
+  auto det = gw::board::AprilTagDetector::Create(b.family);
+  REQUIRE(det.ok());
+  std::vector<gw::calib::TagDetection> tags;
+  REQUIRE((*det)->DetectRgb(img, k.width, k.height, tags).ok());
+  CHECK(tags.size() == 4);
+  const auto pose = gw::calib::EstimateBoardPose(k, b, tags);
+  REQUIRE(pose.ok());
+  const double pos = (pose->camera_T_board.translation() - truth.translation()).norm();
+  const double rot = Eigen::AngleAxisd(pose->camera_T_board.linear() * truth.linear().transpose()).angle() * 180 / kPi;
+  MESSAGE("blurred board at 0.8 m: position error ", pos * 1000, " mm, rotation ", rot, " deg, RMS ", pose->rms_px, " px");
+  CHECK(pos < 0.005);
+  CHECK(rot < 1.5);
+}
+
 TEST_CASE("a single tagStandard41h12 tag is drawn and found") {
   const gw::Intrinsics k;
   gw::calib::MarkerBoard b;
