@@ -7,6 +7,7 @@
 #include <csignal>
 #include <cstdarg>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <string>
@@ -306,6 +307,10 @@ int MonitorJob(const MonitorJobOptions& o) {
     }
     bus = std::move(file);
   }
+  // A live bus or a FIFO is watched as it happens: a line per frame out at once, also into a
+  // pipe or a file (stdout is line-buffered then); a log file is read at full speed.
+  std::error_code ec;
+  if (!o.iface.empty() || !std::filesystem::is_regular_file(o.log, ec)) std::setvbuf(stdout, nullptr, _IOLBF, 0);
   // A signal ends the watch with the summary, on a bus or in a log (a FIFO may never end).
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);

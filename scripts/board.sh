@@ -6,7 +6,7 @@
 # can2 a third node (candump, and the foreign flood).
 #
 # Phases (elapsed seconds printed for each):
-#   build    the `board` preset (cmake --build --preset board: graspwatch only)
+#   build    the `board` preset (build/aarch64, the cross tests' tree: graspwatch only)
 #   host     build/host/bin/graspwatch (built with the host preset if missing; GW_HOST_GRASPWATCH)
 #   image    board/emu/image.sh: kernel + initramfs from Debian arm64 packages (cached)
 #   session  a simulated slip of the sponge (graspwatch sim), frames 90..159 (deformation,
@@ -50,7 +50,7 @@ done
 # build
 scripts/cross-sysroot.sh arm64 > /dev/null || die "cross-sysroot.sh arm64 failed"
 source scripts/build-env.sh  # compiler cache (ccache)
-if [ ! -f build/board/build.ninja ]; then
+if [ ! -f build/aarch64/build.ninja ]; then
   cmake --preset board "${gw_cmake_args[@]}" > build-board-configure.log 2>&1 || { cat build-board-configure.log; die "configure failed"; }
   rm -f build-board-configure.log
 fi
@@ -71,7 +71,7 @@ fi
 phase host
 
 # image
-mapfile -t img < <(board/emu/image.sh build/board/bin/graspwatch) || true
+mapfile -t img < <(board/emu/image.sh build/aarch64/bin/graspwatch) || true
 [ ${#img[@]} = 2 ] || die "image.sh failed"
 kernel=${img[0]}; initrd=${img[1]}
 phase image

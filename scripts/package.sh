@@ -16,15 +16,15 @@
 #   - lintian, if installed (its findings are printed, not counted).
 # Prints `package: N passed, M failed, K skipped` (a check whose tool is missing is skipped and
 # named, never left out silently); exit status 0 only when nothing failed.
-# Usage: scripts/package.sh [BUILD_DIR ...]   (default: build/board if configured, else
-#        build/aarch64, plus build/host)        GW_JOBS=n for the build (default 2)
+# Usage: scripts/package.sh [BUILD_DIR ...]   (default: build/aarch64 if configured, plus
+#        build/host)                            GW_JOBS=n for the build (default 2)
 set -uo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
 jobs=${GW_JOBS:-2}
 dirs=("$@")
 if ((${#dirs[@]} == 0)); then
-  if [ -f build/board/CMakeCache.txt ]; then dirs+=(build/board); elif [ -f build/aarch64/CMakeCache.txt ]; then dirs+=(build/aarch64); fi
+  [ -f build/aarch64/CMakeCache.txt ] && dirs+=(build/aarch64)
   [ -f build/host/CMakeCache.txt ] && dirs+=(build/host)
 fi
 pass=0; fail=0; skip=0

@@ -52,7 +52,7 @@ if [[ " ${GW_PRESETS:-host asan} " == *" host "* ]]; then
       total_pass=$((total_pass + 1)); else total_fail=$((total_fail + 1)); fi
     stage "packages"
     echo "=== packages (the amd64 and arm64 .deb: files, Depends, unit, udev rules: scripts/package.sh) ==="
-    if bash scripts/package.sh build/host build/board; then
+    if bash scripts/package.sh build/host build/aarch64; then
       total_pass=$((total_pass + 1)); else total_fail=$((total_fail + 1)); fi
     stage "board benchmark"
     echo "=== board benchmark (aarch64 instructions per frame: scripts/board.sh --icount; a figure, not a test) ==="

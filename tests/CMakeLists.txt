@@ -11,9 +11,10 @@ endif()
 
 
 # The run loop (runtime/) driven by the host's frame sources: simulated hand and sensor on a
-# loopback bus. Two cases replay a whole rendered grasp (~2 min under ASan, the renderer): they
-# run as run_loop_sim_test, labelled slow (host preset only); run_loop_test runs the rest.
-set(run_loop_sim_cases "run_loop: simulated grasp*,run_loop + ServiceChannel: maintenance is refused*")
+# loopback bus. Three cases replay whole rendered grasps (1-2 min each under ASan or qemu-user,
+# the renderer): they run as run_loop_sim_test, labelled slow (host preset only); run_loop_test
+# runs the rest (grasp_cycle_test covers the re-arm rule under ASan).
+set(run_loop_sim_cases "run_loop: simulated grasp*,run_loop + ServiceChannel: maintenance is refused*,run_loop + ServiceChannel: the brick slips out*")
 gw_add_test(run_loop_test SOURCES integration/run_loop_test.cpp
             DEPS gw_host gw_can_drivers gw_service gw_config_store
             ARGS "--test-case-exclude=${run_loop_sim_cases}")

@@ -60,6 +60,10 @@ if(GW_BUILD_TESTS)
   add_test(NAME input_cli_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/input_cli_test.sh
            $<TARGET_FILE:graspwatch> ${CMAKE_BINARY_DIR}/input_cli_test)
   set_tests_properties(input_cli_test PROPERTIES TIMEOUT 600)  # minutes under qemu-user (cross builds)
+  # Its SIGTERM bound is one simulated frame's work: ~10x longer under ASan/UBSan.
+  if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
+    set_property(TEST input_cli_test APPEND PROPERTY ENVIRONMENT GW_TEST_SANITIZED=1)
+  endif()
   # graspwatch monitor on a checked-in candump log (fast).
   add_test(NAME monitor_cli_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/monitor_test.sh
            $<TARGET_FILE:graspwatch> ${CMAKE_BINARY_DIR}/monitor_cli_test)

@@ -53,7 +53,9 @@ stop_within() {  # stop_within NAME ARGS...: graspwatch ARGS reading a FIFO of z
   "$gw" "$@" "$fifo" > "$work/$name.out" 2>&1 &
   local pid=$!
   # Started (its first line written: the signal handlers are in place), then a moment of reading.
-  for _ in $(seq 300); do [[ -s "$work/$name.out" ]] && break; sleep 0.1; done
+  local started=0
+  for _ in $(seq 300); do [[ -s "$work/$name.out" ]] && { started=1; break; }; sleep 0.1; done
+  ((started)) || fail "$name: nothing written in 30 s (a live input's lines are written at once)"
   sleep 0.5
   kill -0 "$pid" 2>/dev/null || fail "$name: ended before the signal: $(cat "$work/$name.out")"
   local t0 t1
@@ -66,10 +68,13 @@ stop_within() {  # stop_within NAME ARGS...: graspwatch ARGS reading a FIFO of z
   wait "$feeder" 2>/dev/null || true
   local ms=$(( (t1 - t0) / 1000000 ))
   echo "$name: stopped ${ms} ms after SIGTERM (exit $rc)"
-  # 100 ms is the goal; a loaded 2-core CI machine gets 500, a qemu-user emulated target (its
-  # frame takes ~20x longer, the wrapper build/<preset>/emulated/) 3000.
+  # The signal is seen between two frames: the bound is one frame's work (run renders it with
+  # the simulator, 34 ms on the host) and the exit. 100 ms is the goal; a loaded 2-core CI
+  # machine gets 500; a qemu-user emulated target (the wrapper build/<preset>/emulated/, ~20x
+  # slower) and an ASan/UBSan build (GW_TEST_SANITIZED, ~10x: 250-600 ms measured on 2 busy
+  # cores) get 3000. A reader stuck in the endless line would never stop: the timeout's case.
   local bound=500
-  [[ "$gw" == */emulated/* ]] && bound=3000
+  [[ "$gw" == */emulated/* || -n "${GW_TEST_SANITIZED:-}" ]] && bound=3000
   (( ms <= bound )) || fail "$name: ${ms} ms after SIGTERM (at most $bound)"
 }
 stop_within monitor monitor
