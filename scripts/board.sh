@@ -17,9 +17,11 @@
 #   check    board/emu/check.py: one line per check
 # Ends with `board: N passed, M failed`; exit 0 only if none failed.
 #
-# Usage: scripts/board.sh [--icount] [--keep]
+# Usage: scripts/board.sh [--icount [--config FILE]] [--keep]
 #   --icount  instead: graspwatch bench inside the board under -icount shift=0,align=off
 #             (1 guest ns = 1 instruction): aarch64 instructions per frame per stage (a figure)
+#   --config  the bench's configuration (e.g. board/graspwatch-paper.yaml: supervoxels and the
+#             tracker); default the built-in one
 # Environment: GW_BOARD_CACHE (default /var/cache/graspwatch/board), GW_BOARD_JOBS (2),
 #   GW_BOARD_SCALE (session slowed down this much: the emulated CPU is ~10x slower than the
 #   real board's; 5), GW_BOARD_OUT (build/board-test).
@@ -27,13 +29,20 @@ set -uo pipefail
 root=$(cd "$(dirname "$(realpath "$0")")/.." && pwd)
 cd "$root"
 mode=test
-for a in "$@"; do
-  case $a in
+bench_config=""
+while (($#)); do
+  case $1 in
     --icount) mode=icount ;;
+    --config)
+      bench_config=${2:-}
+      [ -f "$bench_config" ] || { echo "$0: --config: '$bench_config' is no file" >&2; exit 2; }
+      shift ;;
     --keep) ;;
-    *) echo "usage: $0 [--icount]" >&2; exit 2 ;;
+    *) echo "usage: $0 [--icount [--config FILE]]" >&2; exit 2 ;;
   esac
+  shift
 done
+[ -z "$bench_config" ] || [ $mode = icount ] || { echo "$0: --config goes with --icount" >&2; exit 2; }
 export GW_BOARD_CACHE=${GW_BOARD_CACHE:-/var/cache/graspwatch/board}
 jobs=${GW_BOARD_JOBS:-2}
 scale=${GW_BOARD_SCALE:-1}
@@ -93,10 +102,15 @@ if [ $mode = icount ]; then
   cp board/emu/board-test.sh "$out/share/run.sh"
   mkdir -p "$out/share/boardshare"
   cp -r board/graspwatch.yaml board/hands "$out/share/boardshare/"
+  bench_args="--frames 30 --distinct 5"
+  if [ -n "$bench_config" ]; then
+    cp "$bench_config" "$out/share/boardshare/bench.yaml"
+    bench_args+=" -c /mnt/host/boardshare/bench.yaml"
+  fi
   cat > "$out/share/params.sh" <<EOF
 CASES=bench
 SHARE_PATH=$root/board
-BENCH_ARGS="--frames 30 --distinct 5"
+BENCH_ARGS="$bench_args"
 EOF
   rc=$(boot "$out/console.log" -icount shift=0,align=off)
   phase boot

@@ -64,6 +64,10 @@ if(GW_BUILD_TESTS)
   if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
     set_property(TEST input_cli_test APPEND PROPERTY ENVIRONMENT GW_TEST_SANITIZED=1)
   endif()
+  # The shipped configurations (board/*.yaml) are valid and are what they say (fast).
+  add_test(NAME config_files_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/config_files_test.sh
+           $<TARGET_FILE:graspwatch> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(config_files_test PROPERTIES TIMEOUT 120)
   # graspwatch monitor on a checked-in candump log (fast).
   add_test(NAME monitor_cli_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/monitor_test.sh
            $<TARGET_FILE:graspwatch> ${CMAKE_BINARY_DIR}/monitor_cli_test)
