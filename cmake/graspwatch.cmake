@@ -61,14 +61,15 @@ if(GW_BUILD_TESTS AND NOT TARGET gw_doctest_main)
   target_link_libraries(gw_doctest_main PRIVATE doctest::doctest)
 endif()
 
-# gw_add_test(NAME SOURCES ... DEPS ... [ARGS ...] [TIMEOUT s]): a doctest binary run by ctest
-# (with ARGS, e.g. a --test-case-exclude filter), with the counting allocator linked in so every
-# suite can assert "0 allocations".
+# gw_add_test(NAME SOURCES ... DEPS ... [ARGS ...] [TIMEOUT s] [LABELS ...] [COST s]): a doctest
+# binary run by ctest (with ARGS, e.g. a --test-case-exclude filter), with the counting allocator
+# linked in so every suite can assert "0 allocations"; LABELS as ctest's (`slow`: the host preset
+# only), COST as gw_test_cost's.
 function(gw_add_test name)
   if(NOT GW_BUILD_TESTS)
     return()
   endif()
-  cmake_parse_arguments(A "" "TIMEOUT" "SOURCES;DEPS;ARGS" ${ARGN})
+  cmake_parse_arguments(A "" "TIMEOUT;COST" "SOURCES;DEPS;ARGS;LABELS" ${ARGN})
   add_executable(${name} ${A_SOURCES} $<TARGET_OBJECTS:gw_doctest_main>)
   target_compile_options(${name} PRIVATE ${GW_WARNINGS} -Wno-conversion)
   # GW_SOURCE_DIR (the source tree, where fixtures are) is defined only for the files that
@@ -89,6 +90,12 @@ function(gw_add_test name)
   endif()
   math(EXPR A_TIMEOUT "${A_TIMEOUT} * ${GW_TEST_TIMEOUT_FACTOR}")
   set_tests_properties(${name} PROPERTIES TIMEOUT ${A_TIMEOUT})
+  if(A_LABELS)
+    set_tests_properties(${name} PROPERTIES LABELS "${A_LABELS}")
+  endif()
+  if(A_COST)
+    gw_test_cost(${name} ${A_COST})
+  endif()
 endfunction()
 
 # The layers of the pure code, lowest first: what each folder's non-test files may include

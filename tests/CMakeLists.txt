@@ -3,11 +3,7 @@ add_subdirectory(fuzz)
 # Labelled slow: ~20 s on the host preset, but > 10 min under ASan (the renderer), so the asan
 # test preset skips it; the pipeline's own 1000-frame test runs under ASan instead.
 if(GW_BUILD_SLOW_TESTS)
-  gw_add_test(pipeline_sim_test SOURCES integration/pipeline_sim_test.cpp DEPS gw_app gw_sim TIMEOUT 600)
-  if(GW_BUILD_TESTS)
-    set_tests_properties(pipeline_sim_test PROPERTIES LABELS slow)
-  endif()
-  gw_test_cost(pipeline_sim_test 75)
+  gw_add_test(pipeline_sim_test SOURCES integration/pipeline_sim_test.cpp DEPS gw_app gw_sim TIMEOUT 600 LABELS slow COST 75)
 endif()
 
 
@@ -62,10 +58,7 @@ gw_add_test(marker_board_sim_test SOURCES integration/marker_board_sim_test.cpp
 # the board (~20 s of rendering; minutes under ASan), run with the rig off by 10 mm / 2 deg and
 # right; the frame path's allocations with the check on. Slow.
 if(GW_BUILD_SLOW_TESTS)
-  gw_add_test(drift_check_test SOURCES integration/drift_check_test.cpp DEPS gw_host gw_can_drivers TIMEOUT 600)
-  if(GW_BUILD_TESTS)
-    set_tests_properties(drift_check_test PROPERTIES LABELS slow)
-  endif()
+  gw_add_test(drift_check_test SOURCES integration/drift_check_test.cpp DEPS gw_host gw_can_drivers TIMEOUT 600 LABELS slow)
 endif()
 
 # The soak (issue #18): the run loop and the pipeline on a simulated clock for GW_SOAK_FRAMES
@@ -73,9 +66,5 @@ endif()
 # stalls, stale and refused joints, CAN error frames and a full bus injected between them;
 # scripts/soak.sh 2600000 is the 24 h run. Renders 410 frames first (minutes under ASan), so slow.
 if(GW_BUILD_SLOW_TESTS)
-  gw_add_test(soak_test SOURCES soak/soak_test.cpp DEPS gw_host gw_can_drivers TIMEOUT 900)
-  if(GW_BUILD_TESTS)
-    set_tests_properties(soak_test PROPERTIES LABELS slow)
-  endif()
-  gw_test_cost(soak_test 60)
+  gw_add_test(soak_test SOURCES soak/soak_test.cpp DEPS gw_host gw_can_drivers TIMEOUT 900 LABELS slow COST 60)
 endif()

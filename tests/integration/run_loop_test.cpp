@@ -213,6 +213,26 @@ struct Rig {
   }
 };
 
+// The common case's loop: frame 0 repeated `frames` times with its joints, the loop on them with
+// the default configuration (auto& [source, hand, loop] = run).
+struct RepeatRun {
+  RepeatSource source;
+  ScheduledFrames hand;
+  RunLoop loop;
+  RepeatRun(Rig& rig, int frames) : source(rig.Repeat(frames)), hand(rig.Hand(frames)) {
+    REQUIRE(rig.Init(loop, source).ok());
+  }
+};
+
+// A service channel on `live` (the running configuration; the channel keeps a reference to it),
+// attached to `loop`.
+std::unique_ptr<ServiceChannel> AttachService(RunLoop& loop, PipelineConfig& live, const ServiceChannelOptions& opt = {}) {
+  Result<std::unique_ptr<ServiceChannel>> ch = testing::MakeServiceChannel(live, opt);
+  REQUIRE(ch.ok());
+  loop.set_service(ch->get());
+  return std::move(*ch);
+}
+
 }  // namespace
 
 TEST_CASE("run_loop: simulated grasp -> GW_EVENT frames decodable and equal to the pipeline's events") {
@@ -471,10 +491,8 @@ class ScriptedDrift final : public DriftMonitor {
 TEST_CASE("run_loop: drift seam -> one calibration-drift event per episode, the bit until back within the limits") {
   Rig rig(16);
   auto& [w, bus, clock, t0, tx] = rig;
-  RepeatSource source = rig.Repeat(1000);
-  ScheduledFrames hand = rig.Hand(1000);
-  RunLoop loop;
-  REQUIRE(rig.Init(loop, source).ok());
+  RepeatRun run(rig, 1000);
+  auto& [source, hand, loop] = run;
   ScriptedDrift drift;
   loop.set_drift(&drift);
   std::vector<can::BusFrame> out;
@@ -530,10 +548,8 @@ TEST_CASE("run_loop: drift seam -> one calibration-drift event per episode, the 
 TEST_CASE("run_loop: processing slower than the frame period -> overload") {
   Rig rig(16);
   auto& [w, bus, clock, t0, tx] = rig;
-  RepeatSource source = rig.Repeat(1000);
-  ScheduledFrames hand = rig.Hand(1000);
-  RunLoop loop;
-  REQUIRE(rig.Init(loop, source).ok());
+  RepeatRun run(rig, 1000);
+  auto& [source, hand, loop] = run;
   for (int i = 0; i < 20; ++i) Step(loop, clock, &hand, bus.peer());
   CHECK(loop.counters().overload_frames == 0);
   CHECK((loop.ErrorBits(clock.now()) & can::kErrorOverload) == 0);
@@ -661,10 +677,8 @@ TEST_CASE("run_loop: service requests reach the port, its responses go out throu
 TEST_CASE("run_loop: steady state allocates nothing per frame") {
   Rig rig(16);
   auto& [w, bus, clock, t0, tx] = rig;
-  RepeatSource source = rig.Repeat(1000);
-  ScheduledFrames hand = rig.Hand(1000);
-  RunLoop loop;
-  REQUIRE(rig.Init(loop, source).ok());
+  RepeatRun run(rig, 1000);
+  auto& [source, hand, loop] = run;
   auto drain = [&bus] {
     can::BusFrame f;
     bool got = true;
@@ -817,9 +831,7 @@ TEST_CASE("run_loop + ServiceChannel: GetConfig answered over the bus, writes re
   RunLoop loop;
   REQUIRE(rig.Init(loop, source).ok());
   PipelineConfig live = w.host->pipeline().config();
-  Result<std::unique_ptr<ServiceChannel>> ch = testing::MakeServiceChannel(live);
-  REQUIRE(ch.ok());
-  loop.set_service(ch->get());
+  std::unique_ptr<ServiceChannel> ch = AttachService(loop, live);
   static service::ServiceResponse resp;
   service::ServiceRequest req;
   req.sequence = 5;
@@ -836,7 +848,7 @@ TEST_CASE("run_loop + ServiceChannel: GetConfig answered over the bus, writes re
   REQUIRE(ServiceExchange(loop, clock, bus, req, resp));
   CHECK(resp.sequence == 6);
   CHECK(resp.reason == service::Reason::kNotInMaintenance);
-  CHECK((*ch)->endpoint().counters().requests == 2);
+  CHECK(ch->endpoint().counters().requests == 2);
   CHECK(loop.tx().counters(can::TxClass::kOther).sent > 2);  // multi-frame responses
   CHECK(loop.tx().counters(can::TxClass::kOther).dropped() == 0);
 }
@@ -867,9 +879,7 @@ TEST_CASE("run_loop + ServiceChannel: maintenance is refused while a grasp is su
   RunLoop loop;
   REQUIRE(rig.Init(loop, source).ok());
   PipelineConfig live = w.host->pipeline().config();
-  Result<std::unique_ptr<ServiceChannel>> ch = testing::MakeServiceChannel(live);
-  REQUIRE(ch.ok());
-  loop.set_service(ch->get());
+  std::unique_ptr<ServiceChannel> ch = AttachService(loop, live);
   while (!loop.done() && loop.state() != can::ModuleState::kSupervising) {
     Step(loop, clock, &hand, bus.peer());
     (void)bus.Drain();
@@ -882,7 +892,7 @@ TEST_CASE("run_loop + ServiceChannel: maintenance is refused while a grasp is su
   CHECK(resp.reason == service::Reason::kNotIdle);
   CHECK(resp.state == can::ModuleState::kSupervising);
   CHECK(std::string(resp.message).find("supervised") != std::string::npos);
-  CHECK_FALSE((*ch)->maintenance());
+  CHECK_FALSE(ch->maintenance());
   // Still supervising: frames keep being processed, writes stay refused.
   hand.Publish(clock.now(), bus.peer());
   for (int i = 0; i < 5; ++i) Step(loop, clock, &hand, bus.peer());
@@ -939,9 +949,7 @@ TEST_CASE("run_loop + ServiceChannel: the brick slips out, the hand opens -> the
   RunLoop loop;
   REQUIRE(rig.Init(loop, source).ok());
   PipelineConfig live = w.host->pipeline().config();
-  Result<std::unique_ptr<ServiceChannel>> ch = testing::MakeServiceChannel(live);
-  REQUIRE(ch.ok());
-  loop.set_service(ch->get());
+  std::unique_ptr<ServiceChannel> ch = AttachService(loop, live);
   Recorder rec;
   loop.set_observer(&rec);
   bool supervised = false;
@@ -968,17 +976,15 @@ TEST_CASE("run_loop + ServiceChannel: the brick slips out, the hand opens -> the
   static service::ServiceResponse resp;
   REQUIRE(ServiceExchange(loop, clock, bus, MaintenanceRequest(31, true), resp));
   CHECK(resp.reason == service::Reason::kOk);
-  CHECK((*ch)->maintenance());
+  CHECK(ch->maintenance());
 }
 
 TEST_CASE("run_loop + ServiceChannel: maintenance from IDLE, a write persisted and in force on leaving; diagnostics") {
   Rig rig(32);
   auto& [w, bus, clock, t0, tx] = rig;
-  RepeatSource source = rig.Repeat(100000);
-  ScheduledFrames hand = rig.Hand(100000);
-  RunLoop loop;
+  RepeatRun run(rig, 100000);
+  auto& [source, hand, loop] = run;
   Pipeline& pipeline = w.host->pipeline();
-  REQUIRE(rig.Init(loop, source).ok());
 
   // The configuration file the writes go to (a temp folder), holding the running configuration.
   const std::filesystem::path dir =
@@ -996,9 +1002,7 @@ TEST_CASE("run_loop + ServiceChannel: maintenance from IDLE, a write persisted a
   opt.model = &w.model();
   opt.arena_bytes = pipeline.arena_region().size();
   REQUIRE(opt.arena_bytes == w.host->arena_bytes());
-  Result<std::unique_ptr<ServiceChannel>> ch = testing::MakeServiceChannel(live, opt);
-  REQUIRE(ch.ok());
-  loop.set_service(ch->get());
+  std::unique_ptr<ServiceChannel> ch = AttachService(loop, live, opt);
   for (int i = 0; i < 12; ++i) {
     Step(loop, clock, &hand, bus.peer());
     (void)bus.Drain();
@@ -1239,9 +1243,7 @@ TEST_CASE("run_loop + frame watchdog: stalled bit within stall_us + one Tick, st
   REQUIRE(loop.AttachRecovery(&actions).ok());
   REQUIRE(loop.watchdog() != nullptr);
   PipelineConfig live = w.host->pipeline().config();
-  Result<std::unique_ptr<ServiceChannel>> ch = testing::MakeServiceChannel(live);
-  REQUIRE(ch.ok());
-  loop.set_service(ch->get());
+  std::unique_ptr<ServiceChannel> ch = AttachService(loop, live);
   auto run_until = [&](std::int64_t t_end) {
     while (clock.now() < t_end) {
       clock.Advance(tick);
@@ -1413,9 +1415,7 @@ TEST_CASE("run_loop + ServiceChannel: sensor.stall_ms written in maintenance is 
   PipelineConfig live = w.host->pipeline().config();
   ServiceChannelOptions opt;
   opt.settings.sensor.stall_ms = 200;
-  Result<std::unique_ptr<ServiceChannel>> ch = testing::MakeServiceChannel(live, opt);
-  REQUIRE(ch.ok());
-  loop.set_service(ch->get());
+  std::unique_ptr<ServiceChannel> ch = AttachService(loop, live, opt);
   for (int i = 0; i < 12; ++i) {
     Step(loop, clock, &hand, bus.peer());
     (void)bus.Drain();
