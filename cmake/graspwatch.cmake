@@ -116,12 +116,14 @@ set(GW_LAYER_service core geometry kinematics perception tracking grasp app prot
 # The outer folders around the core, checked for their includes only (they may use the OS and
 # allocate): the simulator knows the geometry it renders; drivers/ (OS edges; its subfolders are
 # include roots: "can/...", "openni2/...") implement the core's seams; host/ composes all of them
-# for host programs. Nothing but the composition root (src/cli/) includes cli/, and no driver or
+# for host programs; bench/ holds the comparison programs against peer libraries (PCL), which
+# use host/ like the graspwatch program does. Nothing but the composition root (src/cli/) includes cli/, and no driver or
 # simulator file includes host/.
 set(gw_core_layers core geometry kinematics calibration perception tracking grasp app protocol runtime service)
 set(GW_OUTER_sim core geometry kinematics calibration sim)
 set(GW_OUTER_drivers ${gw_core_layers} can clock common config markerboard openni2 recording systemd usb)
 set(GW_OUTER_host ${GW_OUTER_drivers} sim host)
+set(GW_OUTER_bench ${GW_OUTER_host} bench)
 
 # gw_layer_of_dir(DIR OUT): the core layer a source folder belongs to (src/<layer> with a
 # GW_LAYER_<layer> list, or protocol), else "".
@@ -213,7 +215,8 @@ function(gw_check_purity)
   file(GLOB_RECURSE outer
        ${PROJECT_SOURCE_DIR}/sim/*.h ${PROJECT_SOURCE_DIR}/sim/*.cpp
        ${PROJECT_SOURCE_DIR}/drivers/*.h ${PROJECT_SOURCE_DIR}/drivers/*.cpp
-       ${PROJECT_SOURCE_DIR}/host/*.h ${PROJECT_SOURCE_DIR}/host/*.cpp)
+       ${PROJECT_SOURCE_DIR}/host/*.h ${PROJECT_SOURCE_DIR}/host/*.cpp
+       ${PROJECT_SOURCE_DIR}/bench/*.h ${PROJECT_SOURCE_DIR}/bench/*.cpp)
   foreach(f ${outer})
     file(RELATIVE_PATH rel ${PROJECT_SOURCE_DIR} ${f})
     if(rel MATCHES "_test\\.cpp$" OR rel MATCHES "_test_util\\.h$")

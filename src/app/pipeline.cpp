@@ -1,5 +1,7 @@
 #include "app/pipeline.h"
 
+#include "tracking/object_mask.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -54,7 +56,10 @@ Status Pipeline::Init(const PipelineConfig& cfg, const HandModel& model, Arena& 
   if (cfg.segmenter_kind == SegmenterKind::kSupervoxel) {
     GW_RETURN_IF_ERROR(supervoxels_.Init(arena, c.max_voxels, kMaxSupervoxels));
   }
-  if (cfg.tracking.enabled) GW_RETURN_IF_ERROR(tracker_.Init(ToTrackerConfig(cfg.tracking), arena));
+  if (cfg.tracking.enabled) {
+    GW_RETURN_IF_ERROR(tracker_.Init(ToTrackerConfig(cfg.tracking), arena));
+    GW_RETURN_IF_ERROR(arena.Allocate(std::size_t{cfg.intrinsics.width} * cfg.intrinsics.height, object_mask_));
+  }
   GW_RETURN_IF_ERROR(curvature_index_.Init(arena, c.max_object_points));
   GW_RETURN_IF_ERROR(hand_hull_.Init(arena));
   GW_RETURN_IF_ERROR(object_hull_.Init(arena, c.max_object_points));
@@ -237,6 +242,12 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
       frame.depth_raw = in.depth;
       frame.depth_scale = cfg_.depth_scale;
       frame.intrinsics = k;
+      // The table is background: the object laid onto it explains nothing; and where P^O(t) is
+      // known, a pixel that is not the object's explains nothing either.
+      if (table_valid_) frame.background_plane << table_plane_.normal, table_plane_.d;
+      if (have_object && BuildObjectMask(object_.span(), k, out.workspace.leaf, object_mask_).ok()) {
+        frame.object_mask = object_mask_;
+      }
       Result<TrackerOutput> tracked = tracker_.Update(frame, have_object ? object_.span() : std::span<const Point>());
       note(tracked.status());
       if (tracked.ok()) {

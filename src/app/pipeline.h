@@ -132,6 +132,14 @@ class Pipeline {
   [[nodiscard]] const PipelineConfig& config() const { return cfg_; }
   [[nodiscard]] const HandPose& hand_pose() const { return pose_; }
   [[nodiscard]] std::span<const Point> object_points() const { return object_.span(); }
+  /// The scene the segmenter was given by the last Process: the voxels after table removal, the
+  /// hand's points marked kPointHand (empty when the frame stopped before segmentation).
+  [[nodiscard]] std::span<const Point> segmenter_scene() const { return voxels_.span(); }
+  /// segmenter.kind supervoxel: the backend, with the config and labels of its last Segment
+  /// (tools: bench/pcl_peer). Not initialised with the Euclidean backend.
+  [[nodiscard]] const SupervoxelSegmenter& supervoxel_segmenter() const { return supervoxels_; }
+  /// The table plane in use (found by RANSAC within table.refit_every frames), or null.
+  [[nodiscard]] const Plane* table_plane() const { return table_valid_ ? &table_plane_ : nullptr; }
   [[nodiscard]] std::span<const float> curvature() const;
   [[nodiscard]] const Signature& signature() const { return signature_; }
   /// The points the curvature of the last frame was evaluated at (same order as curvature()).
@@ -168,6 +176,7 @@ class Pipeline {
   PlateBend plate_;
   SurfaceDisplacement displacement_;
   PoseParticleFilter tracker_;  // Init only with tracker.enabled
+  std::span<std::uint8_t> object_mask_;  // the pixels of P^O(t) for the tracker (tracker.enabled)
   bool tracker_target_ = false;  // a target is set for this grasp
   Signature signature_;
   DeformationDetector detector_;

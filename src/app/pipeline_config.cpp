@@ -65,6 +65,8 @@ TrackerConfig ToTrackerConfig(const TrackingConfig& c) {
   t.process_noise_position_m = c.process_noise_position_m;
   t.process_noise_rotation_rad = c.process_noise_rotation_rad;
   t.lost_frames = c.lost_frames;
+  t.tracking_inlier_fraction = c.tracking_inlier_fraction;
+  t.max_noise_scale = c.max_noise_scale;
   t.replace_target = c.replace_target;
   return t;
 }

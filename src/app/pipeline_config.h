@@ -41,6 +41,10 @@ struct TrackingConfig {
   float process_noise_position_m = 0.001f;  ///< per frame
   float process_noise_rotation_rad = 0.008f;  ///< per frame
   std::uint32_t lost_frames = 10;
+  /// The motion model's noise grows ×2 per frame (up to max_noise_scale) while the estimate
+  /// explains less than this share of the observed reference points (the object slipped away).
+  float tracking_inlier_fraction = 0.8f;
+  float max_noise_scale = 16.0f;
   bool replace_target = true;  ///< the paper's Γ(t−1) < γ(t) rule
   /// γ(t) > Γ(t−1) (the frame the target rule fires) pulses the FSM as a deformation channel
   /// (grasp/deformation_decision.h kChannelGamma); off: reported only (CSV), as the paper's other

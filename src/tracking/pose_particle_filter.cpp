@@ -71,6 +71,11 @@ Status TrackerConfig::Validate() const {
                            lost_inlier_fraction);
   if (lost_frames < 1)
     return InvalidArgument("tracker.lost_frames must be >= 1, got %u", lost_frames);
+  if (!(tracking_inlier_fraction >= 0.0 && tracking_inlier_fraction <= 1.0))
+    return InvalidArgument("tracker.tracking_inlier_fraction must be in [0, 1], got %g",
+                           tracking_inlier_fraction);
+  if (!(max_noise_scale >= 1.0 && max_noise_scale <= 1000.0))
+    return InvalidArgument("tracker.max_noise_scale must be in [1, 1000], got %g", max_noise_scale);
   return Status::Ok();
 }
 
@@ -109,6 +114,7 @@ Status PoseParticleFilter::Init(const TrackerConfig& config, Arena& arena) {
   gamma_stats_.Reset();
   collapsed_ = 0;
   lost_ = false;
+  noise_scale_ = 1.0;
   initialised_ = !arena.sizing();
   return Status::Ok();
 }
@@ -144,6 +150,7 @@ void PoseParticleFilter::ResetParticles(const TrackedPose& pose) {
   velocity_q_.setIdentity();
   collapsed_ = 0;
   lost_ = false;
+  noise_scale_ = 1.0;
 }
 
 Status PoseParticleFilter::SetTarget(std::span<const Point> object_cloud) {
@@ -204,8 +211,8 @@ void PoseParticleFilter::Propagate(TrackedPose& pose) {
     pose.t += velocity_t_;
     pose.q = velocity_q_ * pose.q;
   }
-  pose.t += config_.process_noise_position_m * nt;
-  pose.q = QuatFromRotationVector(config_.process_noise_rotation_rad * nr) * pose.q;
+  pose.t += (noise_scale_ * config_.process_noise_position_m) * nt;
+  pose.q = QuatFromRotationVector((std::sqrt(noise_scale_) * config_.process_noise_rotation_rad) * nr) * pose.q;
   pose.q.normalize();
 }
 
@@ -233,6 +240,11 @@ PoseParticleFilter::Score PoseParticleFilter::EvaluateWith(const TrackedPose& po
   const float max_u = static_cast<float>(k.width) - 0.5f,
               max_v = static_cast<float>(k.height) - 0.5f;
   const bool has_mask = !frame.hand_mask.empty();
+  const bool has_object_mask = !frame.object_mask.empty();
+  const Eigen::Vector3f plane_n = frame.background_plane.head<3>();
+  const float plane_d = frame.background_plane[3];
+  const bool has_plane = plane_n.squaredNorm() > 0.0f;
+  const float plane_tol = frame.background_tolerance_m;
   constexpr float kOccluded = -0.5f;  // the term of an inlier at one σ
   constexpr float kMinZ = 1e-3f;
   float sum = 0.0f;  // float: the terms are bounded by cap and at most 65536 of them
@@ -259,6 +271,10 @@ PoseParticleFilter::Score PoseParticleFilter::EvaluateWith(const TrackedPose& po
       continue;
     }
     ++observed;
+    if (has_object_mask && frame.object_mask[idx] == 0) {
+      sum -= cap;
+      continue;
+    }
     float zo = depth_at(idx);
     if (!(zo > 0.0f)) {
       sum -= cap;
@@ -286,6 +302,13 @@ PoseParticleFilter::Score PoseParticleFilter::EvaluateWith(const TrackedPose& po
         const float a = u - static_cast<float>(u0i), b = v - static_cast<float>(v0i);
         zo = (1.0f - b) * ((1.0f - a) * z00 + a * z10) + b * ((1.0f - a) * z01 + a * z11);
       }
+    }
+    // The pixel sees the background plane (the observed point, p scaled along its ray to the
+    // observed depth, lies on it) where the point itself does not: an outlier.
+    if (has_plane && std::abs(plane_n.dot(p) * (zo * inv_z) + plane_d) < plane_tol &&
+        !(std::abs(plane_n.dot(p) + plane_d) < plane_tol)) {
+      sum -= cap;
+      continue;
     }
     const float d = zo - p.z();
     const float e = d * d * inv_2s2;
@@ -342,6 +365,9 @@ Result<TrackerOutput> PoseParticleFilter::Update(const DepthFrame& frame,
   if (!frame.hand_mask.empty() && frame.hand_mask.size() != pixels)
     return InvalidArgument("tracker: hand mask has %zu pixels, frame %zu", frame.hand_mask.size(),
                            pixels);
+  if (!frame.object_mask.empty() && frame.object_mask.size() != pixels)
+    return InvalidArgument("tracker: object mask has %zu pixels, frame %zu", frame.object_mask.size(),
+                           pixels);
   if (!(k.fx > 0.0f) || !(k.fy > 0.0f) || !std::isfinite(k.fx) || !std::isfinite(k.fy) ||
       !std::isfinite(k.cx) || !std::isfinite(k.cy))
     return InvalidArgument("tracker: focal lengths must be finite and > 0");
@@ -362,11 +388,14 @@ Result<TrackerOutput> PoseParticleFilter::Update(const DepthFrame& frame,
     if (n >= min_n && static_cast<double>(n) >= bound) break;
   }
   TrackerOutput out;
+  out.noise_scale = noise_scale_;
   out.particles = static_cast<std::uint32_t>(n);
   out.bins = static_cast<std::uint32_t>(bins_.size());
 
   // 2. The paper's rule: Γ(t-1) < γ(t) -> the target becomes P^O(t-1).
-  if (config_.replace_target && gamma_stats_.count() >= 2 && previous_n_ >= 3 &&
+  // Not while the noise is widened (s > 1): γ is then high because the draw is wide, and the
+  // estimate of t-1 that would map P^O(t-1) into the reference is the one that lost the object.
+  if (config_.replace_target && noise_scale_ == 1.0 && gamma_stats_.count() >= 2 && previous_n_ >= 3 &&
       gamma_stats_.mean() + gamma_stats_.stddev() < static_cast<double>(n)) {
     const Eigen::Matrix3f rt = previous_pose_.q.toRotationMatrix().transpose().cast<float>();
     const Eigen::Vector3f t = previous_pose_.t.cast<float>();
@@ -406,6 +435,12 @@ Result<TrackerOutput> PoseParticleFilter::Update(const DepthFrame& frame,
     }
   }
   out.collapsed_frames = collapsed_;
+  // The noise scale of the next frame: wider while the estimate leaves the frame unexplained.
+  if (s.observed > 0 && out.inlier_fraction < config_.tracking_inlier_fraction) {
+    noise_scale_ = std::min(config_.max_noise_scale, 2.0 * noise_scale_);
+  } else if (s.observed > 0) {
+    noise_scale_ = std::max(1.0, 0.5 * noise_scale_);
+  }
   if (collapsed_ >= config_.lost_frames) {
     lost_ = true;
     out.lost = true;

@@ -15,12 +15,25 @@
 ///     Motion model: with probability velocity_share the constant-velocity step (the last
 ///     estimated frame-to-frame motion) is applied first; then Gaussian noise, position per axis
 ///     σ = process_noise_position_m, rotation a camera-frame rotation vector per axis
-///     σ = process_noise_rotation_rad, about the reference origin (R' = exp(ω)·R).
+///     σ = process_noise_rotation_rad, about the reference origin (R' = exp(ω)·R); both σ
+///     times the noise scale s (below).
+///     Noise scale: s = 1 while the estimate explains the frame; after a frame whose estimate
+///     has observed points but an inlier fraction below tracking_inlier_fraction (the object
+///     moved beyond the particles' reach: a slip, a lift), s doubles for the next frame, up to
+///     max_noise_scale, and halves back towards 1 once the estimate explains the frame again.
+///     The KLD bound then draws more particles by itself (more bins are occupied); the
+///     rotation σ grows with √s only (a slip is mostly a translation, and a wide rotation draw
+///     leaves the quaternion average a poor estimate), and the target rule (step 2) waits until
+///     s is back to 1 (γ is high because the draw is wide, and the estimate that would map
+///     P^O(t-1) is the one that lost the object). Without it
+///     (max_noise_scale 1) a box that starts to slide at 9 mm per frame is left behind within
+///     three frames and never found again (the test); PCL's tutorial instead draws with
+///     σ = 15 mm every frame.
 ///     Bins: floor(t / bin_position_m) per camera axis; floor(ω / bin_rotation_rad) per
 ///     component of the rotation vector of q·q̂⁻¹, q̂ the previous estimate (relative to the
 ///     estimate, so the bins do not wrap at π while the object turns).
 ///  2. The paper's target rule: Γ(t-1) = μ + σ of γ(1..t-1) (RunningStats, once two counts
-///     exist); when Γ(t-1) < γ(t) and replace_target, the reference becomes P^O(t-1), the cloud
+///     exist); when Γ(t-1) < γ(t), replace_target and s = 1, the reference becomes P^O(t-1), the cloud
 ///     passed to the previous Update, mapped into the reference frame by the pose estimated then
 ///     (so the pose stays continuous). Then γ(t) joins the statistics.
 ///  3. Likelihood, no kd-tree: each reference point, moved by the particle, is projected with the
@@ -32,7 +45,10 @@
 ///     model with a constant outlier floor), σ = likelihood_sigma_m. A point that falls on a
 ///     hand pixel (mask non-zero), off the image or behind the camera is occluded: it scores
 ///     ℓ = -1/2, as an inlier at one σ would, so covering the object neither rewards nor
-///     punishes a pose. A pixel without a reading (depth 0, NaN or < 0) is an outlier (ℓ = -c). log w = likelihood_gain · mean(ℓ); the
+///     punishes a pose. A pixel without a reading (depth 0, NaN or < 0) is an outlier (ℓ = -c),
+///     and so is a pixel that sees the frame's background plane (the table) where the point
+///     does not lie on it (DepthFrame::background_plane), and, when the frame has an object
+///     mask (the pixels of P^O(t)), a pixel outside it. log w = likelihood_gain · mean(ℓ); the
 ///     weights are exp(log w - max log w) (normalised by the maximum before exponentiating).
 ///  4. Estimate: the weighted mean of t and the weighted quaternion average (Markley et al.
 ///     2007: the principal eigenvector of Σ w q qᵀ), sign-aligned with the previous estimate.
@@ -87,6 +103,8 @@ struct TrackerConfig {
   double likelihood_gain = 40.0;       ///< log w = gain · mean per-point term.
   double lost_inlier_fraction = 0.05;  ///< Below this inlier fraction a frame is a collapse.
   std::uint32_t lost_frames = 10;      ///< Collapses in a row that make the filter lost.
+  double tracking_inlier_fraction = 0.8;  ///< Below this the noise scale grows (in [0, 1]).
+  double max_noise_scale = 16.0;          ///< Largest noise scale s, in [1, 1000] (1: fixed noise).
   bool replace_target = true;          ///< The paper's Γ(t-1) < γ(t) target replacement.
   std::uint64_t seed = 2016;           ///< Seed of the filter's Pcg32.
 
@@ -110,6 +128,18 @@ struct DepthFrame {
   float depth_scale = 1000.0f;
   std::span<const std::uint8_t> hand_mask;
   Intrinsics intrinsics;
+  /// A surface of the scene that is not the object, the table: n·x + d = 0 with |n| = 1 as
+  /// (n, d), or all zero for none. A reference point whose pixel sees it (the observed point
+  /// within background_tolerance_m of the plane) while the point itself lies farther from it
+  /// is an outlier, whatever the depth difference: a face of the object laid onto the table
+  /// explains nothing (without it the filter can slide a box's top face onto the table and
+  /// score every point an inlier).
+  Eigen::Vector4f background_plane = Eigen::Vector4f::Zero();
+  float background_tolerance_m = 0.01f;
+  /// Empty, or width·height bytes non-zero on the pixels of the segmented object P^O(t)
+  /// (tracking/object_mask.h): a reference point whose pixel is neither the object's nor the
+  /// hand's is an outlier, whatever its depth.
+  std::span<const std::uint8_t> object_mask;
 };
 
 struct TrackerOutput {
@@ -120,6 +150,7 @@ struct TrackerOutput {
   bool target_replaced = false;        ///< The reference became P^O(t-1) this frame.
   double inlier_fraction = 0.0;        ///< Of the estimate (step 4).
   std::uint32_t collapsed_frames = 0;  ///< Collapses in a row so far.
+  double noise_scale = 1.0;            ///< The noise scale s this frame's particles were drawn with.
   bool lost = false;                   ///< This frame made the filter lost.
 };
 
@@ -213,6 +244,7 @@ class PoseParticleFilter {
   RunningStats gamma_stats_;
   std::uint32_t collapsed_ = 0;
   bool lost_ = false;
+  double noise_scale_ = 1.0;
 };
 
 }  // namespace gw

@@ -10,6 +10,7 @@
 
 #include "core/alloc_counter.h"
 #include "testing/box_scene.h"
+#include "tracking/object_mask.h"
 
 namespace gw {
 namespace {
@@ -45,20 +46,20 @@ struct RunLog {
   double max_terr = 0.0, max_rerr = 0.0;
 };
 
-// Runs `frames` frames of the trajectory (dent_at(frame) gives the dent depth).
-template <typename DentFn>
-RunLog Run(const TrackerConfig& c, int frames, std::uint64_t scene_seed, DentFn dent_at) {
+// Runs `frames` frames of a motion (step(frame, scene) moves the box into `frame`; dent_at(frame)
+// gives the dent depth).
+template <typename DentFn, typename StepFn>
+RunLog RunMotion(const TrackerConfig& c, int frames, std::uint64_t scene_seed, DentFn dent_at, StepFn step) {
   Harness hs(c);
   Scene s = StartScene();
   Pcg32 noise(scene_seed);
   s.Render(noise);
   REQUIRE(hs.filter.SetTarget(s.object).ok());
   Truth truth{s.r, s.t, hs.filter.pose().t};
-  Trajectory traj;
   RunLog log;
   RunningStats gamma_stats;
   for (int f = 1; f <= frames; ++f) {
-    traj.Step(f, s);
+    step(f, s);
     s.dent = dent_at(f);
     s.Render(noise);
     Result<TrackerOutput> out = hs.filter.Update(s.Frame(), s.object);
@@ -69,7 +70,7 @@ RunLog Run(const TrackerConfig& c, int frames, std::uint64_t scene_seed, DentFn 
     log.terr.push_back((out->pose.t - truth_pose.t).norm());
     log.rerr.push_back(AngleBetween(out->pose.q, truth_pose.q));
     log.replaced += out->target_replaced ? 1 : 0;
-    const bool rule = c.replace_target && gamma_stats.count() >= 2 &&
+    const bool rule = c.replace_target && out->noise_scale == 1.0 && gamma_stats.count() >= 2 &&
                       gamma_stats.mean() + gamma_stats.stddev() < out->particles;
     log.rule_held = log.rule_held && rule == out->target_replaced;
     gamma_stats.Add(out->particles);
@@ -80,6 +81,32 @@ RunLog Run(const TrackerConfig& c, int frames, std::uint64_t scene_seed, DentFn 
   }
   return log;
 }
+
+// The trajectory of box_scene.h: 3 mm and 1 deg per frame.
+template <typename DentFn>
+RunLog Run(const TrackerConfig& c, int frames, std::uint64_t scene_seed, DentFn dent_at) {
+  const Trajectory traj;
+  return RunMotion(c, frames, scene_seed, dent_at, [&](int f, Scene& s) { traj.Step(f, s); });
+}
+
+// A slip, as the simulator's: at rest for 10 frames, then 15 cm sideways (camera x) and 30 deg
+// about the camera's vertical axis over `frames` frames, smoothstep in time (peak
+// 1.5 x 150 mm / frames per frame: 9 mm over 25 frames, 22.5 mm over 10), then at rest again.
+struct Slip {
+  static constexpr int kStart = 10;
+  Eigen::Vector3d t0;
+  Eigen::Matrix3d r0;
+  int frames = 25;
+  double Progress(int frame) const {
+    const double u = std::clamp(static_cast<double>(frame - kStart) / frames, 0.0, 1.0);
+    return u * u * (3.0 - 2.0 * u);
+  }
+  void Step(int frame, Scene& s) const {
+    const double p = Progress(frame);
+    s.t = t0 + Eigen::Vector3d(0.15 * p, 0.0, 0.0);
+    s.r = testing::Rot({0, 1, 0}, 30.0 * kDeg * p) * r0;
+  }
+};
 
 double Mean(const std::vector<std::uint32_t>& v, std::size_t from, std::size_t to) {
   double s = 0.0;
@@ -192,6 +219,98 @@ TEST_CASE(
   CHECK(log.max_terr < 0.004);
   CHECK(Rms(log.rerr) < 1.5 * kDeg);
   CHECK(log.max_rerr < 5.0 * kDeg);
+}
+
+// The simulator's slip (15 cm and 30 deg over 25 frames, peak 9 mm per frame) is followed with
+// the fixed noise already: the constant-velocity share carries the particles. A drop-like one
+// over 10 frames (peak 22.5 mm per frame, an acceleration of about g at 30 fps) is not: with the
+// noise scale fixed (max_noise_scale 1) the particles are left behind within three frames and the
+// filter stays where the box was; with the default the noise doubles while the estimate explains
+// < 80 % of the frame and the filter is back on the box once it rests.
+TEST_CASE("PoseParticleFilter: a fast slip is followed with the adaptive noise, lost with fixed noise") {
+  const Scene start = StartScene();
+  auto none = [](int) { return 0.0; };
+  TrackerConfig c;
+  c.replace_target = false;
+  for (const int slip_frames : {25, 10}) {
+    CAPTURE(slip_frames);
+    const Slip slip{start.t, start.r, slip_frames};
+    const int frames = Slip::kStart + slip_frames + 25;
+    auto step = [&](int f, Scene& s) { slip.Step(f, s); };
+    c.max_noise_scale = 16.0;
+    const RunLog adaptive = RunMotion(c, frames, 77u, none, step);
+    PrintErrors(slip_frames == 25 ? "slip over 25 frames, adaptive noise" : "slip over 10 frames, adaptive noise", adaptive);
+    c.max_noise_scale = 1.0;
+    const RunLog fixed = RunMotion(c, frames, 77u, none, step);
+    PrintErrors(slip_frames == 25 ? "slip over 25 frames, fixed noise" : "slip over 10 frames, fixed noise", fixed);
+    // At rest after the slip (the last 15 frames).
+    double adaptive_after = 0.0, adaptive_after_rot = 0.0, fixed_after = 0.0;
+    for (int f = frames - 15; f <= frames; ++f) {
+      const auto i = static_cast<std::size_t>(f - 1);
+      adaptive_after = std::max(adaptive_after, adaptive.terr[i]);
+      adaptive_after_rot = std::max(adaptive_after_rot, adaptive.rerr[i]);
+      fixed_after = std::max(fixed_after, fixed.terr[i]);
+    }
+    CHECK(adaptive_after < 0.005);
+    CHECK(adaptive_after_rot < 3.0 * kDeg);
+    if (slip_frames == 25) {
+      CHECK(fixed_after < 0.005);
+    } else {
+      CHECK(fixed_after > 0.05);
+    }
+    // Before the slip the two are the same filter (scale 1 throughout): bit-identical poses.
+    for (int f = 1; f < Slip::kStart; ++f) {
+      const auto i = static_cast<std::size_t>(f - 1);
+      CHECK(adaptive.poses[i].t == fixed.poses[i].t);
+    }
+  }
+}
+
+// A twin box 13 cm beside the tracked one, the filter restarted on the twin: from depth alone the
+// twin explains the frame as well as the box (the fingers that stay where an object slid from),
+// and the filter stays on it. With P^O's pixels as the object mask the twin's pixels are outliers,
+// the inlier fraction falls below 80 %, the noise grows, and the filter finds the box.
+TEST_CASE("PoseParticleFilter: with P^O's object mask a twin surface is left for the object") {
+  TrackerConfig c;
+  c.replace_target = false;
+  for (const bool with_mask : {true, false}) {
+    CAPTURE(with_mask);
+    Harness hs(c);
+    Scene s = StartScene();
+    s.twin = true;
+    s.twin_t = s.t + Eigen::Vector3d(0.13, 0.0, 0.0);
+    Pcg32 noise(5);
+    s.Render(noise);
+    REQUIRE(hs.filter.SetTarget(s.object).ok());
+    const TrackedPose on_box = hs.filter.pose();
+    TrackedPose on_twin = on_box;
+    on_twin.t += s.twin_t - s.t;
+    REQUIRE(hs.filter.Reinitialize(on_twin).ok());
+    std::vector<std::uint8_t> mask(s.depth.size());
+    int found = -1;
+    double last_to_box = 0.0, last_to_twin = 0.0;
+    for (int f = 1; f <= 80; ++f) {
+      s.Render(noise);
+      DepthFrame frame = s.Frame();
+      if (with_mask) {
+        REQUIRE(BuildObjectMask(s.object, s.k, 0.002f, mask).ok());
+        frame.object_mask = mask;
+      }
+      Result<TrackerOutput> out = hs.filter.Update(frame, s.object);
+      REQUIRE(out.ok());
+      last_to_box = (out->pose.t - on_box.t).norm();
+      last_to_twin = (out->pose.t - on_twin.t).norm();
+      if (found < 0 && last_to_box < 0.005) found = f;
+    }
+    std::printf("twin, object mask %s: on the box (< 5 mm) from frame %d; at the end %.1f mm from the box, %.1f mm from the twin\n",
+                with_mask ? "on" : "off", found, last_to_box * 1e3, last_to_twin * 1e3);
+    if (with_mask) {
+      CHECK(found > 0);
+      CHECK(last_to_box < 0.005);
+    } else {
+      CHECK(last_to_twin < 0.005);
+    }
+  }
 }
 
 // The paper's rule replaces the target whenever γ(t) > Γ(t-1), about one frame in five on a

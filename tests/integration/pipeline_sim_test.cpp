@@ -299,3 +299,82 @@ TEST_CASE("grasp after grasp: the hand opens after a slip, the grasp ends, the n
 
 }  // namespace
 }  // namespace gw
+
+namespace gw {
+namespace {
+
+// The paper's configuration (supervoxels, the tracker) on a rigid block slipping out of the hand
+// (the simulator moves it 15 cm and turns it 30 deg over 25 frames, peak 9 mm per frame, then it
+// rests on the table). The tracked pose's motion from the frame before the slip to each frame
+// after it, against the simulator's: the filter follows the object, not the fingers it left.
+TEST_CASE("the paper's tracker follows a block slipping out of the hand") {
+  sim::SequenceSpec spec;
+  spec.object = sim::ObjectKind::kBlock;
+  spec.kind = sim::SequenceKind::kSlip;
+  spec.seed = 7;
+  sim::SequenceGenerator gen;
+  REQUIRE(gen.Init(spec).ok());
+  PipelineConfig cfg;
+  cfg.intrinsics = gen.intrinsics();
+  cfg.depth_scale = spec.depth_scale;
+  cfg.camera_T_base = gen.camera_T_base();
+  cfg.segmenter_kind = SegmenterKind::kSupervoxel;
+  cfg.tracking.enabled = true;
+  auto pipeline = std::make_unique<Pipeline>();
+  Arena sizing;
+  REQUIRE(pipeline->Init(cfg, gen.hand().model(), sizing).ok());
+  std::vector<std::byte> memory(sizing.used() + Arena::kSlack);
+  Arena arena(memory);
+  REQUIRE(pipeline->Init(cfg, gen.hand().model(), arena).ok());
+  const Eigen::Isometry3d camera_T_world = gen.scene().camera().world_T_camera.inverse().cast<double>();
+  sim::SequenceFrame fr;
+  auto out = std::make_unique<FrameOutput>();
+  std::vector<Eigen::Isometry3d> truth, tracked;
+  std::vector<bool> on;
+  std::uint64_t allocations = 0;
+  for (int i = 0; i < gen.frames(); ++i) {
+    REQUIRE(gen.Render(i, fr).ok());
+    alloc::Scope scope;
+    REQUIRE(pipeline->Process(FrameInput{static_cast<std::uint32_t>(i), fr.image.depth, fr.image.rgb, fr.joints}, *out).ok());
+    allocations += scope.allocations();
+    truth.push_back(camera_T_world * fr.world_T_object.cast<double>());
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.linear() = out->tracker.pose.q.normalized().toRotationMatrix();
+    t.translation() = out->tracker.pose.t;
+    tracked.push_back(t);
+    on.push_back(out->tracker_on);
+  }
+  CHECK(allocations == 0);
+  // The slip: the frames where the object moves.
+  int start = -1, end = -1;
+  for (int i = 1; i < gen.frames(); ++i) {
+    const bool moved = !truth[i].isApprox(truth[i - 1], 1e-9);
+    if (moved && start < 0) start = i;
+    if (moved) end = i;
+  }
+  REQUIRE(start > 0);
+  REQUIRE(end > start);
+  const int from = start - 1;
+  // Ten frames after the object has come to rest: the tracked motion within 15 mm of the truth at
+  // the object (PCL 1.13's tracker, tutorial settings, on the same kind of sequence: 5-10 mm),
+  // and the filter on throughout (not lost and restarted).
+  const Eigen::Vector3d centre = tracked[static_cast<std::size_t>(from)].translation();
+  double worst = 0.0;
+  bool on_throughout = true;
+  for (int i = from; i <= end + 10 && i < gen.frames(); ++i) {
+    on_throughout = on_throughout && on[static_cast<std::size_t>(i)];
+    if (i < end) continue;
+    const Eigen::Isometry3d m_truth = truth[static_cast<std::size_t>(i)] * truth[static_cast<std::size_t>(from)].inverse();
+    const Eigen::Isometry3d m_est = tracked[static_cast<std::size_t>(i)] * tracked[static_cast<std::size_t>(from)].inverse();
+    worst = std::max(worst, (m_truth * centre - m_est * centre).norm());
+  }
+  const double moved = (truth[static_cast<std::size_t>(end)] * truth[static_cast<std::size_t>(from)].inverse() * centre - centre).norm();
+  MESSAGE("slip frames " << start << ".." << end << ", the object moved " << moved * 1e3
+                         << " mm; tracked motion off by at most " << worst * 1e3 << " mm in the 10 frames after");
+  CHECK(moved > 0.1);
+  CHECK(on_throughout);
+  CHECK(worst < 0.015);
+}
+
+}  // namespace
+}  // namespace gw

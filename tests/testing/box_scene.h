@@ -46,6 +46,10 @@ struct Scene {
   int hand_u0 = 0, hand_u1 = 0, hand_v0 = 0, hand_v1 = 0;
   double hand_z = 0.6;
   double noise = 1.5e-3;
+  // An optional twin: a second box of the same size and orientation at twin_t, drawn in the
+  // depth but not part of P^O (a surface where the tracked object is not).
+  bool twin = false;
+  Eigen::Vector3d twin_t{0.0, 0.0, 0.75};
 
   std::vector<float> depth;
   std::vector<std::uint8_t> mask;
@@ -58,31 +62,41 @@ struct Scene {
     object.clear();
     const Eigen::Matrix3d rt = r.transpose();
     const Eigen::Vector3d ob = rt * (-t);
+    const Eigen::Vector3d ob_twin = rt * (-twin_t);
+    // The ray parameter of the first hit of the box (origin ob in box coordinates), or +inf.
+    auto hit_box = [&](const Eigen::Vector3d& o, const Eigen::Vector3d& db, int& axis) {
+      double t0 = -1e9, t1 = 1e9;
+      axis = -1;
+      for (int a = 0; a < 3; ++a) {
+        if (std::fabs(db[a]) < 1e-12) {
+          if (std::fabs(o[a]) > h[a]) return 1e30;
+          continue;
+        }
+        double ta = (-h[a] - o[a]) / db[a], tb = (h[a] - o[a]) / db[a];
+        if (ta > tb) std::swap(ta, tb);
+        if (ta > t0) {
+          t0 = ta;
+          axis = a;
+        }
+        t1 = std::min(t1, tb);
+      }
+      return (t0 <= t1 && t0 > 0.0) ? t0 : 1e30;
+    };
     for (int v = 0; v < hgt; ++v) {
       for (int u = 0; u < w; ++u) {
         const Eigen::Vector3d d((u - k.cx) / k.fx, (v - k.cy) / k.fy,
                                 1.0);  // depth = ray parameter
         double z = wall;
         bool on_box = false;
-        if (show_box) {
-          const Eigen::Vector3d db = rt * d;
-          double t0 = -1e9, t1 = 1e9;
+        const Eigen::Vector3d db = rt * d;
+        if (twin) {
           int axis = -1;
-          bool miss = false;
-          for (int a = 0; a < 3 && !miss; ++a) {
-            if (std::fabs(db[a]) < 1e-12) {
-              if (std::fabs(ob[a]) > h[a]) miss = true;
-              continue;
-            }
-            double ta = (-h[a] - ob[a]) / db[a], tb = (h[a] - ob[a]) / db[a];
-            if (ta > tb) std::swap(ta, tb);
-            if (ta > t0) {
-              t0 = ta;
-              axis = a;
-            }
-            t1 = std::min(t1, tb);
-          }
-          if (!miss && t0 <= t1 && t0 > 0.0 && t0 < z) {
+          z = std::min(z, hit_box(ob_twin, db, axis));
+        }
+        if (show_box) {
+          int axis = -1;
+          const double t0 = hit_box(ob, db, axis);
+          if (t0 < z) {
             z = t0;
             on_box = true;
             const Eigen::Vector3d hit = ob + t0 * db;
