@@ -28,19 +28,6 @@ constexpr std::int64_t Offset(int dx, int dy, int dz) {
   return dx * (std::int64_t{1} << (2 * kAxisBits)) + dy * (std::int64_t{1} << kAxisBits) + dz;
 }
 
-// The 26 neighbour offsets; bit b of a voxel's mask is kNeighbour[b].
-struct NeighbourTable {
-  std::int64_t offset[26];
-  constexpr NeighbourTable() : offset() {
-    int b = 0;
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz)
-          if (dx != 0 || dy != 0 || dz != 0) offset[b++] = Offset(dx, dy, dz);
-  }
-};
-constexpr NeighbourTable kNeighbour;
-
 std::uint64_t Add(std::uint64_t key, std::int64_t off) {
   return static_cast<std::uint64_t>(static_cast<std::int64_t>(key) + off);
 }
@@ -385,13 +372,14 @@ Status SupervoxelSegmenter::Segment(std::span<const Point> scene, const Segmenta
   voxels_ = nv;
   if (nv == 0) return Unavailable("supervoxel: no valid point");
 
-  // 2. The key hash (load <= 1/2).
+  // 2. The key hash (load <= 1/2): the seed cells always; the voxels for normal_ring 2 only.
+  const int ring = static_cast<int>(cfg_.normal_ring);
   slot_bits_ = 1;
   while ((std::size_t{1} << slot_bits_) < 2 * nv) ++slot_bits_;
   const std::size_t slots = std::size_t{1} << slot_bits_;
-  std::fill_n(slots_.begin(), slots, kEmpty);
   std::fill_n(cell_slots_.begin(), slots, kEmpty);
-  {
+  if (ring == 2) {
+    std::fill_n(slots_.begin(), slots, kEmpty);
     const std::uint32_t mask = static_cast<std::uint32_t>(slots - 1);
     for (std::uint32_t v = 0; v < nv; ++v) {
       std::uint32_t h = Hash(vkey_[v], slot_bits_);
@@ -400,8 +388,12 @@ Status SupervoxelSegmenter::Segment(std::span<const Point> scene, const Segmenta
     }
   }
 
-  // 3. Neighbour lists (CSR, ascending offset order) and normals.
-  const int ring = static_cast<int>(cfg_.normal_ring);
+  // 3. Neighbour lists (CSR, ascending offset order) and normals. The 26-neighbours come from
+  // nine cursors over the key-sorted voxels, one per (dx, dy) row: a row's three keys
+  // (dz = -1, 0, 1) are consecutive integers, and as v's key grows so does every row's, so each
+  // cursor only moves forward (sequential reads, no hashing; rows in ascending (dx, dy) and dz
+  // ascending within a row: ascending offset order).
+  std::uint32_t cursor[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
   std::uint32_t edges = 0;
   for (std::uint32_t v = 0; v < nv; ++v) {
     nbr_start_[v] = edges;
@@ -415,14 +407,18 @@ Status SupervoxelSegmenter::Segment(std::span<const Point> scene, const Segmenta
       s2 += d * d.transpose();
       ++count;
     };
-    for (int b = 0; b < 26; ++b) {
-      const std::uint32_t u = Find(Add(vkey_[v], kNeighbour.offset[b]));
-      if (u == kEmpty) continue;
-      if (edges == nbr_.size()) {
-        return ResourceExhausted("supervoxel: more than %zu voxel adjacencies (%zu per point)", nbr_.size(), kMeanNeighbours);
+    for (int row = 0; row < 9; ++row) {
+      const std::uint64_t mid = Add(vkey_[v], Offset(row / 3 - 1, row % 3 - 1, 0));
+      std::uint32_t& c = cursor[row];
+      while (c < nv && vkey_[c] < mid - 1) ++c;
+      for (std::uint32_t u = c; u < nv && vkey_[u] <= mid + 1; ++u) {
+        if (u == v) continue;
+        if (edges == nbr_.size()) {
+          return ResourceExhausted("supervoxel: more than %zu voxel adjacencies (%zu per point)", nbr_.size(), kMeanNeighbours);
+        }
+        nbr_[edges++] = u;
+        if (object_voxel && ring == 1 && !vhand_[u]) accumulate(u);
       }
-      nbr_[edges++] = u;
-      if (object_voxel && ring == 1 && !vhand_[u]) accumulate(u);
     }
     if (object_voxel && ring == 2) {
       for (int dx = -2; dx <= 2; ++dx)

@@ -9,8 +9,11 @@
 ///     floor(z/r)) packed in 64 bits; points sorted by (key, point bytes), so voxels are ordered
 ///     by key and every sum runs in an order that does not depend on the input order. A voxel
 ///     holding any kPointHand point is a hand voxel.
-///  2. 26-adjacency by key lookup in an open-addressing hash of the keys (no kd-tree), stored
-///     once as neighbour lists (at most kMeanNeighbours per point on average).
+///  2. 26-adjacency from the key order (no kd-tree, no hashing): the three keys of each of the
+///     nine (dx, dy) rows around a voxel are consecutive integers, so nine cursors moving
+///     forward over the sorted keys find every neighbour; stored once as neighbour lists (at
+///     most kMeanNeighbours per point on average). An open-addressing hash of the keys serves
+///     normal_ring 2 and the seed cells.
 ///  3. Voxel normal: PCA of the voxel centroids of its (2·normal_ring+1)^3 neighbourhood (object
 ///     voxels only), oriented towards the camera; zero (unknown) with fewer
 ///     than 3 voxels. The direction from SmallestEigenvector3 (closed form; Jacobi only where
