@@ -14,8 +14,10 @@
 //  - tracker: a graspwatch PoseParticleFilter (the pipeline's tracker settings, target
 //    replacement off, as PCL has none) against pcl::tracking::KLDAdaptiveParticleFilterOMPTracker
 //    with one thread and the PCL tracking tutorial's settings, both given the same reference
-//    (graspwatch's subsample of the first P^O, centred) and the same start pose; PCL's input is
-//    the scene's non-hand points. Each pose's motion since the target frame is compared with the
+//    (graspwatch's subsample of the first P^O, centred) and the same start pose. graspwatch's
+//    gets what the pipeline gives it (the depth frame, P^O(t)'s pixels as the object mask, the
+//    table plane); PCL's input is the scene's non-hand points (the table already removed), as
+//    in the tutorial. Each pose's motion since the target frame is compared with the
 //    simulator's (the object's rigid motion, camera frame) and with the other's.
 // Times are steady-clock wall times of the calls alone. Prints a table; asserts nothing.
 //
