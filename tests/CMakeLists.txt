@@ -3,7 +3,7 @@ add_subdirectory(fuzz)
 # Labelled slow: ~20 s on the host preset, but > 10 min under ASan (the renderer), so the asan
 # test preset skips it; the pipeline's own 1000-frame test runs under ASan instead.
 if(GW_BUILD_SLOW_TESTS)
-  gw_add_test(pipeline_sim_test SOURCES integration/pipeline_sim_test.cpp DEPS gw_app gw_sim TIMEOUT 600 LABELS slow COST 75)
+  gw_add_test(pipeline_sim_test SOURCES integration/pipeline_sim_test.cpp DEPS gw_app gw_sim TIMEOUT 600 LABELS slow COST 100)
 endif()
 
 

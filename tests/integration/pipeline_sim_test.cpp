@@ -28,6 +28,21 @@ struct Run {
   std::vector<bool> in_hand;       // the simulator's truth per frame
 };
 
+// A pipeline for `gen`'s rig and camera (cfg's other settings kept) on `memory`, sized for it.
+std::unique_ptr<Pipeline> MakePipeline(const sim::SequenceGenerator& gen, PipelineConfig cfg,
+                                       std::vector<std::byte>& memory) {
+  cfg.intrinsics = gen.intrinsics();
+  cfg.depth_scale = gen.spec().depth_scale;
+  cfg.camera_T_base = gen.camera_T_base();
+  auto pipeline = std::make_unique<Pipeline>();
+  Arena sizing;
+  REQUIRE(pipeline->Init(cfg, gen.hand().model(), sizing).ok());
+  memory.assign(sizing.used() + Arena::kSlack, std::byte{0});
+  Arena arena(memory);
+  REQUIRE(pipeline->Init(cfg, gen.hand().model(), arena).ok());
+  return pipeline;
+}
+
 Run Simulate(sim::ObjectKind object, sim::SequenceKind kind, int grasp = 0,
              sim::HandKind hand = sim::HandKind::kAllegro) {
   Run run;
@@ -38,17 +53,8 @@ Run Simulate(sim::ObjectKind object, sim::SequenceKind kind, int grasp = 0,
   spec.hand = hand;
   sim::SequenceGenerator gen;
   REQUIRE(gen.Init(spec).ok());
-  PipelineConfig cfg;
-  cfg.intrinsics = gen.intrinsics();
-  cfg.depth_scale = spec.depth_scale;
-  cfg.camera_T_base = gen.camera_T_base();
-  const HandModel& model = gen.hand().model();
-  auto pipeline = std::make_unique<Pipeline>();
-  Arena sizing;
-  REQUIRE(pipeline->Init(cfg, model, sizing).ok());
-  std::vector<std::byte> memory(sizing.used() + Arena::kSlack);
-  Arena arena(memory);
-  REQUIRE(pipeline->Init(cfg, model, arena).ok());
+  std::vector<std::byte> memory;
+  auto pipeline = MakePipeline(gen, PipelineConfig{}, memory);
   sim::SequenceFrame fr;
   auto out = std::make_unique<FrameOutput>();
   bool was_contact = false;
@@ -314,18 +320,11 @@ TEST_CASE("the paper's tracker follows a block slipping out of the hand") {
   spec.seed = 7;
   sim::SequenceGenerator gen;
   REQUIRE(gen.Init(spec).ok());
-  PipelineConfig cfg;
-  cfg.intrinsics = gen.intrinsics();
-  cfg.depth_scale = spec.depth_scale;
-  cfg.camera_T_base = gen.camera_T_base();
-  cfg.segmenter_kind = SegmenterKind::kSupervoxel;
-  cfg.tracking.enabled = true;
-  auto pipeline = std::make_unique<Pipeline>();
-  Arena sizing;
-  REQUIRE(pipeline->Init(cfg, gen.hand().model(), sizing).ok());
-  std::vector<std::byte> memory(sizing.used() + Arena::kSlack);
-  Arena arena(memory);
-  REQUIRE(pipeline->Init(cfg, gen.hand().model(), arena).ok());
+  PipelineConfig paper;
+  paper.segmenter_kind = SegmenterKind::kSupervoxel;
+  paper.tracking.enabled = true;
+  std::vector<std::byte> memory;
+  auto pipeline = MakePipeline(gen, paper, memory);
   const Eigen::Isometry3d camera_T_world = gen.scene().camera().world_T_camera.inverse().cast<double>();
   sim::SequenceFrame fr;
   auto out = std::make_unique<FrameOutput>();
