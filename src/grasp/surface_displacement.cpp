@@ -379,9 +379,13 @@ bool SurfaceDisplacement::RigidMotionExplains() {
 }
 
 float SurfaceDisplacement::Measure(const Eigen::Isometry3f& t) {
+  Correspond(t);
+  return MeasurePairs();
+}
+
+float SurfaceDisplacement::MeasurePairs() {
   auto used = [](const RefCell& c) { return c.frames != 0; };
   ++stamp_;
-  Correspond(t);
   covisible_ = pairs_;
   for (std::size_t i = 0; i < pairs_; ++i) {
     RefCell& r = ref_[pair_ref_[i]];
@@ -452,6 +456,11 @@ void SurfaceDisplacement::Update(std::span<const Point> points, const HandPose& 
     float at_tips = 0.0f;
     for (const Eigen::Vector3f& tip : pose.fingertips) at_tips = std::max(at_tips, (motion_ * tip - tip).norm());
     moved_ = RigidMotionExplains() && (hand_moved || at_tips >= threshold_m());
+    // Still: RigidMotionExplains has just paired the cells under the still pose.
+    if (!moved_) {
+      displacement_ = MeasurePairs();
+      return;
+    }
   }
   displacement_ = Measure(moved_ ? motion_ : Eigen::Isometry3f::Identity());
 }

@@ -135,9 +135,12 @@ class SurfaceDisplacement {
   [[nodiscard]] float MotionSize() const;
   // The fitted motion moves the surface by more than the inlier band, puts ≥ 70 % of the
   // co-visible cells within that band of their planes, and the still pose leaves < 50 % there:
-  // a rigid motion, not a deformation that a tilt partly fits.
+  // a rigid motion, not a deformation that a tilt partly fits. Leaves the still pose's pairs.
   [[nodiscard]] bool RigidMotionExplains();
+  // The displacement under `t`: Correspond(t), then MeasurePairs.
   float Measure(const Eigen::Isometry3f& t);
+  // The displacement of the pairs Correspond made last (the largest patch mean).
+  float MeasurePairs();
 
   DisplacementConfig config_;
   std::span<RefCell> ref_;
