@@ -12,8 +12,19 @@ gw="$1"; work="$2"
 rm -rf "$work"; mkdir -p "$work"
 fail=0
 check() { if eval "$2"; then echo "ok: $1"; else echo "FAIL: $1"; fail=1; fi; }
+# SIGTERM to a background run after SECONDS, then its exit status in rc; one that has not
+# exited 20 s later is a failure of its own (killed, rc 124), not a hang of the whole test.
+stop_after() {
+  local seconds="$1" pid="$2" waited=0
+  sleep "$seconds"; kill -TERM "$pid" 2>/dev/null
+  while kill -0 "$pid" 2>/dev/null && [ $waited -lt 200 ]; do sleep 0.1; waited=$((waited + 1)); done
+  if kill -0 "$pid" 2>/dev/null; then
+    echo "FAIL: pid $pid still running 20 s after SIGTERM"; fail=1; kill -KILL "$pid"; wait "$pid"; rc=124; return
+  fi
+  wait "$pid"; rc=$?
+}
 "$gw" sim -q --out "$work/sess" --frames 40 || { echo "FAIL: sim"; exit 1; }
-"$gw" record --source "graspwatch://$work/sess" --out "$work/x.oni" --frames 20 > "$work/record.txt" 2>&1
+timeout 60 "$gw" record --source "graspwatch://$work/sess" --out "$work/x.oni" --frames 20 > "$work/record.txt" 2>&1
 check "record ~20 frames to .oni (real time: one may be missed)" 'grep -qE "record: (1[5-9]|20) frames" "$work/record.txt"'
 timeout 60 "$gw" run --sensor "$work/x.oni" > "$work/run.txt" 2>&1; rc=$?
 check "run --sensor FILE.oni ends at the file's end, status 0 ($rc)" '[ $rc -eq 0 ]'
@@ -26,7 +37,7 @@ timeout 30 "$gw" run --sensor "$work/missing.oni" > "$work/missing.txt" 2>&1; rc
 check "a missing .oni: status $rc, the file named" '[ $rc -ne 0 ] && grep -q "missing.oni" "$work/missing.txt"'
 "$gw" run --sensor "graspwatch://$work/sess" > "$work/term.txt" 2>&1 &
 pid=$!
-sleep 5; kill -TERM $pid; wait $pid; rc=$?
+stop_after 5 $pid
 check "SIGTERM: status $rc, summary printed" '[ $rc -eq 0 ] && grep -q "status out" "$work/term.txt"'
 # 40 frames (1.3 s) played once, then nothing: stalled from ~1.5 s, attempts at 1.5, 1.75, 2.25,
 # 3.25 s (doubling back-off) after the start.
@@ -37,7 +48,7 @@ check "the plugin has no USB device: the reset is a no-op" 'grep -q "reset: no-o
 printf 'sensor:\n  stall_ms: 1000\n' > "$work/stall.yaml"
 "$gw" run --sensor "graspwatch://$work/sess" --config "$work/stall.yaml" > "$work/stall.txt" 2>&1 &
 pid=$!
-sleep 4; kill -TERM $pid; wait $pid; rc=$?
+stop_after 4 $pid
 check "sensor.stall_ms 1000 from --config: the threshold, one stall, attempts ($rc)" \
   '[ $rc -eq 0 ] && grep -q "sensor stalled after 1000 ms" "$work/stall.txt" && grep -qE "sensor: 1 stalls \(no frame for 1000 ms\); watchdog: [1-9][0-9]* attempts" "$work/stall.txt"'
 printf 'sensor:\n  stall_ms: 5\n' > "$work/bad.yaml"
