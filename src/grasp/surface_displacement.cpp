@@ -462,7 +462,7 @@ void SurfaceDisplacement::Update(std::span<const Point> points, const HandPose& 
       return;
     }
   }
-  displacement_ = Measure(moved_ ? motion_ : Eigen::Isometry3f::Identity());
+  displacement_ = Measure(motion_);  // moved_ here: a still object returned above
 }
 
 }  // namespace gw
