@@ -78,6 +78,8 @@ Status SupervoxelSegmenter::Init(Arena& arena, std::size_t max_points, std::size
   while (slots < 2 * max_points) slots *= 2;
   const std::size_t n = max_points;
   GW_RETURN_IF_ERROR(arena.Allocate(n, order_));
+  GW_RETURN_IF_ERROR(arena.Allocate(n, order_tmp_));
+  GW_RETURN_IF_ERROR(arena.Allocate(256, radix_count_));
   GW_RETURN_IF_ERROR(arena.Allocate(n, point_voxel_));
   GW_RETURN_IF_ERROR(arena.Allocate(n, vkey_));
   GW_RETURN_IF_ERROR(arena.Allocate(n, vpos_));
@@ -308,6 +310,65 @@ void SupervoxelSegmenter::UpdateCentroids() {
   }
 }
 
+void SupervoxelSegmenter::SortOrder(std::span<const Point> scene, std::size_t m, const std::int64_t lo[3],
+                                    const std::int64_t hi[3]) {
+  const auto by_bytes = [&](const Order& a, const Order& b) {
+    return std::memcmp(&scene[a.point], &scene[b.point], sizeof(Point)) < 0;
+  };
+  if (m < 2) return;
+  // The rank packs the cell relative to the scene's box, as many bits per axis as its extent
+  // needs, x above y above z: it orders as the key does. Beyond 32 bits, a comparison sort.
+  int bits[3];
+  for (int a = 0; a < 3; ++a) {
+    bits[a] = 0;
+    while ((std::int64_t{1} << bits[a]) <= hi[a] - lo[a]) ++bits[a];
+  }
+  if (bits[0] + bits[1] + bits[2] > 32) {
+    std::sort(order_.begin(), order_.begin() + static_cast<std::ptrdiff_t>(m), [&](const Order& a, const Order& b) {
+      return a.key != b.key ? a.key < b.key : by_bytes(a, b);
+    });
+    return;
+  }
+  const std::uint64_t field = (std::uint64_t{1} << kAxisBits) - 1;
+  for (std::size_t j = 0; j < m; ++j) {
+    const std::uint64_t k = order_[j].key;
+    const auto x = static_cast<std::uint32_t>(static_cast<std::int64_t>((k >> (2 * kAxisBits)) & field) - kAxisOffset - lo[0]);
+    const auto y = static_cast<std::uint32_t>(static_cast<std::int64_t>((k >> kAxisBits) & field) - kAxisOffset - lo[1]);
+    const auto z = static_cast<std::uint32_t>(static_cast<std::int64_t>(k & field) - kAxisOffset - lo[2]);
+    order_[j].rank = (x << (bits[1] + bits[2])) | (y << bits[2]) | z;
+  }
+  // LSD radix sort, a byte a pass (stable), skipping the bytes every rank shares.
+  Order* src = order_.data();
+  Order* dst = order_tmp_.data();
+  const int total = bits[0] + bits[1] + bits[2];
+  for (int shift = 0; shift < total; shift += 8) {
+    std::uint32_t* count = radix_count_.data();
+    std::fill_n(count, 256, 0u);
+    for (std::size_t j = 0; j < m; ++j) ++count[(src[j].rank >> shift) & 0xFFu];
+    if (count[(src[0].rank >> shift) & 0xFFu] == m) continue;
+    std::uint32_t sum = 0;
+    for (int b = 0; b < 256; ++b) {
+      const std::uint32_t c = count[b];
+      count[b] = sum;
+      sum += c;
+    }
+    for (std::size_t j = 0; j < m; ++j) dst[count[(src[j].rank >> shift) & 0xFFu]++] = src[j];
+    std::swap(src, dst);
+  }
+  if (src != order_.data()) std::copy_n(src, m, order_.data());
+  // The points of one voxel by their bytes (insertion sort: a voxel holds a few points).
+  for (std::size_t j = 1; j < m; ++j) {
+    if (order_[j].key != order_[j - 1].key) continue;
+    const Order e = order_[j];
+    std::size_t i = j;
+    while (i > 0 && order_[i - 1].key == e.key && by_bytes(e, order_[i - 1])) {
+      order_[i] = order_[i - 1];
+      --i;
+    }
+    order_[i] = e;
+  }
+}
+
 Status SupervoxelSegmenter::Segment(std::span<const Point> scene, const SegmentationHints& hints,
                                     Vector<Point>& object) {
   object.clear();
@@ -330,6 +391,7 @@ Status SupervoxelSegmenter::Segment(std::span<const Point> scene, const Segmenta
   // the set of points only.
   const double inv_r = 1.0 / static_cast<double>(cfg_.voxel_resolution);
   std::size_t m = 0;
+  std::int64_t lo[3] = {kAxisLimit, kAxisLimit, kAxisLimit}, hi[3] = {-kAxisLimit, -kAxisLimit, -kAxisLimit};
   for (std::uint32_t i = 0; i < n; ++i) {
     point_voxel_[i] = kEmpty;
     const Point& q = scene[i];
@@ -339,12 +401,13 @@ Status SupervoxelSegmenter::Segment(std::span<const Point> scene, const Segmenta
       points_ = 0;
       return InvalidArgument("supervoxel: point %u lies beyond 2^20 voxels of the origin", i);
     }
-    order_[m++] = Order{Pack(c), i};
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], c[a]);
+      hi[a] = std::max(hi[a], c[a]);
+    }
+    order_[m++] = Order{Pack(c), i, 0};
   }
-  std::sort(order_.begin(), order_.begin() + static_cast<std::ptrdiff_t>(m), [&](const Order& a, const Order& b) {
-    if (a.key != b.key) return a.key < b.key;
-    return std::memcmp(&scene[a.point], &scene[b.point], sizeof(Point)) < 0;
-  });
+  SortOrder(scene, m, lo, hi);
   std::size_t nv = 0;
   for (std::size_t j = 0; j < m;) {
     const std::uint64_t key = order_[j].key;

@@ -7,8 +7,10 @@
 /// Steps of Segment:
 ///  1. Voxels at `voxel_resolution` (the pipeline's leaf): key (floor(x/r), floor(y/r),
 ///     floor(z/r)) packed in 64 bits; points sorted by (key, point bytes), so voxels are ordered
-///     by key and every sum runs in an order that does not depend on the input order. A voxel
-///     holding any kPointHand point is a hand voxel.
+///     by key and every sum runs in an order that does not depend on the input order (an LSD
+///     radix sort on the key relative to the scene's box when that fits 32 bits — a crop does
+///     — else a comparison sort; the points of one voxel by their bytes). A voxel holding any
+///     kPointHand point is a hand voxel.
 ///  2. 26-adjacency from the key order (no kd-tree, no hashing): the three keys of each of the
 ///     nine (dx, dy) rows around a voxel are consecutive integers, so nine cursors moving
 ///     forward over the sorted keys find every neighbour; stored once as neighbour lists (at
@@ -80,12 +82,12 @@
 /// kInvalidArgument on an invalid config or a point beyond ±2^20 voxels of the origin.
 /// Seeds beyond max_supervoxels are dropped (dropped_seeds()); voxels only they would reach stay
 /// unlabelled.
-/// Complexity: O(n log n) sort + O(n · (2·normal_ring+1)^3) lookups for the normals +
+/// Complexity: O(n) sort (O(n log n) beyond 2^32 cells) + O(n · (2·normal_ring+1)^3) lookups for the normals +
 /// O(rounds · n · (26 + log n)) for the expansion + O(S²/64) for the adjacency (S supervoxels)
 /// + O(n × hand links) for the touch sets (mostly culled) + O(S × joins) for the merge.
 /// Measured (the skipped "benchmark" test case, x86-64 host): ~42 M instructions per Segment
 /// for 3969 voxels and 150 supervoxels, 8 rounds; about 55 % in the rounds, 14 % in the normals.
-/// Memory (from Init, max_points = n, max_supervoxels = S): about 190 bytes per point (64 of
+/// Memory (from Init, max_points = n, max_supervoxels = S): about 206 bytes per point (64 of
 /// them the neighbour lists) plus 8 bytes per hash slot (two tables of at least 2n slots each),
 /// S²/8 bytes of adjacency bitset and about 130 bytes per supervoxel; no heap, no recursion.
 
@@ -161,7 +163,10 @@ class SupervoxelSegmenter final : public ObjectSegmenter {
   struct Order {
     std::uint64_t key;
     std::uint32_t point;
+    std::uint32_t rank;  // the key relative to the scene's key box, when it fits 32 bits
   };
+  // Sorts order_[0, m) by (key, point bytes): LSD radix on rank, then ties by bytes.
+  void SortOrder(std::span<const Point> scene, std::size_t m, const std::int64_t lo[3], const std::int64_t hi[3]);
   struct Centroid {
     Eigen::Vector3f p, rgb, n;
   };
@@ -188,7 +193,8 @@ class SupervoxelSegmenter final : public ObjectSegmenter {
   std::size_t max_supervoxels_ = 0;
   std::size_t words_ = 0;  // uint64 per adjacency row
   // Per point.
-  std::span<Order> order_;
+  std::span<Order> order_, order_tmp_;
+  std::span<std::uint32_t> radix_count_;
   std::span<std::uint32_t> point_voxel_;
   // Per voxel.
   std::span<std::uint64_t> vkey_;

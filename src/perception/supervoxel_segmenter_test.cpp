@@ -276,6 +276,50 @@ TEST_CASE("supervoxel: the same frame twice and a permuted point order give iden
   }
 }
 
+// The voxel order comes from a radix sort on the key relative to the scene's box while that fits
+// 32 bits, else from a comparison sort on the full key: one stray point 30 m away on every axis
+// (10^4 voxels per axis, 42 bits) takes the second path; the labels of every other point, and
+// P^O, must not change, in any input order.
+TEST_CASE("supervoxel: the radix and the comparison voxel order give the same labels") {
+  std::mt19937 rng(12);
+  std::vector<Point> scene = TwoBoxScene(rng);
+  for (std::size_t i = 0; i < scene.size(); i += 5) {  // voxels of several points
+    Point q = scene[i];
+    q.p += Eigen::Vector3f(0.0004f, 0.0001f, -0.0003f);
+    q.b = static_cast<std::uint8_t>(q.b / 3);
+    scene.push_back(q);
+  }
+  const std::size_t n = scene.size();
+  Setup s(n + 1);
+  const SegmentationHints h = Seed({0.03f, 0.0f, 0.6f});
+  FixedVector<Point, 30000> obj1, obj2;
+  REQUIRE(s.seg.Segment(scene, h, obj1).ok());
+  std::vector<std::uint32_t> labels(n);
+  for (std::size_t i = 0; i < n; ++i) labels[i] = s.seg.point_label(i);
+  const std::size_t unlabelled = s.seg.unlabelled();
+
+  std::vector<Point> far = scene;
+  far.push_back(Make({-30.0f, -30.0f, 30.0f}, 10, 10, 10));
+  std::vector<std::size_t> perm(far.size());
+  for (std::size_t i = 0; i < perm.size(); ++i) perm[i] = i;
+  for (int trial = 0; trial < 3; ++trial) {
+    if (trial > 0) std::shuffle(perm.begin(), perm.end(), rng);
+    std::vector<Point> shuffled(far.size());
+    for (std::size_t i = 0; i < perm.size(); ++i) shuffled[i] = far[perm[i]];
+    REQUIRE(s.seg.Segment(shuffled, h, obj2).ok());
+    CHECK(s.seg.unlabelled() == unlabelled + 1);  // the stray point: a voxel without a seed
+    for (std::size_t i = 0; i < perm.size(); ++i) {
+      if (perm[i] < n) CHECK(s.seg.point_label(i) == labels[perm[i]]);
+    }
+    auto less = [](const Point& a, const Point& b) { return std::memcmp(&a, &b, sizeof(Point)) < 0; };
+    std::vector<Point> a(obj1.begin(), obj1.end()), b(obj2.begin(), obj2.end());
+    std::sort(a.begin(), a.end(), less);
+    std::sort(b.begin(), b.end(), less);
+    REQUIRE(a.size() == b.size());
+    CHECK(std::memcmp(a.data(), b.data(), a.size() * sizeof(Point)) == 0);
+  }
+}
+
 TEST_CASE("supervoxel: objects more than two voxels apart share no label and are not merged") {
   // Two cells are 26-adjacent when their indices differ by at most 1, so points up to 2 voxels
   // apart along an axis can be adjacent; a gap of 2.2 voxels never is.
