@@ -118,6 +118,17 @@ Eigen::Vector3f PlaneNormal(const Eigen::Vector3f* means, int n, const Eigen::Ve
   return nrm;
 }
 
+// The depth (camera z) of the middle of `points`, from at most 255 of them evenly spaced.
+float MedianDepth(std::span<const Point> points) {
+  std::array<float, 255> zs;
+  const std::size_t step = points.size() / zs.size() + 1;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < points.size() && n < zs.size(); i += step) zs[n++] = points[i].p.z();
+  const auto mid = zs.begin() + static_cast<std::ptrdiff_t>(n / 2);
+  std::nth_element(zs.begin(), mid, zs.begin() + static_cast<std::ptrdiff_t>(n));
+  return *mid;
+}
+
 }  // namespace
 
 Status ValidateDisplacementConfig(const DisplacementConfig& c) {
@@ -159,12 +170,19 @@ void SurfaceDisplacement::Reset() {
   counted_ = covisible_ = hand_cells_ = dropped_ = 0;
   stamp_ = 0;
   frames_ = 0;
+  cell_ = config_.cell;
   measuring_ = false;
   moved_ = false;
   normals_current_ = false;
   motion_ = Eigen::Isometry3f::Identity();
   displacement_ = 0.0f;
   floor_ = 0.0f;
+}
+
+float SurfaceDisplacement::CellAt(float depth) const {
+  const float sigma = kAxialNoisePerM2 * depth * depth;
+  if (!std::isfinite(sigma)) return config_.cell;
+  return std::min(kMaxCell, std::max(config_.cell, kCellPerSigma * sigma));
 }
 
 float SurfaceDisplacement::threshold_m() const {
@@ -184,7 +202,7 @@ void SurfaceDisplacement::BuildCurrent(std::span<const Point> points, const Hand
   for (const Point& q : points) {
     if (q.valid == 0) continue;
     Key key;
-    if (!KeyOf(q.p, config_.cell, key)) {
+    if (!KeyOf(q.p, cell_, key)) {
       ++dropped_;
       continue;
     }
@@ -283,14 +301,14 @@ void SurfaceDisplacement::ReferenceNormals(const Eigen::Vector3f& viewpoint) {
 std::size_t SurfaceDisplacement::Correspond(const Eigen::Isometry3f& t) {
   auto used = [](const RefCell& c) { return c.frames != 0; };
   const float cos_max = std::cos(kMaxNormalAngleDeg * 3.14159265f / 180.0f);
-  const float gate2 = 3.0f * config_.cell * config_.cell;  // within the 26-neighbourhood
+  const float gate2 = 3.0f * cell_ * cell_;  // within the 26-neighbourhood
   pairs_ = 0;
   for (std::size_t i = 0; i < cur_count_; ++i) {
     const CurCell& c = cur_[cur_used_[i]];
     if (c.near_hand || c.normal.isZero()) continue;
     const Eigen::Vector3f q = t * c.mean;
     Key key;
-    if (!KeyOf(q, config_.cell, key)) continue;
+    if (!KeyOf(q, cell_, key)) continue;
     std::size_t best = kNpos;
     float best_d2 = gate2;
     ForNeighbours(ref_, key, used, [&](const RefCell& o) {
@@ -414,6 +432,7 @@ float SurfaceDisplacement::MeasurePairs() {
 
 void SurfaceDisplacement::Update(std::span<const Point> points, const HandPose& pose, bool remember,
                                  const Eigen::Vector3f& viewpoint) {
+  if (remember && frames_ == 0 && !points.empty()) cell_ = CellAt(MedianDepth(points));
   BuildCurrent(points, pose, viewpoint);
   if (remember) {
     measuring_ = false;

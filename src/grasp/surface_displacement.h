@@ -6,7 +6,8 @@
 /// deformation.threshold_mm, 3 mm). A deformation channel (deformation_decision.h).
 ///
 /// Reference (before the contact latch, the paper's t0: the object is still): P^O's points go
-/// into cells of `cell` metres (camera frame); a reference cell is the mean of every point that
+/// into cells of `cell` metres (camera frame; larger for an object beyond ~0.8 m, see
+/// kCellPerSigma); a reference cell is the mean of every point that
 /// fell in it over the pre-contact frames and counts once seen in kMinReferenceFrames frames.
 /// Points within `hand_margin` of the hand's posed link shapes (HandPose::shapes) are never
 /// remembered: an approaching finger, its veil and the hand filter's cut around it are not the
@@ -65,12 +66,25 @@ namespace gw {
 struct DisplacementConfig {
   /// mm: deformation.threshold_mm, a surface displaced this far (rigid motion out) is deformed.
   float threshold_mm = 3.0f;
-  float cell = 0.005f;         ///< m: cell edge (reference and current), in [0.002, 0.02]
+  float cell = 0.005f;         ///< m: cell edge (reference and current) near the camera, in [0.002, 0.02]; larger at range (kCellPerSigma)
   float hand_margin = 0.010f;  ///< m beyond the hand's link shapes: not seen as the object, [0, 0.05]
   int min_patch_cells = 4;     ///< measured reference cells a patch needs, 1..27
   float robust_scale = 0.001f; ///< m: ICP Geman–McClure scale, (0, 0.02]
   int icp_iterations = 5;      ///< 0 = no rigid alignment, ..20
 };
+
+/// The cell grows with the range: cell(z) = max(`cell`, kCellPerSigma × σ_z(z)), at most
+/// kMaxCell, with σ_z(z) = kAxialNoisePerM2 · z² the depth sensor's axial noise (a Kinect's,
+/// Khoshelham & Elberink 2012: 1.4 mm at 1 m) at the object's range, the median depth of P^O in
+/// the reference's first frame, fixed for the grasp. Beyond ~0.8 m a 5 mm cell is finer than
+/// the depth noise and the disparity step (3.5 mm at 1.1 m): a flat face's points straddle two
+/// layers of cells, its patches spread 1–2 mm out of their planes (λ0/Σλ 0.06–0.12 at 1.1 m),
+/// fail the flatness bound, and nothing is measured. 5.5 σ_z is the 5 mm cell at 0.8 m; chosen
+/// on the development suites (the 5 mm cell from 0.65 m on gave an early event there; from
+/// 0.9 m on, less of the gain), never on a held-out one.
+inline constexpr float kCellPerSigma = 5.5f;
+inline constexpr float kAxialNoisePerM2 = 1.425e-3f;  ///< m of σ_z per m² of range
+inline constexpr float kMaxCell = 0.02f;               ///< m
 
 /// Frames a reference cell must be seen in before it counts.
 inline constexpr int kMinReferenceFrames = 3;
@@ -116,6 +130,10 @@ class SurfaceDisplacement {
   [[nodiscard]] const Eigen::Isometry3f& reference_T_current() const { return motion_; }
   /// The object has moved rigidly since the latch (its motion is taken out of the measure).
   [[nodiscard]] bool moved() const { return moved_; }
+  /// m: this grasp's cell edge (CellAt the object's range; `cell` until the first reference frame).
+  [[nodiscard]] float cell() const { return cell_; }
+  /// m: the cell edge for an object at `depth` metres (see kCellPerSigma).
+  [[nodiscard]] float CellAt(float depth) const;
   /// Points not binned since Reset (out of range or table full).
   [[nodiscard]] std::size_t dropped() const { return dropped_; }
   [[nodiscard]] const DisplacementConfig& config() const { return config_; }
@@ -152,6 +170,7 @@ class SurfaceDisplacement {
   std::size_t counted_ = 0, covisible_ = 0, hand_cells_ = 0, dropped_ = 0;
   std::uint32_t stamp_ = 0;
   int frames_ = 0;
+  float cell_ = 0.005f;
   bool measuring_ = false;
   bool moved_ = false;  // the object moves rigidly: its fitted motion is taken out
   Eigen::Vector3f palm_at_latch_ = Eigen::Vector3f::Zero();

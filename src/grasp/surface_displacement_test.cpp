@@ -36,6 +36,8 @@ struct Scene {
   float bend = 0.0f;                                    // m: the front face bent along x (see Render)
   std::vector<Finger> fingers;
   bool noise = true;
+  // A Kinect's disparity step: 1/8 px of fx·b / z, 525 px and a 7.5 cm baseline (3.8 mm at 1.1 m).
+  bool quantise = false;
   float veil = 0.002f;                                  // m beyond a finger's radius
 };
 
@@ -134,6 +136,11 @@ std::vector<Point> Render(const Scene& s, std::uint32_t seed) {
       float z_t = veil_t > 0.0f ? veil_t : t;
       Eigen::Vector3f pc = z_t * d;
       if (s.noise) pc *= 1.0f + 1.425e-3f * pc.z() * pc.z() * gauss(rng) / pc.z();
+      if (s.quantise) {
+        const float fb = 525.0f * 0.075f;
+        const float disparity = std::round(8.0f * fb / pc.z()) / 8.0f;
+        pc *= (fb / disparity) / pc.z();
+      }
       Point q;
       q.p = pc;
       q.valid = kPointValid;
@@ -333,6 +340,47 @@ TEST_CASE("a dent next to a covering finger is measured where the surface is see
   const float d = f.Measure(s, 600);
   CHECK(d > 0.003f);
   CHECK(d < 0.008f);
+}
+
+// At 1.1 m the disparity step (3.8 mm) and the axial noise (1.7 mm) scatter a flat face's points
+// over two 5 mm cells in depth: the cell means of a patch spread 1-2 mm out of its plane
+// (λ0/Σλ ~0.06-0.12, a box's edge at 0.7 m), no plane passes the flatness bound and a 5 mm cell
+// measures nothing. The cell grows with the range (kCellPerSigma): the planes stay, the noise
+// reads below the threshold and a dent is measured.
+TEST_CASE("at 1.1 m, where a flat face straddles two layers of 5 mm cells, the cell grows and a dent is measured") {
+  Fixture f;
+  Scene s = Base();
+  s.camera_T_box.translation() = Eigen::Vector3f(0.0f, 0.0f, 1.1f);
+  s.quantise = true;
+  f.Remember(s, 40);
+  // The faces seen lie 1.0-1.15 m away: kCellPerSigma σ_z there is 7.8-10.4 mm.
+  CHECK(f.disp.cell() > f.disp.CellAt(1.0f));
+  CHECK(f.disp.cell() < f.disp.CellAt(1.15f));
+  CHECK(f.disp.CellAt(1.0f) == kCellPerSigma * kAxialNoisePerM2);
+  float worst = 0.0f;
+  std::size_t least = 1u << 30;
+  for (int i = 0; i < 10; ++i) {
+    worst = std::max(worst, f.Measure(s, 700 + static_cast<std::uint32_t>(i)));
+    least = std::min(least, f.disp.covisible_cells());
+  }
+  CAPTURE(f.disp.reference_cells());
+  CAPTURE(f.disp.noise_floor());
+  CAPTURE(least);
+  CHECK(least > 40);  // most of the seen surface (~10x7 cm and 10x6 cm faces in ~9.5 mm cells)
+  CHECK(worst < 0.002f);
+  CHECK(f.disp.threshold_m() == doctest::Approx(0.003f));
+  s.dent = 0.008f;
+  const float d = f.Measure(s, 800);
+  CAPTURE(d);
+  CHECK(d > 0.5f * 0.008f);
+  CHECK(d < 0.008f + 0.0015f);
+  CHECK(f.disp.displaced());
+  // Near the camera the configured cell holds.
+  Fixture near;
+  near.Remember(Base(), 5);
+  CHECK(near.disp.cell() == DisplacementConfig{}.cell);
+  CHECK(near.disp.CellAt(0.5f) == DisplacementConfig{}.cell);
+  CHECK(near.disp.CellAt(3.0f) == kMaxCell);
 }
 
 TEST_CASE("configuration is checked field by field; updates never allocate") {
