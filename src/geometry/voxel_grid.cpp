@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <limits>
 
+#include "geometry/radix_sort.h"
+
 namespace gw {
 
 namespace {
@@ -34,60 +36,6 @@ Status VoxelGrid::Init(Arena& arena, std::size_t max_points) {
   return Status::Ok();
 }
 
-namespace {
-
-// Byte histograms of the low `P` bytes of every key, one pass over the entries.
-template <int P>
-void Histograms(const VoxelGrid::Entry* e, std::size_t n, std::array<std::array<std::uint32_t, 256>, 8>& hist) {
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::uint64_t k = e[i].key;
-    for (int b = 0; b < P; ++b) ++hist[static_cast<std::size_t>(b)][(k >> (8 * b)) & 0xFFu];
-  }
-}
-
-}  // namespace
-
-std::span<VoxelGrid::Entry> VoxelGrid::RadixSort(std::size_t n, int key_bits) {
-  // Only the bytes that hold key bits are sorted on; one pass over the data builds their
-  // histograms (8 KiB on the stack).
-  const int passes = (key_bits + 7) / 8;
-  std::array<std::array<std::uint32_t, 256>, 8> hist{};
-  switch (passes) {
-    case 0: break;
-    case 1: Histograms<1>(entries_.data(), n, hist); break;
-    case 2: Histograms<2>(entries_.data(), n, hist); break;
-    case 3: Histograms<3>(entries_.data(), n, hist); break;
-    case 4: Histograms<4>(entries_.data(), n, hist); break;
-    case 5: Histograms<5>(entries_.data(), n, hist); break;
-    case 6: Histograms<6>(entries_.data(), n, hist); break;
-    case 7: Histograms<7>(entries_.data(), n, hist); break;
-    default: Histograms<8>(entries_.data(), n, hist); break;
-  }
-  Entry* src = entries_.data();
-  Entry* dst = scratch_.data();
-  for (int b = 0; b < passes; ++b) {
-    auto& h = hist[static_cast<std::size_t>(b)];
-    // A byte equal for all keys leaves the order unchanged: skip the pass.
-    bool trivial = false;
-    for (std::uint32_t c : h) trivial = trivial || c == n;
-    if (trivial) continue;
-    std::uint32_t sum = 0;
-    for (std::uint32_t& c : h) {
-      const std::uint32_t count = c;
-      c = sum;
-      sum += count;
-    }
-    const int shift = 8 * b;
-    for (std::size_t i = 0; i < n; ++i) {
-      const Entry& e = src[i];
-      dst[h[(e.key >> shift) & 0xFFu]++] = e;
-    }
-    Entry* t = src;
-    src = dst;
-    dst = t;
-  }
-  return {src, n};
-}
 
 Status VoxelGrid::Filter(std::span<const Point> in, float leaf, Vector<Point>& out) {
   out.clear();
@@ -164,7 +112,8 @@ Status VoxelGrid::Filter(std::span<const Point> in, float leaf, Vector<Point>& o
   }
   const std::size_t m = n;
 
-  const std::span<Entry> sorted = RadixSort(m, shift_x + bits[0]);
+  const std::span<Entry> sorted = RadixSort(entries_.first(m), scratch_.first(m), shift_x + bits[0],
+                                            [](const Entry& e) { return e.key; });
   std::size_t lost = 0;  // points in voxels that did not fit `out`
   std::size_t i = 0;
   while (i < m) {

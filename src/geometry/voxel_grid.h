@@ -57,8 +57,6 @@ class VoxelGrid {
   };
 
  private:
-  // Sorts entries_[0, n) by key (stable; keys < 2^key_bits); returns the array holding the result.
-  std::span<Entry> RadixSort(std::size_t n, int key_bits);
 
   std::span<Entry> entries_;
   std::span<Entry> scratch_;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "geometry/radix_sort.h"
 #include "geometry/sym_eigen3.h"
 #include "perception/link_touch.h"
 
@@ -79,7 +80,6 @@ Status SupervoxelSegmenter::Init(Arena& arena, std::size_t max_points, std::size
   const std::size_t n = max_points;
   GW_RETURN_IF_ERROR(arena.Allocate(n, order_));
   GW_RETURN_IF_ERROR(arena.Allocate(n, order_tmp_));
-  GW_RETURN_IF_ERROR(arena.Allocate(256, radix_count_));
   GW_RETURN_IF_ERROR(arena.Allocate(n, point_voxel_));
   GW_RETURN_IF_ERROR(arena.Allocate(n, vkey_));
   GW_RETURN_IF_ERROR(arena.Allocate(n, vpos_));
@@ -337,25 +337,9 @@ void SupervoxelSegmenter::SortOrder(std::span<const Point> scene, std::size_t m,
     const auto z = static_cast<std::uint32_t>(static_cast<std::int64_t>(k & field) - kAxisOffset - lo[2]);
     order_[j].rank = (x << (bits[1] + bits[2])) | (y << bits[2]) | z;
   }
-  // LSD radix sort, a byte a pass (stable), skipping the bytes every rank shares.
-  Order* src = order_.data();
-  Order* dst = order_tmp_.data();
-  const int total = bits[0] + bits[1] + bits[2];
-  for (int shift = 0; shift < total; shift += 8) {
-    std::uint32_t* count = radix_count_.data();
-    std::fill_n(count, 256, 0u);
-    for (std::size_t j = 0; j < m; ++j) ++count[(src[j].rank >> shift) & 0xFFu];
-    if (count[(src[0].rank >> shift) & 0xFFu] == m) continue;
-    std::uint32_t sum = 0;
-    for (int b = 0; b < 256; ++b) {
-      const std::uint32_t c = count[b];
-      count[b] = sum;
-      sum += c;
-    }
-    for (std::size_t j = 0; j < m; ++j) dst[count[(src[j].rank >> shift) & 0xFFu]++] = src[j];
-    std::swap(src, dst);
-  }
-  if (src != order_.data()) std::copy_n(src, m, order_.data());
+  const std::span<Order> sorted = RadixSort(order_.first(m), order_tmp_.first(m), bits[0] + bits[1] + bits[2],
+                                            [](const Order& o) { return std::uint64_t{o.rank}; });
+  if (sorted.data() != order_.data()) std::copy_n(sorted.data(), m, order_.data());
   // The points of one voxel by their bytes (insertion sort: a voxel holds a few points).
   for (std::size_t j = 1; j < m; ++j) {
     if (order_[j].key != order_[j - 1].key) continue;

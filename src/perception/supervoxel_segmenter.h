@@ -8,9 +8,9 @@
 ///  1. Voxels at `voxel_resolution` (the pipeline's leaf): key (floor(x/r), floor(y/r),
 ///     floor(z/r)) packed in 64 bits; points sorted by (key, point bytes), so voxels are ordered
 ///     by key and every sum runs in an order that does not depend on the input order (an LSD
-///     radix sort on the key relative to the scene's box when that fits 32 bits — a crop does
-///     — else a comparison sort; the points of one voxel by their bytes). A voxel holding any
-///     kPointHand point is a hand voxel.
+///     radix sort, geometry/radix_sort.h, on the key relative to the scene's box when that fits
+///     32 bits — a crop does — else a comparison sort; the points of one voxel by their bytes).
+///     A voxel holding any kPointHand point is a hand voxel.
 ///  2. 26-adjacency from the key order (no kd-tree, no hashing): the three keys of each of the
 ///     nine (dx, dy) rows around a voxel are consecutive integers, so nine cursors moving
 ///     forward over the sorted keys find every neighbour; stored once as neighbour lists (at
@@ -194,7 +194,6 @@ class SupervoxelSegmenter final : public ObjectSegmenter {
   std::size_t words_ = 0;  // uint64 per adjacency row
   // Per point.
   std::span<Order> order_, order_tmp_;
-  std::span<std::uint32_t> radix_count_;
   std::span<std::uint32_t> point_voxel_;
   // Per voxel.
   std::span<std::uint64_t> vkey_;
