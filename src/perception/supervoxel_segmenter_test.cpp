@@ -10,6 +10,7 @@
 #include <cstring>
 #include <map>
 #include <random>
+#include <span>
 #include <tuple>
 #include <vector>
 
@@ -164,6 +165,16 @@ std::vector<Point> TwoBoxScene(std::mt19937& rng) {
   return scene;
 }
 
+// The same multiset of points, byte for byte, whatever their order.
+bool SamePoints(std::span<const Point> x, std::span<const Point> y) {
+  if (x.size() != y.size()) return false;
+  auto less = [](const Point& a, const Point& b) { return std::memcmp(&a, &b, sizeof(Point)) < 0; };
+  std::vector<Point> a(x.begin(), x.end()), b(y.begin(), y.end());
+  std::sort(a.begin(), a.end(), less);
+  std::sort(b.begin(), b.end(), less);
+  return std::memcmp(a.data(), b.data(), a.size() * sizeof(Point)) == 0;
+}
+
 TEST_CASE("supervoxel: config validation names the field") {
   SupervoxelConfig c;
   CHECK(ValidateSupervoxelConfig(c).ok());
@@ -266,13 +277,7 @@ TEST_CASE("supervoxel: the same frame twice and a permuted point order give iden
     std::size_t differ = 0;
     for (std::size_t i = 0; i < perm.size(); ++i) differ += s.seg.point_label(i) != labels[perm[i]];
     CHECK(differ == 0);
-    // The same object points, in the (permuted) scene order.
-    auto less = [](const Point& a, const Point& b) { return std::memcmp(&a, &b, sizeof(Point)) < 0; };
-    std::vector<Point> a(obj1.begin(), obj1.end()), b(obj3.begin(), obj3.end());
-    std::sort(a.begin(), a.end(), less);
-    std::sort(b.begin(), b.end(), less);
-    REQUIRE(a.size() == b.size());
-    CHECK(std::memcmp(a.data(), b.data(), a.size() * sizeof(Point)) == 0);
+    CHECK(SamePoints(obj1, obj3));  // the same object points, in the (permuted) scene order
   }
 }
 
@@ -311,12 +316,7 @@ TEST_CASE("supervoxel: the radix and the comparison voxel order give the same la
     for (std::size_t i = 0; i < perm.size(); ++i) {
       if (perm[i] < n) CHECK(s.seg.point_label(i) == labels[perm[i]]);
     }
-    auto less = [](const Point& a, const Point& b) { return std::memcmp(&a, &b, sizeof(Point)) < 0; };
-    std::vector<Point> a(obj1.begin(), obj1.end()), b(obj2.begin(), obj2.end());
-    std::sort(a.begin(), a.end(), less);
-    std::sort(b.begin(), b.end(), less);
-    REQUIRE(a.size() == b.size());
-    CHECK(std::memcmp(a.data(), b.data(), a.size() * sizeof(Point)) == 0);
+    CHECK(SamePoints(obj1, obj2));
   }
 }
 

@@ -200,7 +200,7 @@ BinKey PoseParticleFilter::KeyOf(const TrackedPose& pose) const {
   return k;
 }
 
-void PoseParticleFilter::Propagate(TrackedPose& pose) {
+void PoseParticleFilter::Propagate(TrackedPose& pose, double sigma_t, double sigma_r) {
   // One Uniform01 and six normals per particle, always drawn, so the stream does not depend on
   // which branch is taken.
   const bool with_velocity = rng_.Uniform01() < config_.velocity_share;
@@ -211,8 +211,8 @@ void PoseParticleFilter::Propagate(TrackedPose& pose) {
     pose.t += velocity_t_;
     pose.q = velocity_q_ * pose.q;
   }
-  pose.t += (noise_scale_ * config_.process_noise_position_m) * nt;
-  pose.q = QuatFromRotationVector((std::sqrt(noise_scale_) * config_.process_noise_rotation_rad) * nr) * pose.q;
+  pose.t += sigma_t * nt;
+  pose.q = QuatFromRotationVector(sigma_r * nr) * pose.q;
   pose.q.normalize();
 }
 
@@ -305,8 +305,8 @@ PoseParticleFilter::Score PoseParticleFilter::EvaluateWith(const TrackedPose& po
     }
     // The pixel sees the background plane (the observed point, p scaled along its ray to the
     // observed depth, lies on it) where the point itself does not: an outlier.
-    if (has_plane && std::abs(plane_n.dot(p) * (zo * inv_z) + plane_d) < plane_tol &&
-        !(std::abs(plane_n.dot(p) + plane_d) < plane_tol)) {
+    const float np = has_plane ? plane_n.dot(p) : 0.0f;
+    if (has_plane && std::abs(np * (zo * inv_z) + plane_d) < plane_tol && !(std::abs(np + plane_d) < plane_tol)) {
       sum -= cap;
       continue;
     }
@@ -379,9 +379,12 @@ Result<TrackerOutput> PoseParticleFilter::Update(const DepthFrame& frame,
   std::size_t n = 0;
   double bound = 0.0;
   const std::size_t max_n = config_.max_particles, min_n = config_.min_particles;
+  // The frame's process noise: position by the scale s, rotation by sqrt(s).
+  const double sigma_t = noise_scale_ * config_.process_noise_position_m;
+  const double sigma_r = std::sqrt(noise_scale_) * config_.process_noise_rotation_rad;
   while (n < max_n) {
     TrackedPose p = current_[alias_.Sample(rng_)].pose;
-    Propagate(p);
+    Propagate(p, sigma_t, sigma_r);
     next_[n++].pose = p;
     if (bins_.Insert(KeyOf(p)) == BinInsert::kNew)
       bound = KldBound(bins_.size(), config_.epsilon, z_);

@@ -214,7 +214,8 @@ class PoseParticleFilter {
   template <typename DepthAt>
   Score EvaluateWith(const TrackedPose& pose, const DepthFrame& frame, DepthAt depth_at) const;
   BinKey KeyOf(const TrackedPose& pose) const;
-  void Propagate(TrackedPose& pose);
+  // Draws the pose's next state with the frame's process noise (sigma_t m, sigma_r rad).
+  void Propagate(TrackedPose& pose, double sigma_t, double sigma_r);
   // Subsamples the valid points of `cloud` into `out` (camera frame); returns the count kept.
   std::size_t Subsample(std::span<const Point> cloud, std::span<Eigen::Vector3f> out) const;
   void ResetParticles(const TrackedPose& pose);
