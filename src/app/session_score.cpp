@@ -63,6 +63,8 @@ Result<SessionScore> ScoreSession(std::span<const ScoredFrame> frames, ScoreRule
     if (f.event_contact_lost) {
       ++s.contact_loss_events;
       if (s.contact_lost_frame == kNoFrame) s.contact_lost_frame = i;
+      // Said while the object was still held, more than the tolerance before its release.
+      if (s.release_frame != kNoFrame && i < s.release_frame - kReleaseToleranceFrames) ++s.false_contact_loss_events;
     }
     if (first_in_hand != kNoFrame && i >= first_in_hand) {
       if (f.intersection > 0.0) i_seen = true;

@@ -54,6 +54,11 @@ struct Confusion {
 };
 
 inline constexpr int kNoFrame = -1;
+/// Frames: a contact-loss event at most this long before the truth's release is the release's
+/// (the truth's in_hand ends when the thumb or the last other tip stops touching, a fraction of
+/// a millimetre, so the object may have left H a frame or two before); earlier, the object was
+/// still held and the event is false. The same 2 frames the release must be reported within.
+inline constexpr int kReleaseToleranceFrames = 2;
 
 struct SessionScore {
   Confusion confusion;
@@ -83,6 +88,8 @@ struct SessionScore {
   bool has_deformation_event_latency = false;
   int false_deformation_events = 0;    ///< before any contact
   int early_deformation_events = 0;    ///< in contact, before the reference's rising edge
+  /// Contact-loss events while the object was held: in a session without a release, all of
+  /// them; with one, those more than kReleaseToleranceFrames before it.
   int false_contact_loss_events = 0;
   bool missed_contact_loss = false;   ///< the object left the hand and no event said so
 };

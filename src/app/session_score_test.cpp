@@ -103,6 +103,17 @@ TEST_CASE("contact loss: latency from the release and from I -> 0; false alarms 
   REQUIRE(h.ok());
   CHECK(h->release_frame == kNoFrame);
   CHECK(h->false_contact_loss_events == 1);
+  // With a release at 70: an event 2 frames before it is the release's, 3 frames before it the
+  // object was still held.
+  for (int at : {68, 67}) {
+    std::vector<ScoredFrame> early = Session(100, -1, -1, 30, 70, 28, 68);
+    early[static_cast<std::size_t>(at)].event_contact_lost = true;
+    Result<SessionScore> e = ScoreSession(early, ScoreRule::kTruth, 10);
+    REQUIRE(e.ok());
+    CHECK(e->contact_loss_latency_frames == at - 70);
+    CHECK(e->false_contact_loss_events == (at == 67 ? 1 : 0));
+    CHECK_FALSE(e->missed_contact_loss);
+  }
 }
 
 TEST_CASE("frames without truth are not scored; empty sessions are an error") {
