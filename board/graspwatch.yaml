@@ -99,7 +99,7 @@ displacement:
 evaluation:
   contact_on: 0.02  # I/O above this: in contact
   contact_off: 0.005  # I/O below this after contact: lost
-  lost_frames: 1  # frames below contact_off to report loss
+  lost_frames: 2  # frames below contact_off to report loss
   fall_distance: 0.05  # m, object-hand distance for a fall
   fall_missing_frames: 1  # frames without object after loss -> fell
   tracking_lost_frames: 3  # frames without object

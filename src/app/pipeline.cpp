@@ -279,6 +279,8 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
     const std::size_t n_remembered = latched ? 0
         : indentation_.RememberedGaps(pose_, contact_, cfg_.contact.fallback_radius, Eigen::Vector3f::Zero(), remembered);
     contact_.Update(pose_, object_hull_, std::span<const float>(remembered.data(), n_remembered));
+    for (std::size_t tip = 0; tip < contact_.tips(); ++tip)
+      m.tips_on_object += contact_.surface_gap(tip) <= cfg_.contact.touch_gap ? 1 : 0;
     indentation_.Update(pose_, contact_, latched, object_.span(), Eigen::Vector3f::Zero());
     // A plate's bend since the latch (plate_bend.h), seen from the camera.
     plate_.Update(object_.span(), pose_.fingertips.span(), Eigen::Vector3f::Zero(), contact_.touched());

@@ -93,6 +93,8 @@ void GraspEvaluation::Update(const FrameMeasurements& m, FixedVector<GraspEvent,
       // While in contact, a frame that sees far less of the object than the grasp has seen
       // (fingers covering it) is no evidence that it left the hand: its I/O is not counted.
       const bool seen = m.object_volume >= static_cast<double>(kMinSeenFraction) * held_volume_;
+      // Nor is a frame in which fingertips still hold it.
+      const bool held = m.tips_on_object >= kHeldTips;
       if (!in_contact_) {
         above_ = ratio_ > config_.contact_on ? above_ + 1 : 0;
         if (above_ >= kContactEntryFrames) {
@@ -101,7 +103,7 @@ void GraspEvaluation::Update(const FrameMeasurements& m, FixedVector<GraspEvent,
           below_ = 0;
           held_volume_ = m.object_volume;
         }
-      } else if (!seen) {
+      } else if (!seen || held) {
         // neither counts towards nor resets the contact-loss run
       } else if (ratio_ < config_.contact_off) {
         if (++below_ >= config_.lost_frames) {

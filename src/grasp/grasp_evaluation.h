@@ -19,7 +19,13 @@
 ///    second kContactLost). Only frames that SEE the object count: in contact, a frame whose O
 ///    is below kMinSeenFraction of the largest O seen since contact (the fingers of a closing
 ///    hand covering most of it: O and I collapse together while it is held) neither counts
-///    towards nor resets the run — a released object stays in view and moves out of H.
+///    towards nor resets the run — a released object stays in view and moves out of H. Nor
+///    does a frame in which at least kHeldTips fingertips are on the object (their spheres
+///    within contact.touch_gap of O(t), FrameMeasurements::tips_on_object): two opposed
+///    contacts hold it, whatever I says (a hull H of few fingers can miss the visible part of a
+///    tall object, so I = 0 while every tip presses it); a released or falling object leaves the
+///    tips within a frame or two (free fall: 5 mm in the first frame at 30 Hz, 22 mm by the
+///    second), so a real release still reads as I → 0 once they clear it.
 ///  - kObjectFell: after a contact loss and while not back in contact: on a frame where the
 ///    object centroid is farther than fall_distance from the hand centroid, or when the object
 ///    has been missing (object_found false) for fall_missing_frames consecutive frames.
@@ -46,6 +52,9 @@ inline constexpr float kMinSeenFraction = 0.3f;
 /// Consecutive measured frames with I/O > contact_on that put a grasp in contact (0.1 s at
 /// 30 Hz): 2 frames sooner would take a one-frame glitch for a grasp (see the file comment).
 inline constexpr int kContactEntryFrames = 3;
+/// Fingertips on the object that hold it (a grip needs two opposed contacts; the simulator's
+/// own truth of "in hand" is the thumb and one more tip touching): see the file comment.
+inline constexpr int kHeldTips = 2;
 
 enum class EventKind : std::uint8_t {
   kDeformed = 1,
@@ -74,6 +83,9 @@ struct FrameMeasurements {
   Eigen::Vector3f hand_centroid = Eigen::Vector3f::Zero();    ///< camera frame, m
   float deformation_level = 0.0f;
   FsmState fsm = FsmState::kUndeformed;
+  /// Fingertips whose sphere is within contact.touch_gap of O(t) this frame (FingertipContact's
+  /// surface gaps): kHeldTips or more are evidence that the object is held.
+  int tips_on_object = 0;
 };
 
 struct GraspEvaluationConfig {
@@ -83,7 +95,11 @@ struct GraspEvaluationConfig {
   /// grasps), a released one leaves it (I -> 0).
   float contact_on = 0.02f;
   float contact_off = 0.005f;  ///< I/O below this (after contact): losing contact; < contact_on
-  int lost_frames = 1;         ///< consecutive frames below contact_off -> kContactLost, >= 1
+  /// Consecutive measured frames below contact_off -> kContactLost, >= 1. 2: one frame of I = 0
+  /// is no evidence that the object left (a few fragments of a hidden object, seen outside H
+  /// between two frames that see it inside, with every tip on it); a released one stays out of
+  /// H, and is reported one frame after I → 0, within the 2 frames a release must be.
+  int lost_frames = 2;
   float fall_distance = 0.05f; ///< m: object–hand centroid distance after contact loss -> fell
   int fall_missing_frames = 1; ///< frames without object after contact loss -> fell, >= 1
   int tracking_lost_frames = 3;  ///< frames without object while in contact -> tracking lost

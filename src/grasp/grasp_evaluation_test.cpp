@@ -69,12 +69,19 @@ std::vector<FrameMeasurements> GraspProfile(int drop, int n = 60) {
   return f;
 }
 
-TEST_CASE("contact lost on the frame I drops to 0 (lost_frames = 1), once") {
+TEST_CASE("contact lost on the 2nd frame of I = 0 (default lost_frames), on the 1st with lost_frames = 1, once") {
+  GraspEvaluationConfig one;
+  one.lost_frames = 1;
+  GraspEvaluation first = Make(one);
+  const auto at_once = Run(first, GraspProfile(40));
+  REQUIRE(at_once.size() == 1);
+  CHECK(at_once[0].frame == 40);
   GraspEvaluation g = Make();
+  CHECK(g.config().lost_frames == 2);
   const auto ev = Run(g, GraspProfile(40));
   REQUIRE(ev.size() == 1);
   CHECK(ev[0].kind == EventKind::kContactLost);
-  CHECK(ev[0].frame == 40);
+  CHECK(ev[0].frame == 41);
   CHECK(ev[0].intersection_level == 0.0f);
   CHECK_FALSE(g.in_contact());
   CHECK(g.contact_lost());
@@ -96,9 +103,12 @@ TEST_CASE("contact starts after 3 frames above contact_on; hysteresis ignores di
   CHECK(g.in_contact());
   CHECK(ev.empty());
   g.Update(Frame(5, 0.004), ev);
+  CHECK(g.in_contact());  // one frame below contact_off
+  CHECK(ev.empty());
+  g.Update(Frame(6, 0.004), ev);
   CHECK_FALSE(g.in_contact());
   REQUIRE(ev.size() == 1);
-  CHECK(ev[0].frame == 5);
+  CHECK(ev[0].frame == 6);
 }
 
 TEST_CASE("a one- or two-frame glitch of I before any grasp arms no contact loss") {
@@ -169,14 +179,14 @@ TEST_CASE("deformation -> exactly one kDeformed event at the FSM's transition fr
 }
 
 TEST_CASE("object fell: far from the hand after contact loss, or disappears") {
-  {  // drops at 40, moves away 2 cm per frame: 5.9 cm (> 5 cm) at frame 42
+  {  // drops at 40 (lost at 41), moves away 2 cm per frame: 5.9 cm (> 5 cm) at frame 42
     GraspEvaluation g = Make();
     auto f = GraspProfile(40);
     for (int t = 40; t < 60; ++t) f[t] = Frame(t, 0.0, 0.02f * (t - 39) - 0.001f);
     const auto ev = Run(g, f);
     REQUIRE(ev.size() == 2);
     CHECK(ev[0].kind == EventKind::kContactLost);
-    CHECK(ev[0].frame == 40);
+    CHECK(ev[0].frame == 41);
     CHECK(ev[1].kind == EventKind::kObjectFell);
     CHECK(ev[1].frame == 42);  // 0.059 m > 0.05
   }
@@ -292,14 +302,53 @@ TEST_CASE("contact loss needs the object seen: fingers covering it are no eviden
   CHECK(Run(g, frames).empty());
   CHECK(g.in_contact());
   // Seen again (35 %: at least kMinSeenFraction of the largest O since contact) and outside H: it
-  // left the hand.
+  // left the hand (lost on the second such frame, lost_frames 2).
   FrameMeasurements out = Frame(10, 0.0);
   out.object_volume = 0.35 * 2e-4;
   out.intersection_volume = 0.0;
-  const std::vector<Fired> fired = Run(g, {out});
+  FrameMeasurements out2 = out;
+  out2.frame = 11;
+  const std::vector<Fired> fired = Run(g, {out, out2});
   REQUIRE(fired.size() == 1);
   CHECK(fired[0].kind == EventKind::kContactLost);
-  CHECK(fired[0].frame == 10);
+  CHECK(fired[0].frame == 11);
+}
+
+// A tall object in a hand of few fingers: H can miss its visible part (I = 0) while the tips
+// press it. Two tips on the object hold it; one does not (a single contact is no grip).
+TEST_CASE("contact loss needs the tips off the object: two tips on it hold it whatever I says") {
+  GraspEvaluation g = Make();
+  std::vector<FrameMeasurements> frames;
+  for (std::uint32_t t = 0; t < 5; ++t) {
+    frames.push_back(Frame(t, 0.4));
+    frames.back().tips_on_object = 3;
+  }
+  for (std::uint32_t t = 5; t < 85; ++t) {  // 80 frames of I = 0, held by two or three tips
+    frames.push_back(Frame(t, 0.0));
+    frames.back().tips_on_object = t % 2 == 0 ? 2 : 3;
+  }
+  CHECK(Run(g, frames).empty());
+  CHECK(g.in_contact());
+  // Released: one tip still brushes it (I = 0), then none: lost on the second frame (lost_frames
+  // 2; the brushing tip counted), then it falls.
+  FrameMeasurements rel = Frame(85, 0.0);
+  rel.tips_on_object = 1;
+  FrameMeasurements fell = Frame(87, 0.0, 0.08f);
+  const std::vector<Fired> fired = Run(g, {rel, Frame(86, 0.0), fell});
+  REQUIRE(fired.size() == 2);
+  CHECK(fired[0].kind == EventKind::kContactLost);
+  CHECK(fired[0].frame == 86);
+  CHECK(fired[1].kind == EventKind::kObjectFell);
+  CHECK(fired[1].frame == 87);
+  // The tips count only in contact: I/O alone still enters it, and two tips without I do not.
+  GraspEvaluation h = Make();
+  std::vector<FrameMeasurements> touch_only;
+  for (std::uint32_t t = 0; t < 10; ++t) {
+    touch_only.push_back(Frame(t, 0.0));
+    touch_only.back().tips_on_object = 2;
+  }
+  CHECK(Run(h, touch_only).empty());
+  CHECK_FALSE(h.in_contact());
 }
 
 }  // namespace
