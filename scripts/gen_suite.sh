@@ -166,22 +166,28 @@ def pool(names):
     tp, tn, fp, fn = (sum(s[k] for s in ss) for k in ("tp", "tn", "fp", "fn"))
     ratio = lambda a, b: a / b if b else None
     lat = [s["deformation_event_latency_frames"] for s in ss if s["deformation_event_latency_frames"] is not None]
+    rl = [s["contact_loss_latency_frames"] for s in ss if s["contact_loss_latency_frames"] is not None]
     return {"sessions": len(ss), "sens": ratio(tp, tp + fn), "spec": ratio(tn, tn + fp),
             "acc": ratio(tp + tn, tp + tn + fp + fn),
             "events": sum(s["deformation_events"] for s in ss),
             "early": sum(s["early_deformation_events"] for s in ss),
             "false": sum(s["false_deformation_events"] for s in ss),
             "false_loss": sum(s["false_contact_loss_events"] for s in ss),
+            "releases": sum(s["release_frame"] is not None for s in ss),
+            "found": sum(s["release_frame"] is not None and not s["missed_contact_loss"] for s in ss),
+            "rel_lat": statistics.median(rl) if rl else None,
             "lat": statistics.median(lat) if lat else None, "lat_n": len(lat)}
 f = lambda v: "   -  " if v is None else f"{v:6.3f}"
 def table(title, groups):
     print(f"{title:12s} {'n':>3s} {'sens':>6s} {'spec':>6s} {'acc':>6s} {'def.ev':>6s} {'early':>5s} {'false':>5s}"
-          f" {'f.loss':>6s} {'latency median (n)':>18s}")
+          f" {'f.loss':>6s} {'latency median (n)':>18s} {'releases':>8s} {'rel.lat':>7s}")
     for key, names in groups:
         p = pool(names)
         lat = "-" if p["lat"] is None else f"{p['lat']:+.1f} ({p['lat_n']})"
+        rel = f"{p['found']}/{p['releases']}" if p["releases"] else "-"
+        rel_lat = "-" if p["rel_lat"] is None else f"{p['rel_lat']:+.1f}"
         print(f"{key:12s} {p['sessions']:3d} {f(p['sens'])} {f(p['spec'])} {f(p['acc'])} {p['events']:6d}"
-              f" {p['early']:5d} {p['false']:5d} {p['false_loss']:6d} {lat:>18s}")
+              f" {p['early']:5d} {p['false']:5d} {p['false_loss']:6d} {lat:>18s} {rel:>8s} {rel_lat:>7s}")
     print()
 names = list(manifest)
 print(f"generalisation suite '{set_name}', rule {e['rule']}: {len(names)} sessions")
@@ -203,7 +209,10 @@ if rigid:
           + ", ".join(f"{o} {sum(by_name[n]['deformation_events'] for n in rigid if manifest[n]['object'] == o)}"
                       for o in ("block", "can")))
 print("columns: sens/spec/acc pooled over frames (Eq. 16-18, truth rule); def.ev = deformed events; early = in "
-      "contact before the truth; false = before any contact; f.loss = false contact-loss events; latency = first "
-      "deformed event - truth's first deformed frame (frames at 30 Hz), median over sessions with both")
+      "contact before the truth; false = before any contact; f.loss = contact-loss events while the object was held "
+      "(more than 2 frames before the truth's release, or in a session without one); latency = first "
+      "deformed event - truth's first deformed frame (frames at 30 Hz), median over sessions with both; "
+      "releases = truth releases a contact-lost or object-fell event reported / all; rel.lat = median of first "
+      "contact-loss event - release (frames)")
 print(f"tables of both rules: {out}/table.txt; per-session draws: {out}/manifest.csv")
 PY
