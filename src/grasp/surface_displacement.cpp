@@ -175,6 +175,8 @@ void SurfaceDisplacement::Reset() {
   moved_ = false;
   normals_current_ = false;
   motion_ = Eigen::Isometry3f::Identity();
+  last_motion_ = Eigen::Isometry3f::Identity();
+  step_ = Eigen::Isometry3f::Identity();
   displacement_ = 0.0f;
   floor_ = 0.0f;
 }
@@ -380,6 +382,14 @@ float SurfaceDisplacement::MotionSize() const {
   return m;
 }
 
+std::size_t SurfaceDisplacement::InBand(const Eigen::Isometry3f& t) {
+  const float band = std::max(kInlierBand, floor_);
+  Correspond(t);
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < pairs_; ++i) n += std::fabs(pair_d_[i]) < band ? 1u : 0u;
+  return n;
+}
+
 bool SurfaceDisplacement::RigidMotionExplains() {
   const float band = std::max(kInlierBand, floor_);
   auto inliers = [&](const Eigen::Isometry3f& t, std::size_t& pairs) {
@@ -455,14 +465,34 @@ void SurfaceDisplacement::Update(std::span<const Point> points, const HandPose& 
     measuring_ = true;
     moved_ = false;
     motion_ = Eigen::Isometry3f::Identity();
+    last_motion_ = Eigen::Isometry3f::Identity();
+    step_ = Eigen::Isometry3f::Identity();
     palm_at_latch_ = pose.palm;
   }
   if (!normals_current_) ReferenceNormals(viewpoint);
   // Until the object is known to move the fit starts from rest every frame: a surface that
   // constrains the motion poorly (one face of a box: its in-plane slide) cannot drift the
   // estimate frame after frame. Once it moves, from the last frame's pose.
-  if (!moved_) motion_ = Eigen::Isometry3f::Identity();
-  Align();
+  if (!moved_) {
+    motion_ = Eigen::Isometry3f::Identity();
+    Align();
+  } else {
+    // Two starts: the last frame's pose, and that pose moved on by the last frame's step
+    // (constant velocity). An object sliding out of the hand moves centimetres in a few frames;
+    // from the last pose alone the fit lags it by about one step, and that lag reads as a
+    // displacement of the whole surface. The prediction is kept only if it puts clearly more
+    // cells in band (9/8), so a still or decelerating object keeps the plain warm start.
+    const Eigen::Isometry3f last = motion_;
+    Align();
+    const Eigen::Isometry3f from_last = motion_;
+    const std::size_t n_last = InBand(from_last);
+    motion_ = last * step_;
+    Align();
+    if (8 * InBand(motion_) < 9 * n_last) motion_ = from_last;
+  }
+  // This frame's step, in the reference frame of the motion (M_t = M_{t-1} · step).
+  step_ = last_motion_.inverse() * motion_;
+  last_motion_ = motion_;
   // The fit of a rigid motion also takes up part of any smooth deformation (a plate's bend is
   // partly a tilt): the object counts as still until the fitted motion explains the surface
   // and standing still does not (RigidMotionExplains), and either the hand holding it has

@@ -32,7 +32,11 @@
 /// the fingertips are (it slips through a still hand) (moved(); it latches until Reset). A bend
 /// leaves the held part where it was and the hand still; a lifted, slid or turned object moves
 /// all of it. Until then each frame's fit starts from rest (a face that leaves a slide
-/// unconstrained cannot drift it frame after frame), from then on from the last frame's pose.
+/// unconstrained cannot drift it frame after frame), from then on from the last frame's pose
+/// and from that pose moved on by the last frame's step (constant velocity: an object sliding
+/// out of the hand, 1 cm a frame, is otherwise followed a step behind, and the lag reads as a
+/// displacement of its whole surface); the prediction is kept only where it puts 9/8 as many
+/// cells within 1 mm of their planes.
 /// Displacement: cell displacements are averaged per reference cell and then over each cell's
 /// 3×3×3 neighbourhood of measured reference cells ("patch", at least `min_patch_cells` of
 /// them): displacement() = the largest |patch mean|. The patch averages the per-cell noise
@@ -130,6 +134,9 @@ class SurfaceDisplacement {
   [[nodiscard]] const Eigen::Isometry3f& reference_T_current() const { return motion_; }
   /// The object has moved rigidly since the latch (its motion is taken out of the measure).
   [[nodiscard]] bool moved() const { return moved_; }
+  /// Forgets the last frame's step: the next frame's fit starts from the last pose only (tests
+  /// compare the two starts with it).
+  void ForgetStep() { step_ = Eigen::Isometry3f::Identity(); }
   /// m: this grasp's cell edge (CellAt the object's range; `cell` until the first reference frame).
   [[nodiscard]] float cell() const { return cell_; }
   /// m: the cell edge for an object at `depth` metres (see kCellPerSigma).
@@ -154,6 +161,8 @@ class SurfaceDisplacement {
   // The fitted motion moves the surface by more than the inlier band, puts ≥ 70 % of the
   // co-visible cells within that band of their planes, and the still pose leaves < 50 % there:
   // a rigid motion, not a deformation that a tilt partly fits. Leaves the still pose's pairs.
+  // Pairs the cells under t; the count of pairs within the inlier band.
+  std::size_t InBand(const Eigen::Isometry3f& t);
   [[nodiscard]] bool RigidMotionExplains();
   // The displacement under `t`: Correspond(t), then MeasurePairs.
   float Measure(const Eigen::Isometry3f& t);
@@ -176,6 +185,8 @@ class SurfaceDisplacement {
   Eigen::Vector3f palm_at_latch_ = Eigen::Vector3f::Zero();
   bool normals_current_ = false;
   Eigen::Isometry3f motion_ = Eigen::Isometry3f::Identity();
+  Eigen::Isometry3f last_motion_ = Eigen::Isometry3f::Identity();  // motion_ of the last measured frame
+  Eigen::Isometry3f step_ = Eigen::Isometry3f::Identity();         // last_motion_ of the frame before⁻¹ · last_motion_
   float displacement_ = 0.0f;
   float floor_ = 0.0f;
 };

@@ -287,6 +287,49 @@ TEST_CASE("rigid motion is taken out: a slid, lifted and turned object reads no 
   CHECK(g.Measure(t, 300) > 0.003f);
 }
 
+// An object slipping out of the hand accelerates: from the last pose alone the fit lags it by a
+// step, and once a step is beyond the cell window the fit loses it and the lag reads as
+// displacement of the whole surface. The constant-velocity start follows it.
+TEST_CASE("an accelerating object is followed from its constant-velocity prediction: no displacement") {
+  auto run = [](bool predict, float& worst_moved, float& err_mm, int& moved_at) {
+    Fixture f;
+    Scene s = Base();
+    const Eigen::Isometry3f start = s.camera_T_box;
+    f.Remember(s, 20);
+    worst_moved = 0.0f;
+    moved_at = -1;
+    for (int i = 1; i <= 14; ++i) {
+      // Lifted along its up axis (-z), 1 mm a frame faster every frame: 105 mm in 14 frames, the
+      // last step 14 mm (the 5 mm cells' window reaches ~7 mm).
+      const float lift = 0.0005f * static_cast<float>(i * (i + 1));
+      Eigen::Isometry3f move = Eigen::Isometry3f::Identity();
+      move.translation() = Eigen::Vector3f(0.0f, 0.0f, -lift);
+      s.camera_T_box = start * move;
+      if (!predict) f.disp.ForgetStep();
+      const float d = f.Measure(s, 400 + static_cast<std::uint32_t>(i), s.camera_T_box * Eigen::Vector3f(0.0f, 0.0f, -0.09f));
+      if (f.disp.moved()) {
+        if (moved_at < 0) moved_at = i;
+        worst_moved = std::max(worst_moved, d);
+      }
+    }
+    const Eigen::Isometry3f applied = s.camera_T_box * start.inverse();
+    err_mm = 1000.0f * (f.disp.reference_T_current() * applied).translation().norm();
+  };
+  float worst = 0.0f, err = 0.0f;
+  int moved_at = -1;
+  run(true, worst, err, moved_at);
+  CHECK(moved_at >= 1);
+  CHECK(moved_at <= 4);
+  CHECK(worst < 0.0015f);
+  CHECK(err < 3.0f);  // mm, after 105 mm: a fifth of the last step
+  // From the last pose alone (the step forgotten every frame) the same motion is lost: the test
+  // can fail.
+  float worst_plain = 0.0f, err_plain = 0.0f;
+  int moved_plain = -1;
+  run(false, worst_plain, err_plain, moved_plain);
+  CHECK(err_plain > 10.0f);
+}
+
 TEST_CASE("occlusion never reads as deformation: fingers covering a rigid object, not pressing it") {
   Fixture f;
   Scene s = Base();
