@@ -392,16 +392,11 @@ std::size_t SurfaceDisplacement::InBand(const Eigen::Isometry3f& t) {
 
 bool SurfaceDisplacement::RigidMotionExplains() {
   const float band = std::max(kInlierBand, floor_);
-  auto inliers = [&](const Eigen::Isometry3f& t, std::size_t& pairs) {
-    pairs = Correspond(t);
-    std::size_t n = 0;
-    for (std::size_t i = 0; i < pairs_; ++i) n += std::fabs(pair_d_[i]) < band ? 1u : 0u;
-    return n;
-  };
-  std::size_t fitted_pairs = 0, still_pairs = 0;
-  const std::size_t fitted = inliers(motion_, fitted_pairs);
+  const std::size_t fitted = InBand(motion_);
+  const std::size_t fitted_pairs = pairs_;
   const float size = MotionSize();
-  const std::size_t still = inliers(Eigen::Isometry3f::Identity(), still_pairs);
+  const std::size_t still = InBand(Eigen::Isometry3f::Identity());
+  const std::size_t still_pairs = pairs_;
   if (fitted_pairs < 6 || size < band) return false;
   return 10 * fitted >= 7 * fitted_pairs && 2 * still < still_pairs;
 }
@@ -472,7 +467,7 @@ void SurfaceDisplacement::Update(std::span<const Point> points, const HandPose& 
   if (!normals_current_) ReferenceNormals(viewpoint);
   // Until the object is known to move the fit starts from rest every frame: a surface that
   // constrains the motion poorly (one face of a box: its in-plane slide) cannot drift the
-  // estimate frame after frame. Once it moves, from the last frame's pose.
+  // estimate frame after frame. Once it moves, from the last frame's pose and its prediction.
   if (!moved_) {
     motion_ = Eigen::Isometry3f::Identity();
     Align();
