@@ -246,10 +246,27 @@ function(gw_test_cost test seconds)
 endfunction()
 
 function(gw_add_module name)
-  cmake_parse_arguments(A "" "" "SOURCES;TESTS;DEPS;TEST_DEPS" ${ARGN})
+  cmake_parse_arguments(A "" "" "SOURCES;TESTS;DEPS;TEST_DEPS;TEST_ARGS" ${ARGN})
   gw_add_library(gw_${name} CORE SOURCES ${A_SOURCES} PUBLIC_DEPS ${A_DEPS})
   if(A_TESTS)
-    gw_add_test(${name}_test SOURCES ${A_TESTS} DEPS gw_${name} ${A_TEST_DEPS})
+    gw_add_test(${name}_test SOURCES ${A_TESTS} DEPS gw_${name} ${A_TEST_DEPS} ARGS ${A_TEST_ARGS})
+  endif()
+endfunction()
+
+# gw_add_test_part(BINARY NAME FILTER [COST s]): a second ctest entry running only the test cases
+# of doctest binary BINARY that match FILTER (doctest's --test-case, comma-separated wildcards);
+# BINARY's own entry excludes them (its ARGS). One suite's long cases then run beside the rest
+# under ctest -j instead of after them (under qemu a suite's minutes are its preset's tail).
+function(gw_add_test_part binary name filter)
+  if(NOT GW_BUILD_TESTS OR NOT TARGET ${binary})
+    return()
+  endif()
+  cmake_parse_arguments(A "" "COST" "" ${ARGN})
+  add_test(NAME ${name} COMMAND ${binary} "--test-case=${filter}")
+  math(EXPR timeout "300 * ${GW_TEST_TIMEOUT_FACTOR}")
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${timeout})
+  if(A_COST)
+    gw_test_cost(${name} ${A_COST})
   endif()
 endfunction()
 

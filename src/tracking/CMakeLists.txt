@@ -1,8 +1,13 @@
 # The paper's tracker (Sec. 3.4): a KLD-sampling adaptive particle filter over the pose of the
 # object cloud P^O (tracker.enabled).
+# The filter's long runs (300-frame trajectories, gamma under a dent and its rigid control: 3/5
+# of the suite's time, over a minute under qemu) are a ctest entry of their own.
+set(gw_tracking_runs "*SE(3) trajectory*,*target rule on the same trajectory*,*gamma is higher under a dent*")
 gw_add_module(tracking
   SOURCES rng.cpp kld_bound.cpp bin_set.cpp alias_sampler.cpp pose_particle_filter.cpp object_mask.cpp
   TESTS rng_test.cpp kld_bound_test.cpp bin_set_test.cpp alias_sampler_test.cpp running_stats_test.cpp
         pose_particle_filter_test.cpp object_mask_test.cpp
-  DEPS gw_geometry)
-gw_test_cost(tracking_test 95)
+  DEPS gw_geometry
+  TEST_ARGS "--test-case-exclude=${gw_tracking_runs}")
+gw_add_test_part(tracking_test tracking_runs_test "${gw_tracking_runs}" COST 95)
+gw_test_cost(tracking_test 60)
