@@ -125,6 +125,7 @@ tracker:
   gamma_pulses: false  # gamma(t) > Gamma(t-1) pulses the FSM as a deformation channel (false: reported only)
   tracking_inlier_fraction: 0.8  # below this share of reference points explained the motion noise doubles per frame, [0, 1]
   max_noise_scale: 16  # largest factor on the motion noise while the object is not explained (a slip), [1, 1000]; 1 = fixed
+  refine_iterations: 0  # Gauss-Newton steps aligning the estimate to the frame's surface, [0, 20]; 0 = the paper's particle mean
 calibration:
   check_hz: 0  # marker-board drift checks per second in graspwatch run (0 = off, at most 1; needs run --board or the session's board)
   max_drift_mm: 5  # mm the board's camera_T_base may depart from the rig before the calibration-drift bit and event (0.5..1000)

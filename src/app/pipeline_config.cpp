@@ -68,6 +68,7 @@ TrackerConfig ToTrackerConfig(const TrackingConfig& c) {
   t.tracking_inlier_fraction = c.tracking_inlier_fraction;
   t.max_noise_scale = c.max_noise_scale;
   t.replace_target = c.replace_target;
+  t.refine_iterations = c.refine_iterations;
   return t;
 }
 

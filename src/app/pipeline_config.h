@@ -46,6 +46,9 @@ struct TrackingConfig {
   float tracking_inlier_fraction = 0.8f;
   float max_noise_scale = 16.0f;
   bool replace_target = true;  ///< the paper's Γ(t−1) < γ(t) rule
+  /// Gauss–Newton steps that align the estimate to the frame's surface (the filter's step 4b,
+  /// tracking/pose_refiner.h), 0..20; 0: the paper's estimate, the particles' mean.
+  std::uint32_t refine_iterations = 0;
   /// γ(t) > Γ(t−1) (the frame the target rule fires) pulses the FSM as a deformation channel
   /// (grasp/deformation_decision.h kChannelGamma); off: reported only (CSV), as the paper's other
   /// appearance cues.

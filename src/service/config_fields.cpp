@@ -254,6 +254,8 @@ constexpr ConfigFieldInfo kFields[] = {
               "below this share of reference points explained the motion noise doubles per frame, [0, 1]"),
     GW_FIELD(TRACKER_MAX_NOISE_SCALE, "tracker.max_noise_scale", tracking.max_noise_scale,
               "largest factor on the motion noise while the object is not explained (a slip), [1, 1000]; 1 = fixed"),
+    GW_FIELD(TRACKER_REFINE_ITERATIONS, "tracker.refine_iterations", tracking.refine_iterations,
+              "Gauss-Newton steps aligning the estimate to the frame's surface, [0, 20]; 0 = the paper's particle mean"),
     GW_SETTING(CALIBRATION_CHECK_HZ, "calibration.check_hz", calibration.check_hz,
               "marker-board drift checks per second in graspwatch run (0 = off, at most 1; needs run --board or the session's board)"),
     GW_SETTING(CALIBRATION_MAX_DRIFT_MM, "calibration.max_drift_mm", calibration.max_drift_mm,

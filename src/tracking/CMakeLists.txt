@@ -4,9 +4,10 @@
 # of the suite's time, over a minute under qemu) are a ctest entry of their own.
 set(gw_tracking_runs "*SE(3) trajectory*,*target rule on the same trajectory*,*gamma is higher under a dent*")
 gw_add_module(tracking
-  SOURCES rng.cpp kld_bound.cpp bin_set.cpp alias_sampler.cpp pose_particle_filter.cpp object_mask.cpp
+  SOURCES rng.cpp kld_bound.cpp bin_set.cpp alias_sampler.cpp depth_frame.cpp pose_refiner.cpp pose_particle_filter.cpp
+          object_mask.cpp
   TESTS rng_test.cpp kld_bound_test.cpp bin_set_test.cpp alias_sampler_test.cpp running_stats_test.cpp
-        pose_particle_filter_test.cpp object_mask_test.cpp
+        pose_refiner_test.cpp pose_particle_filter_test.cpp object_mask_test.cpp
   DEPS gw_geometry
   TEST_ARGS "--test-case-exclude=${gw_tracking_runs}")
 gw_add_test_part(tracking_test tracking_runs_test "${gw_tracking_runs}" COST 95)

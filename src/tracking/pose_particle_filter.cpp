@@ -1,9 +1,12 @@
 #include "tracking/pose_particle_filter.h"
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <type_traits>
+
+#include "tracking/pose_refiner.h"
 
 namespace gw {
 namespace {
@@ -76,6 +79,8 @@ Status TrackerConfig::Validate() const {
                            tracking_inlier_fraction);
   if (!(max_noise_scale >= 1.0 && max_noise_scale <= 1000.0))
     return InvalidArgument("tracker.max_noise_scale must be in [1, 1000], got %g", max_noise_scale);
+  if (refine_iterations > 20)
+    return InvalidArgument("tracker.refine_iterations must be in [0, 20], got %u", refine_iterations);
   return Status::Ok();
 }
 
@@ -95,6 +100,10 @@ Status PoseParticleFilter::Init(const TrackerConfig& config, Arena& arena) {
   GW_RETURN_IF_ERROR(arena.Allocate(m, ref));
   GW_RETURN_IF_ERROR(arena.Allocate(m, prev));
   GW_RETURN_IF_ERROR(arena.Allocate(m, scratch));
+  std::span<Eigen::Vector3f> normals;
+  std::span<std::uint32_t> order;
+  GW_RETURN_IF_ERROR(arena.Allocate(m, normals));
+  GW_RETURN_IF_ERROR(arena.Allocate(m, order));
   config_ = config;
   z_ = KldZ(config.delta, config.z_mode);
   rng_.Seed(config.seed);
@@ -109,6 +118,8 @@ Status PoseParticleFilter::Init(const TrackerConfig& config, Arena& arena) {
   previous_cloud_ = prev;
   previous_n_ = 0;
   scratch_ = scratch;
+  normals_ = normals;
+  order_ = order;
   pose_ = TrackedPose();
   has_velocity_ = false;
   gamma_stats_.Reset();
@@ -140,6 +151,13 @@ std::size_t PoseParticleFilter::Subsample(std::span<const Point> cloud,
   return i;
 }
 
+void PoseParticleFilter::UpdateNormals(const Eigen::Vector3f& camera) {
+  if (config_.refine_iterations == 0) return;  // only the refinement reads them
+  // Cannot fail: both buffers hold reference_points entries.
+  if (!EstimateReferenceNormals(reference_.first(ref_n_), camera, order_, normals_).ok())
+    std::fill(normals_.begin(), normals_.end(), Eigen::Vector3f::Zero());
+}
+
 void PoseParticleFilter::ResetParticles(const TrackedPose& pose) {
   current_[0].pose = pose;
   weights_[0] = 1.0;
@@ -163,6 +181,7 @@ Status PoseParticleFilter::SetTarget(std::span<const Point> object_cloud) {
   const Eigen::Vector3f cf = c.cast<float>();
   for (std::size_t i = 0; i < m; ++i) reference_[i] = scratch_[i] - cf;
   ref_n_ = m;
+  UpdateNormals(-cf);
   TrackedPose pose;
   pose.t = c;
   ResetParticles(pose);
@@ -180,6 +199,7 @@ Status PoseParticleFilter::ReplaceTarget(std::span<const Point> object_cloud) {
   const Eigen::Vector3f t = pose_.t.cast<float>();
   for (std::size_t i = 0; i < m; ++i) reference_[i] = rt * (scratch_[i] - t);
   ref_n_ = m;
+  UpdateNormals(rt * -t);
   return Status::Ok();
 }
 
@@ -347,30 +367,36 @@ TrackedPose PoseParticleFilter::Estimate(std::size_t n) const {
   return out;
 }
 
+Eigen::Matrix<double, 6, 6> PoseParticleFilter::Information(std::size_t n, const TrackedPose& est) const {
+  // The weighted spread of the particles about the estimate, in the refiner's (ω, υ).
+  double wsum = 0.0;
+  Eigen::Matrix<double, 6, 6> cov = Eigen::Matrix<double, 6, 6>::Zero();
+  const Eigen::Quaterniond inv = est.q.conjugate();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double w = weights_[i];
+    Eigen::Matrix<double, 6, 1> x;
+    x.head<3>() = RotationVectorOf(next_[i].pose.q * inv);
+    x.tail<3>() = next_[i].pose.t - est.t;
+    cov.noalias() += w * x * x.transpose();
+    wsum += w;
+  }
+  cov /= wsum;
+  // Floors: a collapsed set (one particle, or all on one pose) is no certainty below the
+  // process noise of one frame.
+  const double st = config_.process_noise_position_m, sr = config_.process_noise_rotation_rad;
+  for (int i = 0; i < 3; ++i) {
+    cov(i, i) += sr * sr;
+    cov(3 + i, 3 + i) += st * st;
+  }
+  return cov.ldlt().solve(Eigen::Matrix<double, 6, 6>::Identity());
+}
+
 Result<TrackerOutput> PoseParticleFilter::Update(const DepthFrame& frame,
                                                  std::span<const Point> object_cloud) {
   if (!initialised_) return FailedPrecondition("tracker: Update before Init");
   if (ref_n_ == 0) return FailedPrecondition("tracker: Update before SetTarget");
   if (lost_) return FailedPrecondition("tracker: tracking lost; Reinitialize first");
-  const Intrinsics& k = frame.intrinsics;
-  const std::size_t pixels = std::size_t{k.width} * k.height;
-  if (pixels == 0) return InvalidArgument("tracker: frame is %ux%u", k.width, k.height);
-  if (frame.depth_m.empty() == frame.depth_raw.empty())
-    return InvalidArgument("tracker: give the depth in metres or raw, one of them");
-  const std::size_t depth_n = frame.depth_m.empty() ? frame.depth_raw.size() : frame.depth_m.size();
-  if (depth_n != pixels)
-    return InvalidArgument("tracker: depth has %zu pixels, frame %zu", depth_n, pixels);
-  if (!frame.depth_raw.empty() && !(frame.depth_scale > 0.0f && std::isfinite(frame.depth_scale)))
-    return InvalidArgument("tracker: depth_scale must be finite and > 0");
-  if (!frame.hand_mask.empty() && frame.hand_mask.size() != pixels)
-    return InvalidArgument("tracker: hand mask has %zu pixels, frame %zu", frame.hand_mask.size(),
-                           pixels);
-  if (!frame.object_mask.empty() && frame.object_mask.size() != pixels)
-    return InvalidArgument("tracker: object mask has %zu pixels, frame %zu", frame.object_mask.size(),
-                           pixels);
-  if (!(k.fx > 0.0f) || !(k.fy > 0.0f) || !std::isfinite(k.fx) || !std::isfinite(k.fy) ||
-      !std::isfinite(k.cx) || !std::isfinite(k.cy))
-    return InvalidArgument("tracker: focal lengths must be finite and > 0");
+  GW_RETURN_IF_ERROR(ValidateDepthFrame(frame));
 
   // 1. KLD sampling (Fox 2003, Table 1).
   Status built = alias_.Build(weights_.first(current_n_));
@@ -404,6 +430,7 @@ Result<TrackerOutput> PoseParticleFilter::Update(const DepthFrame& frame,
     const Eigen::Vector3f t = previous_pose_.t.cast<float>();
     for (std::size_t i = 0; i < previous_n_; ++i) reference_[i] = rt * (previous_cloud_[i] - t);
     ref_n_ = previous_n_;
+    UpdateNormals(rt * -t);
     out.target_replaced = true;
   }
   gamma_stats_.Add(static_cast<double>(n));
@@ -420,13 +447,32 @@ Result<TrackerOutput> PoseParticleFilter::Update(const DepthFrame& frame,
 
   // 4. Estimate, velocity, inlier fraction.
   const TrackedPose last = pose_;
-  const TrackedPose est = Estimate(n);
+  TrackedPose est = Estimate(n);
+  Score s = Evaluate(est, frame);
+  // The estimate onto the observed surface (pose_refiner.h), kept when the frame's likelihood
+  // does not fall.
+  if (config_.refine_iterations > 0) {
+    RefinerConfig rc;
+    rc.iterations = config_.refine_iterations;
+    rc.band_m = config_.inlier_sigmas * config_.likelihood_sigma_m;
+    rc.sigma_m = config_.likelihood_sigma_m;
+    const Eigen::Matrix<double, 6, 6> prior = Information(n, est);
+    const Result<RefineResult> refined =
+        RefinePose(reference_.first(ref_n_), normals_.first(ref_n_), est, frame, rc, &prior);
+    if (refined.ok() && refined->iterations > 0) {
+      const Score rs = Evaluate(refined->pose, frame);
+      if (rs.sum >= s.sum) {
+        est = refined->pose;
+        s = rs;
+        out.refined = true;
+      }
+    }
+  }
   velocity_t_ = est.t - last.t;
   velocity_q_ = (est.q * last.q.conjugate()).normalized();
   has_velocity_ = true;
   pose_ = est;
   out.pose = est;
-  const Score s = Evaluate(est, frame);
   out.inlier_fraction = s.observed > 0 ? static_cast<double>(s.inliers) / s.observed : 0.0;
 
   // 5. Lost.

@@ -54,6 +54,18 @@
 ///     2007: the principal eigenvector of Σ w q qᵀ), sign-aligned with the previous estimate.
 ///     The inlier fraction is that of the estimate: points with |d| < inlier_sigmas·σ over the
 ///     points that are neither occluded nor off the image.
+/// 4b. Refinement (refine_iterations > 0; not in the paper, off by default): the estimate is
+///     aligned to the frame's surface by RefinePose (pose_refiner.h: point-to-plane
+///     Gauss–Newton, band inlier_sigmas·σ, Cauchy scale σ, the reference's normals, and as its
+///     prior the information of the weighted particles about the estimate, floored by one
+///     frame's process noise), and the refined pose replaces it when the likelihood above of
+///     the refined pose is not lower. The particles are left as drawn; the velocity and the
+///     inlier fraction are the refined pose's. Measured on the tests' box (300 frames, six scene
+///     seeds): worst frame 1.3-2.0 mm and 1.7-2.7° (without: 1.8-3.0 mm, 2.2-4.0°), rms
+///     0.46-0.59 mm and 0.54-0.64° (0.62-0.74 mm, 0.81-1.14°). Off by default because it
+///     weakens the paper's cue: γ(t) under the tests' dent is then not higher than for the
+///     rigid control (the estimate follows the dented surface; the weights' spread no longer
+///     grows).
 ///  5. Lost: a frame whose estimate has observed points but an inlier fraction below
 ///     lost_inlier_fraction is a collapse; lost_frames collapses in a row make the filter lost
 ///     (a frame with every point occluded neither counts nor resets). A lost filter refuses
@@ -79,6 +91,7 @@
 #include "core/status.h"
 #include "geometry/point.h"
 #include "tracking/alias_sampler.h"
+#include "tracking/depth_frame.h"
 #include "tracking/bin_set.h"
 #include "tracking/kld_bound.h"
 #include "tracking/rng.h"
@@ -106,40 +119,13 @@ struct TrackerConfig {
   double tracking_inlier_fraction = 0.8;  ///< Below this the noise scale grows (in [0, 1]).
   double max_noise_scale = 16.0;          ///< Largest noise scale s, in [1, 1000] (1: fixed noise).
   bool replace_target = true;          ///< The paper's Γ(t-1) < γ(t) target replacement.
+  /// Gauss–Newton steps that bring the estimate onto the frame's surface (step 4b), 0..20;
+  /// 0 (the default): the particles' mean alone, as the paper.
+  std::uint32_t refine_iterations = 0;
   std::uint64_t seed = 2016;           ///< Seed of the filter's Pcg32.
 
   /// kInvalidArgument naming the first bad field (e.g. "tracker.epsilon must be in (0, 1)").
   [[nodiscard]] Status Validate() const;
-};
-
-/// A rigid pose: x_cam = q·r + t.
-struct TrackedPose {
-  Eigen::Vector3d t = Eigen::Vector3d::Zero();
-  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
-};
-
-/// One organized depth frame, row-major width·height: depth in metres per pixel (0, NaN or
-/// negative: no reading), or the sensor's raw frame (depth_raw, depth_scale units per metre,
-/// 0: no reading; read in place, used when depth_m is empty); hand_mask empty or width·height
-/// bytes, non-zero on hand pixels.
-struct DepthFrame {
-  std::span<const float> depth_m;
-  std::span<const std::uint16_t> depth_raw;
-  float depth_scale = 1000.0f;
-  std::span<const std::uint8_t> hand_mask;
-  Intrinsics intrinsics;
-  /// A surface of the scene that is not the object, the table: n·x + d = 0 with |n| = 1 as
-  /// (n, d), or all zero for none. A reference point whose pixel sees it (the observed point
-  /// within background_tolerance_m of the plane) while the point itself lies farther from it
-  /// is an outlier, whatever the depth difference: a face of the object laid onto the table
-  /// explains nothing (without it the filter can slide a box's top face onto the table and
-  /// score every point an inlier).
-  Eigen::Vector4f background_plane = Eigen::Vector4f::Zero();
-  float background_tolerance_m = 0.01f;
-  /// Empty, or width·height bytes non-zero on the pixels of the segmented object P^O(t)
-  /// (tracking/object_mask.h): a reference point whose pixel is neither the object's nor the
-  /// hand's is an outlier, whatever its depth.
-  std::span<const std::uint8_t> object_mask;
 };
 
 struct TrackerOutput {
@@ -151,6 +137,7 @@ struct TrackerOutput {
   double inlier_fraction = 0.0;        ///< Of the estimate (step 4).
   std::uint32_t collapsed_frames = 0;  ///< Collapses in a row so far.
   double noise_scale = 1.0;            ///< The noise scale s this frame's particles were drawn with.
+  bool refined = false;                ///< The estimate is the refined one (step 4b).
   bool lost = false;                   ///< This frame made the filter lost.
 };
 
@@ -158,9 +145,10 @@ class PoseParticleFilter {
  public:
   /// Validates `config` and carves every buffer from `arena` (a sizing arena only counts): two
   /// particle pools (64 bytes a particle each) and the weights (8), the alias table (20), the
-  /// bin set (28 bytes a slot, slots the power of two >= 2·max_particles), three point buffers
-  /// (12·reference_points bytes each): 115,888 bytes at the defaults (500 particles, 256
-  /// points). Errors: Validate's kInvalidArgument; kResourceExhausted from the arena. On
+  /// bin set (28 bytes a slot, slots the power of two >= 2·max_particles), four point buffers
+  /// (12·reference_points bytes each: the reference, its normals, the previous cloud, a scratch)
+  /// and the normals' sweep order (4·reference_points): 119,984 bytes at the defaults (500
+  /// particles, 256 points). Errors: Validate's kInvalidArgument; kResourceExhausted from the arena. On
   /// error the filter stays uninitialised.
   [[nodiscard]] Status Init(const TrackerConfig& config, Arena& arena);
 
@@ -219,7 +207,11 @@ class PoseParticleFilter {
   // Subsamples the valid points of `cloud` into `out` (camera frame); returns the count kept.
   std::size_t Subsample(std::span<const Point> cloud, std::span<Eigen::Vector3f> out) const;
   void ResetParticles(const TrackedPose& pose);
+  // The reference's normals (pose_refiner.h), seen from `camera` in the reference frame.
+  void UpdateNormals(const Eigen::Vector3f& camera);
   TrackedPose Estimate(std::size_t n) const;
+  // The information (inverse covariance) of the estimate from the weighted particles.
+  Eigen::Matrix<double, 6, 6> Information(std::size_t n, const TrackedPose& est) const;
 
   TrackerConfig config_;
   bool initialised_ = false;
@@ -238,6 +230,8 @@ class PoseParticleFilter {
   std::size_t previous_n_ = 0;
   TrackedPose previous_pose_;  // the estimate when P^O(t-1) was seen
   std::span<Eigen::Vector3f> scratch_;
+  std::span<Eigen::Vector3f> normals_;  // of the reference, its frame
+  std::span<std::uint32_t> order_;      // EstimateReferenceNormals' sweep order
   TrackedPose pose_;
   bool has_velocity_ = false;
   Eigen::Vector3d velocity_t_ = Eigen::Vector3d::Zero();

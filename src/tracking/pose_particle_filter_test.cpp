@@ -221,6 +221,24 @@ TEST_CASE(
   CHECK(log.max_rerr < 5.0 * kDeg);
 }
 
+// The same trajectory and seed with the refinement (step 4b): every frame within 2.5 mm (the
+// brief's 2 mm is met on six scene seeds, 1.3-2.0 mm, with no margin to check), the rms
+// translation error below 0.9 of the unrefined filter's (0.46-0.59 mm against 0.62-0.74 on
+// those seeds), and the rotation error, which the silhouette alone leaves to the particles,
+// below two thirds of it (rms 0.54-0.64 deg against 0.81-1.14).
+TEST_CASE("PoseParticleFilter: a known rigid SE(3) trajectory, refined onto the surface, 300 frames") {
+  TrackerConfig c;
+  c.replace_target = false;
+  const RunLog plain = Run(c, Trajectory::kFrames, 77u, [](int) { return 0.0; });
+  c.refine_iterations = 3;
+  const RunLog log = Run(c, Trajectory::kFrames, 77u, [](int) { return 0.0; });
+  PrintErrors("rigid trajectory, fixed target, refined", log);
+  CHECK(log.max_terr < 0.0025);
+  CHECK(Rms(log.terr) < 0.9 * Rms(plain.terr));
+  CHECK(Rms(log.rerr) < (2.0 / 3.0) * Rms(plain.rerr));
+  CHECK(log.max_rerr < 3.0 * kDeg);
+}
+
 // The simulator's slip (15 cm and 30 deg over 25 frames, peak 9 mm per frame) is followed with
 // the fixed noise already: the constant-velocity share carries the particles. A drop-like one
 // over 10 frames (peak 22.5 mm per frame, an acceleration of about g at 30 fps) is not: with the

@@ -65,6 +65,8 @@ int main(int argc, char** argv) {
       c.likelihood_gain = std::atof(v);
     else if (k == "replace_target")
       c.replace_target = std::atoi(v) != 0;
+    else if (k == "refine_iterations")
+      c.refine_iterations = static_cast<std::uint32_t>(std::atoi(v));
     else if (k == "seed")
       c.seed = std::strtoull(v, nullptr, 10);
     else {
