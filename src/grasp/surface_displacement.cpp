@@ -398,7 +398,10 @@ bool SurfaceDisplacement::RigidMotionExplains() {
   const std::size_t still = InBand(Eigen::Isometry3f::Identity());
   const std::size_t still_pairs = pairs_;
   if (fitted_pairs < 6 || size < band) return false;
-  return 10 * fitted >= 7 * fitted_pairs && 2 * still < still_pairs;
+  // Half of the surface the fit pairs, not only of what the still pose pairs: an object that
+  // slid away overlaps its old place with a shrinking part, and that part, still on its old
+  // planes, is what the still pose pairs and explains.
+  return 10 * fitted >= 7 * fitted_pairs && 2 * still < std::max(still_pairs, fitted_pairs);
 }
 
 float SurfaceDisplacement::Measure(const Eigen::Isometry3f& t) {
@@ -465,12 +468,25 @@ void SurfaceDisplacement::Update(std::span<const Point> points, const HandPose& 
     palm_at_latch_ = pose.palm;
   }
   if (!normals_current_) ReferenceNormals(viewpoint);
-  // Until the object is known to move the fit starts from rest every frame: a surface that
-  // constrains the motion poorly (one face of a box: its in-plane slide) cannot drift the
-  // estimate frame after frame. Once it moves, from the last frame's pose and its prediction.
+  // Until the object is known to move the fit starts from rest every frame (a surface that
+  // constrains the motion poorly, one face of a box and its in-plane slide, cannot drift the
+  // estimate frame after frame), and from the last fit only where that explains clearly more.
+  // Once it moves, from the last frame's pose and its prediction.
   if (!moved_) {
+    // And from the last frame's fit moved on by its step, kept only where it puts clearly more
+    // cells in band (9/8): a face sliding along itself reads as still (the still pose explains
+    // it), so the object is not yet known to move while it gathers speed; once it turns, the
+    // fit from rest would have to find centimetres and degrees at once and fails, and the
+    // surface it no longer explains reads as displacement (a block slipping out of a hand:
+    // 2-8 mm over four frames).
+    const Eigen::Isometry3f warm = last_motion_ * step_;
     motion_ = Eigen::Isometry3f::Identity();
     Align();
+    const Eigen::Isometry3f rest = motion_;
+    const std::size_t n_rest = InBand(rest);
+    motion_ = warm;
+    Align();
+    if (8 * InBand(motion_) < 9 * n_rest) motion_ = rest;
   } else {
     // Two starts: the last frame's pose, and that pose moved on by the last frame's step
     // (constant velocity). An object sliding out of the hand moves centimetres in a few frames;

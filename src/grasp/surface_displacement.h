@@ -27,12 +27,17 @@
 /// A smooth deformation is partly a rigid motion (a plate's bend is partly a tilt), so the fit
 /// takes up some of it: the motion is applied only once it explains the surface — the fitted
 /// pose puts ≥ 70 % of the co-visible cells within 1 mm (or the noise floor) of their planes and
-/// the still pose leaves fewer than half there — and the palm has moved 2 mm since the latch
+/// the still pose puts fewer than half as many cells as the fit pairs there (an object that slid
+/// along its own faces overlaps its old place with a shrinking part the still pose still
+/// explains) — and the palm has moved 2 mm since the latch
 /// (the arm carries the object) or the fitted motion moves the object by the threshold where
 /// the fingertips are (it slips through a still hand) (moved(); it latches until Reset). A bend
 /// leaves the held part where it was and the hand still; a lifted, slid or turned object moves
 /// all of it. Until then each frame's fit starts from rest (a face that leaves a slide
-/// unconstrained cannot drift it frame after frame), from then on from the last frame's pose
+/// unconstrained cannot drift it frame after frame) and from the last frame's fit moved on by
+/// its step, the latter kept only where it puts 9/8 as many cells within 1 mm of their planes
+/// (a block sliding along its own face reads as still until it turns, and by then the fit from
+/// rest has centimetres and degrees to find at once), from then on from the last frame's pose
 /// and from that pose moved on by the last frame's step (constant velocity: an object sliding
 /// out of the hand, 1 cm a frame, is otherwise followed a step behind, and the lag reads as a
 /// displacement of its whole surface); the prediction is kept only where it puts 9/8 as many
@@ -137,6 +142,12 @@ class SurfaceDisplacement {
   /// Forgets the last frame's step: the next frame's fit starts from the last pose only (tests
   /// compare the two starts with it).
   void ForgetStep() { step_ = Eigen::Isometry3f::Identity(); }
+  /// Forgets the last frame's fit and step: the next frame's fit starts from rest only, as long
+  /// as the object is not known to move (tests compare the starts with it).
+  void ForgetMotion() {
+    if (!moved_) last_motion_ = Eigen::Isometry3f::Identity();
+    step_ = Eigen::Isometry3f::Identity();
+  }
   /// m: this grasp's cell edge (CellAt the object's range; `cell` until the first reference frame).
   [[nodiscard]] float cell() const { return cell_; }
   /// m: the cell edge for an object at `depth` metres (see kCellPerSigma).

@@ -330,6 +330,58 @@ TEST_CASE("an accelerating object is followed from its constant-velocity predict
   CHECK(err_plain > 10.0f);
 }
 
+// A block slipping out of a still hand (the simulator's slip: 15 cm along its length and 30 deg
+// about its up axis, smoothstep over 25 frames, peak 9 mm a frame; seen from 30 deg to the side,
+// so its end face shows the slide). While its top and front faces slide along themselves the
+// still pose explains most of them and it is not known to move; a fit from rest has to find the
+// whole motion since the latch at once, and loses it once that is several cells. From the last
+// fit moved on by its step it is followed and known to move within a few frames.
+TEST_CASE("an object slipping and turning out of a still hand is followed from its last fit") {
+  auto run = [](bool warm, float& worst_after, int& moved_at) {
+    Fixture f;
+    Scene s = Base();
+    s.camera_T_box.linear() =
+        s.camera_T_box.linear() * Eigen::AngleAxisf(30.0f * kPi / 180.0f, Eigen::Vector3f::UnitZ()).toRotationMatrix();
+    const Eigen::Isometry3f start = s.camera_T_box;
+    f.Remember(s, 20);
+    worst_after = 0.0f;
+    moved_at = -1;
+    for (int i = 1; i <= 25; ++i) {
+      const float u = static_cast<float>(i) / 25.0f;
+      const float p = u * u * (3.0f - 2.0f * u);
+      Eigen::Isometry3f move = Eigen::Isometry3f::Identity();
+      move.translation() = Eigen::Vector3f(0.15f * p, 0.0f, 0.0f);
+      move.linear() = Eigen::AngleAxisf(30.0f * kPi / 180.0f * p, Eigen::Vector3f::UnitZ()).toRotationMatrix();
+      s.camera_T_box = start * move;
+      if (!warm) f.disp.ForgetMotion();
+      const std::vector<Point> pts = Render(s, 500 + static_cast<std::uint32_t>(i));
+      HandPose pose = PoseOf(s.fingers);
+      pose.palm = start * Eigen::Vector3f(0.0f, 0.0f, -0.09f);  // the hand stays where it held the box
+      pose.fingertips.push_back(start * Eigen::Vector3f(-0.05f, 0.0f, 0.0f));
+      pose.fingertips.push_back(start * Eigen::Vector3f(0.05f, 0.0f, 0.0f));
+      f.disp.Update(pts, pose, false, Eigen::Vector3f::Zero());
+      if (f.disp.moved()) {
+        if (moved_at < 0) moved_at = i;
+        worst_after = std::max(worst_after, f.disp.displacement());
+      }
+    }
+  };
+  float worst = 0.0f;
+  int moved_at = -1;
+  run(true, worst, moved_at);
+  MESSAGE("from the last fit: moved at frame " << moved_at << ", then at most " << 1000.0f * worst << " mm");
+  CHECK(moved_at >= 1);
+  CHECK(moved_at <= 8);
+  CHECK(worst < 0.0015f);
+  // From rest every frame (the last fit forgotten) it is known to move only once it is almost
+  // out of the hand: the test can fail.
+  float worst_rest = 0.0f;
+  int moved_rest = -1;
+  run(false, worst_rest, moved_rest);
+  MESSAGE("from rest: moved at frame " << moved_rest);
+  CHECK((moved_rest < 0 || moved_rest > 10));
+}
+
 TEST_CASE("occlusion never reads as deformation: fingers covering a rigid object, not pressing it") {
   Fixture f;
   Scene s = Base();
