@@ -38,14 +38,14 @@ if(GW_BUILD_TESTS)
   add_test(NAME protocol_dbc_crosscheck
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dbc_crosscheck_test.py
                    $<TARGET_FILE:protocol_golden> ${CMAKE_CURRENT_SOURCE_DIR}/graspwatch.dbc)
-  set_tests_properties(protocol_dbc_crosscheck PROPERTIES TIMEOUT 120)
+  gw_test_timeout(protocol_dbc_crosscheck 120)
   # protocol_dbc_roundtrip: graspwatch.dbc through canmatrix DBC -> ARXML -> DBC and
   # DBC -> KCD -> DBC loses nothing canmatrix can carry (the test's header lists what it cannot),
   # no signal name is used twice, every [min|max] is encodable.
   add_test(NAME protocol_dbc_roundtrip
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dbc_roundtrip_test.py
                    ${CMAKE_CURRENT_SOURCE_DIR}/graspwatch.dbc ${CMAKE_CURRENT_BINARY_DIR}/dbc_roundtrip)
-  set_tests_properties(protocol_dbc_roundtrip PROPERTIES TIMEOUT 120)
+  gw_test_timeout(protocol_dbc_roundtrip 120)
 endif()
 
 # The service channel's transport and messages: ISO-TP (no dependency on nanopb) and the nanopb
@@ -92,9 +92,10 @@ if(GW_BUILD_TESTS)
   add_test(NAME protocol_e2e_p01_vectors
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/golden/e2e_p01_vectors.py check
                    ${CMAKE_CURRENT_SOURCE_DIR}/golden/e2e_p01_vectors.txt ${CMAKE_CURRENT_SOURCE_DIR}/golden/can_vectors.txt)
-  set_tests_properties(protocol_e2e_p01_vectors PROPERTIES TIMEOUT 60)
+  gw_test_timeout(protocol_e2e_p01_vectors 60)
   add_test(NAME protocol_dissector
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dissector_test.sh ${CMAKE_CURRENT_SOURCE_DIR}/graspwatch.lua
                    ${CMAKE_CURRENT_SOURCE_DIR}/golden/can_vectors.txt)
-  set_tests_properties(protocol_dissector PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
+  gw_test_timeout(protocol_dissector 120)
+  set_tests_properties(protocol_dissector PROPERTIES SKIP_RETURN_CODE 77)
 endif()

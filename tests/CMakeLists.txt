@@ -17,7 +17,8 @@ gw_add_test(run_loop_test SOURCES integration/run_loop_test.cpp
             ARGS "--test-case-exclude=${run_loop_sim_cases}")
 if(GW_BUILD_TESTS)
   add_test(NAME run_loop_sim_test COMMAND run_loop_test "--test-case=${run_loop_sim_cases}")
-  set_tests_properties(run_loop_sim_test PROPERTIES TIMEOUT 300 LABELS slow)
+  gw_test_timeout(run_loop_sim_test 300)
+  set_tests_properties(run_loop_sim_test PROPERTIES LABELS slow)
 endif()
 
 # The run loop and its frame watchdog on the OpenNI2 plugin for real (a commanded stall, an
@@ -34,7 +35,8 @@ if(GW_BUILD_TESTS AND GW_BUILD_SLOW_TESTS)
   foreach(t run_loop_openni2_test openni2_e2e_test)
     gw_use_openni2_runtime(${t})
     # OpenNI2 unloads its drivers with allocations of theirs live (drivers/openni2/CMakeLists.txt).
-    set_tests_properties(${t} PROPERTIES TIMEOUT 300 LABELS slow ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+    gw_test_timeout(${t} 300)
+    set_tests_properties(${t} PROPERTIES LABELS slow ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
     target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/drivers)
   endforeach()
 endif()

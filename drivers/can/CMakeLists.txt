@@ -21,5 +21,5 @@ if(GW_BUILD_TESTS)
   add_test(NAME can_candump_pycan_crosscheck
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/pycan_crosscheck_test.py
                    $<TARGET_FILE:candump_pycan_writer> ${CMAKE_CURRENT_BINARY_DIR}/pycan)
-  set_tests_properties(can_candump_pycan_crosscheck PROPERTIES TIMEOUT 60)
+  gw_test_timeout(can_candump_pycan_crosscheck 60)
 endif()

@@ -19,29 +19,33 @@ set_target_properties(graspwatch PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZ
 if(GW_BUILD_TESTS)
   add_test(NAME run_sensor_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/run_sensor_test.sh
            $<TARGET_FILE:graspwatch> ${CMAKE_BINARY_DIR}/run_sensor_test)
-  set_tests_properties(run_sensor_test PROPERTIES TIMEOUT 180 LABELS slow ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+  gw_test_timeout(run_sensor_test 180)
+  set_tests_properties(run_sensor_test PROPERTIES LABELS slow ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()
 
 if(GW_BUILD_TESTS)
   # graspwatch run / replay --joints can through the CLI, the bus output decoded by canmatrix.
   add_test(NAME run_cli_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/run_cli_test.sh
            $<TARGET_FILE:graspwatch> ${CMAKE_BINARY_DIR}/run_cli_test)
-  set_tests_properties(run_cli_test PROPERTIES TIMEOUT 300 LABELS slow)
+  gw_test_timeout(run_cli_test 300)
+  set_tests_properties(run_cli_test PROPERTIES LABELS slow)
   # graspwatch calibrate on simulated sessions with the marker board (issue #19): the truth
   # recovered (from the session, a .gwrec and through the OpenNI2 plugin), --write's edit and
   # .bak, every refused input. ~20 s on the host; slow: it renders five 40-frame sessions
   # (minutes under ASan or qemu-user, as session_cli_test).
   add_test(NAME calibrate_cli_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/calibrate_cli_test.sh
            $<TARGET_FILE:graspwatch> ${CMAKE_BINARY_DIR}/calibrate_cli_test ${PROJECT_SOURCE_DIR})
-  set_tests_properties(calibrate_cli_test PROPERTIES TIMEOUT 600 LABELS slow ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+  gw_test_timeout(calibrate_cli_test 600)
+  set_tests_properties(calibrate_cli_test PROPERTIES LABELS slow ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
   # graspwatch run's drift check (issue #19): a 90-frame session with the board, its rig offset by
   # 10 mm / 2 deg and right, run in real time (~3 s each), the bus decoded by graspwatch monitor.
   add_test(NAME drift_cli_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/drift_cli_test.sh
            $<TARGET_FILE:graspwatch> ${CMAKE_BINARY_DIR}/drift_cli_test ${PROJECT_SOURCE_DIR})
-  set_tests_properties(drift_cli_test PROPERTIES TIMEOUT 300 LABELS slow ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+  gw_test_timeout(drift_cli_test 300)
+  set_tests_properties(drift_cli_test PROPERTIES LABELS slow ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
   add_test(NAME service_cli_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/service_cli_test.sh
            $<TARGET_FILE:graspwatch>)
-  set_tests_properties(service_cli_test PROPERTIES TIMEOUT 60)
+  gw_test_timeout(service_cli_test 60)
 endif()
 
 # The session tools end to end through the CLI (sim, replay, convert, evaluate, report), and the
@@ -51,15 +55,16 @@ if(GW_BUILD_TESTS)
   add_test(NAME session_cli_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/session_cli_test.sh
            $<TARGET_FILE:graspwatch> ${CMAKE_BINARY_DIR}/session_cli_test)
   # slow: the simulator renders 140 frames (minutes under ASan; the readers have their own ASan suites)
-  set_tests_properties(session_cli_test PROPERTIES TIMEOUT 300 LABELS slow)
+  gw_test_timeout(session_cli_test 300)
+  set_tests_properties(session_cli_test PROPERTIES LABELS slow)
   # graspwatch sim's camera / object / hand options reach the written session (70 frames).
   add_test(NAME sim_cli_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/sim_cli_test.sh
            $<TARGET_FILE:graspwatch> ${CMAKE_BINARY_DIR}/sim_cli_test)
-  set_tests_properties(sim_cli_test PROPERTIES TIMEOUT 120)
+  gw_test_timeout(sim_cli_test 120)
   # Inputs refused at once with a message and exit 2 (devices, FIFOs, folders, sizes, duplicates).
   add_test(NAME input_cli_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/input_cli_test.sh
            $<TARGET_FILE:graspwatch> ${CMAKE_BINARY_DIR}/input_cli_test)
-  set_tests_properties(input_cli_test PROPERTIES TIMEOUT 600)  # minutes under qemu-user (cross builds)
+  gw_test_timeout(input_cli_test 600)  # minutes under qemu-user (cross builds)
   # Its SIGTERM bound is one simulated frame's work: ~10x longer under ASan/UBSan.
   if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
     set_property(TEST input_cli_test APPEND PROPERTY ENVIRONMENT GW_TEST_SANITIZED=1)
@@ -67,14 +72,15 @@ if(GW_BUILD_TESTS)
   # The shipped configurations (board/*.yaml) are valid and are what they say (fast).
   add_test(NAME config_files_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/config_files_test.sh
            $<TARGET_FILE:graspwatch> ${PROJECT_SOURCE_DIR})
-  set_tests_properties(config_files_test PROPERTIES TIMEOUT 120)
+  gw_test_timeout(config_files_test 120)
   # graspwatch monitor on a checked-in candump log (fast).
   add_test(NAME monitor_cli_test COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/monitor_test.sh
            $<TARGET_FILE:graspwatch> ${CMAKE_BINARY_DIR}/monitor_cli_test)
-  set_tests_properties(monitor_cli_test PROPERTIES TIMEOUT 60)
+  gw_test_timeout(monitor_cli_test 60)
   add_test(NAME suite_evaluation COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/suite.sh
            $<TARGET_FILE:graspwatch> ${CMAKE_BINARY_DIR}/suite)
-  set_tests_properties(suite_evaluation PROPERTIES TIMEOUT 1800 LABELS "slow;suite")
+  gw_test_timeout(suite_evaluation 1800)
+  set_tests_properties(suite_evaluation PROPERTIES LABELS "slow;suite")
 endif()
 # Seconds on the host preset (or under emulation, the larger): the longest start first.
 foreach(cost suite_evaluation:120 input_cli_test:110 sim_cli_test:45 session_cli_test:20 run_cli_test:13)

@@ -173,6 +173,7 @@ void SurfaceDisplacement::Reset() {
   cell_ = config_.cell;
   measuring_ = false;
   moved_ = false;
+  fit_explained_ = false;
   normals_current_ = false;
   motion_ = Eigen::Isometry3f::Identity();
   last_motion_ = Eigen::Isometry3f::Identity();
@@ -397,6 +398,7 @@ bool SurfaceDisplacement::RigidMotionExplains() {
   const float size = MotionSize();
   const std::size_t still = InBand(Eigen::Isometry3f::Identity());
   const std::size_t still_pairs = pairs_;
+  fit_explained_ = fitted_pairs >= 6 && 10 * fitted >= 7 * fitted_pairs;
   if (fitted_pairs < 6 || size < band) return false;
   // Half of the surface the fit pairs, not only of what the still pose pairs: an object that
   // slid away overlaps its old place with a shrinking part, and that part, still on its old
@@ -462,6 +464,7 @@ void SurfaceDisplacement::Update(std::span<const Point> points, const HandPose& 
   if (!measuring_) {
     measuring_ = true;
     moved_ = false;
+    fit_explained_ = false;
     motion_ = Eigen::Isometry3f::Identity();
     last_motion_ = Eigen::Isometry3f::Identity();
     step_ = Eigen::Isometry3f::Identity();
@@ -479,14 +482,25 @@ void SurfaceDisplacement::Update(std::span<const Point> points, const HandPose& 
     // fit from rest would have to find centimetres and degrees at once and fails, and the
     // surface it no longer explains reads as displacement (a block slipping out of a hand:
     // 2-8 mm over four frames).
+    // Only where the last fit was a rigid motion (it explained the surface: a squeezed
+    // sponge's fits, which take up part of the squeeze, are not tracked) and lies farther
+    // than a cell from rest somewhere on the surface (within a cell the fit from rest finds it
+    // by itself: its correspondences reach one cell).
     const Eigen::Isometry3f warm = last_motion_ * step_;
     motion_ = Eigen::Isometry3f::Identity();
     Align();
-    const Eigen::Isometry3f rest = motion_;
-    const std::size_t n_rest = InBand(rest);
-    motion_ = warm;
-    Align();
-    if (8 * InBand(motion_) < 9 * n_rest) motion_ = rest;
+    float warm_size = 0.0f;
+    for (std::size_t i = 0; i < cur_count_; ++i) {
+      const Eigen::Vector3f& c = cur_[cur_used_[i]].mean;
+      warm_size = std::max(warm_size, (warm * c - c).norm());
+    }
+    if (fit_explained_ && warm_size >= cell_) {
+      const Eigen::Isometry3f rest = motion_;
+      const std::size_t n_rest = InBand(rest);
+      motion_ = warm;
+      Align();
+      if (8 * InBand(motion_) < 9 * n_rest) motion_ = rest;
+    }
   } else {
     // Two starts: the last frame's pose, and that pose moved on by the last frame's step
     // (constant velocity). An object sliding out of the hand moves centimetres in a few frames;

@@ -34,10 +34,11 @@
 /// the fingertips are (it slips through a still hand) (moved(); it latches until Reset). A bend
 /// leaves the held part where it was and the hand still; a lifted, slid or turned object moves
 /// all of it. Until then each frame's fit starts from rest (a face that leaves a slide
-/// unconstrained cannot drift it frame after frame) and from the last frame's fit moved on by
-/// its step, the latter kept only where it puts 9/8 as many cells within 1 mm of their planes
-/// (a block sliding along its own face reads as still until it turns, and by then the fit from
-/// rest has centimetres and degrees to find at once), from then on from the last frame's pose
+/// unconstrained cannot drift it frame after frame) and, where the last frame's fit explained the
+/// surface (70 % within 1 mm) and moved on by its step lies more than a cell from rest, from
+/// that too, kept only where it puts 9/8 as many cells within 1 mm of their planes (a block
+/// sliding along its own face reads as still until it turns, and by then the fit from rest has
+/// centimetres and degrees to find at once), from then on from the last frame's pose
 /// and from that pose moved on by the last frame's step (constant velocity: an object sliding
 /// out of the hand, 1 cm a frame, is otherwise followed a step behind, and the lag reads as a
 /// displacement of its whole surface); the prediction is kept only where it puts 9/8 as many
@@ -193,6 +194,7 @@ class SurfaceDisplacement {
   float cell_ = 0.005f;
   bool measuring_ = false;
   bool moved_ = false;  // the object moves rigidly: its fitted motion is taken out
+  bool fit_explained_ = false;  // the last frame's fit put >= 70 % of its pairs in band
   Eigen::Vector3f palm_at_latch_ = Eigen::Vector3f::Zero();
   bool normals_current_ = false;
   Eigen::Isometry3f motion_ = Eigen::Isometry3f::Identity();
