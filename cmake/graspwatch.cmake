@@ -260,7 +260,7 @@ function(gw_add_module name)
   endif()
 endfunction()
 
-# gw_add_test_part(BINARY NAME FILTER [COST s]): a second ctest entry running only the test cases
+# gw_add_test_part(BINARY NAME FILTER [COST s] [LABELS ...]): a second ctest entry running only the test cases
 # of doctest binary BINARY that match FILTER (doctest's --test-case, comma-separated wildcards);
 # BINARY's own entry excludes them (its ARGS). One suite's long cases then run beside the rest
 # under ctest -j instead of after them (under qemu a suite's minutes are its preset's tail).
@@ -268,9 +268,12 @@ function(gw_add_test_part binary name filter)
   if(NOT GW_BUILD_TESTS OR NOT TARGET ${binary})
     return()
   endif()
-  cmake_parse_arguments(A "" "COST" "" ${ARGN})
+  cmake_parse_arguments(A "" "COST" "LABELS" ${ARGN})
   add_test(NAME ${name} COMMAND ${binary} "--test-case=${filter}")
   gw_test_timeout(${name})
+  if(A_LABELS)
+    set_tests_properties(${name} PROPERTIES LABELS "${A_LABELS}")
+  endif()
   if(A_COST)
     gw_test_cost(${name} ${A_COST})
   endif()

@@ -226,7 +226,7 @@ TEST_CASE(
 // translation error below 0.9 of the unrefined filter's (0.46-0.59 mm against 0.62-0.74 on
 // those seeds), and the rotation error, which the silhouette alone leaves to the particles,
 // below two thirds of it (rms 0.54-0.64 deg against 0.81-1.14).
-TEST_CASE("PoseParticleFilter: a known rigid SE(3) trajectory, refined onto the surface, 300 frames") {
+TEST_CASE("PoseParticleFilter: the refined estimate on the known rigid trajectory, 300 frames") {
   TrackerConfig c;
   c.replace_target = false;
   const RunLog plain = Run(c, Trajectory::kFrames, 77u, [](int) { return 0.0; });
