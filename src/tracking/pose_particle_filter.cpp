@@ -104,6 +104,8 @@ Status PoseParticleFilter::Init(const TrackerConfig& config, Arena& arena) {
   std::span<std::uint32_t> order;
   GW_RETURN_IF_ERROR(arena.Allocate(m, normals));
   GW_RETURN_IF_ERROR(arena.Allocate(m, order));
+  std::span<float> cols[8];
+  for (auto& col : cols) GW_RETURN_IF_ERROR(arena.Allocate(m, col));
   config_ = config;
   z_ = KldZ(config.delta, config.z_mode);
   rng_.Seed(config.seed);
@@ -120,6 +122,14 @@ Status PoseParticleFilter::Init(const TrackerConfig& config, Arena& arena) {
   scratch_ = scratch;
   normals_ = normals;
   order_ = order;
+  ref_x_ = cols[0];
+  ref_y_ = cols[1];
+  ref_z_ = cols[2];
+  col_u_ = cols[3];
+  col_v_ = cols[4];
+  col_z_ = cols[5];
+  col_inv_z_ = cols[6];
+  col_np_ = cols[7];
   pose_ = TrackedPose();
   has_velocity_ = false;
   gamma_stats_.Reset();
@@ -158,6 +168,14 @@ void PoseParticleFilter::UpdateNormals(const Eigen::Vector3f& camera) {
     std::fill(normals_.begin(), normals_.end(), Eigen::Vector3f::Zero());
 }
 
+void PoseParticleFilter::UpdateColumns() {
+  for (std::size_t i = 0; i < ref_n_; ++i) {
+    ref_x_[i] = reference_[i].x();
+    ref_y_[i] = reference_[i].y();
+    ref_z_[i] = reference_[i].z();
+  }
+}
+
 void PoseParticleFilter::ResetParticles(const TrackedPose& pose) {
   current_[0].pose = pose;
   weights_[0] = 1.0;
@@ -181,6 +199,7 @@ Status PoseParticleFilter::SetTarget(std::span<const Point> object_cloud) {
   const Eigen::Vector3f cf = c.cast<float>();
   for (std::size_t i = 0; i < m; ++i) reference_[i] = scratch_[i] - cf;
   ref_n_ = m;
+  UpdateColumns();
   UpdateNormals(-cf);
   TrackedPose pose;
   pose.t = c;
@@ -199,6 +218,7 @@ Status PoseParticleFilter::ReplaceTarget(std::span<const Point> object_cloud) {
   const Eigen::Vector3f t = pose_.t.cast<float>();
   for (std::size_t i = 0; i < m; ++i) reference_[i] = rt * (scratch_[i] - t);
   ref_n_ = m;
+  UpdateColumns();
   UpdateNormals(rt * -t);
   return Status::Ok();
 }
@@ -253,45 +273,65 @@ PoseParticleFilter::Score PoseParticleFilter::EvaluateWith(const TrackedPose& po
   const Eigen::Matrix3f r = pose.q.toRotationMatrix().cast<float>();
   const Eigen::Vector3f t = pose.t.cast<float>();
   const Intrinsics& k = frame.intrinsics;
+  const Eigen::Vector3f plane_n = frame.background_plane.head<3>();
+  const float plane_d = frame.background_plane[3];
+  const bool has_plane = plane_n.squaredNorm() > 0.0f;
+
+  // Pass 1, by column (Eigen's packets: SSE2 / NEON): each point moved by the pose, its depth,
+  // inverse depth, pixel coordinates and plane term. A depth <= 0 gives inf or NaN here, which
+  // pass 2 never reads (it tests the depth first).
+  const std::size_t n = ref_n_;
+  {
+    using Col = Eigen::Map<Eigen::ArrayXf>;
+    using ConstCol = Eigen::Map<const Eigen::ArrayXf>;
+    const auto m = static_cast<Eigen::Index>(n);
+    const ConstCol x(ref_x_.data(), m), y(ref_y_.data(), m), z(ref_z_.data(), m);
+    Col u(col_u_.data(), m), v(col_v_.data(), m), pz(col_z_.data(), m), inv_z(col_inv_z_.data(), m),
+        np(col_np_.data(), m);
+    // Sums grouped as Eigen's fixed-size product and dot group them (a + (b + c)), so a pose
+    // scores bit for bit as r·x + t and n·p would.
+    pz = r(2, 0) * x + (r(2, 1) * y + r(2, 2) * z) + t.z();
+    inv_z = pz.inverse();
+    // u, v hold the camera-frame x, y until they are projected.
+    u = r(0, 0) * x + (r(0, 1) * y + r(0, 2) * z) + t.x();
+    v = r(1, 0) * x + (r(1, 1) * y + r(1, 2) * z) + t.y();
+    if (has_plane) np = plane_n.x() * u + (plane_n.y() * v + plane_n.z() * pz);
+    u = k.fx * u * inv_z + k.cx;
+    v = k.fy * v * inv_z + k.cy;
+  }
+
+  // Pass 2, by point: the pixel's verdict.
   const float inv_2s2 =
       static_cast<float>(0.5 / (config_.likelihood_sigma_m * config_.likelihood_sigma_m));
   const float cap = static_cast<float>(0.5 * config_.inlier_sigmas * config_.inlier_sigmas);
   const float band = static_cast<float>(config_.inlier_sigmas * config_.likelihood_sigma_m);
   const float max_u = static_cast<float>(k.width) - 0.5f,
               max_v = static_cast<float>(k.height) - 0.5f;
-  const bool has_mask = !frame.hand_mask.empty();
-  const bool has_object_mask = !frame.object_mask.empty();
-  const Eigen::Vector3f plane_n = frame.background_plane.head<3>();
-  const float plane_d = frame.background_plane[3];
-  const bool has_plane = plane_n.squaredNorm() > 0.0f;
+  const std::size_t w = k.width;
+  const std::uint8_t* hand = frame.hand_mask.empty() ? nullptr : frame.hand_mask.data();
+  const std::uint8_t* object = frame.object_mask.empty() ? nullptr : frame.object_mask.data();
   const float plane_tol = frame.background_tolerance_m;
   constexpr float kOccluded = -0.5f;  // the term of an inlier at one σ
   constexpr float kMinZ = 1e-3f;
   float sum = 0.0f;  // float: the terms are bounded by cap and at most 65536 of them
   std::uint32_t inliers = 0, observed = 0;
-  for (std::size_t i = 0; i < ref_n_; ++i) {
-    const Eigen::Vector3f p = r * reference_[i] + t;
-    if (!(p.z() > kMinZ)) {
-      sum += kOccluded;
-      continue;
-    }
-    const float inv_z = 1.0f / p.z();
-    const float u = k.fx * p.x() * inv_z + k.cx;
-    const float v = k.fy * p.y() * inv_z + k.cy;
-    if (!(u >= -0.5f && u < max_u && v >= -0.5f && v < max_v)) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const float pz = col_z_[i];
+    const float u = col_u_[i], v = col_v_[i];
+    if (!(pz > kMinZ) || !(u >= -0.5f && u < max_u && v >= -0.5f && v < max_v)) {
       sum += kOccluded;
       continue;
     }
     // u + 0.5 >= 0: truncation is floor (via int: a float -> unsigned 64 conversion is slow).
     const auto iu = static_cast<std::size_t>(static_cast<int>(u + 0.5f));
     const auto iv = static_cast<std::size_t>(static_cast<int>(v + 0.5f));
-    const std::size_t idx = iv * k.width + iu;
-    if (has_mask && frame.hand_mask[idx] != 0) {
+    const std::size_t idx = iv * w + iu;
+    if (hand != nullptr && hand[idx] != 0) {
       sum += kOccluded;
       continue;
     }
     ++observed;
-    if (has_object_mask && frame.object_mask[idx] == 0) {
+    if (object != nullptr && object[idx] == 0) {
       sum -= cap;
       continue;
     }
@@ -309,35 +349,30 @@ PoseParticleFilter::Score PoseParticleFilter::EvaluateWith(const TrackedPose& po
     if (u >= 0.0f && v >= 0.0f && u + 1.0f < static_cast<float>(k.width) &&
         v + 1.0f < static_cast<float>(k.height)) {
       const int u0i = static_cast<int>(u), v0i = static_cast<int>(v);
-      const auto u0 = static_cast<std::size_t>(u0i), v0 = static_cast<std::size_t>(v0i);
-      const std::size_t i00 = v0 * k.width + u0;
+      const std::size_t i00 = static_cast<std::size_t>(v0i) * w + static_cast<std::size_t>(u0i);
       const float z00 = depth_at(i00), z10 = depth_at(i00 + 1);
-      const float z01 = depth_at(i00 + k.width), z11 = depth_at(i00 + k.width + 1);
+      const float z01 = depth_at(i00 + w), z11 = depth_at(i00 + w + 1);
       const float lo = std::min(std::min(z00, z10), std::min(z01, z11));
       const float hi = std::max(std::max(z00, z10), std::max(z01, z11));
       const bool on_hand =
-          has_mask && (frame.hand_mask[i00] | frame.hand_mask[i00 + 1] |
-                       frame.hand_mask[i00 + k.width] | frame.hand_mask[i00 + k.width + 1]) != 0;
-      if (lo > 0.0f && hi - lo < band && !on_hand) {
-        const float a = u - static_cast<float>(u0i), b = v - static_cast<float>(v0i);
-        zo = (1.0f - b) * ((1.0f - a) * z00 + a * z10) + b * ((1.0f - a) * z01 + a * z11);
-      }
+          hand != nullptr && (hand[i00] | hand[i00 + 1] | hand[i00 + w] | hand[i00 + w + 1]) != 0;
+      const float a = u - static_cast<float>(u0i), b = v - static_cast<float>(v0i);
+      const float zb = (1.0f - b) * ((1.0f - a) * z00 + a * z10) + b * ((1.0f - a) * z01 + a * z11);
+      zo = (lo > 0.0f && hi - lo < band && !on_hand) ? zb : zo;  // a select, not a branch
     }
     // The pixel sees the background plane (the observed point, p scaled along its ray to the
     // observed depth, lies on it) where the point itself does not: an outlier.
-    const float np = has_plane ? plane_n.dot(p) : 0.0f;
-    if (has_plane && std::abs(np * (zo * inv_z) + plane_d) < plane_tol && !(std::abs(np + plane_d) < plane_tol)) {
-      sum -= cap;
-      continue;
+    if (has_plane) {
+      const float np = col_np_[i];
+      if (std::abs(np * (zo * col_inv_z_[i]) + plane_d) < plane_tol && !(std::abs(np + plane_d) < plane_tol)) {
+        sum -= cap;
+        continue;
+      }
     }
-    const float d = zo - p.z();
+    const float d = zo - pz;
     const float e = d * d * inv_2s2;
-    if (e < cap) {
-      sum -= e;
-      ++inliers;
-    } else {
-      sum -= cap;
-    }
+    sum -= std::min(e, cap);  // selects: inlier or outlier is the data's coin, not predictable
+    inliers += e < cap ? 1u : 0u;
   }
   Score s;
   s.sum = sum;
@@ -430,6 +465,7 @@ Result<TrackerOutput> PoseParticleFilter::Update(const DepthFrame& frame,
     const Eigen::Vector3f t = previous_pose_.t.cast<float>();
     for (std::size_t i = 0; i < previous_n_; ++i) reference_[i] = rt * (previous_cloud_[i] - t);
     ref_n_ = previous_n_;
+    UpdateColumns();
     UpdateNormals(rt * -t);
     out.target_replaced = true;
   }

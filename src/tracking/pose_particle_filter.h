@@ -146,9 +146,10 @@ class PoseParticleFilter {
   /// Validates `config` and carves every buffer from `arena` (a sizing arena only counts): two
   /// particle pools (64 bytes a particle each) and the weights (8), the alias table (20), the
   /// bin set (28 bytes a slot, slots the power of two >= 2·max_particles), four point buffers
-  /// (12·reference_points bytes each: the reference, its normals, the previous cloud, a scratch)
-  /// and the normals' sweep order (4·reference_points): 119,984 bytes at the defaults (500
-  /// particles, 256 points). Errors: Validate's kInvalidArgument; kResourceExhausted from the arena. On
+  /// (12·reference_points bytes each: the reference, its normals, the previous cloud, a scratch),
+  /// the normals' sweep order (4·reference_points) and the likelihood's columns (32·reference_points:
+  /// the reference by coordinate, and per point its projection, depth, inverse depth and plane
+  /// term): 128,176 bytes at the defaults (500 particles, 256 points). Errors: Validate's kInvalidArgument; kResourceExhausted from the arena. On
   /// error the filter stays uninitialised.
   [[nodiscard]] Status Init(const TrackerConfig& config, Arena& arena);
 
@@ -201,6 +202,8 @@ class PoseParticleFilter {
   Score Evaluate(const TrackedPose& pose, const DepthFrame& frame) const;
   template <typename DepthAt>
   Score EvaluateWith(const TrackedPose& pose, const DepthFrame& frame, DepthAt depth_at) const;
+  // Copies reference_ into the coordinate columns ref_x_, ref_y_, ref_z_.
+  void UpdateColumns();
   BinKey KeyOf(const TrackedPose& pose) const;
   // Draws the pose's next state with the frame's process noise (sigma_t m, sigma_r rad).
   void Propagate(TrackedPose& pose, double sigma_t, double sigma_r);
@@ -232,6 +235,11 @@ class PoseParticleFilter {
   std::span<Eigen::Vector3f> scratch_;
   std::span<Eigen::Vector3f> normals_;  // of the reference, its frame
   std::span<std::uint32_t> order_;      // EstimateReferenceNormals' sweep order
+  // The likelihood's columns (Evaluate): the reference by coordinate, and per point the pixel
+  // coordinates, depth, inverse depth and plane term n·p of the pose being scored. The second
+  // group is scratch, written by every Evaluate through the views.
+  std::span<float> ref_x_, ref_y_, ref_z_;
+  std::span<float> col_u_, col_v_, col_z_, col_inv_z_, col_np_;
   TrackedPose pose_;
   bool has_velocity_ = false;
   Eigen::Vector3d velocity_t_ = Eigen::Vector3d::Zero();
