@@ -489,17 +489,19 @@ void SurfaceDisplacement::Update(std::span<const Point> points, const HandPose& 
     const Eigen::Isometry3f warm = last_motion_ * step_;
     motion_ = Eigen::Isometry3f::Identity();
     Align();
-    float warm_size = 0.0f;
-    for (std::size_t i = 0; i < cur_count_; ++i) {
-      const Eigen::Vector3f& c = cur_[cur_used_[i]].mean;
-      warm_size = std::max(warm_size, (warm * c - c).norm());
-    }
-    if (fit_explained_ && warm_size >= cell_) {
-      const Eigen::Isometry3f rest = motion_;
-      const std::size_t n_rest = InBand(rest);
-      motion_ = warm;
-      Align();
-      if (8 * InBand(motion_) < 9 * n_rest) motion_ = rest;
+    if (fit_explained_) {
+      float warm_size = 0.0f;
+      for (std::size_t i = 0; i < cur_count_; ++i) {
+        const Eigen::Vector3f& c = cur_[cur_used_[i]].mean;
+        warm_size = std::max(warm_size, (warm * c - c).norm());
+      }
+      if (warm_size >= cell_) {
+        const Eigen::Isometry3f rest = motion_;
+        const std::size_t n_rest = InBand(rest);
+        motion_ = warm;
+        Align();
+        if (8 * InBand(motion_) < 9 * n_rest) motion_ = rest;
+      }
     }
   } else {
     // Two starts: the last frame's pose, and that pose moved on by the last frame's step

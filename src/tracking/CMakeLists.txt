@@ -7,9 +7,9 @@ set(gw_tracking_runs "*SE(3) trajectory*,*target rule on the same trajectory*,*g
 # (label slow), as its figures do not depend on the target.
 set(gw_tracking_refined "*refined estimate on the known rigid trajectory*")
 gw_add_module(tracking
-  SOURCES rng.cpp kld_bound.cpp bin_set.cpp alias_sampler.cpp depth_frame.cpp pose_refiner.cpp pose_particle_filter.cpp
+  SOURCES rng.cpp kld_bound.cpp bin_set.cpp alias_sampler.cpp depth_frame.cpp rotation_vector.cpp pose_refiner.cpp pose_particle_filter.cpp
           object_mask.cpp
-  TESTS rng_test.cpp kld_bound_test.cpp bin_set_test.cpp alias_sampler_test.cpp running_stats_test.cpp
+  TESTS rng_test.cpp kld_bound_test.cpp rotation_vector_test.cpp bin_set_test.cpp alias_sampler_test.cpp running_stats_test.cpp
         pose_refiner_test.cpp pose_particle_filter_test.cpp object_mask_test.cpp
   DEPS gw_geometry
   TEST_ARGS "--test-case-exclude=${gw_tracking_runs},${gw_tracking_refined}")

@@ -7,29 +7,12 @@
 #include <type_traits>
 
 #include "tracking/pose_refiner.h"
+#include "tracking/rotation_vector.h"
 
 namespace gw {
 namespace {
 
 bool Finite(double x) { return std::isfinite(x); }
-
-// exp map: the unit quaternion of rotation vector w.
-Eigen::Quaterniond QuatFromRotationVector(const Eigen::Vector3d& w) {
-  const double angle = w.norm();
-  if (angle < 1e-12)
-    return Eigen::Quaterniond(1.0, 0.5 * w.x(), 0.5 * w.y(), 0.5 * w.z()).normalized();
-  const double s = std::sin(0.5 * angle) / angle;
-  return Eigen::Quaterniond(std::cos(0.5 * angle), s * w.x(), s * w.y(), s * w.z());
-}
-
-// log map: the rotation vector of q (angle in [0, π]).
-Eigen::Vector3d RotationVectorOf(Eigen::Quaterniond q) {
-  if (q.w() < 0.0) q.coeffs() = -q.coeffs();
-  const Eigen::Vector3d v = q.vec();
-  const double s = v.norm();
-  if (s < 1e-12) return 2.0 * v;
-  return (2.0 * std::atan2(s, q.w()) / s) * v;
-}
 
 }  // namespace
 

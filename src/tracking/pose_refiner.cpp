@@ -5,19 +5,12 @@
 #include <cmath>
 
 #include "geometry/sym_eigen3.h"
+#include "tracking/rotation_vector.h"
 
 namespace gw {
 namespace {
 
 constexpr float kMaxTiltSlope = 3.0f;  // tan 71.6°
-
-// exp map: the unit quaternion of rotation vector w.
-Eigen::Quaterniond QuatOf(const Eigen::Vector3d& w) {
-  const double angle = w.norm();
-  if (angle < 1e-12) return Eigen::Quaterniond(1.0, 0.5 * w.x(), 0.5 * w.y(), 0.5 * w.z()).normalized();
-  const double s = std::sin(0.5 * angle) / angle;
-  return Eigen::Quaterniond(std::cos(0.5 * angle), s * w.x(), s * w.y(), s * w.z());
-}
 
 template <typename DepthAt>
 RefineResult Refine(std::span<const Eigen::Vector3f> reference, std::span<const Eigen::Vector3f> normals,
@@ -104,7 +97,7 @@ RefineResult Refine(std::span<const Eigen::Vector3f> reference, std::span<const 
     const Eigen::Matrix<double, 6, 1> delta = -a.ldlt().solve(b);
     if (!delta.allFinite()) break;
     offset += delta;
-    out.pose.q = (QuatOf(delta.head<3>()) * out.pose.q).normalized();
+    out.pose.q = (QuatFromRotationVector(delta.head<3>()) * out.pose.q).normalized();
     out.pose.t += delta.tail<3>();
     ++out.iterations;
     if (delta.head<3>().norm() < 1e-6 && delta.tail<3>().norm() < 1e-6) break;

@@ -38,6 +38,22 @@ Reference ReferenceOf(const Scene& s) {
   return r;
 }
 
+// The box scene rendered once (Kinect noise, or none), its generator and its reference.
+struct RenderedBox {
+  Scene s = StartScene();
+  Pcg32 rng;
+  Reference ref;
+};
+
+RenderedBox RenderBox(std::uint32_t seed, bool noisy) {
+  RenderedBox b;
+  b.rng = Pcg32(seed);
+  if (!noisy) b.s.noise = 0.0;
+  b.s.Render(b.rng);
+  b.ref = ReferenceOf(b.s);
+  return b;
+}
+
 // A pose moved by `dt` and by `angle` about `axis` through its own origin (the object centre).
 TrackedPose Perturbed(const TrackedPose& p, const Eigen::Vector3d& dt, const Eigen::Vector3d& axis, double angle) {
   TrackedPose q = p;
@@ -65,11 +81,7 @@ TrackedPose Moved(const TrackedPose& truth, Scene& s, const Eigen::Vector3d& dt,
 }  // namespace
 
 TEST_CASE("RefinePose: a noiseless box, started 6 mm and 3 deg off, is brought back within 0.01 mm and 0.01 deg") {
-  Scene s = StartScene();
-  s.noise = 0.0;
-  Pcg32 rng(1u);
-  s.Render(rng);
-  const Reference ref = ReferenceOf(s);
+  auto [s, rng, ref] = RenderBox(1u, false);
   const RefinerConfig cfg;
   for (const Eigen::Vector3d& axis : {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(1, 1, 1)}) {
     const TrackedPose start = Perturbed(ref.truth, Eigen::Vector3d(0.004, -0.003, 0.0035), axis, 3.0 * kDeg);
@@ -131,11 +143,7 @@ TEST_CASE("RefinePose: on a single plane the sliding it cannot see is left as st
 }
 
 TEST_CASE("RefinePose: hand pixels and pixels outside the object mask are not associated") {
-  Scene s = StartScene();
-  s.noise = 0.0;
-  Pcg32 rng(1u);
-  s.Render(rng);
-  const Reference ref = ReferenceOf(s);
+  auto [s, rng, ref] = RenderBox(1u, false);
   const TrackedPose start = Perturbed(ref.truth, Eigen::Vector3d(0.002, 0.002, 0.002), Eigen::Vector3d(0, 1, 0), 1.5 * kDeg);
   const Result<RefineResult> open = RefinePose(ref.points, {}, start, s.Frame(), RefinerConfig{});
   REQUIRE(open.ok());
@@ -164,10 +172,7 @@ TEST_CASE("RefinePose: hand pixels and pixels outside the object mask are not as
 }
 
 TEST_CASE("RefinePose: a raw uint16 frame refines as its metres do") {
-  Scene s = StartScene();
-  Pcg32 rng(4u);
-  s.Render(rng);
-  const Reference ref = ReferenceOf(s);
+  auto [s, rng, ref] = RenderBox(4u, true);
   std::vector<std::uint16_t> raw(s.depth.size());
   for (std::size_t i = 0; i < raw.size(); ++i) raw[i] = static_cast<std::uint16_t>(std::lround(s.depth[i] * 1000.0f));
   // The metres exactly as the in-place read computes them (raw × (1 / scale)).
@@ -187,10 +192,7 @@ TEST_CASE("RefinePose: a raw uint16 frame refines as its metres do") {
 }
 
 TEST_CASE("RefinePose: too few points leave the pose; bad input is refused naming the field; no allocation") {
-  Scene s = StartScene();
-  Pcg32 rng(1u);
-  s.Render(rng);
-  const Reference ref = ReferenceOf(s);
+  auto [s, rng, ref] = RenderBox(1u, true);
   const std::vector<Eigen::Vector3f> few(ref.points.begin(), ref.points.begin() + 5);
   const TrackedPose start = Perturbed(ref.truth, Eigen::Vector3d(0.002, 0.0, 0.0), Eigen::Vector3d(0, 0, 1), 0.0);
   const Result<RefineResult> r = RefinePose(few, {}, start, s.Frame(), RefinerConfig{});
@@ -233,11 +235,7 @@ TEST_CASE("RefinePose: too few points leave the pose; bad input is refused namin
 }
 
 TEST_CASE("EstimateReferenceNormals: a box's face points get their face's normal (within 3 deg, 12 at worst), facing the camera") {
-  Scene s = StartScene();
-  s.noise = 0.0;
-  Pcg32 rng(1u);
-  s.Render(rng);
-  const Reference ref = ReferenceOf(s);
+  auto [s, rng, ref] = RenderBox(1u, false);
   std::vector<Eigen::Vector3f> normals(ref.points.size());
   std::vector<std::uint32_t> order(ref.points.size());
   const Eigen::Vector3f camera = -ref.truth.t.cast<float>();  // the camera in the reference frame
@@ -274,11 +272,7 @@ TEST_CASE("EstimateReferenceNormals: a box's face points get their face's normal
 }
 
 TEST_CASE("RefinePose: reference normals turned away from the camera associate nothing; a prior holds the start") {
-  Scene s = StartScene();
-  s.noise = 0.0;
-  Pcg32 rng(1u);
-  s.Render(rng);
-  const Reference ref = ReferenceOf(s);
+  auto [s, rng, ref] = RenderBox(1u, false);
   std::vector<Eigen::Vector3f> normals(ref.points.size());
   std::vector<std::uint32_t> order(ref.points.size());
   REQUIRE(EstimateReferenceNormals(ref.points, -ref.truth.t.cast<float>(), order, normals).ok());
