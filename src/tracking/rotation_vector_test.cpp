@@ -1,5 +1,6 @@
 #include "tracking/rotation_vector.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
