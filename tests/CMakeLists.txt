@@ -15,11 +15,7 @@ set(run_loop_sim_cases "run_loop: simulated grasp*,run_loop + ServiceChannel: ma
 gw_add_test(run_loop_test SOURCES integration/run_loop_test.cpp
             DEPS gw_host gw_can_drivers gw_service gw_config_store
             ARGS "--test-case-exclude=${run_loop_sim_cases}")
-if(GW_BUILD_TESTS)
-  add_test(NAME run_loop_sim_test COMMAND run_loop_test "--test-case=${run_loop_sim_cases}")
-  gw_test_timeout(run_loop_sim_test 300)
-  set_tests_properties(run_loop_sim_test PROPERTIES LABELS slow)
-endif()
+gw_add_test_part(run_loop_test run_loop_sim_test "${run_loop_sim_cases}" LABELS slow)
 
 # The run loop and its frame watchdog on the OpenNI2 plugin for real (a commanded stall, an
 # injected reset): renders a 140-frame session first (~5 s; minutes under ASan), so slow.
