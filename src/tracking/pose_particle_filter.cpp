@@ -14,6 +14,25 @@ namespace {
 
 bool Finite(double x) { return std::isfinite(x); }
 
+// Calls f with the frame's depth reader (metres at a pixel index): the float frame's, or the raw
+// frame's scaled.
+template <typename F>
+decltype(auto) WithDepthReader(const DepthFrame& frame, F&& f) {
+  if (!frame.depth_m.empty()) {
+    const float* d = frame.depth_m.data();
+    return f([d](std::size_t i) { return d[i]; });
+  }
+  const std::uint16_t* d = frame.depth_raw.data();
+  const float inv = 1.0f / frame.depth_scale;
+  return f([d, inv](std::size_t i) { return static_cast<float>(d[i]) * inv; });
+}
+
+// The bilinear depth between four pixel centres (a, b: the offsets from the top-left one). One
+// function for both of the likelihood's paths, so they round alike.
+inline float Bilinear(float z00, float z10, float z01, float z11, float a, float b) {
+  return (1.0f - b) * ((1.0f - a) * z00 + a * z10) + b * ((1.0f - a) * z01 + a * z11);
+}
+
 }  // namespace
 
 Status TrackerConfig::Validate() const {
@@ -67,7 +86,7 @@ Status TrackerConfig::Validate() const {
   return Status::Ok();
 }
 
-Status PoseParticleFilter::Init(const TrackerConfig& config, Arena& arena) {
+Status PoseParticleFilter::Init(const TrackerConfig& config, Arena& arena, std::size_t cache_pixels) {
   static_assert(std::is_trivially_destructible_v<Particle>);
   initialised_ = false;
   GW_RETURN_IF_ERROR(config.Validate());
@@ -89,6 +108,8 @@ Status PoseParticleFilter::Init(const TrackerConfig& config, Arena& arena) {
   GW_RETURN_IF_ERROR(arena.Allocate(m, order));
   std::span<float> cols[8];
   for (auto& col : cols) GW_RETURN_IF_ERROR(arena.Allocate(m, col));
+  std::span<CachedPixel> cache;
+  GW_RETURN_IF_ERROR(arena.Allocate(cache_pixels, cache));
   config_ = config;
   z_ = KldZ(config.delta, config.z_mode);
   rng_.Seed(config.seed);
@@ -113,6 +134,8 @@ Status PoseParticleFilter::Init(const TrackerConfig& config, Arena& arena) {
   col_z_ = cols[5];
   col_inv_z_ = cols[6];
   col_np_ = cols[7];
+  cache_ = cache;
+  cache_box_ = PixelBox{};
   pose_ = TrackedPose();
   has_velocity_ = false;
   gamma_stats_.Reset();
@@ -151,12 +174,14 @@ void PoseParticleFilter::UpdateNormals(const Eigen::Vector3f& camera) {
     std::fill(normals_.begin(), normals_.end(), Eigen::Vector3f::Zero());
 }
 
-void PoseParticleFilter::UpdateColumns() {
+void PoseParticleFilter::AdoptReference(std::size_t n, const Eigen::Vector3f& camera) {
+  ref_n_ = n;
   for (std::size_t i = 0; i < ref_n_; ++i) {
     ref_x_[i] = reference_[i].x();
     ref_y_[i] = reference_[i].y();
     ref_z_[i] = reference_[i].z();
   }
+  UpdateNormals(camera);
 }
 
 void PoseParticleFilter::ResetParticles(const TrackedPose& pose) {
@@ -181,9 +206,7 @@ Status PoseParticleFilter::SetTarget(std::span<const Point> object_cloud) {
   c /= static_cast<double>(m);
   const Eigen::Vector3f cf = c.cast<float>();
   for (std::size_t i = 0; i < m; ++i) reference_[i] = scratch_[i] - cf;
-  ref_n_ = m;
-  UpdateColumns();
-  UpdateNormals(-cf);
+  AdoptReference(m, -cf);
   TrackedPose pose;
   pose.t = c;
   ResetParticles(pose);
@@ -200,9 +223,7 @@ Status PoseParticleFilter::ReplaceTarget(std::span<const Point> object_cloud) {
   const Eigen::Matrix3f rt = pose_.q.toRotationMatrix().transpose().cast<float>();
   const Eigen::Vector3f t = pose_.t.cast<float>();
   for (std::size_t i = 0; i < m; ++i) reference_[i] = rt * (scratch_[i] - t);
-  ref_n_ = m;
-  UpdateColumns();
-  UpdateNormals(rt * -t);
+  AdoptReference(m, rt * -t);
   return Status::Ok();
 }
 
@@ -241,13 +262,91 @@ void PoseParticleFilter::Propagate(TrackedPose& pose, double sigma_t, double sig
 
 PoseParticleFilter::Score PoseParticleFilter::Evaluate(const TrackedPose& pose,
                                                        const DepthFrame& frame) const {
-  if (!frame.depth_m.empty()) {
-    const float* d = frame.depth_m.data();
-    return EvaluateWith(pose, frame, [d](std::size_t i) { return d[i]; });
+  return WithDepthReader(frame, [&](auto depth_at) { return EvaluateWith(pose, frame, depth_at); });
+}
+
+template <typename DepthAt>
+void PoseParticleFilter::BuildCache(const DepthFrame& frame, DepthAt depth_at, double sigma_t,
+                                    double sigma_r) {
+  cache_box_ = PixelBox{};
+  if (cache_.size() < 9 || ref_n_ == 0) return;
+  const Intrinsics& k = frame.intrinsics;
+  const Eigen::Matrix3f r = pose_.q.toRotationMatrix().cast<float>();
+  const Eigen::Vector3f t = pose_.t.cast<float>();
+  float lo_u = INFINITY, hi_u = -INFINITY, lo_v = INFINITY, hi_v = -INFINITY, z_min = INFINITY;
+  float radius2 = 0.0f;
+  for (std::size_t i = 0; i < ref_n_; ++i) {
+    radius2 = std::max(radius2, reference_[i].squaredNorm());
+    const Eigen::Vector3f p = r * reference_[i] + t;
+    if (!(p.z() > 1e-3f)) continue;
+    const float u = k.fx * p.x() / p.z() + k.cx, v = k.fy * p.y() / p.z() + k.cy;
+    lo_u = std::min(lo_u, u);
+    hi_u = std::max(hi_u, u);
+    lo_v = std::min(lo_v, v);
+    hi_v = std::max(hi_v, v);
+    z_min = std::min(z_min, p.z());
   }
-  const std::uint16_t* d = frame.depth_raw.data();
-  const float inv = 1.0f / frame.depth_scale;
-  return EvaluateWith(pose, frame, [d, inv](std::size_t i) { return static_cast<float>(d[i]) * inv; });
+  if (!(lo_u <= hi_u && lo_v <= hi_v)) return;  // nothing in front of the camera
+  // The particles' reach (m): 3σ of the frame's noise at the reference's farthest point, and
+  // the velocity's share.
+  const double radius = std::sqrt(static_cast<double>(radius2));
+  double reach = 3.0 * (sigma_t + sigma_r * radius);
+  if (has_velocity_) {
+    reach += velocity_t_.norm() + 2.0 * std::asin(std::min(1.0, velocity_q_.vec().norm())) * radius;
+  }
+  const double fmax = std::max(k.fx, k.fy);
+  // +2 pixels: the nearest-pixel rounding, and the ring the bilinear blocks need.
+  const double margin = std::min(64.0, std::ceil(fmax * reach / static_cast<double>(z_min)) + 2.0);
+  const double wd = static_cast<double>(k.width), hd = static_cast<double>(k.height);
+  const double u0 = std::clamp(std::floor(static_cast<double>(lo_u) + 0.5) - margin, 0.0, wd - 1.0);
+  const double u1 = std::clamp(std::floor(static_cast<double>(hi_u) + 0.5) + margin, 0.0, wd - 1.0);
+  const double v0 = std::clamp(std::floor(static_cast<double>(lo_v) + 0.5) - margin, 0.0, hd - 1.0);
+  const double v1 = std::clamp(std::floor(static_cast<double>(hi_v) + 0.5) + margin, 0.0, hd - 1.0);
+  auto bw = static_cast<std::size_t>(u1 - u0) + 1, bh = static_cast<std::size_t>(v1 - v0) + 1;
+  auto bu = static_cast<std::size_t>(u0), bv = static_cast<std::size_t>(v0);
+  if (bw * bh > cache_.size()) {  // cut to the capacity around the centre
+    const double s = std::sqrt(static_cast<double>(cache_.size()) / static_cast<double>(bw * bh));
+    const auto nw = std::max<std::size_t>(3, static_cast<std::size_t>(static_cast<double>(bw) * s));
+    const std::size_t nh = std::max<std::size_t>(3, cache_.size() / nw);
+    if (nw < bw) bu += (bw - nw) / 2;
+    if (nh < bh) bv += (bh - nh) / 2;
+    bw = std::min(bw, nw);
+    bh = std::min(bh, nh);
+  }
+  if (bw < 3 || bh < 3) return;
+
+  const std::size_t w = k.width;
+  const std::uint8_t* hand = frame.hand_mask.empty() ? nullptr : frame.hand_mask.data();
+  const std::uint8_t* object = frame.object_mask.empty() ? nullptr : frame.object_mask.data();
+  for (std::size_t y = 0; y < bh; ++y) {
+    CachedPixel* row = &cache_[y * bw];
+    const std::size_t base = (bv + y) * w + bu;
+    for (std::size_t x = 0; x < bw; ++x) {
+      const std::size_t idx = base + x;
+      CachedPixel& c = row[x];
+      c.z = depth_at(idx);
+      c.kind = hand != nullptr && hand[idx] != 0 ? PixelKind::kHand
+             : object != nullptr && object[idx] == 0 ? PixelKind::kForeign
+                                                     : PixelKind::kObject;
+      c.smooth = 0;
+      c.pad = 0;
+    }
+  }
+  // As Evaluate's frame path decides a block (its min and max in the same order).
+  const float band = static_cast<float>(config_.inlier_sigmas * config_.likelihood_sigma_m);
+  for (std::size_t y = 0; y + 1 < bh; ++y) {
+    for (std::size_t x = 0; x + 1 < bw; ++x) {
+      const std::size_t b = y * bw + x;
+      const float z00 = cache_[b].z, z10 = cache_[b + 1].z, z01 = cache_[b + bw].z, z11 = cache_[b + bw + 1].z;
+      const float lo = std::min(std::min(z00, z10), std::min(z01, z11));
+      const float hi = std::max(std::max(z00, z10), std::max(z01, z11));
+      const bool on_hand = cache_[b].kind == PixelKind::kHand || cache_[b + 1].kind == PixelKind::kHand ||
+                           cache_[b + bw].kind == PixelKind::kHand || cache_[b + bw + 1].kind == PixelKind::kHand;
+      cache_[b].smooth = (lo > 0.0f && hi - lo < band && !on_hand) ? 1 : 0;
+    }
+  }
+  cache_box_ = PixelBox{static_cast<std::uint32_t>(bu), static_cast<std::uint32_t>(bv),
+                        static_cast<std::uint32_t>(bw), static_cast<std::uint32_t>(bh)};
 }
 
 template <typename DepthAt>
@@ -298,6 +397,12 @@ PoseParticleFilter::Score PoseParticleFilter::EvaluateWith(const TrackedPose& po
   constexpr float kMinZ = 1e-3f;
   float sum = 0.0f;  // float: the terms are bounded by cap and at most 65536 of them
   std::uint32_t inliers = 0, observed = 0;
+  // The cache's inner box (one pixel in from its edge): a nearest pixel there has its bilinear
+  // block inside the cache.
+  const CachedPixel* cache = cache_box_.w > 0 ? cache_.data() : nullptr;
+  const std::size_t cw = cache_box_.w;
+  const std::size_t inner_u = cache_box_.u0 + 1, inner_v = cache_box_.v0 + 1;
+  const std::size_t inner_w = cw > 2 ? cw - 2 : 0, inner_h = cache_box_.h > 2 ? cache_box_.h - 2 : 0;
   for (std::size_t i = 0; i < n; ++i) {
     const float pz = col_z_[i];
     const float u = col_u_[i], v = col_v_[i];
@@ -308,40 +413,64 @@ PoseParticleFilter::Score PoseParticleFilter::EvaluateWith(const TrackedPose& po
     // u + 0.5 >= 0: truncation is floor (via int: a float -> unsigned 64 conversion is slow).
     const auto iu = static_cast<std::size_t>(static_cast<int>(u + 0.5f));
     const auto iv = static_cast<std::size_t>(static_cast<int>(v + 0.5f));
-    const std::size_t idx = iv * w + iu;
-    if (hand != nullptr && hand[idx] != 0) {
-      sum += kOccluded;
-      continue;
-    }
-    ++observed;
-    if (object != nullptr && object[idx] == 0) {
-      sum -= cap;
-      continue;
-    }
-    float zo = depth_at(idx);
-    if (!(zo > 0.0f)) {
-      sum -= cap;
-      continue;
-    }
     // Bilinear depth between the four surrounding pixel centres where they are one smooth
     // surface (all read, none on the hand, spread below the inlier band): nearest-pixel depth
     // is piecewise constant in the pose, and on a face tilted by θ it is off by up to half a
     // pixel times tan θ, more than the sensor noise at 0.75 m.
     // u, v >= -0.5 here: truncation is floor for the non-negative ones (std::floor is a libm
     // call on baseline x86-64), and a negative one has no left/upper neighbour.
-    if (u >= 0.0f && v >= 0.0f && u + 1.0f < static_cast<float>(k.width) &&
-        v + 1.0f < static_cast<float>(k.height)) {
-      const int u0i = static_cast<int>(u), v0i = static_cast<int>(v);
-      const std::size_t i00 = static_cast<std::size_t>(v0i) * w + static_cast<std::size_t>(u0i);
-      const float z00 = depth_at(i00), z10 = depth_at(i00 + 1);
-      const float z01 = depth_at(i00 + w), z11 = depth_at(i00 + w + 1);
-      const float lo = std::min(std::min(z00, z10), std::min(z01, z11));
-      const float hi = std::max(std::max(z00, z10), std::max(z01, z11));
-      const bool on_hand =
-          hand != nullptr && (hand[i00] | hand[i00 + 1] | hand[i00 + w] | hand[i00 + w + 1]) != 0;
-      const float a = u - static_cast<float>(u0i), b = v - static_cast<float>(v0i);
-      const float zb = (1.0f - b) * ((1.0f - a) * z00 + a * z10) + b * ((1.0f - a) * z01 + a * z11);
-      zo = (lo > 0.0f && hi - lo < band && !on_hand) ? zb : zo;  // a select, not a branch
+    const bool interior = u >= 0.0f && v >= 0.0f && u + 1.0f < static_cast<float>(k.width) &&
+                          v + 1.0f < static_cast<float>(k.height);
+    float zo;
+    if (cache != nullptr && iu - inner_u < inner_w && iv - inner_v < inner_h) {
+      // The cached pixel (unsigned wrap: left of or above the inner box fails the test too).
+      const CachedPixel& c = cache[(iv - cache_box_.v0) * cw + (iu - cache_box_.u0)];
+      if (c.kind == PixelKind::kHand) {
+        sum += kOccluded;
+        continue;
+      }
+      ++observed;
+      if (c.kind == PixelKind::kForeign || !(c.z > 0.0f)) {
+        sum -= cap;
+        continue;
+      }
+      zo = c.z;
+      if (interior) {
+        const int u0i = static_cast<int>(u), v0i = static_cast<int>(v);
+        const CachedPixel* b =
+            &cache[(static_cast<std::size_t>(v0i) - cache_box_.v0) * cw + (static_cast<std::size_t>(u0i) - cache_box_.u0)];
+        const float zb = Bilinear(b[0].z, b[1].z, b[cw].z, b[cw + 1].z, u - static_cast<float>(u0i),
+                                  v - static_cast<float>(v0i));
+        zo = b[0].smooth != 0 ? zb : zo;  // a select, not a branch
+      }
+    } else {
+      const std::size_t idx = iv * w + iu;
+      if (hand != nullptr && hand[idx] != 0) {
+        sum += kOccluded;
+        continue;
+      }
+      ++observed;
+      if (object != nullptr && object[idx] == 0) {
+        sum -= cap;
+        continue;
+      }
+      zo = depth_at(idx);
+      if (!(zo > 0.0f)) {
+        sum -= cap;
+        continue;
+      }
+      if (interior) {
+        const int u0i = static_cast<int>(u), v0i = static_cast<int>(v);
+        const std::size_t i00 = static_cast<std::size_t>(v0i) * w + static_cast<std::size_t>(u0i);
+        const float z00 = depth_at(i00), z10 = depth_at(i00 + 1);
+        const float z01 = depth_at(i00 + w), z11 = depth_at(i00 + w + 1);
+        const float lo = std::min(std::min(z00, z10), std::min(z01, z11));
+        const float hi = std::max(std::max(z00, z10), std::max(z01, z11));
+        const bool on_hand =
+            hand != nullptr && (hand[i00] | hand[i00 + 1] | hand[i00 + w] | hand[i00 + w + 1]) != 0;
+        const float zb = Bilinear(z00, z10, z01, z11, u - static_cast<float>(u0i), v - static_cast<float>(v0i));
+        zo = (lo > 0.0f && hi - lo < band && !on_hand) ? zb : zo;  // a select, not a branch
+      }
     }
     // The pixel sees the background plane (the observed point, p scaled along its ray to the
     // observed depth, lies on it) where the point itself does not: an outlier.
@@ -426,6 +555,8 @@ Result<TrackerOutput> PoseParticleFilter::Update(const DepthFrame& frame,
   // The frame's process noise: position by the scale s, rotation by sqrt(s).
   const double sigma_t = noise_scale_ * config_.process_noise_position_m;
   const double sigma_r = std::sqrt(noise_scale_) * config_.process_noise_rotation_rad;
+  // The likelihood's pixel cache around the last estimate, for every Evaluate of this frame.
+  WithDepthReader(frame, [&](auto depth_at) { BuildCache(frame, depth_at, sigma_t, sigma_r); });
   while (n < max_n) {
     TrackedPose p = current_[alias_.Sample(rng_)].pose;
     Propagate(p, sigma_t, sigma_r);
@@ -447,9 +578,7 @@ Result<TrackerOutput> PoseParticleFilter::Update(const DepthFrame& frame,
     const Eigen::Matrix3f rt = previous_pose_.q.toRotationMatrix().transpose().cast<float>();
     const Eigen::Vector3f t = previous_pose_.t.cast<float>();
     for (std::size_t i = 0; i < previous_n_; ++i) reference_[i] = rt * (previous_cloud_[i] - t);
-    ref_n_ = previous_n_;
-    UpdateColumns();
-    UpdateNormals(rt * -t);
+    AdoptReference(previous_n_, rt * -t);
     out.target_replaced = true;
   }
   gamma_stats_.Add(static_cast<double>(n));

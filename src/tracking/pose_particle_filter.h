@@ -50,6 +50,10 @@
 ///     does not lie on it (DepthFrame::background_plane), and, when the frame has an object
 ///     mask (the pixels of P^O(t)), a pixel outside it. log w = likelihood_gain · mean(ℓ); the
 ///     weights are exp(log w - max log w) (normalised by the maximum before exponentiating).
+///     Per frame the pixels around the last estimate are read once into a cache (depth, verdict,
+///     smooth block: kLikelihoodCachePixels); a point whose pixel is there reads one entry, any
+///     other reads the frame. The terms are the same bit for bit either way. Each point moved
+///     by the pose is computed by coordinate column (Eigen's packets) before the per-point pass.
 ///  4. Estimate: the weighted mean of t and the weighted quaternion average (Markley et al.
 ///     2007: the principal eigenvector of Σ w q qᵀ), sign-aligned with the previous estimate.
 ///     The inlier fraction is that of the estimate: points with |d| < inlier_sigmas·σ over the
@@ -141,6 +145,15 @@ struct TrackerOutput {
   bool lost = false;                   ///< This frame made the filter lost.
 };
 
+/// The likelihood's pixel cache (Update): per frame, the pixels in a box around the object's
+/// last pose, each with its depth, its verdict (hand, not the object's, or the object's) and
+/// whether the 2×2 block it starts is one smooth surface for the bilinear depth, so a point
+/// there reads one 8-byte entry, not the depth, hand and object masks at five pixels. A point
+/// outside the box reads the frame as without it: the scores are the same bit for bit either
+/// way (tested); the box only decides the speed. 192×192 pixels covers a 14 cm object at 0.5 m
+/// (fx 525) with its particles' spread; a larger one is cut to it around its centre.
+inline constexpr std::size_t kLikelihoodCachePixels = 192 * 192;
+
 class PoseParticleFilter {
  public:
   /// Validates `config` and carves every buffer from `arena` (a sizing arena only counts): two
@@ -149,9 +162,12 @@ class PoseParticleFilter {
   /// (12·reference_points bytes each: the reference, its normals, the previous cloud, a scratch),
   /// the normals' sweep order (4·reference_points) and the likelihood's columns (32·reference_points:
   /// the reference by coordinate, and per point its projection, depth, inverse depth and plane
-  /// term): 128,176 bytes at the defaults (500 particles, 256 points). Errors: Validate's kInvalidArgument; kResourceExhausted from the arena. On
-  /// error the filter stays uninitialised.
-  [[nodiscard]] Status Init(const TrackerConfig& config, Arena& arena);
+  /// term): 128,176 bytes at the defaults (500 particles, 256 points); and the likelihood's
+  /// pixel cache, 8·cache_pixels bytes (294,912 at kLikelihoodCachePixels; 0: no cache, every
+  /// point reads the frame). Errors: Validate's kInvalidArgument; kResourceExhausted from the
+  /// arena. On error the filter stays uninitialised.
+  [[nodiscard]] Status Init(const TrackerConfig& config, Arena& arena,
+                            std::size_t cache_pixels = kLikelihoodCachePixels);
 
   /// Sets the reference from `object_cloud` (points with valid != 0, subsampled evenly in
   /// index order to at most reference_points), the pose to (centroid, identity), all particles
@@ -189,6 +205,14 @@ class PoseParticleFilter {
   }
   [[nodiscard]] const TrackerConfig& config() const { return config_; }
 
+  /// A box of pixels: columns [u0, u0 + w), rows [v0, v0 + h); empty when w = 0.
+  struct PixelBox {
+    std::uint32_t u0 = 0, v0 = 0, w = 0, h = 0;
+  };
+  /// The likelihood's pixel cache of the last Update (empty without one: capacity 0, no
+  /// target point in front of the camera, or a box under 3×3 pixels).
+  [[nodiscard]] const PixelBox& cache_box() const { return cache_box_; }
+
  private:
   struct Particle {
     TrackedPose pose;
@@ -198,12 +222,29 @@ class PoseParticleFilter {
     std::uint32_t inliers = 0;
     std::uint32_t observed = 0;
   };
+  // One pixel of the likelihood's cache: depth as Evaluate reads it, the verdict, and whether
+  // the 2×2 block with this pixel at its top left is one smooth surface (all read, none on the
+  // hand, spread below the inlier band).
+  enum class PixelKind : std::uint8_t { kObject, kHand, kForeign };
+  struct CachedPixel {
+    float z;
+    PixelKind kind;
+    std::uint8_t smooth;
+    std::uint16_t pad;
+  };
 
   Score Evaluate(const TrackedPose& pose, const DepthFrame& frame) const;
   template <typename DepthAt>
   Score EvaluateWith(const TrackedPose& pose, const DepthFrame& frame, DepthAt depth_at) const;
-  // Copies reference_ into the coordinate columns ref_x_, ref_y_, ref_z_.
-  void UpdateColumns();
+  // The cache's box for this frame: the reference's pixels under the last estimate, widened by
+  // the particles' reach (3σ of the frame's noise and the velocity), clipped to the image and
+  // cut to the capacity; then fills it from `frame`.
+  template <typename DepthAt>
+  void BuildCache(const DepthFrame& frame, DepthAt depth_at, double sigma_t, double sigma_r);
+  // The first n points of reference_ become the reference: copied into the coordinate columns
+  // ref_x_, ref_y_, ref_z_, and their normals estimated as seen from `camera` (reference frame).
+  // Every change of the reference goes through here.
+  void AdoptReference(std::size_t n, const Eigen::Vector3f& camera);
   BinKey KeyOf(const TrackedPose& pose) const;
   // Draws the pose's next state with the frame's process noise (sigma_t m, sigma_r rad).
   void Propagate(TrackedPose& pose, double sigma_t, double sigma_r);
@@ -240,6 +281,8 @@ class PoseParticleFilter {
   // group is scratch, written by every Evaluate through the views.
   std::span<float> ref_x_, ref_y_, ref_z_;
   std::span<float> col_u_, col_v_, col_z_, col_inv_z_, col_np_;
+  std::span<CachedPixel> cache_;  // the likelihood's pixel cache, cache_box_ row-major
+  PixelBox cache_box_;
   TrackedPose pose_;
   bool has_velocity_ = false;
   Eigen::Vector3d velocity_t_ = Eigen::Vector3d::Zero();

@@ -24,12 +24,12 @@ using testing::Truth;
 struct Harness {
   std::vector<std::byte> mem;
   PoseParticleFilter filter;
-  explicit Harness(const TrackerConfig& c) {
+  explicit Harness(const TrackerConfig& c, std::size_t cache_pixels = kLikelihoodCachePixels) {
     Arena sizing;
-    REQUIRE(filter.Init(c, sizing).ok());
+    REQUIRE(filter.Init(c, sizing, cache_pixels).ok());
     mem.resize(sizing.used() + Arena::kSlack);
     Arena arena(mem);
-    REQUIRE(filter.Init(c, arena).ok());
+    REQUIRE(filter.Init(c, arena, cache_pixels).ok());
   }
 };
 
@@ -542,6 +542,92 @@ TEST_CASE("PoseParticleFilter: hand pixels are occluded, not outliers") {
       CHECK(max_err < 0.002);
     } else {
       CHECK(inliers < 0.8);
+    }
+  }
+}
+
+// The pixel cache only decides where a point's pixel is read from: without it, with boxes cut
+// far below the object's (8×8, 30×30: most points read the frame, many blocks straddle the
+// box's edge) and with the default, the same frames give the same γ and poses bit for bit. The
+// scene has all the cases: a hand patch over part of the box that cuts into it (hand pixels
+// beside the box's at the same depth: a block smooth but for the hand), part of it unmarked, an
+// object mask that misses part of the box (its pixels foreign at the box's depth), a dent and the
+// known motion.
+TEST_CASE("PoseParticleFilter: the likelihood's pixel cache scores as the frame, bit for bit") {
+  TrackerConfig c;
+  c.replace_target = false;
+  struct Run {
+    std::vector<std::uint32_t> gamma;
+    std::vector<TrackedPose> poses;
+    std::vector<PoseParticleFilter::PixelBox> boxes;
+  };
+  auto run = [&](std::size_t cache_pixels) {
+    Harness hs(c, cache_pixels);
+    Scene s = StartScene();
+    Pcg32 noise(11u);
+    s.Render(noise);
+    REQUIRE(hs.filter.SetTarget(s.object).ok());
+    s.hand = true;
+    s.hand_u0 = 150;
+    s.hand_u1 = 175;
+    s.hand_v0 = 60;
+    s.hand_v1 = 150;
+    s.hand_z = 0.70;  // inside the box's depth range: hand pixels next to the box's at its depth
+    Trajectory traj;
+    std::vector<std::uint8_t> object_mask(s.depth.size());
+    Run r;
+    for (int f = 1; f <= 60; ++f) {
+      traj.Step(f, s);
+      s.dent = f > 30 ? 0.01 : 0.0;
+      s.Render(noise);
+      // The patch's upper rows unmarked: a finger the hand filter missed, neither the hand's nor
+      // the object's (a foreign surface at the object's depth).
+      for (int v = s.hand_v0; v < 100; ++v)
+        std::fill_n(s.mask.begin() + v * static_cast<int>(s.k.width) + s.hand_u0, s.hand_u1 - s.hand_u0, 0);
+      DepthFrame frame = s.Frame();
+      // The mask from P^O without its left part (x < -2 cm): the box's own surface, not the
+      // object's there (a segmentation that missed part of it).
+      std::vector<Point> seen;
+      for (const Point& q : s.object)
+        if (q.p.x() > -0.02f) seen.push_back(q);
+      REQUIRE(BuildObjectMask(seen, s.k, 0.002f, object_mask).ok());
+      frame.object_mask = object_mask;
+      Result<TrackerOutput> out = hs.filter.Update(frame, s.object);
+      REQUIRE(out.ok());
+      r.gamma.push_back(out->particles);
+      r.poses.push_back(out->pose);
+      r.boxes.push_back(hs.filter.cache_box());
+    }
+    return r;
+  };
+  const Run none = run(0);
+  for (const PoseParticleFilter::PixelBox& b : none.boxes) CHECK(b.w == 0);
+  for (const std::size_t pixels : {std::size_t{64}, std::size_t{900}, kLikelihoodCachePixels}) {
+    CAPTURE(pixels);
+    const Run cached = run(pixels);
+    REQUIRE(cached.gamma.size() == none.gamma.size());
+    for (std::size_t f = 0; f < none.gamma.size(); ++f) {
+      CAPTURE(f);
+      const PoseParticleFilter::PixelBox& b = cached.boxes[f];
+      CHECK(b.w >= 3);
+      CHECK(std::size_t{b.w} * b.h <= pixels);
+      CHECK(cached.gamma[f] == none.gamma[f]);
+      CHECK(cached.poses[f].t == none.poses[f].t);
+      CHECK(cached.poses[f].q.coeffs() == none.poses[f].q.coeffs());
+    }
+    // The default box is not cut: it holds the estimate's centre with the margin to spare.
+    if (pixels == kLikelihoodCachePixels) {
+      const Intrinsics k = StartScene().k;
+      for (std::size_t f = 0; f < cached.poses.size(); ++f) {
+        CAPTURE(f);
+        const Eigen::Vector3d& t = cached.poses[f].t;
+        const double u = k.fx * t.x() / t.z() + k.cx, v = k.fy * t.y() / t.z() + k.cy;
+        const PoseParticleFilter::PixelBox& b = cached.boxes[f];
+        CHECK(u > b.u0 + 10.0);
+        CHECK(u < b.u0 + b.w - 10.0);
+        CHECK(v > b.v0 + 10.0);
+        CHECK(v < b.v0 + b.h - 10.0);
+      }
     }
   }
 }
