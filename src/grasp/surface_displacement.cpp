@@ -227,10 +227,17 @@ void SurfaceDisplacement::BuildCurrent(std::span<const Point> points, const Hand
     c.sum += q.p;
   }
   hand_cells_ = 0;
+  // The shapes' bounds grown by the margin, and 0.1 mm more (far above DistanceToShape's float
+  // rounding): a cell outside them is not near that shape, the exact test would say the same.
+  const std::size_t shapes = pose.shapes.size();
+  std::array<Eigen::Vector3f, kMaxShapes> lo, hi;
+  for (std::size_t k = 0; k < shapes; ++k) ShapeBounds(pose.shapes[k], config_.hand_margin + 1e-4f, &lo[k], &hi[k]);
   for (std::size_t i = 0; i < cur_count_; ++i) {
     CurCell& c = cur_[cur_used_[i]];
     c.mean = c.sum / static_cast<float>(c.n);
-    for (const PosedShape& s : pose.shapes) {
+    for (std::size_t k = 0; k < shapes; ++k) {
+      const PosedShape& s = pose.shapes[k];
+      if ((c.mean.array() < lo[k].array()).any() || (c.mean.array() > hi[k].array()).any()) continue;
       if (DistanceToShape(s, c.mean) < config_.hand_margin) {
         c.near_hand = true;
         ++hand_cells_;

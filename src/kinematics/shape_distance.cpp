@@ -28,4 +28,10 @@ float DistanceToShape(const PosedShape& s, const Eigen::Vector3f& p) {
   return std::max(d, 0.0f);
 }
 
+void ShapeBounds(const PosedShape& s, float grow, Eigen::Vector3f* lo, Eigen::Vector3f* hi) {
+  const float r = s.type == ShapeType::kBox ? s.half_extents.norm() : s.radius;
+  *lo = s.a.cwiseMin(s.b).array() - (r + grow);
+  *hi = s.a.cwiseMax(s.b).array() + (r + grow);
+}
+
 }  // namespace gw

@@ -16,4 +16,10 @@ namespace gw {
 /// camera_T_shape must be rigid (as ForwardKinematics produces). Never fails.
 [[nodiscard]] float DistanceToShape(const PosedShape& s, const Eigen::Vector3f& p);
 
+/// Axis-aligned bounds [lo, hi] of the solid `s` grown by `grow` (m): every point within `grow`
+/// of the solid lies inside them (a box is bounded by the sphere of its half diagonal), so a
+/// point outside them is farther than `grow` from it: six compares before DistanceToShape.
+/// Not finite when the shape is not. O(1).
+void ShapeBounds(const PosedShape& s, float grow, Eigen::Vector3f* lo, Eigen::Vector3f* hi);
+
 }  // namespace gw

@@ -151,6 +151,35 @@ TEST_CASE("DistanceToShape analytic cases") {
   CHECK(DistanceToShape(box, t * Eigen::Vector3f(0.09f, -0.19f, 0.29f)) == 0.0f);
 }
 
+// Every point within `grow` of a solid, built as a point of the solid (sampled independently)
+// plus an offset no longer than `grow`, lies inside ShapeBounds; a sphere's bounds are exact.
+TEST_CASE("ShapeBounds holds every point within grow of the solid") {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const float grow = 0.01f;
+  for (int trial = 0; trial < 10; ++trial) {
+    const float half_length = 0.03f;
+    const PosedShape shapes[] = {Capsule(RandomPose(rng), 0.015f, half_length), Sphere(RandomPose(rng), 0.02f),
+                                 Box(RandomPose(rng), Eigen::Vector3f(0.02f, 0.03f, 0.01f))};
+    for (const PosedShape& shape : shapes) {
+      Eigen::Vector3f lo, hi;
+      ShapeBounds(shape, grow, &lo, &hi);
+      for (const Eigen::Vector3d& x : SampleSolid(shape, half_length, 400, rng)) {
+        Eigen::Vector3d d(unit(rng), unit(rng), unit(rng));
+        d = d.normalized() * (grow * 0.999);
+        const Eigen::Vector3f p = (x + d).cast<float>();
+        CHECK((p.array() >= lo.array()).all());
+        CHECK((p.array() <= hi.array()).all());
+      }
+    }
+  }
+  const PosedShape ball = Sphere(Eigen::Isometry3f(Eigen::Translation3f(0.1f, -0.2f, 0.6f)), 0.02f);
+  Eigen::Vector3f lo, hi;
+  ShapeBounds(ball, grow, &lo, &hi);
+  CHECK(lo.isApprox(Eigen::Vector3f(0.07f, -0.23f, 0.57f)));
+  CHECK(hi.isApprox(Eigen::Vector3f(0.13f, -0.17f, 0.63f)));
+}
+
 TEST_CASE("DistanceToShape makes no allocation") {
   std::mt19937 rng(5);
   const PosedShape shapes[] = {Capsule(RandomPose(rng), 0.01f, 0.02f), Sphere(RandomPose(rng), 0.01f),

@@ -18,19 +18,6 @@ float SegmentDistanceSquared(const Eigen::Vector3f& p, const Eigen::Vector3f& a,
   return (a + t * ab - p).squaredNorm();
 }
 
-namespace {
-
-// Axis-aligned bounds of a posed solid grown by `grow`: most crop points are far from most
-// links, and the box test is six compares.
-void Bounds(const PosedShape& s, float grow, Eigen::Vector3f* lo, Eigen::Vector3f* hi) {
-  float r = s.radius;
-  if (s.type == ShapeType::kBox) r = s.half_extents.norm();
-  *lo = s.a.cwiseMin(s.b).array() - (r + grow);
-  *hi = s.a.cwiseMax(s.b).array() + (r + grow);
-}
-
-}  // namespace
-
 std::size_t MarkHandPoints(const HandPose& pose, const HandFilterConfig& cfg, Vector<Point>& points) {
   // The body as a list of solids: the model's own, or capsules around the bones.
   FixedVector<PosedShape, kMaxShapes + kMaxJoints + kMaxTips> body;
@@ -54,7 +41,8 @@ std::size_t MarkHandPoints(const HandPose& pose, const HandFilterConfig& cfg, Ve
     }
   }
   Eigen::Vector3f lo[kMaxShapes + kMaxJoints + kMaxTips], hi[kMaxShapes + kMaxJoints + kMaxTips];
-  for (std::size_t k = 0; k < body.size(); ++k) Bounds(body[k], cfg.margin, &lo[k], &hi[k]);
+  // Most crop points are far from most links: six compares first (shape_distance.h).
+  for (std::size_t k = 0; k < body.size(); ++k) ShapeBounds(body[k], cfg.margin, &lo[k], &hi[k]);
   auto belongs = [&](std::size_t k, const Eigen::Vector3f& p) {
     if ((p.array() < lo[k].array()).any() || (p.array() > hi[k].array()).any()) return false;
     return DistanceToShape(body[k], p) <= cfg.margin;

@@ -34,12 +34,15 @@ std::uint64_t Add(std::uint64_t key, std::int64_t off) {
 }
 
 // Cell of p on a grid of edge 1/inv through the origin, in double so the float coordinate's
-// cell is exact. False when not finite or beyond kAxisLimit cells.
+// cell is exact. False when not finite or beyond kAxisLimit cells. floor(x) in [-L, L] is
+// x in [-L, L + 1); there the truncation, one less where it rounded up, is floor (no libm
+// call and no rounding mode).
 bool CellOf(const Eigen::Vector3f& p, double inv, std::int64_t c[3]) {
   for (int a = 0; a < 3; ++a) {
-    const double f = std::floor(static_cast<double>(p[a]) * inv);
-    if (!(f >= -static_cast<double>(kAxisLimit) && f <= static_cast<double>(kAxisLimit))) return false;
-    c[a] = static_cast<std::int64_t>(f);
+    const double x = static_cast<double>(p[a]) * inv;
+    if (!(x >= -static_cast<double>(kAxisLimit) && x < static_cast<double>(kAxisLimit) + 1.0)) return false;
+    const auto i = static_cast<std::int64_t>(x);
+    c[a] = static_cast<double>(i) > x ? i - 1 : i;
   }
   return true;
 }
@@ -441,6 +444,9 @@ Status SupervoxelSegmenter::Segment(std::span<const Point> scene, const Segmenta
   // cursor only moves forward (sequential reads, no hashing; rows in ascending (dx, dy) and dz
   // ascending within a row: ascending offset order).
   std::uint32_t cursor[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+  static constexpr std::int64_t kRowOffset[9] = {Offset(-1, -1, 0), Offset(-1, 0, 0), Offset(-1, 1, 0),
+                                                 Offset(0, -1, 0),  Offset(0, 0, 0),  Offset(0, 1, 0),
+                                                 Offset(1, -1, 0),  Offset(1, 0, 0),  Offset(1, 1, 0)};
   std::uint32_t edges = 0;
   for (std::uint32_t v = 0; v < nv; ++v) {
     nbr_start_[v] = edges;
@@ -455,7 +461,7 @@ Status SupervoxelSegmenter::Segment(std::span<const Point> scene, const Segmenta
       ++count;
     };
     for (int row = 0; row < 9; ++row) {
-      const std::uint64_t mid = Add(vkey_[v], Offset(row / 3 - 1, row % 3 - 1, 0));
+      const std::uint64_t mid = Add(vkey_[v], kRowOffset[row]);
       std::uint32_t& c = cursor[row];
       while (c < nv && vkey_[c] < mid - 1) ++c;
       for (std::uint32_t u = c; u < nv && vkey_[u] <= mid + 1; ++u) {
