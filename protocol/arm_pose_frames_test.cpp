@@ -6,10 +6,12 @@
 #include <random>
 #include <string>
 
+#include "testing/says.h"
+
 namespace gw::can {
 namespace {
 
-bool Says(const Status& s, const char* word) { return std::string(s.message()).find(word) != std::string::npos; }
+using ::gw::testing::Says;
 
 ArmPose Pose(std::uint8_t counter, double x, double y, double z, double w, double qx, double qy, double qz) {
   ArmPose p;

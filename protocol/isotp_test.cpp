@@ -7,9 +7,12 @@
 #include <vector>
 
 #include "core/alloc_counter.h"
+#include "testing/says.h"
 
 namespace gw::can::isotp {
 namespace {
+
+using ::gw::testing::Says;
 
 constexpr std::uint32_t kTester = 0x7A0;
 constexpr std::uint32_t kUs = 0x7A8;
@@ -28,8 +31,6 @@ CanFrame Frame(std::uint32_t id, std::initializer_list<std::uint8_t> bytes) {
   for (std::uint8_t b : bytes) f.data[i++] = b;
   return f;
 }
-
-bool Contains(const Status& s, const char* word) { return std::string(s.message()).find(word) != std::string::npos; }
 
 // A Sender -> Receiver pair over an ideal bus, with the time advanced 1 us per bus step and
 // jumped forward whenever the sender is held back by STmin.
@@ -239,7 +240,7 @@ TEST_CASE("wrong sequence number: clear error, message dropped, the next message
   REQUIRE(rx.OnFrame(Frame(kTester, {0x21, 1, 2, 3, 4, 5, 6, 7}), 0, out).ok());
   const Status s = rx.OnFrame(Frame(kTester, {0x23, 1, 2, 3, 4, 5, 6, 7}), 0, out);
   CHECK(s.code() == StatusCode::kDataLoss);
-  CHECK(Contains(s, "sequence number 3, expected 2"));
+  CHECK(Says(s, "sequence number 3, expected 2"));
   CHECK_FALSE(out.message_ready);
   CHECK_FALSE(rx.receiving());
   CHECK(rx.counters().wrong_sequence == 1);
@@ -336,7 +337,7 @@ TEST_CASE("overlong lengths: FF beyond the buffer or 4095 -> overflow FC, no sta
   Receiver::Output out;
   Status s = rx.OnFrame(Frame(kTester, {0x10, 101, 1, 2, 3, 4, 5, 6}), 0, out);
   CHECK(s.code() == StatusCode::kResourceExhausted);
-  CHECK(Contains(s, "101"));
+  CHECK(Says(s, "101"));
   REQUIRE(out.send_flow_control);
   CHECK(out.flow_control.data[0] == 0x32);  // FC overflow
   CHECK_FALSE(rx.receiving());
@@ -445,7 +446,7 @@ TEST_CASE("sender: flow-control errors are clear and leave it usable") {
   // Overflow from the receiver.
   Status s = tx.OnFlowControl(MakeFlowControl(kUs, FlowStatus::kOverflow, 0, 0), 0);
   CHECK(s.code() == StatusCode::kResourceExhausted);
-  CHECK(Contains(s, "overflow"));
+  CHECK(Says(s, "overflow"));
   CHECK_FALSE(tx.busy());
   // Invalid flow status 5.
   REQUIRE(tx.Start(payload, 0).ok());

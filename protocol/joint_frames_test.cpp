@@ -7,10 +7,12 @@
 #include <string>
 #include <vector>
 
+#include "testing/says.h"
+
 namespace gw::can {
 namespace {
 
-bool Says(const Status& s, const char* word) { return std::string(s.message()).find(word) != std::string::npos; }
+using ::gw::testing::Says;
 
 std::vector<CanFrame> Encode(const std::vector<float>& joints, std::uint8_t counter) {
   std::vector<CanFrame> out(kMaxJointFrames);

@@ -6,10 +6,12 @@
 #include <random>
 #include <string>
 
+#include "testing/says.h"
+
 namespace gw::can {
 namespace {
 
-bool Says(const Status& s, const char* word) { return std::string(s.message()).find(word) != std::string::npos; }
+using ::gw::testing::Says;
 
 constexpr double kCm3 = 1e-6;
 

@@ -5,10 +5,12 @@
 #include <cmath>
 #include <string>
 
+#include "testing/says.h"
+
 namespace gw::can {
 namespace {
 
-bool Says(const Status& s, const char* word) { return std::string(s.message()).find(word) != std::string::npos; }
+using ::gw::testing::Says;
 
 StatusMessage Msg(ModuleState st, float fps, std::uint8_t errors, std::uint32_t uptime) {
   StatusMessage m;

@@ -8,10 +8,12 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "testing/says.h"
+
 namespace gw::files {
 namespace {
 
-bool Contains(const Status& s, const char* word) { return std::string(s.message()).find(word) != std::string::npos; }
+using ::gw::testing::Says;
 
 struct TempDir {
   std::string path;
@@ -50,31 +52,31 @@ TEST_CASE("a file over the limit is refused with both sizes, not read") {
   Result<std::string> r = ReadBoundedFile(p, "config file", 1000);
   REQUIRE_FALSE(r.ok());
   CHECK(r.status().code() == StatusCode::kInvalidArgument);
-  CHECK(Contains(r.status(), "1001 bytes"));
-  CHECK(Contains(r.status(), "1000-byte limit"));
-  CHECK(Contains(r.status(), "config file"));
+  CHECK(Says(r.status(), "1001 bytes"));
+  CHECK(Says(r.status(), "1000-byte limit"));
+  CHECK(Says(r.status(), "config file"));
 }
 
 TEST_CASE("what is not a regular file is named as what it is") {
   TempDir d;
   Result<std::string> r = ReadBoundedFile(d.path, "config file", 1000);
   REQUIRE_FALSE(r.ok());
-  CHECK(Contains(r.status(), "is a directory"));
+  CHECK(Says(r.status(), "is a directory"));
   r = ReadBoundedFile("/dev/zero", "config file", 1000);  // would never end
   REQUIRE_FALSE(r.ok());
-  CHECK(Contains(r.status(), "is a character device"));
+  CHECK(Says(r.status(), "is a character device"));
   const std::string fifo = d.path + "/fifo";
   REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
   r = ReadBoundedFile(fifo, "config file", 1000);  // returns at once: a FIFO is never opened
   REQUIRE_FALSE(r.ok());
-  CHECK(Contains(r.status(), "is a FIFO"));
+  CHECK(Says(r.status(), "is a FIFO"));
   r = ReadBoundedFile(d.path + "/missing.yaml", "config file", 1000);
   REQUIRE_FALSE(r.ok());
   CHECK(r.status().code() == StatusCode::kUnavailable);
-  CHECK(Contains(r.status(), "does not exist"));
+  CHECK(Says(r.status(), "does not exist"));
   r = ReadBoundedFile("", "config file", 1000);
   REQUIRE_FALSE(r.ok());
-  CHECK(Contains(r.status(), "empty"));
+  CHECK(Says(r.status(), "empty"));
 }
 
 TEST_CASE("a file whose stat size is 0 but has contents (/proc) is read up to the limit") {
@@ -83,7 +85,7 @@ TEST_CASE("a file whose stat size is 0 but has contents (/proc) is read up to th
   CHECK(r->find("Name:") != std::string::npos);
   r = ReadBoundedFile("/proc/self/status", "status", 8);
   REQUIRE_FALSE(r.ok());
-  CHECK(Contains(r.status(), "8-byte limit"));
+  CHECK(Says(r.status(), "8-byte limit"));
 }
 
 }  // namespace

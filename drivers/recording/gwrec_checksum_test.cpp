@@ -1,6 +1,7 @@
 // The .gwrec checksum trailer: CRC-32 against its published check value, the layout byte by
 // byte against the format in gwrec_checksum.h, every corruption named by its byte range.
 #include "recording/gwrec_checksum.h"
+#include "testing/says.h"
 
 #include <doctest/doctest.h>
 
@@ -10,6 +11,8 @@
 #include <vector>
 
 namespace {
+
+using ::gw::testing::Says;
 
 using gw::StatusCode;
 using gw::rec::Crc32;
@@ -39,8 +42,6 @@ std::vector<std::uint8_t> WithTrailer(const std::vector<std::uint8_t>& buffer, s
 std::uint32_t Le32(const std::uint8_t* p) {
   return std::uint32_t{p[0]} | std::uint32_t{p[1]} << 8 | std::uint32_t{p[2]} << 16 | std::uint32_t{p[3]} << 24;
 }
-
-bool Contains(const char* s, const std::string& what) { return std::string(s).find(what) != std::string::npos; }
 
 }  // namespace
 
@@ -91,9 +92,9 @@ TEST_CASE("gwrec trailer: sections, a partial last one, and every flip named by 
       const std::size_t end = std::min<std::size_t>(k * 64 + 63, 999);
       const std::string want = "bytes " + std::to_string(k * 64) + ".." + std::to_string(end) +
                                " corrupt (CRC-32 of section " + std::to_string(k + 1) + "/16)";
-      CHECK_MESSAGE(Contains(s.message(), want), s.message());
+      CHECK_MESSAGE(Says(s.message(), want), s.message());
     } else {
-      CHECK_MESSAGE(Contains(s.message(), "checksum trailer"), s.message());
+      CHECK_MESSAGE(Says(s.message(), "checksum trailer"), s.message());
     }
   }
 }
@@ -108,11 +109,11 @@ TEST_CASE("gwrec trailer: cut, extended or missing files are refused") {
   }
   std::vector<std::uint8_t> longer = file;
   longer.push_back(0);
-  CHECK(Contains(VerifyGwrecTrailer(longer, n).message(), "checksum trailer missing"));
+  CHECK(Says(VerifyGwrecTrailer(longer, n).message(), "checksum trailer missing"));
   // Extra bytes in front: the footer's sizes no longer add up.
   std::vector<std::uint8_t> shifted(8, 0);
   shifted.insert(shifted.end(), file.begin(), file.end());
-  CHECK(Contains(VerifyGwrecTrailer(shifted, n).message(), "states 300 bytes in 3 sections of 128"));
+  CHECK(Says(VerifyGwrecTrailer(shifted, n).message(), "states 300 bytes in 3 sections of 128"));
   CHECK(gw::rec::FindGwrecTrailer(Pattern(300)) == gw::rec::GwrecTrailerKind::kAbsent);
   CHECK(gw::rec::FindGwrecTrailer(file) == gw::rec::GwrecTrailerKind::kPresent);
 }

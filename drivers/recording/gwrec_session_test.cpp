@@ -25,8 +25,11 @@
 
 #include "core/alloc_counter.h"
 #include "gwrec_generated.h"
+#include "testing/says.h"
 
 namespace {
+
+using ::gw::testing::Says;
 
 namespace fs = std::filesystem;
 namespace fb = gw::gwrec;
@@ -264,10 +267,6 @@ bool FindMapping(const std::string& path, std::uintptr_t& begin, std::uintptr_t&
   return false;
 }
 
-bool Contains(const std::string& haystack, const std::string& needle) {
-  return haystack.find(needle) != std::string::npos;
-}
-
 // ---- hand-built buffers (the generated builder API), valid unless a field is spoilt
 
 struct SpecFrame {
@@ -354,8 +353,8 @@ void ExpectRefused(const Spec& spec, const std::string& what) {
   CAPTURE(what);
   CAPTURE(s.message());
   CHECK(s.code() == StatusCode::kDataLoss);
-  CHECK(Contains(s.message(), "buffer: "));
-  CHECK(Contains(s.message(), what));
+  CHECK(Says(s.message(), "buffer: "));
+  CHECK(Says(s.message(), what));
 }
 
 // After a successful open, every view lies inside the buffer and has the verified sizes.
@@ -504,7 +503,7 @@ TEST_CASE("gwrec: frame index out of range is kInvalidArgument for View and Read
     const gw::Status b = (*r)->Read(i, f);
     CHECK(a.code() == StatusCode::kInvalidArgument);
     CHECK(b.code() == StatusCode::kInvalidArgument);
-    CHECK(Contains(a.message(), "out of range"));
+    CHECK(Says(a.message(), "out of range"));
   }
   CHECK((*r)->View(1, v).ok());
 }
@@ -514,22 +513,22 @@ TEST_CASE("gwrec: files that cannot be opened are kUnavailable naming the file; 
   auto missing = gw::rec::OpenGwrecSession(dir.File("missing.gwrec"));
   REQUIRE(!missing.ok());
   CHECK(missing.status().code() == StatusCode::kUnavailable);
-  CHECK(Contains(missing.status().message(), "missing.gwrec"));
+  CHECK(Says(missing.status().message(), "missing.gwrec"));
   auto folder = gw::rec::OpenGwrecSession(dir.path().string());
   REQUIRE(!folder.ok());
   CHECK(folder.status().code() == StatusCode::kInvalidArgument);
-  CHECK(Contains(folder.status().message(), "it is a directory, not a file"));
+  CHECK(Says(folder.status().message(), "it is a directory, not a file"));
   // Not a .gwrec: kDataLoss naming the file.
   std::ofstream(dir.File("text.gwrec")) << "this is not a flatbuffer at all";
   auto text = gw::rec::OpenGwrecSession(dir.File("text.gwrec"));
   REQUIRE(!text.ok());
   CHECK(text.status().code() == StatusCode::kDataLoss);
-  CHECK(Contains(text.status().message(), "text.gwrec: not a .gwrec: file identifier"));
+  CHECK(Says(text.status().message(), "text.gwrec: not a .gwrec: file identifier"));
   std::ofstream(dir.File("short.gwrec")) << "GWRC";
   auto shortf = gw::rec::OpenGwrecSession(dir.File("short.gwrec"));
   REQUIRE(!shortf.ok());
   CHECK(shortf.status().code() == StatusCode::kDataLoss);
-  CHECK(Contains(shortf.status().message(), "too short"));
+  CHECK(Says(shortf.status().message(), "too short"));
 }
 
 TEST_CASE("gwrec: a valid hand-built buffer opens (the spec the checks below spoil)") {
@@ -541,7 +540,7 @@ TEST_CASE("gwrec: a valid hand-built buffer opens (the spec the checks below spo
   CheckViewsInside(**r, bytes.span());
   // Format 1 has no checksums: said, not hidden.
   REQUIRE((*r)->info().warnings.size() == 1);
-  CHECK(Contains((*r)->info().warnings[0], "no checksums"));
+  CHECK(Says((*r)->info().warnings[0], "no checksums"));
 }
 
 TEST_CASE("gwrec: format 2 needs its checksum trailer; with one appended the same buffer opens") {
@@ -550,7 +549,7 @@ TEST_CASE("gwrec: format 2 needs its checksum trailer; with one appended the sam
   const Bytes bare = Build(spec);
   const gw::Status s = OpenStatus(spec);
   CHECK(s.code() == StatusCode::kDataLoss);
-  CHECK(Contains(s.message(), "checksum trailer missing"));
+  CHECK(Says(s.message(), "checksum trailer missing"));
   std::vector<std::uint8_t> file(bare.span().begin(), bare.span().end());
   std::vector<std::uint8_t> trailer(gw::rec::GwrecTrailerBytes(file.size(), 64));
   REQUIRE(gw::rec::WriteGwrecTrailer(bare.span(), 64, trailer).ok());
@@ -692,7 +691,7 @@ TEST_CASE("gwrec: buffers the Verifier or the framing refuse") {
       auto r = gw::rec::OpenGwrecBuffer(good.Prefix(n).span());
       REQUIRE(!r.ok());
       CHECK(r.status().code() == StatusCode::kDataLoss);
-      CHECK(Contains(r.status().message(), "too short"));
+      CHECK(Says(r.status().message(), "too short"));
     }
   }
   SUBCASE("root offset out of the buffer") {
@@ -702,7 +701,7 @@ TEST_CASE("gwrec: buffers the Verifier or the framing refuse") {
     auto r = gw::rec::OpenGwrecBuffer(bad.span());
     REQUIRE(!r.ok());
     CHECK(r.status().code() == StatusCode::kDataLoss);
-    CHECK(Contains(r.status().message(), "FlatBuffers verification failed"));
+    CHECK(Says(r.status().message(), "FlatBuffers verification failed"));
   }
   SUBCASE("misaligned") {
     std::vector<std::uint64_t> words(good.size() / 8 + 2);
@@ -711,7 +710,7 @@ TEST_CASE("gwrec: buffers the Verifier or the framing refuse") {
     auto r = gw::rec::OpenGwrecBuffer({p, good.size()});
     REQUIRE(!r.ok());
     CHECK(r.status().code() == StatusCode::kInvalidArgument);
-    CHECK(Contains(r.status().message(), "8-byte aligned"));
+    CHECK(Says(r.status().message(), "8-byte aligned"));
   }
 }
 
@@ -760,11 +759,11 @@ TEST_CASE("gwrec: a single-byte change at any offset is refused, naming where") 
       CHECK(r.status().code() == StatusCode::kDataLoss);
       const std::string m = r.status().message();
       if (at < buffer_bytes) {
-        CHECK_MESSAGE(Contains(m, range), m);
-        named += Contains(m, range);
+        CHECK_MESSAGE(Says(m, range), m);
+        named += Says(m, range);
       } else {
-        CHECK_MESSAGE(Contains(m, "checksum trailer"), m);
-        named += Contains(m, "checksum trailer");
+        CHECK_MESSAGE(Says(m, "checksum trailer"), m);
+        named += Says(m, "checksum trailer");
       }
     }
   }
@@ -786,19 +785,19 @@ TEST_CASE("gwrec writer: input is checked with the reader's rules; a refused fra
     bad.intrinsics.width = 0;
     const gw::Status s = (*w)->Begin(bad);
     CHECK(s.code() == StatusCode::kInvalidArgument);
-    CHECK(Contains(s.message(), "camera: size 0x12"));
+    CHECK(Says(s.message(), "camera: size 0x12"));
     bad = info;
     bad.camera_T_base(3, 0) = 1.0;
-    CHECK(Contains((*w)->Begin(bad).message(), "last row"));
+    CHECK(Says((*w)->Begin(bad).message(), "last row"));
     bad = info;
     bad.can[0].len = 9;
-    CHECK(Contains((*w)->Begin(bad).message(), "can[0]: len 9 exceeds 8"));
+    CHECK(Says((*w)->Begin(bad).message(), "can[0]: len 9 exceeds 8"));
     bad = info;
     bad.can[2].timestamp = 0.0;
-    CHECK(Contains((*w)->Begin(bad).message(), "can[2]: timestamp"));
+    CHECK(Says((*w)->Begin(bad).message(), "can[2]: timestamp"));
     bad = info;
     bad.can[0].fd_flags = 1;  // BRS on a classic frame
-    CHECK(Contains((*w)->Begin(bad).message(), "can[0]: fd_flags 0x1"));
+    CHECK(Says((*w)->Begin(bad).message(), "can[0]: fd_flags 0x1"));
   }
   REQUIRE((*w)->Begin(info).ok());
   CHECK((*w)->Begin(info).code() == StatusCode::kFailedPrecondition);
@@ -808,23 +807,23 @@ TEST_CASE("gwrec writer: input is checked with the reader's rules; a refused fra
   {
     SessionFrame bad = f1;
     bad.index = 2;
-    CHECK(Contains((*w)->Append(bad).message(), "frame index 2, expected 1"));
+    CHECK(Says((*w)->Append(bad).message(), "frame index 2, expected 1"));
     bad = f1;
     bad.depth.pop_back();
     const gw::Status s = (*w)->Append(bad);
     CHECK(s.code() == StatusCode::kInvalidArgument);
-    CHECK(Contains(s.message(), "frame 1: depth has 191 values"));
+    CHECK(Says(s.message(), "frame 1: depth has 191 values"));
     bad = f1;
     bad.rgb.resize(10);
-    CHECK(Contains((*w)->Append(bad).message(), "frame 1: rgb has 10 bytes"));
+    CHECK(Says((*w)->Append(bad).message(), "frame 1: rgb has 10 bytes"));
     bad = f1;
     bad.joints.push_back(0.0f);
-    CHECK(Contains((*w)->Append(bad).message(), "frame 1: 3 joint values for 2 joint names"));
+    CHECK(Says((*w)->Append(bad).message(), "frame 1: 3 joint values for 2 joint names"));
     bad = f1;
     bad.timestamp = f0.timestamp - 1.0;
-    CHECK(Contains((*w)->Append(bad).message(), "before the previous frame's"));
+    CHECK(Says((*w)->Append(bad).message(), "before the previous frame's"));
     bad.timestamp = std::numeric_limits<double>::quiet_NaN();
-    CHECK(Contains((*w)->Append(bad).message(), "not finite"));
+    CHECK(Says((*w)->Append(bad).message(), "not finite"));
   }
   REQUIRE((*w)->Append(f1).ok());
   CHECK(!fs::exists(path));  // nothing on disk before Finish
@@ -847,7 +846,7 @@ TEST_CASE("gwrec writer: a file that cannot be written is kUnavailable and leave
   REQUIRE((*w)->Append(MakeFrame(info, 0, false, false)).ok());
   const gw::Status s = (*w)->Finish();
   CHECK(s.code() == StatusCode::kUnavailable);
-  CHECK(Contains(s.message(), "x.gwrec.partial-"));
+  CHECK(Says(s.message(), "x.gwrec.partial-"));
   CHECK(!fs::exists(path));
   // Destroying a writer that never finished writes nothing.
   { auto w2 = gw::rec::CreateGwrecSession(dir.File("never.gwrec")); REQUIRE(w2.ok()); }
@@ -875,7 +874,7 @@ TEST_CASE("gwrec writer: an existing recording is replaced only when asked; a ki
   const auto size2 = fs::file_size(path);
   const gw::Status refused = write(false, 3);
   CHECK(refused.code() == StatusCode::kFailedPrecondition);
-  CHECK(Contains(refused.message(), "exists"));
+  CHECK(Says(refused.message(), "exists"));
   CHECK(fs::file_size(path) == size2);  // untouched
   REQUIRE(write(true, 3).ok());
   CHECK(fs::file_size(path) > size2);
@@ -889,7 +888,7 @@ TEST_CASE("gwrec writer: an existing recording is replaced only when asked; a ki
   { std::ofstream(other) << "mine"; }
   const gw::Status raced = (*w)->Finish();
   CHECK(raced.code() == StatusCode::kFailedPrecondition);
-  CHECK(Contains(raced.message(), "o.gwrec.partial-"));
+  CHECK(Says(raced.message(), "o.gwrec.partial-"));
   CHECK(fs::file_size(other) == 4);
   CHECK(fs::exists(other + ".partial-" + std::to_string(::getpid())));
   // The partial file of a process that is gone (pid 2^22 + 1 is above Linux's pid_max default
@@ -943,7 +942,7 @@ TEST_CASE("gwrec writer: the size limit refuses a frame before it is passed, say
   fat.urdf.assign(8000, 'x');
   const gw::Status s = (*w2)->Begin(fat);
   CHECK(s.code() == StatusCode::kResourceExhausted);
-  CHECK(Contains(s.message(), "header"));
+  CHECK(Says(s.message(), "header"));
 }
 
 TEST_CASE("gwrec: View and Read make 0 allocations in steady state") {

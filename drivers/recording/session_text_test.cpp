@@ -7,16 +7,17 @@
 #include <random>
 #include <string>
 
+#include "testing/says.h"
+
 namespace gw::rec {
 namespace {
 
+using ::gw::testing::Says;
 
 template <typename T>
 std::string Msg(const Result<T>& r) {
   return r.status().message();
 }
-
-bool Contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 const char kCamera[] = R"(image_width: 640
 image_height: 480
@@ -132,7 +133,7 @@ TEST_CASE("camera.yaml: defaults, warnings, round trip") {
   CHECK(r->depth_scale == 5000.0f);
   REQUIRE(r->warnings.size() == 2);
   CHECK(r->warnings[0] == "camera.yaml: 2 unknown keys ignored ('extra_key', 'other')");
-  CHECK(Contains(r->warnings[1], "skew K[1] = 0.5 ignored"));
+  CHECK(Says(r->warnings[1], "skew K[1] = 0.5 ignored"));
 
   CameraYaml c;
   c.intrinsics = {570.3422f, 570.3422f, 319.5f, 239.5f, 640, 480};
@@ -185,8 +186,8 @@ TEST_CASE("camera.yaml: errors name the line and the key") {
         "camera.yaml line 21: depth_scale: must be > 0 (raw units per metre), got -1");
   CHECK(Msg(with("camera_name: xtion", "camera_name: [a, b]")) ==
         "camera.yaml line 3: camera_name: expected a non-empty name");
-  CHECK(Contains(Msg(with("image_height: 480", "image_height: [480")), "camera.yaml line"));
-  CHECK(Contains(Msg(with("image_height: 480", "image_height: [480")), "YAML: "));
+  CHECK(Says(Msg(with("image_height: 480", "image_height: [480")), "camera.yaml line"));
+  CHECK(Says(Msg(with("image_height: 480", "image_height: [480")), "YAML: "));
   CHECK(Msg(ParseCameraYaml("")) == "camera.yaml: expected a mapping of 'key: value' lines");
   CHECK(Msg(ParseCameraYaml("- a\n- b\n")) == "camera.yaml: expected a mapping of 'key: value' lines");
 }

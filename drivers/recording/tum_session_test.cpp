@@ -15,9 +15,12 @@
 #include "core/alloc_counter.h"
 #include "recording/png_io.h"
 #include "recording/session_text.h"
+#include "testing/says.h"
 
 namespace gw::rec {
 namespace {
+
+using ::gw::testing::Says;
 
 namespace fs = std::filesystem;
 
@@ -47,11 +50,9 @@ void WriteBytes(const std::string& path, const std::vector<std::uint8_t>& b) {
   f.write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
 }
 
-bool Contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
-
 bool HasWarning(const SessionInfo& info, const std::string& part) {
   for (const std::string& w : info.warnings) {
-    if (Contains(w, part)) return true;
+    if (Says(w, part)) return true;
   }
   return false;
 }
@@ -348,8 +349,8 @@ TEST_CASE("TUM session: a missing required file is kUnavailable, naming it and w
     REQUIRE(!r.ok());
     CHECK(r.status().code() == StatusCode::kUnavailable);
     const std::string m = r.status().message();
-    CHECK_MESSAGE(Contains(m, std::string(name) + " missing"), m);
-    CHECK_MESSAGE(Contains(m, holds), m);
+    CHECK_MESSAGE(Says(m, std::string(name) + " missing"), m);
+    CHECK_MESSAGE(Says(m, holds), m);
   }
   CHECK(OpenTumSession("/nonexistent/gw_session").status().code() == StatusCode::kUnavailable);
 }
@@ -399,7 +400,7 @@ TEST_CASE("TUM session: bad content is reported with the file and line") {
     fs::remove(h.tmp.path + "/depth/10.033000.png");
     const Status gone = (*r)->Read(1, out);
     CHECK(gone.code() == StatusCode::kUnavailable);
-    CHECK(Contains(gone.message(), "cannot open depth/10.033000.png"));
+    CHECK(Says(gone.message(), "cannot open depth/10.033000.png"));
     REQUIRE((*r)->Read(2, out).ok());  // the reader is still usable
   }
   {
@@ -455,7 +456,7 @@ TEST_CASE("TUM session: a session appears at its name only complete; an unfinish
   WriteText(raced + "/mine", "x");
   const Status s = (*w)->Finish();
   CHECK(s.code() == StatusCode::kUnavailable);
-  CHECK(Contains(s.message(), ".u.partial-"));
+  CHECK(Says(s.message(), ".u.partial-"));
   w = Result<std::unique_ptr<SessionWriter>>(Unavailable("released"));
   CHECK(fs::exists(tmp.path + "/.u.partial-" + std::to_string(::getpid()) + "/depth.txt"));
   CHECK(fs::exists(raced + "/mine"));
@@ -478,19 +479,19 @@ TEST_CASE("TUM session: the writer refuses what it cannot write, before writing 
   bad.camera_T_base(2, 2) = -1.0;
   Status s = writer.Begin(bad);
   CHECK(s.code() == StatusCode::kInvalidArgument);
-  CHECK(Contains(s.message(), "reflection"));
+  CHECK(Says(s.message(), "reflection"));
   bad = MakeInfo();
   bad.intrinsics.fx = 0.0f;
-  CHECK(Contains(writer.Begin(bad).message(), "focal lengths must be > 0"));
+  CHECK(Says(writer.Begin(bad).message(), "focal lengths must be > 0"));
   bad = MakeInfo();
   bad.joint_names = {"a,b"};
   CHECK(writer.Begin(bad).code() == StatusCode::kInvalidArgument);
   bad = MakeInfo();
   bad.can[0].id = 0x800;
-  CHECK(Contains(writer.Begin(bad).message(), "can[0]"));
+  CHECK(Says(writer.Begin(bad).message(), "can[0]"));
   bad = MakeInfo();
   bad.can[1].interface = "can 1";
-  CHECK(Contains(writer.Begin(bad).message(), "can[1]"));
+  CHECK(Says(writer.Begin(bad).message(), "can[1]"));
   CHECK(fs::is_empty(tmp.path));  // nothing written so far
 
   REQUIRE(writer.Begin(MakeInfo()).ok());
@@ -501,7 +502,7 @@ TEST_CASE("TUM session: the writer refuses what it cannot write, before writing 
   REQUIRE(writer.Append(MakeFrame(0, true, true)).ok());
   f = MakeFrame(1, true, true);
   f.timestamp = MakeFrame(0, true, true).timestamp + 4e-7;  // same file name at 1 us
-  CHECK(Contains(writer.Append(f).message(), "not after the previous frame"));
+  CHECK(Says(writer.Append(f).message(), "not after the previous frame"));
   f = MakeFrame(1, true, true);
   f.depth.pop_back();
   CHECK(std::string(writer.Append(f).message()) == "frame 1: depth has 191 samples, expected 16x12");
@@ -529,7 +530,6 @@ TEST_CASE("TUM session: the writer refuses what it cannot write, before writing 
   CHECK(HasWarning((*r)->info(), "1 frame of 2 without an rgb image"));
   CHECK(HasWarning((*r)->info(), "1 frame of 2 without a truth.csv row"));
 }
-
 
 TEST_CASE("TUM session: board.yaml is optional and kept verbatim") {
   TempDir tmp("board");

@@ -13,9 +13,12 @@
 #include <vector>
 
 #include "kinematics/hand_model.h"
+#include "testing/says.h"
 
 namespace gw {
 namespace {
+
+using ::gw::testing::Says;
 
 constexpr float kDeg = static_cast<float>(M_PI / 180.0);
 
@@ -25,10 +28,6 @@ std::string ReadHand(const char* file) {
   std::stringstream ss;
   ss << f.rdbuf();
   return ss.str();
-}
-
-bool Contains(const Status& s, std::string_view what) {
-  return std::string_view(s.message()).find(what) != std::string_view::npos;
 }
 
 // Every joint's parent link is the root or the child of an earlier joint (one-pass FK order).
@@ -190,7 +189,7 @@ void ExpectError(const std::string& urdf, StatusCode code, std::vector<std::stri
   const Status s = HandModel::Parse(urdf, m);
   CHECK_FALSE(s.ok());
   CHECK(s.code() == code);
-  for (std::string_view p : parts) CHECK_MESSAGE(Contains(s, p), s.message(), " lacks ", p);
+  for (std::string_view p : parts) CHECK_MESSAGE(Says(s, p), s.message(), " lacks ", p);
   CHECK(m.empty());
   CHECK(m.num_actuated() == 0);
 }
@@ -337,12 +336,12 @@ TEST_CASE("SetKeyLinks rejects unknown tip or palm names and keeps the previous 
   const std::string_view bad[] = {"link_3.0_tip", "index_tipx"};
   const Status s = m.SetKeyLinks(bad, "palm");
   CHECK(s.code() == StatusCode::kInvalidArgument);
-  CHECK_MESSAGE(Contains(s, "index_tipx"), s.message());
+  CHECK_MESSAGE(Says(s, "index_tipx"), s.message());
   CHECK(m.num_tips() == 1);
 
   const Status p = m.SetKeyLinks(good, "hand_palm");
   CHECK(p.code() == StatusCode::kInvalidArgument);
-  CHECK_MESSAGE(Contains(p, "palm link 'hand_palm'"), p.message());
+  CHECK_MESSAGE(Says(p, "palm link 'hand_palm'"), p.message());
 
   const std::string_view seven[] = {"palm", "palm", "palm", "palm", "palm", "palm", "palm"};
   CHECK(m.SetKeyLinks(seven, "palm").code() == StatusCode::kResourceExhausted);

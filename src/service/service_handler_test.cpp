@@ -13,9 +13,12 @@
 
 #include "core/alloc_counter.h"
 #include "service.pb.h"  // the generated ConfigField names, to cross-check the table
+#include "testing/says.h"
 
 namespace gw::service {
 namespace {
+
+using ::gw::testing::Says;
 
 struct PersistSpy {
   int calls = 0;
@@ -55,8 +58,6 @@ ServiceRequest Set(std::initializer_list<FieldValue> values) {
   for (const FieldValue& v : values) r.values[r.value_count++] = v;
   return r;
 }
-
-bool Says(const ServiceResponse& r, const char* word) { return std::string(r.message).find(word) != std::string::npos; }
 
 struct Fixture {
   PipelineConfig config;
@@ -156,7 +157,7 @@ TEST_CASE("a write outside maintenance is NOT_IN_MAINTENANCE and changes nothing
     fx.handler.Handle(Set({Real(60, 0.03f)}), fx.resp);
     CHECK(fx.resp.reason == Reason::kNotInMaintenance);
     CHECK(fx.resp.sequence == 9);
-    CHECK(Says(fx.resp, "maintenance"));
+    CHECK(Says(fx.resp.message, "maintenance"));
   }
   CHECK(Snapshot(fx.config) == before);
   CHECK(fx.spy.calls == 0);
@@ -190,23 +191,23 @@ TEST_CASE("out of range: OUT_OF_RANGE naming the field, nothing applied") {
   // ValidatePipelineConfig's range (0, 0.1] m.
   fx.handler.Handle(Set({Int(70, 40), Real(60, 0.5f)}), fx.resp);
   CHECK(fx.resp.reason == Reason::kOutOfRange);
-  CHECK(Says(fx.resp, "curvature.radius"));
+  CHECK(Says(fx.resp.message, "curvature.radius"));
   CHECK(fx.resp.field == 60);
   // The C++ type's range.
   fx.handler.Handle(Set({Int(70, std::int64_t{1} << 40)}), fx.resp);
   CHECK(fx.resp.reason == Reason::kOutOfRange);
-  CHECK(Says(fx.resp, "signature.bins"));
+  CHECK(Says(fx.resp.message, "signature.bins"));
   CHECK(fx.resp.field == 70);
   fx.handler.Handle(Set({Int(1, -1)}), fx.resp);
   CHECK(fx.resp.reason == Reason::kOutOfRange);
-  CHECK(Says(fx.resp, "camera.width"));
+  CHECK(Says(fx.resp.message, "camera.width"));
   fx.handler.Handle(Set({Real(80, std::numeric_limits<float>::quiet_NaN())}), fx.resp);
   CHECK(fx.resp.reason == Reason::kOutOfRange);
-  CHECK(Says(fx.resp, "delta.delta"));
+  CHECK(Says(fx.resp.message, "delta.delta"));
   // A cross-field rule: max_object_points <= max_voxels.
   fx.handler.Handle(Set({Int(131, 100)}), fx.resp);
   CHECK(fx.resp.reason == Reason::kOutOfRange);
-  CHECK(Says(fx.resp, "capacity"));
+  CHECK(Says(fx.resp.message, "capacity"));
   CHECK(Snapshot(fx.config) == before);
   CHECK(fx.spy.calls == 0);
 }
@@ -223,7 +224,7 @@ TEST_CASE("segmenter.kind (an enum field): its index over the channel, out of ra
     fx.handler.Handle(Set({Int(141, bad)}), fx.resp);
     CHECK(fx.resp.reason == Reason::kOutOfRange);
     CHECK(fx.resp.field == 141);
-    CHECK(Says(fx.resp, "segmenter.kind"));
+    CHECK(Says(fx.resp.message, "segmenter.kind"));
   }
   fx.handler.Handle(Set({Real(141, 1.0f)}), fx.resp);
   CHECK(fx.resp.reason == Reason::kMalformed);
@@ -235,7 +236,7 @@ TEST_CASE("segmenter.kind (an enum field): its index over the channel, out of ra
   CHECK(ReadField(*kind, fx.config, fx.settings).integer == 1);
   fx.handler.Handle(Set({Int(147, 0)}), fx.resp);  // the config's own range, naming the field
   CHECK(fx.resp.reason == Reason::kOutOfRange);
-  CHECK(Says(fx.resp, "max_iterations"));
+  CHECK(Says(fx.resp.message, "max_iterations"));
 }
 
 TEST_CASE("calibration.* (run settings of the drift check): defaults, ranges, written all or nothing") {
@@ -252,7 +253,7 @@ TEST_CASE("calibration.* (run settings of the drift check): defaults, ranges, wr
     fx.handler.Handle(Set({Real(b.field, b.value)}), fx.resp);
     CHECK(fx.resp.reason == Reason::kOutOfRange);
     CHECK(fx.resp.field == b.field);
-    CHECK(Says(fx.resp, b.key));
+    CHECK(Says(fx.resp.message, b.key));
   }
   CHECK(Snapshot(fx.config, fx.settings) == before);
   fx.handler.Handle(Set({Real(170, 1.0f), Real(171, 10.0f), Real(172, 2.0f)}), fx.resp);
@@ -273,7 +274,7 @@ TEST_CASE("sensor.stall_ms (a run setting): range 20..10000 ms, persisted with t
     fx.handler.Handle(Set({Int(140, ms)}), fx.resp);
     CHECK(fx.resp.reason == Reason::kOutOfRange);
     CHECK(fx.resp.field == 140);
-    CHECK(Says(fx.resp, "sensor.stall_ms"));
+    CHECK(Says(fx.resp.message, "sensor.stall_ms"));
   }
   // A valid pipeline value written with a bad setting: neither is applied.
   fx.handler.Handle(Set({Real(60, 0.03f), Int(140, 5)}), fx.resp);
@@ -326,10 +327,10 @@ TEST_CASE("unknown fields, wrong types, duplicates and empty writes are rejected
   fx.handler.Handle(Set({Real(60, 0.03f), Real(9999, 1.0f)}), fx.resp);
   CHECK(fx.resp.reason == Reason::kUnknownField);
   CHECK(fx.resp.field == 9999);
-  CHECK(Says(fx.resp, "9999"));
+  CHECK(Says(fx.resp.message, "9999"));
   fx.handler.Handle(Set({Int(60, 1)}), fx.resp);
   CHECK(fx.resp.reason == Reason::kMalformed);
-  CHECK(Says(fx.resp, "curvature.radius"));
+  CHECK(Says(fx.resp.message, "curvature.radius"));
   fx.handler.Handle(Set({Real(73, 1.0f)}), fx.resp);
   CHECK(fx.resp.reason == Reason::kMalformed);
   fx.handler.Handle(Set({Flag(70, true)}), fx.resp);
@@ -338,7 +339,7 @@ TEST_CASE("unknown fields, wrong types, duplicates and empty writes are rejected
   CHECK(fx.resp.reason == Reason::kMalformed);
   fx.handler.Handle(Set({Real(60, 0.03f), Real(60, 0.04f)}), fx.resp);
   CHECK(fx.resp.reason == Reason::kMalformed);
-  CHECK(Says(fx.resp, "twice"));
+  CHECK(Says(fx.resp.message, "twice"));
   fx.handler.Handle(Set({}), fx.resp);
   CHECK(fx.resp.reason == Reason::kMalformed);
   CHECK(Snapshot(fx.config) == before);
@@ -351,7 +352,7 @@ TEST_CASE("persist failure: PERSIST_FAILED with the store's reason, config uncha
   const auto before = Snapshot(fx.config);
   fx.handler.Handle(Set({Real(60, 0.03f)}), fx.resp);
   CHECK(fx.resp.reason == Reason::kPersistFailed);
-  CHECK(Says(fx.resp, "disk full"));
+  CHECK(Says(fx.resp.message, "disk full"));
   CHECK(fx.spy.calls == 1);
   CHECK(fx.spy.last.curvature.radius == 0.03f);  // the candidate was offered
   CHECK(Snapshot(fx.config) == before);
@@ -395,7 +396,7 @@ TEST_CASE("diagnostics: stage timings by name, signature and counters, truncatio
   d.signature = huge;
   fx.handler.Handle(req, fx.resp);
   CHECK(fx.resp.diagnostics.signature_count == kMaxSignature);
-  CHECK(Says(fx.resp, "truncated"));
+  CHECK(Says(fx.resp.message, "truncated"));
   // No provider: stage names with zeros, nothing else.
   fx.handler.set_diagnostics(nullptr);
   fx.handler.Handle(req, fx.resp);
@@ -419,13 +420,13 @@ TEST_CASE("set maintenance: entered only from IDLE (NOT_IDLE otherwise), left ba
     CHECK(fx.resp.reason == Reason::kNotIdle);
     CHECK(fx.resp.sequence == 11);
     CHECK(fx.resp.state == s);
-    CHECK(Says(fx.resp, "IDLE"));
+    CHECK(Says(fx.resp.message, "IDLE"));
     CHECK_FALSE(fx.handler.maintenance());
     CHECK(fx.handler.state() == s);
   }
   fx.handler.set_state(can::ModuleState::kSupervising);
   fx.handler.Handle(Maintenance(true), fx.resp);
-  CHECK(Says(fx.resp, "supervised"));
+  CHECK(Says(fx.resp.message, "supervised"));
   CHECK(fx.handler.counters().maintenance_refused == 4);
   // A write while supervising stays refused.
   fx.handler.Handle(Set({Real(91, 5.5f)}), fx.resp);
@@ -471,7 +472,7 @@ TEST_CASE("the owner's check rejects a valid write as OUT_OF_RANGE before persis
   fx.handler.Handle(Set({Real(60, 0.03f), Int(131, 70000)}), fx.resp);
   CHECK(fx.resp.reason == Reason::kOutOfRange);
   CHECK(fx.resp.field == 131);
-  CHECK(Says(fx.resp, "beyond the arena"));
+  CHECK(Says(fx.resp.message, "beyond the arena"));
   CHECK(checks == 1);
   CHECK(fx.spy.calls == 0);
   CHECK(Snapshot(fx.config) == before);
@@ -483,7 +484,7 @@ TEST_CASE("the owner's check rejects a valid write as OUT_OF_RANGE before persis
   fx.handler.Handle(Set({Int(131, 50000)}), fx.resp);
   CHECK(fx.resp.reason == Reason::kOk);
   CHECK(checks == 2);
-  CHECK(Says(fx.resp, "not persisted"));
+  CHECK(Says(fx.resp.message, "not persisted"));
   CHECK(fx.config.capacity.max_voxels == 50000u);
 }
 
