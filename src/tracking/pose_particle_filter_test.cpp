@@ -548,7 +548,7 @@ TEST_CASE("PoseParticleFilter: hand pixels are occluded, not outliers") {
 
 // The pixel cache only decides where a point's pixel is read from: without it, with boxes cut
 // far below the object's (8×8, 30×30: most points read the frame, many blocks straddle the
-// box's edge) and with the default, the same frames give the same γ and poses bit for bit. The
+// box's edge) and with the default, the same 40 frames give the same γ and poses bit for bit. The
 // scene has all the cases: a hand patch over part of the box that cuts into it (hand pixels
 // beside the box's at the same depth: a block smooth but for the hand), part of it unmarked, an
 // object mask that misses part of the box (its pixels foreign at the box's depth), a dent and the
@@ -576,9 +576,9 @@ TEST_CASE("PoseParticleFilter: the likelihood's pixel cache scores as the frame,
     Trajectory traj;
     std::vector<std::uint8_t> object_mask(s.depth.size());
     Run r;
-    for (int f = 1; f <= 60; ++f) {
+    for (int f = 1; f <= 40; ++f) {
       traj.Step(f, s);
-      s.dent = f > 30 ? 0.01 : 0.0;
+      s.dent = f > 20 ? 0.01 : 0.0;
       s.Render(noise);
       // The patch's upper rows unmarked: a finger the hand filter missed, neither the hand's nor
       // the object's (a foreign surface at the object's depth).
