@@ -27,10 +27,17 @@ decltype(auto) WithDepthReader(const DepthFrame& frame, F&& f) {
   return f([d, inv](std::size_t i) { return static_cast<float>(d[i]) * inv; });
 }
 
-// The bilinear depth between four pixel centres (a, b: the offsets from the top-left one). One
-// function for both of the likelihood's paths, so they round alike.
+// The bilinear depth between four pixel centres (a, b: the offsets from the top-left one), and
+// whether the four are one smooth surface (all read, none on the hand, spread below `band`). One
+// function each for both of the likelihood's paths (the cache and the frame), so they agree bit
+// for bit.
 inline float Bilinear(float z00, float z10, float z01, float z11, float a, float b) {
   return (1.0f - b) * ((1.0f - a) * z00 + a * z10) + b * ((1.0f - a) * z01 + a * z11);
+}
+inline bool SmoothBlock(float z00, float z10, float z01, float z11, bool on_hand, float band) {
+  const float lo = std::min(std::min(z00, z10), std::min(z01, z11));
+  const float hi = std::max(std::max(z00, z10), std::max(z01, z11));
+  return lo > 0.0f && hi - lo < band && !on_hand;
 }
 
 }  // namespace
@@ -332,17 +339,13 @@ void PoseParticleFilter::BuildCache(const DepthFrame& frame, DepthAt depth_at, d
       c.pad = 0;
     }
   }
-  // As Evaluate's frame path decides a block (its min and max in the same order).
   const float band = static_cast<float>(config_.inlier_sigmas * config_.likelihood_sigma_m);
   for (std::size_t y = 0; y + 1 < bh; ++y) {
     for (std::size_t x = 0; x + 1 < bw; ++x) {
       const std::size_t b = y * bw + x;
-      const float z00 = cache_[b].z, z10 = cache_[b + 1].z, z01 = cache_[b + bw].z, z11 = cache_[b + bw + 1].z;
-      const float lo = std::min(std::min(z00, z10), std::min(z01, z11));
-      const float hi = std::max(std::max(z00, z10), std::max(z01, z11));
       const bool on_hand = cache_[b].kind == PixelKind::kHand || cache_[b + 1].kind == PixelKind::kHand ||
                            cache_[b + bw].kind == PixelKind::kHand || cache_[b + bw + 1].kind == PixelKind::kHand;
-      cache_[b].smooth = (lo > 0.0f && hi - lo < band && !on_hand) ? 1 : 0;
+      cache_[b].smooth = SmoothBlock(cache_[b].z, cache_[b + 1].z, cache_[b + bw].z, cache_[b + bw + 1].z, on_hand, band) ? 1 : 0;
     }
   }
   cache_box_ = PixelBox{static_cast<std::uint32_t>(bu), static_cast<std::uint32_t>(bv),
@@ -464,12 +467,10 @@ PoseParticleFilter::Score PoseParticleFilter::EvaluateWith(const TrackedPose& po
         const std::size_t i00 = static_cast<std::size_t>(v0i) * w + static_cast<std::size_t>(u0i);
         const float z00 = depth_at(i00), z10 = depth_at(i00 + 1);
         const float z01 = depth_at(i00 + w), z11 = depth_at(i00 + w + 1);
-        const float lo = std::min(std::min(z00, z10), std::min(z01, z11));
-        const float hi = std::max(std::max(z00, z10), std::max(z01, z11));
         const bool on_hand =
             hand != nullptr && (hand[i00] | hand[i00 + 1] | hand[i00 + w] | hand[i00 + w + 1]) != 0;
         const float zb = Bilinear(z00, z10, z01, z11, u - static_cast<float>(u0i), v - static_cast<float>(v0i));
-        zo = (lo > 0.0f && hi - lo < band && !on_hand) ? zb : zo;  // a select, not a branch
+        zo = SmoothBlock(z00, z10, z01, z11, on_hand, band) ? zb : zo;  // a select, not a branch
       }
     }
     // The pixel sees the background plane (the observed point, p scaled along its ray to the
