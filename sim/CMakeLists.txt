@@ -4,7 +4,7 @@
 set(GW_SIM_SOURCES camera.cpp primitives.cpp objects.cpp kinect_noise.cpp scene.cpp
     hand_animator.cpp sequence.cpp marker_render.cpp)
 set(GW_SIM_TESTS primitives_test.cpp objects_test.cpp kinect_noise_test.cpp scene_test.cpp
-    hand_animator_test.cpp sequence_test.cpp)
+    hand_animator_test.cpp sequence_test.cpp mt19937_test.cpp)
 
 gw_add_library(gw_sim SOURCES ${GW_SIM_SOURCES} INCLUDES ${PROJECT_SOURCE_DIR}
                PUBLIC_DEPS gw_core gw_kinematics gw_calibration)

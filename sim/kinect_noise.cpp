@@ -4,7 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <random>
+
+#include "sim/mt19937.h"
 
 namespace gw::sim {
 namespace {
@@ -12,18 +13,18 @@ namespace {
 class Rng {
  public:
   // One 32-bit seed from (seed, frame) through a splitmix64 step (std::seed_seq would
-  // allocate); mt19937's own initialisation spreads it over the state.
+  // allocate); the Mersenne Twister's own initialisation spreads it over the state.
   Rng(std::uint32_t seed, std::uint32_t frame) {
     std::uint64_t x = (static_cast<std::uint64_t>(seed) << 32 | frame) + 0x9E3779B97F4A7C15ull;
     x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
     x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
     x ^= x >> 31;
-    gen_.seed(static_cast<std::uint32_t>(x ^ (x >> 32)));
+    gen_.Seed(static_cast<std::uint32_t>(x ^ (x >> 32)));
   }
   // Uniform in [0, 1).
   float Uniform() { return static_cast<float>(gen_() >> 8) * (1.0f / 16777216.0f); }
   // Raw 32-bit draw (e.g. for a Bernoulli test against a fixed-point threshold).
-  std::uint32_t Bits() { return static_cast<std::uint32_t>(gen_()); }
+  std::uint32_t Bits() { return gen_(); }
   // Standard normal, Marsaglia's polar method (one of each pair kept for the next call).
   float Normal() {
     if (has_spare_) {
@@ -43,10 +44,19 @@ class Rng {
   }
 
  private:
-  std::mt19937 gen_;
+  Mt19937 gen_;
   bool has_spare_ = false;
   float spare_ = 0.0f;
 };
+
+// std::round for 0 < x < 2^31, without the libm call (x86-64's baseline has no rounding
+// instruction): t = trunc(x); x - t is exact (the fraction of a float), so comparing it with 0.5
+// rounds halves away from zero exactly as std::round does. Other x go to std::round.
+float RoundNonNegative(float x) {
+  if (!(x > 0.0f && x < 2147483648.0f)) return std::round(x);
+  const float t = static_cast<float>(static_cast<std::int32_t>(x));
+  return t + static_cast<float>(x - t >= 0.5f);  // no branch: the fraction is random
+}
 
 }  // namespace
 
@@ -54,7 +64,7 @@ float KinectNoise::QuantizeDisparity(float z) const {
   if (!(z > 0.0f)) return 0.0f;
   const float fb = cfg_.disparity_focal * std::fabs(cfg_.baseline);
   const float d = fb / z;
-  const float dq = std::round(d / cfg_.subpixel) * cfg_.subpixel;
+  const float dq = RoundNonNegative(d / cfg_.subpixel) * cfg_.subpixel;
   if (!(dq > 0.0f)) return 0.0f;  // beyond the last disparity step: no reading
   return fb / dq;
 }
@@ -128,27 +138,34 @@ Status KinectNoise::Apply(std::span<const float> ideal, std::span<const float> c
   if (cfg_.shadow) ProjectorShadow(ideal, w, h, k.fx, cfg_.baseline, mask_);
 
   if (cfg_.veils) {
-    for (int v = 0; v < h; ++v) {
+    // The largest jump from each pixel to a valid 4-neighbour (left, right, up, down; the first
+    // of equal jumps is the one kept). Most pixels lie on smooth surfaces: their largest jump is
+    // found first, without the neighbour, and only one above veil_jump looks for it.
+    const float* row_z = ideal.data();
+    for (int v = 0; v < h; ++v, row_z += w) {
+      const float* up = v > 0 ? row_z - w : nullptr;
+      const float* down = v + 1 < h ? row_z + w : nullptr;
       for (int u = 0; u < w; ++u) {
-        const std::size_t i = static_cast<std::size_t>(v) * w + u;
-        const float z = ideal[i];
+        const float z = row_z[u];
         if (!(z > 0.0f)) continue;
-        // The largest jump to a valid 4-neighbour.
-        float other = 0.0f, jump = 0.0f;
-        const int du[4] = {-1, 1, 0, 0}, dv[4] = {0, 0, -1, 1};
-        for (int j = 0; j < 4; ++j) {
-          const int uu = u + du[j], vv = v + dv[j];
-          if (uu < 0 || vv < 0 || uu >= w || vv >= h) continue;
-          const float zn = ideal[static_cast<std::size_t>(vv) * w + uu];
-          if (!(zn > 0.0f)) continue;
-          if (std::fabs(zn - z) > jump) {
-            jump = std::fabs(zn - z);
+        const float n4[4] = {u > 0 ? row_z[u - 1] : 0.0f, u + 1 < w ? row_z[u + 1] : 0.0f,
+                             up ? up[u] : 0.0f, down ? down[u] : 0.0f};
+        float jump = 0.0f;
+        for (float zn : n4) {
+          if (zn > 0.0f) jump = std::max(jump, std::fabs(zn - z));
+        }
+        if (!(jump > cfg_.veil_jump)) continue;
+        float other = 0.0f;  // stays 0 when every jump is 0 (a negative veil_jump)
+        for (float zn : n4) {
+          if (!(jump > 0.0f)) break;
+          if (zn > 0.0f && std::fabs(zn - z) == jump) {
             other = zn;
+            break;
           }
         }
-        if (jump > cfg_.veil_jump && rng.Uniform() < cfg_.veil_prob) {
+        if (rng.Uniform() < cfg_.veil_prob) {
           const float fore = std::min(z, other), back = std::max(z, other);
-          work_[i] = fore + rng.Uniform() * (back - fore);
+          work_[static_cast<std::size_t>(v) * w + u] = fore + rng.Uniform() * (back - fore);
         }
       }
     }

@@ -23,9 +23,10 @@
 ///     0.9 m (the often quoted 2.3 mm corresponds to the Kinect's raw IR focal length ~580 px).
 ///  6. range: outside [min_range, max_range] -> 0; then raw = round(z * depth_scale).
 /// With enabled = false only the final rounding to the depth scale is applied ("--noise 0").
-/// Randomness: one std::mt19937 per Apply, seeded with a splitmix64 hash of (seed, frame);
-/// Gaussians by Marsaglia's polar method and uniforms from the raw 32-bit draws (no std distributions, so
-/// the bytes do not depend on the standard library). Memory: two scratch images (std::vector,
+/// Randomness: one Mersenne Twister per Apply (sim/mt19937.h: std::mt19937's sequence), seeded
+/// with a splitmix64 hash of (seed, frame); Gaussians by Marsaglia's polar method and uniforms
+/// from the raw 32-bit draws (no std distributions, so the bytes do not depend on the standard
+/// library). Memory: two scratch images (std::vector,
 /// grown on first use). Complexity O(width * height).
 
 #include <cstdint>
