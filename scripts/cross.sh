@@ -5,7 +5,8 @@
 #   armhf      Debian armhf (g++-arm-linux-gnueabihf), tests under qemu-arm-static
 #   cortex-m4  firmware_link/ for Cortex-M4F (arm-none-eabi), golden test on qemu-system-arm
 #              -M mps2-an386 with semihosting
-# The Linux test presets skip label `slow` (simulator-heavy). Tests driven by host programs
+# The Linux test presets skip label `slow` (simulator-heavy); armhf also skips label `long` (the
+# long runs of the tracker, the detector and the allocation count, which aarch64 runs). Tests driven by host programs
 # (python3/bash running a target binary) reach it through build/<preset>/emulated/<target>, a
 # qemu wrapper (cmake/graspwatch.cmake).
 # Prints `cross <preset>: N passed, M failed` per preset and `cross: N passed, M failed` overall
