@@ -21,7 +21,9 @@ for object in sponge brick glass insole; do
 done
 specs+=("sponge slip 0 113" "brick slip 1 114" "sponge no_contact 0 115" "glass no_contact 1 116")
 source "$root/scripts/render_sessions.sh"
-render_sessions "$gw" "$out" "${specs[@]}"
+# Depth only: the default configuration reads no colour (its replay CSVs are byte-identical with
+# and without the RGB images), and the colour renders and PNGs are a sixth of the suite's time.
+GW_RENDER_RGB=0 render_sessions "$gw" "$out" "${specs[@]}"
 sessions=("$out"/*_s*)
 echo "suite: ${#sessions[@]} sessions in $out ($(du -sh "$out" | cut -f1))"
 "$gw" evaluate --rule both --json-file "$out/evaluation.json" "${sessions[@]}" 2>"$out/evaluate.log" |
