@@ -13,3 +13,11 @@ target_compile_definitions(gw_sim PRIVATE GW_SIM_SOURCE_DIR="${PROJECT_SOURCE_DI
 target_compile_definitions(gw_sim PUBLIC EIGEN_RUNTIME_NO_MALLOC)
 
 gw_add_test(sim_test SOURCES ${GW_SIM_TESTS} DEPS gw_sim)
+# Under ASan + UBSan (the asan preset) UBSan's pointer checks (null, alignment, object-size) on
+# every Eigen access of the ray caster keep its small functions from being inlined: a 40-frame
+# `graspwatch sim` took 18.3 s there, 11.9 s without them. The simulator is the tests'
+# instrument, not product code: it keeps ASan and UBSan's arithmetic checks (overflow, shifts,
+# bounds, float casts); ASan still reports a bad pointer it dereferences.
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=address")
+  target_compile_options(gw_sim PRIVATE -fno-sanitize=null,alignment,object-size,nonnull-attribute,returns-nonnull-attribute)
+endif()
