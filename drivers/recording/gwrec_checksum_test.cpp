@@ -1,7 +1,6 @@
 // The .gwrec checksum trailer: CRC-32 against its published check value, the layout byte by
 // byte against the format in gwrec_checksum.h, every corruption named by its byte range.
 #include "recording/gwrec_checksum.h"
-#include "testing/says.h"
 
 #include <doctest/doctest.h>
 
@@ -9,6 +8,8 @@
 #include <cstring>
 #include <string>
 #include <vector>
+
+#include "testing/says.h"
 
 namespace {
 
@@ -92,9 +93,9 @@ TEST_CASE("gwrec trailer: sections, a partial last one, and every flip named by 
       const std::size_t end = std::min<std::size_t>(k * 64 + 63, 999);
       const std::string want = "bytes " + std::to_string(k * 64) + ".." + std::to_string(end) +
                                " corrupt (CRC-32 of section " + std::to_string(k + 1) + "/16)";
-      CHECK_MESSAGE(Says(s.message(), want), s.message());
+      CHECK_MESSAGE(Says(s, want), s.message());
     } else {
-      CHECK_MESSAGE(Says(s.message(), "checksum trailer"), s.message());
+      CHECK_MESSAGE(Says(s, "checksum trailer"), s.message());
     }
   }
 }
@@ -109,11 +110,11 @@ TEST_CASE("gwrec trailer: cut, extended or missing files are refused") {
   }
   std::vector<std::uint8_t> longer = file;
   longer.push_back(0);
-  CHECK(Says(VerifyGwrecTrailer(longer, n).message(), "checksum trailer missing"));
+  CHECK(Says(VerifyGwrecTrailer(longer, n), "checksum trailer missing"));
   // Extra bytes in front: the footer's sizes no longer add up.
   std::vector<std::uint8_t> shifted(8, 0);
   shifted.insert(shifted.end(), file.begin(), file.end());
-  CHECK(Says(VerifyGwrecTrailer(shifted, n).message(), "states 300 bytes in 3 sections of 128"));
+  CHECK(Says(VerifyGwrecTrailer(shifted, n), "states 300 bytes in 3 sections of 128"));
   CHECK(gw::rec::FindGwrecTrailer(Pattern(300)) == gw::rec::GwrecTrailerKind::kAbsent);
   CHECK(gw::rec::FindGwrecTrailer(file) == gw::rec::GwrecTrailerKind::kPresent);
 }

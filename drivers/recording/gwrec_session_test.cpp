@@ -353,8 +353,8 @@ void ExpectRefused(const Spec& spec, const std::string& what) {
   CAPTURE(what);
   CAPTURE(s.message());
   CHECK(s.code() == StatusCode::kDataLoss);
-  CHECK(Says(s.message(), "buffer: "));
-  CHECK(Says(s.message(), what));
+  CHECK(Says(s, "buffer: "));
+  CHECK(Says(s, what));
 }
 
 // After a successful open, every view lies inside the buffer and has the verified sizes.
@@ -503,7 +503,7 @@ TEST_CASE("gwrec: frame index out of range is kInvalidArgument for View and Read
     const gw::Status b = (*r)->Read(i, f);
     CHECK(a.code() == StatusCode::kInvalidArgument);
     CHECK(b.code() == StatusCode::kInvalidArgument);
-    CHECK(Says(a.message(), "out of range"));
+    CHECK(Says(a, "out of range"));
   }
   CHECK((*r)->View(1, v).ok());
 }
@@ -513,22 +513,22 @@ TEST_CASE("gwrec: files that cannot be opened are kUnavailable naming the file; 
   auto missing = gw::rec::OpenGwrecSession(dir.File("missing.gwrec"));
   REQUIRE(!missing.ok());
   CHECK(missing.status().code() == StatusCode::kUnavailable);
-  CHECK(Says(missing.status().message(), "missing.gwrec"));
+  CHECK(Says(missing.status(), "missing.gwrec"));
   auto folder = gw::rec::OpenGwrecSession(dir.path().string());
   REQUIRE(!folder.ok());
   CHECK(folder.status().code() == StatusCode::kInvalidArgument);
-  CHECK(Says(folder.status().message(), "it is a directory, not a file"));
+  CHECK(Says(folder.status(), "it is a directory, not a file"));
   // Not a .gwrec: kDataLoss naming the file.
   std::ofstream(dir.File("text.gwrec")) << "this is not a flatbuffer at all";
   auto text = gw::rec::OpenGwrecSession(dir.File("text.gwrec"));
   REQUIRE(!text.ok());
   CHECK(text.status().code() == StatusCode::kDataLoss);
-  CHECK(Says(text.status().message(), "text.gwrec: not a .gwrec: file identifier"));
+  CHECK(Says(text.status(), "text.gwrec: not a .gwrec: file identifier"));
   std::ofstream(dir.File("short.gwrec")) << "GWRC";
   auto shortf = gw::rec::OpenGwrecSession(dir.File("short.gwrec"));
   REQUIRE(!shortf.ok());
   CHECK(shortf.status().code() == StatusCode::kDataLoss);
-  CHECK(Says(shortf.status().message(), "too short"));
+  CHECK(Says(shortf.status(), "too short"));
 }
 
 TEST_CASE("gwrec: a valid hand-built buffer opens (the spec the checks below spoil)") {
@@ -549,7 +549,7 @@ TEST_CASE("gwrec: format 2 needs its checksum trailer; with one appended the sam
   const Bytes bare = Build(spec);
   const gw::Status s = OpenStatus(spec);
   CHECK(s.code() == StatusCode::kDataLoss);
-  CHECK(Says(s.message(), "checksum trailer missing"));
+  CHECK(Says(s, "checksum trailer missing"));
   std::vector<std::uint8_t> file(bare.span().begin(), bare.span().end());
   std::vector<std::uint8_t> trailer(gw::rec::GwrecTrailerBytes(file.size(), 64));
   REQUIRE(gw::rec::WriteGwrecTrailer(bare.span(), 64, trailer).ok());
@@ -691,7 +691,7 @@ TEST_CASE("gwrec: buffers the Verifier or the framing refuse") {
       auto r = gw::rec::OpenGwrecBuffer(good.Prefix(n).span());
       REQUIRE(!r.ok());
       CHECK(r.status().code() == StatusCode::kDataLoss);
-      CHECK(Says(r.status().message(), "too short"));
+      CHECK(Says(r.status(), "too short"));
     }
   }
   SUBCASE("root offset out of the buffer") {
@@ -701,7 +701,7 @@ TEST_CASE("gwrec: buffers the Verifier or the framing refuse") {
     auto r = gw::rec::OpenGwrecBuffer(bad.span());
     REQUIRE(!r.ok());
     CHECK(r.status().code() == StatusCode::kDataLoss);
-    CHECK(Says(r.status().message(), "FlatBuffers verification failed"));
+    CHECK(Says(r.status(), "FlatBuffers verification failed"));
   }
   SUBCASE("misaligned") {
     std::vector<std::uint64_t> words(good.size() / 8 + 2);
@@ -710,7 +710,7 @@ TEST_CASE("gwrec: buffers the Verifier or the framing refuse") {
     auto r = gw::rec::OpenGwrecBuffer({p, good.size()});
     REQUIRE(!r.ok());
     CHECK(r.status().code() == StatusCode::kInvalidArgument);
-    CHECK(Says(r.status().message(), "8-byte aligned"));
+    CHECK(Says(r.status(), "8-byte aligned"));
   }
 }
 
@@ -785,19 +785,19 @@ TEST_CASE("gwrec writer: input is checked with the reader's rules; a refused fra
     bad.intrinsics.width = 0;
     const gw::Status s = (*w)->Begin(bad);
     CHECK(s.code() == StatusCode::kInvalidArgument);
-    CHECK(Says(s.message(), "camera: size 0x12"));
+    CHECK(Says(s, "camera: size 0x12"));
     bad = info;
     bad.camera_T_base(3, 0) = 1.0;
-    CHECK(Says((*w)->Begin(bad).message(), "last row"));
+    CHECK(Says((*w)->Begin(bad), "last row"));
     bad = info;
     bad.can[0].len = 9;
-    CHECK(Says((*w)->Begin(bad).message(), "can[0]: len 9 exceeds 8"));
+    CHECK(Says((*w)->Begin(bad), "can[0]: len 9 exceeds 8"));
     bad = info;
     bad.can[2].timestamp = 0.0;
-    CHECK(Says((*w)->Begin(bad).message(), "can[2]: timestamp"));
+    CHECK(Says((*w)->Begin(bad), "can[2]: timestamp"));
     bad = info;
     bad.can[0].fd_flags = 1;  // BRS on a classic frame
-    CHECK(Says((*w)->Begin(bad).message(), "can[0]: fd_flags 0x1"));
+    CHECK(Says((*w)->Begin(bad), "can[0]: fd_flags 0x1"));
   }
   REQUIRE((*w)->Begin(info).ok());
   CHECK((*w)->Begin(info).code() == StatusCode::kFailedPrecondition);
@@ -807,23 +807,23 @@ TEST_CASE("gwrec writer: input is checked with the reader's rules; a refused fra
   {
     SessionFrame bad = f1;
     bad.index = 2;
-    CHECK(Says((*w)->Append(bad).message(), "frame index 2, expected 1"));
+    CHECK(Says((*w)->Append(bad), "frame index 2, expected 1"));
     bad = f1;
     bad.depth.pop_back();
     const gw::Status s = (*w)->Append(bad);
     CHECK(s.code() == StatusCode::kInvalidArgument);
-    CHECK(Says(s.message(), "frame 1: depth has 191 values"));
+    CHECK(Says(s, "frame 1: depth has 191 values"));
     bad = f1;
     bad.rgb.resize(10);
-    CHECK(Says((*w)->Append(bad).message(), "frame 1: rgb has 10 bytes"));
+    CHECK(Says((*w)->Append(bad), "frame 1: rgb has 10 bytes"));
     bad = f1;
     bad.joints.push_back(0.0f);
-    CHECK(Says((*w)->Append(bad).message(), "frame 1: 3 joint values for 2 joint names"));
+    CHECK(Says((*w)->Append(bad), "frame 1: 3 joint values for 2 joint names"));
     bad = f1;
     bad.timestamp = f0.timestamp - 1.0;
-    CHECK(Says((*w)->Append(bad).message(), "before the previous frame's"));
+    CHECK(Says((*w)->Append(bad), "before the previous frame's"));
     bad.timestamp = std::numeric_limits<double>::quiet_NaN();
-    CHECK(Says((*w)->Append(bad).message(), "not finite"));
+    CHECK(Says((*w)->Append(bad), "not finite"));
   }
   REQUIRE((*w)->Append(f1).ok());
   CHECK(!fs::exists(path));  // nothing on disk before Finish
@@ -846,7 +846,7 @@ TEST_CASE("gwrec writer: a file that cannot be written is kUnavailable and leave
   REQUIRE((*w)->Append(MakeFrame(info, 0, false, false)).ok());
   const gw::Status s = (*w)->Finish();
   CHECK(s.code() == StatusCode::kUnavailable);
-  CHECK(Says(s.message(), "x.gwrec.partial-"));
+  CHECK(Says(s, "x.gwrec.partial-"));
   CHECK(!fs::exists(path));
   // Destroying a writer that never finished writes nothing.
   { auto w2 = gw::rec::CreateGwrecSession(dir.File("never.gwrec")); REQUIRE(w2.ok()); }
@@ -874,7 +874,7 @@ TEST_CASE("gwrec writer: an existing recording is replaced only when asked; a ki
   const auto size2 = fs::file_size(path);
   const gw::Status refused = write(false, 3);
   CHECK(refused.code() == StatusCode::kFailedPrecondition);
-  CHECK(Says(refused.message(), "exists"));
+  CHECK(Says(refused, "exists"));
   CHECK(fs::file_size(path) == size2);  // untouched
   REQUIRE(write(true, 3).ok());
   CHECK(fs::file_size(path) > size2);
@@ -888,7 +888,7 @@ TEST_CASE("gwrec writer: an existing recording is replaced only when asked; a ki
   { std::ofstream(other) << "mine"; }
   const gw::Status raced = (*w)->Finish();
   CHECK(raced.code() == StatusCode::kFailedPrecondition);
-  CHECK(Says(raced.message(), "o.gwrec.partial-"));
+  CHECK(Says(raced, "o.gwrec.partial-"));
   CHECK(fs::file_size(other) == 4);
   CHECK(fs::exists(other + ".partial-" + std::to_string(::getpid())));
   // The partial file of a process that is gone (pid 2^22 + 1 is above Linux's pid_max default
@@ -942,7 +942,7 @@ TEST_CASE("gwrec writer: the size limit refuses a frame before it is passed, say
   fat.urdf.assign(8000, 'x');
   const gw::Status s = (*w2)->Begin(fat);
   CHECK(s.code() == StatusCode::kResourceExhausted);
-  CHECK(Says(s.message(), "header"));
+  CHECK(Says(s, "header"));
 }
 
 TEST_CASE("gwrec: View and Read make 0 allocations in steady state") {

@@ -400,7 +400,7 @@ TEST_CASE("TUM session: bad content is reported with the file and line") {
     fs::remove(h.tmp.path + "/depth/10.033000.png");
     const Status gone = (*r)->Read(1, out);
     CHECK(gone.code() == StatusCode::kUnavailable);
-    CHECK(Says(gone.message(), "cannot open depth/10.033000.png"));
+    CHECK(Says(gone, "cannot open depth/10.033000.png"));
     REQUIRE((*r)->Read(2, out).ok());  // the reader is still usable
   }
   {
@@ -456,7 +456,7 @@ TEST_CASE("TUM session: a session appears at its name only complete; an unfinish
   WriteText(raced + "/mine", "x");
   const Status s = (*w)->Finish();
   CHECK(s.code() == StatusCode::kUnavailable);
-  CHECK(Says(s.message(), ".u.partial-"));
+  CHECK(Says(s, ".u.partial-"));
   w = Result<std::unique_ptr<SessionWriter>>(Unavailable("released"));
   CHECK(fs::exists(tmp.path + "/.u.partial-" + std::to_string(::getpid()) + "/depth.txt"));
   CHECK(fs::exists(raced + "/mine"));
@@ -479,19 +479,19 @@ TEST_CASE("TUM session: the writer refuses what it cannot write, before writing 
   bad.camera_T_base(2, 2) = -1.0;
   Status s = writer.Begin(bad);
   CHECK(s.code() == StatusCode::kInvalidArgument);
-  CHECK(Says(s.message(), "reflection"));
+  CHECK(Says(s, "reflection"));
   bad = MakeInfo();
   bad.intrinsics.fx = 0.0f;
-  CHECK(Says(writer.Begin(bad).message(), "focal lengths must be > 0"));
+  CHECK(Says(writer.Begin(bad), "focal lengths must be > 0"));
   bad = MakeInfo();
   bad.joint_names = {"a,b"};
   CHECK(writer.Begin(bad).code() == StatusCode::kInvalidArgument);
   bad = MakeInfo();
   bad.can[0].id = 0x800;
-  CHECK(Says(writer.Begin(bad).message(), "can[0]"));
+  CHECK(Says(writer.Begin(bad), "can[0]"));
   bad = MakeInfo();
   bad.can[1].interface = "can 1";
-  CHECK(Says(writer.Begin(bad).message(), "can[1]"));
+  CHECK(Says(writer.Begin(bad), "can[1]"));
   CHECK(fs::is_empty(tmp.path));  // nothing written so far
 
   REQUIRE(writer.Begin(MakeInfo()).ok());
@@ -502,7 +502,7 @@ TEST_CASE("TUM session: the writer refuses what it cannot write, before writing 
   REQUIRE(writer.Append(MakeFrame(0, true, true)).ok());
   f = MakeFrame(1, true, true);
   f.timestamp = MakeFrame(0, true, true).timestamp + 4e-7;  // same file name at 1 us
-  CHECK(Says(writer.Append(f).message(), "not after the previous frame"));
+  CHECK(Says(writer.Append(f), "not after the previous frame"));
   f = MakeFrame(1, true, true);
   f.depth.pop_back();
   CHECK(std::string(writer.Append(f).message()) == "frame 1: depth has 191 samples, expected 16x12");
