@@ -325,6 +325,7 @@ void PoseParticleFilter::BuildCache(const DepthFrame& frame, DepthAt depth_at, d
   const std::size_t w = k.width;
   const std::uint8_t* hand = frame.hand_mask.empty() ? nullptr : frame.hand_mask.data();
   const std::uint8_t* object = frame.object_mask.empty() ? nullptr : frame.object_mask.data();
+  const float band = static_cast<float>(config_.inlier_sigmas * config_.likelihood_sigma_m);
   for (std::size_t y = 0; y < bh; ++y) {
     CachedPixel* row = &cache_[y * bw];
     const std::size_t base = (bv + y) * w + bu;
@@ -335,17 +336,16 @@ void PoseParticleFilter::BuildCache(const DepthFrame& frame, DepthAt depth_at, d
       c.kind = hand != nullptr && hand[idx] != 0 ? PixelKind::kHand
              : object != nullptr && object[idx] == 0 ? PixelKind::kForeign
                                                      : PixelKind::kObject;
-      c.smooth = 0;
+      c.smooth = 0;  // the last row and column keep 0: no block starts there
       c.pad = 0;
     }
-  }
-  const float band = static_cast<float>(config_.inlier_sigmas * config_.likelihood_sigma_m);
-  for (std::size_t y = 0; y + 1 < bh; ++y) {
+    if (y == 0) continue;
+    // The row above is complete with this one: the 2×2 blocks it starts.
+    CachedPixel* above = row - bw;
     for (std::size_t x = 0; x + 1 < bw; ++x) {
-      const std::size_t b = y * bw + x;
-      const bool on_hand = cache_[b].kind == PixelKind::kHand || cache_[b + 1].kind == PixelKind::kHand ||
-                           cache_[b + bw].kind == PixelKind::kHand || cache_[b + bw + 1].kind == PixelKind::kHand;
-      cache_[b].smooth = SmoothBlock(cache_[b].z, cache_[b + 1].z, cache_[b + bw].z, cache_[b + bw + 1].z, on_hand, band) ? 1 : 0;
+      const bool on_hand = above[x].kind == PixelKind::kHand || above[x + 1].kind == PixelKind::kHand ||
+                           row[x].kind == PixelKind::kHand || row[x + 1].kind == PixelKind::kHand;
+      above[x].smooth = SmoothBlock(above[x].z, above[x + 1].z, row[x].z, row[x + 1].z, on_hand, band) ? 1 : 0;
     }
   }
   cache_box_ = PixelBox{static_cast<std::uint32_t>(bu), static_cast<std::uint32_t>(bv),
