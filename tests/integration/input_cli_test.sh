@@ -84,12 +84,12 @@ stop_within run run --frames 400 --can-log
 grep -q "rx dropped 1" "$work/run.out" || fail "run: the overlong line is not counted: $(tail -3 "$work/run.out")"
 # A joint sample no hand can have (1e6 rad; joint_1.0's limit is 1.61) is not turned into a pose
 # or events: the frame is not processed, and replay and evaluate say so and exit 1.
-"$gw" sim --quiet --out "$work/session" --object sponge --frames 40 --no-rgb
+"$gw" sim --quiet --out "$work/session" --object sponge --frames 32 --no-rgb
 awk -F, 'BEGIN { OFS = "," } NR == 6 { $3 = "1e6" } { print }' "$work/session/joints.csv" > "$work/joints.csv"
 mv "$work/joints.csv" "$work/session/joints.csv"
 expect 1 "1 frames not processed, their joints beyond the hand's limits (first: frame 4: pipeline: joint 1 (joint_1.0) = 1e+06, beyond its limits" \
   replay -q --csv "$work/refused.csv" "$work/session"
-[[ $(wc -l < "$work/refused.csv") == 40 ]] || fail "replay --csv: expected the header and 39 processed frames"
+[[ $(wc -l < "$work/refused.csv") == 32 ]] || fail "replay --csv: expected the header and 31 processed frames"
 expect 1 "1 frames not processed" evaluate "$work/session"
 # Another hand's session: a joints column that is no joint of the URDF, a rig whose base is not
 # the URDF's root link.
@@ -117,11 +117,11 @@ sed -i '0,/<collision>/s//<collision><geometry><mesh filename="x.stl"\/><\/geome
 "$gw" replay -q "$work/mesh" 2> "$work/mesh.err" || true
 grep -q "warning: .*hand.urdf: 1 <collision> <mesh> elements skipped" "$work/mesh.err" || fail "no warning for a mesh: $(cat "$work/mesh.err")"
 # Nothing overwritten unasked, nothing half-written that looks complete.
-"$gw" sim --quiet --out "$work/r.gwrec" --object sponge --frames 40 --no-rgb
+"$gw" sim --quiet --out "$work/r.gwrec" --object sponge --frames 32 --no-rgb
 size=$(stat -c %s "$work/r.gwrec")
-expect 2 "r.gwrec exists (a recording is not overwritten unless asked to)" sim --quiet --out "$work/r.gwrec" --object brick --frames 40 --no-rgb
+expect 2 "r.gwrec exists (a recording is not overwritten unless asked to)" sim --quiet --out "$work/r.gwrec" --object brick --frames 32 --no-rgb
 [[ $(stat -c %s "$work/r.gwrec") == "$size" ]] || fail "sim -o: the existing recording changed"
-"$gw" sim --quiet --force --out "$work/r.gwrec" --object brick --frames 40 --no-rgb || fail "sim --force"
+"$gw" sim --quiet --force --out "$work/r.gwrec" --object brick --frames 32 --no-rgb || fail "sim --force"
 expect 2 "r.gwrec exists" convert -q "$work/session" "$work/r.gwrec"
 "$gw" convert -q --force "$work/session" "$work/r.gwrec" || fail "convert --force"
 expect 2 "is not empty (a session is never overwritten)" convert -q "$work/r.gwrec" "$work/session"
