@@ -3,9 +3,9 @@
 /// Mt19937: the 32-bit Mersenne Twister (Matsumoto & Nishimura 1998), the same sequence as
 /// std::mt19937 for the same 32-bit seed, with 32-bit words. libstdc++'s std::mt19937 keeps its
 /// state in uint_fast32_t (64-bit words on x86-64 and aarch64), so its state refill moves twice
-/// the memory and is not vectorised; this refill is three plain loops over uint32_t that the
-/// compiler vectorises. It is the simulator's noise generator (kinect_noise.cpp: about 700,000
-/// draws per 640×480 frame).
+/// the memory and is not vectorised; this refill is three plain loops over uint32_t, the first of
+/// which (227 of the 624 words) GCC 12 vectorises at -O2 (-fopt-info-vec). It is the simulator's
+/// noise generator (kinect_noise.cpp: about 700,000 draws per 640×480 frame).
 /// Memory: 2.5 kB of state. Complexity: O(1) amortised per draw (one refill per 624 draws).
 
 #include <array>
