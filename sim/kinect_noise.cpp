@@ -156,10 +156,9 @@ Status KinectNoise::Apply(std::span<const float> ideal, std::span<const float> c
         }
         if (!(jump > cfg_.veil_jump)) continue;
         float other = 0.0f;  // stays 0 when every jump is 0 (a negative veil_jump)
-        for (float zn : n4) {
-          if (!(jump > 0.0f)) break;
-          if (zn > 0.0f && std::fabs(zn - z) == jump) {
-            other = zn;
+        for (int j = 0; j < 4 && jump > 0.0f; ++j) {
+          if (n4[j] > 0.0f && std::fabs(n4[j] - z) == jump) {
+            other = n4[j];
             break;
           }
         }

@@ -26,8 +26,8 @@
 /// Randomness: one Mersenne Twister per Apply (sim/mt19937.h: std::mt19937's sequence), seeded
 /// with a splitmix64 hash of (seed, frame); Gaussians by Marsaglia's polar method and uniforms
 /// from the raw 32-bit draws (no std distributions, so the bytes do not depend on the standard
-/// library). Memory: two scratch images (std::vector,
-/// grown on first use). Complexity O(width * height).
+/// library). Memory: two scratch images (std::vector, grown on first use). Complexity
+/// O(width * height).
 
 #include <cstdint>
 #include <span>
