@@ -18,6 +18,9 @@ constexpr std::int64_t kAxisOffset = std::int64_t{1} << 20;
 // neighbours' keys, inside [0, 2^21): adding a packed offset never carries into the next field.
 constexpr std::int64_t kAxisLimit = kAxisOffset - 4;
 constexpr float kPi = 3.14159265358979f;
+// Keys after the last voxel that compare above every key: the neighbour pass reads three
+// candidates per row without a bound check.
+constexpr std::size_t kKeySentinels = 3;
 
 std::uint64_t Pack(const std::int64_t c[3]) {
   return (static_cast<std::uint64_t>(c[0] + kAxisOffset) << (2 * kAxisBits)) |
@@ -84,12 +87,16 @@ Status SupervoxelSegmenter::Init(Arena& arena, std::size_t max_points, std::size
   GW_RETURN_IF_ERROR(arena.Allocate(n, order_));
   GW_RETURN_IF_ERROR(arena.Allocate(n, order_tmp_));
   GW_RETURN_IF_ERROR(arena.Allocate(n, point_voxel_));
-  GW_RETURN_IF_ERROR(arena.Allocate(n, vkey_));
+  // Three keys past the last voxel hold a sentinel for the neighbour pass (step 3).
+  GW_RETURN_IF_ERROR(arena.Allocate(n + kKeySentinels, vkey_));
   GW_RETURN_IF_ERROR(arena.Allocate(n, vpos_));
   GW_RETURN_IF_ERROR(arena.Allocate(n, vrgb_));
   GW_RETURN_IF_ERROR(arena.Allocate(n, vnormal_));
   GW_RETURN_IF_ERROR(arena.Allocate(n + 1, nbr_start_));
-  GW_RETURN_IF_ERROR(arena.Allocate(n * kMeanNeighbours, nbr_));
+  // The neighbour pass checks the capacity after each voxel and writes three entries a row
+  // before it counts them: 26 + 1 of slack.
+  GW_RETURN_IF_ERROR(arena.Allocate(n * kMeanNeighbours + 27, nbr_));
+  nbr_capacity_ = n * kMeanNeighbours;
   GW_RETURN_IF_ERROR(arena.Allocate(n, vlabel_));
   GW_RETURN_IF_ERROR(arena.Allocate(n, vtent_));
   GW_RETURN_IF_ERROR(arena.Allocate(n, vheap_pos_));
@@ -447,9 +454,36 @@ Status SupervoxelSegmenter::Segment(std::span<const Point> scene, const Segmenta
   static constexpr std::int64_t kRowOffset[9] = {Offset(-1, -1, 0), Offset(-1, 0, 0), Offset(-1, 1, 0),
                                                  Offset(0, -1, 0),  Offset(0, 0, 0),  Offset(0, 1, 0),
                                                  Offset(1, -1, 0),  Offset(1, 0, 0),  Offset(1, 1, 0)};
+  // The keys are unique, so a row holds at most three voxels: the cursor's and the next two.
+  // Those three are tested and written without a branch (a written entry that fails its test
+  // is overwritten by the next), and the cursor takes its usual step of 0-2 voxels the same
+  // way: data-dependent branches here mispredicted about twice a row, and this pass took a
+  // third of Segment. The sentinel keys past the last voxel end every scan.
+  std::fill_n(vkey_.begin() + static_cast<std::ptrdiff_t>(nv), kKeySentinels, ~std::uint64_t{0});
   std::uint32_t edges = 0;
   for (std::uint32_t v = 0; v < nv; ++v) {
     nbr_start_[v] = edges;
+    for (int row = 0; row < 9; ++row) {
+      const std::uint64_t mid = Add(vkey_[v], kRowOffset[row]);
+      const std::uint64_t row_lo = mid - 1, row_hi = mid + 1;
+      std::uint32_t c = cursor[row];
+      c += vkey_[c] < row_lo ? 1u : 0u;
+      c += vkey_[c] < row_lo ? 1u : 0u;
+      while (vkey_[c] < row_lo) ++c;
+      cursor[row] = c;
+      const std::uint32_t in0 = vkey_[c] <= row_hi ? 1u : 0u;
+      const std::uint32_t in1 = in0 & (vkey_[c + 1] <= row_hi ? 1u : 0u);
+      const std::uint32_t in2 = in1 & (vkey_[c + 2] <= row_hi ? 1u : 0u);
+      nbr_[edges] = c;
+      edges += in0 & (c != v ? 1u : 0u);
+      nbr_[edges] = c + 1;
+      edges += in1 & (c + 1 != v ? 1u : 0u);
+      nbr_[edges] = c + 2;
+      edges += in2 & (c + 2 != v ? 1u : 0u);
+    }
+    if (edges > nbr_capacity_) {
+      return ResourceExhausted("supervoxel: more than %zu voxel adjacencies (%zu per point)", nbr_capacity_, kMeanNeighbours);
+    }
     Eigen::Vector3d s1 = Eigen::Vector3d::Zero();
     Eigen::Matrix3d s2 = Eigen::Matrix3d::Zero();
     int count = 1;  // v itself, at offset 0
@@ -460,17 +494,9 @@ Status SupervoxelSegmenter::Segment(std::span<const Point> scene, const Segmenta
       s2 += d * d.transpose();
       ++count;
     };
-    for (int row = 0; row < 9; ++row) {
-      const std::uint64_t mid = Add(vkey_[v], kRowOffset[row]);
-      std::uint32_t& c = cursor[row];
-      while (c < nv && vkey_[c] < mid - 1) ++c;
-      for (std::uint32_t u = c; u < nv && vkey_[u] <= mid + 1; ++u) {
-        if (u == v) continue;
-        if (edges == nbr_.size()) {
-          return ResourceExhausted("supervoxel: more than %zu voxel adjacencies (%zu per point)", nbr_.size(), kMeanNeighbours);
-        }
-        nbr_[edges++] = u;
-        if (object_voxel && ring == 1 && !vhand_[u]) accumulate(u);
+    if (object_voxel && ring == 1) {
+      for (std::uint32_t j = nbr_start_[v]; j < edges; ++j) {
+        if (!vhand_[nbr_[j]]) accumulate(nbr_[j]);
       }
     }
     if (object_voxel && ring == 2) {

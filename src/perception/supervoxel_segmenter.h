@@ -199,6 +199,7 @@ class SupervoxelSegmenter final : public ObjectSegmenter {
   std::span<std::uint64_t> vkey_;
   std::span<Eigen::Vector3f> vpos_, vrgb_, vnormal_;
   std::span<std::uint32_t> nbr_start_, nbr_, vlabel_, vtent_, vheap_pos_, vstamp_, queue_;
+  std::size_t nbr_capacity_ = 0;  // adjacencies kept (nbr_ has 27 more: the neighbour pass's slack)
   std::span<HeapEntry> heap_;
   std::span<float> vdist_;
   std::span<std::uint8_t> vhand_, vdone_;

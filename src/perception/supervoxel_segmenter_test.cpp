@@ -17,6 +17,7 @@
 #include "core/alloc_counter.h"
 #include "geometry/voxel_grid.h"
 #include "testing/arena_init.h"
+#include "testing/says.h"
 
 namespace gw {
 namespace {
@@ -239,6 +240,39 @@ TEST_CASE("supervoxel: the seeded box only; every supervoxel 26-connected; 0 all
   CHECK(s.seg.Segment(scene, Seed({0.03f, 0.0f, 0.6f}), obj).code() == StatusCode::kUnavailable);
   std::vector<Point> too_many(scene.size() + 1, scene[0]);
   CHECK(s.seg.Segment(too_many, Seed({0.03f, 0.0f, 0.6f}), obj).code() == StatusCode::kResourceExhausted);
+}
+
+// A solid 12^3 block of voxels: an interior voxel has all 26 neighbours, the block 21.7 on
+// average (34^3 − 12^3 ordered pairs over 12^3 voxels; counted here by brute force), more than
+// the kMeanNeighbours (16) per point the lists hold; with twice the points' capacity they fit.
+TEST_CASE("supervoxel: a solid block exceeds the adjacency capacity, and fits in twice the memory") {
+  std::vector<Point> block;
+  constexpr int kSide = 12;
+  for (int x = 0; x < kSide; ++x)
+    for (int y = 0; y < kSide; ++y)
+      for (int z = 0; z < kSide; ++z)
+        block.push_back(Make(Eigen::Vector3f((x + 0.5f) * kVoxel, (y + 0.5f) * kVoxel, 0.6f + (z + 0.5f) * kVoxel), 100, 100, 100));
+  std::size_t adjacencies = 0;
+  for (int x = 0; x < kSide; ++x)
+    for (int y = 0; y < kSide; ++y)
+      for (int z = 0; z < kSide; ++z)
+        for (int d = 0; d < 27; ++d) {
+          const int dx = d / 9 - 1, dy = d / 3 % 3 - 1, dz = d % 3 - 1;
+          if (d == 13) continue;  // (0, 0, 0)
+          adjacencies += (x + dx >= 0 && x + dx < kSide && y + dy >= 0 && y + dy < kSide && z + dz >= 0 && z + dz < kSide) ? 1 : 0;
+        }
+  REQUIRE(adjacencies > SupervoxelSegmenter::kMeanNeighbours * block.size());
+  REQUIRE(adjacencies <= 2 * SupervoxelSegmenter::kMeanNeighbours * block.size());
+  const Eigen::Vector3f centre(kSide * kVoxel / 2, kSide * kVoxel / 2, 0.6f);
+  FixedVector<Point, 4000> obj;
+  Setup tight(block.size());
+  const Status s = tight.seg.Segment(block, Seed(centre), obj);
+  CHECK(s.code() == StatusCode::kResourceExhausted);
+  CHECK(testing::Says(s, "adjacencies"));
+  Setup roomy(2 * block.size());
+  REQUIRE(roomy.seg.Segment(block, Seed(centre), obj).ok());
+  CHECK(roomy.seg.voxels() == block.size());
+  CheckLabelling(roomy.seg, block);
 }
 
 TEST_CASE("supervoxel: the same frame twice and a permuted point order give identical labels") {
