@@ -101,7 +101,7 @@ Status SupervoxelSegmenter::Init(Arena& arena, std::size_t max_points, std::size
   GW_RETURN_IF_ERROR(arena.Allocate(n, vtent_));
   GW_RETURN_IF_ERROR(arena.Allocate(n, vheap_pos_));
   GW_RETURN_IF_ERROR(arena.Allocate(n, vstamp_));
-  GW_RETURN_IF_ERROR(arena.Allocate(n, queue_));
+  GW_RETURN_IF_ERROR(arena.Allocate(n + 1, queue_));  // + 1: the hand BFS's branch-free push
   GW_RETURN_IF_ERROR(arena.Allocate(n, heap_));
   GW_RETURN_IF_ERROR(arena.Allocate(n, vdist_));
   GW_RETURN_IF_ERROR(arena.Allocate(n, vhand_));
@@ -174,7 +174,7 @@ std::uint32_t SupervoxelSegmenter::FindCell(std::uint64_t key, std::uint32_t cel
   }
 }
 
-float SupervoxelSegmenter::Distance2(std::uint32_t v, const Centroid& c) const {
+inline float SupervoxelSegmenter::Distance2(std::uint32_t v, const Centroid& c) const {
   constexpr float kInv255Sq = 1.0f / (255.0f * 255.0f);
   const float dc2 = (vrgb_[v] - c.rgb).squaredNorm() * kInv255Sq;
   const float ds2 = (vpos_[v] - c.p).squaredNorm();
@@ -239,7 +239,8 @@ std::uint32_t SupervoxelSegmenter::HeapPop() {
 
 std::size_t SupervoxelSegmenter::Expand() {
   const std::size_t nv = voxels_;
-  std::fill_n(vdone_.begin(), nv, std::uint8_t{0});
+  // Hand voxels start done: never scored, never owned (one test per neighbour below).
+  std::copy_n(vhand_.begin(), nv, vdone_.begin());
   std::fill_n(vdist_.begin(), nv, INFINITY);
   std::fill_n(vtent_.begin(), nv, kNoLabel);
   std::fill_n(vheap_pos_.begin(), nv, kEmpty);
@@ -264,7 +265,7 @@ std::size_t SupervoxelSegmenter::Expand() {
     for (std::uint32_t j = nbr_start_[v]; j < nbr_start_[v + 1]; ++j) {
       const std::uint32_t u = nbr_[j];
       // D² of (u, s) is fixed within a round: when s is u's best already, it was scored.
-      if (vhand_[u] || vdone_[u] != 0 || vtent_[u] == s) continue;
+      if (vdone_[u] != 0 || vtent_[u] == s) continue;
       float d = Distance2(u, c);
       if (vlabel_[u] == s) d *= cfg_.owner_keep;  // hysteresis against boundary oscillation
       if (d < vdist_[u] || (d == vdist_[u] && s < vtent_[u])) {
@@ -612,10 +613,12 @@ Status SupervoxelSegmenter::Segment(std::span<const Point> scene, const Segmenta
         for (std::uint32_t j = nbr_start_[v]; j < nbr_start_[v + 1]; ++j) {
           const std::uint32_t u = nbr_[j];
           if (vhand_[u]) {
-            if (vstamp_[u] != visit) {
-              vstamp_[u] = visit;
-              queue_[tail++] = u;
-            }
+            // Half of a hand voxel's hand neighbours are queued already: pushed without a branch
+            // (an entry not counted is overwritten by the next).
+            const std::size_t fresh = vstamp_[u] != visit ? 1 : 0;
+            vstamp_[u] = visit;
+            queue_[tail] = u;
+            tail += fresh;
           } else if (const std::uint32_t b = vlabel_[u]; b != kNoLabel && sv_stamp_[b] != comp) {
             sv_stamp_[b] = comp;
             sv_queue_[touched++] = b;
