@@ -104,6 +104,7 @@ evaluation:
   fall_missing_frames: 1  # frames without object after loss -> fell
   tracking_lost_frames: 3  # frames without object
   rearm_frames: 30  # frames with the hand opened and off the object that end a grasp and re-arm its events (0 = never)
+  release_distance: 7e-04  # m a fingertip stopped by the object moves on in 3 frames that tells it lost the object (0 = off)
 capacity:
   max_crop_points: 120000  # points in the workspace sphere
   max_voxels: 60000  # voxels of the scene

@@ -10,7 +10,7 @@ std::string ReplayCsvHeader() {
          "fingertip_gap,touching,touched,indentation,histogram_pulse,shape_level,shape_pulse,plate_bend,"
          "raised_channels,pulse_gate,displacement,displacement_floor,covisible_cells,supervoxels,object_supervoxels,"
          "particles,gamma_threshold,target_replaced,tracker_inliers,tracker_lost,pose_x,pose_y,pose_z,pose_qw,pose_qx,"
-         "pose_qy,pose_qz\n";
+         "pose_qy,pose_qz,stopped_tips\n";
 }
 
 std::string ReplayCsvRow(const host::ReplayFrame& f) {
@@ -42,7 +42,7 @@ std::string ReplayCsvRow(const host::ReplayFrame& f) {
   }
   char line[1024];
   std::snprintf(line, sizeof line,
-                "%zu,%.6f,%.6e,%.6e,%.6e,%.6e,%.6f,%.4f,%.4f,%d,%d,%s,%s,%u,%d,%d,%d,%s,%d,%d,%.2f,%d,%.2f,%d,%.2f,%s,%s,%.2f,%.2f,%u,%u,%u,%s\n",
+                "%zu,%.6f,%.6e,%.6e,%.6e,%.6e,%.6f,%.4f,%.4f,%d,%d,%s,%s,%u,%d,%d,%d,%s,%d,%d,%.2f,%d,%.2f,%d,%.2f,%s,%s,%.2f,%.2f,%u,%u,%u,%s,%u\n",
                 f.frame,
                 f.timestamp, m.hand_volume, m.object_volume, m.intersection_volume,
                 m.object_volume - m.intersection_volume, static_cast<double>(o.curvature_mean),
@@ -53,7 +53,7 @@ std::string ReplayCsvRow(const host::ReplayFrame& f) {
                 static_cast<double>(o.detector.shape_level), o.detector.shape_pulse ? 1 : 0,
                 1000.0 * static_cast<double>(o.plate_bend), raised, DecisionGateName(o.decision.gate),
                 1000.0 * static_cast<double>(o.displacement), 1000.0 * static_cast<double>(o.displacement_floor),
-                o.covisible_cells, o.supervoxels, o.object_supervoxels, tracker);
+                o.covisible_cells, o.supervoxels, o.object_supervoxels, tracker, o.stopped_tips);
   return line;
 }
 

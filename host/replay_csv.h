@@ -6,7 +6,7 @@
 ///   fingertip_gap,touching,touched,indentation,histogram_pulse,shape_level,shape_pulse,
 ///   plate_bend,raised_channels,pulse_gate,displacement,displacement_floor,covisible_cells,
 ///   supervoxels,object_supervoxels,particles,gamma_threshold,target_replaced,tracker_inliers,
-///   tracker_lost,pose_x,pose_y,pose_z,pose_qw,pose_qx,pose_qy,pose_qz
+///   tracker_lost,pose_x,pose_y,pose_z,pose_qw,pose_qx,pose_qy,pose_qz,stopped_tips
 /// Volumes in m³; fsm_state 0 undeformed, 1 on-hold, 2 deformed (fsm: its name); event: the
 /// frame's event names joined by '+', empty if none; truth columns 0/1, or -1 without truth;
 /// fingertip_gap: the smallest fingertip–O gap in mm (empty without a hull); touching,
@@ -22,7 +22,8 @@
 /// merged into P^O (0 with the Euclidean backend); with tracker.enabled, the particle filter's
 /// γ(t) (particles), Γ(t) (gamma_threshold), whether the target was replaced, the inlier
 /// fraction of its estimate, the frame it lost the track, and the tracked pose of the reference
-/// (camera frame, m; unit quaternion), all empty on frames it did not run.
+/// (camera frame, m; unit quaternion), all empty on frames it did not run; stopped_tips: the
+/// fingertips stopped against the object (grasp/finger_stall.h).
 
 #include <string>
 

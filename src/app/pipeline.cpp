@@ -70,6 +70,7 @@ Status Pipeline::Init(const PipelineConfig& cfg, const HandModel& model, Arena& 
   GW_RETURN_IF_ERROR(contact_.Configure(cfg.contact, cfg.hand_filter.margin));
   GW_RETURN_IF_ERROR(indentation_.Configure(cfg.contact.indent_depth));
   GW_RETURN_IF_ERROR(evaluation_.Configure(cfg.evaluation));
+  GW_RETURN_IF_ERROR(finger_stall_.Configure(cfg.evaluation.release_distance));
   GW_RETURN_IF_ERROR(cycle_.Configure(cfg.evaluation.rearm_frames));
   return Reset();
 }
@@ -85,6 +86,7 @@ Status Pipeline::Reset() {
   displacement_.Reset();
   tracker_target_ = false;  // the next P^O is the new grasp's target
   GW_RETURN_IF_ERROR(evaluation_.Reset());
+  finger_stall_.Reset();
   cycle_.Reset();
   return Status::Ok();
 }
@@ -117,6 +119,7 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
   out.fingertip_gap = FingertipContact::kNoGap;
   out.touching = false;
   out.touched = false;
+  out.stopped_tips = 0;
   out.grasp_ended = false;
   out.indentation = 0.0f;
   out.indenting = false;
@@ -291,6 +294,11 @@ Status Pipeline::Process(const FrameInput& in, FrameOutput& out) {
     indentation_.NoObject();
     displacement_.NoObject();
   }
+  // The fingers the object stops, from the joints alone (finger_stall.h): also on frames that
+  // do not see the object.
+  finger_stall_.Update(pose_, model_->palm_link(), contact_.touched());
+  m.grip_released = finger_stall_.released();
+  out.stopped_tips = static_cast<std::uint32_t>(finger_stall_.stopped());
   out.fingertip_gap = contact_.min_gap();
   out.touching = have_object && contact_.touching();
   out.touched = contact_.touched();

@@ -29,6 +29,7 @@
 #include "kinematics/hand_model.h"
 #include "tracking/pose_particle_filter.h"
 #include "grasp/deformation_decision.h"
+#include "grasp/finger_stall.h"
 #include "grasp/fingertip_contact.h"
 #include "grasp/grasp_cycle.h"
 #include "grasp/fingertip_indentation.h"
@@ -71,6 +72,7 @@ struct FrameOutput {
   float fingertip_gap = FingertipContact::kNoGap;  ///< m, smallest fingertip–O gap (+inf: none)
   bool touching = false;    ///< a fingertip within contact.touch_gap of O this frame
   bool touched = false;     ///< a fingertip has touched O: the latch (the detector's t0 has passed)
+  std::uint32_t stopped_tips = 0;  ///< fingertips stopped against the object (FingerStall::stopped)
   /// This frame ended the grasp (GraspCycle: evaluation.rearm_frames frames with the hand off the
   /// object): the pipeline was Reset after it, and the next frame starts a new grasp.
   bool grasp_ended = false;
@@ -182,6 +184,7 @@ class Pipeline {
   DeformationDetector detector_;
   DeformationFsm fsm_;
   GraspEvaluation evaluation_;
+  FingerStall finger_stall_;  // the fingers the object holds back, and their release
   GraspCycle cycle_;  // when the grasp is over (grasp/grasp_cycle.h): Reset, the next grasp re-armed
 };
 

@@ -37,7 +37,8 @@ Status ValidateGraspEvaluationConfig(const GraspEvaluationConfig& c) {
     return InvalidArgument("evaluation.tracking_lost_frames must be >= 1, got %d",
                            c.tracking_lost_frames);
   }
-  return ValidateRearmFrames(c.rearm_frames);
+  GW_RETURN_IF_ERROR(ValidateRearmFrames(c.rearm_frames));
+  return ValidateReleaseDistance(c.release_distance);
 }
 
 Status GraspEvaluation::Configure(const GraspEvaluationConfig& config) {
@@ -86,6 +87,14 @@ void GraspEvaluation::Update(const FrameMeasurements& m, FixedVector<GraspEvent,
     Fire(EventKind::kDeformed, m, events);
   }
   prev_fsm_ = m.fsm;
+
+  // The fingers tell first: whether or not the object is seen this frame.
+  if (in_contact_ && m.grip_released) {
+    in_contact_ = false;
+    contact_lost_ = true;
+    below_ = 0;
+    Fire(EventKind::kContactLost, m, events);
+  }
 
   if (m.object_found) {
     missing_ = 0;

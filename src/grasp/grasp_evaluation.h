@@ -26,6 +26,9 @@
 ///    tall object, so I = 0 while every tip presses it); a released or falling object leaves the
 ///    tips within a frame or two (free fall: 5 mm in the first frame at 30 Hz, 22 mm by the
 ///    second), so a real release still reads as I → 0 once they clear it.
+///    Or, in contact, on a frame with grip_released: the fingers an object held back move on
+///    (finger_stall.h), so it no longer holds them — a release the I/O rule sees only once the
+///    object is out of H.
 ///  - kObjectFell: after a contact loss and while not back in contact: on a frame where the
 ///    object centroid is farther than fall_distance from the hand centroid, or when the object
 ///    has been missing (object_found false) for fall_missing_frames consecutive frames.
@@ -42,6 +45,7 @@
 #include "core/fixed_vector.h"
 #include "core/status.h"
 #include "grasp/deformation_fsm.h"
+#include "grasp/finger_stall.h"
 #include "grasp/grasp_cycle.h"
 
 namespace gw {
@@ -86,6 +90,9 @@ struct FrameMeasurements {
   /// Fingertips whose sphere is within contact.touch_gap of O(t) this frame (FingertipContact's
   /// surface gaps): kHeldTips or more are evidence that the object is held.
   int tips_on_object = 0;
+  /// The fingers the object held back move on (FingerStall::released, finger_stall.h): in
+  /// contact, a contact loss on this frame whatever I/O says.
+  bool grip_released = false;
 };
 
 struct GraspEvaluationConfig {
@@ -108,10 +115,15 @@ struct GraspEvaluationConfig {
   /// released in the air takes to fall fall_distance (0.1 s for 5 cm), so its fall is reported
   /// first; shorter than the pause between two grasps of a pick-and-place cycle.
   int rearm_frames = 30;
+  /// m (0 = off): a fingertip stopped against the object that moves on by more than this over
+  /// kStallFrames frames has lost it; when fewer than two stay stopped, the contact is lost
+  /// (finger_stall.h). The pipeline's FingerStall takes it; checked here with the section.
+  float release_distance = kDefaultReleaseDistance;
 };
 
 /// kInvalidArgument naming the bad field (0 <= contact_off < contact_on <= 1, counts >= 1,
-/// fall_distance finite > 0, rearm_frames in [0, kMaxRearmFrames]).
+/// fall_distance finite > 0, rearm_frames in [0, kMaxRearmFrames], release_distance as
+/// ValidateReleaseDistance).
 [[nodiscard]] Status ValidateGraspEvaluationConfig(const GraspEvaluationConfig& config);
 
 class GraspEvaluation {

@@ -200,6 +200,8 @@ constexpr ConfigFieldInfo kFields[] = {
               "frames without object"),
     GW_FIELD(EVALUATION_REARM_FRAMES, "evaluation.rearm_frames", evaluation.rearm_frames,
               "frames with the hand opened and off the object that end a grasp and re-arm its events (0 = never)"),
+    GW_FIELD(EVALUATION_RELEASE_DISTANCE, "evaluation.release_distance", evaluation.release_distance,
+              "m a fingertip stopped by the object moves on in 3 frames that tells it lost the object (0 = off)"),
     GW_FIELD(CAPACITY_MAX_CROP_POINTS, "capacity.max_crop_points", capacity.max_crop_points,
               "points in the workspace sphere"),
     GW_FIELD(CAPACITY_MAX_VOXELS, "capacity.max_voxels", capacity.max_voxels,

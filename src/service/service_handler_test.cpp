@@ -84,7 +84,7 @@ TEST_CASE("the field table matches service.proto's ConfigField names and the YAM
     CHECK(name == expect);
   }
   CHECK(enum_values == ConfigFields().size());
-  CHECK(ConfigFields().size() == 103);
+  CHECK(ConfigFields().size() == 104);
   CHECK(FindConfigField(0) == nullptr);
   CHECK(FindConfigField(9999) == nullptr);
   CHECK(FindConfigField(60)->kind == FieldKind::kFloat);
@@ -130,10 +130,10 @@ TEST_CASE("get config returns every field with the live values, in any state") {
   CHECK(fx.resp.reason == Reason::kOk);
   CHECK(fx.resp.sequence == 4);
   CHECK(fx.resp.state == can::ModuleState::kSupervising);
-  REQUIRE(fx.resp.value_count == 103);
+  REQUIRE(fx.resp.value_count == 104);
   std::map<std::uint32_t, FieldValue> got;
   for (std::size_t i = 0; i < fx.resp.value_count; ++i) got[fx.resp.values[i].field] = fx.resp.values[i];
-  CHECK(got.size() == 103);
+  CHECK(got.size() == 104);
   CHECK(got[140].kind == ValueKind::kInteger);
   CHECK(got[140].integer == 200);  // sensor.stall_ms default
   CHECK(got[60].kind == ValueKind::kReal);

@@ -87,6 +87,15 @@ Run Simulate(sim::ObjectKind object, sim::SequenceKind kind, int grasp = 0,
   return run;
 }
 
+// The truth's release: the first frame the object is no longer in the hand (thumb and one more
+// fingertip on it) after it was; -1 if none.
+int ReleaseFrame(const Run& r) {
+  for (std::size_t i = 1; i < r.in_hand.size(); ++i) {
+    if (r.in_hand[i - 1] && !r.in_hand[i]) return static_cast<int>(i);
+  }
+  return -1;
+}
+
 int Count(const Run& r, EventKind k) {
   int n = 0;
   for (const GraspEvent& e : r.events) n += e.kind == k;
@@ -126,16 +135,21 @@ TEST_CASE("squeezing the glass: deformed only after the first fingertip contact"
 
 // I(t) is the overlap with the hull of the grasping hand, so it reaches 0 as the object leaves
 // that hull, which can be a few frames before or after the last fingertip stops touching it (the
-// simulator's in_contact truth): the event must come within 5 frames of that truth either way.
+// simulator's in_contact truth); the fingers the sponge held back moving on (finger_stall.h)
+// can tell it first. The event must come within 5 frames of that truth, and no more than 2
+// before the object leaves the hand (in_hand falls: the suites' release).
 TEST_CASE("the sponge slipping out: contact lost when the fingers let go") {
   const Run r = Simulate(sim::ObjectKind::kSponge, sim::SequenceKind::kSlip);
   REQUIRE(r.contact_end > 0);
+  const int release = ReleaseFrame(r);
+  REQUIRE(release > 0);
   REQUIRE(Count(r, EventKind::kContactLost) == 1);
   for (const GraspEvent& e : r.events) {
     if (e.kind != EventKind::kContactLost) continue;
+    MESSAGE("contact lost at " << e.frame << ", released at " << release << ", I/O " << e.intersection_level);
     CHECK(static_cast<int>(e.frame) >= r.contact_end - 5);
     CHECK(static_cast<int>(e.frame) <= r.contact_end + 5);
-    CHECK(e.intersection_level < 0.01f);
+    CHECK(static_cast<int>(e.frame) >= release - 2);
   }
 }
 
@@ -216,6 +230,25 @@ TEST_CASE("three-finger gripper: held objects stay in contact, a slipping one is
     CHECK(static_cast<int>(e.frame) <= slip.contact_end + 5);
     CHECK(e.intersection_level < 0.01f);
   }
+}
+
+// A rigid can slipping out of the Allegro hand: the fingers it stopped move on as it leaves
+// them (grasp/finger_stall.h), so the release is reported within 2 frames of the truth's
+// (in_hand falling), while the can's hull is still inside H (I/O alone reported it 11 frames
+// late on the suites' can slips).
+TEST_CASE("a rigid can slipping out: contact lost within 2 frames of the release, from the fingers") {
+  const Run r = Simulate(sim::ObjectKind::kCan, sim::SequenceKind::kSlip);
+  const int release = ReleaseFrame(r);
+  REQUIRE(release > 0);
+  REQUIRE(Count(r, EventKind::kContactLost) == 1);
+  CHECK(Count(r, EventKind::kDeformed) == 0);
+  for (const GraspEvent& e : r.events) {
+    if (e.kind != EventKind::kContactLost) continue;
+    MESSAGE("contact lost at " << e.frame << ", released at " << release << ", I/O " << e.intersection_level);
+    CHECK(static_cast<int>(e.frame) >= release - 2);
+    CHECK(static_cast<int>(e.frame) <= release + 2);
+  }
+  CHECK(r.allocations == 0);
 }
 
 // One pipeline, grasp after grasp (grasp/grasp_cycle.h): a grasp ends once the hand has opened
