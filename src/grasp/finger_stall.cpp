@@ -22,10 +22,7 @@ Status FingerStall::Configure(float release_distance) {
 }
 
 void FingerStall::Reset() {
-  for (Tip& t : tips_) {
-    t.stopped = false;
-    t.stopped_frames = 0;
-  }
+  for (Tip& t : tips_) t.stopped_frames = 0;
   n_tips_ = 0;
   frames_ = 0;
   head_ = 0;
@@ -58,20 +55,21 @@ void FingerStall::Update(const HandPose& pose, int palm_link, bool touched) {
     Tip& t = tips_[i];
     t.p[static_cast<std::size_t>(head_)] = palm_t_camera * pose.fingertips[i];
     const Eigen::Vector3f& now = at(t, 0);
-    if (t.stopped) {
-      if (frames_ > kStallFrames && (now - at(t, kStallFrames)).norm() > release_distance_) t.stopped = false;
+    bool stopped = t.stopped_frames > 0;
+    if (stopped) {
+      if (frames_ > kStallFrames && (now - at(t, kStallFrames)).norm() > release_distance_) stopped = false;
     } else if (touched && frames_ == kHistory) {
       bool still = true;
       for (int j = 1; j <= kStallFrames && still; ++j) still = (now - at(t, j)).norm() < kStallDistance;
-      t.stopped = still && (at(t, kStallFrames) - at(t, 2 * kStallFrames)).norm() > kApproachDistance;
+      stopped = still && (at(t, kStallFrames) - at(t, 2 * kStallFrames)).norm() > kApproachDistance;
     }
-    t.stopped_frames = t.stopped ? std::min(t.stopped_frames + 1, kGripFrames) : 0;
-    count += t.stopped ? 1 : 0;
+    t.stopped_frames = stopped ? std::min(t.stopped_frames + 1, kGripFrames) : 0;
+    count += stopped ? 1 : 0;
     gripping += t.stopped_frames >= kGripFrames ? 1 : 0;
   }
-  if (gripping >= kStoppedTipsHeld) {
+  if (gripping >= kHeldTips) {
     armed_ = true;
-  } else if (armed_ && count < kStoppedTipsHeld) {
+  } else if (armed_ && count < kHeldTips) {
     armed_ = false;
     released_ = true;
   }

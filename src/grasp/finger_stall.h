@@ -17,10 +17,10 @@
 ///  - no longer stopped when |p(k) − p(k−S)| > release_distance: it moves again, faster than
 ///    release_distance / S (a finger pressing on into a yielding object by less than that, a
 ///    creep, stays stopped).
-/// The grip: at least kStoppedTipsHeld tips each stopped for kGripFrames frames or more (two
+/// The grip: at least kHeldTips tips each stopped for kGripFrames frames or more (two
 /// fingers held back by the object; a stop of a frame or two is a finger's own pause — on the
 /// project's brick slip one stopped for 3 frames and went on while the object was still held).
-/// released() is true on the frame the stopped tips fall below kStoppedTipsHeld after a grip:
+/// released() is true on the frame the stopped tips fall below kHeldTips after a grip:
 /// the object no longer holds two fingers back. It re-arms with the next grip.
 /// What it cannot see: a soft object that never stops the fingers (a sponge squeezed at the
 /// hand's full closing speed) gives no stopped tips, and nothing is reported from here (the
@@ -49,8 +49,10 @@ inline constexpr float kStallDistance = 0.0003f;   ///< m it may move over each 
 inline constexpr float kApproachDistance = 0.0005f;///< m it moved over the S frames before
 /// m: the default release_distance.
 inline constexpr float kDefaultReleaseDistance = 0.0007f;
-/// Stopped fingertips that hold an object (two opposed contacts; grasp_evaluation.h's kHeldTips).
-inline constexpr int kStoppedTipsHeld = 2;
+/// Fingertips that hold an object: a grip needs two opposed contacts (the simulator's own truth
+/// of "in hand" is the thumb and one more tip touching). Stopped tips here; tips on O(t) in
+/// GraspEvaluation (grasp_evaluation.h).
+inline constexpr int kHeldTips = 2;
 /// Frames each of them has been stopped for a grip (0.17 s at 30 Hz).
 inline constexpr int kGripFrames = 5;
 
@@ -70,8 +72,8 @@ class FingerStall {
   void Update(const HandPose& pose, int palm_link, bool touched);
   /// Fingertips stopped against the object this frame.
   [[nodiscard]] int stopped() const { return stopped_; }
-  [[nodiscard]] bool stopped(std::size_t tip) const { return tip < kMaxTips && tips_[tip].stopped; }
-  /// This frame the stopped tips fell below kStoppedTipsHeld after a grip (see the file comment).
+  [[nodiscard]] bool stopped(std::size_t tip) const { return tip < kMaxTips && tips_[tip].stopped_frames > 0; }
+  /// This frame the stopped tips fell below kHeldTips after a grip (see the file comment).
   [[nodiscard]] bool released() const { return released_; }
   [[nodiscard]] float release_distance() const { return release_distance_; }
 
@@ -79,8 +81,7 @@ class FingerStall {
   static constexpr int kHistory = 2 * kStallFrames + 1;
   struct Tip {
     std::array<Eigen::Vector3f, kHistory> p;  // p[(head - j) mod kHistory] = p(k - j)
-    bool stopped = false;
-    int stopped_frames = 0;  // frames stopped so far (capped at kGripFrames)
+    int stopped_frames = 0;  // frames stopped so far, capped at kGripFrames (0: not stopped)
   };
   float release_distance_ = kDefaultReleaseDistance;
   std::array<Tip, kMaxTips> tips_{};

@@ -56,9 +56,8 @@ inline constexpr float kMinSeenFraction = 0.3f;
 /// Consecutive measured frames with I/O > contact_on that put a grasp in contact (0.1 s at
 /// 30 Hz): 2 frames sooner would take a one-frame glitch for a grasp (see the file comment).
 inline constexpr int kContactEntryFrames = 3;
-/// Fingertips on the object that hold it (a grip needs two opposed contacts; the simulator's
-/// own truth of "in hand" is the thumb and one more tip touching): see the file comment.
-inline constexpr int kHeldTips = 2;
+// kHeldTips, the fingertips on the object that hold it: grasp/finger_stall.h (shared with the
+// fingers' release).
 
 enum class EventKind : std::uint8_t {
   kDeformed = 1,
