@@ -333,9 +333,9 @@ void PoseParticleFilter::BuildCache(const DepthFrame& frame, DepthAt depth_at, d
       const std::size_t idx = base + x;
       CachedPixel& c = row[x];
       c.z = depth_at(idx);
-      c.kind = hand != nullptr && hand[idx] != 0 ? PixelKind::kHand
-             : object != nullptr && object[idx] == 0 ? PixelKind::kForeign
-                                                     : PixelKind::kObject;
+      c.kind = hand != nullptr && hand[idx] != 0                      ? PixelKind::kHand
+             : (object != nullptr && object[idx] == 0) || !(c.z > 0.0f) ? PixelKind::kForeign
+                                                                         : PixelKind::kObject;
       c.smooth = 0;  // the last row and column keep 0: no block starts there
       c.pad = 0;
     }
@@ -363,9 +363,10 @@ PoseParticleFilter::Score PoseParticleFilter::EvaluateWith(const TrackedPose& po
   const bool has_plane = plane_n.squaredNorm() > 0.0f;
 
   // Pass 1, by column (Eigen's packets: SSE2 / NEON): each point moved by the pose, its depth,
-  // inverse depth, pixel coordinates and plane term. A depth <= 0 gives inf or NaN here, which
-  // pass 2 never reads (it tests the depth first).
+  // inverse depth, pixel coordinates and plane term. A depth <= 0 gives inf or NaN here: pass 2
+  // clamps u and v before it converts them and scores no such point.
   const std::size_t n = ref_n_;
+  constexpr float kMinZ = 1e-3f;  // m: a point nearer than this is behind the camera
   {
     using Col = Eigen::Map<Eigen::ArrayXf>;
     using ConstCol = Eigen::Map<const Eigen::ArrayXf>;
@@ -397,7 +398,6 @@ PoseParticleFilter::Score PoseParticleFilter::EvaluateWith(const TrackedPose& po
   const std::uint8_t* object = frame.object_mask.empty() ? nullptr : frame.object_mask.data();
   const float plane_tol = frame.background_tolerance_m;
   constexpr float kOccluded = -0.5f;  // the term of an inlier at one σ
-  constexpr float kMinZ = 1e-3f;
   float sum = 0.0f;  // float: the terms are bounded by cap and at most 65536 of them
   std::uint32_t inliers = 0, observed = 0;
   // The cache's inner box (one pixel in from its edge): a nearest pixel there has its bilinear
@@ -406,9 +406,57 @@ PoseParticleFilter::Score PoseParticleFilter::EvaluateWith(const TrackedPose& po
   const std::size_t cw = cache_box_.w;
   const std::size_t inner_u = cache_box_.u0 + 1, inner_v = cache_box_.v0 + 1;
   const std::size_t inner_w = cw > 2 ? cw - 2 : 0, inner_h = cache_box_.h > 2 ? cache_box_.h - 2 : 0;
+  const std::size_t origin = static_cast<std::size_t>(cache_box_.v0) * cw + cache_box_.u0;  // pixel (u0, v0)'s index
+  // The end of every path that reached an observed depth zo: the background plane's test, then
+  // the truncated Gaussian term. One function for both paths, so they agree bit for bit.
+  auto score_depth = [&](std::size_t i, float pz, float zo) {
+    // The pixel sees the background plane (the observed point, p scaled along its ray to the
+    // observed depth, lies on it) where the point itself does not: an outlier.
+    if (has_plane) {
+      const float np = col_np_[i];
+      if (std::abs(np * (zo * col_inv_z_[i]) + plane_d) < plane_tol && !(std::abs(np + plane_d) < plane_tol)) {
+        sum -= cap;
+        return;
+      }
+    }
+    const float d = zo - pz;
+    const float e = d * d * inv_2s2;
+    sum -= std::min(e, cap);  // selects: inlier or outlier is the data's coin, not predictable
+    inliers += e < cap ? 1u : 0u;
+  };
   for (std::size_t i = 0; i < n; ++i) {
     const float pz = col_z_[i];
     const float u = col_u_[i], v = col_v_[i];
+    // The cache: a point in front of the camera whose nearest pixel lies in the cache's inner
+    // box (one pixel in from its edge), which is most of them. u and v are clamped first (NaN ->
+    // -1 by the max's operand order), so the conversion to int is defined for every value; the
+    // clamp changes no coordinate that passes the box test (those are >= 0.5). Such a point is
+    // inside the image, and its bilinear block (top-left at floor(u), floor(v), which is the
+    // nearest pixel or the one before it) lies in the cache: neither needs a test here. One
+    // branch for the test (no cache: inner_w is 0), one for the pixel's verdict.
+    const float uc = std::min(std::max(-1.0f, u), 1.0e6f), vc = std::min(std::max(-1.0f, v), 1.0e6f);
+    const auto fu = static_cast<std::size_t>(static_cast<int>(uc + 0.5f));
+    const auto fv = static_cast<std::size_t>(static_cast<int>(vc + 0.5f));
+    if ((pz > kMinZ) & (fu - inner_u < inner_w) & (fv - inner_v < inner_h)) {
+      const CachedPixel& c = cache[fv * cw + fu - origin];
+      if (c.kind != PixelKind::kObject) {
+        if (c.kind == PixelKind::kHand) {
+          sum += kOccluded;
+        } else {
+          ++observed;
+          sum -= cap;
+        }
+        continue;
+      }
+      ++observed;
+      const int u0i = static_cast<int>(u), v0i = static_cast<int>(v);
+      const CachedPixel* b = &cache[static_cast<std::size_t>(v0i) * cw + static_cast<std::size_t>(u0i) - origin];
+      const float zb = Bilinear(b[0].z, b[1].z, b[cw].z, b[cw + 1].z, u - static_cast<float>(u0i),
+                                v - static_cast<float>(v0i));
+      score_depth(i, pz, b[0].smooth != 0 ? zb : c.z);  // a select, not a branch
+      continue;
+    }
+    // Every other point: the image's bounds, then the frame's pixels.
     if (!(pz > kMinZ) || !(u >= -0.5f && u < max_u && v >= -0.5f && v < max_v)) {
       sum += kOccluded;
       continue;
@@ -424,68 +472,33 @@ PoseParticleFilter::Score PoseParticleFilter::EvaluateWith(const TrackedPose& po
     // call on baseline x86-64), and a negative one has no left/upper neighbour.
     const bool interior = u >= 0.0f && v >= 0.0f && u + 1.0f < static_cast<float>(k.width) &&
                           v + 1.0f < static_cast<float>(k.height);
-    float zo;
-    if (cache != nullptr && iu - inner_u < inner_w && iv - inner_v < inner_h) {
-      // The cached pixel (unsigned wrap: left of or above the inner box fails the test too).
-      const CachedPixel& c = cache[(iv - cache_box_.v0) * cw + (iu - cache_box_.u0)];
-      if (c.kind == PixelKind::kHand) {
-        sum += kOccluded;
-        continue;
-      }
-      ++observed;
-      if (c.kind == PixelKind::kForeign || !(c.z > 0.0f)) {
-        sum -= cap;
-        continue;
-      }
-      zo = c.z;
-      if (interior) {
-        const int u0i = static_cast<int>(u), v0i = static_cast<int>(v);
-        const CachedPixel* b =
-            &cache[(static_cast<std::size_t>(v0i) - cache_box_.v0) * cw + (static_cast<std::size_t>(u0i) - cache_box_.u0)];
-        const float zb = Bilinear(b[0].z, b[1].z, b[cw].z, b[cw + 1].z, u - static_cast<float>(u0i),
-                                  v - static_cast<float>(v0i));
-        zo = b[0].smooth != 0 ? zb : zo;  // a select, not a branch
-      }
-    } else {
-      const std::size_t idx = iv * w + iu;
-      if (hand != nullptr && hand[idx] != 0) {
-        sum += kOccluded;
-        continue;
-      }
-      ++observed;
-      if (object != nullptr && object[idx] == 0) {
-        sum -= cap;
-        continue;
-      }
-      zo = depth_at(idx);
-      if (!(zo > 0.0f)) {
-        sum -= cap;
-        continue;
-      }
-      if (interior) {
-        const int u0i = static_cast<int>(u), v0i = static_cast<int>(v);
-        const std::size_t i00 = static_cast<std::size_t>(v0i) * w + static_cast<std::size_t>(u0i);
-        const float z00 = depth_at(i00), z10 = depth_at(i00 + 1);
-        const float z01 = depth_at(i00 + w), z11 = depth_at(i00 + w + 1);
-        const bool on_hand =
-            hand != nullptr && (hand[i00] | hand[i00 + 1] | hand[i00 + w] | hand[i00 + w + 1]) != 0;
-        const float zb = Bilinear(z00, z10, z01, z11, u - static_cast<float>(u0i), v - static_cast<float>(v0i));
-        zo = SmoothBlock(z00, z10, z01, z11, on_hand, band) ? zb : zo;  // a select, not a branch
-      }
+    // The frame: the cache did not hold the pixel.
+    const std::size_t idx = iv * w + iu;
+    if (hand != nullptr && hand[idx] != 0) {
+      sum += kOccluded;
+      continue;
     }
-    // The pixel sees the background plane (the observed point, p scaled along its ray to the
-    // observed depth, lies on it) where the point itself does not: an outlier.
-    if (has_plane) {
-      const float np = col_np_[i];
-      if (std::abs(np * (zo * col_inv_z_[i]) + plane_d) < plane_tol && !(std::abs(np + plane_d) < plane_tol)) {
-        sum -= cap;
-        continue;
-      }
+    ++observed;
+    if (object != nullptr && object[idx] == 0) {
+      sum -= cap;
+      continue;
     }
-    const float d = zo - pz;
-    const float e = d * d * inv_2s2;
-    sum -= std::min(e, cap);  // selects: inlier or outlier is the data's coin, not predictable
-    inliers += e < cap ? 1u : 0u;
+    float zo = depth_at(idx);
+    if (!(zo > 0.0f)) {
+      sum -= cap;
+      continue;
+    }
+    if (interior) {
+      const int u0i = static_cast<int>(u), v0i = static_cast<int>(v);
+      const std::size_t i00 = static_cast<std::size_t>(v0i) * w + static_cast<std::size_t>(u0i);
+      const float z00 = depth_at(i00), z10 = depth_at(i00 + 1);
+      const float z01 = depth_at(i00 + w), z11 = depth_at(i00 + w + 1);
+      const bool on_hand =
+          hand != nullptr && (hand[i00] | hand[i00 + 1] | hand[i00 + w] | hand[i00 + w + 1]) != 0;
+      const float zb = Bilinear(z00, z10, z01, z11, u - static_cast<float>(u0i), v - static_cast<float>(v0i));
+      zo = SmoothBlock(z00, z10, z01, z11, on_hand, band) ? zb : zo;  // a select, not a branch
+    }
+    score_depth(i, pz, zo);
   }
   Score s;
   s.sum = sum;

@@ -225,6 +225,7 @@ class PoseParticleFilter {
   // One pixel of the likelihood's cache: depth as Evaluate reads it, the verdict, and whether
   // the 2×2 block with this pixel at its top left is one smooth surface (all read, none on the
   // hand, spread below the inlier band).
+  // kForeign: not the object's pixel (the object mask), or no depth reading.
   enum class PixelKind : std::uint8_t { kObject, kHand, kForeign };
   struct CachedPixel {
     float z;
