@@ -296,7 +296,7 @@ TEST_CASE("indentation against a brute-force reference on random tips at a box's
   REQUIRE(c.touched());
   REQUIRE(c.memory(0).dropped() == 0);
   std::uniform_real_distribution<float> u(-0.012f, 0.004f);
-  int pressing = 0;
+  int pressing = 0, filled = 0;
   for (int i = 0; i < 200; ++i) {
     const Eigen::Vector3f tip = corner + out * r + Eigen::Vector3f(u(rng), u(rng), u(rng));
     c.Update(Tips({tip}, r), hull, last, eye);
@@ -329,7 +329,38 @@ TEST_CASE("indentation against a brute-force reference on random tips at a box's
     for (std::size_t k : patch) cov += counts[k] * (means[k] - centroid) * (means[k] - centroid).transpose();
     Eigen::Vector3d normal = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(0);
     if (normal.dot(eye.cast<double>() - centroid) < 0.0) normal = -normal;
-    const double best = std::max(normal.dot(pd - centroid), (means[ni] - pd).norm());
+    const double plane = normal.dot(pd - centroid), nearest = (means[ni] - pd).norm();
+    double best = std::max(plane, nearest);
+    if (plane < nearest && plane > 0.0) {
+      // Over a hole: the plane of the cells within kFillTolerance of the plane and kFillRadius
+      // of the tip's foot on it, if they lie in all four quadrants around the foot (axes:
+      // Eigen's unitOrthogonal of the normal, and normal × it).
+      const Eigen::Vector3d foot = pd - plane * normal;
+      const Eigen::Vector3d ax = normal.unitOrthogonal(), bx = normal.cross(ax);
+      bool quadrant[4] = {false, false, false, false};
+      double w_ring = 0.0;
+      Eigen::Vector3d c_ring = Eigen::Vector3d::Zero();
+      std::vector<std::size_t> ring;
+      for (std::size_t k = 0; k < means.size(); ++k) {
+        const Eigen::Vector3d q = means[k] - foot;
+        const double off = normal.dot(q);
+        if (std::fabs(off) > kFillTolerance || (q - off * normal).norm() > kFillRadius) continue;
+        quadrant[(ax.dot(q) >= 0.0 ? 1 : 0) + (bx.dot(q) >= 0.0 ? 2 : 0)] = true;
+        ring.push_back(k);
+        w_ring += counts[k];
+        c_ring += counts[k] * means[k];
+      }
+      if (quadrant[0] && quadrant[1] && quadrant[2] && quadrant[3] &&
+          ring.size() >= static_cast<std::size_t>(kMinPlaneCells)) {
+        c_ring /= w_ring;
+        Eigen::Matrix3d cr = Eigen::Matrix3d::Zero();
+        for (std::size_t k : ring) cr += counts[k] * (means[k] - c_ring) * (means[k] - c_ring).transpose();
+        Eigen::Vector3d nr = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cr).eigenvectors().col(0);
+        if (nr.dot(eye.cast<double>() - c_ring) < 0.0) nr = -nr;
+        best = nr.dot(pd - c_ring);
+        ++filled;
+      }
+    }
     const double want = best < r ? r - best : 0.0;
     if (c.gap(0) > kNearSurface) {
       CHECK(c.depth(0) == 0.0f);
@@ -339,6 +370,7 @@ TEST_CASE("indentation against a brute-force reference on random tips at a box's
     CHECK(std::fabs(c.depth(0) - want) < 2e-6);  // float vs double sums
   }
   CHECK(pressing > 50);
+  MESSAGE("tips over a filled hole: " << filled << " of 200");
 }
 
 TEST_CASE("indentation: steady-state Update allocates nothing") {

@@ -1,8 +1,11 @@
 #include "grasp/surface_memory.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+
+#include <Eigen/Geometry>
 
 #include "geometry/sym_eigen3.h"
 
@@ -112,9 +115,42 @@ float SurfaceMemory::SurfaceDistance(const Eigen::Vector3f& p,
   Eigen::Vector3d normal = SymmetricEigen3(cov).vectors.col(0);
   const Eigen::Vector3d m = centre + mean;
   if (normal.dot(viewpoint.cast<double>() - m) < 0.0) normal = -normal;
-  // Never nearer than the nearest cell: beside the patch's edge p is not under the extension of
-  // its plane.
-  return std::max(static_cast<float>(normal.dot(p.cast<double>() - m)), std::sqrt(best));
+  const float plane = static_cast<float>(normal.dot(p.cast<double>() - m));
+  const float bound = std::sqrt(best);
+  if (plane >= bound) return plane;
+  // p is nearer to the plane than to any cell: over a hole in the memory, beside the patch's
+  // edge, or behind the surface. Over a hole (p in front of the surface, on the viewpoint's
+  // side) the surface around it surrounds p's foot on the plane, and the plane of that ring is
+  // the surface under p; beside an edge it does not, and the nearest cell bounds the distance.
+  // Behind the surface p is not over this face at all (a fingertip on a thin plate's or a cup's
+  // hidden far side lies behind the seen face's plane): the nearest cell bounds it too.
+  if (!(plane > 0.0f)) return bound;
+  const Eigen::Vector3d foot = p.cast<double>() - static_cast<double>(plane) * normal;
+  const Eigen::Vector3d a = normal.unitOrthogonal(), b = normal.cross(a);
+  const double fill2 = static_cast<double>(kFillRadius) * kFillRadius;
+  std::array<bool, 4> quadrant{};
+  sum.setZero();
+  outer.setZero();
+  weight = 0.0;
+  n = 0;
+  for (const Cell& c : cells_) {
+    if (c.samples < kMinCellSamples) continue;
+    const Eigen::Vector3d q = (c.sum / static_cast<float>(c.samples)).cast<double>() - foot;
+    const double off = normal.dot(q);
+    if (std::fabs(off) > static_cast<double>(kFillTolerance) || (q - off * normal).squaredNorm() > fill2) continue;
+    quadrant[(a.dot(q) >= 0.0 ? 1u : 0u) + (b.dot(q) >= 0.0 ? 2u : 0u)] = true;
+    const double w = c.samples;
+    sum += w * q;
+    outer += w * q * q.transpose();
+    weight += w;
+    ++n;
+  }
+  if (!(quadrant[0] && quadrant[1] && quadrant[2] && quadrant[3]) || n < kMinPlaneCells) return bound;
+  const Eigen::Vector3d ring_mean = sum / weight;
+  Eigen::Vector3d ring_normal = SymmetricEigen3(outer / weight - ring_mean * ring_mean.transpose()).vectors.col(0);
+  const Eigen::Vector3d at = foot + ring_mean;
+  if (ring_normal.dot(viewpoint.cast<double>() - at) < 0.0) ring_normal = -ring_normal;
+  return static_cast<float>(ring_normal.dot(p.cast<double>() - at));
 }
 
 }  // namespace gw

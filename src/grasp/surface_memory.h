@@ -39,6 +39,14 @@ inline constexpr int kMinCellSamples = 3;
 inline constexpr float kPlaneRadius = 0.008f;
 /// Fewest cells for SurfaceDistance's plane.
 inline constexpr int kMinPlaneCells = 5;
+/// m: SurfaceDistance fills a hole in the memory (the surface under an approaching finger,
+/// which the finger hides from the camera and the hand filter cuts around its tip) from the
+/// cells up to this far around it: a 12 mm fingertip sphere, the hand filter's 8 mm margin and
+/// a cell.
+inline constexpr float kFillRadius = 0.025f;
+/// m: ... those within this of the local plane (the same surface: a box's side face beyond an
+/// edge lies centimetres off the top face's plane).
+inline constexpr float kFillTolerance = 0.004f;
 
 class SurfaceMemory {
  public:
@@ -53,8 +61,13 @@ class SurfaceMemory {
   /// it: the plane fitted (sample-weighted centroid and PCA normal, turned towards `viewpoint`)
   /// to the counted cells within kPlaneRadius of the counted cell nearest to p. Why not NearestDistance: the
   /// nearest of the dozens of noisy cell means under a fingertip is biased towards it by ~2σ
-  /// of a cell (a 1.5 mm pinch read 2.4 mm); the plane averages them. Never less than
-  /// NearestDistance(p): beside the patch's edge p is not under the extension of its plane.
+  /// of a cell (a 1.5 mm pinch read 2.4 mm); the plane averages them. Where that plane is
+  /// nearer than NearestDistance(p), p is over a hole in the memory, beside the patch's edge or
+  /// behind the surface: over a hole (p on the viewpoint's side of the plane, and counted cells
+  /// within kFillTolerance of the plane and kFillRadius of p's foot on it in all four quadrants
+  /// around the foot) the distance is to the plane of those cells; otherwise it is
+  /// NearestDistance(p), since p is not under the extension of the plane (beside the edge) or
+  /// not over this face (behind it: a fingertip on a thin plate's hidden far side).
   /// kNone if fewer than kMinPlaneCells cells are there. O(kSurfaceCells).
   [[nodiscard]] float SurfaceDistance(const Eigen::Vector3f& p,
                                       const Eigen::Vector3f& viewpoint) const;

@@ -79,7 +79,7 @@ TEST_CASE("a noisy plane averaged over frames: distances against a brute-force r
   }
 }
 
-TEST_CASE("SurfaceDistance: a plane through the patch, signed, unbiased; never under the nearest cell") {
+TEST_CASE("SurfaceDistance: a plane through the patch, signed, unbiased") {
   // The plane z = 0.8 m (normal towards the camera at the origin: −z) on a 1 mm grid, 10
   // frames of ±1.5 mm noise; and a second, tilted patch to check the normal against Eigen.
   std::mt19937 rng(4);
@@ -103,7 +103,6 @@ TEST_CASE("SurfaceDistance: a plane through the patch, signed, unbiased; never u
     worst_nearest = std::max(worst_nearest, static_cast<double>(h - m.NearestDistance(p)));
     bias += static_cast<double>(d - h) / 50.0;
     bias_nearest += static_cast<double>(m.NearestDistance(p) - h) / 50.0;
-    CHECK(d >= m.NearestDistance(p));
   }
   MESSAGE("plane vs truth: mean " << bias * 1e3 << " mm, worst " << worst * 1e3
                                    << " mm; nearest cell: mean " << bias_nearest * 1e3
@@ -124,6 +123,74 @@ TEST_CASE("SurfaceDistance: a plane through the patch, signed, unbiased; never u
   const std::vector<Point> few = {At(0.0f, 0.0f, 0.8f), At(0.004f, 0.0f, 0.8f)};
   for (int f = 0; f < 5; ++f) sparse.Add(few, Eigen::Vector3f(0.0f, 0.0f, 0.8f), 0.05f);
   CHECK(sparse.SurfaceDistance(Eigen::Vector3f(0.0f, 0.0f, 0.79f), eye) == SurfaceMemory::kNone);
+}
+
+// The plane z = 0.8 m on a 1 mm grid, 10 frames of ±1.5 mm noise, without the points for which
+// `hidden` is true (what a finger hid or the hand filter cut).
+template <typename Hidden>
+SurfaceMemory NoisyPlane(Hidden hidden) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> noise(-0.0015f, 0.0015f);
+  SurfaceMemory m;
+  for (int f = 0; f < 10; ++f) {
+    std::vector<Point> pts;
+    for (int i = -30; i <= 30; ++i) {
+      for (int j = -30; j <= 30; ++j) {
+        const float x = 0.001f * static_cast<float>(i), y = 0.001f * static_cast<float>(j);
+        if (!hidden(x, y)) pts.push_back(At(x, y, 0.8f + noise(rng)));
+      }
+    }
+    m.Add(pts, Eigen::Vector3f(0.0f, 0.0f, 0.8f), 0.04f);
+  }
+  return m;
+}
+
+TEST_CASE("SurfaceDistance over a hole in the memory: the plane of the surface around it") {
+  // A finger's shadow: nothing remembered within 15 mm of the axis. Without the fill the
+  // distance is at least the nearest cell's, >= 11.5 mm here, whatever the height.
+  const SurfaceMemory m = NoisyPlane([](float x, float y) { return x * x + y * y < 0.015f * 0.015f; });
+  const Eigen::Vector3f eye = Eigen::Vector3f::Zero();
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<float> lateral(-0.003f, 0.003f);
+  double worst = 0.0;
+  for (int i = 0; i <= 19; ++i) {
+    const float h = 0.0005f + 0.0005f * static_cast<float>(i);  // 0.5 .. 10 mm before the surface
+    const Eigen::Vector3f p(lateral(rng), lateral(rng), 0.8f - h);
+    REQUIRE(m.NearestDistance(p) > 0.0115f);
+    worst = std::max(worst, std::fabs(static_cast<double>(m.SurfaceDistance(p, eye) - h)));
+  }
+  MESSAGE("over a 15 mm hole: worst " << worst * 1e3 << " mm");
+  CHECK(worst < 0.0005);
+  // Behind the surface (a fingertip on the far side of a thin plate whose near face this is):
+  // not over the face, the nearest cell's distance.
+  const Eigen::Vector3f behind(0.0f, 0.0f, 0.81f);
+  CHECK(m.SurfaceDistance(behind, eye) == doctest::Approx(m.NearestDistance(behind)));
+  CHECK(m.SurfaceDistance(behind, eye) > 0.015f);
+}
+
+TEST_CASE("SurfaceDistance beside an edge: the nearest cell, not the plane's extension") {
+  // A box's top face (z = 0.8 for x <= 0) and its side face (x = 0, from the top face down to
+  // z = 0.84), both remembered; the part of the top face within 8 mm of the edge hidden. A
+  // point 6 mm beyond the edge, level 5 mm above the top face: its foot on the top face's
+  // plane is not surrounded by the top face (only one side of it is), so the distance is the
+  // nearest cell's (the side face's, ~6 mm), not the plane's 5 mm.
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<float> noise(-0.0015f, 0.0015f);
+  SurfaceMemory m;
+  for (int f = 0; f < 10; ++f) {
+    std::vector<Point> pts;
+    for (int i = -30; i <= -8; ++i) {
+      for (int j = -30; j <= 30; ++j) pts.push_back(At(0.001f * static_cast<float>(i), 0.001f * static_cast<float>(j), 0.8f + noise(rng)));
+    }
+    for (int k = 0; k <= 40; ++k) {
+      for (int j = -30; j <= 30; ++j) pts.push_back(At(noise(rng), 0.001f * static_cast<float>(j), 0.8f + 0.001f * static_cast<float>(k)));
+    }
+    m.Add(pts, Eigen::Vector3f(0.0f, 0.0f, 0.8f), 0.04f);
+  }
+  const Eigen::Vector3f eye = Eigen::Vector3f::Zero();
+  const Eigen::Vector3f beyond(0.006f, 0.0f, 0.795f);
+  CHECK(m.SurfaceDistance(beyond, eye) >= m.NearestDistance(beyond));
+  CHECK(m.SurfaceDistance(beyond, eye) > 0.0055f);
 }
 
 TEST_CASE("cells count from kMinCellSamples samples; outside the radius nothing is added") {
